@@ -1,0 +1,41 @@
+"""Small exact-predicate helpers shared by the planner (plain floats; exact for grid coordinates)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+__all__ = ["Point", "cross", "orient", "signed_area", "polyline_length", "as_point"]
+
+Point = tuple[float, float]
+
+
+def as_point(p: Sequence[float]) -> Point:
+    """A point as a ``(float, float)`` tuple."""
+    return (float(p[0]), float(p[1]))
+
+
+def cross(ax: float, ay: float, bx: float, by: float) -> float:
+    """z-component of the cross product of two vectors."""
+    return ax * by - ay * bx
+
+
+def orient(p: Point, q: Point, r: Point) -> float:
+    """Positive when ``p, q, r`` turn left (counter-clockwise), negative right, zero collinear."""
+    return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+
+
+def signed_area(points: Sequence[Point]) -> float:
+    """Shoelace formula (paper §III-H); positive for a counter-clockwise ring."""
+    n = len(points)
+    s = 0.0
+    for i in range(n):
+        x1, y1 = points[i]
+        x2, y2 = points[(i + 1) % n]
+        s += x1 * y2 - y1 * x2
+    return s / 2.0
+
+
+def polyline_length(points: Sequence[Point]) -> float:
+    """Euclidean length of a polyline."""
+    return sum(math.dist(points[i], points[i + 1]) for i in range(len(points) - 1))

@@ -1,0 +1,114 @@
+"""h-signatures and H-signatures of polylines (paper §II-C, DESIGN §3).
+
+Each representative point ``zeta_i`` sends a ray vertically upward to the top of the
+environment.  Walking along a path, crossing ray ``r_i`` from right to left appends ``i^+1``,
+from left to right ``i^-1``; only crossings strictly above ``zeta_i`` count (the top edge
+itself, ``y = H``, belongs to the ray).  A point with ``x == zeta_i.x`` counts as *right* of the
+ray (half-open rule), so signatures add up along any subdivision of a path and a vertex on a
+ray's line is never counted twice.
+
+>>> from core.environment import Environment, Obstacle
+>>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+>>> str(homotopy_word([(8, 8), (2, 8)], env)), str(homotopy_word([(8, 2), (2, 2)], env))
+('a', '')
+>>> homology_vector([(8, 8), (2, 8), (2, 2), (8, 2), (8, 8)], env).tolist()
+[1]
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from .environment import Environment
+from .freegroup import Word, reduce_codes
+from .geometry import Point
+
+__all__ = ["segment_codes", "polyline_codes", "homotopy_word", "homology_vector", "segments_codes"]
+
+
+def segment_codes(p: Point, q: Point, reps: np.ndarray) -> tuple[int, ...]:
+    """Signed 1-based codes of the rays that segment ``p -> q`` crosses, in crossing order."""
+    if len(reps) == 0:
+        return ()
+    zx, zy = reps[:, 0], reps[:, 1]
+    px, py = p
+    qx, qy = q
+    p_right = px >= zx
+    q_right = qx >= zx
+    hit = p_right != q_right
+    if not hit.any():
+        return ()
+    idx = np.nonzero(hit)[0]
+    dx = qx - px
+    t = (zx[idx] - px) / dx
+    y = py + t * (qy - py)
+    keep = y > zy[idx]
+    if not keep.any():
+        return ()
+    idx, t = idx[keep], t[keep]
+    sign = np.where(p_right[idx], 1, -1)
+    order = np.argsort(t, kind="stable")
+    return tuple(int(s * (i + 1)) for s, i in zip(sign[order], idx[order], strict=True))
+
+
+def segments_codes(P: np.ndarray, Q: np.ndarray, reps: np.ndarray) -> list[tuple[int, ...]]:
+    """:func:`segment_codes` for many segments at once (``P``, ``Q`` of shape ``(m, 2)``)."""
+    m = len(P)
+    if m == 0 or len(reps) == 0:
+        return [()] * m
+    zx, zy = reps[:, 0][None, :], reps[:, 1][None, :]
+    p_right = P[:, :1] >= zx
+    q_right = Q[:, :1] >= zx
+    seg, ray = np.nonzero(p_right != q_right)
+    out: list[tuple[int, ...]] = [()] * m
+    if len(seg) == 0:
+        return out
+    px, py, qx, qy = P[seg, 0], P[seg, 1], Q[seg, 0], Q[seg, 1]
+    t = (reps[ray, 0] - px) / (qx - px)
+    keep = py + t * (qy - py) > reps[ray, 1]
+    seg, ray, t = seg[keep], ray[keep], t[keep]
+    sign = np.where(p_right[seg, ray], 1, -1)
+    order = np.lexsort((t, seg))
+    seg, codes = seg[order], (sign[order] * (ray[order] + 1)).tolist()
+    bounds = np.flatnonzero(np.diff(seg)) + 1
+    starts = np.concatenate(([0], bounds)).tolist()
+    ends = np.concatenate((bounds, [len(seg)])).tolist()
+    segl = seg.tolist()
+    for a, b in zip(starts, ends, strict=True):
+        out[segl[a]] = tuple(codes[a:b])
+    return out
+
+
+def polyline_codes(points: Sequence[Point], reps: np.ndarray) -> tuple[int, ...]:
+    """Reduced code word of a polyline for the given representative points."""
+    codes: list[int] = []
+    for i in range(len(points) - 1):
+        codes.extend(segment_codes(points[i], points[i + 1], reps))
+    return reduce_codes(codes)
+
+
+def homotopy_word(points: Sequence[Sequence[float]], env: Environment) -> Word:
+    """The h-signature of a polyline: the reduced word of ray crossings (paper §II-C)."""
+    pts = [(float(x), float(y)) for x, y in points]
+    return Word.from_codes(polyline_codes(pts, env.reps), env.ids)
+
+
+def homology_vector(
+    points: Sequence[Sequence[float]], where: Environment | Sequence[Sequence[float]]
+) -> np.ndarray:
+    """The H-signature: exponent sum per representative point (paper §II-C, §IV-B).
+
+    ``where`` is an environment (its obstacles' representative points) or any points (task
+    points, say), each with its own upward ray.  Our sign counts right-to-left crossings as
+    ``+1`` -- the opposite of the paper's ``#_i``; for a closed loop a non-zero entry means the
+    point is enclosed (counter-clockwise loops give ``+1``).
+    """
+    reps = where.reps if isinstance(where, Environment) else np.asarray(where, float).reshape(-1, 2)
+    pts = [(float(x), float(y)) for x, y in points]
+    vec = np.zeros(len(reps), dtype=int)
+    for i in range(len(pts) - 1):
+        for c in segment_codes(pts[i], pts[i + 1], reps):
+            vec[abs(c) - 1] += 1 if c > 0 else -1
+    return vec

@@ -1,0 +1,237 @@
+"""The h-augmented graph search (paper §II-D, DESIGN §4.2).
+
+States are ``(vertex, word)`` pairs generated lazily from the visibility graph; the word is the
+h-signature of the path so far.  Dijkstra from ``(start, empty word)`` pops goal states in
+increasing cost, and the first pop of ``(goal, w)`` is the shortest path in homotopy class
+``w``.  With tautness pruning (the default) a state also remembers the previous vertex, and a
+path may only bend at an obstacle corner that it wraps; the shortest path of every class is
+taut, so the pruning is exact and removes the vast majority of states.
+
+>>> from core.environment import Environment, Obstacle
+>>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+>>> g = VisibilityGraph(env)
+>>> [(str(p.word), round(p.length, 3)) for p in successive_classes(g, (0, 5), (10, 5), limit=25)]
+[('', 10.246), ('a^-1', 10.246), ('a', 18.246), ('a^-1 a^-1', 18.246)]
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+
+from .errors import NoPathError
+from .freegroup import Word, multiply_codes
+from .geometry import Point, as_point
+from .visibility import VisibilityGraph
+
+__all__ = ["HomotopyPath", "SearchStats", "successive_classes", "shortest_in_class", "shortest_path"]
+
+
+@dataclass(frozen=True)
+class HomotopyPath:
+    """A shortest path in one homotopy class."""
+
+    word: Word
+    length: float
+    points: tuple[Point, ...]
+    vertices: tuple[int, ...]
+
+
+@dataclass
+class SearchStats:
+    """Counters filled in by a search (for benchmarks and the pruning comparison)."""
+
+    expanded: int = 0
+    pushed: int = 0
+
+
+def _taut(g: VisibilityGraph, u: int, v: int, w: int) -> bool:
+    """Does the path ``u -> v -> w`` wrap the corner ``v`` (so that it is locally shortest)?"""
+    t = g.bisector[v]
+    if t is None:
+        return False
+    (ux, uy), (vx, vy), (wx, wy) = g.points[u], g.points[v], g.points[w]
+    ax, ay, bx, by = ux - vx, uy - vy, wx - vx, wy - vy
+    turn = ax * by - ay * bx
+    if turn == 0:
+        return False
+    tx, ty = t
+    s1 = ax * ty - ay * tx
+    s2 = tx * by - ty * bx
+    return (s1 > 0 and s2 > 0) if turn > 0 else (s1 < 0 and s2 < 0)
+
+
+def _search(
+    g: VisibilityGraph,
+    s: int,
+    goal: int,
+    *,
+    target: tuple[int, ...] | None,
+    limit: float,
+    taut: bool,
+    stats: SearchStats | None,
+) -> Iterator[tuple[float, tuple[int, ...], list[int]]]:
+    """Core best-first search; yields ``(cost, codes, vertex path)`` at first goal pops per class.
+
+    With ``target`` given it is A* (Euclidean heuristic) and stops at the first match.
+    """
+    pts = g.points
+    gx, gy = pts[goal]
+
+    def h(v: int) -> float:
+        return math.hypot(pts[v][0] - gx, pts[v][1] - gy) if target is not None else 0.0
+
+    counter = itertools.count()
+    # state key: (prev, v, codes) when taut else (v, codes); parent maps state -> parent state
+    start_key = (-1, s, ()) if taut else (s, ())
+    best: dict[tuple, float] = {start_key: 0.0}
+    parent: dict[tuple, tuple | None] = {start_key: None}
+    heap = [(h(s), next(counter), 0.0, start_key)]
+    done: set[tuple] = set()
+    found: set[tuple[int, ...]] = set()
+    adjacency = g.adjacency
+    while heap:
+        f, _, cost, key = heapq.heappop(heap)
+        if key in done:
+            continue
+        if f > limit:
+            return
+        done.add(key)
+        if stats is not None:
+            stats.expanded += 1
+        if taut:
+            prev, v, codes = key
+        else:
+            v, codes = key
+            prev = -1
+        if v == goal and codes not in found:
+            found.add(codes)
+            if target is None or codes == target:
+                yield cost, codes, _unwind(parent, key, taut)
+                if target is not None:
+                    return
+        if v != s and v != goal and g.bisector[v] is None:
+            continue  # free points (anchors, other queries) are never passed through
+        for w, length, ecodes in adjacency[v]:
+            if w == prev:
+                continue
+            if taut and prev >= 0 and not _taut(g, prev, v, w):
+                continue
+            nc = multiply_codes(codes, ecodes) if ecodes else codes
+            nkey = (v, w, nc) if taut else (w, nc)
+            ncost = cost + length
+            if ncost < best.get(nkey, math.inf):
+                best[nkey] = ncost
+                parent[nkey] = key
+                heapq.heappush(heap, (ncost + h(w), next(counter), ncost, nkey))
+                if stats is not None:
+                    stats.pushed += 1
+
+
+def _unwind(parent: dict[tuple, tuple | None], key: tuple, taut: bool) -> list[int]:
+    out = []
+    k: tuple | None = key
+    while k is not None:
+        out.append(k[1] if taut else k[0])
+        k = parent[k]
+    return out[::-1]
+
+
+def _path(g: VisibilityGraph, cost: float, codes: tuple[int, ...], vs: list[int]) -> HomotopyPath:
+    return HomotopyPath(
+        Word.from_codes(codes, g.env.ids), cost, tuple(g.points[v] for v in vs), tuple(vs)
+    )
+
+
+def _reachable(g: VisibilityGraph, s: int, goal: int) -> bool:
+    seen, stack = {s}, [s]
+    while stack:
+        v = stack.pop()
+        if v == goal:
+            return True
+        if v != s and g.bisector[v] is None:
+            continue
+        for w, _, _ in g.adjacency[v]:
+            if w not in seen:
+                seen.add(w)
+                stack.append(w)
+    return False
+
+
+def _endpoints(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequence[float] | int) -> tuple[int, int]:
+    s = start if isinstance(start, int) else g.find(start)
+    t = goal if isinstance(goal, int) else g.find(goal)
+    if s is None or t is None:
+        raise ValueError("start and goal must be vertices of the graph; use temporary_points")
+    return s, t
+
+
+def successive_classes(
+    g: VisibilityGraph,
+    start: Sequence[float] | int,
+    goal: Sequence[float] | int,
+    *,
+    limit: float = math.inf,
+    taut: bool = True,
+    stats: SearchStats | None = None,
+) -> Iterator[HomotopyPath]:
+    """Shortest paths in successive homotopy classes, in increasing length (Alg. 1's inner loop).
+
+    ``start`` and ``goal`` are points (added to the graph for the duration of the iteration
+    unless already vertices) or vertex ids.  Without a ``limit`` the generator is infinite.
+    """
+    if isinstance(start, int) and isinstance(goal, int):
+        yield from _classes(g, start, goal, limit, taut, stats)
+        return
+    n = len(g)
+    try:
+        s = start if isinstance(start, int) else g.add_point(start)
+        t = goal if isinstance(goal, int) else g.add_point(goal)
+        yield from _classes(g, s, t, limit, taut, stats)
+    finally:
+        g.truncate(max(n, g.n_fixed))
+
+
+def _classes(g: VisibilityGraph, s: int, t: int, limit: float, taut: bool, stats: SearchStats | None) -> Iterator[HomotopyPath]:
+    if s == t or g.points[s] == g.points[t]:
+        raise NoPathError("start and goal coincide")
+    if not _reachable(g, s, t):
+        raise NoPathError(f"no path from {g.points[s]} to {g.points[t]}: they are not connected")
+    for cost, codes, vs in _search(g, s, t, target=None, limit=limit, taut=taut, stats=stats):
+        yield _path(g, cost, codes, vs)
+
+
+def shortest_in_class(
+    g: VisibilityGraph,
+    start: Sequence[float] | int,
+    goal: Sequence[float] | int,
+    word: Word | str,
+    *,
+    taut: bool = True,
+    limit: float = math.inf,
+    stats: SearchStats | None = None,
+) -> HomotopyPath:
+    """The shortest path from ``start`` to ``goal`` in the class of ``word`` (the paper's P)."""
+    w = Word.parse(word) if isinstance(word, str) else word
+    target = w.codes(g.env.index)
+    n = len(g)
+    try:
+        s = start if isinstance(start, int) else g.add_point(start)
+        t = goal if isinstance(goal, int) else g.add_point(goal)
+        if s == t or g.points[s] == g.points[t]:
+            raise NoPathError("start and goal coincide")
+        if not _reachable(g, s, t):
+            raise NoPathError(f"no path from {g.points[s]} to {g.points[t]}: they are not connected")
+        for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats):
+            return _path(g, cost, codes, vs)
+        raise NoPathError(f"no path in class {w or '(empty)'} within length {limit:g}")
+    finally:
+        g.truncate(max(n, g.n_fixed))
+
+
+def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequence[float] | int) -> HomotopyPath:
+    """The plain shortest path, whatever its class."""
+    return next(successive_classes(g, start, goal))

@@ -1,0 +1,254 @@
+"""The reduced visibility graph of the free space (paper §II-A, DESIGN §4.1).
+
+Vertices are the convex corners of the obstacles (reflex corners never lie on a shortest path),
+plus fixed points (anchors) and query points (robot, start, goal, tasks).  Two vertices are
+joined when the open segment between them misses the interior of every obstacle: touching an
+edge or a corner is allowed, shortcuts across a concave obstacle's pocket are edges, and
+obstacles that share an edge act as one solid block (we test against their union).
+
+Only *bitangent* edges are kept: at an obstacle corner the edge's line must leave both
+neighbouring corners on one side.  Every shortest path, in every homotopy class, bends only at
+corners where it is tangent, so the reduced graph is exact for the h-augmented search while
+being several times smaller.
+
+Visibility is decided with orientation predicates over all obstacle edges at once (numpy).
+The predicates are exact for coordinates on a grid (integers or halves); for arbitrary floats
+they are the usual double-precision ones.
+
+>>> from core.environment import Environment, Obstacle
+>>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+>>> g = VisibilityGraph(env, [(0, 5), (10, 5)])
+>>> g.visible((0, 5), (10, 5)), g.visible((0, 4), (10, 4)), g.visible((4, 4), (6, 6))
+(False, True, False)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Iterator, Sequence
+from contextlib import contextmanager
+
+import numpy as np
+from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry.polygon import orient as shapely_orient
+
+from .environment import Environment
+from .errors import NoPathError
+from .freegroup import invert_codes
+from .geometry import Point, as_point
+from .homotopy import segments_codes
+
+__all__ = ["VisibilityGraph", "Edge"]
+
+Edge = tuple[int, float, tuple[int, ...]]
+"""``(neighbour, length, codes)``: ``codes`` is the edge's h-signature as signed letter codes."""
+
+_CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
+
+
+def _rings(solid: object) -> list[np.ndarray]:
+    """Rings of the obstacle union, each ``(k, 2)``, oriented with the obstacle on the left."""
+    if solid is None or getattr(solid, "is_empty", True):
+        return []
+    polys = list(solid.geoms) if isinstance(solid, MultiPolygon) else [solid]
+    rings = []
+    for poly in polys:
+        if not isinstance(poly, Polygon):
+            continue
+        poly = shapely_orient(poly, sign=1.0)
+        for ring in [poly.exterior, *poly.interiors]:
+            pts = np.asarray(ring.coords, dtype=float)[:-1]
+            rings.append(pts)
+    return rings
+
+
+class VisibilityGraph:
+    """Reduced visibility graph with cheap insertion of query points (no rebuild).
+
+    ``points`` are fixed extra vertices (the anchors).  Vertex ids: corners first, then the
+    fixed points in the given order, then query points.  ``adjacency[v]`` lists
+    :data:`Edge` tuples; ``codes`` are the edge's ray crossings (see :mod:`core.homotopy`).
+    """
+
+    def __init__(self, env: Environment, points: Iterable[Sequence[float]] = ()) -> None:
+        self.env = env
+        rings = _rings(env.solid)
+        a = np.concatenate(rings) if rings else np.zeros((0, 2))
+        nxt, prv, start = [], [], 0
+        for r in rings:
+            k = len(r)
+            idx = np.arange(start, start + k)
+            nxt.append(np.roll(idx, -1))
+            prv.append(np.roll(idx, 1))
+            start += k
+        self._A = a
+        self._next = np.concatenate(nxt) if nxt else np.zeros(0, int)
+        self._B = a[self._next] if len(a) else a
+        self._P = a[np.concatenate(prv)] if prv else a
+        self._eout = self._B - self._A
+        self._ein = self._P - self._A
+        self._convex = (
+            (self._A[:, 0] - self._P[:, 0]) * (self._B[:, 1] - self._A[:, 1])
+            - (self._A[:, 1] - self._P[:, 1]) * (self._B[:, 0] - self._A[:, 0])
+        ) > 0
+        corner_ids = np.flatnonzero(self._convex)
+        self.points: list[Point] = [as_point(p) for p in a[corner_ids]]
+        self.ring_vertex: list[int] = [int(k) for k in corner_ids]
+        """For each vertex, its index among the ring vertices, or ``-1`` for a free point."""
+        self.n_corners = len(self.points)
+        self.adjacency: list[list[Edge]] = [[] for _ in self.points]
+        bis = []
+        for k in corner_ids:
+            u = self._eout[k] / np.hypot(*self._eout[k]) + self._ein[k] / np.hypot(*self._ein[k])
+            bis.append((float(u[0]), float(u[1])))
+        self.bisector: list[Point | None] = list(bis)
+        """Direction into the obstacle at each corner (``None`` for free points)."""
+        self._connect_all(range(self.n_corners))
+        for p in points:
+            self.add_point(p)
+        self.n_fixed = len(self.points)
+
+    # ------------------------------------------------------------------ queries
+    def __len__(self) -> int:
+        return len(self.points)
+
+    @property
+    def n_edges(self) -> int:
+        return sum(len(a) for a in self.adjacency) // 2
+
+    def visible(self, p: Sequence[float], q: Sequence[float]) -> bool:
+        """True when the open segment ``pq`` misses every obstacle interior."""
+        P = np.asarray([p], float)
+        Q = np.asarray([q], float)
+        return not bool(self._blocked(P, Q)[0])
+
+    def find(self, p: Sequence[float]) -> int | None:
+        """Vertex id at exactly ``p``, if any (the latest one when several coincide)."""
+        pt = as_point(p)
+        for v in range(len(self.points) - 1, -1, -1):
+            if self.points[v] == pt:
+                return v
+        return None
+
+    # ------------------------------------------------------------------ insertion
+    def add_point(self, p: Sequence[float]) -> int:
+        """Add a query vertex and its edges to every visible vertex; returns its id."""
+        pt = as_point(p)
+        if not self.env.contains_free(pt):
+            raise NoPathError(f"point ({pt[0]:g}, {pt[1]:g}) is outside the free space")
+        v = len(self.points)
+        self.points.append(pt)
+        self.ring_vertex.append(-1)
+        self.bisector.append(None)
+        self.adjacency.append([])
+        self._connect(np.full(v, v), np.arange(v))
+        return v
+
+    def truncate(self, n: int) -> None:
+        """Remove every vertex with id ``>= n`` (query points added since), and their edges."""
+        if n < self.n_fixed:
+            raise ValueError("cannot remove corners or fixed points")
+        del self.points[n:], self.ring_vertex[n:], self.bisector[n:], self.adjacency[n:]
+        for adj in self.adjacency:
+            while adj and adj[-1][0] >= n:
+                adj.pop()
+            if any(e[0] >= n for e in adj):
+                adj[:] = [e for e in adj if e[0] < n]
+
+    @contextmanager
+    def temporary_points(self, points: Iterable[Sequence[float]]) -> Iterator[list[int]]:
+        """Add query points for the duration of a ``with`` block."""
+        n = len(self.points)
+        try:
+            yield [self.add_point(p) for p in points]
+        finally:
+            self.truncate(n)
+
+    # ------------------------------------------------------------------ construction
+    def _connect_all(self, ids: Iterable[int]) -> None:
+        ids = np.asarray(list(ids), int)
+        if len(ids) < 2:
+            return
+        i, j = np.triu_indices(len(ids), 1)
+        self._connect(ids[i], ids[j])
+
+    def _connect(self, i: np.ndarray, j: np.ndarray) -> None:
+        """Test candidate pairs ``(i[k], j[k])`` and add the visible bitangent ones."""
+        pts = np.asarray(self.points, float)
+        P, Q = pts[i], pts[j]
+        keep = ~np.all(P == Q, axis=1)
+        keep &= self._tangent(i, Q - P) & self._tangent(j, P - Q)
+        i, j, P, Q = i[keep], j[keep], P[keep], Q[keep]
+        ok = ~self._blocked(P, Q)
+        i, j, P, Q = i[ok], j[ok], P[ok], Q[ok]
+        lengths = np.hypot(*(Q - P).T).tolist()
+        codes = segments_codes(P, Q, self.env.reps)
+        adj = self.adjacency
+        for a, b, ln, c in zip(i.tolist(), j.tolist(), lengths, codes, strict=True):
+            adj[a].append((b, ln, c))
+            adj[b].append((a, ln, invert_codes(c)))
+
+    def _tangent(self, ids: np.ndarray, d: np.ndarray) -> np.ndarray:
+        """At corner endpoints, does the line with direction ``d`` support the corner?"""
+        rv = np.asarray(self.ring_vertex, int)[ids]
+        out = np.ones(len(ids), bool)
+        c = rv >= 0
+        if not c.any():
+            return out
+        k = rv[c]
+        dd = d[c]
+        s1 = dd[:, 0] * self._eout[k, 1] - dd[:, 1] * self._eout[k, 0]
+        s2 = dd[:, 0] * self._ein[k, 1] - dd[:, 1] * self._ein[k, 0]
+        out[c] = s1 * s2 >= 0
+        return out
+
+    def _inside_cone(self, k: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Does direction ``t`` at ring vertex ``k`` point strictly into the obstacle?"""
+        c1 = self._eout[k, 0] * t[:, 1] - self._eout[k, 1] * t[:, 0] > 0
+        c2 = t[:, 0] * self._ein[k, 1] - t[:, 1] * self._ein[k, 0] > 0
+        return np.where(self._convex[k], c1 & c2, c1 | c2)
+
+    def _blocked(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+        """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?"""
+        m, E = len(P), len(self._A)
+        out = np.zeros(m, bool)
+        if E == 0 or m == 0:
+            return out
+        step = max(1, _CHUNK // E)
+        for s in range(0, m, step):
+            out[s : s + step] = self._blocked_chunk(P[s : s + step], Q[s : s + step])
+        return out
+
+    def _blocked_chunk(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+        A, nxt, e = self._A, self._next, self._eout
+        d = Q - P
+        px, py = P[:, :1], P[:, 1:]
+        ax, ay = A[None, :, 0], A[None, :, 1]
+        oa = d[:, :1] * (ay - py) - d[:, 1:] * (ax - px)  # side of each ring vertex w.r.t. PQ
+        ob = oa[:, nxt]
+        straddle = (oa * ob) < 0
+        ex, ey = e[None, :, 0], e[None, :, 1]
+        sp = ex * (py - ay) - ey * (px - ax)  # side of P w.r.t. each edge
+        sq = ex * (Q[:, 1:] - ay) - ey * (Q[:, :1] - ax)
+        blocked = (straddle & (sp * sq < 0)).any(axis=1)
+        # Degenerate contacts: a vertex on the open segment, or an endpoint on a vertex/edge.
+        dot = (ax - px) * d[:, :1] + (ay - py) * d[:, 1:]
+        dd = (d * d).sum(axis=1)[:, None]
+        seg, k = np.nonzero((oa == 0) & (dot > 0) & (dot < dd))
+        if len(seg):
+            hit = self._inside_cone(k, d[seg]) | self._inside_cone(k, -d[seg])
+            blocked[seg[hit]] = True
+        for E_, t_sign, side in ((P, 1.0, sp), (Q, -1.0, sq)):
+            seg, k = np.nonzero((A[None, :, 0] == E_[:, :1]) & (A[None, :, 1] == E_[:, 1:]))
+            if len(seg):
+                hit = self._inside_cone(k, t_sign * d[seg])
+                blocked[seg[hit]] = True
+            # endpoint in the open interior of an edge: blocked if it heads into the obstacle
+            along = (E_[:, :1] - ax) * ex + (E_[:, 1:] - ay) * ey
+            ee = (ex * ex + ey * ey)
+            seg, k = np.nonzero((side == 0) & (along > 0) & (along < ee))
+            if len(seg):
+                t = t_sign * d[seg]
+                hit = e[k, 0] * t[:, 1] - e[k, 1] * t[:, 0] > 0
+                blocked[seg[hit]] = True
+        return blocked

@@ -1,0 +1,48 @@
+"""The ``cablebot`` command line.  Each sub-command lives in ``sandbox/commands/<name>.py``.
+
+A command module defines ``register(subparsers)`` which adds its parser and sets
+``run=<function(args) -> int>``.  Modules import heavy dependencies (pygame, pymunk) inside
+``run`` so that ``cablebot --help`` and the planner commands start fast.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+from collections.abc import Sequence
+
+from core.errors import CablebotError
+
+from . import commands
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="cablebot",
+        description="Workspace and motion planning for cable-controlled robots (Wang & Bhattacharya).",
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        if not info.name.startswith("_"):
+            importlib.import_module(f"{commands.__name__}.{info.name}").register(sub)
+    return parser
+
+
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args) or 0)
+    except CablebotError as exc:
+        print(f"cablebot {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
