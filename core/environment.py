@@ -85,10 +85,17 @@ class Environment:
 
     def contains_free(self, p: Point) -> bool:
         """True when ``p`` is in the rectangle and not strictly inside an obstacle."""
+        return self.why_not_free(p) is None
+
+    def why_not_free(self, p: Point) -> str | None:
+        """``None`` for a free point, else why not ("outside the rectangle", "inside obstacle a")."""
         x, y = p
         if not (0 <= x <= self.width and 0 <= y <= self.height):
-            return False
+            return f"outside the rectangle [0, {self.width:g}] x [0, {self.height:g}]"
+        if not self.obstacles:
+            return None
         pt = shapely.Point(x, y)
-        return not any(o.polygon.contains(pt) for o in self.obstacles) and not (
-            self.obstacles and self.solid.contains(pt)
-        )
+        if not self.solid.contains(pt):
+            return None
+        inside = [o.id for o in self.obstacles if o.polygon.intersects(pt)]
+        return "inside obstacle " + " and ".join(inside)

@@ -134,8 +134,9 @@ class VisibilityGraph:
     def add_point(self, p: Sequence[float]) -> int:
         """Add a query vertex and its edges to every visible vertex; returns its id."""
         pt = as_point(p)
-        if not self.env.contains_free(pt):
-            raise NoPathError(f"point ({pt[0]:g}, {pt[1]:g}) is outside the free space")
+        why = self.env.why_not_free(pt)
+        if why is not None:
+            raise NoPathError(f"point ({pt[0]:g}, {pt[1]:g}) is {why}")
         v = len(self.points)
         self.points.append(pt)
         self.ring_vertex.append(-1)
