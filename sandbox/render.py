@@ -1,0 +1,297 @@
+"""The scene renderer: toggleable layers drawn through a :class:`~sandbox.canvas.Canvas` (DESIGN §5).
+
+One drawing path serves the window, headless screenshots, GIF frames and the notebook.  A
+:class:`Scene` is plain data (what to show); :func:`draw_scene` paints it layer by layer, bottom
+to top, in world coordinates:
+
+``workspaces``  every valid workspace (§III-H) faintly, one highlighted with its area, length and
+                boundary words; ``graph``  the reduced visibility graph (§II-A); ``rays``  the
+                vertical rays r_i from the representative points with their letters (§II-C);
+``obstacles``   polygons with their ids and representative points; ``tour``  the planned
+                multi-task tour (§VI); ``cables``  each cable b_i with its h-signature word;
+``anchors``     control points c1..cn; ``tasks``  task points; ``robot``; ``statics``  cable
+                tension arrows at the robot (§III-A..C); ``info``  title, workspace line, status.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from core.environment import Environment
+from core.geometry import Point
+from core.homotopy import homotopy_word
+
+from .canvas import Canvas, Color, PygameCanvas
+from .view import View
+
+__all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "render_surface",
+           "save_png", "png_bytes", "parse_layers"]
+
+LAYERS = ("workspaces", "graph", "rays", "obstacles", "tour", "cables", "anchors", "tasks",
+          "robot", "statics", "info")
+DEFAULT_LAYERS = frozenset(LAYERS) - {"graph"}
+
+BACKGROUND: Color = (250, 250, 246)
+BOUNDS: Color = (60, 60, 60)
+INK: Color = (25, 25, 30)
+MUTED: Color = (110, 110, 120)
+OBSTACLE_COLORS: tuple[Color, ...] = (
+    (214, 96, 77), (67, 147, 195), (90, 170, 90), (200, 150, 40), (150, 100, 190),
+    (60, 170, 170), (190, 90, 150), (120, 120, 70),
+)
+CABLE_COLORS: tuple[Color, ...] = (
+    (200, 30, 30), (30, 90, 200), (20, 140, 60), (170, 60, 170), (220, 120, 0), (0, 140, 150),
+)
+WORKSPACE_FILL: Color = (120, 180, 255, 26)
+WORKSPACE_EDGE: Color = (120, 160, 210)
+HIGHLIGHT_FILL: Color = (255, 205, 60, 95)
+HIGHLIGHT_EDGE: Color = (200, 130, 0)
+GRAPH: Color = (170, 175, 190)
+TOUR: Color = (120, 40, 160)
+ROBOT: Color = (20, 20, 20)
+TASK: Color = (0, 150, 110)
+TASK_DONE: Color = (170, 200, 190)
+FORCE: Color = (230, 60, 140)
+INFO_BG: Color = (255, 255, 255, 215)
+
+
+@dataclass
+class Scene:
+    """What to draw: the environment and whatever planning results are at hand.
+
+    ``workspaces`` holds objects with ``ring``, ``area``, ``length`` and ``words`` (a
+    :class:`core.workspace.Boundary`); ``graph`` a :class:`core.visibility.VisibilityGraph`;
+    ``cables`` polylines from the robot to anchor i; ``forces`` (start, vector) arrows in world
+    units; ``tour`` the planned path.  ``status`` is the app's bottom line.
+    """
+
+    environment: Environment
+    anchors: Sequence[Point]
+    title: str = ""
+    tasks: Sequence[Point] = ()
+    tasks_done: int = 0
+    robot: Point | None = None
+    cables: Sequence[Sequence[Point]] = ()
+    workspaces: Sequence[Any] = ()
+    highlight: int | None = 0
+    graph: Any = None
+    tour: Sequence[Point] = ()
+    forces: Sequence[tuple[Point, Point]] = ()
+    status: str = ""
+    selected: str | None = None
+    cable_words: list[str] | None = field(default=None)
+
+    def words(self) -> list[str]:
+        """The cables' h-signature words (§II-C), read from their polylines."""
+        if self.cable_words is None:
+            self.cable_words = [str(homotopy_word(c, self.environment)) or "1"
+                                for c in self.cables]
+        return self.cable_words
+
+
+def parse_layers(text: str | None) -> frozenset[str]:
+    """``"all"``, ``"default"``, ``"+graph"``, ``"-rays,-graph"`` or an explicit list."""
+    from core.errors import CablebotError
+
+    if not text or text == "default":
+        return DEFAULT_LAYERS
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    if items == ["all"]:
+        return frozenset(LAYERS)
+    relative = all(t[0] in "+-" for t in items)
+    chosen = set(DEFAULT_LAYERS) if relative else set()
+    for t in items:
+        name = t.lstrip("+-")
+        if name not in LAYERS:
+            raise CablebotError(f"unknown layer {name!r}; layers are {', '.join(LAYERS)}")
+        (chosen.discard if t.startswith("-") else chosen.add)(name)
+    return frozenset(chosen)
+
+
+def make_view(env: Environment, size: tuple[int, int] = (800, 800)) -> View:
+    """The standard view: margins for ray letters and anchor labels, a title and two info lines."""
+    m = max(30, size[0] // 22)
+    return View(env.width, env.height, size, margin=m, top=28, bottom=44)
+
+
+def _obstacle_color(i: int) -> Color:
+    return OBSTACLE_COLORS[i % len(OBSTACLE_COLORS)]
+
+
+def _draw_workspaces(c: Canvas, s: Scene) -> None:
+    for i, b in enumerate(s.workspaces):
+        if i != s.highlight:
+            c.polygon(b.ring, fill=WORKSPACE_FILL, outline=WORKSPACE_EDGE, width=1)
+    if s.highlight is not None and 0 <= s.highlight < len(s.workspaces):
+        b = s.workspaces[s.highlight]
+        c.polygon(b.ring, fill=HIGHLIGHT_FILL, outline=HIGHLIGHT_EDGE, width=3)
+
+
+def _draw_graph(c: Canvas, s: Scene) -> None:
+    g = s.graph
+    if g is None:
+        return
+    for u, edges in enumerate(g.adjacency):
+        for v, _length, _codes in edges:
+            if u < v:
+                c.polyline([g.points[u], g.points[v]], GRAPH, width=1)
+    for p in g.points:
+        c.circle(p, 2.5, fill=GRAPH)
+
+
+def _draw_rays(c: Canvas, s: Scene) -> None:
+    env = s.environment
+    for i, o in enumerate(env.obstacles):
+        col = _obstacle_color(i)
+        c.polyline([o.rep, (o.rep[0], env.height)], col, width=2, dashed=True)
+        top = c.view.to_screen((o.rep[0], env.height))
+        c.text((top[0], top[1] - 4), o.id, color=col, size=24, anchor="midbottom", screen=True)
+
+
+def _draw_obstacles(c: Canvas, s: Scene) -> None:
+    for i, o in enumerate(s.environment.obstacles):
+        col = _obstacle_color(i)
+        light = tuple(int(0.55 * v + 0.45 * 255) for v in col[:3])
+        edge = INK if o.id == s.selected else col
+        c.polygon(o.points, fill=light, outline=edge, width=4 if o.id == s.selected else 2)
+        c.circle(o.rep, 4, fill=col)
+        c.text(o.rep, o.id, color=INK, size=26, anchor="midtop")
+
+
+def _draw_tour(c: Canvas, s: Scene) -> None:
+    if len(s.tour) >= 2:
+        c.polyline(s.tour, TOUR, width=3, dashed=True)
+
+
+def _label_point(points: Sequence[Point]) -> Point:
+    """The point half way along a polyline (where its word label goes)."""
+    import math
+
+    seg = [math.dist(p, q) for p, q in zip(points, points[1:])]
+    half, acc = sum(seg) / 2, 0.0
+    for (p, q), d in zip(zip(points, points[1:]), seg):
+        if acc + d >= half and d > 0:
+            t = (half - acc) / d
+            return (p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
+        acc += d
+    return points[0]
+
+
+def _draw_cables(c: Canvas, s: Scene) -> None:
+    words = s.words()
+    for i, cable in enumerate(s.cables):
+        col = CABLE_COLORS[i % len(CABLE_COLORS)]
+        c.polyline(cable, col, width=3)
+        for p in cable[1:-1]:
+            c.circle(p, 4, fill=col)
+    for i, cable in enumerate(s.cables):
+        col = CABLE_COLORS[i % len(CABLE_COLORS)]
+        c.text(_label_point(cable), f"b{i + 1}: {words[i]}", color=col, size=20,
+               background=(255, 255, 255, 200))
+
+
+def _draw_anchors(c: Canvas, s: Scene) -> None:
+    env = s.environment
+    for i, a in enumerate(s.anchors):
+        col = CABLE_COLORS[i % len(CABLE_COLORS)] if s.cables else INK
+        c.circle(a, 8, fill=col, outline=INK, width=2)
+        sx, sy = c.view.to_screen(a)
+        # push the label outwards, away from the rectangle's centre
+        cx, cy = c.view.to_screen((env.width / 2, env.height / 2))
+        dx, dy = sx - cx, sy - cy
+        n = max(1e-9, (dx * dx + dy * dy) ** 0.5)
+        c.text((sx + 20 * dx / n, sy + 16 * dy / n), f"c{i + 1}", color=INK, size=22, screen=True)
+
+
+def _draw_tasks(c: Canvas, s: Scene) -> None:
+    for i, t in enumerate(s.tasks):
+        col = TASK_DONE if i < s.tasks_done else TASK
+        x, y = c.view.to_screen(t)
+        c.polygon([c.view.to_world(q) for q in ((x, y - 9), (x + 9, y), (x, y + 9), (x - 9, y))],
+                  fill=col, outline=INK, width=1)
+        c.text((x + 10, y - 8), f"t{i + 1}", color=col, size=18, anchor="bottomleft", screen=True)
+
+
+def _draw_robot(c: Canvas, s: Scene) -> None:
+    if s.robot is not None:
+        c.circle(s.robot, 10, fill=ROBOT, outline=(255, 255, 255), width=2)
+
+
+def _draw_statics(c: Canvas, s: Scene) -> None:
+    for start, vec in s.forces:
+        c.arrow(start, (start[0] + vec[0], start[1] + vec[1]), FORCE, width=3)
+
+
+def _workspace_line(s: Scene) -> str:
+    if not s.workspaces:
+        return "no valid workspace"
+    if s.highlight is None or not 0 <= s.highlight < len(s.workspaces):
+        return f"{len(s.workspaces)} valid workspaces"
+    b = s.workspaces[s.highlight]
+    words = " | ".join(str(w) or "1" for w in b.words)
+    return (f"workspace {s.highlight + 1}/{len(s.workspaces)}   area {b.area:.0f}   "
+            f"length {b.length:.1f}   words {words}")
+
+
+def _draw_info(c: Canvas, s: Scene) -> None:
+    w, h = c.view.size
+    c.panel((0, 0, w, 28), INFO_BG)
+    c.text((10, 14), s.title, color=INK, size=24, anchor="midleft", screen=True)
+    c.panel((0, h - 44, w, 44), INFO_BG)
+    c.text((10, h - 33), _workspace_line(s), color=HIGHLIGHT_EDGE if s.workspaces else MUTED,
+           size=20, anchor="midleft", screen=True)
+    if s.status:
+        c.text((10, h - 12), s.status, color=MUTED, size=18, anchor="midleft", screen=True)
+
+
+_PAINTERS = {
+    "workspaces": _draw_workspaces, "graph": _draw_graph, "rays": _draw_rays,
+    "obstacles": _draw_obstacles, "tour": _draw_tour, "cables": _draw_cables,
+    "anchors": _draw_anchors, "tasks": _draw_tasks, "robot": _draw_robot,
+    "statics": _draw_statics, "info": _draw_info,
+}
+
+
+def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS) -> None:
+    """Draw ``scene`` on ``canvas``, the chosen layers in their fixed bottom-to-top order."""
+    canvas.clear(BACKGROUND)
+    with canvas.layer("bounds"):
+        env = scene.environment
+        canvas.polygon([(0, 0), (env.width, 0), (env.width, env.height), (0, env.height)],
+                       fill=(255, 255, 255), outline=BOUNDS, width=2)
+    for name in LAYERS:
+        if name in layers:
+            with canvas.layer(name):
+                _PAINTERS[name](canvas, scene)
+
+
+def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
+                   size: tuple[int, int] = (800, 800)) -> Any:
+    """A new pygame surface with the scene drawn on it (no display needed)."""
+    import pygame
+
+    surface = pygame.Surface(size)
+    draw_scene(PygameCanvas(surface, make_view(scene.environment, size)), scene, layers)
+    return surface
+
+
+def save_png(surface: Any, path: str | Path) -> Path:
+    import pygame
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    pygame.image.save(surface, str(path))
+    return path
+
+
+def png_bytes(surface: Any) -> bytes:
+    import io
+
+    import pygame
+
+    buf = io.BytesIO()
+    pygame.image.save(surface, buf, "png")
+    return buf.getvalue()
