@@ -1,0 +1,336 @@
+"""Moving inside a workspace: paths (paper §V-A, Fig. 12) and cables while moving (§V-B, Fig. 13).
+
+A workspace is the region enclosed by a valid boundary: the loop ``c1 -> c2 -> ... -> cn -> c1``
+of shortest paths between neighbouring anchors.  The region is simply connected and holds no
+obstacle, so every path inside it between two points lies in one homotopy class.  §V-A reads
+that class off the boundary: from a point ``p`` go vertically up to the boundary (its
+*alternative point* ``p'``; a vertical segment crosses no ray, DESIGN §3), so the class of a path
+from ``s`` to ``g`` is the word of the boundary walk from ``s'`` to ``g'``.  The whole loop's word is
+empty (Proposition 1), so walking either way round gives the same word.  The shortest path in
+that class, ``P(s, g, h(s' g'))``, is the shortest path inside the workspace.
+
+Cables use the same rule with ``s = c_i`` (an anchor, on the boundary) and ``g`` the robot.  Along
+a motion sampled in time, each cable's length and its velocity by the paper's formula, with the
+*temporary control point* (the cable's bend nearest the robot) in place of the anchor.
+
+>>> from core.environment import Environment, Obstacle
+>>> from core.search import shortest_in_class
+>>> env = Environment(10, 10, (Obstacle.make("a", [(4, 1), (6, 1), (5, 2)], (5, 1.5)),))
+>>> anchors = [(0, 0), (0, 10), (10, 10), (10, 0)]
+>>> g = VisibilityGraph(env, anchors)
+>>> words = ["", "a^-1", "", "a"]  # the bottom side passes over the obstacle
+>>> paths = tuple(shortest_in_class(g, anchors[i], anchors[(i + 1) % 4], w) for i, w in enumerate(words))
+>>> ws = WorkspaceMotion(env, paths)
+>>> str(ws.class_between((2, 5), (8, 5)))
+'a^-1'
+>>> p = ws.path((2, 5), (8, 5)); round(p.length, 6), p.points
+(6.0, ((2.0, 5.0), (8.0, 5.0)))
+>>> c = ws.cable(3, (2, 1)); str(c.word), round(c.length, 4), c.points  # wraps the apex
+('a', 8.5474, ((10.0, 0.0), (5.0, 2.0), (2.0, 1.0)))
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+import shapely
+from shapely.geometry import Polygon
+
+from .environment import Environment
+from .errors import CablebotError, NoPathError
+from .freegroup import Word
+from .geometry import Point, as_point
+from .homotopy import polyline_codes
+from .search import HomotopyPath, shortest_in_class
+from .visibility import VisibilityGraph
+
+__all__ = [
+    "BoundaryLike", "CableState", "Sample", "RingPosition", "WorkspaceMotion", "OutsideWorkspaceError",
+    "boundary_ring", "workspace_polygon", "sample_motion", "cable_velocity", "TOLERANCE",
+]
+
+TOLERANCE = 1e-7
+"""Relative tolerance (times the environment's size) for "inside the workspace" tests."""
+
+
+class OutsideWorkspaceError(CablebotError):
+    """A start, goal, robot or task point lies outside the chosen workspace."""
+
+
+class BoundaryLike(Protocol):
+    """What this module needs of a workspace boundary (``core.workspace.Boundary``)."""
+
+    @property
+    def paths(self) -> tuple[HomotopyPath, ...]: ...
+
+
+@dataclass(frozen=True)
+class CableState:
+    """One cable at one instant (§V-B).
+
+    ``points`` run from the robot to the anchor; ``control_point`` is ``points[1]``, the bend
+    nearest the robot (the anchor itself when the cable is straight).  ``velocity`` is the
+    paper's ``v_c``: the projection of the robot's velocity on the direction from the robot to
+    the control point, positive when the cable is reeled in, so ``d length / dt = -velocity``.
+    """
+
+    anchor: int
+    points: tuple[Point, ...]
+    length: float
+    velocity: float
+    control_point: Point
+    word: Word = Word()
+
+    @property
+    def length_rate(self) -> float:
+        """``d length / dt`` (the opposite of the paper's reel-in velocity)."""
+        return -self.velocity
+
+
+@dataclass(frozen=True)
+class Sample:
+    """The robot and all cables at time ``t``."""
+
+    t: float
+    robot: Point
+    cables: tuple[CableState, ...]
+
+
+@dataclass(frozen=True)
+class RingPosition:
+    """A point on the boundary loop: on edge ``edge`` (``ring[edge] -> ring[edge + 1]``)."""
+
+    edge: int
+    t: float
+    point: Point
+
+
+def boundary_ring(paths: Sequence[HomotopyPath]) -> tuple[tuple[Point, ...], tuple[int, ...]]:
+    """The boundary loop's vertices (not closed) and the ring index of each anchor.
+
+    >>> from core.search import HomotopyPath
+    >>> P = lambda *pts: HomotopyPath(Word(), 0.0, pts, ())
+    >>> boundary_ring([P((0, 0), (0, 1)), P((0, 1), (1, 1), (1, 0)), P((1, 0), (0, 0))])
+    (((0, 0), (0, 1), (1, 1), (1, 0)), (0, 1, 3))
+    """
+    ring: list[Point] = []
+    anchors: list[int] = []
+    for p in paths:
+        anchors.append(len(ring))
+        ring.extend(p.points[:-1])
+    return tuple(ring), tuple(anchors)
+
+
+def workspace_polygon(ring: Sequence[Point]) -> shapely.Geometry:
+    """The region enclosed by the loop; a loop that touches itself is repaired with ``make_valid``."""
+    poly = Polygon(ring)
+    if not poly.is_valid:
+        poly = shapely.make_valid(poly)
+    return poly
+
+
+def cable_velocity(robot: Point, control: Point, velocity: Point) -> float:
+    """The paper's §V-B formula: ``v_c = ((c - r) . v_r) / |c - r|`` (0 when ``c == r``).
+
+    >>> cable_velocity((0, 0), (3, 4), (5, 0))
+    3.0
+    """
+    dx, dy = control[0] - robot[0], control[1] - robot[1]
+    d = math.hypot(dx, dy)
+    return 0.0 if d == 0 else (dx * velocity[0] + dy * velocity[1]) / d
+
+
+def sample_motion(points: Sequence[Point], speed: float, dt: float) -> list[tuple[float, Point, Point]]:
+    """``(t, position, velocity)`` at ``t = 0, dt, 2 dt, ...`` and at the arrival time.
+
+    The robot moves at constant ``speed`` along the polyline and stops at its end (velocity 0
+    there).  At a bend the velocity is that of the segment being entered.
+
+    >>> [(t, p) for t, p, _ in sample_motion([(0, 0), (2, 0)], 1.0, 0.75)]
+    [(0.0, (0.0, 0.0)), (0.75, (0.75, 0.0)), (1.5, (1.5, 0.0)), (2.0, (2.0, 0.0))]
+    """
+    if not (speed > 0 and dt > 0):
+        raise CablebotError(f"speed and time step must be positive, got speed={speed}, dt={dt}")
+    pts = [as_point(p) for p in points]
+    segs = [(pts[i], pts[i + 1], math.dist(pts[i], pts[i + 1])) for i in range(len(pts) - 1)]
+    segs = [s for s in segs if s[2] > 0]
+    total = sum(s[2] for s in segs)
+    arrival = total / speed
+    n = int(math.floor(arrival / dt + 1e-9))
+    times = [k * dt for k in range(n + 1)]
+    if arrival - times[-1] > 1e-9 * max(1.0, arrival):
+        times.append(arrival)
+    out: list[tuple[float, Point, Point]] = []
+    k, before = 0, 0.0  # current segment and the arc length before it
+    for t in times:
+        s = min(t * speed, total)
+        while k < len(segs) - 1 and s >= before + segs[k][2]:
+            before += segs[k][2]
+            k += 1
+        if not segs or t >= arrival:
+            out.append((t, pts[-1], (0.0, 0.0)))
+            continue
+        (ax, ay), (bx, by), ln = segs[k]
+        u = (s - before) / ln
+        vel = (speed * (bx - ax) / ln, speed * (by - ay) / ln)
+        out.append((t, (ax + u * (bx - ax), ay + u * (by - ay)), vel))
+    return out
+
+
+class WorkspaceMotion:
+    """Paths and cables inside one workspace (§V).
+
+    ``paths[i]`` is the boundary path from anchor ``i`` to anchor ``i + 1`` (a
+    ``core.workspace.Boundary``'s ``paths``).  ``graph`` is the environment's visibility graph
+    (built with the anchors when omitted); query points are added to it only temporarily.
+    """
+
+    def __init__(
+        self,
+        env: Environment,
+        paths: Sequence[HomotopyPath],
+        graph: VisibilityGraph | None = None,
+        polygon: shapely.Geometry | None = None,
+    ) -> None:
+        self.env = env
+        self.paths = tuple(paths)
+        self.anchors: tuple[Point, ...] = tuple(p.points[0] for p in self.paths)
+        self.ring, self.anchor_ring = boundary_ring(self.paths)
+        self.polygon = polygon if polygon is not None else workspace_polygon(self.ring)
+        self.graph = graph if graph is not None else VisibilityGraph(env, self.anchors)
+        self.tolerance = TOLERANCE * max(env.width, env.height)
+
+    # ------------------------------------------------------------------ the boundary
+    def contains(self, p: Sequence[float]) -> bool:
+        """Is ``p`` in the closed workspace (within the tolerance)?"""
+        return bool(self.polygon.distance(shapely.Point(p[0], p[1])) <= self.tolerance)
+
+    def require_inside(self, what: str, p: Sequence[float]) -> Point:
+        pt = as_point(p)
+        if not self.contains(pt):
+            raise OutsideWorkspaceError(f"{what} ({pt[0]:g}, {pt[1]:g}) is outside the workspace")
+        return pt
+
+    def alternative_point(self, p: Sequence[float], *, below: bool = False) -> RingPosition:
+        """The boundary point directly above ``p`` (or below), ``p'`` (``p''``) of Fig. 12."""
+        px, py = as_point(p)
+        sign = -1.0 if below else 1.0
+        best: RingPosition | None = None
+        n = len(self.ring)
+        for k in range(n):
+            (ax, ay), (bx, by) = self.ring[k], self.ring[(k + 1) % n]
+            if ax == bx:
+                if ax != px:
+                    continue
+                lo, hi = (ay, by) if sign * ay <= sign * by else (by, ay)  # lo: nearest end from p
+                if sign * (hi - py) < -self.tolerance:
+                    continue
+                y = lo if sign * (lo - py) >= 0 else py
+                t = 0.0 if by == ay else (y - ay) / (by - ay)
+            elif min(ax, bx) <= px <= max(ax, bx):
+                t = (px - ax) / (bx - ax)
+                y = ay + t * (by - ay)
+                if sign * (y - py) < -self.tolerance:
+                    continue
+            else:
+                continue
+            if best is None or sign * (y - best.point[1]) < 0:
+                best = RingPosition(k, t, (px, y))
+        if best is None:
+            raise OutsideWorkspaceError(f"({px:g}, {py:g}) has no boundary point {'below' if below else 'above'} it")
+        return best
+
+    def walk(self, a: RingPosition, b: RingPosition) -> list[Point]:
+        """The boundary polyline from ``a`` forward (in anchor order) to ``b``."""
+        n = len(self.ring)
+        if a.edge == b.edge and a.t <= b.t:
+            return [a.point, b.point]
+        pts = [a.point]
+        k = a.edge
+        while True:
+            k = (k + 1) % n
+            pts.append(self.ring[k])
+            if k == b.edge:
+                break
+        pts.append(b.point)
+        return pts
+
+    def anchor_position(self, i: int) -> RingPosition:
+        k = self.anchor_ring[i]
+        return RingPosition(k, 0.0, self.ring[k])
+
+    def walk_word(self, a: RingPosition, b: RingPosition) -> Word:
+        """h-signature of the boundary walk from ``a`` to ``b``."""
+        return Word.from_codes(polyline_codes(self.walk(a, b), self.env.reps), self.env.ids)
+
+    # ------------------------------------------------------------------ §V-A
+    def class_between(self, start: Sequence[float], goal: Sequence[float], *, below: bool = False) -> Word:
+        """The goal word ``h(s' g')`` for paths inside the workspace from ``start`` to ``goal``."""
+        s = self.require_inside("start", start)
+        g = self.require_inside("goal", goal)
+        return self.walk_word(self.alternative_point(s, below=below), self.alternative_point(g, below=below))
+
+    def path(self, start: Sequence[float], goal: Sequence[float]) -> HomotopyPath:
+        """The shortest path inside the workspace: ``P(s, g, h(s' g'))`` (§V-A)."""
+        word = self.class_between(start, goal)
+        s, g = as_point(start), as_point(goal)
+        if s == g:
+            return HomotopyPath(word, 0.0, (s,), ())
+        return shortest_in_class(self.graph, s, g, word)
+
+    # ------------------------------------------------------------------ §V-B
+    def cable_word(self, i: int, robot: Sequence[float], above: RingPosition | None = None) -> Word:
+        """The class of cable ``i``: the boundary walk from anchor ``i`` to the robot's ``r'``."""
+        r = self.require_inside("robot", robot)
+        return self.walk_word(self.anchor_position(i), above or self.alternative_point(r))
+
+    def cable(self, i: int, robot: Sequence[float]) -> HomotopyPath:
+        """Cable ``i``'s configuration: the shortest path in its class from anchor ``i`` to the robot."""
+        return self.cables(robot, [i])[0]
+
+    def cables(self, robot: Sequence[float], which: Sequence[int] | None = None) -> list[HomotopyPath]:
+        """Configurations of the cables ``which`` (all by default), anchor to robot (§V-B).
+
+        The robot is added to the visibility graph once and every cable is searched to it.
+        """
+        r = self.require_inside("robot", robot)
+        above = self.alternative_point(r)
+        ids = range(len(self.anchors)) if which is None else which
+        words = [self.cable_word(i, r, above) for i in ids]
+        g = self.graph
+        n = len(g)
+        try:
+            rv = g.add_point(r)
+            out = []
+            for i, word in zip(ids, words, strict=True):
+                c = self.anchors[i]
+                if c == r:
+                    out.append(HomotopyPath(word, 0.0, (c, r), ()))
+                    continue
+                vid = g.find(c)
+                if vid is None:
+                    raise NoPathError(f"anchor {i} {c} is not a vertex of the visibility graph")
+                out.append(shortest_in_class(g, vid, rv, word))
+            return out
+        finally:
+            g.truncate(max(n, g.n_fixed))
+
+    def cables_at(self, robot: Sequence[float], velocity: Sequence[float] = (0.0, 0.0)) -> tuple[CableState, ...]:
+        """Every cable's state with the robot at ``robot`` moving at ``velocity`` (§V-B)."""
+        r = as_point(robot)
+        v = as_point(velocity)
+        out = []
+        for i, p in enumerate(self.cables(r)):
+            pts = tuple(reversed(p.points))
+            control = pts[1]
+            out.append(CableState(i, pts, p.length, cable_velocity(r, control, v), control, p.word))
+        return tuple(out)
+
+    def samples(self, points: Sequence[Point], speed: float, dt: float) -> tuple[Sample, ...]:
+        """The motion along ``points`` sampled every ``dt`` at ``speed``, with all cables."""
+        return tuple(
+            Sample(t, r, self.cables_at(r, v)) for t, r, v in sample_motion(points, speed, dt)
+        )
