@@ -69,6 +69,8 @@ def segments_codes(P: np.ndarray, Q: np.ndarray, reps: np.ndarray) -> list[tuple
     t = (reps[ray, 0] - px) / (qx - px)
     keep = py + t * (qy - py) > reps[ray, 1]
     seg, ray, t = seg[keep], ray[keep], t[keep]
+    if len(seg) == 0:
+        return out
     sign = np.where(p_right[seg, ray], 1, -1)
     order = np.lexsort((t, seg))
     seg, codes = seg[order], (sign[order] * (ray[order] + 1)).tolist()

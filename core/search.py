@@ -24,8 +24,9 @@ from dataclasses import dataclass
 
 from .errors import NoPathError
 from .freegroup import Word, multiply_codes
-from .geometry import Point, as_point
-from .visibility import VisibilityGraph
+from .geometry import Point
+from .homotopy import polyline_codes
+from .visibility import Edge, VisibilityGraph
 
 __all__ = ["HomotopyPath", "SearchStats", "successive_classes", "shortest_in_class", "shortest_path"]
 
@@ -45,7 +46,11 @@ class SearchStats:
     """Counters filled in by a search (for benchmarks and the pruning comparison)."""
 
     expanded: int = 0
+    """States popped and expanded."""
+    scanned: int = 0
+    """Transitions examined (edges leaving expanded states that survive the pruning)."""
     pushed: int = 0
+    """States pushed on the heap (new or improved)."""
 
 
 def _taut(g: VisibilityGraph, u: int, v: int, w: int) -> bool:
@@ -62,6 +67,24 @@ def _taut(g: VisibilityGraph, u: int, v: int, w: int) -> bool:
     s1 = ax * ty - ay * tx
     s2 = tx * by - ty * bx
     return (s1 > 0 and s2 > 0) if turn > 0 else (s1 < 0 and s2 < 0)
+
+
+def _taut_successors(g: VisibilityGraph, u: int, v: int) -> list[Edge]:
+    """Edges leaving ``v`` that keep ``u -> v -> w`` taut; transitions among fixed vertices are cached."""
+    adj = g.adjacency[v]
+    nf = g.n_fixed
+    if u >= nf or v >= nf:
+        return [e for e in adj if _taut(g, u, v, e[0])]
+    cache = g.taut_cache
+    key = u * nf + v
+    fixed = cache.get(key)
+    if fixed is None:
+        fixed = [e for e in adj[: g.fixed_degree[v]] if _taut(g, u, v, e[0])]
+        cache[key] = fixed
+    extra = adj[g.fixed_degree[v]:]
+    if not extra:
+        return fixed
+    return fixed + [e for e in extra if _taut(g, u, v, e[0])]
 
 
 def _search(
@@ -115,10 +138,11 @@ def _search(
                     return
         if v != s and v != goal and g.bisector[v] is None:
             continue  # free points (anchors, other queries) are never passed through
-        for w, length, ecodes in adjacency[v]:
+        edges = _taut_successors(g, prev, v) if taut and prev >= 0 else adjacency[v]
+        if stats is not None:
+            stats.scanned += len(edges)
+        for w, length, ecodes in edges:
             if w == prev:
-                continue
-            if taut and prev >= 0 and not _taut(g, prev, v, w):
                 continue
             nc = multiply_codes(codes, ecodes) if ecodes else codes
             nkey = (v, w, nc) if taut else (w, nc)
@@ -233,5 +257,45 @@ def shortest_in_class(
 
 
 def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequence[float] | int) -> HomotopyPath:
-    """The plain shortest path, whatever its class."""
-    return next(successive_classes(g, start, goal))
+    """The plain shortest path, whatever its class: A* on the visibility graph, no words."""
+    n = len(g)
+    try:
+        s = start if isinstance(start, int) else g.add_point(start)
+        t = goal if isinstance(goal, int) else g.add_point(goal)
+        if g.points[s] == g.points[t]:
+            raise NoPathError("start and goal coincide")
+        vs, cost = _astar(g, s, t)
+        pts = [g.points[v] for v in vs]
+        codes = polyline_codes(pts, g.env.reps)
+        return HomotopyPath(Word.from_codes(codes, g.env.ids), cost, tuple(pts), tuple(vs))
+    finally:
+        g.truncate(max(n, g.n_fixed))
+
+
+def _astar(g: VisibilityGraph, s: int, t: int) -> tuple[list[int], float]:
+    pts = g.points
+    gx, gy = pts[t]
+    dist = {s: 0.0}
+    parent = {s: -1}
+    heap = [(math.hypot(pts[s][0] - gx, pts[s][1] - gy), 0.0, s)]
+    closed: set[int] = set()
+    while heap:
+        _, cost, v = heapq.heappop(heap)
+        if v in closed:
+            continue
+        if v == t:
+            out = [v]
+            while parent[out[-1]] >= 0:
+                out.append(parent[out[-1]])
+            return out[::-1], cost
+        closed.add(v)
+        if v != s and g.bisector[v] is None:
+            continue
+        for w, length, _ in g.adjacency[v]:
+            nc = cost + length
+            if nc < dist.get(w, math.inf):
+                dist[w] = nc
+                parent[w] = v
+                x, y = pts[w]
+                heapq.heappush(heap, (nc + math.hypot(x - gx, y - gy), nc, w))
+    raise NoPathError(f"no path from {pts[s]} to {pts[t]}: they are not connected")

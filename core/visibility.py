@@ -81,6 +81,10 @@ class VisibilityGraph:
             nxt.append(np.roll(idx, -1))
             prv.append(np.roll(idx, 1))
             start += k
+        self._ring_count = np.array([len(r) for r in rings], int)
+        self._ring_start = np.cumsum(self._ring_count) - self._ring_count
+        self._ring_lo = np.array([r.min(axis=0) for r in rings]).reshape(-1, 2)
+        self._ring_hi = np.array([r.max(axis=0) for r in rings]).reshape(-1, 2)
         self._A = a
         self._next = np.concatenate(nxt) if nxt else np.zeros(0, int)
         self._B = a[self._next] if len(a) else a
@@ -107,6 +111,10 @@ class VisibilityGraph:
         for p in points:
             self.add_point(p)
         self.n_fixed = len(self.points)
+        self.fixed_degree = [len(a) for a in self.adjacency]
+        """Number of edges of each vertex among fixed vertices (they come first in its list)."""
+        self.taut_cache: dict[int, list[Edge]] = {}
+        """Search cache: for a fixed edge ``u -> v``, the edges leaving ``v`` that stay taut."""
 
     # ------------------------------------------------------------------ queries
     def __len__(self) -> int:
@@ -118,6 +126,8 @@ class VisibilityGraph:
 
     def visible(self, p: Sequence[float], q: Sequence[float]) -> bool:
         """True when the open segment ``pq`` misses every obstacle interior."""
+        if not (self.env.contains_free(as_point(p)) and self.env.contains_free(as_point(q))):
+            return False
         P = np.asarray([p], float)
         Q = np.asarray([q], float)
         return not bool(self._blocked(P, Q)[0])
@@ -187,7 +197,7 @@ class VisibilityGraph:
         adj = self.adjacency
         for a, b, ln, c in zip(i.tolist(), j.tolist(), lengths, codes, strict=True):
             adj[a].append((b, ln, c))
-            adj[b].append((a, ln, invert_codes(c)))
+            adj[b].append((a, ln, invert_codes(c) if c else c))
 
     def _tangent(self, ids: np.ndarray, d: np.ndarray) -> np.ndarray:
         """At corner endpoints, does the line with direction ``d`` support the corner?"""
@@ -210,46 +220,77 @@ class VisibilityGraph:
         return np.where(self._convex[k], c1 & c2, c1 | c2)
 
     def _blocked(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
-        """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?"""
-        m, E = len(P), len(self._A)
+        """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?
+
+        Segment/ring pairs are first pruned with the ring's bounding box (overlap, and the
+        segment's line must not pass strictly beside the box); the surviving segment/edge pairs
+        are then tested exactly, as flat arrays.
+        """
+        m = len(P)
         out = np.zeros(m, bool)
-        if E == 0 or m == 0:
+        if len(self._A) == 0 or m == 0:
             return out
-        step = max(1, _CHUNK // E)
+        step = max(1, _CHUNK // max(1, len(self._ring_lo)))
         for s in range(0, m, step):
             out[s : s + step] = self._blocked_chunk(P[s : s + step], Q[s : s + step])
         return out
 
+    def _candidate_pairs(self, P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(segment, ring vertex)`` index pairs that may interact (bounding-box pruning)."""
+        lo, hi = self._ring_lo, self._ring_hi
+        smin, smax = np.minimum(P, Q), np.maximum(P, Q)
+        near = (
+            (smin[:, None, 0] <= hi[None, :, 0]) & (smax[:, None, 0] >= lo[None, :, 0])
+            & (smin[:, None, 1] <= hi[None, :, 1]) & (smax[:, None, 1] >= lo[None, :, 1])
+        )
+        seg, ring = np.nonzero(near)
+        if len(seg) == 0:
+            return seg, seg
+        d = Q[seg] - P[seg]
+        pos = np.zeros(len(seg), bool)
+        neg = np.zeros(len(seg), bool)
+        for cx, cy in ((lo[ring, 0], lo[ring, 1]), (hi[ring, 0], lo[ring, 1]),
+                       (lo[ring, 0], hi[ring, 1]), (hi[ring, 0], hi[ring, 1])):
+            o = d[:, 0] * (cy - P[seg, 1]) - d[:, 1] * (cx - P[seg, 0])
+            pos |= o >= 0
+            neg |= o <= 0
+        keep = pos & neg
+        seg, ring = seg[keep], ring[keep]
+        counts = self._ring_count[ring]
+        seg = np.repeat(seg, counts)
+        first = np.repeat(self._ring_start[ring] - np.cumsum(counts) + counts, counts)
+        k = first + np.arange(len(seg))
+        return seg, k
+
     def _blocked_chunk(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
-        A, nxt, e = self._A, self._next, self._eout
-        d = Q - P
-        px, py = P[:, :1], P[:, 1:]
-        ax, ay = A[None, :, 0], A[None, :, 1]
-        oa = d[:, :1] * (ay - py) - d[:, 1:] * (ax - px)  # side of each ring vertex w.r.t. PQ
-        ob = oa[:, nxt]
-        straddle = (oa * ob) < 0
-        ex, ey = e[None, :, 0], e[None, :, 1]
-        sp = ex * (py - ay) - ey * (px - ax)  # side of P w.r.t. each edge
-        sq = ex * (Q[:, 1:] - ay) - ey * (Q[:, :1] - ax)
-        blocked = (straddle & (sp * sq < 0)).any(axis=1)
-        # Degenerate contacts: a vertex on the open segment, or an endpoint on a vertex/edge.
-        dot = (ax - px) * d[:, :1] + (ay - py) * d[:, 1:]
-        dd = (d * d).sum(axis=1)[:, None]
-        seg, k = np.nonzero((oa == 0) & (dot > 0) & (dot < dd))
-        if len(seg):
-            hit = self._inside_cone(k, d[seg]) | self._inside_cone(k, -d[seg])
-            blocked[seg[hit]] = True
-        for E_, t_sign, side in ((P, 1.0, sp), (Q, -1.0, sq)):
-            seg, k = np.nonzero((A[None, :, 0] == E_[:, :1]) & (A[None, :, 1] == E_[:, 1:]))
-            if len(seg):
-                hit = self._inside_cone(k, t_sign * d[seg])
-                blocked[seg[hit]] = True
-            # endpoint in the open interior of an edge: blocked if it heads into the obstacle
-            along = (E_[:, :1] - ax) * ex + (E_[:, 1:] - ay) * ey
-            ee = (ex * ex + ey * ey)
-            seg, k = np.nonzero((side == 0) & (along > 0) & (along < ee))
-            if len(seg):
-                t = t_sign * d[seg]
-                hit = e[k, 0] * t[:, 1] - e[k, 1] * t[:, 0] > 0
-                blocked[seg[hit]] = True
+        blocked = np.zeros(len(P), bool)
+        seg, k = self._candidate_pairs(P, Q)
+        if len(seg) == 0:
+            return blocked
+        A, B, e = self._A[k], self._B[k], self._eout[k]
+        p, q = P[seg], Q[seg]
+        d = q - p
+        oa = d[:, 0] * (A[:, 1] - p[:, 1]) - d[:, 1] * (A[:, 0] - p[:, 0])
+        ob = d[:, 0] * (B[:, 1] - p[:, 1]) - d[:, 1] * (B[:, 0] - p[:, 0])
+        sp = e[:, 0] * (p[:, 1] - A[:, 1]) - e[:, 1] * (p[:, 0] - A[:, 0])
+        sq = e[:, 0] * (q[:, 1] - A[:, 1]) - e[:, 1] * (q[:, 0] - A[:, 0])
+        hit = ((oa * ob) < 0) & ((sp * sq) < 0)
+        # Degenerate contacts: a ring vertex on the open segment, or an endpoint on a vertex/edge.
+        dot = (A[:, 0] - p[:, 0]) * d[:, 0] + (A[:, 1] - p[:, 1]) * d[:, 1]
+        dd = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+        on = np.flatnonzero((oa == 0) & (dot > 0) & (dot < dd))
+        if len(on):
+            t = d[on]
+            hit[on] |= self._inside_cone(k[on], t) | self._inside_cone(k[on], -t)
+        ee = e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1]
+        for end, sign, side in ((p, 1.0, sp), (q, -1.0, sq)):
+            at = np.flatnonzero((A[:, 0] == end[:, 0]) & (A[:, 1] == end[:, 1]))
+            if len(at):
+                hit[at] |= self._inside_cone(k[at], sign * d[at])
+            along = (end[:, 0] - A[:, 0]) * e[:, 0] + (end[:, 1] - A[:, 1]) * e[:, 1]
+            mid = np.flatnonzero((side == 0) & (along > 0) & (along < ee))
+            if len(mid):
+                t = sign * d[mid]
+                hit[mid] |= e[mid, 0] * t[:, 1] - e[mid, 1] * t[:, 0] > 0
+        blocked[seg[hit]] = True
         return blocked

@@ -1,0 +1,106 @@
+"""Independent oracles for tests: shapely-only geometry, brute force, no planner code."""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+
+import shapely
+from shapely.geometry import LineString, Point
+
+from core.environment import Environment
+
+
+def segment_free(env: Environment, a, b) -> bool:
+    """Shapely: the open segment misses the interior of the obstacle union (touching allowed)."""
+    if a == b:
+        return True
+    if not env.obstacles:
+        return True
+    return not env.solid.relate_pattern(LineString([a, b]), "T********")
+
+
+def path_valid(env: Environment, points) -> bool:
+    """Every segment free, every point in the rectangle."""
+    inside = all(0 <= x <= env.width and 0 <= y <= env.height for x, y in points)
+    return inside and all(segment_free(env, a, b) for a, b in itertools.pairwise(points))
+
+
+def naive_shortest_length(env: Environment, s, t) -> float:
+    """Dijkstra over ALL obstacle vertices with shapely visibility (no bitangent filter)."""
+    pts = [tuple(map(float, s)), tuple(map(float, t))]
+    pts += [p for o in env.obstacles for p in o.points]
+    solid = env.solid
+    if env.obstacles:
+        shapely.prepare(solid)
+    n = len(pts)
+    adj: list[list[tuple[int, float]]] = [[] for _ in range(n)]
+    for i, j in itertools.combinations(range(n), 2):
+        if pts[i] != pts[j] and segment_free(env, pts[i], pts[j]):
+            d = math.dist(pts[i], pts[j])
+            adj[i].append((j, d))
+            adj[j].append((i, d))
+    dist = [math.inf] * n
+    dist[0] = 0.0
+    heap = [(0.0, 0)]
+    while heap:
+        d, v = heapq.heappop(heap)
+        if v == 1:
+            return d
+        if d > dist[v]:
+            continue
+        for w, c in adj[v]:
+            if d + c < dist[w]:
+                dist[w] = d + c
+                heapq.heappush(heap, (d + c, w))
+    return math.inf
+
+
+def crossing_word(env: Environment, points) -> list[tuple[str, int]]:
+    """h-signature by shapely: intersect each segment with each ray as a closed vertical segment.
+
+    Follows DESIGN §3 independently of core.homotopy: only crossings above the representative
+    point; a point with x == ray x counts as right of the ray (half-open rule).
+    """
+    letters: list[tuple[float, str, int]] = []
+    pos = 0.0
+    for a, b in itertools.pairwise(points):
+        seg_len = math.dist(a, b)
+        for o in env.obstacles:
+            zx, zy = o.rep
+            a_right, b_right = a[0] >= zx, b[0] >= zx
+            if a_right == b_right:
+                continue
+            ray = LineString([(zx, zy), (zx, env.height + 1.0)])
+            x = LineString([a, b]).intersection(ray)
+            if x.is_empty:
+                continue
+            p = x if x.geom_type == "Point" else x.centroid
+            if p.y <= zy:
+                continue
+            along = pos + Point(a).distance(p)
+            letters.append((along, o.id, 1 if a_right else -1))
+        pos += seg_len
+    letters.sort(key=lambda t: t[0])
+    out: list[tuple[str, int]] = []
+    for _, name, e in letters:
+        if out and out[-1] == (name, -e):
+            out.pop()
+        else:
+            out.append((name, e))
+    return out
+
+
+def locally_taut(env: Environment, points, eps: float = 1e-3) -> bool:
+    """At every bend, the shortcut between points just before and after it enters an obstacle."""
+    for u, v, w in zip(points, points[1:], points[2:]):
+        du, dw = math.dist(u, v), math.dist(v, w)
+        a = (v[0] + (u[0] - v[0]) * eps / du, v[1] + (u[1] - v[1]) * eps / du)
+        b = (v[0] + (w[0] - v[0]) * eps / dw, v[1] + (w[1] - v[1]) * eps / dw)
+        cross = (v[0] - u[0]) * (w[1] - v[1]) - (v[1] - u[1]) * (w[0] - v[0])
+        if abs(cross) < 1e-12 * du * dw:
+            return False  # straight-through or reversal at a vertex: not a bend
+        if segment_free(env, a, b):
+            return False
+    return True

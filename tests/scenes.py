@@ -1,0 +1,74 @@
+"""Seeded random environments for property tests and benchmarks (integer coordinates).
+
+Convex obstacles are rounded random polygons; concave ones are L-, U- and T-shapes.  Obstacles
+are placed by rejection so that they keep a small gap (``gap=0``: they may touch).
+"""
+
+from __future__ import annotations
+
+import math
+import random
+
+from shapely.geometry import Polygon
+
+from core.environment import Environment, Obstacle
+
+
+def _convex(rng: random.Random, cx: int, cy: int, r: int) -> list[tuple[int, int]]:
+    k = rng.randint(3, 8)
+    angles = sorted(rng.uniform(0, 2 * math.pi) for _ in range(k))
+    pts = [(round(cx + r * math.cos(a)), round(cy + r * math.sin(a))) for a in angles]
+    hull = Polygon(pts).convex_hull
+    if hull.geom_type != "Polygon" or hull.area < 4:
+        return [(cx - r, cy - r), (cx + r, cy - r), (cx + r, cy + r), (cx - r, cy + r)]
+    return [(int(x), int(y)) for x, y in list(hull.exterior.coords)[:-1]]
+
+
+def _concave(rng: random.Random, cx: int, cy: int, r: int) -> list[tuple[int, int]]:
+    w, t = r, max(1, r // 2)
+    x0, y0 = cx - w, cy - w
+    kind = rng.choice(["L", "U", "T"])
+    if kind == "L":
+        pts = [(0, 0), (2 * w, 0), (2 * w, t), (t, t), (t, 2 * w), (0, 2 * w)]
+    elif kind == "U":
+        pts = [(0, 0), (2 * w, 0), (2 * w, 2 * w), (2 * w - t, 2 * w), (2 * w - t, t), (t, t), (t, 2 * w), (0, 2 * w)]
+    else:
+        pts = [(0, 2 * w - t), (0, 2 * w), (2 * w, 2 * w), (2 * w, 2 * w - t), (w + t // 2 + 1, 2 * w - t),
+               (w + t // 2 + 1, 0), (w - t // 2 - 1, 0), (w - t // 2 - 1, 2 * w - t)]
+    rot = rng.randint(0, 3)
+    out = []
+    for x, y in pts:
+        for _ in range(rot):
+            x, y = 2 * w - y, x
+        out.append((x0 + x, y0 + y))
+    return out
+
+
+def random_environment(
+    n: int, seed: int, *, size: int | None = None, concave: float = 0.3, gap: float = 2.0,
+    radius: tuple[int, int] = (4, 12),
+) -> Environment:
+    """``n`` disjoint obstacles in a square of side ``size`` (default grows with ``n``)."""
+    rng = random.Random(seed)
+    size = size or int(60 * math.sqrt(max(n, 1)) + 60)
+    placed: list[Polygon] = []
+    obstacles: list[Obstacle] = []
+    tries = 0
+    while len(obstacles) < n and tries < 200 * n:
+        tries += 1
+        r = rng.randint(*radius)
+        cx, cy = rng.randint(r + 3, size - r - 3), rng.randint(r + 3, size - r - 3)
+        pts = _concave(rng, cx, cy, r) if rng.random() < concave else _convex(rng, cx, cy, r)
+        poly = Polygon(pts)
+        if not poly.is_valid or poly.area <= 0:
+            continue
+        if any(poly.distance(q) < gap if gap > 0 else poly.overlaps(q) or poly.within(q) or q.within(poly) for q in placed):
+            continue
+        rep = poly.representative_point()
+        rx, ry = rep.x, rep.y
+        # keep representative x's distinct from each other
+        while any(abs(rx - o.rep[0]) < 1e-9 for o in obstacles):
+            rx += 0.001
+        placed.append(poly)
+        obstacles.append(Obstacle.make(f"o{len(obstacles)}", pts, (rx, ry)))
+    return Environment(float(size), float(size), tuple(obstacles))
