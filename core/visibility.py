@@ -159,12 +159,12 @@ class VisibilityGraph:
         """Remove every vertex with id ``>= n`` (query points added since), and their edges."""
         if n < self.n_fixed:
             raise ValueError("cannot remove corners or fixed points")
+        touched = {w for v in range(n, len(self.points)) for w, _, _ in self.adjacency[v] if w < n}
         del self.points[n:], self.ring_vertex[n:], self.bisector[n:], self.adjacency[n:]
-        for adj in self.adjacency:
+        for w in touched:  # later vertices' edges were appended last: they sit at the tail
+            adj = self.adjacency[w]
             while adj and adj[-1][0] >= n:
                 adj.pop()
-            if any(e[0] >= n for e in adj):
-                adj[:] = [e for e in adj if e[0] < n]
 
     @contextmanager
     def temporary_points(self, points: Iterable[Sequence[float]]) -> Iterator[list[int]]:
