@@ -1,0 +1,314 @@
+"""Multi-task tours inside a workspace: the task-indicator augmented graph (paper §VI, Fig. 14, 15).
+
+The robot starts at ``v_s`` with task indicator ``beta = 0...0`` and must reach ``v_g`` with
+``beta = 1...1``; entering the vertex of task ``l`` sets bit ``l``.  States ``(v, beta)`` are
+generated lazily over the workspace's graph, whose edges are the visibility-graph edges lying in
+the workspace (for two points inside a workspace the shortest path inside it is the shortest path
+in the class of §V-A, so restricting edges to the workspace is the paper's ``P(v, v', h(v' v''))``
+rule, computed once per edge).  The search is A* with the admissible, consistent heuristic
+``max(d(v, goal), max over unfinished tasks t of d(v, t) + d(t, goal))`` on exact in-workspace
+distances; it is exact and expands a small fraction of the ``|V| 2^M`` states.
+
+>>> from core.environment import Environment
+>>> from shapely.geometry import box
+>>> env = Environment(10, 10)
+>>> g = workspace_graph(env, box(0, 0, 10, 10), [(5, 5), (1, 1), (9, 1), (5, 9)])
+>>> t = tour_search(g, 0, 0, [1, 2, 3]); t.order, round(t.length, 4)
+((2, 0, 1), 26.6011)
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import shapely
+
+from .environment import Environment
+from .errors import CablebotError, NoPathError
+from .geometry import Point, as_point
+from .motion import CableState, OutsideWorkspaceError, Sample, WorkspaceMotion, workspace_polygon, boundary_ring
+from .visibility import VisibilityGraph
+
+__all__ = [
+    "CableState", "Sample", "TourPlan", "TourResult", "WorkspaceGraph", "workspace_graph",
+    "tour_search", "plan_tour", "choose_workspace", "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS",
+]
+
+DEFAULT_SPEED = 40.0
+"""Robot speed in level units per second."""
+DEFAULT_DT = 0.1
+"""Time step of the cable samples, in seconds."""
+MAX_TASKS = 20
+"""More tasks than this would need ``|V| 2^M`` memory beyond any interactive use."""
+
+
+@dataclass(frozen=True)
+class WorkspaceGraph:
+    """Vertices inside a workspace and the visibility edges lying in it (``(w, length)`` lists).
+
+    ``query[k]`` is the vertex of the ``k``-th query point given to :func:`workspace_graph`.
+    """
+
+    points: tuple[Point, ...]
+    adjacency: tuple[tuple[tuple[int, float], ...], ...]
+    query: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class TourResult:
+    """An optimal tour over a :class:`WorkspaceGraph`."""
+
+    order: tuple[int, ...]
+    length: float
+    vertices: tuple[int, ...]
+    points: tuple[Point, ...]
+    expanded: int
+
+
+@dataclass(frozen=True)
+class TourPlan:
+    """A tour in workspace ``workspace`` (the index in ``level_workspaces`` order) with cable samples."""
+
+    workspace: int
+    boundary: Any
+    order: tuple[int, ...]
+    length: float
+    path: tuple[Point, ...]
+    samples: tuple[Sample, ...]
+    expanded: int
+
+
+def workspace_graph(
+    env: Environment,
+    polygon: shapely.Geometry,
+    points: Sequence[Sequence[float]],
+    *,
+    graph: VisibilityGraph | None = None,
+    tolerance: float | None = None,
+) -> WorkspaceGraph:
+    """The visibility graph restricted to a workspace, with the query ``points`` added (§VI).
+
+    Corners outside the workspace are dropped, and an edge is kept when the workspace (grown by
+    ``tolerance``, default ``1e-7`` times the environment's size) covers its segment.  Equal query
+    points share one vertex.
+    """
+    tol = 1e-7 * max(env.width, env.height) if tolerance is None else tolerance
+    g = graph if graph is not None else VisibilityGraph(env)
+    grown = polygon.buffer(tol)
+    shapely.prepare(grown)
+    unique: dict[Point, int] = {}
+    for p in points:
+        unique.setdefault(as_point(p), len(unique))
+    with g.temporary_points(list(unique)) as qids:
+        pts = np.asarray(g.points, float)
+        inside = shapely.covers(grown, shapely.points(pts))
+        keep = np.flatnonzero(inside)
+        new_id = {int(v): k for k, v in enumerate(keep)}
+        us, ws, ls = [], [], []
+        for u in keep.tolist():
+            for w, length, _ in g.adjacency[u]:
+                if u < w and w in new_id:
+                    us.append(u)
+                    ws.append(w)
+                    ls.append(length)
+        segs = shapely.linestrings(np.stack([pts[us], pts[ws]], axis=1)) if us else np.zeros(0, object)
+        ok = shapely.covers(grown, segs) if us else np.zeros(0, bool)
+        adj: list[list[tuple[int, float]]] = [[] for _ in keep]
+        for u, w, ln, good in zip(us, ws, ls, ok.tolist(), strict=True):
+            if good:
+                adj[new_id[u]].append((new_id[w], ln))
+                adj[new_id[w]].append((new_id[u], ln))
+        vids = [new_id.get(v, -1) for v in qids]
+    missing = [p for p, v in zip(unique, vids, strict=True) if v < 0]
+    if missing:
+        listed = ", ".join(f"({x:g}, {y:g})" for x, y in missing)
+        raise OutsideWorkspaceError(f"points outside the workspace: {listed}")
+    query = tuple(vids[unique[as_point(p)]] for p in points)
+    return WorkspaceGraph(tuple(as_point(p) for p in pts[keep]), tuple(tuple(a) for a in adj), query)
+
+
+def _dijkstra(adj: Sequence[Sequence[tuple[int, float]]], source: int) -> list[float]:
+    dist = [math.inf] * len(adj)
+    dist[source] = 0.0
+    heap = [(0.0, source)]
+    while heap:
+        d, v = heapq.heappop(heap)
+        if d > dist[v]:
+            continue
+        for w, ln in adj[v]:
+            nd = d + ln
+            if nd < dist[w]:
+                dist[w] = nd
+                heapq.heappush(heap, (nd, w))
+    return dist
+
+
+def _heuristic(dist_task: list[list[float]], to_goal: list[float], task_goal: list[float], m_tasks: int):  # type: ignore[no-untyped-def]
+    """``h(v, beta)`` of the module docstring, memoised."""
+    memo: dict[tuple[int, int], float] = {}
+
+    def h(v: int, mask: int) -> float:
+        key = (v, mask)
+        val = memo.get(key)
+        if val is None:
+            val = to_goal[v]
+            for t in range(m_tasks):
+                if not mask >> t & 1:
+                    val = max(val, dist_task[t][v] + task_goal[t])
+            memo[key] = val
+        return val
+
+    return h
+
+
+def tour_search(graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int]) -> TourResult:
+    """The shortest walk from ``start`` to ``goal`` through every task vertex (§VI, exact).
+
+    A* over the task-indicator augmented graph ``(v, beta)``; ``expanded`` counts the states
+    popped.  Raises :class:`NoPathError` when some task or the goal cannot be reached.
+    """
+    m = len(tasks)
+    if m > MAX_TASKS:
+        raise CablebotError(f"{m} tasks: at most {MAX_TASKS} are supported")
+    adj = graph.adjacency
+    bits = [0] * len(adj)
+    for t, v in enumerate(tasks):
+        bits[v] |= 1 << t
+    dist_task = [_dijkstra(adj, v) for v in tasks]
+    to_goal = _dijkstra(adj, goal)
+    unreachable = [t for t in range(m) if math.isinf(dist_task[t][start])]
+    if unreachable or math.isinf(to_goal[start]):
+        what = f"tasks {unreachable}" if unreachable else "the goal"
+        raise NoPathError(f"{what} cannot be reached inside the workspace")
+    h = _heuristic(dist_task, to_goal, [to_goal[v] for v in tasks], m)
+    full = (1 << m) - 1
+    s0 = (start, bits[start])
+    best = {s0: 0.0}
+    parent: dict[tuple[int, int], tuple[int, int] | None] = {s0: None}
+    counter = itertools.count()
+    heap = [(h(*s0), next(counter), 0.0, s0)]
+    done: set[tuple[int, int]] = set()
+    while heap:
+        _, _, cost, key = heapq.heappop(heap)
+        if key in done:
+            continue
+        done.add(key)
+        v, mask = key
+        if v == goal and mask == full:
+            return _result(graph, parent, key, cost, tasks, len(done))
+        for w, ln in adj[v]:
+            nkey = (w, mask | bits[w])
+            nc = cost + ln
+            if nc < best.get(nkey, math.inf):
+                best[nkey] = nc
+                parent[nkey] = key
+                heapq.heappush(heap, (nc + h(*nkey), next(counter), nc, nkey))
+    raise NoPathError("no tour visits every task inside the workspace")
+
+
+def _result(
+    graph: WorkspaceGraph,
+    parent: dict[tuple[int, int], tuple[int, int] | None],
+    key: tuple[int, int],
+    cost: float,
+    tasks: Sequence[int],
+    expanded: int,
+) -> TourResult:
+    chain: list[tuple[int, int]] = []
+    k: tuple[int, int] | None = key
+    while k is not None:
+        chain.append(k)
+        k = parent[k]
+    chain.reverse()
+    order: list[int] = []
+    seen = 0
+    for v, mask in chain:
+        new = mask & ~seen
+        order.extend(t for t in range(len(tasks)) if new >> t & 1)
+        seen |= mask
+    vertices = tuple(v for v, _ in chain)
+    return TourResult(tuple(order), cost, vertices, tuple(graph.points[v] for v in vertices), expanded)
+
+
+def _outside(motion: WorkspaceMotion, points: Sequence[Point]) -> list[int]:
+    return [i for i, p in enumerate(points) if not motion.contains(p)]
+
+
+def _motion(env: Environment, boundary: Any, graph: VisibilityGraph | None = None) -> WorkspaceMotion:
+    poly = getattr(boundary, "polygon", None)
+    if poly is None:
+        poly = workspace_polygon(boundary_ring(boundary.paths)[0])
+    return WorkspaceMotion(env, boundary.paths, graph, polygon=poly)
+
+
+def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | None, points: Sequence[Point]) -> int:
+    """Index of the workspace to use: ``workspace``, or the largest holding all ``points``.
+
+    ``boundaries`` are sorted by area, largest first (``level_workspaces`` order).
+    """
+    if not boundaries:
+        raise NoPathError(f"level {level.name!r} has no valid workspace")
+    if workspace is not None:
+        if not 0 <= workspace < len(boundaries):
+            raise CablebotError(f"workspace {workspace} does not exist: the level has {len(boundaries)} (0 to {len(boundaries) - 1})")
+        return workspace
+    env = level.environment
+    for k, b in enumerate(boundaries):
+        if not _outside(_motion(env, b), points):
+            return k
+    raise OutsideWorkspaceError("no workspace holds the robot, the goal and all tasks together")
+
+
+def plan_tour(
+    level: Any,
+    *,
+    workspace: int | None = None,
+    goal: Sequence[float] | None = None,
+    speed: float = DEFAULT_SPEED,
+    dt: float = DEFAULT_DT,
+    boundaries: Sequence[Any] | None = None,
+) -> TourPlan:
+    """Plan the level's tour: from ``level.robot`` through every task to ``goal`` (default: back).
+
+    ``workspace`` indexes ``boundaries`` (default ``level_workspaces(level)``, largest first);
+    without it the largest workspace holding the robot, the goal and all tasks is used.  The
+    robot then follows the tour at ``speed`` and the cables are sampled every ``dt`` (§V-B).
+    """
+    if level.robot is None:
+        raise CablebotError(f"level {level.name!r} has no robot (start) position")
+    if boundaries is None:
+        from .workspace import level_workspaces
+
+        boundaries = level_workspaces(level)
+    start = as_point(level.robot)
+    end = as_point(goal) if goal is not None else start
+    tasks = [as_point(t) for t in level.tasks]
+    k = choose_workspace(level, boundaries, workspace, [start, end, *tasks])
+    boundary = boundaries[k]
+    env = level.environment
+    motion = _motion(env, boundary)
+    motion.require_inside("robot", start)
+    motion.require_inside("goal", end)
+    bad = _outside(motion, tasks)
+    if bad:
+        listed = ", ".join(f"{i} ({tasks[i][0]:g}, {tasks[i][1]:g})" for i in bad)
+        raise OutsideWorkspaceError(f"task{'s' if len(bad) > 1 else ''} {listed} outside workspace {k}")
+    wg = workspace_graph(env, motion.polygon, [start, end, *tasks])
+    tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    path = _dedupe(tour.points)
+    samples = motion.samples(path, speed, dt)
+    return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded)
+
+
+def _dedupe(points: Sequence[Point]) -> tuple[Point, ...]:
+    out = [points[0]]
+    for p in points[1:]:
+        if p != out[-1]:
+            out.append(p)
+    return tuple(out)
