@@ -58,7 +58,7 @@ def segments_codes(P: np.ndarray, Q: np.ndarray, reps: np.ndarray) -> list[tuple
     m = len(P)
     if m == 0 or len(reps) == 0:
         return [()] * m
-    zx, zy = reps[:, 0][None, :], reps[:, 1][None, :]
+    zx = reps[:, 0][None, :]
     p_right = P[:, :1] >= zx
     q_right = Q[:, :1] >= zx
     seg, ray = np.nonzero(p_right != q_right)

@@ -20,6 +20,7 @@ import heapq
 import itertools
 import math
 from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from .errors import NoPathError
@@ -185,12 +186,22 @@ def _reachable(g: VisibilityGraph, s: int, goal: int) -> bool:
     return False
 
 
-def _endpoints(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequence[float] | int) -> tuple[int, int]:
-    s = start if isinstance(start, int) else g.find(start)
-    t = goal if isinstance(goal, int) else g.find(goal)
-    if s is None or t is None:
-        raise ValueError("start and goal must be vertices of the graph; use temporary_points")
-    return s, t
+@contextmanager
+def _endpoints(
+    g: VisibilityGraph, start: Sequence[float] | int, goal: Sequence[float] | int
+) -> Iterator[tuple[int, int]]:
+    """Vertex ids for ``start`` and ``goal`` (points are added for the block, then removed)."""
+    n = len(g)
+    try:
+        s = start if isinstance(start, int) else g.add_point(start)
+        t = goal if isinstance(goal, int) else g.add_point(goal)
+        if g.points[s] == g.points[t]:
+            raise NoPathError("start and goal coincide")
+        if not _reachable(g, s, t):
+            raise NoPathError(f"no path from {g.points[s]} to {g.points[t]}: they are not connected")
+        yield s, t
+    finally:
+        g.truncate(max(n, g.n_fixed))
 
 
 def successive_classes(
@@ -204,28 +215,13 @@ def successive_classes(
 ) -> Iterator[HomotopyPath]:
     """Shortest paths in successive homotopy classes, in increasing length (Alg. 1's inner loop).
 
-    ``start`` and ``goal`` are points (added to the graph for the duration of the iteration
-    unless already vertices) or vertex ids.  Without a ``limit`` the generator is infinite.
+    ``start`` and ``goal`` are points (added to the graph while the generator runs) or vertex
+    ids.  Without a ``limit`` the generator is infinite.  Cost: each class costs the states of
+    all cheaper classes (Dijkstra on the h-augmented graph); memory grows likewise.
     """
-    if isinstance(start, int) and isinstance(goal, int):
-        yield from _classes(g, start, goal, limit, taut, stats)
-        return
-    n = len(g)
-    try:
-        s = start if isinstance(start, int) else g.add_point(start)
-        t = goal if isinstance(goal, int) else g.add_point(goal)
-        yield from _classes(g, s, t, limit, taut, stats)
-    finally:
-        g.truncate(max(n, g.n_fixed))
-
-
-def _classes(g: VisibilityGraph, s: int, t: int, limit: float, taut: bool, stats: SearchStats | None) -> Iterator[HomotopyPath]:
-    if s == t or g.points[s] == g.points[t]:
-        raise NoPathError("start and goal coincide")
-    if not _reachable(g, s, t):
-        raise NoPathError(f"no path from {g.points[s]} to {g.points[t]}: they are not connected")
-    for cost, codes, vs in _search(g, s, t, target=None, limit=limit, taut=taut, stats=stats):
-        yield _path(g, cost, codes, vs)
+    with _endpoints(g, start, goal) as (s, t):
+        for cost, codes, vs in _search(g, s, t, target=None, limit=limit, taut=taut, stats=stats):
+            yield _path(g, cost, codes, vs)
 
 
 def shortest_in_class(
@@ -238,38 +234,26 @@ def shortest_in_class(
     limit: float = math.inf,
     stats: SearchStats | None = None,
 ) -> HomotopyPath:
-    """The shortest path from ``start`` to ``goal`` in the class of ``word`` (the paper's P)."""
+    """The shortest path from ``start`` to ``goal`` in the class of ``word`` (the paper's P).
+
+    A* with the Euclidean heuristic on the h-augmented graph; every class of a connected free
+    space is realised, so the search ends (``limit`` bounds it explicitly).
+    """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)
-    n = len(g)
-    try:
-        s = start if isinstance(start, int) else g.add_point(start)
-        t = goal if isinstance(goal, int) else g.add_point(goal)
-        if s == t or g.points[s] == g.points[t]:
-            raise NoPathError("start and goal coincide")
-        if not _reachable(g, s, t):
-            raise NoPathError(f"no path from {g.points[s]} to {g.points[t]}: they are not connected")
+    with _endpoints(g, start, goal) as (s, t):
         for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats):
             return _path(g, cost, codes, vs)
-        raise NoPathError(f"no path in class {w or '(empty)'} within length {limit:g}")
-    finally:
-        g.truncate(max(n, g.n_fixed))
+    raise NoPathError(f"no path in class {w or '(empty)'} within length {limit:g}")
 
 
 def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequence[float] | int) -> HomotopyPath:
     """The plain shortest path, whatever its class: A* on the visibility graph, no words."""
-    n = len(g)
-    try:
-        s = start if isinstance(start, int) else g.add_point(start)
-        t = goal if isinstance(goal, int) else g.add_point(goal)
-        if g.points[s] == g.points[t]:
-            raise NoPathError("start and goal coincide")
+    with _endpoints(g, start, goal) as (s, t):
         vs, cost = _astar(g, s, t)
         pts = [g.points[v] for v in vs]
         codes = polyline_codes(pts, g.env.reps)
         return HomotopyPath(Word.from_codes(codes, g.env.ids), cost, tuple(pts), tuple(vs))
-    finally:
-        g.truncate(max(n, g.n_fixed))
 
 
 def _astar(g: VisibilityGraph, s: int, t: int) -> tuple[list[int], float]:

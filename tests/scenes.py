@@ -31,7 +31,8 @@ def _concave(rng: random.Random, cx: int, cy: int, r: int) -> list[tuple[int, in
     if kind == "L":
         pts = [(0, 0), (2 * w, 0), (2 * w, t), (t, t), (t, 2 * w), (0, 2 * w)]
     elif kind == "U":
-        pts = [(0, 0), (2 * w, 0), (2 * w, 2 * w), (2 * w - t, 2 * w), (2 * w - t, t), (t, t), (t, 2 * w), (0, 2 * w)]
+        pts = [(0, 0), (2 * w, 0), (2 * w, 2 * w), (2 * w - t, 2 * w),
+               (2 * w - t, t), (t, t), (t, 2 * w), (0, 2 * w)]
     else:
         pts = [(0, 2 * w - t), (0, 2 * w), (2 * w, 2 * w), (2 * w, 2 * w - t), (w + t // 2 + 1, 2 * w - t),
                (w + t // 2 + 1, 0), (w - t // 2 - 1, 0), (w - t // 2 - 1, 2 * w - t)]

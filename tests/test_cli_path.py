@@ -6,8 +6,8 @@ import math
 import pytest
 
 from core.freegroup import Word
-from core.level import parse_level
 from core.homotopy import homotopy_word
+from core.level import parse_level
 from sandbox.cli import main
 
 LEVEL = {
@@ -51,7 +51,8 @@ def test_json_lists_classes_in_cost_order(capsys, level_file):
 
 
 def test_word_option_gives_that_class(capsys, level_file):
-    code, out, _ = run(capsys, "path", level_file, "--start", "200,200", "--goal", "200,0", "--word", "g b g^-1", "--json")
+    args = ["--start", "200,200", "--goal", "200,0", "--word", "g b g^-1", "--json"]
+    code, out, _ = run(capsys, "path", level_file, *args)
     assert code == 0
     (p,) = json.loads(out)["paths"]
     assert Word.parse(p["word"]) == Word.parse("g b g^-1")

@@ -85,7 +85,8 @@ def test_pruning_is_exact(seed):
     env = random_environment(4, seed, size=100)
     g = VisibilityGraph(env, [(0, 0), (100, 100)])
     a = [(p.word, round(p.length, 9)) for p in itertools.islice(successive_classes(g, (0, 0), (100, 100)), 12)]
-    b = [(p.word, round(p.length, 9)) for p in itertools.islice(successive_classes(g, (0, 0), (100, 100), taut=False), 12)]
+    plain = successive_classes(g, (0, 0), (100, 100), taut=False)
+    b = [(p.word, round(p.length, 9)) for p in itertools.islice(plain, 12)]
     assert sorted(a, key=lambda x: (x[1], str(x[0]))) == sorted(b, key=lambda x: (x[1], str(x[0])))
 
 

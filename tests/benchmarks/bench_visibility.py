@@ -129,6 +129,10 @@ Speed-up of ours over the best peer (higher is better):
 """)
 
 
+HEADER = ["obstacles", "k", "expanded (taut)", "expanded (plain)", "transitions (taut)", "transitions (plain)",
+          "transitions ratio", "time taut s", "time plain s", "speed-up"]
+
+
 def bench_pruning():
     rows = []
     for n, k in ((3, 30), (10, 30), (30, 20)):
@@ -155,7 +159,7 @@ def bench_pruning():
 Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). The first k homotopy
 classes between two free points; both searches return the same lengths (checked).
 
-{table(["obstacles", "k", "expanded (taut)", "expanded (plain)", "transitions (taut)", "transitions (plain)", "transitions ratio", "time taut s", "time plain s", "speed-up"], rows)}
+{table(HEADER, rows)}
 
 Expanded states are nearly equal *by a theorem*, not by accident: among polygonal obstacles a
 locally shortest (taut) path is the unique shortest path of its homotopy class, and Dijkstra over
