@@ -1,0 +1,514 @@
+"""The physics scene: cables as chains that wrap the polygons, winches that drive the robot.
+
+DESIGN §5.  Obstacles are static pymunk polygons (kinematic while a scenario moves them, paper
+§IV-C); concave ones are split into convex pieces, because pymunk's ``Poly`` silently takes the
+convex hull of its points.  Each cable is a :class:`~sandbox.winch.Winch`: a chain of short
+segment bodies from the anchor to the robot.  Cables collide with obstacles only (collision
+categories), never with each other or the robot.
+
+Stepping is fixed (``fps`` frames, each of ``substeps`` equal steps, the number of substeps from
+the stability rule ``dt * sqrt(T / mu) / link <= 0.2`` for the winch force ``T``) and
+single-threaded, and scenes are built from scratch, so runs are bit-identical.
+
+Snapshots are plain dataclasses: the robot, each cable as a polyline from the robot to its anchor
+(the same orientation as ``Level.cables``, so ``core.homotopy.homotopy_word`` reads the cable's
+h-signature, §II-C), its bend points (obstacle corners it touches) and contact points.
+
+``max_penetration`` is measured geometrically after every frame: for each link, its radius minus
+the distance (shapely) from the link's centre line to each obstacle, i.e. how far the rounded
+link reaches into the polygon; positive means overlap.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import pymunk
+import shapely
+
+from core.environment import Environment, Obstacle
+from core.errors import CablebotError, NoPathError
+from core.geometry import Point
+from core.homotopy import homotopy_word
+from core.level import Level, Scenario
+from core.search import shortest_in_class
+from core.visibility import VisibilityGraph
+
+from .winch import Drive, Winch
+
+__all__ = [
+    "PhysicsConfig",
+    "CableSnapshot",
+    "Snapshot",
+    "Scene",
+    "convex_pieces",
+    "buffered",
+]
+
+OBSTACLE, CABLE, ROBOT = 0b001, 0b010, 0b100
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    """Physical parameters (units of the level; seconds).  Defaults are the measured stable set."""
+
+    link: float = 2.0
+    radius: float = 0.5
+    mass_per_length: float = 0.01
+    fps: int = 60
+    substeps: int | None = None
+    """Steps per frame; ``None`` picks the fewest that satisfy the stability rule."""
+    iterations: int = 30
+    damping: float = 0.5
+    winch_force: float = 300.0
+    robot_mass: float = 1.0
+    robot_radius: float = 0.5
+    stability: float = 0.2
+    collision_slop: float = 0.02
+
+    def steps_per_frame(self) -> int:
+        """Substeps per frame: given, or from ``dt * sqrt(T / mu) / link <= stability``."""
+        if self.substeps is not None:
+            return self.substeps
+        wave = math.sqrt(self.winch_force / self.mass_per_length)
+        dt_max = self.stability * self.link / wave
+        return max(1, math.ceil((1.0 / self.fps) / dt_max - 1e-9))
+
+
+@dataclass(frozen=True)
+class CableSnapshot:
+    """One physical cable: ``points`` from the robot to the anchor."""
+
+    points: tuple[Point, ...]
+    length: float
+    command: float
+    links: int
+    bends: tuple[Point, ...]
+    contacts: tuple[Point, ...]
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """The scene at one frame."""
+
+    time: float
+    robot: Point
+    robot_angle: float
+    cables: tuple[CableSnapshot, ...]
+    offsets: Mapping[str, Point]
+    max_penetration: float
+
+
+# -- geometry helpers ---------------------------------------------------------------------
+def _cross(o: Point, a: Point, b: Point) -> float:
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+
+def _in_triangle(p: Point, a: Point, b: Point, c: Point) -> bool:
+    return _cross(a, b, p) >= 0 and _cross(b, c, p) >= 0 and _cross(c, a, p) >= 0
+
+
+def _ear_clip(pts: Sequence[Point]) -> list[list[int]]:
+    """Triangles (index triples, CCW) of a simple CCW polygon without flat vertices."""
+    idx = list(range(len(pts)))
+    tris: list[list[int]] = []
+    while len(idx) > 3:
+        m = len(idx)
+        for k in range(m):
+            a, b, c = idx[k - 1], idx[k], idx[(k + 1) % m]
+            if _cross(pts[a], pts[b], pts[c]) <= 0:
+                continue
+            others = (pts[j] for j in idx if j not in (a, b, c))
+            if any(p not in (pts[a], pts[b], pts[c]) and _in_triangle(p, pts[a], pts[b], pts[c]) for p in others):
+                continue
+            tris.append([a, b, c])
+            idx.pop(k)
+            break
+        else:
+            raise CablebotError("cannot split the polygon into convex pieces (is it simple?)")
+    tris.append(idx)
+    return tris
+
+
+def _convex(pts: Sequence[Point], cycle: Sequence[int]) -> bool:
+    m = len(cycle)
+    return all(_cross(pts[cycle[k - 1]], pts[cycle[k]], pts[cycle[(k + 1) % m]]) >= 0 for k in range(m))
+
+
+def _merge(a: list[int], b: list[int]) -> list[int] | None:
+    """``a`` and ``b`` glued along a shared edge (``u -> v`` in ``a``, ``v -> u`` in ``b``)."""
+    for i in range(len(a)):
+        u, v = a[i], a[(i + 1) % len(a)]
+        if u in b and b[(b.index(u) - 1) % len(b)] == v:
+            j = b.index(u)
+            a_part = [a[(i + 1 + k) % len(a)] for k in range(len(a))]  # v ... u
+            b_part = [b[(j + k) % len(b)] for k in range(1, len(b) - 1)]  # after u, before v
+            return a_part + b_part
+    return None
+
+
+def convex_pieces(points: Sequence[Sequence[float]]) -> list[tuple[Point, ...]]:
+    """Split a simple polygon into convex pieces (ear clipping, then Hertel-Mehlhorn merging).
+
+    Pymunk's ``Poly`` takes the convex hull of its vertices, so a concave obstacle (DESIGN §5)
+    must be given as a union of convex pieces.  Diagonals are removed greedily while the merged
+    piece stays convex, which leaves at most four times the optimal number of pieces.
+
+    >>> [len(p) for p in convex_pieces([(0, 0), (4, 0), (4, 4), (0, 4)])]
+    [4]
+    >>> len(convex_pieces([(0, 0), (4, 0), (4, 1), (1, 1), (1, 4), (0, 4)]))
+    2
+    """
+    pts = [(float(x), float(y)) for x, y in points]
+    if sum(_cross((0.0, 0.0), pts[k - 1], pts[k]) for k in range(len(pts))) < 0:
+        pts.reverse()
+    keep = [k for k in range(len(pts)) if _cross(pts[k - 1], pts[k], pts[(k + 1) % len(pts)]) != 0]
+    pts = [pts[k] for k in keep]
+    pieces = _ear_clip(pts)
+    merged = True
+    while merged:
+        merged = False
+        for i in range(len(pieces)):
+            for j in range(i + 1, len(pieces)):
+                cand = _merge(pieces[i], pieces[j])
+                if cand is not None and _convex(pts, cand):
+                    pieces[i] = cand
+                    pieces.pop(j)
+                    merged = True
+                    break
+            if merged:
+                break
+    return [tuple(pts[k] for k in piece) for piece in pieces]
+
+
+def buffered(env: Environment, distance: float, quad_segs: int = 8) -> Environment:
+    """``env`` with every obstacle grown by ``distance`` (round corners); ids and reps kept.
+
+    The shortest path in a class in the grown environment is the length of a taut cable of
+    radius ``distance`` (an independent oracle for the physical cable, and a layout that starts
+    clear of the obstacles).
+    """
+    obs = []
+    for o in env.obstacles:
+        ring = o.polygon.buffer(distance, quad_segs=quad_segs).exterior.coords[:-1]
+        obs.append(Obstacle.make(o.id, ring, o.rep))
+    return Environment(env.width, env.height, tuple(obs))
+
+
+def _convex_corners(o: Obstacle) -> list[Point]:
+    pts = o.points
+    m = len(pts)
+    return [pts[k] for k in range(m) if _cross(pts[k - 1], pts[k], pts[(k + 1) % m]) > 0]
+
+
+# -- the scene ----------------------------------------------------------------------------
+@dataclass
+class _Mover:
+    body: pymunk.Body
+    obstacle: Obstacle
+
+
+@dataclass
+class _Tracker:
+    max_penetration: float = 0.0
+    polygons: list[shapely.Geometry] = field(default_factory=list)
+
+
+class Scene:
+    """A pymunk space holding one level's obstacles, robot and cables (DESIGN §5).
+
+    ``layouts[i]`` is cable ``i``'s initial polyline from the robot to ``anchors[i]``.
+    ``moving`` lists obstacle ids that get kinematic bodies (they can be moved with
+    :meth:`move_obstacles`); the others are static.  With ``pinned`` the robot is held at its
+    position by a pivot joint (the winches then only tighten the cables).
+    """
+
+    def __init__(
+        self,
+        env: Environment,
+        anchors: Sequence[Point],
+        robot: Point,
+        layouts: Sequence[Sequence[Point]],
+        config: PhysicsConfig = PhysicsConfig(),
+        *,
+        moving: Sequence[str] = (),
+        pinned: bool = True,
+    ) -> None:
+        if len(layouts) != len(anchors):
+            raise CablebotError(f"{len(layouts)} cable layouts for {len(anchors)} anchors")
+        self.env = env
+        self.anchors = tuple((float(x), float(y)) for x, y in anchors)
+        self.config = config
+        self.substeps = config.steps_per_frame()
+        self.frame = 0
+        self.space = pymunk.Space()
+        self.space.iterations = config.iterations
+        self.space.damping = config.damping
+        self.space.collision_slop = config.collision_slop
+        self.offsets: dict[str, Point] = {o.id: (0.0, 0.0) for o in env.obstacles}
+        self._movers = {oid: self._add_obstacle(env.obstacle(oid), kinematic=True) for oid in moving}
+        for o in env.obstacles:
+            if o.id not in self._movers:
+                self._add_obstacle(o, kinematic=False)
+        self.robot = self._add_robot(robot)
+        self._holder: pymunk.PivotJoint | None = None
+        self.pin(pinned)
+        cable_filter = pymunk.ShapeFilter(categories=CABLE, mask=OBSTACLE)
+        self.winches = [
+            Winch(
+                self.space, a, layout, self.robot, link=config.link, radius=config.radius,
+                mass_per_length=config.mass_per_length, max_force=config.winch_force,
+                shape_filter=cable_filter,
+            )
+            for a, layout in zip(self.anchors, layouts, strict=True)
+        ]
+        self._tracker = _Tracker()
+
+    @classmethod
+    def from_level(
+        cls,
+        level: Level,
+        config: PhysicsConfig = PhysicsConfig(),
+        *,
+        moving: Sequence[str] = (),
+        pinned: bool = True,
+    ) -> Scene:
+        """The level's scene, each cable laid out taut in its class around obstacles grown by
+        twice the cable radius, so that it starts clear of every obstacle."""
+        if level.robot is None or not level.cables:
+            raise CablebotError(f"level {level.name!r} has no robot and cables to simulate")
+        return cls(
+            level.environment, level.anchors, level.robot, initial_layouts(level, config),
+            config, moving=moving, pinned=pinned,
+        )
+
+    # -- building -------------------------------------------------------------------------
+    def _add_obstacle(self, o: Obstacle, *, kinematic: bool) -> pymunk.Body:
+        body = pymunk.Body(body_type=pymunk.Body.KINEMATIC) if kinematic else self.space.static_body
+        shapes = []
+        for piece in convex_pieces(o.points):
+            shape = pymunk.Poly(body, piece)
+            shape.friction = 0.0
+            shape.filter = pymunk.ShapeFilter(categories=OBSTACLE, mask=CABLE | ROBOT)
+            shapes.append(shape)
+        self.space.add(*([body] if kinematic else []), *shapes)
+        return body
+
+    def _add_robot(self, p: Point) -> pymunk.Body:
+        cfg = self.config
+        body = pymunk.Body(cfg.robot_mass, pymunk.moment_for_circle(cfg.robot_mass, 0, cfg.robot_radius))
+        body.position = (float(p[0]), float(p[1]))
+        shape = pymunk.Circle(body, cfg.robot_radius)
+        shape.filter = pymunk.ShapeFilter(categories=ROBOT, mask=OBSTACLE)
+        self.space.add(body, shape)
+        return body
+
+    def pin(self, pinned: bool) -> None:
+        """Hold the robot where it is (``True``) or let the cables move it (``False``)."""
+        if self._holder is not None:
+            self.space.remove(self._holder)
+            self._holder = None
+        if pinned:
+            self.robot.velocity = (0.0, 0.0)
+            self._holder = pymunk.PivotJoint(self.space.static_body, self.robot, self.robot.position)
+            self.space.add(self._holder)
+
+    # -- driving --------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return self.frame / self.config.fps
+
+    def set_lengths(self, lengths: Sequence[float]) -> None:
+        """Command every winch's paid-out length (``0`` pulls with the full winch force)."""
+        for w, length in zip(self.winches, lengths, strict=True):
+            w.command = float(length)
+
+    def move_obstacles(self, offsets: Mapping[str, Point]) -> None:
+        """Move kinematic obstacles so that they reach ``offsets`` at the end of the next frame."""
+        dt = 1.0 / self.config.fps
+        for oid, (dx, dy) in offsets.items():
+            if oid not in self._movers:
+                raise CablebotError(f"obstacle {oid!r} is not movable in this scene")
+            ox, oy = self.offsets[oid]
+            self._movers[oid].velocity = ((dx - ox) / dt, (dy - oy) / dt)
+            self.offsets[oid] = (float(dx), float(dy))
+
+    def step(self, frames: int = 1) -> None:
+        """Advance ``frames`` fixed frames, then record the deepest link penetration."""
+        dt = 1.0 / (self.config.fps * self.substeps)
+        for _ in range(frames):
+            for _ in range(self.substeps):
+                for w in self.winches:
+                    w.update()
+                self.space.step(dt)
+            for oid, body in self._movers.items():
+                body.position = self.offsets[oid]  # remove integration drift
+                body.velocity = (0.0, 0.0)
+            self.frame += 1
+            self._track()
+
+    # -- reading --------------------------------------------------------------------------
+    def environment(self) -> Environment:
+        """The environment with the obstacles where they are now (moved reps and rays)."""
+        return self.env.moved({k: v for k, v in self.offsets.items() if v != (0.0, 0.0)})
+
+    def _segments_near(self, o: Obstacle) -> np.ndarray:
+        """Centre lines ``(k, 2, 2)`` of the links whose bounding boxes touch ``o``'s."""
+        (x0, y0), (x1, y1) = np.min(o.points, axis=0), np.max(o.points, axis=0)
+        bb = pymunk.BB(float(x0), float(y0), float(x1), float(y1))
+        rows = []
+        for shape in self.space.bb_query(bb, pymunk.ShapeFilter(mask=CABLE)):
+            if isinstance(shape, pymunk.Segment):
+                a, b = shape.body.local_to_world(shape.a), shape.body.local_to_world(shape.b)
+                rows.append((a.x, a.y, b.x, b.y))
+        return np.array(rows, dtype=float).reshape(-1, 2, 2)
+
+    def _track(self) -> None:
+        r = self.config.radius
+        env = self.environment() if self._movers else self.env
+        for o in env.obstacles:
+            segs = self._segments_near(o)
+            if len(segs) == 0:
+                continue
+            lines = shapely.linestrings(segs)
+            d = shapely.distance(lines, o.polygon)
+            depth = float(r - d.min())
+            if (d == 0).any():
+                inside = shapely.intersection(lines[d == 0], o.polygon)
+                pts = shapely.points(shapely.get_coordinates(inside))
+                depth = r + float(shapely.distance(pts, o.polygon.exterior).max())
+            self._tracker.max_penetration = max(self._tracker.max_penetration, depth)
+
+    @property
+    def max_penetration(self) -> float:
+        """Deepest any link reached into any obstacle so far (0 when never touching)."""
+        return self._tracker.max_penetration
+
+    def cable_points(self, i: int) -> tuple[Point, ...]:
+        """Cable ``i`` as a polyline from the robot to its anchor."""
+        rp = self.robot.position
+        return ((rp.x, rp.y), *self.winches[i].joints(), self.winches[i].anchor)
+
+    def _bends(self, points: Sequence[Point], env: Environment) -> tuple[Point, ...]:
+        line = shapely.LineString(points)
+        tol = self.config.radius * 1.5
+        found = []
+        for o in env.obstacles:
+            for c in _convex_corners(o):
+                pc = shapely.Point(c)
+                if line.distance(pc) <= tol:
+                    found.append((line.project(pc), c))
+        return tuple(c for _, c in sorted(found))
+
+    def _contacts(self, i: int) -> tuple[Point, ...]:
+        out: list[Point] = []
+
+        def collect(arb: pymunk.Arbiter) -> None:
+            for cp in arb.contact_point_set.points:
+                out.append((cp.point_a.x, cp.point_a.y))
+
+        for b in self.winches[i].links:
+            b.each_arbiter(collect)
+        return tuple(out)
+
+    def snapshot(self) -> Snapshot:
+        """Plain data for the current frame."""
+        env = self.environment()
+        cables = []
+        for i, w in enumerate(self.winches):
+            pts = self.cable_points(i)
+            length = sum(math.dist(pts[k], pts[k + 1]) for k in range(len(pts) - 1))
+            cables.append(
+                CableSnapshot(pts, length, w.command, len(w.links), self._bends(pts, env), self._contacts(i))
+            )
+        rp = self.robot.position
+        return Snapshot(
+            self.time, (rp.x, rp.y), self.robot.angle, tuple(cables), dict(self.offsets),
+            self.max_penetration,
+        )
+
+    def words(self) -> list[str]:
+        """The h-signature of every physical cable, read with the current rays (§II-C)."""
+        env = self.environment()
+        return [str(homotopy_word(self.cable_points(i), env)) for i in range(len(self.winches))]
+
+
+def initial_layouts(
+    level: Level, config: PhysicsConfig, cables: Sequence[Sequence[Point]] | None = None
+) -> list[tuple[Point, ...]]:
+    """Each cable's shortest path in its own class (robot to anchor) around obstacles grown by
+    twice the cable radius; ``cables`` (robot to anchor polylines) default to the level's."""
+    if level.robot is None:
+        raise CablebotError(f"level {level.name!r} has no robot position")
+    env = level.environment
+    grown = VisibilityGraph(buffered(env, 2 * config.radius, quad_segs=2), level.anchors)
+    out = []
+    for cable, anchor in zip(cables or level.cables, level.anchors, strict=True):
+        word = homotopy_word(cable, env)
+        try:
+            out.append(shortest_in_class(grown, level.robot, anchor, word).points)
+        except NoPathError:
+            out.append(tuple(cable))
+    return out
+
+
+# -- programs: settle, move obstacles, drive the robot -------------------------------------
+@dataclass(frozen=True)
+class Run:
+    """The outcome of a program: the final snapshot, each cable's word, tracking errors."""
+
+    snapshot: Snapshot
+    words: tuple[str, ...]
+    leg_errors: tuple[float, ...] = ()
+
+
+def _finish(scene: Scene, errors: Sequence[float] = ()) -> Run:
+    return Run(scene.snapshot(), tuple(scene.words()), tuple(errors))
+
+
+def settle(scene: Scene, seconds: float) -> Run:
+    """Hold the robot and let every winch pull with its full force for ``seconds``."""
+    scene.pin(True)
+    scene.set_lengths([0.0] * len(scene.winches))
+    scene.step(round(seconds * scene.config.fps))
+    return _finish(scene)
+
+
+def run_scenario(scene: Scene, scenario: Scenario, seconds: float, settle_seconds: float = 1.0) -> Run:
+    """Settle, move the obstacles along ``scenario`` (§IV-C) over ``seconds``, settle again.
+
+    The robot is held and the winches keep the cables taut, so each cable is deformed by the
+    moving obstacles without leaving its homotopy class.
+    """
+    settle(scene, settle_seconds)
+    frames = max(1, round(seconds * scene.config.fps))
+    for f in range(1, frames + 1):
+        scene.move_obstacles(scenario.offsets_at(f / frames))
+        scene.step()
+    return settle(scene, settle_seconds)
+
+
+def run_drive(scene: Scene, drive: Drive, settle_seconds: float = 1.0) -> Run:
+    """Settle, then free the robot and play ``drive`` on the winches (feed-forward lengths).
+
+    Each winch is zeroed once after settling (its offset between the physical taut length and
+    the planned one: chain stretch and the radius model), then follows the planned lengths.
+    """
+    settle(scene, settle_seconds)
+    offsets = [w.length_paid() - c for w, c in zip(scene.winches, drive.commands(0.0), strict=True)]
+    scene.pin(False)
+    fps = scene.config.fps
+    start = scene.frame
+    pending = sorted(drive.leg_ends)
+    errors: list[float] = []
+    for f in range(1, math.ceil(drive.duration * fps - 1e-9) + 1):
+        t = f / fps
+        scene.set_lengths([c + o for c, o in zip(drive.commands(t), offsets, strict=True)])
+        scene.step()
+        while pending and pending[0] <= (scene.frame - start) / fps + 1e-9:
+            p = drive.target(pending.pop(0))
+            errors.append(math.dist(scene.snapshot().robot, p))
+    return _finish(scene, errors)
