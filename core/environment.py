@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
-from .geometry import Point, as_point, signed_area
+from .geometry import FloatArray, Point, as_point, signed_area
 
 __all__ = ["Obstacle", "Environment"]
 
@@ -64,7 +64,7 @@ class Environment:
         return {o.id: i for i, o in enumerate(self.obstacles)}
 
     @cached_property
-    def reps(self) -> np.ndarray:
+    def reps(self) -> FloatArray:
         """``(n, 2)`` array of representative points, in obstacle order."""
         return np.array([o.rep for o in self.obstacles], dtype=float).reshape(-1, 2)
 

@@ -5,9 +5,15 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["Point", "cross", "orient", "signed_area", "polyline_length", "as_point"]
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["FloatArray", "IntArray", "BoolArray", "Point", "cross", "orient", "signed_area", "polyline_length", "as_point"]
 
 Point = tuple[float, float]
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+BoolArray = npt.NDArray[np.bool_]
 
 
 def as_point(p: Sequence[float]) -> Point:

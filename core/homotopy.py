@@ -23,12 +23,12 @@ import numpy as np
 
 from .environment import Environment
 from .freegroup import Word, reduce_codes
-from .geometry import Point
+from .geometry import FloatArray, Point
 
 __all__ = ["segment_codes", "polyline_codes", "homotopy_word", "homology_vector", "segments_codes"]
 
 
-def segment_codes(p: Point, q: Point, reps: np.ndarray) -> tuple[int, ...]:
+def segment_codes(p: Point, q: Point, reps: FloatArray) -> tuple[int, ...]:
     """Signed 1-based codes of the rays that segment ``p -> q`` crosses, in crossing order."""
     if len(reps) == 0:
         return ()
@@ -53,7 +53,7 @@ def segment_codes(p: Point, q: Point, reps: np.ndarray) -> tuple[int, ...]:
     return tuple(int(s * (i + 1)) for s, i in zip(sign[order], idx[order], strict=True))
 
 
-def segments_codes(P: np.ndarray, Q: np.ndarray, reps: np.ndarray) -> list[tuple[int, ...]]:
+def segments_codes(P: FloatArray, Q: FloatArray, reps: FloatArray) -> list[tuple[int, ...]]:
     """:func:`segment_codes` for many segments at once (``P``, ``Q`` of shape ``(m, 2)``)."""
     m = len(P)
     if m == 0 or len(reps) == 0:
@@ -83,7 +83,7 @@ def segments_codes(P: np.ndarray, Q: np.ndarray, reps: np.ndarray) -> list[tuple
     return out
 
 
-def polyline_codes(points: Sequence[Point], reps: np.ndarray) -> tuple[int, ...]:
+def polyline_codes(points: Sequence[Point], reps: FloatArray) -> tuple[int, ...]:
     """Reduced code word of a polyline for the given representative points."""
     codes: list[int] = []
     for i in range(len(points) - 1):
@@ -99,7 +99,7 @@ def homotopy_word(points: Sequence[Sequence[float]], env: Environment) -> Word:
 
 def homology_vector(
     points: Sequence[Sequence[float]], where: Environment | Sequence[Sequence[float]]
-) -> np.ndarray:
+) -> FloatArray:
     """The H-signature: exponent sum per representative point (paper §II-C, §IV-B).
 
     ``where`` is an environment (its obstacles' representative points) or any points (task

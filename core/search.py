@@ -32,6 +32,9 @@ from .visibility import Edge, VisibilityGraph
 __all__ = ["HomotopyPath", "SearchStats", "successive_classes", "shortest_in_class", "shortest_path"]
 
 
+State = tuple[int, int, tuple[int, ...]]
+
+
 @dataclass(frozen=True)
 class HomotopyPath:
     """A shortest path in one homotopy class."""
@@ -109,12 +112,12 @@ def _search(
         return math.hypot(pts[v][0] - gx, pts[v][1] - gy) if target is not None else 0.0
 
     counter = itertools.count()
-    # state key: (prev, v, codes) when taut else (v, codes); parent maps state -> parent state
-    start_key = (-1, s, ()) if taut else (s, ())
-    best: dict[tuple, float] = {start_key: 0.0}
-    parent: dict[tuple, tuple | None] = {start_key: None}
-    heap = [(h(s), next(counter), 0.0, start_key)]
-    done: set[tuple] = set()
+    # A state is (previous vertex, vertex, word); without pruning the previous vertex is -1.
+    start_key: State = (-1, s, ())
+    best: dict[State, float] = {start_key: 0.0}
+    parent: dict[State, State | None] = {start_key: None}
+    heap: list[tuple[float, int, float, State]] = [(h(s), next(counter), 0.0, start_key)]
+    done: set[State] = set()
     found: set[tuple[int, ...]] = set()
     adjacency = g.adjacency
     while heap:
@@ -126,27 +129,23 @@ def _search(
         done.add(key)
         if stats is not None:
             stats.expanded += 1
-        if taut:
-            prev, v, codes = key
-        else:
-            v, codes = key
-            prev = -1
+        prev, v, codes = key
         if v == goal and codes not in found:
             found.add(codes)
             if target is None or codes == target:
-                yield cost, codes, _unwind(parent, key, taut)
+                yield cost, codes, _unwind(parent, key)
                 if target is not None:
                     return
         if v != s and v != goal and g.bisector[v] is None:
             continue  # free points (anchors, other queries) are never passed through
-        edges = _taut_successors(g, prev, v) if taut and prev >= 0 else adjacency[v]
+        edges = _taut_successors(g, prev, v) if prev >= 0 else adjacency[v]
         if stats is not None:
             stats.scanned += len(edges)
         for w, length, ecodes in edges:
             if w == prev:
                 continue
             nc = multiply_codes(codes, ecodes) if ecodes else codes
-            nkey = (v, w, nc) if taut else (w, nc)
+            nkey = (v if taut else -1, w, nc)
             ncost = cost + length
             if ncost < best.get(nkey, math.inf):
                 best[nkey] = ncost
@@ -156,11 +155,11 @@ def _search(
                     stats.pushed += 1
 
 
-def _unwind(parent: dict[tuple, tuple | None], key: tuple, taut: bool) -> list[int]:
+def _unwind(parent: dict[State, State | None], key: State) -> list[int]:
     out = []
-    k: tuple | None = key
+    k: State | None = key
     while k is not None:
-        out.append(k[1] if taut else k[0])
+        out.append(k[1])
         k = parent[k]
     return out[::-1]
 

@@ -24,7 +24,6 @@ they are the usual double-precision ones.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
 
@@ -35,7 +34,7 @@ from shapely.geometry.polygon import orient as shapely_orient
 from .environment import Environment
 from .errors import NoPathError
 from .freegroup import invert_codes
-from .geometry import Point, as_point
+from .geometry import BoolArray, FloatArray, IntArray, Point, as_point
 from .homotopy import segments_codes
 
 __all__ = ["VisibilityGraph", "Edge"]
@@ -46,7 +45,7 @@ Edge = tuple[int, float, tuple[int, ...]]
 _CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
 
 
-def _rings(solid: object) -> list[np.ndarray]:
+def _rings(solid: object) -> list[FloatArray]:
     """Rings of the obstacle union, each ``(k, 2)``, oriented with the obstacle on the left."""
     if solid is None or getattr(solid, "is_empty", True):
         return []
@@ -183,7 +182,7 @@ class VisibilityGraph:
         i, j = np.triu_indices(len(ids), 1)
         self._connect(ids[i], ids[j])
 
-    def _connect(self, i: np.ndarray, j: np.ndarray) -> None:
+    def _connect(self, i: IntArray, j: IntArray) -> None:
         """Test candidate pairs ``(i[k], j[k])`` and add the visible bitangent ones."""
         pts = np.asarray(self.points, float)
         P, Q = pts[i], pts[j]
@@ -199,7 +198,7 @@ class VisibilityGraph:
             adj[a].append((b, ln, c))
             adj[b].append((a, ln, invert_codes(c) if c else c))
 
-    def _tangent(self, ids: np.ndarray, d: np.ndarray) -> np.ndarray:
+    def _tangent(self, ids: IntArray, d: FloatArray) -> BoolArray:
         """At corner endpoints, does the line with direction ``d`` support the corner?"""
         rv = np.asarray(self.ring_vertex, int)[ids]
         out = np.ones(len(ids), bool)
@@ -213,13 +212,13 @@ class VisibilityGraph:
         out[c] = s1 * s2 >= 0
         return out
 
-    def _inside_cone(self, k: np.ndarray, t: np.ndarray) -> np.ndarray:
+    def _inside_cone(self, k: IntArray, t: FloatArray) -> BoolArray:
         """Does direction ``t`` at ring vertex ``k`` point strictly into the obstacle?"""
         c1 = self._eout[k, 0] * t[:, 1] - self._eout[k, 1] * t[:, 0] > 0
         c2 = t[:, 0] * self._ein[k, 1] - t[:, 1] * self._ein[k, 0] > 0
         return np.where(self._convex[k], c1 & c2, c1 | c2)
 
-    def _blocked(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    def _blocked(self, P: FloatArray, Q: FloatArray) -> BoolArray:
         """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?
 
         Segment/ring pairs are first pruned with the ring's bounding box (overlap, and the
@@ -235,7 +234,7 @@ class VisibilityGraph:
             out[s : s + step] = self._blocked_chunk(P[s : s + step], Q[s : s + step])
         return out
 
-    def _candidate_pairs(self, P: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _candidate_pairs(self, P: FloatArray, Q: FloatArray) -> tuple[IntArray, IntArray]:
         """``(segment, ring vertex)`` index pairs that may interact (bounding-box pruning)."""
         lo, hi = self._ring_lo, self._ring_hi
         smin, smax = np.minimum(P, Q), np.maximum(P, Q)
@@ -262,7 +261,7 @@ class VisibilityGraph:
         k = first + np.arange(len(seg))
         return seg, k
 
-    def _blocked_chunk(self, P: np.ndarray, Q: np.ndarray) -> np.ndarray:
+    def _blocked_chunk(self, P: FloatArray, Q: FloatArray) -> BoolArray:
         blocked = np.zeros(len(P), bool)
         seg, k = self._candidate_pairs(P, Q)
         if len(seg) == 0:
@@ -270,7 +269,7 @@ class VisibilityGraph:
         A, B, e = self._A[k], self._B[k], self._eout[k]
         p, q = P[seg], Q[seg]
         d = q - p
-        oa = d[:, 0] * (A[:, 1] - p[:, 1]) - d[:, 1] * (A[:, 0] - p[:, 0])
+        oa: FloatArray = d[:, 0] * (A[:, 1] - p[:, 1]) - d[:, 1] * (A[:, 0] - p[:, 0])
         ob = d[:, 0] * (B[:, 1] - p[:, 1]) - d[:, 1] * (B[:, 0] - p[:, 0])
         sp = e[:, 0] * (p[:, 1] - A[:, 1]) - e[:, 1] * (p[:, 0] - A[:, 0])
         sq = e[:, 0] * (q[:, 1] - A[:, 1]) - e[:, 1] * (q[:, 0] - A[:, 0])
