@@ -11,12 +11,15 @@ labels stay legible whatever the world's units.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
 from .view import View
+
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
 
 __all__ = ["Color", "DrawCall", "Canvas", "RecordingCanvas", "PygameCanvas"]
 

@@ -28,7 +28,7 @@ from .canvas import Canvas, Color, PygameCanvas
 from .view import View
 
 __all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "render_surface",
-           "save_png", "png_bytes", "parse_layers"]
+           "save_png", "png_bytes", "parse_layers", "statics_arrows", "level_scene"]
 
 LAYERS = ("workspaces", "graph", "rays", "obstacles", "tour", "cables", "anchors", "tasks",
           "robot", "statics", "info")
@@ -72,7 +72,7 @@ class Scene:
     anchors: Sequence[Point]
     title: str = ""
     tasks: Sequence[Point] = ()
-    tasks_done: int = 0
+    tasks_done: frozenset[int] = frozenset()
     robot: Point | None = None
     cables: Sequence[Sequence[Point]] = ()
     workspaces: Sequence[Any] = ()
@@ -80,6 +80,7 @@ class Scene:
     graph: Any = None
     tour: Sequence[Point] = ()
     forces: Sequence[tuple[Point, Point]] = ()
+    statics: str = ""
     status: str = ""
     selected: str | None = None
     cable_words: list[str] | None = field(default=None)
@@ -208,7 +209,7 @@ def _draw_anchors(c: Canvas, s: Scene) -> None:
 
 def _draw_tasks(c: Canvas, s: Scene) -> None:
     for i, t in enumerate(s.tasks):
-        col = TASK_DONE if i < s.tasks_done else TASK
+        col = TASK_DONE if i in s.tasks_done else TASK
         x, y = c.view.to_screen(t)
         c.polygon([c.view.to_world(q) for q in ((x, y - 9), (x + 9, y), (x, y + 9), (x - 9, y))],
                   fill=col, outline=INK, width=1)
@@ -223,6 +224,33 @@ def _draw_robot(c: Canvas, s: Scene) -> None:
 def _draw_statics(c: Canvas, s: Scene) -> None:
     for start, vec in s.forces:
         c.arrow(start, (start[0] + vec[0], start[1] + vec[1]), FORCE, width=3)
+    if s.statics and s.robot is not None:
+        x, y = c.view.to_screen(s.robot)
+        c.text((x + 14, y + 12), s.statics, color=FORCE, size=20, anchor="topleft",
+               background=(255, 255, 255, 200), screen=True)
+
+
+def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environment,
+                   scale: float | None = None) -> tuple[list[tuple[Point, Point]], str]:
+    """Tension arrows at the robot and its static state (§III-A..C, :mod:`core.statics`).
+
+    Each taut cable pulls towards its bend nearest the robot; arrows are the non-negative
+    tensions scaled so the largest is ``scale`` world units (default: 12% of the width).
+    Without a balancing distribution (a boundary state) no arrows are drawn.
+    """
+    from core.statics import classify
+
+    targets = [c[1] for c in cables if len(c) >= 2]
+    if len(targets) < 2:
+        return [], ""
+    st = classify(robot, targets, env=env)
+    label = st.state if not st.touching else "touching an obstacle"
+    if st.tensions is None:
+        return [], label + " (no balancing tensions)"
+    top = max(st.tensions) or 1.0
+    k = (scale or 0.12 * env.width) / top
+    arrows = [(robot, (e[0] * f * k, e[1] * f * k)) for e, f in zip(st.directions, st.tensions)]
+    return [a for a in arrows if a[1] != (0.0, 0.0)], label
 
 
 def _workspace_line(s: Scene) -> str:
@@ -295,3 +323,34 @@ def png_bytes(surface: Any) -> bytes:
     buf = io.BytesIO()
     pygame.image.save(surface, buf, "png")
     return buf.getvalue()
+
+
+def level_scene(level: Any, *, workspace: int | None = None,
+                layers: frozenset[str] | set[str] = DEFAULT_LAYERS, model: Any = None) -> Scene:
+    """The scene of a level as loaded: its valid workspaces (the cables' own one highlighted
+    unless ``workspace`` is given), taut cables with their words, statics at the robot."""
+    from core.errors import CablebotError
+
+    from .app_model import Model
+
+    m = model if model is not None else Model(level)
+    m.settle()
+    if workspace is not None:
+        if not 0 <= workspace < len(m.workspaces):
+            raise CablebotError(f"--workspace {workspace}: the level has {len(m.workspaces)} "
+                                f"valid workspaces (0 .. {len(m.workspaces) - 1})")
+        m.selected = workspace
+    graph = None
+    if "graph" in layers:
+        from core.visibility import VisibilityGraph
+
+        graph = VisibilityGraph(m.env, m.anchors)
+    cables = [tuple(c) for c in m.cables]
+    forces, label = ([], "")
+    if "statics" in layers and m.robot is not None and cables:
+        forces, label = statics_arrows(m.robot, cables, m.env)
+    status = m.error or f"L {m.limit:g}   {level.description}"
+    return Scene(m.env, tuple(m.anchors), title=level.title or level.name, tasks=tuple(m.tasks),
+                 robot=m.robot, cables=cables, workspaces=m.workspaces,
+                 highlight=m.selected if m.workspaces else None, graph=graph, forces=forces,
+                 statics=label, status=status)

@@ -1,0 +1,353 @@
+"""The interactive sandbox, ``cablebot play`` (DESIGN §5): pygame-ce, a window or headless.
+
+The loop is: events, then a fixed-step update, then draw.  The app edits a
+:class:`~sandbox.app_model.Model` (which recomputes the valid workspaces, §III-H, off the main
+loop so dragging keeps the frame rate; the status line says "pending" meanwhile), plans tours
+with :func:`core.tour.plan_tour` (§VI) and plays them (:mod:`sandbox.app_play`).
+
+Mouse: drag an obstacle to move it; drag an anchor to slide it along the boundary; click near
+the boundary to add an anchor; click in free space to add a task; right-click an anchor or a
+task to remove it.  Keys: see :data:`HELP` (``h`` shows it on screen).
+
+Headless (``SDL_VIDEODRIVER=dummy``) the same app runs a script of input events
+(:mod:`sandbox.app_script`), which is how the tests drive it.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from core.errors import CablebotError
+from core.level import Level
+
+from .app_model import Model
+from .app_play import Playback
+from .canvas import PygameCanvas
+from .render import DEFAULT_LAYERS, LAYERS, Scene, draw_scene, make_view
+
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
+
+__all__ = ["App", "HELP", "has_display"]
+
+FPS = 60
+HELP = (
+    ("drag obstacle", "move it (workspaces follow)"),
+    ("drag anchor", "slide it along the boundary"),
+    ("click boundary", "add an anchor"),
+    ("click free space", "add a task"),
+    ("right-click", "remove an anchor or a task"),
+    ("tab / shift-tab", "next / previous workspace"),
+    ("[ / ]", "L down / up by 5%"),
+    ("space", "plan the tour and play / pause"),
+    ("n", "single step (paused)"),
+    ("- / =", "slower / faster"),
+    ("y", "physics on / off for the tour"),
+    ("escape", "stop the tour"),
+    ("1 .. 5", "layers: " + "  ".join(f"{i + 1} {n}" for i, n in enumerate(LAYERS[:5]))),
+    ("6 .. 0", "layers: " + "  ".join(f"{(i + 6) % 10} {n}" for i, n in enumerate(LAYERS[5:10]))),
+    ("ctrl-s", "save the level"),
+    ("p", "screenshot (PNG)"),
+    ("h", "this help"),
+    ("q", "quit"),
+)
+
+
+def has_display() -> bool:
+    """Is there a screen to open a window on?"""
+    if os.environ.get("SDL_VIDEODRIVER") in ("dummy", "offscreen"):
+        return False
+    if os.name == "nt" or os.uname().sysname == "Darwin":
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+@dataclass
+class Drag:
+    kind: str  # "obstacle" or "anchor"
+    key: Any  # obstacle id or anchor index
+    last: tuple[float, float]  # anchors: the last mouse point; obstacles: grab offset from rep
+
+
+class App:
+    """One level in a pygame window (or an off-screen surface when headless)."""
+
+    def __init__(self, level: Level, *, size: tuple[int, int] = (800, 800), headless: bool = False,
+                 threaded: bool = True, save_path: str | Path | None = None,
+                 physics: bool = True) -> None:
+        import pygame
+
+        if headless:
+            os.environ["SDL_VIDEODRIVER"] = "dummy"
+        pygame.display.init()
+        pygame.font.init()
+        self.pg = pygame
+        self.screen = pygame.display.set_mode(size)
+        pygame.display.set_caption(f"cablebot - {level.title or level.name}")
+        self.level = level
+        self.model = Model(level, threaded=threaded)
+        self.view = make_view(level.environment, size)
+        self.canvas = PygameCanvas(self.screen, self.view)
+        self.layers = set(DEFAULT_LAYERS)
+        self.drag: Drag | None = None
+        self.playback: Playback | None = None
+        self.physics = physics
+        self.show_help = False
+        self.running = True
+        self.message = "h: help"
+        self.save_path = Path(save_path) if save_path else Path(f"{level.name}-edited.json")
+        self.shots = 0
+        self.frame_seconds = 1 / FPS
+        self.frames = 0
+        self.plan_seconds: float | None = None
+        self._plan_edits = -1
+        self._graph: Any = None
+        self._graph_key: Any = None
+
+    # -- events -------------------------------------------------------------------------
+    def handle(self, ev: Any) -> None:
+        """Dispatch one pygame event; user errors become a status message, never a crash."""
+        pg = self.pg
+        try:
+            if ev.type == pg.QUIT:
+                self.running = False
+            elif ev.type == pg.MOUSEBUTTONDOWN:
+                self._mouse_down(ev.pos, ev.button)
+            elif ev.type == pg.MOUSEMOTION:
+                self._mouse_move(ev.pos)
+            elif ev.type == pg.MOUSEBUTTONUP:
+                self._mouse_up()
+            elif ev.type == pg.KEYDOWN:
+                self._key(ev.key, ev.mod)
+        except CablebotError as exc:
+            self.message = str(exc)
+
+    def _mouse_down(self, pos: tuple[int, int], button: int) -> None:
+        m = self.model
+        w = self.view.to_world(pos)
+        r = 12 / self.view.scale
+        anchor = m.nearest(m.anchors, w, r)
+        task = m.nearest(m.tasks, w, r)
+        if button == 3:
+            if anchor is not None:
+                m.remove_anchor(anchor)
+                self.message = f"removed anchor c{anchor + 1}"
+            elif task is not None:
+                m.remove_task(task)
+                self.message = f"removed task t{task + 1}"
+            return
+        if button != 1:
+            return
+        oid = m.obstacle_at(w)
+        if anchor is not None:
+            self.drag = Drag("anchor", anchor, w)
+        elif oid is not None and task is None:
+            rep = m.env.obstacle(oid).rep
+            self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
+        elif self._near_boundary(w, r):
+            i = m.add_anchor(w)
+            self.message = f"added anchor c{i + 1} at ({m.anchors[i][0]:g}, {m.anchors[i][1]:g})"
+        elif self.view.contains_screen(pos):
+            m.add_task((round(w[0] * 2) / 2, round(w[1] * 2) / 2))
+            self.message = f"added task t{len(m.tasks)}"
+
+    def _near_boundary(self, w: tuple[float, float], r: float) -> bool:
+        env = self.model.env
+        x, y = w
+        inside = -r <= x <= env.width + r and -r <= y <= env.height + r
+        return inside and min(abs(x), abs(y), abs(env.width - x), abs(env.height - y)) <= r
+
+    def _mouse_move(self, pos: tuple[int, int]) -> None:
+        if self.drag is None:
+            return
+        w = self.view.to_world(pos)
+        d = self.drag
+        if d.kind == "obstacle":
+            rep = self.model.env.obstacle(d.key).rep
+            target = (w[0] - d.last[0], w[1] - d.last[1])  # d.last holds the grab offset
+            self.model.move_obstacle(d.key, target[0] - rep[0], target[1] - rep[1])
+        elif self.model.slide_anchor(d.key, w):
+            d.last = w
+
+    def _mouse_up(self) -> None:
+        self.drag = None
+
+    def _key(self, key: int, mod: int) -> None:
+        pg, m = self.pg, self.model
+        name = pg.key.name(key)
+        if name == "q":
+            self.running = False
+        elif name == "h" or key == pg.K_F1:
+            self.show_help = not self.show_help
+        elif name == "tab":
+            m.cycle(-1 if mod & pg.KMOD_SHIFT else 1)
+        elif name in ("[", "]"):
+            m.set_limit(round(m.limit * (0.95 if name == "[" else 1.05), 1))
+            self.message = f"L = {m.limit:g}"
+        elif name == "s" and mod & pg.KMOD_CTRL:
+            self.save()
+        elif name == "p":
+            self.screenshot()
+        elif name == "space":
+            self._toggle_play()
+        elif name == "n" and self.playback is not None:
+            self.playback.paused = True
+            self.playback.advance(1 / FPS * 10, force=True)
+        elif name in ("-", "=") and self.playback is not None and not mod & pg.KMOD_CTRL:
+            pb = self.playback
+            pb.speed = max(0.25, min(16.0, pb.speed * (0.5 if name == "-" else 2.0)))
+            self.message = f"speed {pb.speed:g}x"
+        elif name == "y":
+            self.physics = not self.physics
+            self.message = f"physics {'on' if self.physics else 'off'} (next tour)"
+        elif name == "escape":
+            self.playback = None
+        elif name.isdigit():
+            i = (int(name) - 1) % 10
+            if i < len(LAYERS):
+                self.layers ^= {LAYERS[i]}
+                self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
+
+    # -- actions ------------------------------------------------------------------------
+    def _toggle_play(self) -> None:
+        if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
+            self.playback.paused = not self.playback.paused
+            return
+        self.play()
+
+    def play(self) -> Playback:
+        """Plan the tour in the selected workspace (§VI) and start playing it."""
+        from core.tour import plan_tour
+
+        m = self.model
+        m.settle()
+        if m.robot is None:
+            raise CablebotError("this level has no robot: nothing to play")
+        level = m.to_level()
+        t0 = time.perf_counter()
+        plan = plan_tour(level, workspace=m.selected, boundaries=m.workspaces)
+        self.plan_seconds = time.perf_counter() - t0
+        self.playback = Playback(level, plan, physics=self.physics)
+        self._plan_edits = m.edits
+        self.message = self.playback.physics_error or (
+            f"tour: {len(plan.order)} tasks, length {plan.length:.1f}")
+        return self.playback
+
+    def save(self) -> Path:
+        from core.level import save_level
+
+        self.model.settle()
+        path = save_level(self.model.to_level(), self.save_path)
+        self.message = f"saved {path}"
+        return Path(path)
+
+    def screenshot(self, path: str | Path | None = None) -> Path:
+        self.draw()
+        if path is None:
+            self.shots += 1
+            path = Path(f"cablebot-{self.level.name}-{self.shots:03d}.png")
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.pg.image.save(self.screen, str(path))
+        self.message = f"screenshot {path}"
+        return path
+
+    # -- frame --------------------------------------------------------------------------
+    def update(self, dt: float) -> None:
+        self.model.poll()
+        if self.playback is not None:
+            self.playback.advance(dt)
+
+    def scene(self) -> Scene:
+        m = self.model
+        robot, cables, done = m.robot, [tuple(c) for c in m.cables], frozenset()
+        tour: tuple[Any, ...] = ()
+        if self.playback is not None:
+            robot, cables, done = self.playback.state()
+            tour = self.playback.plan.path
+        forces = self.forces(robot, cables)
+        return Scene(
+            m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
+            tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
+            highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
+            forces=forces[0], statics=forces[1], status=self.status(),
+            selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
+        )
+
+    def graph(self) -> Any:
+        if "graph" not in self.layers:
+            return None
+        key = (self.model.env, tuple(self.model.anchors))
+        if key != self._graph_key:
+            from core.visibility import VisibilityGraph
+
+            self._graph, self._graph_key = VisibilityGraph(*key), key
+        return self._graph
+
+    def forces(self, robot: Any, cables: list[tuple[Any, ...]]) -> tuple[list[Any], str]:
+        if "statics" not in self.layers or robot is None or not cables:
+            return [], ""
+        from .render import statics_arrows
+
+        return statics_arrows(robot, cables, self.model.env)
+
+    def status(self) -> str:
+        m = self.model
+        parts = [f"L {m.limit:g}", f"{len(m.workspaces)} workspaces"]
+        if m.seconds is not None:
+            parts.append(f"{1000 * m.seconds:.0f} ms")
+        if m.pending:
+            parts.append("pending...")
+        if m.error:
+            parts.append(m.error)
+        fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
+        parts.append(f"{fps:.0f} fps")
+        pb = self.playback
+        if pb is not None:
+            state = "done" if pb.finished else "paused" if pb.paused else "playing"
+            parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
+        parts.append(self.message)
+        return "  |  ".join(parts)
+
+    def draw(self) -> None:
+        draw_scene(self.canvas, self.scene(), self.layers)
+        if self.show_help:
+            self._draw_help()
+
+    def _draw_help(self) -> None:
+        c = self.canvas
+        w, h = self.view.size
+        c.panel((40, 60, w - 80, 34 + 26 * len(HELP)), (20, 20, 30, 225))
+        c.text((60, 72), "cablebot: keys and mouse", color=(255, 230, 120), size=26,
+               anchor="topleft", screen=True)
+        for i, (k, what) in enumerate(HELP):
+            y = 104 + 26 * i
+            c.text((60, y), k, color=(255, 255, 255), size=21, anchor="topleft", screen=True)
+            c.text((230, y), what, color=(210, 210, 220), size=21, anchor="topleft", screen=True)
+
+    def frame(self, events: list[Any] | None = None, dt: float = 1 / FPS) -> None:
+        """One turn of the loop: events, update, draw."""
+        t0 = time.perf_counter()
+        for ev in self.pg.event.get() if events is None else events:
+            self.handle(ev)
+        self.update(dt)
+        self.draw()
+        self.pg.display.flip()
+        self.frames += 1
+        self.frame_seconds = 0.9 * self.frame_seconds + 0.1 * (time.perf_counter() - t0)
+
+    def run(self) -> int:
+        """The interactive loop (a window)."""
+        clock = self.pg.time.Clock()
+        while self.running:
+            self.frame()
+            clock.tick(FPS)
+        self.close()
+        return 0
+
+    def close(self) -> None:
+        self.model.close()
+        self.pg.display.quit()

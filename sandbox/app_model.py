@@ -1,0 +1,449 @@
+"""The editable scene behind the app and the notebook: obstacles, anchors, tasks, L, cables.
+
+Edits (drag an obstacle, add/slide/remove an anchor, add/remove a task, change L) bump a
+version; the valid workspaces (§III-H) and the taut cables are recomputed from a snapshot,
+either at once or on a worker thread so the app keeps its frame rate (the result is then
+"pending" until it arrives).
+
+Cables follow their obstacles physically: when an obstacle moves, its representative point
+zeta pushes every cable it meets (the point-push of DESIGN §4.6, done on the polyline: where a
+cable crosses zeta's straight motion it detours round zeta's new position), the word is read
+with the moved rays, and the recompute pulls the cable taut in that class (§II-D).  So dragging
+an obstacle across another's ray changes the cable words exactly as the free-group revision of
+§IV-C says, without the app knowing the rules.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from collections.abc import Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any
+
+from shapely.geometry import Point as ShapelyPoint
+
+from core.environment import Environment
+from core.errors import CablebotError
+from core.freegroup import Word
+from core.geometry import Point
+from core.homotopy import homotopy_word
+from core.level import Level
+from core.search import shortest_in_class, shortest_path
+from core.visibility import VisibilityGraph
+
+__all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
+           "snap_to_boundary"]
+
+STEP = 2.0
+"""Largest obstacle motion (world units) checked and pushed at once: fast drags are split."""
+
+
+def perimeter_param(p: Sequence[float], w: float, h: float) -> float:
+    """Position of a boundary point along the rectangle, counter-clockwise from (0, 0)."""
+    x, y = float(p[0]), float(p[1])
+    d = {abs(y): "b", abs(x - w): "r", abs(y - h): "t", abs(x): "l"}
+    side = d[min(d)]
+    if side == "b":
+        return min(max(x, 0.0), w)
+    if side == "r":
+        return w + min(max(y, 0.0), h)
+    if side == "t":
+        return w + h + (w - min(max(x, 0.0), w))
+    return 2 * w + h + (h - min(max(y, 0.0), h))
+
+
+def point_at_param(t: float, w: float, h: float) -> Point:
+    """Inverse of :func:`perimeter_param`."""
+    t %= 2 * (w + h)
+    if t <= w:
+        return (t, 0.0)
+    if t <= w + h:
+        return (w, t - w)
+    if t <= 2 * w + h:
+        return (w - (t - w - h), h)
+    return (0.0, h - (t - 2 * w - h))
+
+
+def snap_to_boundary(p: Sequence[float], w: float, h: float) -> Point:
+    """The nearest point of the rectangle's boundary, rounded to a 0.5 grid (exact predicates)."""
+    x, y = min(max(float(p[0]), 0.0), w), min(max(float(p[1]), 0.0), h)
+    x, y = round(2 * x) / 2, round(2 * y) / 2
+    side = min((y, "b"), (w - x, "r"), (h - y, "t"), (x, "l"))[1]
+    return {"b": (x, 0.0), "r": (w, y), "t": (x, h), "l": (0.0, y)}[side]
+
+
+def push_polyline(points: Sequence[Point], p: Point, q: Point, eps: float = 1e-3) -> list[Point]:
+    """Push a polyline ahead of a puncture moving straight from ``p`` to ``q``.
+
+    Wherever a segment crosses the motion, it detours round a point just past ``q``: a thin
+    triangle whose only content is that part of the motion, so the result is the pushed path
+    (same class in the plane minus the moved point) and other punctures are unaffected.
+    """
+    mx, my = q[0] - p[0], q[1] - p[1]
+    m = math.hypot(mx, my)
+    if m == 0:
+        return list(points)
+    tip = (q[0] + eps * mx / m, q[1] + eps * my / m)
+    out = [points[0]]
+    for a, b in zip(points, points[1:]):
+        x = _crossing(a, b, p, tip)
+        if x is not None:
+            ux, uy = b[0] - a[0], b[1] - a[1]
+            n = math.hypot(ux, uy)
+            e = min(eps, 0.25 * n) / n
+            out += [(x[0] - e * ux, x[1] - e * uy), tip, (x[0] + e * ux, x[1] + e * uy)]
+        out.append(b)
+    return out
+
+
+def _crossing(a: Point, b: Point, c: Point, d: Point) -> Point | None:
+    """The point where segments ``ab`` and ``cd`` cross (touching counts), else None."""
+    rx, ry, sx, sy = b[0] - a[0], b[1] - a[1], d[0] - c[0], d[1] - c[1]
+    den = rx * sy - ry * sx
+    if den == 0:
+        return None
+    t = ((c[0] - a[0]) * sy - (c[1] - a[1]) * sx) / den
+    u = ((c[0] - a[0]) * ry - (c[1] - a[1]) * rx) / den
+    if 0 <= t <= 1 and 0 <= u <= 1:
+        return (a[0] + t * rx, a[1] + t * ry)
+    return None
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """What a recompute needs, frozen at one version of the scene."""
+
+    version: int
+    env: Environment
+    anchors: tuple[Point, ...]
+    limit: float
+    robot: Point | None
+    words: tuple[Word, ...]
+
+
+@dataclass(frozen=True)
+class Result:
+    version: int
+    workspaces: list[Any]
+    cables: tuple[tuple[Point, ...], ...]
+    cable_workspace: int | None
+    seconds: float
+    error: str | None = None
+
+
+def recompute(snap: Snapshot) -> Result:
+    """Valid workspaces (Alg. 1 + 2) and taut cables of a snapshot; errors become a message."""
+    from core.workspace import valid_boundaries
+
+    t0 = time.perf_counter()
+    try:
+        g = VisibilityGraph(snap.env, snap.anchors)
+        ws = valid_boundaries(snap.env, snap.anchors, snap.limit, graph=g) if len(snap.anchors) >= 2 else []
+        cables: tuple[tuple[Point, ...], ...] = ()
+        if snap.robot is not None:
+            cables = tuple(tuple(shortest_in_class(g, snap.robot, a, w).points)
+                           for a, w in zip(snap.anchors, snap.words))
+        own = _cable_workspace(ws, snap.words)
+        return Result(snap.version, ws, cables, own, time.perf_counter() - t0)
+    except CablebotError as exc:
+        return Result(snap.version, [], (), None, time.perf_counter() - t0, str(exc))
+
+
+def _cable_workspace(workspaces: Sequence[Any], words: Sequence[Word]) -> int | None:
+    """Index of the workspace the cables define (§IV-A): words h(b_i)^-1 h(b_i+1)."""
+    n = len(words)
+    if n < 2:
+        return None
+    want = tuple(words[i].inverse() * words[(i + 1) % n] for i in range(n))
+    for k, b in enumerate(workspaces):
+        if tuple(b.words) == want:
+            return k
+    return None
+
+
+class Recomputer:
+    """Runs :func:`recompute` now (``threaded=False``) or on one worker thread, latest-wins."""
+
+    def __init__(self, threaded: bool) -> None:
+        self.pool = ThreadPoolExecutor(1, thread_name_prefix="cablebot-recompute") if threaded else None
+        self.future: Future[Result] | None = None
+        self.queued: Snapshot | None = None
+        self.done: Result | None = None
+
+    def submit(self, snap: Snapshot) -> None:
+        if self.pool is None:
+            self.done = recompute(snap)
+        elif self.future is None:
+            self.future = self.pool.submit(recompute, snap)
+        else:
+            self.queued = snap
+
+    def poll(self) -> Result | None:
+        if self.future is not None and self.future.done():
+            self.done, self.future = self.future.result(), None
+            if self.queued is not None:
+                snap, self.queued = self.queued, None
+                self.submit(snap)
+        out, self.done = self.done, None
+        return out
+
+    @property
+    def busy(self) -> bool:
+        return self.future is not None or self.queued is not None
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+@dataclass
+class Model:
+    """The editable state of one level; see the module docstring."""
+
+    level: Level
+    threaded: bool = False
+    env: Environment = field(init=False)
+    anchors: list[Point] = field(init=False)
+    tasks: list[Point] = field(init=False)
+    robot: Point | None = field(init=False)
+    cables: list[list[Point]] = field(init=False)
+    limit: float = field(init=False)
+    workspaces: list[Any] = field(init=False, default_factory=list)
+    selected: int = 0
+    version: int = 0
+    edits: int = 0
+    computed: int = -1
+    seconds: float | None = None
+    error: str | None = None
+
+    def __post_init__(self) -> None:
+        lv = self.level
+        self.env, self.anchors, self.tasks = lv.environment, list(lv.anchors), list(lv.tasks)
+        self.robot = lv.robot
+        self.limit = float(lv.limit) if lv.limit else 5.0 * (lv.environment.width + lv.environment.height)
+        self._runner = Recomputer(self.threaded)
+        self._motions: list[tuple[int, Point, Point]] = []
+        self._structural = 0
+        self._first = True
+        self.cables = [list(c) for c in lv.cables] if lv.cables else self._straight_cables()
+        self._schedule()
+
+    # -- state ---------------------------------------------------------------------
+    @property
+    def pending(self) -> bool:
+        return self.computed != self.version
+
+    def words(self) -> list[Word]:
+        return [homotopy_word(c, self.env) for c in self.cables]
+
+    def snapshot(self) -> Snapshot:
+        return Snapshot(self.version, self.env, tuple(self.anchors), self.limit, self.robot,
+                        tuple(self.words()))
+
+    def to_level(self) -> Level:
+        """The current scene as a :class:`core.level.Level` (taut cables: call :meth:`settle`)."""
+        cables = tuple(tuple(c) for c in self.cables) if self.robot is not None else ()
+        return dataclasses.replace(self.level, environment=self.env, anchors=tuple(self.anchors),
+                                   tasks=tuple(self.tasks), cables=cables, limit=self.limit)
+
+    def _straight_cables(self) -> list[list[Point]]:
+        if self.robot is None or not self.anchors:
+            return []
+        g = VisibilityGraph(self.env, self.anchors)
+        return [list(shortest_path(g, self.robot, a).points) for a in self.anchors]
+
+    # -- recomputation ---------------------------------------------------------------
+    def _schedule(self, structural: bool = False) -> None:
+        self.version += 1
+        self.edits += 1
+        if structural:
+            self._structural = self.version
+        self._runner.submit(self.snapshot())
+        self.poll()
+
+    def poll(self) -> bool:
+        """Take a finished recompute, if any; True when something new arrived."""
+        res = self._runner.poll()
+        if res is None:
+            return False
+        self._apply(res)
+        return True
+
+    def settle(self) -> None:
+        """Wait until the workspaces and cables match the current scene."""
+        while self.pending:
+            if not self._runner.busy:
+                self._runner.submit(self.snapshot())
+            if not self.poll():
+                time.sleep(0.001)
+
+    def _apply(self, res: Result) -> None:
+        old = tuple(self.workspaces[self.selected].words) if self.workspaces else None
+        self.workspaces, self.seconds, self.error = res.workspaces, res.seconds, res.error
+        self.computed = max(self.computed, res.version)
+        if res.cables and res.version >= self._structural and len(res.cables) == len(self.anchors):
+            cables = [list(c) for c in res.cables]
+            for v, p, q in self._motions:
+                if v > res.version:
+                    cables = [push_polyline(c, p, q) for c in cables]
+            self.cables = cables
+        self._motions = [m for m in self._motions if m[0] > res.version]
+        self._reselect(old, res.cable_workspace)
+
+    def _reselect(self, old: tuple[Word, ...] | None, own: int | None) -> None:
+        words = [tuple(b.words) for b in self.workspaces]
+        if self._first and own is not None:
+            self.selected = own
+        elif old in words:
+            self.selected = words.index(old)
+        self._first = self._first and own is None
+        self.selected = min(self.selected, max(0, len(self.workspaces) - 1))
+
+    def cycle(self, step: int = 1) -> None:
+        if self.workspaces:
+            self.selected = (self.selected + step) % len(self.workspaces)
+
+    def close(self) -> None:
+        self._runner.close()
+
+    # -- edits -----------------------------------------------------------------------
+    def obstacle_at(self, p: Sequence[float]) -> str | None:
+        pt = ShapelyPoint(float(p[0]), float(p[1]))
+        for o in reversed(self.env.obstacles):
+            if o.polygon.buffer(1.0).contains(pt):
+                return o.id
+        return None
+
+    def move_obstacle(self, oid: str, dx: float, dy: float) -> bool:
+        """Translate obstacle ``oid`` as far as it can go towards ``(dx, dy)``; True if it moved."""
+        steps = max(1, math.ceil(math.hypot(dx, dy) / STEP))
+        moved = False
+        for _ in range(steps):
+            if not self._step(oid, dx / steps, dy / steps):
+                break
+            moved = True
+        if moved:
+            self._schedule()
+        return moved
+
+    def _step(self, oid: str, dx: float, dy: float) -> bool:
+        env = self.env.moved({oid: (dx, dy)})
+        if not self._fits(env, oid):
+            return False
+        p, q = self.env.obstacle(oid).rep, env.obstacle(oid).rep
+        self.env = env
+        self.cables = [push_polyline(c, p, q) for c in self.cables]
+        self._motions.append((self.version + 1, p, q))
+        return True
+
+    def _fits(self, env: Environment, oid: str) -> bool:
+        o = env.obstacle(oid)
+        poly = o.polygon
+        x0, y0, x1, y1 = poly.bounds
+        if x0 < 0 or y0 < 0 or x1 > env.width or y1 > env.height:
+            return False
+        if any(u.id != oid and abs(u.rep[0] - o.rep[0]) < 1e-9 for u in env.obstacles):
+            return False
+        for u in env.obstacles:
+            if u.id != oid and poly.intersection(u.polygon).area > 1e-9:
+                return False
+        pts = [*self.anchors, *self.tasks, *([self.robot] if self.robot else [])]
+        return not any(poly.contains(ShapelyPoint(*p)) for p in pts)
+
+    def set_limit(self, limit: float) -> None:
+        if not limit > 0:
+            raise CablebotError(f"the length limit L must be positive, got {limit:g}")
+        self.limit = float(limit)
+        self._schedule()
+
+    def add_task(self, p: Sequence[float]) -> None:
+        """Add a task point (§VI); tasks do not change the workspaces, only the tour."""
+        pt = (float(p[0]), float(p[1]))
+        if not self.env.contains_free(pt):
+            raise CablebotError(f"task point ({pt[0]:g}, {pt[1]:g}) is not in free space")
+        self.tasks.append(pt)
+        self.edits += 1
+
+    def remove_task(self, i: int) -> None:
+        del self.tasks[i]
+        self.edits += 1
+
+    def nearest(self, points: Sequence[Point], p: Sequence[float], radius: float) -> int | None:
+        best = min(range(len(points)), key=lambda i: math.dist(points[i], p), default=None)
+        if best is not None and math.dist(points[best], p) <= radius:
+            return best
+        return None
+
+    def add_anchor(self, p: Sequence[float]) -> int:
+        """Insert a control point at the boundary point nearest ``p``, keeping the cyclic order."""
+        w, h = self.env.width, self.env.height
+        a = snap_to_boundary(p, w, h)
+        if a in self.anchors:
+            raise CablebotError(f"there is already an anchor at {a}")
+        i = self._insert_index(perimeter_param(a, w, h))
+        self.anchors.insert(i, a)
+        if self.robot is not None:
+            g = VisibilityGraph(self.env, self.anchors)
+            self.cables.insert(i, list(shortest_path(g, self.robot, a).points))
+        self._schedule(structural=True)
+        return i
+
+    def _insert_index(self, t: float) -> int:
+        w, h = self.env.width, self.env.height
+        ts = [perimeter_param(a, w, h) for a in self.anchors]
+        n = len(ts)
+        if n < 2:
+            return n
+        ccw = sum((ts[(i + 1) % n] - ts[i]) % (2 * (w + h)) for i in range(n)) <= 2 * (w + h) + 1e-9
+        for i in range(n):
+            lo, hi = ts[i], ts[(i + 1) % n]
+            if not ccw:
+                lo, hi, t_ = -lo, -hi, -t
+            else:
+                t_ = t
+            if 0 < (t_ - lo) % (2 * (w + h)) < (hi - lo) % (2 * (w + h)):
+                return i + 1
+        return n
+
+    def remove_anchor(self, i: int) -> None:
+        if len(self.anchors) <= 2:
+            raise CablebotError("a robot needs at least two anchors")
+        del self.anchors[i]
+        if self.cables:
+            del self.cables[i]
+        self._schedule(structural=True)
+
+    def slide_anchor(self, i: int, p: Sequence[float]) -> bool:
+        """Move anchor ``i`` along the boundary towards ``p`` without passing its neighbours."""
+        w, h = self.env.width, self.env.height
+        a = snap_to_boundary(p, w, h)
+        old = self.anchors[i]
+        if a == old or a in self.anchors:
+            return False
+        rest = self.anchors[:i] + self.anchors[i + 1:]
+        keep = self.anchors
+        self.anchors = rest
+        j = self._insert_index(perimeter_param(a, w, h)) if len(rest) >= 2 else i
+        self.anchors = keep
+        if j != i and not (i == 0 and j == len(rest)):
+            return False
+        self.anchors[i] = a
+        if self.cables:
+            self.cables[i] = self.cables[i] + self._along_boundary(old, a)
+        self._schedule(structural=True)
+        return True
+
+    def _along_boundary(self, a: Point, b: Point) -> list[Point]:
+        """The short way from ``a`` to ``b`` along the rectangle (through its corners)."""
+        w, h = self.env.width, self.env.height
+        ta, tb, per = perimeter_param(a, w, h), perimeter_param(b, w, h), 2 * (w + h)
+        fwd = (tb - ta) % per
+        sign = 1 if fwd <= per / 2 else -1
+        span = fwd if sign > 0 else per - fwd
+        corners = [c for c in (w, w + h, 2 * w + h, 0.0)]
+        stops = sorted(((c - ta) * sign) % per for c in corners)
+        pts = [point_at_param(ta + sign * s, w, h) for s in stops if 0 < s < span]
+        return pts + [b]

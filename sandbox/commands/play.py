@@ -1,0 +1,101 @@
+"""``cablebot play [LEVEL]``: the interactive sandbox, or its headless forms.
+
+With a display: a window (drag obstacles, anchors, tasks, tours; ``h`` for help).  With no
+display (or ``--headless``) and no script: render the level with its valid workspaces to
+``cablebot-LEVEL.png`` (or ``-o``), print the workspace table and exit.  With ``--script FILE``:
+play the scripted input events headless, writing the screenshots the script asks for.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Sequence
+from typing import Any
+
+from ._common import add_level_arg, open_level
+from .render import size_arg
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser("play", help="the interactive sandbox (window, or headless PNG + table)",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_level_arg(p, optional=True)
+    p.add_argument("--headless", action="store_true", help="no window even if a display exists")
+    p.add_argument("--script", metavar="FILE", help="JSON list of input events to play (headless)")
+    p.add_argument("-o", "--output", metavar="FILE.png",
+                   help="headless: the picture to write [cablebot-LEVEL.png]")
+    p.add_argument("--size", type=size_arg, default=(800, 800), help="window size WxH [800x800]")
+    p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [LEVEL-edited.json]")
+    p.add_argument("--no-physics", action="store_true",
+                   help="play tours from the planned samples instead of the pymunk scene")
+    p.add_argument("--sync", action="store_true",
+                   help="recompute workspaces on the main loop (deterministic; slower frames)")
+    p.set_defaults(run=run)
+
+
+def workspace_table(workspaces: Sequence[Any], selected: int | None = None) -> str:
+    """The valid workspaces as a text table: index, boundary words, length, area."""
+    rows = [("#", "words (c1->c2 | c2->c3 | ...)", "length", "area")]
+    for k, b in enumerate(workspaces):
+        words = " | ".join(str(w) or "1" for w in b.words)
+        mark = "*" if k == selected else " "
+        rows.append((f"{k}{mark}", words, f"{b.length:.2f}", f"{b.area:.1f}"))
+    widths = [max(len(r[i]) for r in rows) for i in range(4)]
+    lines = [f"{r[0]:<{widths[0]}}  {r[1]:<{widths[1]}}  {r[2]:>{widths[2]}}  {r[3]:>{widths[3]}}"
+             for r in rows]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    from sandbox.app import has_display
+
+    level = open_level(args)
+    headless = args.headless or not has_display()
+    if headless:
+        os.environ["SDL_VIDEODRIVER"] = "dummy"
+    if args.script:
+        return _scripted(args, level, headless)
+    if headless:
+        return _picture(args, level)
+    from sandbox.app import App
+
+    return App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
+               threaded=not args.sync).run()
+
+
+def _picture(args: argparse.Namespace, level: Any) -> int:
+    from sandbox.app_model import Model
+    from sandbox.render import level_scene, render_surface, save_png
+
+    model = Model(level)
+    scene = level_scene(level, model=model)
+    out = save_png(render_surface(scene, size=args.size), args.output or f"cablebot-{level.name}.png")
+    print(f"{level.title or level.name}: {len(model.workspaces)} valid workspaces with L = {model.limit:g}"
+          + (f" ({model.error})" if model.error else ""))
+    if model.workspaces:
+        print(workspace_table(model.workspaces, model.selected))
+        print("* the workspace the level's cables define (highlighted)" if model.selected is not None else "")
+    print(f"picture: {out}  (no display: run with a display for the interactive window)")
+    return 0
+
+
+def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
+    from sandbox.app import App
+    from sandbox.app_script import app_state, load_script, run_script
+
+    steps = load_script(args.script)
+    app = App(level, size=args.size, headless=headless, save_path=args.save,
+              physics=not args.no_physics, threaded=not args.sync)
+    try:
+        run_script(app, steps)
+        if not headless and app.running:
+            return app.run()
+        state = app_state(app)
+        print(f"{app.frames} frames; {len(state['workspaces'])} workspaces; "
+              f"cable words {' | '.join(state['cable_words']) or '-'}")
+        if args.output:
+            app.screenshot(args.output)
+    finally:
+        app.close()
+    return 0
