@@ -149,22 +149,53 @@ def _dijkstra(adj: Sequence[Sequence[tuple[int, float]]], source: int) -> list[f
     return dist
 
 
-def _heuristic(dist_task: list[list[float]], to_goal: list[float], task_goal: list[float], m_tasks: int):  # type: ignore[no-untyped-def]
-    """``h(v, beta)`` of the module docstring, memoised."""
-    memo: dict[tuple[int, int], float] = {}
+def _mst(nodes: Sequence[int], dist: Sequence[Sequence[float]]) -> float:
+    """Weight of a minimum spanning tree over ``nodes`` (Prim; ``dist[a][b]`` key-point distances)."""
+    if len(nodes) < 2:
+        return 0.0
+    best = {u: dist[nodes[0]][u] for u in nodes[1:]}
+    total = 0.0
+    while best:
+        u = min(best, key=best.__getitem__)
+        total += best.pop(u)
+        for w in best:
+            if dist[u][w] < best[w]:
+                best[w] = dist[u][w]
+    return total
 
-    def h(v: int, mask: int) -> float:
-        key = (v, mask)
-        val = memo.get(key)
-        if val is None:
-            val = to_goal[v]
-            for t in range(m_tasks):
-                if not mask >> t & 1:
-                    val = max(val, dist_task[t][v] + task_goal[t])
-            memo[key] = val
-        return val
 
-    return h
+class _Heuristic:
+    """Consistent lower bounds on the rest of a tour from ``(v, beta)`` (memoised).
+
+    ``max`` of two bounds, each consistent: ``max_t d(v, t) + d(t, goal)`` over unfinished tasks
+    ``t``, and ``min_u d(v, u) + MST(U + goal)`` over the unfinished set ``U`` -- a tour's rest is
+    a first edge plus a spanning path of ``U + goal``.
+    """
+
+    def __init__(self, dist_task: list[list[float]], to_goal: list[float], tasks: Sequence[int], goal: int) -> None:
+        self.m = len(tasks)
+        self.rows = np.asarray([*dist_task, to_goal], float).reshape(self.m + 1, -1)
+        self.key_dist = [[float(row[v]) for v in (*tasks, goal)] for row in self.rows]
+        self.to_goal = np.asarray([self.key_dist[t][self.m] for t in range(self.m)], float)
+        self.by_mask: dict[int, list[float]] = {}
+
+    def __call__(self, v: int, mask: int) -> float:
+        row = self.by_mask.get(mask)
+        if row is None:
+            row = self.by_mask[mask] = self._vertices(mask)
+        return row[v]
+
+    def _vertices(self, mask: int) -> list[float]:
+        """The bound at every vertex for one task indicator (numpy over the vertices)."""
+        open_ = [t for t in range(self.m) if not mask >> t & 1]
+        goal_row = self.rows[self.m]
+        val, near = goal_row, goal_row
+        if open_:
+            a = self.rows[open_]
+            val = np.maximum(val, (a + self.to_goal[open_, None]).max(axis=0))
+            near = np.minimum(near, a.min(axis=0))
+        tree = _mst([*open_, self.m], self.key_dist)
+        return np.maximum(val, near + tree).tolist()  # type: ignore[no-any-return]
 
 
 def tour_search(graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int]) -> TourResult:
@@ -186,49 +217,49 @@ def tour_search(graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[in
     if unreachable or math.isinf(to_goal[start]):
         what = f"tasks {unreachable}" if unreachable else "the goal"
         raise NoPathError(f"{what} cannot be reached inside the workspace")
-    h = _heuristic(dist_task, to_goal, [to_goal[v] for v in tasks], m)
-    full = (1 << m) - 1
-    s0 = (start, bits[start])
+    h = _Heuristic(dist_task, to_goal, tasks, goal)
+    n, full = len(adj), (1 << m) - 1
+    # a state (v, beta) is the int beta * n + v: cheaper to hash than a tuple
+    s0 = bits[start] * n + start
     best = {s0: 0.0}
-    parent: dict[tuple[int, int], tuple[int, int] | None] = {s0: None}
+    parent: dict[int, int] = {s0: -1}
     counter = itertools.count()
-    heap = [(h(*s0), next(counter), 0.0, s0)]
-    done: set[tuple[int, int]] = set()
+    heap = [(h(start, bits[start]), next(counter), 0.0, s0)]
+    done: set[int] = set()
+    target = full * n + goal
     while heap:
         _, _, cost, key = heapq.heappop(heap)
         if key in done:
             continue
         done.add(key)
-        v, mask = key
-        if v == goal and mask == full:
+        if key == target:
             return _result(graph, parent, key, cost, tasks, len(done))
+        mask, v = divmod(key, n)
         for w, ln in adj[v]:
-            nkey = (w, mask | bits[w])
+            nmask = mask | bits[w]
+            nkey = nmask * n + w
             nc = cost + ln
             if nc < best.get(nkey, math.inf):
                 best[nkey] = nc
                 parent[nkey] = key
-                heapq.heappush(heap, (nc + h(*nkey), next(counter), nc, nkey))
+                heapq.heappush(heap, (nc + h(w, nmask), next(counter), nc, nkey))
     raise NoPathError("no tour visits every task inside the workspace")
 
 
 def _result(
-    graph: WorkspaceGraph,
-    parent: dict[tuple[int, int], tuple[int, int] | None],
-    key: tuple[int, int],
-    cost: float,
-    tasks: Sequence[int],
-    expanded: int,
+    graph: WorkspaceGraph, parent: dict[int, int], key: int, cost: float, tasks: Sequence[int], expanded: int
 ) -> TourResult:
+    n = len(graph.adjacency)
     chain: list[tuple[int, int]] = []
-    k: tuple[int, int] | None = key
-    while k is not None:
-        chain.append(k)
+    k = key
+    while k >= 0:
+        mask, v = divmod(k, n)
+        chain.append((v, mask))
         k = parent[k]
     chain.reverse()
     order: list[int] = []
     seen = 0
-    for v, mask in chain:
+    for _, mask in chain:
         new = mask & ~seen
         order.extend(t for t in range(len(tasks)) if new >> t & 1)
         seen |= mask
