@@ -37,9 +37,25 @@ from .environment import Environment, Obstacle
 from .errors import InvalidLevelError
 from .geometry import Point
 from .level_checks import (
-    check_keys, cyclic_order_problem, default_rep, describe, first_contact, fmt_num, fmt_point,
-    interiors_overlap, perimeter_parameter, polygon_problem, read_identifier, read_list,
-    read_number, read_object, read_point, read_points, read_string, segment_enters, sweep_hits,
+    check_keys,
+    cyclic_order_problem,
+    default_rep,
+    describe,
+    first_contact,
+    fmt_num,
+    fmt_point,
+    interiors_overlap,
+    perimeter_parameter,
+    polygon_problem,
+    read_identifier,
+    read_list,
+    read_number,
+    read_object,
+    read_point,
+    read_points,
+    read_string,
+    segment_enters,
+    sweep_hits,
 )
 
 __all__ = [

@@ -89,7 +89,9 @@ def check_keys(
     known = [*required, *optional]
     for key in obj:
         if key not in known:
-            close = difflib.get_close_matches(str(key), known, n=1)
+            text = str(key)
+            close = [k for k in known if text and (k.startswith(text) or text.startswith(k))]
+            close = close or difflib.get_close_matches(text, known, n=1)
             hint = f"; did you mean {close[0]!r}?" if close else f"; allowed keys: {', '.join(known)}"
             raise InvalidLevelError(field, f"unknown key {key!r} in {where}{hint}")
 
@@ -159,11 +161,13 @@ def polygon_problem(points: Sequence[Point]) -> str | None:
             hint = " (do not repeat the first corner at the end)" if i == len(points) - 1 else ""
             return f"points[{i}] {fmt_point(p)} repeats points[{seen[p]}]{hint}"
         seen[p] = i
-    poly = Polygon(points)
-    if poly.area == 0.0:
+    if shapely.MultiPoint(points).convex_hull.area == 0.0:
         return "the corners all lie on one line, so the polygon has no area"
+    poly = Polygon(points)
     if not poly.is_valid:
         return _validity_reason(explain_validity(poly))
+    if poly.area == 0.0:
+        return "the polygon has no area"
     return None
 
 
