@@ -1,0 +1,225 @@
+"""Renderer: the view transform, draw traces of the scene content, golden screenshots, CLI."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from core.homotopy import homotopy_word
+from core.level import builtin_levels, load_level, parse_level
+from sandbox.canvas import RecordingCanvas
+from sandbox.cli import main
+from sandbox.render import (
+    DEFAULT_LAYERS,
+    HIGHLIGHT_FILL,
+    LAYERS,
+    draw_scene,
+    level_scene,
+    make_view,
+    parse_layers,
+    render_surface,
+)
+from sandbox.view import View
+
+pygame = pytest.importorskip("pygame")
+
+ROOT = Path(__file__).resolve().parents[1]
+SCREENSHOTS = ROOT / "screenshots"
+TOLERANCE = 0.01
+"""Largest share of pixels that may differ from the golden image (fonts, anti-aliasing)."""
+
+SQUARE = {
+    "format": 1, "name": "one-square-test", "title": "One obstacle",
+    "description": "Four corner winches and a square.",
+    "bounds": [200, 200],
+    "obstacles": [{"id": "a", "points": [[80, 80], [120, 80], [120, 120], [80, 120]], "rep": [100, 100]}],
+    "anchors": [[0, 0], [200, 0], [200, 200], [0, 200]],
+    "robot": [100, 40],
+    "cables": [[[100, 40], [0, 0]], [[100, 40], [200, 0]], [[100, 40], [200, 200]], [[100, 40], [0, 200]]],
+    "tasks": [[60, 40], [150, 40]],
+    "limit": 1000,
+}
+
+
+@pytest.fixture(scope="module")
+def square():
+    return parse_level(SQUARE)
+
+
+@pytest.fixture(scope="module")
+def trace(square):
+    canvas = RecordingCanvas(make_view(square.environment))
+    scene = level_scene(square, layers=frozenset(LAYERS))
+    draw_scene(canvas, scene, frozenset(LAYERS))
+    return canvas, scene
+
+
+@given(st.floats(0, 200), st.floats(0, 200), st.integers(200, 1600), st.integers(200, 1600))
+def test_view_round_trip_and_y_up(x, y, w, h):
+    v = View(200, 200, (w, h), margin=30, top=20, bottom=40)
+    sx, sy = v.to_screen((x, y))
+    bx, by = v.to_world((sx, sy))
+    assert math.isclose(bx, x, abs_tol=1e-9) and math.isclose(by, y, abs_tol=1e-9)
+    assert 0 <= sx <= w and 20 <= sy <= h - 40
+    assert v.to_screen((x, y + 1))[1] < sy  # y up in the world is up on the screen
+
+
+def test_view_keeps_aspect_ratio():
+    v = View(400, 100, (800, 800), margin=0)
+    (x0, y0), (x1, y1) = v.to_screen((0, 0)), v.to_screen((400, 100))
+    assert math.isclose((x1 - x0) / (y0 - y1), 4.0)
+
+
+def test_trace_obstacles_reps_and_rays(trace, square):
+    canvas, _ = trace
+    (o,) = square.environment.obstacles
+    polys = canvas.in_layer("obstacles", "polygon")
+    assert [p.args["points"] for p in polys] == [list(o.points)]
+    assert [c.args["center"] for c in canvas.in_layer("obstacles", "circle")] == [o.rep]
+    assert [t.args["text"] for t in canvas.in_layer("obstacles", "text")] == ["a"]
+    (ray,) = canvas.in_layer("rays", "polyline")
+    assert ray.args["points"] == [o.rep, (o.rep[0], 200.0)] and ray.args["dashed"]
+    assert [t.args["text"] for t in canvas.in_layer("rays", "text")] == ["a"]
+
+
+def test_trace_anchors_numbered_in_order(trace, square):
+    canvas, _ = trace
+    assert [c.args["center"] for c in canvas.in_layer("anchors", "circle")] == list(square.anchors)
+    assert [t.args["text"] for t in canvas.in_layer("anchors", "text")] == ["c1", "c2", "c3", "c4"]
+
+
+def test_trace_cables_carry_their_words(trace, square):
+    canvas, scene = trace
+    lines = canvas.in_layer("cables", "polyline")
+    assert len(lines) == 4
+    labels = [t.args["text"] for t in canvas.in_layer("cables", "text")]
+    for i, line in enumerate(lines):
+        pts = line.args["points"]
+        assert pts[0] == square.robot and pts[-1] == square.anchors[i]
+        word = str(homotopy_word(pts, square.environment)) or "1"
+        assert labels[i] == f"b{i + 1}: {word}"
+        # the cable is taut in the level's own class
+        assert homotopy_word(pts, square.environment) == homotopy_word(square.cables[i], square.environment)
+
+
+def test_trace_workspaces_one_highlighted_with_area(trace):
+    canvas, scene = trace
+    polys = canvas.in_layer("workspaces", "polygon")
+    assert len(polys) == len(scene.workspaces) >= 4  # one convex obstacle: four wrapped sides
+    hi = [p for p in polys if p.args["fill"] == HIGHLIGHT_FILL]
+    assert len(hi) == 1
+    b = scene.workspaces[scene.highlight]
+    assert hi[0].args["points"] == [tuple(map(float, p)) for p in b.ring]
+    info = " ".join(t.args["text"] for t in canvas.in_layer("info", "text"))
+    assert f"area {b.area:.0f}" in info and f"length {b.length:.1f}" in info
+    assert f"workspace {scene.highlight + 1}/{len(scene.workspaces)}" in info
+
+
+def test_trace_tasks_robot_statics(trace, square):
+    canvas, scene = trace
+    assert [t.args["text"] for t in canvas.in_layer("tasks", "text")] == ["t1", "t2"]
+    assert [c.args["center"] for c in canvas.in_layer("robot", "circle")] == [square.robot]
+    arrows = canvas.in_layer("statics", "arrow")
+    assert arrows and all(a.args["start"] == square.robot for a in arrows)
+    # tensions balance: the arrow vectors sum to zero (§III-B, no external load)
+    sx = sum(a.args["end"][0] - a.args["start"][0] for a in arrows)
+    sy = sum(a.args["end"][1] - a.args["start"][1] for a in arrows)
+    assert abs(sx) < 1e-6 and abs(sy) < 1e-6
+
+
+def test_trace_graph_layer_draws_every_edge_once(square):
+    scene = level_scene(square, layers=frozenset(LAYERS))
+    canvas = RecordingCanvas(make_view(square.environment))
+    draw_scene(canvas, scene, {"graph"})
+    g = scene.graph
+    assert len(canvas.in_layer("graph", "polyline")) == g.n_edges
+    assert {c.layer for c in canvas.calls} == {"", "bounds", "graph"}
+
+
+def test_layers_off_draw_nothing(square):
+    scene = level_scene(square)
+    canvas = RecordingCanvas(make_view(square.environment))
+    draw_scene(canvas, scene, DEFAULT_LAYERS - {"cables", "rays"})
+    assert not canvas.in_layer("cables") and not canvas.in_layer("rays")
+    assert canvas.in_layer("obstacles")
+
+
+@pytest.mark.parametrize("text, expected", [
+    (None, DEFAULT_LAYERS),
+    ("all", frozenset(LAYERS)),
+    ("+graph", DEFAULT_LAYERS | {"graph"}),
+    ("-rays,-info", DEFAULT_LAYERS - {"rays", "info"}),
+    ("obstacles,anchors", frozenset({"obstacles", "anchors"})),
+])
+def test_parse_layers(text, expected):
+    assert parse_layers(text) == expected
+
+
+def test_parse_layers_rejects_unknown():
+    from core.errors import CablebotError
+
+    with pytest.raises(CablebotError, match="unknown layer 'walls'"):
+        parse_layers("obstacles,walls")
+
+
+def _differing(a, b) -> float:
+    """Share of pixels whose colour differs by more than 48 in some channel."""
+    import numpy as np
+
+    x = pygame.surfarray.array3d(a).astype(int)
+    y = pygame.surfarray.array3d(b).astype(int)
+    assert x.shape == y.shape, f"sizes differ: {x.shape} vs {y.shape}"
+    return float(np.mean(np.abs(x - y).max(axis=2) > 48))
+
+
+LEVELS = [p.stem for p in builtin_levels()]
+
+
+@pytest.mark.parametrize("name", LEVELS)
+def test_golden_screenshot(name):
+    golden = SCREENSHOTS / f"{name}.png"
+    assert golden.exists(), f"{golden.name} missing: run `cablebot screenshots`"
+    now = render_surface(level_scene(load_level(name)))
+    ratio = _differing(now, pygame.image.load(str(golden)))
+    assert ratio <= TOLERANCE, f"{name}: {ratio:.2%} of pixels differ; if intended, run `cablebot screenshots`"
+
+
+def test_golden_comparison_sees_a_moved_obstacle(square):
+    before = render_surface(level_scene(square))
+    no_cables = {k: v for k, v in SQUARE.items() if k != "cables"}
+    moved = parse_level({**no_cables, "obstacles": [{"id": "a", "rep": [70, 130],
+                         "points": [[50, 110], [90, 110], [90, 150], [50, 150]]}]})
+    assert _differing(before, render_surface(level_scene(moved))) > TOLERANCE
+    assert _differing(before, render_surface(level_scene(square))) == 0.0  # deterministic
+
+
+def test_render_command_writes_png(tmp_path, square):
+    from core.level import save_level
+
+    path = save_level(square, tmp_path / "sq.json")
+    out = tmp_path / "out.png"
+    assert main(["render", str(path), "-o", str(out), "--layers", "all", "--size", "400x300",
+                 "--workspace", "1"]) == 0
+    assert pygame.image.load(str(out)).get_size() == (400, 300)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--workspace", "99"], "--workspace 99: the level has"),
+    (["--layers", "nope"], "unknown layer 'nope'"),
+    (["-o", "x.jpg"], "must be a .png"),
+])
+def test_render_command_errors(tmp_path, square, capsys, args, fragment):
+    from core.level import save_level
+
+    path = save_level(square, tmp_path / "sq.json")
+    assert main(["render", str(path), *args]) == 2
+    assert fragment in capsys.readouterr().err
+
+
+def test_render_command_unknown_level(capsys):
+    assert main(["render", "no-such-level"]) == 2
+    assert "no-such-level" in capsys.readouterr().err
