@@ -1,0 +1,193 @@
+"""Multi-task tours (§VI): the augmented-graph A* against Held-Karp over in-workspace distances.
+
+The distances fed to Held-Karp come from the polygon oracle of ``test_motion`` (shapely covers on
+the workspace polygon's own corners), not from the planner's graph.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import random
+from dataclasses import replace
+
+import pytest
+from shapely.geometry import LineString
+
+from core.errors import CablebotError
+from core.level import Level, load_level
+from core.motion import OutsideWorkspaceError
+from core.tour import plan_tour, tour_search, workspace_graph
+from sandbox.cli import main
+from tests.test_motion import ANCHORS, covered, fig7, fig7_env, inside_points, polygon_shortest  # noqa: F401
+
+
+def held_karp(d: list[list[float]]) -> float:
+    """Shortest walk 0 -> all of 2..k+1 -> 1 over the metric ``d`` (node 0 start, 1 goal)."""
+    tasks = list(range(2, len(d)))
+    m = len(tasks)
+    dp: dict[tuple[int, int], float] = {}
+    for i, t in enumerate(tasks):
+        dp[(1 << i, i)] = d[0][t]
+    for mask in range(1, 1 << m):
+        for i in range(m):
+            if not mask >> i & 1 or (mask, i) not in dp:
+                continue
+            base = dp[(mask, i)]
+            for j in range(m):
+                if mask >> j & 1:
+                    continue
+                key = (mask | 1 << j, j)
+                val = base + d[tasks[i]][tasks[j]]
+                if val < dp.get(key, math.inf):
+                    dp[key] = val
+    if m == 0:
+        return d[0][1]
+    full = (1 << m) - 1
+    return min(dp[(full, i)] + d[tasks[i]][1] for i in range(m))
+
+
+def oracle_distances(poly, pts) -> list[list[float]]:
+    n = len(pts)
+    d = [[0.0] * n for _ in range(n)]
+    for i, j in itertools.combinations(range(n), 2):
+        if pts[i] != pts[j]:
+            d[i][j] = d[j][i] = polygon_shortest(poly, pts[i], pts[j])
+    return d
+
+
+def fig7_level(tasks, robot=(100.0, 60.0)) -> Level:
+    return Level("fig7-tasks", "", "", fig7_env(), tuple(ANCHORS), robot=robot, tasks=tuple(tasks), limit=1000)
+
+
+@pytest.mark.parametrize(("m", "seed"), [(0, 1), (1, 2), (3, 3), (5, 4), (7, 5), (8, 6), (10, 7), (10, 8)])
+def test_tour_equals_held_karp(fig7, m, seed):  # noqa: F811
+    env, b, mo = fig7
+    rng = random.Random(seed)
+    start = inside_points(mo, env, 1, seed=100 + seed)[0]
+    goal = start if rng.random() < 0.5 else inside_points(mo, env, 1, seed=200 + seed)[0]
+    tasks = inside_points(mo, env, m, seed=seed)
+    wg = workspace_graph(env, b.polygon, [start, goal, *tasks])
+    tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    expected = held_karp(oracle_distances(b.polygon, [start, goal, *tasks]))
+    assert tour.length == pytest.approx(expected, abs=1e-6)
+    # the walk itself: right ends, every task on it, inside the workspace, length recomputed
+    assert tour.points[0] == start and tour.points[-1] == goal
+    assert sorted(tour.order) == list(range(m))
+    assert all(t in tour.points for t in tasks)
+    assert covered(b.polygon, tour.points)
+    recomputed = sum(math.dist(p, q) for p, q in itertools.pairwise(tour.points))
+    assert recomputed == pytest.approx(tour.length, abs=1e-9)
+    # visiting in the reported order along in-workspace shortest paths costs the same
+    seq = [start, *(tasks[i] for i in tour.order), goal]
+    d = oracle_distances(b.polygon, seq)
+    assert sum(d[i][i + 1] for i in range(len(seq) - 1)) == pytest.approx(tour.length, abs=1e-6)
+
+
+def test_duplicate_tasks_and_task_at_start(fig7):  # noqa: F811
+    env, b, mo = fig7
+    start = (100.0, 60.0)
+    tasks = [(30.0, 40.0), (30.0, 40.0), start, (120.0, 185.0)]
+    wg = workspace_graph(env, b.polygon, [start, start, *tasks])
+    tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    assert sorted(tour.order) == [0, 1, 2, 3]
+    assert tour.order[0] == 2  # the task at the start is done at once
+    expected = held_karp(oracle_distances(b.polygon, [start, start, (30.0, 40.0), (120.0, 185.0)]))
+    assert tour.length == pytest.approx(expected, abs=1e-6)
+
+
+def test_twelve_tasks_are_solved(fig7):  # noqa: F811
+    env, b, mo = fig7
+    tasks = inside_points(mo, env, 12, seed=12)
+    plan = plan_tour(fig7_level(tasks), boundaries=[b])
+    assert sorted(plan.order) == list(range(12))
+    assert plan.path[0] == plan.path[-1] == (100.0, 60.0)
+    assert covered(b.polygon, plan.path)
+    assert plan.expanded > 0 and plan.samples[0].t == 0.0
+    assert plan.samples[-1].robot == plan.path[-1]
+
+
+def test_plan_tour_goal_and_samples(fig7):  # noqa: F811
+    env, b, mo = fig7
+    tasks = [(30.0, 40.0), (60.0, 170.0)]
+    plan = plan_tour(fig7_level(tasks), boundaries=[b], goal=(120.0, 185.0), speed=25.0, dt=0.2)
+    assert plan.path[-1] == (120.0, 185.0)
+    assert plan.samples[-1].t == pytest.approx(plan.length / 25.0)
+    assert all(len(s.cables) == 4 for s in plan.samples)
+    for s in plan.samples:
+        for c in s.cables:
+            assert c.points[0] == s.robot and c.points[-1] == ANCHORS[c.anchor]
+
+
+def test_tasks_outside_the_workspace_are_named(fig7):  # noqa: F811
+    _, b, _ = fig7
+    level = fig7_level([(30.0, 40.0), (170.0, 150.0), (10.0, 100.0)])
+    with pytest.raises(OutsideWorkspaceError, match=r"tasks 1 \(170, 150\), 2 \(10, 100\) outside workspace 0"):
+        plan_tour(level, boundaries=[b], workspace=0)
+    with pytest.raises(OutsideWorkspaceError, match="no workspace holds"):
+        plan_tour(level, boundaries=[b])
+    with pytest.raises(CablebotError, match="workspace 3 does not exist"):
+        plan_tour(level, boundaries=[b], workspace=3)
+    with pytest.raises(CablebotError, match="no robot"):
+        plan_tour(replace(level, robot=None), boundaries=[b])
+    with pytest.raises(OutsideWorkspaceError, match="goal"):
+        plan_tour(fig7_level([]), boundaries=[b], workspace=0, goal=(170.0, 150.0))
+
+
+# ---------------------------------------------------------------------------- the level and CLI
+
+
+@pytest.fixture(scope="module")
+def fig15():
+    from core.workspace import level_workspaces
+
+    level = load_level("paper-fig15")
+    return level, level_workspaces(level)
+
+
+def test_paper_fig15_expectations(fig15):
+    """The level's ``expect`` block: tour length and order, the workspace is non-convex."""
+    level, boundaries = fig15
+    exp = level.expect
+    plan = plan_tour(level, boundaries=boundaries)
+    assert plan.workspace == exp["tour_workspace"]
+    assert plan.length == pytest.approx(exp["tour_length"], abs=1e-3)
+    # a closed tour run backwards is just as short: accept either direction
+    assert list(plan.order) in (exp["tour_order"], exp["tour_order"][::-1])
+    poly = boundaries[plan.workspace].polygon
+    assert poly.convex_hull.area > poly.area + 1  # non-convex
+    assert len(level.tasks) == 12 and plan.path[0] == plan.path[-1] == level.robot
+    pts = [level.robot, level.robot, *level.tasks]
+    assert plan.length == pytest.approx(held_karp(oracle_distances(poly, pts)), abs=1e-6)
+
+
+def test_cli_tour_json(capsys):
+    assert main(["tour", "paper-fig15", "--json", "--speed", "80"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert set(out) >= {"workspace", "order", "length", "path", "samples"}
+    assert sorted(out["order"]) == list(range(12))
+    s = out["samples"][0]
+    assert set(s) >= {"t", "robot", "cables"} and len(s["cables"]) == 4
+    assert set(s["cables"][0]) >= {"length", "velocity", "points"}
+    assert out["path"][0] == out["path"][-1] == [100, 100]
+    assert out["samples"][-1]["t"] == pytest.approx(out["length"] / 80, abs=1e-6)
+
+
+def test_cli_tour_table_and_errors(capsys):
+    assert main(["tour", "paper-fig15", "--goal", "100,60"]) == 0
+    text = capsys.readouterr().out
+    assert "order" in text and "length" in text
+    assert main(["tour", "paper-fig15", "--workspace", "99"]) == 2
+    assert "workspace 99 does not exist" in capsys.readouterr().err
+    assert main(["tour", "paper-fig15", "--speed", "-1"]) == 2
+    assert "speed" in capsys.readouterr().err
+    assert main(["tour", "paper-fig15", "--goal", "100,30"]) == 2  # inside obstacle a
+    assert "error" in capsys.readouterr().err
+
+
+def test_segments_of_tour_stay_inside(fig15):
+    level, boundaries = fig15
+    plan = plan_tour(level, boundaries=boundaries, dt=1.0)
+    grown = boundaries[plan.workspace].polygon.buffer(1e-6)
+    assert all(grown.covers(LineString([p, q])) for p, q in itertools.pairwise(plan.path))
