@@ -1,0 +1,217 @@
+"""Workspace boundaries: closed loops of shortest paths between neighbouring anchors (paper §III-D..H).
+
+A :class:`Boundary` holds one shortest path per neighbouring anchor pair; ``paths[i]`` runs
+from anchor ``i`` to anchor ``i + 1`` (mod n).  This module also decides the geometric half of
+validity (DESIGN §4.3): a path *self-tangles* when its polyline is not simple (it crosses or
+revisits itself, as a path winding twice round an obstacle does), and the loop must have no
+*proper crossing* -- paths may touch or share segments, but never pass through each other.
+
+All predicates are orientation tests on the vertices.  Boundary vertices are anchors and
+obstacle corners, so on a level's grid the tests are exact.
+
+>>> from core.search import HomotopyPath
+>>> from core.freegroup import Word
+>>> sq = [(0.0, 0.0), (0.0, 10.0), (10.0, 10.0), (10.0, 0.0)]
+>>> paths = [HomotopyPath(Word(), 10.0, (sq[i], sq[(i + 1) % 4]), ()) for i in range(4)]
+>>> b = make_boundary(paths)
+>>> b.area, b.length, b.contains((5, 5)), b.contains((10, 5)), b.contains((11, 5))
+(100.0, 40.0, True, True, False)
+>>> loop_crosses([(0, 0), (10, 10), (10, 0), (0, 10)])
+True
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from .freegroup import Word
+from .geometry import Point, signed_area
+from .search import HomotopyPath
+
+__all__ = ["Boundary", "make_boundary", "self_tangles", "loop_crosses", "boundary_ring"]
+
+
+@dataclass(frozen=True)
+class Boundary:
+    """A closed workspace boundary made of one path per neighbouring anchor pair (§III-D).
+
+    ``ring`` lists the loop's vertices in order without repeating the first; ``area`` is the
+    shoelace area (§III-H), always non-negative.
+    """
+
+    paths: tuple[HomotopyPath, ...]
+    length: float
+    ring: tuple[Point, ...]
+    area: float
+
+    @property
+    def words(self) -> tuple[Word, ...]:
+        """The h-signature of each path, ``words[i]`` for the pair ``(c_i, c_i+1)``."""
+        return tuple(p.word for p in self.paths)
+
+    @cached_property
+    def polygon(self) -> shapely.Geometry:
+        """The enclosed region as a shapely polygon (repaired when the loop only touches itself)."""
+        poly = Polygon(self.ring) if len(self.ring) >= 3 else Polygon()
+        if poly.is_valid:
+            return poly
+        fixed = shapely.make_valid(poly)
+        parts = [g for g in getattr(fixed, "geoms", [fixed]) if g.geom_type in ("Polygon", "MultiPolygon")]
+        return shapely.unary_union(parts) if parts else Polygon()
+
+    def contains(self, p: Sequence[float]) -> bool:
+        """True when ``p`` is inside the workspace or on its boundary."""
+        return ring_contains(self.ring, (float(p[0]), float(p[1])))
+
+    def closed(self) -> list[Point]:
+        """The loop as a closed polyline (first point repeated at the end)."""
+        return [*self.ring, self.ring[0]]
+
+    def sort_key(self) -> tuple[float, float, tuple[str, ...]]:
+        """Largest area first, then shortest, then by words: a deterministic total order."""
+        return (-round(self.area, 6), round(self.length, 6), tuple(str(w) for w in self.words))
+
+
+def boundary_ring(paths: Sequence[HomotopyPath]) -> tuple[Point, ...]:
+    """The loop's vertices: each path's points without its last (the next path's first)."""
+    ring: list[Point] = []
+    for p in paths:
+        ring.extend(p.points[:-1])
+    return tuple(ring)
+
+
+def make_boundary(paths: Sequence[HomotopyPath]) -> Boundary:
+    """Assemble a :class:`Boundary` (no validity check; see :mod:`core.workspace`)."""
+    ring = boundary_ring(paths)
+    return Boundary(tuple(paths), float(sum(p.length for p in paths)), ring, abs(signed_area(ring)))
+
+
+def _orient(p: Point, q: Point, r: Point) -> float:
+    return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+
+
+def self_tangles(points: Sequence[Point]) -> bool:
+    """Is the polyline not simple: does it revisit a vertex or touch/cross one of its segments?
+
+    Consecutive segments share their joint; anything more is a tangle (Alg. 2, line 7).
+    """
+    if len(set(points)) != len(points):
+        return True
+    segs = len(points) - 1
+    for i in range(segs):
+        for j in range(i + 2, segs):
+            if _segments_meet(points[i], points[i + 1], points[j], points[j + 1]):
+                return True
+    return False
+
+
+def _on_segment(p: Point, q: Point, r: Point) -> bool:
+    """Is ``r`` on the closed segment ``pq`` (given collinearity)?"""
+    return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+
+
+def _segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool:
+    """Do the closed segments ``ab`` and ``cd`` share a point?"""
+    o1, o2, o3, o4 = _orient(a, b, c), _orient(a, b, d), _orient(c, d, a), _orient(c, d, b)
+    if o1 * o2 < 0 and o3 * o4 < 0:
+        return True
+    return (
+        (o1 == 0 and _on_segment(a, b, c)) or (o2 == 0 and _on_segment(a, b, d))
+        or (o3 == 0 and _on_segment(c, d, a)) or (o4 == 0 and _on_segment(c, d, b))
+    )
+
+
+def loop_crosses(ring: Sequence[Point]) -> bool:
+    """Does the closed loop through ``ring`` cross itself properly (§III-E, DESIGN §4.3)?
+
+    Three kinds of crossing are detected: two segments crossing at a point interior to both;
+    a vertex lying inside another segment with its two neighbours strictly on opposite sides
+    of that segment's line; two visits of the same point whose in/out directions interleave
+    around it.  Touching and running along a shared segment are allowed.
+    """
+    n = len(ring)
+    if n < 4:
+        return False
+    pts = np.asarray(ring, dtype=float)
+    if _proper_segment_crossing(pts):
+        return True
+    return _vertex_on_segment_crossing(pts) or _shared_vertex_crossing(ring)
+
+
+def _proper_segment_crossing(pts: np.ndarray) -> bool:
+    a, b = pts, np.roll(pts, -1, axis=0)
+    d = b - a
+    # o[i, j]: side of a[j] w.r.t. segment i
+    o = d[:, None, 0] * (a[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (a[None, :, 0] - a[:, None, 0])
+    ob = np.roll(o, -1, axis=1)  # side of b[j] w.r.t. segment i
+    straddle = (o * ob) < 0
+    return bool((straddle & straddle.T).any())
+
+
+def _vertex_on_segment_crossing(pts: np.ndarray) -> bool:
+    n = len(pts)
+    a, b = pts, np.roll(pts, -1, axis=0)
+    d = b - a
+    o = d[:, None, 0] * (a[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (a[None, :, 0] - a[:, None, 0])
+    dot = (a[None, :, 0] - a[:, None, 0]) * d[:, None, 0] + (a[None, :, 1] - a[:, None, 1]) * d[:, None, 1]
+    dd = (d * d).sum(axis=1)[:, None]
+    seg, k = np.nonzero((o == 0) & (dot > 0) & (dot < dd))  # vertex k strictly inside segment seg
+    for s, v in zip(seg.tolist(), k.tolist(), strict=True):
+        before, after = o[s, (v - 1) % n], o[s, (v + 1) % n]
+        if before * after < 0:
+            return True
+    return False
+
+
+def _shared_vertex_crossing(ring: Sequence[Point]) -> bool:
+    n = len(ring)
+    seen: dict[Point, list[int]] = {}
+    for i, p in enumerate(ring):
+        seen.setdefault(p, []).append(i)
+    for p, visits in seen.items():
+        for x in range(len(visits)):
+            for y in range(x + 1, len(visits)):
+                i, j = visits[x], visits[y]
+                if _interleave(p, ring[i - 1], ring[(i + 1) % n], ring[j - 1], ring[(j + 1) % n]):
+                    return True
+    return False
+
+
+def _interleave(p: Point, a1: Point, a2: Point, b1: Point, b2: Point) -> bool:
+    """Do the directions ``p->b1`` and ``p->b2`` lie strictly on opposite sides of the pass ``a1 p a2``?"""
+    def ang(q: Point) -> float:
+        return math.atan2(q[1] - p[1], q[0] - p[0])
+
+    t1, t2 = ang(a1), ang(a2)
+    if ang(b1) in (t1, t2) or ang(b2) in (t1, t2):
+        return False  # a shared direction is a touch along a segment, not a crossing
+
+    def between(t: float) -> bool:  # strictly inside the counter-clockwise sweep t1 -> t2
+        return 0 < (t - t1) % (2 * math.pi) < (t2 - t1) % (2 * math.pi)
+
+    return between(ang(b1)) != between(ang(b2))
+
+
+def ring_contains(ring: Sequence[Point], p: Point) -> bool:
+    """Point in the closed region of a (weakly) simple loop: on an edge, or odd crossing number."""
+    n = len(ring)
+    if n == 0:
+        return False
+    inside = False
+    x, y = p
+    for i in range(n):
+        a, b = ring[i], ring[(i + 1) % n]
+        if _orient(a, b, p) == 0 and _on_segment(a, b, p):
+            return True
+        if (a[1] > y) != (b[1] > y):
+            xc = a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+            if xc > x:
+                inside = not inside
+    return inside

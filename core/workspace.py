@@ -1,0 +1,314 @@
+"""Every valid workspace up to a length limit, from cables, and covering task points (§III-F..H, §IV).
+
+* :func:`pair_classes` is Algorithm 1: for each neighbouring anchor pair ``(c_i, c_i+1)`` the
+  shortest paths in successive homotopy classes, stopped by the bound of lines 4-7.
+* :func:`valid_boundaries` is Algorithm 2: every choice of one path per pair whose
+  concatenated word is empty (Proposition 1), no path of which self-tangles, whose loop has
+  no proper crossing and whose total length is at most ``L``.  ``method="nested"`` is the
+  paper's n nested loops, kept as the reference; ``method="mitm"`` (the default) joins the
+  reduced prefix words of the first half of the pairs with the inverses of the second half's
+  suffix words in a dictionary, and returns the same set.
+* :func:`boundary_from_cables` is §IV-A, :func:`covering` is §IV-B.
+
+>>> from core.environment import Environment, Obstacle
+>>> env = Environment(200, 200, (Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100)),))
+>>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
+>>> ws = valid_boundaries(env, corners, 1000)
+>>> [(b.area, [str(w) for w in b.words]) for b in ws]  # one side wraps the square: 40000 - 14400
+[(25600.0, ['', '', '', '']), (25600.0, ['', 'a^-1', '', 'a']), (25600.0, ['', 'a^-1', 'a', '']), (25600.0, ['a', 'a^-1', '', ''])]
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import itertools
+import math
+from collections.abc import Callable, Iterable, Sequence
+from typing import Literal
+
+import numpy as np
+
+from .boundary import Boundary, loop_crosses, make_boundary, self_tangles
+from .environment import Environment
+from .errors import CablebotError, InvalidLevelError, NoPathError
+from .freegroup import invert_codes, multiply_codes
+from .geometry import Point, as_point
+from .homotopy import homology_vector, homotopy_word
+from .level import Level
+from .search import HomotopyPath, shortest_in_class, successive_classes
+from .visibility import VisibilityGraph
+
+__all__ = [
+    "Boundary", "WorkspaceError", "pair_classes", "valid_boundaries", "boundary_from_cables",
+    "covering", "level_workspaces", "check_anchors",
+]
+
+Progress = Callable[[str], None]
+
+
+class WorkspaceError(CablebotError):
+    """A workspace request that cannot be served (bad anchors, cables or limit)."""
+
+
+def check_anchors(anchors: Sequence[Sequence[float]]) -> list[Point]:
+    """The anchors as points, or :class:`InvalidLevelError` when there are fewer than two."""
+    pts = [as_point(a) for a in anchors]
+    if not pts:
+        raise InvalidLevelError("anchors", "the level has no anchors; a workspace needs at least two")
+    if len(pts) < 2:
+        raise InvalidLevelError("anchors", f"a workspace needs at least two anchors, got {len(pts)}")
+    for i, p in enumerate(pts):
+        if p == pts[(i + 1) % len(pts)]:
+            raise InvalidLevelError("anchors", f"anchors {i} and {(i + 1) % len(pts)} coincide at {p}")
+    return pts
+
+
+def _anchor_ids(g: VisibilityGraph, anchors: Sequence[Point]) -> list[int]:
+    ids = []
+    for a in anchors:
+        v = g.find(a)
+        if v is None or g.bisector[v] is not None:
+            raise WorkspaceError(f"anchor {a} is not a free vertex of the graph; build it with the anchors")
+        ids.append(v)
+    return ids
+
+
+def _graph(env: Environment, anchors: Sequence[Point], graph: VisibilityGraph | None) -> VisibilityGraph:
+    if graph is not None:
+        return graph
+    try:
+        return VisibilityGraph(env, anchors)
+    except NoPathError as exc:
+        raise InvalidLevelError("anchors", f"an anchor is outside the free space: {exc}") from None
+
+
+def _search_limits(anchors: Sequence[Point], limit: float) -> list[float]:
+    """Lengths no path of pair i can exceed: ``L`` minus straight-line lower bounds of the others."""
+    n = len(anchors)
+    chords = [math.dist(anchors[i], anchors[(i + 1) % n]) for i in range(n)]
+    return [limit - (sum(chords) - chords[i]) for i in range(n)]
+
+
+def _pair_search(g: VisibilityGraph, s: int, t: int, cap: float) -> list[HomotopyPath]:
+    return list(successive_classes(g, s, t, limit=cap))
+
+
+def _pair_worker(env: Environment, anchors: tuple[Point, ...], i: int, cap: float) -> list[HomotopyPath]:
+    g = VisibilityGraph(env, anchors)
+    n = len(anchors)
+    return _pair_search(g, g.n_corners + i, g.n_corners + (i + 1) % n, cap)
+
+
+def pair_classes(
+    g: VisibilityGraph,
+    anchors: Sequence[Sequence[float]],
+    limit: float,
+    *,
+    parallel: bool = False,
+) -> list[list[HomotopyPath]]:
+    """Algorithm 1 (§III-F) for every neighbouring pair: ``result[i]`` runs from ``c_i`` to ``c_i+1``.
+
+    Each list is in increasing length and stops by lines 4-7: path ``k`` of pair ``i`` is kept
+    while its length plus the other pairs' first path lengths is at most ``limit``.  The
+    searches themselves are capped by the straight-line lower bound of the other pairs, so
+    nothing the bound keeps is cut.  ``parallel`` runs the pairs in worker processes.
+
+    >>> from core.environment import Environment
+    >>> env = Environment(100, 50)
+    >>> g = VisibilityGraph(env, [(0, 0), (100, 0)])
+    >>> [[round(p.length) for p in ps] for ps in pair_classes(g, [(0, 0), (100, 0)], 250)]
+    [[100], [100]]
+    """
+    pts = check_anchors(anchors)
+    n = len(pts)
+    ids = _anchor_ids(g, pts)
+    caps = _search_limits(pts, limit)
+    if parallel:
+        with concurrent.futures.ProcessPoolExecutor(max_workers=min(n, 4)) as pool:
+            futures = [pool.submit(_pair_worker, g.env, tuple(pts), i, caps[i]) for i in range(n)]
+            found = [f.result() for f in futures]
+    else:
+        found = [_pair_search(g, ids[i], ids[(i + 1) % n], caps[i]) for i in range(n)]
+    if any(not f for f in found):
+        return [[] for _ in range(n)]  # some pair has no path within the limit: no boundary at all
+    firsts = [f[0].length for f in found]
+    total = sum(firsts)
+    return [[p for p in f if p.length + total - firsts[i] <= limit + 1e-9] for i, f in enumerate(found)]
+
+
+def valid_boundaries(
+    env: Environment,
+    anchors: Sequence[Sequence[float]],
+    limit: float,
+    *,
+    method: Literal["mitm", "nested"] = "mitm",
+    graph: VisibilityGraph | None = None,
+    parallel: bool = False,
+    progress: Progress | None = None,
+) -> list[Boundary]:
+    """Every valid workspace boundary of total length at most ``limit`` (Alg. 1 + Alg. 2).
+
+    Sorted by area, largest first (ties: shorter first, then by words).  ``progress``, when
+    given, receives short status messages.
+    """
+    pts = check_anchors(anchors)
+    if not limit > 0:
+        raise InvalidLevelError("limit", f"the length limit must be positive, got {limit!r}")
+    g = _graph(env, pts, graph)
+    if progress:
+        progress(f"searching {len(pts)} anchor pairs up to L = {limit:g}")
+    classes = pair_classes(g, pts, limit, parallel=parallel)
+    if progress:
+        progress("paths per pair: " + ", ".join(str(len(c)) for c in classes) + f"; joining ({method})")
+    join = _join_mitm if method == "mitm" else _join_nested if method == "nested" else None
+    if join is None:
+        raise WorkspaceError(f"unknown method {method!r}: use 'mitm' or 'nested'")
+    combos = join(classes, env, limit)
+    return _finish(classes, combos)
+
+
+def _codes_of(classes: list[list[HomotopyPath]], env: Environment) -> list[list[tuple[int, ...]]]:
+    return [[p.word.codes(env.index) for p in ps] for ps in classes]
+
+
+def _untangled(classes: list[list[HomotopyPath]]) -> list[list[int]]:
+    return [[k for k, p in enumerate(ps) if not self_tangles(p.points)] for ps in classes]
+
+
+def _join_nested(classes: list[list[HomotopyPath]], env: Environment, limit: float) -> set[tuple[int, ...]]:
+    """Algorithm 2 as printed: every combination, word-tested, then tangles and length."""
+    codes = _codes_of(classes, env)
+    out = set()
+    for combo in itertools.product(*(range(len(ps)) for ps in classes)):
+        q: tuple[int, ...] = ()
+        for i, k in enumerate(combo):
+            q = multiply_codes(q, codes[i][k])
+        if q:
+            continue
+        if any(self_tangles(classes[i][k].points) for i, k in enumerate(combo)):
+            continue
+        if sum(classes[i][k].length for i, k in enumerate(combo)) <= limit + 1e-9:
+            out.add(combo)
+    return out
+
+
+def _half(
+    classes: list[list[HomotopyPath]], codes: list[list[tuple[int, ...]]], keep: list[list[int]],
+    pairs: range, budget: float,
+) -> list[tuple[float, tuple[int, ...], tuple[int, ...]]]:
+    """All length-feasible choices for ``pairs``: ``(length, product word, choice)``."""
+    partial: list[tuple[float, tuple[int, ...], tuple[int, ...]]] = [(0.0, (), ())]
+    for i in pairs:
+        nxt = []
+        for length, word, choice in partial:
+            for k in keep[i]:
+                ln = length + classes[i][k].length
+                if ln <= budget:
+                    nxt.append((ln, multiply_codes(word, codes[i][k]), (*choice, k)))
+        partial = nxt
+    return partial
+
+
+def _join_mitm(classes: list[list[HomotopyPath]], env: Environment, limit: float) -> set[tuple[int, ...]]:
+    """Meet in the middle on reduced prefix words: ``prefix * suffix = 1`` iff ``prefix = suffix^-1``."""
+    n = len(classes)
+    m = n // 2
+    codes = _codes_of(classes, env)
+    keep = _untangled(classes)
+    if any(not k for k in keep):
+        return set()
+    mins = [min(classes[i][k].length for k in keep[i]) for i in range(n)]
+    budget = limit + 1e-9
+    left = _half(classes, codes, keep, range(m), budget - sum(mins[m:]))
+    right = _half(classes, codes, keep, range(m, n), budget - sum(mins[:m]))
+    index: dict[tuple[int, ...], list[tuple[float, tuple[int, ...]]]] = {}
+    for length, word, choice in left:
+        index.setdefault(word, []).append((length, choice))
+    out = set()
+    for length, word, choice in right:
+        for llen, lchoice in index.get(invert_codes(word), ()):
+            if llen + length <= budget:
+                out.add(lchoice + choice)
+    return out
+
+
+def _finish(classes: list[list[HomotopyPath]], combos: Iterable[tuple[int, ...]]) -> list[Boundary]:
+    out = []
+    for combo in combos:
+        b = make_boundary([classes[i][k] for i, k in enumerate(combo)])
+        if not loop_crosses(b.ring):
+            out.append(b)
+    out.sort(key=Boundary.sort_key)
+    return out
+
+
+def boundary_from_cables(
+    env: Environment,
+    anchors: Sequence[Sequence[float]],
+    robot: Sequence[float],
+    cables: Sequence[Sequence[Sequence[float]]],
+    *,
+    graph: VisibilityGraph | None = None,
+) -> Boundary:
+    """The workspace of a cable configuration (§IV-A).
+
+    Cable ``b_i`` is a free polyline from the robot to anchor ``i``; the boundary's path ``i`` is
+    the shortest path from ``c_i`` to ``c_i+1`` in class ``h(b_i)^-1 h(b_i+1)``.  The robot
+    must lie inside the result (else :class:`WorkspaceError`: the cables were tangled).
+
+    >>> from core.environment import Environment, Obstacle
+    >>> env = Environment(200, 200, (Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100)),))
+    >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
+    >>> b = boundary_from_cables(env, corners, (100, 40), [[(100, 40), c] for c in corners])
+    >>> [str(w) for w in b.words], b.area  # the top side dips under the square, above the robot
+    (['', '', '', ''], 25600.0)
+    """
+    pts = check_anchors(anchors)
+    r = as_point(robot)
+    g = _graph(env, pts, graph)
+    words = [homotopy_word(_check_cable(g, r, pts, i, c), env) for i, c in enumerate(cables)]
+    if len(words) != len(pts):
+        raise InvalidLevelError("cables", f"need one cable per anchor: {len(pts)} anchors, {len(words)} cables")
+    ids = _anchor_ids(g, pts)
+    n = len(pts)
+    paths = [
+        shortest_in_class(g, ids[i], ids[(i + 1) % n], words[i].inverse() * words[(i + 1) % n])
+        for i in range(n)
+    ]
+    b = make_boundary(paths)
+    if not b.contains(r):
+        raise WorkspaceError(f"the robot {r} is outside the workspace its cables define: are the cables tangled?")
+    return b
+
+
+def _check_cable(g: VisibilityGraph, robot: Point, anchors: list[Point], i: int, cable: Sequence[Sequence[float]]) -> list[Point]:
+    pts = [as_point(p) for p in cable]
+    if len(pts) < 2:
+        raise InvalidLevelError(f"cables[{i}]", "a cable needs at least two points")
+    if pts[0] != robot:
+        raise InvalidLevelError(f"cables[{i}]", f"must start at the robot {robot}, starts at {pts[0]}")
+    if i < len(anchors) and pts[-1] != anchors[i]:
+        raise InvalidLevelError(f"cables[{i}]", f"must end at anchor {i} {anchors[i]}, ends at {pts[-1]}")
+    for p, q in itertools.pairwise(pts):
+        if not g.visible(p, q):
+            raise InvalidLevelError(f"cables[{i}]", f"segment {p} -> {q} passes through an obstacle")
+    return pts
+
+
+def covering(boundaries: Iterable[Boundary], tasks: Sequence[Sequence[float]]) -> list[Boundary]:
+    """The boundaries enclosing every task point, largest first (§IV-B).
+
+    A task point is enclosed when the loop's H-signature component for it (its own upward
+    ray) is non-zero; with no tasks every boundary qualifies.
+    """
+    t = np.asarray(tasks, float).reshape(-1, 2)
+    out = [b for b in boundaries if len(t) == 0 or bool(np.all(homology_vector(b.closed(), t) != 0))]
+    return sorted(out, key=Boundary.sort_key)
+
+
+def level_workspaces(level: Level, limit: float | None = None, **kwargs: object) -> list[Boundary]:
+    """:func:`valid_boundaries` for a level, with the level's own limit unless one is given."""
+    lim = level.limit if limit is None else limit
+    if lim is None:
+        raise InvalidLevelError("limit", f"level {level.name!r} sets no length limit: give one (--limit L)")
+    return valid_boundaries(level.environment, level.anchors, lim, **kwargs)  # type: ignore[arg-type]
