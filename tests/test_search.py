@@ -13,7 +13,7 @@ from core.freegroup import Word
 from core.geometry import polyline_length
 from core.search import SearchStats, shortest_in_class, shortest_path, successive_classes
 from core.visibility import VisibilityGraph
-from tests.oracles import crossing_word, locally_taut, naive_shortest_length, path_valid
+from tests.oracles import crossing_word, locally_taut, naive_shortest_length, path_valid, segment_free
 from tests.scenes import random_environment
 
 
@@ -178,6 +178,11 @@ def test_u_shaped_mouth_is_exact():
     u = Obstacle.make("u", [(40, 40), (60, 40), (60, 70), (57, 70), (57, 43), (43, 43), (43, 70), (40, 70)], (50, 41))
     env = Environment(100, 100, (u,))
     g = VisibilityGraph(env)
+    assert g.visible((60, 70), (40, 70)) and g.visible((57, 70), (43, 70))  # the pocket is bridged
+    for a, b in [((57, 43), (43, 70)), ((57, 43), (30, 50)), ((60, 70), (40, 40)), ((50, 60), (50, 30))]:
+        assert g.visible(a, b) == segment_free(env, a, b)
+    corner_pairs = {(g.points[v], g.points[w]) for v, adj in enumerate(g.adjacency) for w, _, _ in adj}
+    assert ((57.0, 70.0), (43.0, 70.0)) in corner_pairs
     for s, t in [((50, 60), (50, 95)), ((41.5, 80), (58.5, 99)), ((50, 44), (0, 100))]:
         assert math.isclose(shortest_path(g, s, t).length, naive_shortest_length(env, s, t), rel_tol=1e-12)
 
@@ -203,3 +208,18 @@ def test_disconnected_goal_is_an_error():
         shortest_path(g, (50, 50), (5, 5))
     with pytest.raises(NoPathError, match="not connected"):
         next(successive_classes(g, (50, 50), (5, 5)))
+
+
+@given(scenes, st.lists(st.tuples(st.integers(0, 10**6), st.integers(0, 10**6)), min_size=2, max_size=6),
+       st.data())
+def test_visibility_matches_shapely(scene, picks, data):
+    n, seed, concave = scene
+    env = random_environment(n, seed, size=60, concave=concave, gap=0 if seed % 3 == 0 else 2)
+    g = VisibilityGraph(env)
+    corners = [p for o in env.obstacles for p in o.points]
+    pts = [data.draw(st.sampled_from(corners)) if a % 2 and corners else (float(a % 61), float(b % 61))
+           for a, b in picks]
+    pts = [p for p in pts if env.why_not_free(p) is None]
+    for a, b in itertools.combinations(pts, 2):
+        if a != b:
+            assert g.visible(a, b) == segment_free(env, a, b), (a, b)
