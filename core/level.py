@@ -6,19 +6,8 @@ representative points), the control points (anchors) of §III, an optional robot
 configurations of §IV-C (``scenarios``) and an ``expect`` block checked by tests.
 
 :func:`parse_level` checks everything and raises one :class:`~core.errors.InvalidLevelError`
-naming the field and the reason; the rules are listed in its docstring.
-
->>> level = parse_level({"format": 1, "name": "demo", "bounds": [10, 10],
-...     "obstacles": [{"id": "a", "points": [[4, 4], [6, 4], [6, 6], [4, 6]]}],
-...     "anchors": [[0, 0], [10, 0], [10, 10]]})
->>> level.environment.obstacle("a").rep
-(5.0, 5.0)
->>> parse_level({"format": 1, "name": "demo", "bounds": [10, 10], "obstacles": [],
-...     "anchors": [[0, 0], [5, 5]]})
-Traceback (most recent call last):
-    ...
-core.errors.InvalidLevelError: anchors[1]: (5, 5) is not on the boundary of the 10 x 10 rectangle: \
-x must be 0 or 10, or y must be 0 or 10
+naming the field and the reason; the rules are listed in its docstring.  :func:`load_level` reads
+a file (or a built-in level by name), :func:`save_level` writes one.
 """
 
 from __future__ import annotations
@@ -37,6 +26,7 @@ from .environment import Environment, Obstacle
 from .errors import InvalidLevelError
 from .geometry import Point
 from .level_checks import (
+    boxes_overlap,
     check_keys,
     cyclic_order_problem,
     default_rep,
@@ -197,6 +187,18 @@ def parse_level(data: Any, *, source: str = "level") -> Level:
     never through an obstacle.  ``limit`` > 0.  Scenarios (§IV-C): unique names, probabilities
     in [0, 1] summing to 1, moves of existing obstacles, and a motion that keeps obstacles inside
     the bounds and disjoint at every instant.  ``source`` names the file in messages.
+
+    >>> level = parse_level({"format": 1, "name": "demo", "bounds": [10, 10],
+    ...     "obstacles": [{"id": "a", "points": [[4, 4], [6, 4], [6, 6], [4, 6]]}],
+    ...     "anchors": [[0, 0], [10, 0], [10, 10]]})
+    >>> level.environment.obstacle("a").rep
+    (5.0, 5.0)
+    >>> parse_level({"format": 1, "name": "demo", "bounds": [10, 10], "obstacles": [],
+    ...     "anchors": [[0, 0], [5, 5]]})
+    Traceback (most recent call last):
+        ...
+    core.errors.InvalidLevelError: anchors[1]: (5, 5) is not on the boundary of the 10 x 10 \
+rectangle: x must be 0 or 10, or y must be 0 or 10
     """
     try:
         return _parse(data)
@@ -232,7 +234,7 @@ def _parse(data: Any) -> Level:
 
 
 def _read_bounds(value: Any) -> tuple[float, float]:
-    if not isinstance(value, list) or len(value) != 2:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise InvalidLevelError("bounds", f"must be [width, height], got {describe(value)}")
     return (read_number(value[0], "bounds[0]", positive=True),
             read_number(value[1], "bounds[1]", positive=True))
@@ -276,9 +278,10 @@ def _read_obstacles(value: Any, width: float, height: float) -> tuple[Obstacle, 
 def _check_overlaps(polys: Sequence[tuple[str, Sequence[Point]]], when: str, scale: float) -> None:
     """Interiors pairwise disjoint; touching along an edge or at a point is allowed."""
     shapes = [shapely.Polygon(pts) for _, pts in polys]
+    boxes = [shape.bounds for shape in shapes]
     for j in range(len(shapes)):
         for i in range(j):
-            if interiors_overlap(shapes[i], shapes[j], area_scale=scale):
+            if boxes_overlap(boxes[i], boxes[j]) and interiors_overlap(shapes[i], shapes[j], area_scale=scale):
                 spot = shapes[i].intersection(shapes[j]).representative_point()
                 raise InvalidLevelError(
                     _label(j, polys[j][0]),
@@ -434,31 +437,51 @@ def _check_motion(scenario: Scenario, where: str, env: Environment) -> None:
     times = scenario.breakpoints()
     for t0, t1 in zip(times, times[1:]):
         _check_interval(scenario, where, env, t0, t1)
+    final = env.moved(scenario.final_offsets()).obstacles
+    owner: dict[float, str] = {}
+    for o in final:
+        if o.rep[0] in owner:
+            raise InvalidLevelError(
+                f"{where}.moves",
+                f"at the end of the motion the reps of obstacles {owner[o.rep[0]]} and {o.id} both have "
+                f"x = {fmt_num(o.rep[0])}, so one sits on the other's ray; shift a move a little sideways")
+        owner[o.rep[0]] = o.id
 
 
 def _check_interval(scenario: Scenario, where: str, env: Environment, t0: float, t1: float) -> None:
     start, end = scenario.offsets_at(t0), scenario.offsets_at(t1)
     zero = (0.0, 0.0)
     obs = env.obstacles
-    scale = env.width * env.height
+    placed = [o.translated(*start.get(o.id, zero)).points for o in obs]
+    boxes = [_box(pts) for pts in placed]
+    steps = [_minus(end.get(o.id, zero), start.get(o.id, zero)) for o in obs]
     for j in range(len(obs)):
         for i in range(j):
-            a, b = obs[i], obs[j]
-            (ax0, ay0), (ax1, ay1) = start.get(a.id, zero), end.get(a.id, zero)
-            (bx0, by0), (bx1, by1) = start.get(b.id, zero), end.get(b.id, zero)
-            v = ((ax1 - ax0) - (bx1 - bx0), (ay1 - ay0) - (by1 - by0))
+            v = _minus(steps[i], steps[j])
             if v == zero:
                 continue  # no relative motion: the pair's position was checked at t0
-            a0 = a.translated(ax0, ay0).points
-            b0 = b.translated(bx0, by0).polygon
-            if sweep_hits(a0, v, b0, area_scale=scale):
-                s = first_contact(a0, v, b0, area_scale=scale)
-                t = t0 + s * (t1 - t0)
+            swept_box = (boxes[i][0] + min(v[0], 0), boxes[i][1] + min(v[1], 0),
+                         boxes[i][2] + max(v[0], 0), boxes[i][3] + max(v[1], 0))
+            if not boxes_overlap(swept_box, boxes[j]):
+                continue
+            b0 = shapely.Polygon(placed[j])
+            scale = env.width * env.height
+            if sweep_hits(placed[i], v, b0, area_scale=scale):
+                t = t0 + first_contact(placed[i], v, b0, area_scale=scale) * (t1 - t0)
                 raise InvalidLevelError(
                     f"{where}.moves",
-                    f"obstacles {a.id} and {b.id} collide during the motion, around t = {t:.3g} "
+                    f"obstacles {obs[i].id} and {obs[j].id} collide during the motion, around t = {t:.3g} "
                     f"(t runs from 0 to 1; between t = {t0:.3g} and {t1:.3g}); moving obstacles "
                     "must stay disjoint all the way, not only at the end")
+
+
+def _box(points: Sequence[Point]) -> tuple[float, float, float, float]:
+    xs, ys = [x for x, _ in points], [y for _, y in points]
+    return (min(xs), min(ys), max(xs), max(ys))
+
+
+def _minus(p: Point, q: Point) -> Point:
+    return (p[0] - q[0], p[1] - q[1])
 
 
 def level_path(name_or_path: str | Path) -> Path:
@@ -489,7 +512,11 @@ def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
 
 
 def load_level(name_or_path: str | Path) -> Level:
-    """Read, decode and validate a level file (or built-in level name)."""
+    """Read, decode and validate a level file (or built-in level name); see :func:`parse_level`.
+
+    Every problem (missing file, unreadable bytes, bad JSON with its line and column, duplicate
+    keys, invalid content) raises :class:`InvalidLevelError`; an example is in :func:`save_level`.
+    """
     path = level_path(name_or_path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -506,7 +533,15 @@ def load_level(name_or_path: str | Path) -> Level:
 
 
 def save_level(level: Level, path: str | Path) -> Path:
-    """Write ``level`` as indented JSON; :func:`load_level` reads it back to an equal level."""
+    """Write ``level`` as indented JSON; :func:`load_level` reads it back to an equal level.
+
+    >>> import pathlib, tempfile
+    >>> level = parse_level({"format": 1, "name": "demo", "bounds": [10, 10], "obstacles": [],
+    ...     "anchors": [[0, 0], [10, 10]]})
+    >>> path = save_level(level, pathlib.Path(tempfile.mkdtemp()) / "demo.json")
+    >>> load_level(path) == level
+    True
+    """
     out = Path(path)
     try:
         out.write_text(json.dumps(level.to_dict(), indent=2) + "\n", encoding="utf-8")

@@ -18,7 +18,7 @@ from __future__ import annotations
 import difflib
 import math
 import re
-from collections.abc import Collection, Mapping, Sequence
+from collections.abc import Collection, Iterator, Mapping, Sequence
 from typing import Any
 
 import shapely
@@ -32,7 +32,7 @@ __all__ = [
     "AREA_TOLERANCE", "describe", "fmt_num", "fmt_point", "read_object", "check_keys",
     "read_number", "read_string", "read_point", "read_points", "read_list", "read_identifier",
     "polygon_problem", "interiors_overlap", "perimeter_parameter", "cyclic_order_problem",
-    "default_rep", "segment_enters", "swept_pieces", "sweep_hits", "first_contact",
+    "default_rep", "segment_enters", "swept_pieces", "sweep_hits", "first_contact", "boxes_overlap",
 ]
 
 AREA_TOLERANCE = 1e-9
@@ -57,7 +57,7 @@ def describe(value: Any) -> str:
     if isinstance(value, Mapping):
         return "an object"
     if isinstance(value, (list, tuple)):
-        return f"a list of {len(value)}"
+        return f"a list of {len(value)} item{'s' if len(value) != 1 else ''}"
     return type(value).__name__
 
 
@@ -117,18 +117,19 @@ def read_string(value: Any, field: str, *, nonempty: bool = False) -> str:
     return value
 
 
-def read_list(value: Any, field: str, *, min_len: int = 0, what: str = "item") -> list[Any]:
+def read_list(value: Any, field: str, *, min_len: int = 0, what: str = "item") -> Sequence[Any]:
     """A JSON list with at least ``min_len`` items."""
-    if not isinstance(value, list):
+    if not isinstance(value, (list, tuple)):
         raise InvalidLevelError(field, f"must be a list [...], got {describe(value)}")
     if len(value) < min_len:
-        raise InvalidLevelError(field, f"needs at least {min_len} {what}s, got {len(value)}")
+        plural = "" if min_len == 1 else "s"
+        raise InvalidLevelError(field, f"needs at least {min_len} {what}{plural}, got {len(value)}")
     return value
 
 
 def read_point(value: Any, field: str) -> Point:
     """An ``[x, y]`` pair of finite numbers."""
-    if not isinstance(value, list) or len(value) != 2:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise InvalidLevelError(field, f"must be a point [x, y], got {describe(value)}")
     return (read_number(value[0], f"{field}[0]"), read_number(value[1], f"{field}[1]"))
 
@@ -257,7 +258,7 @@ def segment_enters(p: Point, q: Point, solid: shapely.Geometry) -> bool:
     return bool(seg.relate_pattern(solid, "T********"))
 
 
-def swept_pieces(points: Sequence[Point], v: Point) -> list[Polygon]:
+def swept_pieces(points: Sequence[Point], v: Point) -> Iterator[Polygon]:
     """Closed pieces whose union is the polygon swept along the translation ``v`` (§IV-C).
 
     The Minkowski sum of a simple polygon with the segment ``[0, v]`` is the polygon, its
@@ -266,23 +267,31 @@ def swept_pieces(points: Sequence[Point], v: Point) -> list[Polygon]:
     interior), so the pieces are tested one by one and no union (with its float noise) is built.
     """
     vx, vy = v
-    pieces = [Polygon(points)]
+    yield Polygon(points)
     if vx == 0 and vy == 0:
-        return pieces
-    pieces.append(Polygon([(x + vx, y + vy) for x, y in points]))
+        return
+    yield Polygon([(x + vx, y + vy) for x, y in points])
     n = len(points)
     for i in range(n):
         (px, py), (qx, qy) = points[i], points[(i + 1) % n]
         if (qx - px) * vy - (qy - py) * vx != 0:
-            pieces.append(Polygon([(px, py), (qx, qy), (qx + vx, qy + vy), (px + vx, py + vy)]))
-    return pieces
+            yield Polygon([(px, py), (qx, qy), (qx + vx, qy + vy), (px + vx, py + vy)])
 
 
 def sweep_hits(points: Sequence[Point], v: Point, other: Polygon, *, area_scale: float) -> bool:
     """True when the polygon ``points``, translated along ``v``, ever overlaps ``other``'s interior."""
+    xs, ys = [x for x, _ in points], [y for _, y in points]
+    box = (min(xs) + min(v[0], 0), min(ys) + min(v[1], 0), max(xs) + max(v[0], 0), max(ys) + max(v[1], 0))
+    if not boxes_overlap(box, other.bounds):
+        return False
     return any(
         interiors_overlap(piece, other, area_scale=area_scale) for piece in swept_pieces(points, v)
     )
+
+
+def boxes_overlap(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Whether two ``(minx, miny, maxx, maxy)`` boxes share interior points (a cheap pre-filter)."""
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
 def first_contact(points: Sequence[Point], v: Point, other: Polygon, *, area_scale: float) -> float:
