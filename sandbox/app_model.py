@@ -78,23 +78,29 @@ def snap_to_boundary(p: Sequence[float], w: float, h: float) -> Point:
 def push_polyline(points: Sequence[Point], p: Point, q: Point, eps: float = 1e-3) -> list[Point]:
     """Push a polyline ahead of a puncture moving straight from ``p`` to ``q``.
 
-    Wherever a segment crosses the motion, it detours round a point just past ``q``: a thin
-    triangle whose only content is that part of the motion, so the result is the pushed path
-    (same class in the plane minus the moved point) and other punctures are unaffected.
+    Wherever a segment crosses the motion it detours round ``q``: a thin quadrilateral
+    (the crossing, then a short cap just past ``q`` across the motion) whose only content is
+    that part of the motion, so the result is the pushed path (same class in the plane minus
+    the moved point) and other punctures are unaffected.  The cap is flat so that a next motion
+    in the same direction crosses it once, not through a corner.
     """
     mx, my = q[0] - p[0], q[1] - p[1]
     m = math.hypot(mx, my)
     if m == 0:
         return list(points)
-    tip = (q[0] + eps * mx / m, q[1] + eps * my / m)
+    ux, uy = mx / m, my / m
+    caps = ((q[0] + eps * (ux - uy), q[1] + eps * (uy + ux)),
+            (q[0] + eps * (ux + uy), q[1] + eps * (uy - ux)))
     out = [points[0]]
     for a, b in zip(points, points[1:]):
-        x = _crossing(a, b, p, tip)
+        x = _crossing(a, b, p, q)
         if x is not None:
-            ux, uy = b[0] - a[0], b[1] - a[1]
-            n = math.hypot(ux, uy)
+            vx, vy = b[0] - a[0], b[1] - a[1]
+            n = math.hypot(vx, vy)
             e = min(eps, 0.25 * n) / n
-            out += [(x[0] - e * ux, x[1] - e * uy), tip, (x[0] + e * ux, x[1] + e * uy)]
+            before, after = (x[0] - e * vx, x[1] - e * vy), (x[0] + e * vx, x[1] + e * vy)
+            first, second = sorted(caps, key=lambda c: math.dist(c, before))
+            out += [before, first, second, after]
         out.append(b)
     return out
 

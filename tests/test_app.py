@@ -1,0 +1,245 @@
+"""The app driven headless by scripted input events, like a person would (DESIGN §5)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from shapely.geometry import LineString
+
+from core.homotopy import homotopy_word
+from core.level import load_level, parse_level
+from core.revision import revise
+from sandbox.app_model import Model, push_polyline
+from sandbox.app_script import ScriptError, app_state, run_script
+
+pygame = pytest.importorskip("pygame")
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SQUARE = {
+    "format": 1, "name": "one-square-app", "title": "One obstacle",
+    "description": "Four corner winches and a square.", "bounds": [200, 200],
+    "obstacles": [{"id": "a", "points": [[80, 80], [120, 80], [120, 120], [80, 120]], "rep": [100, 100]}],
+    "anchors": [[0, 0], [200, 0], [200, 200], [0, 200]],
+    "robot": [100, 40],
+    "cables": [[[100, 40], [0, 0]], [[100, 40], [200, 0]], [[100, 40], [200, 200]], [[100, 40], [0, 200]]],
+    "tasks": [[60, 40], [150, 40]],
+    "limit": 1000,
+}
+
+
+@pytest.fixture
+def make_app():
+    from sandbox.app import App
+
+    apps = []
+
+    def make(level, **kw):
+        kw.setdefault("threaded", False)
+        kw.setdefault("physics", False)
+        app = App(level, headless=True, size=(600, 600), **kw)
+        apps.append(app)
+        return app
+
+    yield make
+    for app in apps:
+        app.close()
+
+
+def _words(state):
+    return [tuple(w["words"]) for w in state["workspaces"]]
+
+
+@pytest.mark.parametrize("threaded", [False, True])
+def test_drag_across_rays_changes_workspaces_and_cable_words(make_app, tmp_path, threaded):
+    """Scenario P1 of Fig. 10 by hand: ``a`` rises, then slides right over ``b`` and ``g``."""
+    level = load_level("paper-fig10")
+    app = make_app(level, threaded=threaded)
+    before = app_state(app)
+    run_script(app, [
+        {"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 4},
+        {"do": "drag", "from": [35, 150], "to": [145, 150], "steps": 12},
+        {"do": "wait", "until": "idle"},
+        {"do": "screenshot", "path": str(tmp_path / "after.png")},
+    ])
+    after = app_state(app)
+    ax, ay = after["obstacles"]["a"]
+    assert ax > 125 and ay > 145  # crossed the rays of b (x = 105) and g (x = 125) from above
+    # the cables were pushed, not cut: words follow the exact free-group revision (§IV-C)
+    expected = [str(revise(revise(w, "a", "b^-1"), "a", "g^-1")) for w in before["cable_words"]]
+    assert after["cable_words"] == expected
+    assert after["cable_words"] != before["cable_words"]
+    assert _words(after) != _words(before)
+    # the list is what the planner says for the moved environment
+    from core.workspace import valid_boundaries
+
+    ref = valid_boundaries(app.model.env, app.model.anchors, app.model.limit)
+    assert _words(after) == [tuple(str(w) for w in b.words) for b in ref]
+    assert (tmp_path / "after.png").stat().st_size > 1000
+
+
+def test_pushed_cable_wraps_the_obstacle_and_stays_out_of_it(make_app):
+    level = parse_level(SQUARE)
+    app = make_app(level)
+    # drag the square right through cable b3 (robot (100, 40) -> c3 (200, 200), x = 137.5 at y = 100)
+    run_script(app, [{"do": "drag", "from": [100, 100], "to": [160, 100], "steps": 20}])
+    state = app_state(app)
+    assert app.model.env.obstacle("a").rep[0] > 150
+    # b3 was pushed round the right of zeta_a: not the class of the straight segment any more
+    straight = homotopy_word([(100, 40), (200, 200)], app.model.env)
+    assert str(straight) == "a^-1" and state["cable_words"][2] != str(straight)
+    env = app.model.env
+    for cable in app.model.cables:
+        line = LineString(cable)
+        assert line.intersection(env.solid).length < 1e-6  # taut, touching at most
+    # the oracle: the original straight cable pushed by the rep's straight motion
+    p0, p1 = (100.0, 100.0), app.model.env.obstacle("a").rep
+    pushed = push_polyline([(100.0, 40.0), (200.0, 200.0)], p0, p1)
+    assert str(homotopy_word(pushed, env)) == state["cable_words"][2]
+    assert LineString(app.model.cables[2]).distance(app.model.env.obstacle("a").polygon) < 1e-9
+
+
+def test_obstacle_stops_at_another_obstacle(make_app):
+    app = make_app(load_level("paper-fig10"))
+    run_script(app, [{"do": "drag", "from": [35, 125], "to": [100, 125], "steps": 20}])
+    x0, _, x1, _ = app.model.env.obstacle("a").polygon.bounds
+    # a slides into b's pocket (b is only 10 high at x < 85) and stops at its wall x = 85
+    assert 85 - 2.0 <= x1 <= 85 + 1e-9
+    b = app.model.env.obstacle("b").polygon
+    assert app.model.env.obstacle("a").polygon.intersection(b).area == 0
+
+
+def test_add_slide_and_remove_anchor(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "mouse_down", "world": [100, 199]}, {"do": "mouse_up", "world": [100, 199]}])
+    s = app_state(app)
+    assert s["anchors"] == [[0, 0], [200, 0], [200, 200], [100, 200], [0, 200]]
+    assert len(app.model.cables) == 5 and all(len(w["words"]) == 5 for w in s["workspaces"])
+    assert s["workspaces"]  # still valid workspaces with five cables
+    # slide the new anchor left along the top edge, across the ray of a (x = 100)
+    run_script(app, [{"do": "drag", "from": [100, 200], "to": [40, 200], "steps": 12}])
+    s2 = app_state(app)
+    assert s2["anchors"][3] == [40.0, 200.0]
+    assert s2["cable_words"][3] != s["cable_words"][3]  # its endpoint swept across r_a
+    # it cannot slide past its neighbour c5 = (0, 200)
+    run_script(app, [{"do": "drag", "from": [40, 200], "to": [0, 150], "steps": 12}])
+    assert app_state(app)["anchors"][3][1] == 200.0
+    run_script(app, [{"do": "mouse_down", "world": list(app.model.anchors[3]), "button": 3}])
+    assert len(app_state(app)["anchors"]) == 4
+
+
+def test_add_and_remove_task(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "mouse_down", "world": [30, 150]}, {"do": "mouse_up", "world": [30, 150]}])
+    assert app_state(app)["tasks"][-1] == [30, 150]
+    run_script(app, [{"do": "mouse_down", "world": [30, 150], "button": 3}])
+    assert len(app_state(app)["tasks"]) == 2
+
+
+def test_keys_cycle_workspace_change_limit_toggle_layer(make_app):
+    app = make_app(parse_level(SQUARE))
+    s0 = app_state(app)
+    run_script(app, [{"do": "key", "key": "tab"}, {"do": "key", "key": "["},
+                     {"do": "key", "key": "2"}, {"do": "key", "key": "h"}])
+    s1 = app_state(app)
+    assert s1["selected"] != s0["selected"] or len(s0["workspaces"]) == 1
+    assert s1["limit"] == pytest.approx(0.95 * s0["limit"])
+    assert "graph" in s1["layers"] and app.show_help
+
+
+def test_play_tour_to_the_end(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "space"}, {"do": "key", "key": "="},
+                     {"do": "key", "key": "="}, {"do": "wait", "until": "tour_end"}])
+    tour = app_state(app)["tour"]
+    assert tour["finished"] and tour["t"] == pytest.approx(tour["duration"])
+    assert tour["tasks_done"] == [0, 1] and sorted(tour["order"]) == [0, 1]
+    assert tour["robot"] == pytest.approx(SQUARE["robot"])  # the tour returns to its start
+    # every played frame kept each cable in the class of the chosen workspace (§V-B)
+    plan = app.playback.plan
+    assert all(len(s.cables) == 4 for s in plan.samples)
+
+
+def test_pause_and_single_step(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "space"}, {"do": "wait", "frames": 5},
+                     {"do": "key", "key": "space"}])
+    t = app.playback.t
+    run_script(app, [{"do": "wait", "frames": 10}])
+    assert app.playback.t == t  # paused
+    run_script(app, [{"do": "key", "key": "n"}])
+    assert app.playback.t > t
+
+
+def test_physics_playback_moves_the_robot(make_app):
+    app = make_app(parse_level(SQUARE), physics=True)
+    run_script(app, [{"do": "key", "key": "space"}, {"do": "wait", "frames": 20}])
+    pb = app.playback
+    if pb.scene is None:
+        pytest.skip(pb.physics_error or "physics unavailable")
+    robot, cables, _ = pb.state()
+    assert len(cables) == 4 and all(len(c) >= 2 for c in cables)
+    assert robot != tuple(SQUARE["robot"])  # the winches pulled it off its start
+
+
+def test_save_level_round_trips(make_app, tmp_path):
+    out = tmp_path / "saved.json"
+    app = make_app(parse_level(SQUARE), save_path=out)
+    run_script(app, [{"do": "drag", "from": [100, 100], "to": [100, 130], "steps": 5},
+                     {"do": "key", "key": "s", "mod": "ctrl"}])
+    again = load_level(out)
+    assert again.environment.obstacle("a").rep[1] > 100
+    assert [str(homotopy_word(c, again.environment)) for c in again.cables] == app_state(app)["cable_words"]
+
+
+def test_bad_script_steps_are_clear(make_app):
+    app = make_app(parse_level(SQUARE))
+    with pytest.raises(ScriptError, match="unknown step"):
+        run_script(app, [{"do": "jump"}])
+    with pytest.raises(ScriptError, match="unknown key"):
+        run_script(app, [{"do": "key", "key": "notakey"}])
+    with pytest.raises(ScriptError, match="needs a 'world' or 'screen' point"):
+        run_script(app, [{"do": "mouse_down"}])
+
+
+def _cli(args, cwd):
+    env = {**os.environ, "SDL_VIDEODRIVER": "dummy", "PYTHONPATH": str(ROOT)}
+    env.pop("DISPLAY", None)
+    env.pop("WAYLAND_DISPLAY", None)
+    return subprocess.run([sys.executable, "-m", "sandbox.cli", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_play_without_display_writes_picture_and_table(tmp_path):
+    r = _cli(["play", "paper-fig10"], tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "cablebot-paper-fig10.png").stat().st_size > 1000
+    lines = r.stdout.splitlines()
+    assert any(line.startswith("#") and "words" in line and "area" in line for line in lines)
+    ws = Model(load_level("paper-fig10")).workspaces
+    rows = [line for line in lines if line[:1].isdigit()]
+    assert len(rows) == len(ws)
+    assert f"{ws[0].area:.1f}" in rows[0]
+
+
+def test_play_script_cli_writes_screenshots(tmp_path):
+    script = tmp_path / "s.json"
+    script.write_text(json.dumps([
+        {"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 5},
+        {"do": "screenshot", "path": "one.png"}, {"do": "dump", "path": "state.json"}]))
+    r = _cli(["play", "paper-fig10", "--script", str(script)], tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "one.png").exists()
+    assert json.loads((tmp_path / "state.json").read_text())["obstacles"]["a"][1] > 140
+
+
+def test_play_script_cli_bad_file(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    r = _cli(["play", "paper-fig10", "--script", str(bad)], tmp_path)
+    assert r.returncode == 2 and "not valid JSON" in r.stderr
