@@ -37,7 +37,7 @@ from core.level import Level, Scenario
 from core.search import shortest_in_class
 from core.visibility import VisibilityGraph
 
-from .winch import Drive, Winch
+from .winch import Drive, Servo, Winch
 
 __all__ = [
     "PhysicsConfig",
@@ -64,6 +64,10 @@ class PhysicsConfig:
     iterations: int = 30
     damping: float = 0.5
     winch_force: float = 300.0
+    """The winch force cap, and the tension used by the stability rule."""
+    winch_pretension: float = 30.0
+    winch_stiffness: float = 1000.0
+    winch_damping: float = 60.0
     robot_mass: float = 1.0
     robot_radius: float = 0.5
     stability: float = 0.2
@@ -260,8 +264,9 @@ class Scene:
         self.winches = [
             Winch(
                 self.space, a, layout, self.robot, link=config.link, radius=config.radius,
-                mass_per_length=config.mass_per_length, max_force=config.winch_force,
-                shape_filter=cable_filter,
+                mass_per_length=config.mass_per_length, shape_filter=cable_filter,
+                servo=Servo(config.winch_pretension, config.winch_stiffness, config.winch_damping,
+                            config.winch_force),
             )
             for a, layout in zip(self.anchors, layouts, strict=True)
         ]
@@ -321,10 +326,12 @@ class Scene:
     def time(self) -> float:
         return self.frame / self.config.fps
 
-    def set_lengths(self, lengths: Sequence[float]) -> None:
-        """Command every winch's paid-out length (``0`` pulls with the full winch force)."""
-        for w, length in zip(self.winches, lengths, strict=True):
+    def set_lengths(self, lengths: Sequence[float], rates: Sequence[float] | None = None) -> None:
+        """Command every winch's paid-out length (``0`` pulls with the full winch force) and
+        its rate of change (default zero)."""
+        for k, (w, length) in enumerate(zip(self.winches, lengths, strict=True)):
             w.command = float(length)
+            w.command_rate = 0.0 if rates is None else float(rates[k])
 
     def move_obstacles(self, offsets: Mapping[str, Point]) -> None:
         """Move kinematic obstacles so that they reach ``offsets`` at the end of the next frame."""
@@ -506,7 +513,11 @@ def run_drive(scene: Scene, drive: Drive, settle_seconds: float = 1.0) -> Run:
     errors: list[float] = []
     for f in range(1, math.ceil(drive.duration * fps - 1e-9) + 1):
         t = f / fps
-        scene.set_lengths([c + o for c, o in zip(drive.commands(t), offsets, strict=True)])
+        now, before = drive.commands(t), drive.commands(t - 1 / fps)
+        scene.set_lengths(
+            [c + o for c, o in zip(now, offsets, strict=True)],
+            [(a - b) * fps for a, b in zip(now, before, strict=True)],
+        )
         scene.step()
         while pending and pending[0] <= (scene.frame - start) / fps + 1e-9:
             p = drive.target(pending.pop(0))

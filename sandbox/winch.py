@@ -2,14 +2,20 @@
 
 The chain runs from the winch at the anchor (control point ``c_i``, paper §II) to the robot.
 Links are rigid segments of length ``link`` joined by pivot joints; the robot end is pivoted to
-the robot's centre.  Between the anchor and the first link sits a *rope*: a slide joint with
-``min = 0`` and ``max = gap``, the fractional part of the paid-out length.  The winch holds a
-commanded length ``L``: each step it sets ``gap = L - n * link``; when the gap would go below
-zero and the first link has reached the anchor, that link is removed (reel in), and when the
-first link has been pulled more than a whole link away from the anchor, a link is inserted
-(reel out).  The slide joint's ``max_force`` is the winch's force cap, so a winch commanded
-far too short pulls with a constant tension (used to settle cables and while obstacles move),
-and one commanded the planner's length acts as a stiff, force-limited position servo.
+the robot's centre.  Between the anchor and the first link the winch acts through a spring: a
+force-limited PD servo on the paid-out length.  With ``n`` links out and commanded length
+``L`` the rope's target is ``s = L - n * link``; the winch pulls the first link towards the
+anchor with ``T0 + k (gap - s)`` (clamped to ``[0, max_force]``) and damps the difference
+between the gap's rate and the commanded rate (pymunk solves that damping implicitly, so it is
+stable however light the link).  When ``s`` is negative and the first link has reached the
+anchor, that link is removed (reel in); when the first link has been pulled more than a link
+and a quarter away, a link is inserted (reel out).
+
+A hard rope constraint per winch would over-constrain the robot (four lengths for two degrees
+of freedom): any small inconsistency (chain stretch, the radius model) makes the winches fight
+at their force caps.  A stiff spring turns that into small, proportional forces.  A winch
+commanded far too short pulls with its full force: that is how cables are settled and kept
+taut while obstacles move.
 
 Tension is never read from joint impulses (they are unreliable across wraps); the cable's
 geometry is what the snapshots report.
@@ -28,11 +34,11 @@ from core.errors import CablebotError
 from core.geometry import Point
 from core.homotopy import homotopy_word
 from core.level import Level
-from core.motion import CableState, Sample, sample_motion
+from core.motion import Sample, sample_motion
 from core.search import shortest_in_class
 from core.visibility import VisibilityGraph
 
-__all__ = ["Winch", "walk_joints", "rope_length", "Drive", "drive_from_samples", "leg_end_times", "straight_drive"]
+__all__ = ["Servo", "Winch", "walk_joints", "rope_length", "Drive", "drive_from_plan", "straight_drive"]
 
 _REMOVE_GAP = 0.25
 """A link is reeled in once its near end is within this fraction of a link of the anchor."""
@@ -82,12 +88,24 @@ def walk_joints(points: Sequence[Point], link: float) -> list[Point]:
             return joints
 
 
+@dataclass(frozen=True)
+class Servo:
+    """The winch servo: pretension ``T0``, stiffness ``k`` (force per unit of length error),
+    damping (force per unit of rate error) and the force cap."""
+
+    pretension: float = 30.0
+    stiffness: float = 1000.0
+    damping: float = 60.0
+    max_force: float = 300.0
+
+
 class Winch:
-    """One cable: its chain of links, the rope joint at the anchor and the commanded length.
+    """One cable: its chain of links, the spring at the anchor and the commanded length.
 
     ``layout`` is the cable's initial polyline from the robot to the anchor.  Links are kept
     in ``self.links`` from the anchor towards the robot; each link body has its local end
-    ``(-h, 0)`` towards the anchor and ``(+h, 0)`` towards the robot.
+    ``(-h, 0)`` towards the anchor and ``(+h, 0)`` towards the robot.  ``command`` is the length
+    to pay out and ``command_rate`` its time derivative (for the damping).
     """
 
     def __init__(
@@ -100,15 +118,15 @@ class Winch:
         link: float,
         radius: float,
         mass_per_length: float,
-        max_force: float,
         shape_filter: pymunk.ShapeFilter,
+        servo: Servo = Servo(),
     ) -> None:
         self.space = space
         self.anchor = (float(anchor[0]), float(anchor[1]))
         self.link = link
         self.radius = radius
         self.mass = mass_per_length * link
-        self.max_force = max_force
+        self.servo = servo
         self.filter = shape_filter
         self.links: list[pymunk.Body] = []
         self._pivots: list[pymunk.PivotJoint] = []  # _pivots[k] joins links[k] to links[k + 1]
@@ -121,8 +139,14 @@ class Winch:
             self._append(joints[k], joints[k - 1])
         self._robot_pivot = pymunk.PivotJoint(self.links[-1], robot, (link / 2, 0), (0, 0))
         space.add(self._robot_pivot)
+        # the spool moves along the cable at the commanded reel rate, so that the spring's
+        # damping acts on the rate error rather than on reeling itself
+        self._spool = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        self._spool.position = self.anchor
+        space.add(self._spool)
         self.command = self.length_paid()
-        self._rope = self._make_rope(self.links[0], self.command - len(self.links) * link)
+        self.command_rate = 0.0
+        self._spring = self._make_spring(self.links[0])
 
     # -- building -------------------------------------------------------------------------
     def _new_link(self, near: Point, far: Point) -> pymunk.Body:
@@ -144,13 +168,18 @@ class Winch:
             self._pivots.append(pivot)
         self.links.append(body)
 
-    def _make_rope(self, body: pymunk.Body, gap: float) -> pymunk.SlideJoint:
-        rope = pymunk.SlideJoint(
-            self.space.static_body, body, self.anchor, (-self.link / 2, 0), 0.0, max(gap, 0.0)
-        )
-        rope.max_force = self.max_force
-        self.space.add(rope)
-        return rope
+    def _make_spring(self, body: pymunk.Body) -> pymunk.DampedSpring:
+        sv = self.servo
+        spring = pymunk.DampedSpring(self._spool, body, (0, 0), (-self.link / 2, 0), 0.0, sv.stiffness, sv.damping)
+
+        def force(_: pymunk.DampedSpring, dist: float) -> float:
+            target = self.command - len(self.links) * self.link
+            pull = sv.pretension + sv.stiffness * (dist - target)
+            return -min(max(pull, 0.0), sv.max_force)
+
+        spring.force_func = force
+        self.space.add(spring)
+        return spring
 
     # -- geometry -------------------------------------------------------------------------
     def near_end(self) -> Point:
@@ -179,8 +208,8 @@ class Winch:
     def _remove_first(self) -> None:
         body = self.links.pop(0)
         pivot = self._pivots.pop(0)
-        self.space.remove(self._rope, pivot, body, *body.shapes)
-        self._rope = self._make_rope(self.links[0], 0.0)
+        self.space.remove(self._spring, pivot, body, *body.shapes)
+        self._spring = self._make_spring(self.links[0])
 
     def _insert_first(self) -> None:
         first = self.links[0]
@@ -191,16 +220,14 @@ class Winch:
         body = self._new_link(near, far)
         body.velocity = first.velocity_at_local_point((-self.link / 2, 0))
         pivot = pymunk.PivotJoint(body, first, (self.link / 2, 0), (-self.link / 2, 0))
-        self.space.remove(self._rope)
+        self.space.remove(self._spring)
         self.space.add(pivot)
         self.links.insert(0, body)
         self._pivots.insert(0, pivot)
-        self._rope = self._make_rope(body, 0.0)
+        self._spring = self._make_spring(body)
 
     def update(self) -> None:
-        """Apply the commanded length: insert or remove whole links, then set the rope."""
-        # the hysteresis between the two thresholds stops a link being inserted and removed
-        # again in the next step
+        """Before a step: insert or remove whole links and move the spool with the reel rate."""
         while self.gap() > self.link * (1.0 + _REMOVE_GAP):
             self._insert_first()
         while (
@@ -209,7 +236,12 @@ class Winch:
             and self.gap() < _REMOVE_GAP * self.link
         ):
             self._remove_first()
-        self._rope.max = max(self.command - len(self.links) * self.link, 0.0)
+        x, y = self.near_end()
+        d = math.hypot(x - self.anchor[0], y - self.anchor[1])
+        self._spool.position = self.anchor
+        if d > 0:
+            r = self.command_rate / d
+            self._spool.velocity = ((x - self.anchor[0]) * r, (y - self.anchor[1]) * r)
 
 
 def rope_length(points: Sequence[Point], radius: float) -> float:
@@ -234,84 +266,149 @@ def rope_length(points: Sequence[Point], radius: float) -> float:
 
 
 # -- commands over time ----------------------------------------------------------------------
+def _leg_time(d: float, speed: float, accel: float) -> float:
+    """Time to cover ``d`` from rest to rest with a trapezoidal speed profile."""
+    if d * accel >= speed * speed:
+        return d / speed + speed / accel
+    return 2.0 * math.sqrt(d / accel)
+
+
+def _leg_arc(t: float, d: float, speed: float, accel: float) -> float:
+    """Distance covered after ``t`` on a leg of length ``d`` (trapezoidal profile)."""
+    v = min(speed, math.sqrt(d * accel))
+    ta, total = v / accel, _leg_time(d, speed, accel)
+    if t <= 0:
+        return 0.0
+    if t >= total:
+        return d
+    if t < ta:
+        return 0.5 * accel * t * t
+    if t > total - ta:
+        return d - 0.5 * accel * (total - t) ** 2
+    return 0.5 * accel * ta * ta + v * (t - ta)
+
+
 @dataclass(frozen=True)
 class Drive:
-    """Winch commands over time: the robot's planned position and every cable's length.
+    """Winch commands along a robot path: every cable's length as a function of arc length.
 
-    ``lengths[k][i]`` is cable ``i``'s length at ``times[k]``; between samples commands are
-    interpolated linearly.  ``leg_ends`` are the times at which the robot should reach the end
-    of a leg (where tracking errors are measured).
+    ``lengths[k][i]`` is cable ``i``'s commanded length with the robot at ``robot[k]``, at arc
+    length ``arcs[k]`` along its path; commands between samples are interpolated linearly.
+    The robot comes to rest at each of ``stops`` (arc lengths of the leg ends, the last one the
+    path's end), moving between them with a trapezoidal speed profile (``speed``, ``accel``),
+    so every command is smooth in time.  Tracking errors are measured at the leg ends.
     """
 
-    times: tuple[float, ...]
+    arcs: tuple[float, ...]
     robot: tuple[Point, ...]
     lengths: tuple[tuple[float, ...], ...]
     cables: tuple[tuple[Point, ...], ...]
-    """The planned cables (robot to anchor) at ``times[0]``: they fix each cable's class."""
-    leg_ends: tuple[float, ...] = ()
+    """The planned cables (robot to anchor) at the start: they fix each cable's class."""
+    stops: tuple[float, ...]
+    speed: float = 20.0
+    accel: float = 40.0
+
+    def _starts(self) -> list[float]:
+        out, t, prev = [], 0.0, 0.0
+        for stop in self.stops:
+            out.append(t)
+            t += _leg_time(stop - prev, self.speed, self.accel)
+            prev = stop
+        return [*out, t]
 
     @property
     def duration(self) -> float:
-        return self.times[-1]
+        return self._starts()[-1]
+
+    @property
+    def leg_ends(self) -> tuple[float, ...]:
+        """The times at which the robot should come to rest at each leg's end."""
+        return tuple(self._starts()[1:])
+
+    def arc_at(self, t: float) -> float:
+        """Arc length along the path at time ``t``."""
+        starts, prev = self._starts(), 0.0
+        for k, stop in enumerate(self.stops):
+            if t < starts[k + 1]:
+                return prev + _leg_arc(t - starts[k], stop - prev, self.speed, self.accel)
+            prev = stop
+        return self.arcs[-1]
 
     def target(self, t: float) -> Point:
         """The planned robot position at time ``t``."""
+        s = self.arc_at(t)
         xs, ys = zip(*self.robot, strict=True)
-        return (float(np.interp(t, self.times, xs)), float(np.interp(t, self.times, ys)))
+        return (float(np.interp(s, self.arcs, xs)), float(np.interp(s, self.arcs, ys)))
 
     def commands(self, t: float) -> list[float]:
         """The commanded cable lengths at time ``t``."""
+        s = self.arc_at(t)
         table = np.asarray(self.lengths)
-        return [float(np.interp(t, self.times, table[:, i])) for i in range(table.shape[1])]
+        return [float(np.interp(s, self.arcs, table[:, i])) for i in range(table.shape[1])]
 
 
-def drive_from_samples(samples: Sequence[Sample], radius: float, leg_ends: Sequence[float] = ()) -> Drive:
-    """A :class:`Drive` from planned samples (``core.motion.Sample``, §V-B), lengths corrected
-    for the cable radius with :func:`rope_length`."""
-    return Drive(
-        tuple(float(s.t) for s in samples),
-        tuple(s.robot for s in samples),
-        tuple(tuple(rope_length(c.points, radius) for c in s.cables) for s in samples),
-        tuple(tuple(c.points) for c in samples[0].cables),
-        tuple(leg_ends),
-    )
-
-
-def leg_end_times(path: Sequence[Point], stops: Sequence[Point], speed: float) -> list[float]:
-    """Arrival times (constant ``speed`` along ``path``) at each of ``stops`` in turn."""
-    out, travelled, k = [], 0.0, 0
-    for stop in stops:
-        while k < len(path) - 1 and path[k] != stop:
-            travelled += math.dist(path[k], path[k + 1])
-            k += 1
-        out.append(travelled / speed)
+def _cumulative(points: Sequence[Point]) -> list[float]:
+    out = [0.0]
+    for k in range(len(points) - 1):
+        out.append(out[-1] + math.dist(points[k], points[k + 1]))
     return out
 
 
+def drive_from_plan(plan: object, radius: float, *, speed: float = 20.0, accel: float = 40.0) -> Drive:
+    """A :class:`Drive` from a tour plan (``core.tour.TourPlan``: ``path`` and ``samples`` of
+    §V-B cable states taken at constant speed), lengths corrected for the cable radius.
+
+    The plan's timing is replaced by one that stops at every vertex of the path; the commands
+    depend on where the robot is, not on when.
+    """
+    samples: Sequence[Sample] = plan.samples  # type: ignore[attr-defined]
+    path: Sequence[Point] = plan.path  # type: ignore[attr-defined]
+    cum = _cumulative(path)
+    if len(samples) < 2 or cum[-1] <= 0:
+        raise CablebotError("the tour plan has no motion to play")
+    plan_speed = cum[-1] / samples[-1].t
+    return Drive(
+        tuple(min(s.t * plan_speed, cum[-1]) for s in samples),
+        tuple(s.robot for s in samples),
+        tuple(tuple(rope_length(c.points, radius) for c in s.cables) for s in samples),
+        tuple(tuple(c.points) for c in samples[0].cables),
+        tuple(c for c in cum[1:] if c > 0),
+        speed,
+        accel,
+    )
+
+
 def straight_drive(
-    level: Level, waypoints: Sequence[Point], speed: float, dt: float = 0.25, radius: float = 0.5
+    level: Level,
+    waypoints: Sequence[Point],
+    *,
+    speed: float = 20.0,
+    accel: float = 40.0,
+    ds: float = 2.0,
+    radius: float = 0.5,
 ) -> Drive:
     """Drive the robot along straight legs through ``waypoints`` (starting at ``level.robot``),
     each cable staying in the class it deforms into (its own class, not the global shortest).
 
     When the robot has travelled along ``pi``, cable ``i`` is homotopic to ``pi^-1`` followed by
     its initial path, so its word is ``h(pi)^-1 h(b_i)`` (§II-C); its length is the shortest path
-    in that class (§V-B), corrected for the cable radius.
+    in that class (§V-B), corrected for the cable radius.  Lengths are sampled every ``ds``.
     """
     if level.robot is None:
         raise CablebotError(f"level {level.name!r} has no robot position")
     env = level.environment
     path = [level.robot, *(tuple(map(float, p)) for p in waypoints)]
-    cum = np.concatenate(([0.0], np.cumsum([math.dist(path[k], path[k + 1]) for k in range(len(path) - 1)])))
+    cum = _cumulative(path)
     g = VisibilityGraph(env, level.anchors)
     start_words = [homotopy_word(c, env) for c in level.cables]
-    samples = []
-    for t, p, _ in sample_motion(path, speed, dt):
-        done = [q for q, c in zip(path, cum, strict=True) if c <= t * speed]
-        moved = homotopy_word([*done, p], env).inverse()
-        states = []
-        for i, anchor in enumerate(level.anchors):
-            hp = shortest_in_class(g, p, anchor, moved * start_words[i])
-            states.append(CableState(i, hp.points, hp.length, 0.0, hp.points[1]))
-        samples.append(Sample(t, p, tuple(states)))
-    return drive_from_samples(samples, radius, [float(c) / speed for c in cum[1:]])
+    arcs, robots, lengths, first = [], [], [], None
+    for k in range(len(path) - 1):
+        for s, p, _ in sample_motion(path[k : k + 2], 1.0, ds)[(1 if k else 0) :]:
+            moved = homotopy_word([*path[: k + 1], p], env).inverse()
+            cables = [shortest_in_class(g, p, a, moved * w) for a, w in zip(level.anchors, start_words, strict=True)]
+            first = first or tuple(c.points for c in cables)
+            arcs.append(cum[k] + s)
+            robots.append(p)
+            lengths.append(tuple(rope_length(c.points, radius) for c in cables))
+    assert first is not None
+    return Drive(tuple(arcs), tuple(robots), tuple(lengths), first, tuple(cum[1:]), speed, accel)
