@@ -1,0 +1,396 @@
+"""Workspaces under moving obstacles: stages, deformed boundaries, expected area (paper §IV-C).
+
+A :class:`~core.level.Scenario` moves obstacles simultaneously over ``t`` in ``[0, 1]`` along
+waypoints (straight legs at constant velocity).  :func:`motion_stages` finds, exactly, the
+ordered events at which h-signatures change (see :mod:`core.revision`): a representative point
+crossing another obstacle's ray, and a ray sweeping over a fixed point (an anchor).
+:func:`deform` revises each path of a boundary through those stages, ``R_j`` of Eq. (1), and
+searches the shortest paths in the revised classes in the moved environment (Eq. (2)); it also
+gives each cable's maximum length (§IV-C-4).  :func:`expectations` ranks boundaries by their
+expected area ``E(omega_m) = sum_j A(P_j(omega_m)) p_j`` (§IV-C-3).
+
+Exactness and ties.  Within a leg every coordinate is linear in ``t``, so crossing times are
+rational; they are computed with :class:`fractions.Fraction` from the (binary-exact) float
+inputs.  The representative point ``zeta_u`` is right of ``r_l`` when ``x_u > x_l``; a fixed
+point is right of a ray when ``x >= x_ray`` (DESIGN §3's half-open rule).  Equal ``x`` between
+two representative points is broken by index (the earlier obstacle counts as right), which is
+the same as shifting every ray left by ``eps + eps^2 * index``.  Events at the same instant are
+ordered by that same shift: the order is the one of a genuine generic motion arbitrarily close
+to the given one, so the revision is well defined.
+
+>>> from core.environment import Environment, Obstacle
+>>> from core.level import Scenario
+>>> env = Environment(100, 100, (Obstacle.make("a", [(10, 60), (20, 60), (20, 70), (10, 70)], (15, 65)),
+...                              Obstacle.make("b", [(40, 10), (50, 10), (50, 20), (40, 20)], (45, 15))))
+>>> [str(s) for s in motion_stages(env, Scenario("p", 1.0, {"a": ((60, 0),)}))]
+['a along b^-1']
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from .boundary import Boundary, make_boundary
+from .environment import Environment
+from .errors import InvalidLevelError, NoPathError
+from .freegroup import Word
+from .geometry import Point, as_point
+from .level import Level, Scenario
+from .revision import Crossing, Stage, Sweep, apply_stages
+from .search import HomotopyPath, shortest_in_class
+from .visibility import VisibilityGraph
+
+__all__ = [
+    "motion_stages", "Configuration", "Expectation", "deform", "current_configuration",
+    "max_cable_lengths", "expectations", "best_expectation", "level_expectations",
+]
+
+Frac = Fraction
+_XY = tuple[Fraction, Fraction]
+
+
+# ---------------------------------------------------------------------------------- motion
+
+def _waypoint_offset(waypoints: Sequence[Point], t: Fraction) -> _XY:
+    """Exact offset at time ``t`` (same rule as :meth:`Scenario.offsets_at`)."""
+    k = len(waypoints)
+    if k == 0:
+        return (Frac(0), Frac(0))
+    s = t * k
+    j = min(math.floor(s), k - 1)
+    x0, y0 = (Frac(0), Frac(0)) if j == 0 else (Frac(waypoints[j - 1][0]), Frac(waypoints[j - 1][1]))
+    x1, y1 = Frac(waypoints[j][0]), Frac(waypoints[j][1])
+    f = s - j
+    return (x0 + f * (x1 - x0), y0 + f * (y1 - y0))
+
+
+def _breakpoints(scenario: Scenario) -> list[Fraction]:
+    times = {Frac(0), Frac(1)}
+    for waypoints in scenario.moves.values():
+        k = len(waypoints)
+        times.update(Frac(j, k) for j in range(1, k))
+    return sorted(times)
+
+
+def _reps_at(env: Environment, scenario: Scenario, t: Fraction) -> list[_XY]:
+    out = []
+    for o in env.obstacles:
+        dx, dy = _waypoint_offset(scenario.moves.get(o.id, ()), t)
+        out.append((Frac(o.rep[0]) + dx, Frac(o.rep[1]) + dy))
+    return out
+
+
+def _check_scenario(env: Environment, scenario: Scenario) -> None:
+    unknown = sorted(set(scenario.moves) - set(env.ids))
+    if unknown:
+        raise InvalidLevelError(
+            f"scenarios[{scenario.name}].moves", f"unknown obstacle id(s) {', '.join(unknown)}"
+        )
+
+
+# ---------------------------------------------------------------------------------- stages
+
+def _root(t0: Fraction, t1: Fraction, f0: Fraction, f1: Fraction) -> Fraction:
+    """Where the linear function with values ``f0`` at ``t0`` and ``f1`` at ``t1`` vanishes."""
+    return t0 + (t1 - t0) * f0 / (f0 - f1)
+
+
+def _pair_events(
+    env: Environment, t0: Fraction, t1: Fraction, p0: list[_XY], p1: list[_XY]
+) -> list[tuple[tuple[Fraction, Fraction, Fraction], Stage]]:
+    """Crossings of ``zeta_u`` over ``r_l`` within one leg, with their perturbed sort keys."""
+    ids, out = env.ids, []
+    n = len(ids)
+    for u in range(n):
+        for l in range(n):
+            if u == l:
+                continue
+            f0, f1 = p0[u][0] - p0[l][0], p1[u][0] - p1[l][0]
+            right0 = f0 > 0 or (f0 == 0 and u < l)
+            right1 = f1 > 0 or (f1 == 0 and u < l)
+            if right0 == right1:
+                continue
+            t = _root(t0, t1, f0, f1)
+            a = (t - t0) / (t1 - t0)
+            yu = p0[u][1] + a * (p1[u][1] - p0[u][1])
+            yl = p0[l][1] + a * (p1[l][1] - p0[l][1])
+            if yu <= yl:
+                continue  # zeta_u passes below zeta_l: that is zeta_l crossing r_u
+            slope = (f1 - f0) / (t1 - t0)
+            along = f"{ids[l]}^-1" if right1 else ids[l]
+            key = (t, Frac(0), Frac(u - l) / slope)
+            out.append((key, Crossing(float(t), ids[u], ids[l], along)))
+    return out
+
+
+def _sweep_events(
+    env: Environment, t0: Fraction, t1: Fraction, p0: list[_XY], p1: list[_XY], points: Sequence[_XY]
+) -> list[tuple[tuple[Fraction, Fraction, Fraction], Stage]]:
+    """Rays sweeping over the fixed ``points`` within one leg, with their perturbed sort keys."""
+    out = []
+    for i, oid in enumerate(env.ids):
+        for k, (ex, ey) in enumerate(points):
+            f0, f1 = ex - p0[i][0], ex - p1[i][0]
+            if (f0 >= 0) == (f1 >= 0):
+                continue
+            t = _root(t0, t1, f0, f1)
+            a = (t - t0) / (t1 - t0)
+            if ey <= p0[i][1] + a * (p1[i][1] - p0[i][1]):
+                continue  # the point is below zeta_i: the ray does not reach it
+            v = (p1[i][0] - p0[i][0]) / (t1 - t0)
+            key = (t, 1 / v, Frac(i) / v)
+            out.append((key, Sweep(float(t), oid, k, "right" if f1 < 0 else "left")))
+    return out
+
+
+def motion_stages(
+    env: Environment, scenario: Scenario, points: Iterable[Sequence[float]] = ()
+) -> list[Stage]:
+    """The ordered stages of a scenario's motion (§IV-C-2): crossings, then sweeps of ``points``.
+
+    ``points`` are fixed points whose sweeps matter (the anchors); a :class:`Sweep` names its
+    point by index in ``points``.  See the module docstring for ties.
+    """
+    _check_scenario(env, scenario)
+    fixed = [(Frac(float(p[0])), Frac(float(p[1]))) for p in points]
+    times = _breakpoints(scenario)
+    events: list[tuple[tuple[Fraction, Fraction, Fraction], Stage]] = []
+    prev = _reps_at(env, scenario, times[0])
+    for t0, t1 in zip(times, times[1:], strict=False):
+        cur = _reps_at(env, scenario, t1)
+        events += _pair_events(env, t0, t1, prev, cur)
+        events += _sweep_events(env, t0, t1, prev, cur, fixed)
+        prev = cur
+    events.sort(key=lambda e: (e[0], str(e[1])))
+    return [s for _, s in events]
+
+
+# ---------------------------------------------------------------------------------- deformation
+
+@dataclass(frozen=True)
+class Configuration:
+    """One obstacle configuration's workspace: the (deformed) boundary and its cable lengths.
+
+    ``history[k]`` lists the words of all paths after stage ``k`` (Table I's rows); the current
+    configuration has no stages and probability ``None``.
+    """
+
+    name: str
+    probability: float | None
+    environment: Environment
+    stages: tuple[Stage, ...]
+    history: tuple[tuple[Word, ...], ...]
+    boundary: Boundary
+    cable_lengths: tuple[float, ...] = field(default=())
+
+    @property
+    def words(self) -> tuple[Word, ...]:
+        return self.boundary.words
+
+    @property
+    def area(self) -> float:
+        return self.boundary.area
+
+
+class _Searcher:
+    """Shortest paths between anchors in one environment, cached by ``(i, j, word)``."""
+
+    def __init__(self, env: Environment, anchors: Sequence[Point]) -> None:
+        self.graph = VisibilityGraph(env, anchors)
+        self.ids = [self._vertex(a) for a in anchors]
+        self.cache: dict[tuple[int, int, Word], HomotopyPath] = {}
+
+    def _vertex(self, a: Point) -> int:
+        v = self.graph.find(a)
+        if v is None:
+            raise NoPathError(f"anchor {a} is not a vertex of the visibility graph")
+        return v
+
+    def path(self, i: int, j: int, word: Word) -> HomotopyPath:
+        key = (i, j, word)
+        if key not in self.cache:
+            self.cache[key] = shortest_in_class(self.graph, self.ids[i], self.ids[j], word)
+        return self.cache[key]
+
+
+def _cable_lengths(search: _Searcher, words: Sequence[Word]) -> tuple[float, ...]:
+    n = len(words)
+    out = []
+    for i in range(n):
+        best, w = 0.0, Word()
+        for step in range(1, n):
+            j = (i + step) % n
+            w = w * words[(j - 1) % n]
+            best = max(best, search.path(i, j, w).length)
+        out.append(best)
+    return tuple(out)
+
+
+def max_cable_lengths(
+    env: Environment, anchors: Sequence[Sequence[float]], words: Sequence[Word | str]
+) -> tuple[float, ...]:
+    """Each cable's maximum length over the workspace (§IV-C-4).
+
+    Cable ``i`` is longest when the robot sits at another anchor ``c_j``: the shortest path
+    ``c_i -> c_j`` in the class ``h(tau_i) h(tau_i+1) ... h(tau_j-1)`` (indices mod n) of the
+    boundary words.  For a null-homotopic boundary the class is the same both ways round.
+
+    >>> from core.environment import Environment
+    >>> corners = [(0, 0), (0, 10), (10, 10), (10, 0)]
+    >>> [round(x, 3) for x in max_cable_lengths(Environment(10, 10), corners, ["", "", "", ""])]
+    [14.142, 14.142, 14.142, 14.142]
+    """
+    pts = [as_point(a) for a in anchors]
+    ws = [Word.parse(w) if isinstance(w, str) else w for w in words]
+    return _cable_lengths(_Searcher(env, pts), ws)
+
+
+def _configuration(
+    name: str,
+    probability: float | None,
+    search: _Searcher,
+    stages: Sequence[Stage],
+    history: Sequence[tuple[Word, ...]],
+    words: Sequence[Word],
+    cables: bool,
+) -> Configuration:
+    n = len(words)
+    paths = [search.path(i, (i + 1) % n, words[i]) for i in range(n)]
+    lengths = _cable_lengths(search, words) if cables else ()
+    return Configuration(
+        name, probability, search.graph.env, tuple(stages), tuple(history), make_boundary(paths), lengths
+    )
+
+
+def _revised(words: Sequence[Word], stages: Sequence[Stage]) -> list[tuple[Word, ...]]:
+    """Table I: each path's word after every stage (path ``k`` runs from anchor k to k+1)."""
+    n = len(words)
+    per_path = [apply_stages(words[k], stages, start=k, end=(k + 1) % n) for k in range(n)]
+    return [tuple(per_path[k][s] for k in range(n)) for s in range(len(stages))]
+
+
+def deform(
+    env: Environment,
+    anchors: Sequence[Sequence[float]],
+    words: Sequence[Word | str],
+    scenario: Scenario,
+    *,
+    cables: bool = True,
+    search: _Searcher | None = None,
+) -> Configuration:
+    """The boundary ``P_j(omega_m)`` of Eq. (2): revise each path's word through the scenario's
+    stages, then take the shortest path in each revised class in the moved environment.
+
+    ``words[k]`` is the word of the path from anchor ``k`` to anchor ``k + 1`` (mod n).  With
+    ``cables`` the maximum cable lengths (§IV-C-4) are computed too.
+    """
+    pts = [as_point(a) for a in anchors]
+    ws = [Word.parse(w) if isinstance(w, str) else w for w in words]
+    stages = motion_stages(env, scenario, pts)
+    history = _revised(ws, stages)
+    final = history[-1] if history else tuple(ws)
+    if search is None:
+        search = _Searcher(env.moved(scenario.final_offsets()), pts)
+    return _configuration(scenario.name, scenario.probability, search, stages, history, final, cables)
+
+
+def current_configuration(
+    env: Environment, anchors: Sequence[Sequence[float]], words: Sequence[Word | str], *, cables: bool = True
+) -> Configuration:
+    """The boundary of ``words`` in the unmoved environment, as a :class:`Configuration`."""
+    pts = [as_point(a) for a in anchors]
+    ws = [Word.parse(w) if isinstance(w, str) else w for w in words]
+    return _configuration("current", None, _Searcher(env, pts), (), (), ws, cables)
+
+
+# ---------------------------------------------------------------------------------- expectation
+
+@dataclass(frozen=True)
+class Expectation:
+    """A boundary, its deformations in every scenario, and its expected area (§IV-C-3)."""
+
+    current: Configuration
+    scenarios: tuple[Configuration, ...]
+
+    @property
+    def expected_area(self) -> float:
+        return sum(c.area * (c.probability or 0.0) for c in self.scenarios)
+
+    @property
+    def max_cable_lengths(self) -> tuple[float, ...]:
+        """Each cable's maximum length over the current and all potential configurations."""
+        rows = [c.cable_lengths for c in (self.current, *self.scenarios) if c.cable_lengths]
+        return tuple(max(col) for col in zip(*rows, strict=True)) if rows else ()
+
+    def sort_key(self) -> tuple[float, float, tuple[str, ...]]:
+        """Largest expectation first, then the boundary order of :meth:`Boundary.sort_key`."""
+        return (-round(self.expected_area, 6), *self.current.boundary.sort_key()[1:])
+
+
+def expectations(
+    env: Environment,
+    anchors: Sequence[Sequence[float]],
+    boundaries: Iterable[Sequence[Word | str] | Boundary],
+    scenarios: Sequence[Scenario],
+    *,
+    cables: bool = True,
+) -> list[Expectation]:
+    """Every boundary's deformations and expected area, largest expectation first (§IV-C-3).
+
+    ``boundaries`` are :class:`Boundary` objects or word lists.  One visibility graph is built
+    per configuration and shortest paths are shared between boundaries.
+    """
+    if not scenarios:
+        raise InvalidLevelError("scenarios", "expected areas need at least one scenario")
+    pts = [as_point(a) for a in anchors]
+    for s in scenarios:
+        _check_scenario(env, s)
+    here = _Searcher(env, pts)
+    moved = [_Searcher(env.moved(s.final_offsets()), pts) for s in scenarios]
+    out = []
+    for b in boundaries:
+        words = list(b.words) if isinstance(b, Boundary) else [Word.parse(w) if isinstance(w, str) else w for w in b]
+        cur = _configuration("current", None, here, (), (), words, cables)
+        dep = tuple(deform(env, pts, words, s, cables=cables, search=m) for s, m in zip(scenarios, moved, strict=True))
+        out.append(Expectation(cur, dep))
+    out.sort(key=Expectation.sort_key)
+    return out
+
+
+def best_expectation(
+    env: Environment,
+    anchors: Sequence[Sequence[float]],
+    boundaries: Iterable[Sequence[Word | str] | Boundary],
+    scenarios: Sequence[Scenario],
+) -> Expectation:
+    """The boundary with the largest expected area (§IV-C-3), with its cable lengths."""
+    ranked = expectations(env, anchors, boundaries, scenarios, cables=False)
+    if not ranked:
+        raise NoPathError("no boundary to choose from")
+    best = ranked[0]
+    return expectations(env, anchors, [best.current.words], scenarios)[0]
+
+
+def level_expectations(
+    level: Level, *, limit: float | None = None, cables: bool = True
+) -> tuple[list[Expectation], str]:
+    """A level's boundaries under its scenarios, and where the boundaries came from.
+
+    With cables the level's current boundary (§IV-A) is evaluated (``"cables"``); otherwise
+    every valid boundary up to the length limit (``"limit"``), largest expectation first.
+    """
+    from .workspace import boundary_from_cables, level_workspaces
+
+    env = level.environment
+    if not level.scenarios:
+        raise InvalidLevelError("scenarios", f"level {level.name!r} has no scenarios to expect over")
+    if level.cables and limit is None:
+        if level.robot is None:
+            raise InvalidLevelError("robot", "cables are given but no robot position")
+        b = boundary_from_cables(env, level.anchors, level.robot, level.cables)
+        return expectations(env, level.anchors, [b], level.scenarios, cables=cables), "cables"
+    bs = level_workspaces(level, limit)
+    return expectations(env, level.anchors, bs, level.scenarios, cables=cables), "limit"

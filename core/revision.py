@@ -1,0 +1,208 @@
+"""Revision of h-signatures when obstacles move (paper §IV-C-2, DESIGN §4.6).
+
+A path between fixed points keeps its homotopy class while the obstacles move, but its word is
+read with rays that move with the representative points, so the word changes at two kinds of
+events (*stages*):
+
+* a representative point ``zeta_a`` crosses the ray ``r_b`` of another one -- the paper's
+  "``zeta_a`` going along ``b^-1``" (left to right) or "along ``b``" (right to left).  The exact
+  change is the *point-push* automorphism of the free group: ``a -> b^-1 a b`` for a
+  left-to-right crossing, ``a -> b a b^-1`` right to left, every other letter fixed
+  (:func:`revise`);
+* a ray sweeps over the path's start or end point: the word gains or loses one letter at that
+  end (:func:`sweep_endpoint`).
+
+The paper states the first map as four rewriting rules (add/remove, interchange, insert pair,
+simplify).  They agree with the push on Table I, but not always: for ``a b`` with ``a`` going
+along ``b^-1`` the interchange gives ``b a`` while the push gives ``b^-1 a b b`` (tests check the
+push against an explicit deformation of the polyline).  :func:`revise_literal` keeps the
+paper's rules for comparison.
+
+>>> str(revise("a", "a", "b^-1")), str(revise("a^-1 b^-1 g^-1", "a", "b^-1"))
+('b^-1 a b', 'b^-1 a^-1 g^-1')
+>>> str(revise("a b", "a", "b^-1")), str(revise_literal("a b", "a", "b^-1"))
+('b^-1 a b b', 'b a')
+>>> str(sweep_endpoint("a", "b", at="end", direction="right"))
+'a b'
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+from .errors import InvalidWordError
+from .freegroup import Letter, Word
+
+__all__ = [
+    "Crossing", "Sweep", "Stage", "revise", "revise_literal", "sweep_endpoint", "apply_stages",
+    "along_letter",
+]
+
+End = Literal["start", "end"]
+Direction = Literal["right", "left"]
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """At ``time``, ``zeta_mover`` crosses the ray of ``ray``; ``along`` is ``"ray^-1"`` or ``"ray"``.
+
+    ``along`` is the h-signature of the mover's trajectory relative to ``zeta_ray`` (§IV-C-2):
+    ``ray^-1`` when the mover passes from the left of the ray to its right.
+    """
+
+    time: float
+    mover: str
+    ray: str
+    along: str
+
+    def __str__(self) -> str:
+        return f"{self.mover} along {self.along}"
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """At ``time``, the ray of ``ray`` sweeps over the fixed point ``point`` towards ``direction``."""
+
+    time: float
+    ray: str
+    point: int
+    direction: Direction
+
+    def __str__(self) -> str:
+        return f"r_{self.ray} sweeps point {self.point} to the {self.direction}"
+
+
+Stage = Crossing | Sweep
+
+
+def along_letter(along: Word | str) -> Letter:
+    """The single letter ``(id, ±1)`` of a trajectory word such as ``"b^-1"``."""
+    w = Word.parse(along) if isinstance(along, str) else along
+    if len(w) != 1:
+        raise InvalidWordError(f"a stage's trajectory word must be one letter, got {str(w) or '(empty)'!r}")
+    return w.letters[0]
+
+
+def _word(word: Word | str) -> Word:
+    return Word.parse(word) if isinstance(word, str) else word
+
+
+def _check_mover(mover: str, ray: str) -> None:
+    if mover == ray:
+        raise InvalidWordError(f"an obstacle cannot cross its own ray ({mover!r})")
+
+
+def revise(word: Word | str, mover: str, along: Word | str) -> Word:
+    """The exact revision of one crossing stage: the point-push automorphism (§IV-C-2).
+
+    ``zeta_mover`` crosses ``r_b`` where ``along`` is ``b^-1`` (left to right) or ``b`` (right to
+    left).  With ``along = b^e`` each letter ``mover`` becomes ``b^e mover b^-e``; ``mover^-1``
+    becomes the inverse; other letters are unchanged; the result is reduced.
+
+    >>> str(revise("g b g^-1", "b", "g^-1")), str(revise("g b g^-1", "b", "a"))
+    ('b', 'g a b a^-1 g^-1')
+    """
+    ray, e = along_letter(along)
+    _check_mover(mover, ray)
+    out: list[Letter] = []
+    for name, exp in _word(word):
+        if name == mover:
+            out.extend([(ray, e), (name, exp), (ray, -e)])
+        else:
+            out.append((name, exp))
+    return Word(out)
+
+
+def sweep_endpoint(word: Word | str, ray: str, *, at: End, direction: Direction) -> Word:
+    """The end-point correction when ``r_ray`` sweeps over the path's start or end (§IV-C-2a).
+
+    A ray moving right past the end point appends ``ray``; moving left appends ``ray^-1``.  At
+    the start point the same sweep prepends the inverse letter.
+
+    >>> str(sweep_endpoint("a b", "b", at="end", direction="left")), str(sweep_endpoint("a", "a", at="start", direction="right"))
+    ('a', '')
+    """
+    if at not in ("start", "end"):
+        raise ValueError(f"at must be 'start' or 'end', got {at!r}")
+    if direction not in ("right", "left"):
+        raise ValueError(f"direction must be 'right' or 'left', got {direction!r}")
+    e = 1 if direction == "right" else -1
+    w = _word(word)
+    if at == "end":
+        return w * Word([(ray, e)])
+    return Word([(ray, -e)]) * w
+
+
+def revise_literal(word: Word | str, mover: str, along: Word | str) -> Word:
+    """The paper's literal rules b)-d) for one crossing stage, kept for comparison with :func:`revise`.
+
+    Scanning the mover's letters from left to right: *interchange* a letter ``mover^e`` with a
+    neighbour ``ray^e`` of the same exponent (the right neighbour first); else, when neither
+    neighbour is ``ray^±1``, *insert* ``b^e`` on its left and ``b^-e`` on its right (``along = b^e``);
+    otherwise leave it; finally *simplify* (free reduction).  Not always right: see the module
+    docstring.
+
+    >>> str(revise_literal("a^-1 b^-1 g^-1", "a", "b^-1")), str(revise_literal("g b g^-1", "b", "g^-1"))
+    ('b^-1 a^-1 g^-1', 'b')
+    """
+    ray, e = along_letter(along)
+    _check_mover(mover, ray)
+    letters = list(_word(word))
+    out: list[Letter] = []
+    i = 0
+    while i < len(letters):
+        name, exp = letters[i]
+        if name != mover:
+            out.append(letters[i])
+            i += 1
+            continue
+        right = letters[i + 1] if i + 1 < len(letters) else None
+        left = out[-1] if out else None
+        if right == (ray, exp):
+            out.extend([right, (name, exp)])
+            i += 2
+            continue
+        if left == (ray, exp):
+            out[-1:] = [(name, exp), left]
+        elif (left is None or left[0] != ray) and (right is None or right[0] != ray):
+            out.extend([(ray, e), (name, exp), (ray, -e)])
+        else:
+            out.append((name, exp))
+        i += 1
+    return Word(out)
+
+
+def apply_stages(
+    word: Word | str,
+    stages: Iterable[Stage],
+    *,
+    start: int | None = None,
+    end: int | None = None,
+    exact: bool = True,
+) -> list[Word]:
+    """Revise a path's word through ``stages`` in order; returns the word after each stage.
+
+    ``start`` and ``end`` are the indices of the path's end points among the fixed points the
+    sweeps refer to; sweeps of other points leave the word as it is.  With
+    ``exact=False`` crossings use :func:`revise_literal` instead of :func:`revise`.
+
+    >>> stages = [Crossing(0.3, "a", "b", "b^-1"), Crossing(0.7, "a", "g", "g^-1")]
+    >>> [str(w) for w in apply_stages("a", stages)]
+    ['b^-1 a b', 'b^-1 g^-1 a g b']
+    """
+    step = revise if exact else revise_literal
+    w = _word(word)
+    out: list[Word] = []
+    for s in stages:
+        if isinstance(s, Crossing):
+            w = step(w, s.mover, s.along)
+        else:
+            if s.point == end:
+                w = sweep_endpoint(w, s.ray, at="end", direction=s.direction)
+            if s.point == start:
+                w = sweep_endpoint(w, s.ray, at="start", direction=s.direction)
+        out.append(w)
+    return out
+
