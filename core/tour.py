@@ -46,6 +46,7 @@ DEFAULT_DT = 0.1
 """Time step of the cable samples, in seconds."""
 MAX_TASKS = 20
 """More tasks than this would need ``|V| 2^M`` memory beyond any interactive use."""
+_TABLE_LIMIT = 1 << 21  # precompute the heuristic's task bounds when |V| 2^M is at most this
 
 
 @dataclass(frozen=True)
@@ -178,6 +179,10 @@ class _Heuristic:
         self.key_dist = [[float(row[v]) for v in (*tasks, goal)] for row in self.rows]
         self.to_goal = np.asarray([self.key_dist[t][self.m] for t in range(self.m)], float)
         self.by_mask: dict[int, list[float]] = {}
+        self.far: np.ndarray | None = None
+        self.near: np.ndarray | None = None
+        if (1 << self.m) * self.rows.shape[1] <= _TABLE_LIMIT:
+            self.far, self.near = self._tables()
 
     def __call__(self, v: int, mask: int) -> float:
         row = self.by_mask.get(mask)
@@ -185,24 +190,41 @@ class _Heuristic:
             row = self.by_mask[mask] = self._vertices(mask)
         return row[v]
 
+    def _tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """Both vertex bounds' task parts for every task indicator at once (one pass per task)."""
+        masks = np.arange(1 << self.m)
+        goal_row = self.rows[self.m]
+        far = np.tile(goal_row, (len(masks), 1))
+        near = far.copy()
+        for t in range(self.m):
+            sel = (masks >> t & 1) == 0  # task t unfinished
+            far[sel] = np.maximum(far[sel], self.rows[t] + self.to_goal[t])
+            near[sel] = np.minimum(near[sel], self.rows[t])
+        return far, near
+
     def _vertices(self, mask: int) -> list[float]:
         """The bound at every vertex for one task indicator (numpy over the vertices)."""
         open_ = [t for t in range(self.m) if not mask >> t & 1]
+        tree = _mst([*open_, self.m], self.key_dist)
+        if self.far is not None and self.near is not None:
+            return np.maximum(self.far[mask], self.near[mask] + tree).tolist()  # type: ignore[no-any-return]
         goal_row = self.rows[self.m]
         val, near = goal_row, goal_row
         if open_:
             a = self.rows[open_]
             val = np.maximum(val, (a + self.to_goal[open_, None]).max(axis=0))
             near = np.minimum(near, a.min(axis=0))
-        tree = _mst([*open_, self.m], self.key_dist)
         return np.maximum(val, near + tree).tolist()  # type: ignore[no-any-return]
 
 
-def tour_search(graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int]) -> TourResult:
+def tour_search(
+    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int], *, heuristic: bool = True
+) -> TourResult:
     """The shortest walk from ``start`` to ``goal`` through every task vertex (§VI, exact).
 
-    A* over the task-indicator augmented graph ``(v, beta)``; ``expanded`` counts the states
-    popped.  Raises :class:`NoPathError` when some task or the goal cannot be reached.
+    A* over the task-indicator augmented graph ``(v, beta)`` (plain Dijkstra with
+    ``heuristic=False``); ``expanded`` counts the states popped.  Raises :class:`NoPathError`
+    when some task or the goal cannot be reached.
     """
     m = len(tasks)
     if m > MAX_TASKS:
@@ -217,7 +239,7 @@ def tour_search(graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[in
     if unreachable or math.isinf(to_goal[start]):
         what = f"tasks {unreachable}" if unreachable else "the goal"
         raise NoPathError(f"{what} cannot be reached inside the workspace")
-    h = _Heuristic(dist_task, to_goal, tasks, goal)
+    h = _Heuristic(dist_task, to_goal, tasks, goal) if heuristic else (lambda v, mask: 0.0)
     n, full = len(adj), (1 << m) - 1
     # a state (v, beta) is the int beta * n + v: cheaper to hash than a tuple
     s0 = bits[start] * n + start

@@ -191,3 +191,20 @@ def test_segments_of_tour_stay_inside(fig15):
     plan = plan_tour(level, boundaries=boundaries, dt=1.0)
     grown = boundaries[plan.workspace].polygon.buffer(1e-6)
     assert all(grown.covers(LineString([p, q])) for p, q in itertools.pairwise(plan.path))
+
+
+def test_lazy_heuristic_path_agrees(fig7, monkeypatch):  # noqa: F811
+    """Without the precomputed tables (used for large M) the search gives the same optimum."""
+    import core.tour
+
+    env, b, mo = fig7
+    start = (100.0, 60.0)
+    tasks = inside_points(mo, env, 8, seed=21)
+    wg = workspace_graph(env, b.polygon, [start, start, *tasks])
+    with_tables = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    monkeypatch.setattr(core.tour, "_TABLE_LIMIT", 0)
+    lazy = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    plain = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:], heuristic=False)
+    assert lazy.length == pytest.approx(with_tables.length, abs=1e-9)
+    assert plain.length == pytest.approx(with_tables.length, abs=1e-9)
+    assert with_tables.expanded < plain.expanded

@@ -1,0 +1,69 @@
+"""Benchmark: the 12-task tour of ``paper-fig15`` (§VI).  Run: ``python -m tests.benchmarks.bench_tour``.
+
+Times the augmented-graph search alone (A* with the MST heuristic, and plain Dijkstra for
+comparison), the in-workspace graph, and the whole ``plan_tour`` (search plus cable samples),
+with the number of augmented states expanded.  Goal: the 12-task tour under 1 s.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable
+from typing import Any
+
+from core.level import load_level
+from core.tour import _motion, plan_tour, tour_search, workspace_graph
+from core.workspace import level_workspaces
+
+from ._results import machine, median_time, table, write_section
+
+
+def cpu_time(fn: Callable[[], Any], repeat: int = 3) -> float:
+    """Median process (CPU) time: wall times on a shared machine include other people's work."""
+    times = []
+    for _ in range(repeat):
+        t = time.process_time()
+        fn()
+        times.append(time.process_time() - t)
+    return statistics.median(times)
+
+
+def main() -> None:
+    level = load_level("paper-fig15")
+    boundaries = level_workspaces(level)
+    motion = _motion(level.environment, boundaries[0])
+    pts = [level.robot, level.robot, *level.tasks]
+    wg = workspace_graph(level.environment, motion.polygon, pts)
+    q = wg.query
+    rows = []
+    def graph() -> Any:
+        return workspace_graph(level.environment, motion.polygon, pts)
+
+    rows.append(["in-workspace graph", len(wg.points), "-", median_time(graph) * 1e3, cpu_time(graph) * 1e3])
+    for name, heur in (("A* (MST heuristic)", True), ("Dijkstra (no heuristic)", False)):
+        res = tour_search(wg, q[0], q[1], q[2:], heuristic=heur)
+        def search(heur: bool = heur) -> Any:
+            return tour_search(wg, q[0], q[1], q[2:], heuristic=heur)
+
+        rows.append([f"tour search, {name}", len(wg.points) * 2 ** len(level.tasks), res.expanded,
+                     median_time(search, repeat=3) * 1e3, cpu_time(search) * 1e3])
+    plan = plan_tour(level, boundaries=boundaries)
+    def whole() -> Any:
+        return plan_tour(level, boundaries=boundaries)
+
+    rows.append([f"plan_tour (search + {len(plan.samples)} cable samples)", "-", plan.expanded,
+                 median_time(whole, repeat=3) * 1e3, cpu_time(whole) * 1e3])
+    body = (
+        "### Multi-task tour (paper-fig15, 12 tasks)\n\n"
+        "`python -m tests.benchmarks.bench_tour` -- " + machine() + "\n\n"
+        + table(["step", "states V x 2^M", "expanded", "wall ms", "CPU ms"], rows)
+        + f"\n\nTour length {plan.length:.3f}, order {list(plan.order)}.  Goal: under 1 s.  Medians; "
+        "CPU time is the fair figure on a shared machine (wall time includes waiting for a core)."
+    )
+    write_section("tour", body)
+    print(body)
+
+
+if __name__ == "__main__":
+    main()
