@@ -9,6 +9,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 import pytest
 import shapely
 from hypothesis import given
@@ -484,16 +485,19 @@ def test_corner_grazing_a_corner_is_allowed_but_not_cutting_it() -> None:
 
 
 def _sampled_overlap(level_data: Data, samples: int = 400) -> bool:
-    """Oracle: dense sampling of t, overlap area of every pair at each sample (shapely)."""
+    """Oracle: dense sampling of t, overlap area of every pair at each sample (shapely, vectorised)."""
     env = parse_level({**level_data, "scenarios": []}).environment
     raw = level_data["scenarios"][0]
     s = Scenario("s", 1.0, {k: tuple((float(x), float(y)) for x, y in v) for k, v in raw["moves"].items()})
-    for n in range(samples + 1):
-        moved = s.environment_at(env, n / samples).obstacles
-        for i in range(len(moved)):
-            for j in range(i):
-                if moved[i].polygon.intersection(moved[j].polygon).area > 1e-6:
-                    return True
+    offsets = [s.offsets_at(n / samples) for n in range(samples + 1)]
+    shapes = []
+    for o in env.obstacles:
+        d = np.array([off.get(o.id, (0.0, 0.0)) for off in offsets])[:, None, :]
+        shapes.append(shapely.polygons(np.array(o.points)[None, :, :] + d))
+    for i in range(len(shapes)):
+        for j in range(i):
+            if (shapely.area(shapely.intersection(shapes[i], shapes[j])) > 1e-6).any():
+                return True
     return False
 
 
@@ -604,3 +608,11 @@ def test_any_corruption_raises_invalid_level_or_loads(data: st.DataObject, junk:
         assert isinstance(exc, InvalidLevelError) and str(exc)
     else:
         assert parse_level(level.to_dict()) == level
+
+
+def test_python_tuples_are_accepted_like_lists() -> None:
+    d = base()
+    d["bounds"] = (200, 200)
+    d["anchors"] = tuple(tuple(a) for a in d["anchors"])
+    d["obstacles"][0]["points"] = tuple(tuple(p) for p in d["obstacles"][0]["points"])
+    assert parse_level(d) == parse_level(base())
