@@ -31,10 +31,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 import shapely
 
 from .environment import Environment
 from .geometry import Point, as_point
+
+Array = npt.NDArray[np.float64]
 
 __all__ = [
     "INTERIOR", "BOUNDARY", "TOUCHING", "Statics", "unit_directions", "max_angular_gap",
@@ -61,16 +64,17 @@ class Statics:
     touching: bool
 
 
-def unit_directions(robot: Sequence[float], targets: Sequence[Sequence[float]]) -> np.ndarray:
+def unit_directions(robot: Sequence[float], targets: Sequence[Sequence[float]]) -> Array:
     """``(n, 2)`` unit vectors from ``robot`` to each target (zero-length ones dropped)."""
-    r = np.asarray(as_point(robot))
-    d = np.asarray(targets, float).reshape(-1, 2) - r
-    n = np.hypot(d[:, 0], d[:, 1])
+    r: Array = np.asarray(as_point(robot), dtype=np.float64)
+    d: Array = np.asarray(targets, dtype=np.float64).reshape(-1, 2) - r
+    n: Array = np.hypot(d[:, 0], d[:, 1])
     keep = n > 0
-    return d[keep] / n[keep, None]
+    out: Array = d[keep] / n[keep, None]
+    return out
 
 
-def max_angular_gap(directions: np.ndarray) -> float:
+def max_angular_gap(directions: Array) -> float:
     """Largest angle between angularly consecutive directions (``2 pi`` for a single one).
 
     >>> round(max_angular_gap(np.array([[1, 0], [0, 1], [-1, 0]])), 4)
@@ -83,12 +87,12 @@ def max_angular_gap(directions: np.ndarray) -> float:
     return float(gaps.max())
 
 
-def positively_spanning(directions: np.ndarray, *, tol: float = 1e-9) -> bool:
+def positively_spanning(directions: Array, *, tol: float = 1e-9) -> bool:
     """Do the directions positively span the plane (every angular gap below ``pi``)?"""
     return len(directions) >= 3 and max_angular_gap(directions) < math.pi - tol
 
 
-def nnls(A: np.ndarray, b: np.ndarray, *, max_iter: int = 200) -> np.ndarray:
+def nnls(A: Array, b: Array, *, max_iter: int = 200) -> Array:
     """Lawson-Hanson non-negative least squares: ``argmin |A x - b|`` over ``x >= 0``.
 
     >>> nnls(np.array([[1.0, 0.0], [0.0, 1.0]]), np.array([2.0, -1.0])).tolist()
@@ -119,8 +123,8 @@ def nnls(A: np.ndarray, b: np.ndarray, *, max_iter: int = 200) -> np.ndarray:
 
 
 def tension_distribution(
-    directions: np.ndarray, load: Sequence[float] = (0.0, 0.0), *, tol: float = 1e-9
-) -> np.ndarray | None:
+    directions: Array, load: Sequence[float] = (0.0, 0.0), *, tol: float = 1e-9
+) -> Array | None:
     """Tensions ``F >= 0`` with ``sum F_i e_i + load = 0`` (summing to 1 when ``load`` is zero).
 
     ``None`` when no such tensions exist (the residual exceeds ``tol``).

@@ -27,13 +27,16 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 import shapely
 
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .geometry import Point, as_point
-from .motion import CableState, OutsideWorkspaceError, Sample, WorkspaceMotion, workspace_polygon, boundary_ring
+from .motion import CableState, OutsideWorkspaceError, Sample, WorkspaceMotion, boundary_ring, workspace_polygon
 from .visibility import VisibilityGraph
+
+Array = npt.NDArray[np.float64]
 
 __all__ = [
     "CableState", "Sample", "TourPlan", "TourResult", "WorkspaceGraph", "workspace_graph",
@@ -179,8 +182,8 @@ class _Heuristic:
         self.key_dist = [[float(row[v]) for v in (*tasks, goal)] for row in self.rows]
         self.to_goal = np.asarray([self.key_dist[t][self.m] for t in range(self.m)], float)
         self.by_mask: dict[int, list[float]] = {}
-        self.far: np.ndarray | None = None
-        self.near: np.ndarray | None = None
+        self.far: Array | None = None
+        self.near: Array | None = None
         if (1 << self.m) * self.rows.shape[1] <= _TABLE_LIMIT:
             self.far, self.near = self._tables()
 
@@ -190,7 +193,7 @@ class _Heuristic:
             row = self.by_mask[mask] = self._vertices(mask)
         return row[v]
 
-    def _tables(self) -> tuple[np.ndarray, np.ndarray]:
+    def _tables(self) -> tuple[Array, Array]:
         """Both vertex bounds' task parts for every task indicator at once (one pass per task)."""
         masks = np.arange(1 << self.m)
         goal_row = self.rows[self.m]
@@ -309,7 +312,8 @@ def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | Non
         raise NoPathError(f"level {level.name!r} has no valid workspace")
     if workspace is not None:
         if not 0 <= workspace < len(boundaries):
-            raise CablebotError(f"workspace {workspace} does not exist: the level has {len(boundaries)} (0 to {len(boundaries) - 1})")
+            n = len(boundaries)
+            raise CablebotError(f"workspace {workspace} does not exist: the level has {n} (0 to {n - 1})")
         return workspace
     env = level.environment
     for k, b in enumerate(boundaries):

@@ -14,8 +14,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from core.statics import (
-    BOUNDARY, INTERIOR, TOUCHING, classify, classify_cables, nnls, positively_spanning,
-    tension_distribution, unit_directions,
+    BOUNDARY,
+    INTERIOR,
+    TOUCHING,
+    classify,
+    classify_cables,
+    nnls,
+    positively_spanning,
+    tension_distribution,
+    unit_directions,
 )
 from tests.test_motion import fig7  # noqa: F401  (fixture)
 
