@@ -244,10 +244,13 @@ def _label(i: int, oid: str | None = None) -> str:
     return f"obstacles[{i}] ({oid})" if oid else f"obstacles[{i}]"
 
 
+_RawObstacle = tuple[str, tuple[Point, ...], "Point | None"]
+
+
 def _read_obstacles(value: Any, width: float, height: float) -> tuple[Obstacle, ...]:
     """Ids, polygons and reps; then pairwise overlaps; then default reps (§II, DESIGN §3)."""
     items = read_list(value, "obstacles", what="obstacle")
-    raw: list[tuple[str, tuple[Point, ...], Point | None]] = []
+    raw: list[_RawObstacle] = []
     first_seen: dict[str, int] = {}
     for i, item in enumerate(items):
         obj = read_object(item, _label(i))
@@ -256,26 +259,30 @@ def _read_obstacles(value: Any, width: float, height: float) -> tuple[Obstacle, 
         if oid in first_seen:
             raise InvalidLevelError(f"{_label(i)}.id", f"id {oid!r} is already used by {_label(first_seen[oid])}")
         first_seen[oid] = i
-        where = _label(i, oid)
-        points = read_points(obj["points"], f"{where}.points")
-        problem = polygon_problem(points)
-        if problem:
-            raise InvalidLevelError(f"{where}.points", problem)
-        for j, p in enumerate(points):
-            if not (0 <= p[0] <= width and 0 <= p[1] <= height):
-                raise InvalidLevelError(
-                    f"{where}.points[{j}]",
-                    f"{fmt_point(p)} is outside the bounds [0, {fmt_num(width)}] x [0, {fmt_num(height)}]")
-        rep = read_point(obj["rep"], f"{where}.rep") if "rep" in obj else None
-        if rep is not None and not shapely.Polygon(points).contains(shapely.Point(rep)):
-            raise InvalidLevelError(
-                f"{where}.rep", f"{fmt_point(rep)} must lie strictly inside the obstacle (not on its edge)")
-        raw.append((oid, points, rep))
-    _check_overlaps([(oid, pts) for oid, pts, _ in raw], "", width * height)
+        raw.append(_read_obstacle(obj, _label(i, oid), width, height))
+    _check_overlaps([(oid, pts) for oid, pts, _ in raw], width * height)
     return _with_reps(raw, width, height)
 
 
-def _check_overlaps(polys: Sequence[tuple[str, Sequence[Point]]], when: str, scale: float) -> None:
+def _read_obstacle(obj: Mapping[str, Any], where: str, width: float, height: float) -> _RawObstacle:
+    """One obstacle's simple polygon inside the bounds, and its rep when given (strictly inside)."""
+    points = read_points(obj["points"], f"{where}.points")
+    problem = polygon_problem(points)
+    if problem:
+        raise InvalidLevelError(f"{where}.points", problem)
+    for j, p in enumerate(points):
+        if not (0 <= p[0] <= width and 0 <= p[1] <= height):
+            raise InvalidLevelError(
+                f"{where}.points[{j}]",
+                f"{fmt_point(p)} is outside the bounds [0, {fmt_num(width)}] x [0, {fmt_num(height)}]")
+    rep = read_point(obj["rep"], f"{where}.rep") if "rep" in obj else None
+    if rep is not None and not shapely.Polygon(points).contains(shapely.Point(rep)):
+        raise InvalidLevelError(
+            f"{where}.rep", f"{fmt_point(rep)} must lie strictly inside the obstacle (not on its edge)")
+    return (str(obj["id"]), points, rep)
+
+
+def _check_overlaps(polys: Sequence[tuple[str, Sequence[Point]]], scale: float) -> None:
     """Interiors pairwise disjoint; touching along an edge or at a point is allowed."""
     shapes = [shapely.Polygon(pts) for _, pts in polys]
     boxes = [shape.bounds for shape in shapes]
@@ -285,13 +292,11 @@ def _check_overlaps(polys: Sequence[tuple[str, Sequence[Point]]], when: str, sca
                 spot = shapes[i].intersection(shapes[j]).representative_point()
                 raise InvalidLevelError(
                     _label(j, polys[j][0]),
-                    f"overlaps obstacle {polys[i][0]} ({_label(i)}) around {fmt_point((spot.x, spot.y))}"
-                    f"{when}; obstacles may touch but not overlap")
+                    f"overlaps obstacle {polys[i][0]} ({_label(i)}) around {fmt_point((spot.x, spot.y))}; "
+                    "obstacles may touch but not overlap")
 
 
-def _with_reps(
-    raw: Sequence[tuple[str, tuple[Point, ...], Point | None]], width: float, height: float
-) -> tuple[Obstacle, ...]:
+def _with_reps(raw: Sequence[_RawObstacle], width: float, height: float) -> tuple[Obstacle, ...]:
     """Given reps are used as is (and must not share an x); missing ones avoid every taken x."""
     owner: dict[float, int] = {}
     for i, (oid, _, rep) in enumerate(raw):
