@@ -52,7 +52,8 @@ def polygon_shortest(poly, s, t) -> float:
     """Oracle: shortest path from ``s`` to ``t`` inside ``poly`` (corners + shapely covers + Dijkstra)."""
     grown = poly.buffer(1e-7)
     shapely.prepare(grown)
-    pts = [tuple(s), tuple(t)] + [tuple(p) for p in list(poly.exterior.coords)[:-1]]
+    corners = {(float(x), float(y)) for x, y in shapely.get_coordinates(poly)}
+    pts = [tuple(s), tuple(t), *sorted(corners)]
     n = len(pts)
     adj: list[list[tuple[int, float]]] = [[] for _ in range(n)]
     for i, j in itertools.combinations(range(n), 2):
@@ -158,6 +159,36 @@ def test_start_or_goal_outside_the_workspace_is_a_clear_error(fig7):
     with pytest.raises(OutsideWorkspaceError, match="start"):
         m.path((10, 100), (100, 60))
     assert issubclass(OutsideWorkspaceError, CablebotError)
+
+
+@pytest.fixture(scope="module")
+def random_workspaces():
+    """The two largest workspaces of a few random scenes (convex and concave obstacles)."""
+    from core.workspace import valid_boundaries
+    from tests.scenes import random_environment
+
+    out = []
+    for seed in range(4):
+        env = random_environment(3, seed, concave=0.5)
+        s = env.width
+        anchors = [(0.0, 0.0), (0.0, s), (s, s), (s, 0.0)]
+        g = VisibilityGraph(env, anchors)
+        for b in valid_boundaries(env, anchors, 4.6 * s, graph=g)[:2]:
+            out.append((seed, env, b, WorkspaceMotion(env, b.paths, g, polygon=b.polygon)))
+    return out
+
+
+def test_random_scenes_paths_and_cables_match_oracle(random_workspaces):
+    for seed, env, b, m in random_workspaces:
+        pts = inside_points(m, env, 6, seed=seed)
+        for s, g in itertools.pairwise(pts):
+            p = m.path(s, g)
+            assert covered(b.polygon, p.points), (seed, s, g)
+            assert p.length == pytest.approx(polygon_shortest(b.polygon, s, g), abs=TOL), (seed, s, g)
+        for r in pts[:2]:
+            for c in m.cables_at(r):
+                anchor = m.anchors[c.anchor]
+                assert c.length == pytest.approx(polygon_shortest(b.polygon, anchor, r), abs=TOL), (seed, r)
 
 
 # ---------------------------------------------------------------------------- §V-B

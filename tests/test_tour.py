@@ -20,7 +20,15 @@ from core.level import Level, load_level
 from core.motion import OutsideWorkspaceError
 from core.tour import plan_tour, tour_search, workspace_graph
 from sandbox.cli import main
-from tests.test_motion import ANCHORS, covered, fig7, fig7_env, inside_points, polygon_shortest  # noqa: F401
+from tests.test_motion import (  # noqa: F401  (fixtures)
+    ANCHORS,
+    covered,
+    fig7,
+    fig7_env,
+    inside_points,
+    polygon_shortest,
+    random_workspaces,
+)
 
 
 def held_karp(d: list[list[float]]) -> float:
@@ -83,6 +91,16 @@ def test_tour_equals_held_karp(fig7, m, seed):  # noqa: F811
     seq = [start, *(tasks[i] for i in tour.order), goal]
     d = oracle_distances(b.polygon, seq)
     assert sum(d[i][i + 1] for i in range(len(seq) - 1)) == pytest.approx(tour.length, abs=1e-6)
+
+
+def test_random_scene_tours_equal_held_karp(random_workspaces):  # noqa: F811
+    for seed, env, b, m in random_workspaces:
+        start, *tasks = inside_points(m, env, 7, seed=seed + 50)
+        wg = workspace_graph(env, b.polygon, [start, start, *tasks])
+        tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+        expected = held_karp(oracle_distances(b.polygon, [start, start, *tasks]))
+        assert tour.length == pytest.approx(expected, abs=1e-6), seed
+        assert covered(b.polygon, tour.points)
 
 
 def test_duplicate_tasks_and_task_at_start(fig7):  # noqa: F811
