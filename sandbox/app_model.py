@@ -224,6 +224,7 @@ class Model:
     computed: int = -1
     seconds: float | None = None
     error: str | None = None
+    own: int | None = None
 
     def __post_init__(self) -> None:
         lv = self.level
@@ -297,6 +298,7 @@ class Model:
                     cables = [push_polyline(c, p, q) for c in cables]
             self.cables = cables
         self._motions = [m for m in self._motions if m[0] > res.version]
+        self.own = res.cable_workspace
         self._reselect(old, res.cable_workspace)
 
     def _reselect(self, old: tuple[Word, ...] | None, own: int | None) -> None:

@@ -31,7 +31,7 @@ __all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "rend
            "save_png", "png_bytes", "parse_layers", "statics_arrows", "level_scene"]
 
 LAYERS = ("workspaces", "graph", "rays", "obstacles", "tour", "cables", "anchors", "tasks",
-          "robot", "statics", "info")
+          "statics", "robot", "info")
 DEFAULT_LAYERS = frozenset(LAYERS) - {"graph"}
 
 BACKGROUND: Color = (250, 250, 246)
@@ -56,6 +56,8 @@ TASK: Color = (0, 150, 110)
 TASK_DONE: Color = (170, 200, 190)
 FORCE: Color = (230, 60, 140)
 INFO_BG: Color = (255, 255, 255, 215)
+BOTTOM = 62
+"""Pixels under the drawing: the workspace line and up to two status lines."""
 
 
 @dataclass
@@ -83,6 +85,7 @@ class Scene:
     statics: str = ""
     status: str = ""
     selected: str | None = None
+    own: int | None = None
     cable_words: list[str] | None = field(default=None)
 
     def words(self) -> list[str]:
@@ -115,7 +118,7 @@ def parse_layers(text: str | None) -> frozenset[str]:
 def make_view(env: Environment, size: tuple[int, int] = (800, 800)) -> View:
     """The standard view: margins for ray letters and anchor labels, a title and two info lines."""
     m = max(30, size[0] // 22)
-    return View(env.width, env.height, size, margin=m, top=28, bottom=44)
+    return View(env.width, env.height, size, margin=m, top=28, bottom=BOTTOM)
 
 
 def _obstacle_color(i: int) -> Color:
@@ -255,24 +258,40 @@ def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environ
 
 def _workspace_line(s: Scene) -> str:
     if not s.workspaces:
-        return "no valid workspace"
+        return "no valid workspace with this L"
     if s.highlight is None or not 0 <= s.highlight < len(s.workspaces):
         return f"{len(s.workspaces)} valid workspaces"
     b = s.workspaces[s.highlight]
     words = " | ".join(str(w) or "1" for w in b.words)
-    return (f"workspace {s.highlight + 1}/{len(s.workspaces)}   area {b.area:.0f}   "
+    own = "  (the cables' own)" if s.highlight == s.own else ""
+    return (f"workspace {s.highlight + 1}/{len(s.workspaces)}{own}   area {b.area:.0f}   "
             f"length {b.length:.1f}   words {words}")
+
+
+def wrap(text: str, width: int) -> list[str]:
+    """Greedy word wrap to ``width`` characters."""
+    lines: list[str] = []
+    for word in text.split():
+        if lines and len(lines[-1]) + 1 + len(word) <= width:
+            lines[-1] += " " + word
+        else:
+            lines.append(word)
+    return lines
 
 
 def _draw_info(c: Canvas, s: Scene) -> None:
     w, h = c.view.size
     c.panel((0, 0, w, 28), INFO_BG)
     c.text((10, 14), s.title, color=INK, size=24, anchor="midleft", screen=True)
-    c.panel((0, h - 44, w, 44), INFO_BG)
-    c.text((10, h - 33), _workspace_line(s), color=HIGHLIGHT_EDGE if s.workspaces else MUTED,
-           size=20, anchor="midleft", screen=True)
-    if s.status:
-        c.text((10, h - 12), s.status, color=MUTED, size=18, anchor="midleft", screen=True)
+    c.panel((0, h - BOTTOM, w, BOTTOM), INFO_BG)
+    c.text((10, h - BOTTOM + 12), _workspace_line(s),
+           color=HIGHLIGHT_EDGE if s.workspaces else MUTED, size=20, anchor="midleft", screen=True)
+    lines = wrap(s.status, max(20, (w - 20) // 8))
+    if len(lines) > 2:
+        lines = [lines[0], lines[1][: max(0, (w - 20) // 8 - 3)] + "..."]
+    for i, line in enumerate(lines):
+        c.text((10, h - BOTTOM + 32 + 17 * i), line, color=MUTED, size=18, anchor="midleft",
+               screen=True)
 
 
 _PAINTERS = {
@@ -349,8 +368,8 @@ def level_scene(level: Any, *, workspace: int | None = None,
     forces, label = ([], "")
     if "statics" in layers and m.robot is not None and cables:
         forces, label = statics_arrows(m.robot, cables, m.env)
-    status = m.error or f"L {m.limit:g}   {level.description}"
+    status = m.error or f"L = {m.limit:g}.  {level.description}"
     return Scene(m.env, tuple(m.anchors), title=level.title or level.name, tasks=tuple(m.tasks),
                  robot=m.robot, cables=cables, workspaces=m.workspaces,
                  highlight=m.selected if m.workspaces else None, graph=graph, forces=forces,
-                 statics=label, status=status)
+                 statics=label, status=status, own=m.own)
