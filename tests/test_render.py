@@ -223,3 +223,22 @@ def test_render_command_errors(tmp_path, square, capsys, args, fragment):
 def test_render_command_unknown_level(capsys):
     assert main(["render", "no-such-level"]) == 2
     assert "no-such-level" in capsys.readouterr().err
+
+
+def test_tour_gif_records_the_tour(tmp_path, square):
+    from PIL import Image
+
+    from core.tour import plan_tour
+    from sandbox.gif import write_tour_gif
+
+    plan = plan_tour(square)
+    path = write_tour_gif(square, plan, tmp_path / "tour.gif", frames=12, size=(240, 240))
+    with Image.open(path) as im:
+        assert im.format == "GIF" and im.size == (240, 240)
+        assert im.n_frames == min(12, len(plan.samples)) >= 2
+        im.seek(0)
+        first = im.convert("RGB").tobytes()
+        im.seek(im.n_frames // 2)
+        middle = im.convert("RGB").tobytes()
+    assert first != middle  # the robot moved
+
