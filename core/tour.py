@@ -111,23 +111,9 @@ def workspace_graph(
         unique.setdefault(as_point(p), len(unique))
     with g.temporary_points(list(unique)) as qids:
         pts = np.asarray(g.points, float)
-        inside = shapely.covers(grown, shapely.points(pts))
-        keep = np.flatnonzero(inside)
+        keep = np.flatnonzero(shapely.covers(grown, shapely.points(pts)))
         new_id = {int(v): k for k, v in enumerate(keep)}
-        us, ws, ls = [], [], []
-        for u in keep.tolist():
-            for w, length, _ in g.adjacency[u]:
-                if u < w and w in new_id:
-                    us.append(u)
-                    ws.append(w)
-                    ls.append(length)
-        segs = shapely.linestrings(np.stack([pts[us], pts[ws]], axis=1)) if us else np.zeros(0, object)
-        ok = shapely.covers(grown, segs) if us else np.zeros(0, bool)
-        adj: list[list[tuple[int, float]]] = [[] for _ in keep]
-        for u, w, ln, good in zip(us, ws, ls, ok.tolist(), strict=True):
-            if good:
-                adj[new_id[u]].append((new_id[w], ln))
-                adj[new_id[w]].append((new_id[u], ln))
+        adj = _inside_edges(g, pts, new_id, grown)
         vids = [new_id.get(v, -1) for v in qids]
     missing = [p for p, v in zip(unique, vids, strict=True) if v < 0]
     if missing:
@@ -135,6 +121,28 @@ def workspace_graph(
         raise OutsideWorkspaceError(f"points outside the workspace: {listed}")
     query = tuple(vids[unique[as_point(p)]] for p in points)
     return WorkspaceGraph(tuple(as_point(p) for p in pts[keep]), tuple(tuple(a) for a in adj), query)
+
+
+def _inside_edges(
+    g: VisibilityGraph, pts: Array, new_id: dict[int, int], grown: shapely.Geometry
+) -> list[list[tuple[int, float]]]:
+    """Adjacency (renumbered by ``new_id``) of the graph's edges that ``grown`` covers."""
+    us, ws, ls = [], [], []
+    for u in new_id:
+        for w, length, _ in g.adjacency[u]:
+            if u < w and w in new_id:
+                us.append(u)
+                ws.append(w)
+                ls.append(length)
+    adj: list[list[tuple[int, float]]] = [[] for _ in new_id]
+    if not us:
+        return adj
+    ok = shapely.covers(grown, shapely.linestrings(np.stack([pts[us], pts[ws]], axis=1)))
+    for u, w, ln, good in zip(us, ws, ls, ok.tolist(), strict=True):
+        if good:
+            adj[new_id[u]].append((new_id[w], ln))
+            adj[new_id[w]].append((new_id[u], ln))
+    return adj
 
 
 def _dijkstra(adj: Sequence[Sequence[tuple[int, float]]], source: int) -> list[float]:
@@ -220,15 +228,10 @@ class _Heuristic:
         return np.maximum(val, near + tree).tolist()  # type: ignore[no-any-return]
 
 
-def tour_search(
-    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int], *, heuristic: bool = True
-) -> TourResult:
-    """The shortest walk from ``start`` to ``goal`` through every task vertex (§VI, exact).
-
-    A* over the task-indicator augmented graph ``(v, beta)`` (plain Dijkstra with
-    ``heuristic=False``); ``expanded`` counts the states popped.  Raises :class:`NoPathError`
-    when some task or the goal cannot be reached.
-    """
+def _prepare(
+    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int]
+) -> tuple[list[int], list[list[float]], list[float]]:
+    """Task bits per vertex and exact distances to every task and the goal; reachability checks."""
     m = len(tasks)
     if m > MAX_TASKS:
         raise CablebotError(f"{m} tasks: at most {MAX_TASKS} are supported")
@@ -242,6 +245,21 @@ def tour_search(
     if unreachable or math.isinf(to_goal[start]):
         what = f"tasks {unreachable}" if unreachable else "the goal"
         raise NoPathError(f"{what} cannot be reached inside the workspace")
+    return bits, dist_task, to_goal
+
+
+def tour_search(
+    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int], *, heuristic: bool = True
+) -> TourResult:
+    """The shortest walk from ``start`` to ``goal`` through every task vertex (§VI, exact).
+
+    A* over the task-indicator augmented graph ``(v, beta)`` (plain Dijkstra with
+    ``heuristic=False``); ``expanded`` counts the states popped.  Raises :class:`NoPathError`
+    when some task or the goal cannot be reached.
+    """
+    m = len(tasks)
+    adj = graph.adjacency
+    bits, dist_task, to_goal = _prepare(graph, start, goal, tasks)
     h = _Heuristic(dist_task, to_goal, tasks, goal) if heuristic else (lambda v, mask: 0.0)
     n, full = len(adj), (1 << m) - 1
     # a state (v, beta) is the int beta * n + v: cheaper to hash than a tuple
