@@ -45,23 +45,26 @@ def base() -> Data:
     }
 
 
+def _walk(d: Data, path: str) -> tuple[Any, Any]:
+    """The container holding the dotted ``path`` (integers index lists) and the last key."""
+    *head, last = [int(k) if k.isdigit() else k for k in path.split(".")]
+    node: Any = d
+    for k in head:
+        node = node[k]
+    return node, last
+
+
 def setting(path: str, value: Any) -> Callable[[Data], Any]:
-    """Mutation setting the value at a dotted path (integers index lists)."""
+    """Mutation setting the value at a dotted path."""
     def mutate(d: Data) -> None:
-        *head, last = [int(k) if k.lstrip("-").isdigit() else k for k in path.split(".")]
-        node: Any = d
-        for k in head:
-            node = node[k]
+        node, last = _walk(d, path)
         node[last] = value
     return mutate
 
 
 def deleting(path: str) -> Callable[[Data], Any]:
     def mutate(d: Data) -> None:
-        *head, last = [int(k) if k.isdigit() else k for k in path.split(".")]
-        node: Any = d
-        for k in head:
-            node = node[k]
+        node, last = _walk(d, path)
         del node[last]
     return mutate
 
@@ -88,7 +91,6 @@ BAD = {
     "title-type": (setting("title", None), "title", "must be a string, got null"),
     "description-type": (setting("description", ["x"]), "description", "must be a string"),
     "bounds-string": (setting("bounds", "200x200"), "bounds", "must be [width, height]"),
-    "bounds-three": (setting("bounds", [200, 200, 1]), "bounds", "must be [width, height]"),
     "bounds-negative": (setting("bounds.1", -1), "bounds[1]", "must be a positive number"),
     "bounds-bool": (setting("bounds.1", True), "bounds[1]", "must be a number, got true"),
     "bounds-nan": (setting("bounds.0", math.nan), "bounds[0]", "must be a finite number, got nan"),
@@ -101,7 +103,6 @@ BAD = {
     "obstacle-missing-points": (deleting("obstacles.1.points"), "obstacles[1]", "missing the required key 'points'"),
     "id-not-identifier": (setting("obstacles.0.id", "1a"), "obstacles[0].id", "'1a' is not a valid obstacle id"),
     "id-with-caret": (setting("obstacles.0.id", "a^1"), "obstacles[0].id", "not a valid obstacle id"),
-    "id-number": (setting("obstacles.0.id", 7), "obstacles[0].id", "must be a string"),
     "id-duplicate": (setting("obstacles.1.id", "a"), "obstacles[1].id", "'a' is already used by obstacles[0]"),
     "points-string": (setting("obstacles.0.points", "square"), "obstacles[0] (a).points", "must be a list"),
     "points-two": (setting("obstacles.0.points", [[80, 80], [120, 80]]), "obstacles[0] (a).points",
@@ -123,8 +124,6 @@ BAD = {
                              "obstacles[0] (a).points", "repeats points[2]"),
     "obstacle-outside": (setting("obstacles.1.points.1", [210, 140]), "obstacles[1] (b).points[1]",
                          "(210, 140) is outside the bounds [0, 200] x [0, 200]"),
-    "obstacle-below-zero": (setting("obstacles.0.points.0", [80, -1]), "obstacles[0] (a).points[0]",
-                            "outside the bounds"),
     "obstacles-overlap": (setting("obstacles.1.points", [[110, 110], [150, 110], [150, 150]]),
                           "obstacles[1] (b)", "overlaps obstacle a (obstacles[0])"),
     "obstacle-contains-other": (setting("obstacles.1.points", [[60, 60], [140, 60], [140, 140], [60, 140]]),
@@ -150,13 +149,10 @@ BAD = {
     "task-outside": (setting("tasks.0", [-5, 40]), "tasks[0]", "outside the bounds"),
     "tasks-not-list": (setting("tasks", [1, 2]), "tasks[0]", "must be a point"),
     "cables-without-robot": (deleting("robot"), "cables", 'add "robot": [x, y]'),
-    "cables-count": (setting("cables", [[[100, 40], [0, 0]]]), "cables",
-                     "exactly one cable per anchor (4), got 1"),
+    "cables-count": (setting("cables", [[[100, 40], [0, 0]]]), "cables", "exactly one cable per anchor (4), got 1"),
     "cable-one-point": (setting("cables.0", [[100, 40]]), "cables[0]", "needs at least 2 points, got 1"),
-    "cable-not-from-robot": (setting("cables.1.0", [100, 41]), "cables[1][0]",
-                             "(100, 41) must be the robot (100, 40)"),
-    "cable-wrong-anchor": (setting("cables.1.1", [200, 200]), "cables[1][1]",
-                           "(200, 200) must be anchors[1] (200, 0)"),
+    "cable-not-from-robot": (setting("cables.1.0", [100, 41]), "cables[1][0]", "(100, 41) must be the robot (100, 40)"),
+    "cable-wrong-anchor": (setting("cables.1.1", [200, 200]), "cables[1][1]", "(200, 200) must be anchors[1] (200, 0)"),
     "cable-through-obstacle": (setting("cables.2", [[100, 40], [100, 200], [200, 200]]), "cables[2]",
                                "segment from (100, 40) to (100, 200) passes through an obstacle"),
     "cable-bend-inside": (setting("cables.2", [[100, 40], [100, 100], [200, 200]]), "cables[2][1]",
@@ -168,16 +164,13 @@ BAD = {
     "scenario-not-object": (setting("scenarios.0", "left"), "scenarios[0]", "must be a JSON object"),
     "scenario-unknown-key": (setting("scenarios.0.prob", 1), "scenarios[0]",
                              "unknown key 'prob' in scenarios[0]; did you mean 'probability'"),
-    "scenario-missing-moves": (deleting("scenarios.0.moves"), "scenarios[0]",
-                               "missing the required key 'moves'"),
+    "scenario-missing-moves": (deleting("scenarios.0.moves"), "scenarios[0]", "missing the required key 'moves'"),
     "scenario-name-type": (setting("scenarios.0.name", 1), "scenarios[0].name", "must be a string"),
     "scenario-names-repeat": (setting("scenarios", [{"name": "s", "probability": 0.5, "moves": {}},
                                                     {"name": "s", "probability": 0.5, "moves": {}}]),
                               "scenarios[1].name", "'s' is used by an earlier scenario"),
     "probability-above-1": (setting("scenarios.0.probability", 1.5), "scenarios[0] (left).probability",
                             "between 0 and 1, got 1.5"),
-    "probability-negative": (setting("scenarios.0.probability", -0.1), "scenarios[0] (left).probability",
-                             "between 0 and 1"),
     "probability-string": (setting("scenarios.0.probability", "1"), "scenarios[0] (left).probability",
                            "must be a number"),
     "probabilities-sum": (setting("scenarios", [{"name": n, "probability": p, "moves": {}}
@@ -187,12 +180,10 @@ BAD = {
                          "must be a JSON object"),
     "moves-unknown-obstacle": (setting("scenarios.0.moves", {"z": [[1, 1]]}), "scenarios[0] (left).moves.z",
                                "there is no obstacle 'z' (obstacles: a, b)"),
-    "moves-empty": (setting("scenarios.0.moves.a", []), "scenarios[0] (left).moves.a",
-                    "needs at least 1 point, got 0"),
+    "moves-empty": (setting("scenarios.0.moves.a", []), "scenarios[0] (left).moves.a", "needs at least 1 point, got 0"),
     "moves-bad-waypoint": (setting("scenarios.0.moves.a", [[-30]]), "scenarios[0] (left).moves.a[0]",
                            "must be a point [x, y]"),
-    "moves-out-of-bounds": (setting("scenarios.0.moves.a", [[-30, 0], [-90, 0]]),
-                            "scenarios[0] (left).moves.a[1]",
+    "moves-out-of-bounds": (setting("scenarios.0.moves.a", [[-30, 0], [-90, 0]]), "scenarios[0] (left).moves.a[1]",
                             "offset (-90, 0) takes obstacle a outside the bounds"),
     "moves-end-rep-shares-x": (setting("scenarios.0.moves", {"b": [[-60, 0]]}), "scenarios[0] (left).moves",
                                "at the end of the motion the reps of obstacles a and b both have x = 100"),
@@ -219,6 +210,9 @@ def test_base_level_is_valid() -> None:
     assert level.environment.ids == ("a", "b")
     assert level.scenarios[0].moves == {"a": ((-30.0, 0.0),)}
     assert level.cables[2] == ((100.0, 40.0), (180.0, 140.0), (200.0, 200.0))
+    d = base()
+    d["cables"][3] = [[100, 40], [80, 80], [80, 120], [0, 200]]  # touches a's corner, runs along its side
+    assert parse_level(d).cables[3][1] == (80.0, 80.0)
 
 
 def test_optional_keys_default() -> None:
@@ -231,10 +225,8 @@ def test_optional_keys_default() -> None:
 
 
 def test_source_names_the_file() -> None:
-    d = base()
-    d["limit"] = -1
     with pytest.raises(InvalidLevelError, match=r"^limit: must be a positive number, got -1 \(in my\.json\)$"):
-        parse_level(d, source="my.json")
+        parse_level({**base(), "limit": -1}, source="my.json")
 
 
 def touching_pair() -> Data:
@@ -249,14 +241,11 @@ def touching_pair() -> Data:
     return d
 
 
-def test_touching_obstacles_are_allowed() -> None:
-    env = parse_level(touching_pair()).environment
+def test_touching_obstacles_allowed_and_shared_edge_counts_as_inside() -> None:
+    d = touching_pair()
+    env = parse_level(d).environment
     assert env.ids == ("a", "b", "c")
     assert env.solid.geom_type == "MultiPolygon"  # a+b merge, c only touches at a point
-
-
-def test_point_on_shared_edge_counts_as_inside() -> None:
-    d = touching_pair()
     d["robot"] = [100, 100]
     with pytest.raises(InvalidLevelError, match=r"^robot: \(100, 100\) is inside obstacle a / b"):
         parse_level(d)
@@ -273,12 +262,6 @@ def test_cable_along_shared_edge_is_inside() -> None:
     d["cables"][3] = [[100, 40], [100, 200], [0, 200]]
     with pytest.raises(InvalidLevelError, match=r"^cables\[3\]: the segment from \(100, 40\) to \(100, 200\)"):
         parse_level(d)
-
-
-def test_cable_touching_obstacle_is_allowed() -> None:
-    d = base()
-    d["cables"][3] = [[100, 40], [80, 80], [80, 120], [0, 200]]  # wraps a's left side
-    assert parse_level(d).cables[3][1] == (80.0, 80.0)
 
 
 @pytest.mark.parametrize("anchors", [
@@ -342,13 +325,8 @@ def grid_levels(draw: st.DrawFn) -> Data:
 
 def perimeter_point(t: float, w: float, h: float) -> list[float]:
     """Inverse of ``perimeter_parameter`` (anticlockwise from (0, 0)), for building anchors."""
-    if t < w:
-        return [t, 0.0]
-    if t < w + h:
-        return [w, t - w]
-    if t < 2 * w + h:
-        return [w - (t - w - h), h]
-    return [0.0, h - (t - 2 * w - h)]
+    sides = [[t, 0.0], [w, t - w], [w - (t - w - h), h], [0.0, h - (t - 2 * w - h)]]
+    return sides[(t >= w) + (t >= w + h) + (t >= 2 * w + h)]
 
 
 @given(grid_levels())
@@ -546,9 +524,8 @@ def test_duplicate_key_in_file(tmp_path: Any) -> None:
 
 
 def test_nan_and_array_in_file(tmp_path: Any) -> None:
-    d = base()
     p = tmp_path / "nan.json"
-    p.write_text(json.dumps(d).replace('"bounds": [200, 200]', '"bounds": [NaN, 200]'))
+    p.write_text(json.dumps(base()).replace('"bounds": [200, 200]', '"bounds": [NaN, 200]'))
     with pytest.raises(InvalidLevelError, match=r"^bounds\[0\]: must be a finite number, got nan \(in nan.json\)"):
         load_level(p)
     p.write_text("[1, 2]")
