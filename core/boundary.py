@@ -29,6 +29,7 @@ from functools import cached_property
 
 import numpy as np
 import shapely
+from numpy.typing import NDArray
 from shapely.geometry import Polygon
 
 from .freegroup import Word
@@ -145,7 +146,7 @@ def loop_crosses(ring: Sequence[Point]) -> bool:
     return _vertex_on_segment_crossing(pts) or _shared_vertex_crossing(ring)
 
 
-def _proper_segment_crossing(pts: np.ndarray) -> bool:
+def _proper_segment_crossing(pts: NDArray[np.float64]) -> bool:
     a, b = pts, np.roll(pts, -1, axis=0)
     d = b - a
     # o[i, j]: side of a[j] w.r.t. segment i
@@ -155,7 +156,7 @@ def _proper_segment_crossing(pts: np.ndarray) -> bool:
     return bool((straddle & straddle.T).any())
 
 
-def _vertex_on_segment_crossing(pts: np.ndarray) -> bool:
+def _vertex_on_segment_crossing(pts: NDArray[np.float64]) -> bool:
     n = len(pts)
     a, b = pts, np.roll(pts, -1, axis=0)
     d = b - a

@@ -11,11 +11,14 @@
 * :func:`boundary_from_cables` is §IV-A, :func:`covering` is §IV-B.
 
 >>> from core.environment import Environment, Obstacle
->>> env = Environment(200, 200, (Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100)),))
+>>> square = Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100))
+>>> env = Environment(200, 200, (square,))
 >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
 >>> ws = valid_boundaries(env, corners, 1000)
->>> [(b.area, [str(w) for w in b.words]) for b in ws]  # one side wraps the square: 40000 - 14400
-[(25600.0, ['', '', '', '']), (25600.0, ['', 'a^-1', '', 'a']), (25600.0, ['', 'a^-1', 'a', '']), (25600.0, ['a', 'a^-1', '', ''])]
+>>> [b.area for b in ws]  # one side wraps the square: 40000 - 14400
+[25600.0, 25600.0, 25600.0, 25600.0]
+>>> [" | ".join(str(w) for w in b.words) for b in ws]
+[' |  |  | ', ' | a^-1 |  | a', ' | a^-1 | a | ', 'a | a^-1 |  | ']
 """
 
 from __future__ import annotations
@@ -257,7 +260,8 @@ def boundary_from_cables(
     must lie inside the result (else :class:`WorkspaceError`: the cables were tangled).
 
     >>> from core.environment import Environment, Obstacle
-    >>> env = Environment(200, 200, (Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100)),))
+    >>> square = Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100))
+    >>> env = Environment(200, 200, (square,))
     >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
     >>> b = boundary_from_cables(env, corners, (100, 40), [[(100, 40), c] for c in corners])
     >>> [str(w) for w in b.words], b.area  # the top side dips under the square, above the robot
@@ -281,7 +285,9 @@ def boundary_from_cables(
     return b
 
 
-def _check_cable(g: VisibilityGraph, robot: Point, anchors: list[Point], i: int, cable: Sequence[Sequence[float]]) -> list[Point]:
+def _check_cable(
+    g: VisibilityGraph, robot: Point, anchors: list[Point], i: int, cable: Sequence[Sequence[float]]
+) -> list[Point]:
     pts = [as_point(p) for p in cable]
     if len(pts) < 2:
         raise InvalidLevelError(f"cables[{i}]", "a cable needs at least two points")
@@ -301,8 +307,8 @@ def covering(boundaries: Iterable[Boundary], tasks: Sequence[Sequence[float]]) -
     A task point is enclosed when the loop's H-signature component for it (its own upward
     ray) is non-zero; with no tasks every boundary qualifies.
     """
-    t = np.asarray(tasks, float).reshape(-1, 2)
-    out = [b for b in boundaries if len(t) == 0 or bool(np.all(homology_vector(b.closed(), t) != 0))]
+    t = [as_point(p) for p in tasks]
+    out = [b for b in boundaries if not t or bool(np.all(homology_vector(b.closed(), t) != 0))]
     return sorted(out, key=Boundary.sort_key)
 
 

@@ -1,0 +1,96 @@
+"""``cablebot workspaces``: every valid workspace, the one from the cables, or those covering tasks (§III-IV)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any
+
+from core.boundary import Boundary
+from core.level import Level
+from core.workspace import boundary_from_cables, check_anchors, covering, level_workspaces
+
+from ._common import UsageError, add_level_arg, open_level, print_json, rounded
+
+
+def _limit(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a length, got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"the limit must be a positive number, got {text!r}")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "workspaces",
+        help="valid workspaces of a level, largest first",
+        description="Every valid workspace boundary whose length is at most L (Alg. 1 and 2, "
+        "paper section III), sorted by area, largest first. Path i runs from anchor i to anchor "
+        "i+1; its word is its h-signature.",
+    )
+    add_level_arg(p)
+    p.add_argument("--limit", type=_limit, metavar="L",
+                   help="boundary length limit (default: the level's \"limit\")")
+    p.add_argument("--from-cables", action="store_true",
+                   help="only the workspace of the level's initial cables (section IV-A)")
+    p.add_argument("--cover-tasks", action="store_true",
+                   help="only the workspaces enclosing every task point (section IV-B)")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(run=run)
+
+
+def _progress(message: str) -> None:
+    print(f"cablebot workspaces: {message}", file=sys.stderr, flush=True)
+
+
+def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
+    """The workspaces the options ask for (raises :class:`UsageError` for impossible requests)."""
+    check_anchors(level.anchors)
+    if args.from_cables:
+        if not level.cables or level.robot is None:
+            raise UsageError(f"level {level.name!r} has no cables: --from-cables needs a robot and a cable per anchor")
+        found = [boundary_from_cables(level.environment, level.anchors, level.robot, level.cables)]
+    else:
+        if args.limit is None and level.limit is None:
+            raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
+        progress = _progress if sys.stderr.isatty() else None
+        found = level_workspaces(level, args.limit, progress=progress)
+    if args.cover_tasks:
+        if not level.tasks:
+            raise UsageError(f"level {level.name!r} has no task points: --cover-tasks needs them")
+        found = covering(found, level.tasks)
+    return found
+
+
+def as_json(boundaries: list[Boundary]) -> dict[str, Any]:
+    """The JSON schema of the issue: words, length, area, paths, boundary."""
+    return {"workspaces": [
+        {
+            "words": [str(w) for w in b.words],
+            "length": round(b.length, 6),
+            "area": round(b.area, 6),
+            "paths": [rounded(p.points) for p in b.paths],
+            "boundary": rounded(b.ring),
+        }
+        for b in boundaries
+    ]}
+
+
+def run(args: argparse.Namespace) -> int:
+    level = open_level(args)
+    found = find(level, args)
+    if args.json:
+        print_json(as_json(found))
+        return 0
+    if not found:
+        print("no valid workspace" + (" covers every task" if args.cover_tasks else " within the limit"))
+        return 0
+    print(f"{'#':>3}  {'area':>10}  {'length':>9}  words (path i: anchor i -> i+1)")
+    for i, b in enumerate(found, 1):
+        words = " | ".join(str(w) or "(empty)" for w in b.words)
+        print(f"{i:>3}  {b.area:>10.1f}  {b.length:>9.2f}  {words}")
+    return 0
