@@ -226,3 +226,29 @@ def test_lazy_heuristic_path_agrees(fig7, monkeypatch):  # noqa: F811
     assert lazy.length == pytest.approx(with_tables.length, abs=1e-9)
     assert plain.length == pytest.approx(with_tables.length, abs=1e-9)
     assert with_tables.expanded < plain.expanded
+
+
+def test_no_tasks_is_the_plain_path(fig7):  # noqa: F811
+    _, b, mo = fig7
+    stay = plan_tour(fig7_level([]), boundaries=[b])
+    assert stay.length == 0 and stay.path == ((100.0, 60.0),) and stay.order == ()
+    assert len(stay.samples) == 1 and stay.samples[0].t == 0
+    go = plan_tour(fig7_level([]), boundaries=[b], goal=(60.0, 170.0))
+    assert go.length == pytest.approx(mo.path((100.0, 60.0), (60.0, 170.0)).length, abs=1e-9)
+
+
+def test_cli_gif_option_calls_the_gif_writer(monkeypatch, tmp_path, capsys):
+    import sys
+    import types
+
+    calls = []
+    fake = types.ModuleType("sandbox.gif")
+    fake.write_tour_gif = lambda level, plan, path: calls.append((level.name, plan.length, path))
+    monkeypatch.setitem(sys.modules, "sandbox.gif", fake)
+    out = tmp_path / "tour.gif"
+    assert main(["tour", "paper-fig15", "--gif", str(out), "--dt", "1"]) == 0
+    assert calls == [("paper-fig15", pytest.approx(770.565, abs=1e-3), str(out))]
+    capsys.readouterr()
+    monkeypatch.setitem(sys.modules, "sandbox.gif", None)  # as if the module were missing
+    assert main(["tour", "paper-fig15", "--gif", str(out), "--dt", "1"]) == 2
+    assert "GIF export is unavailable" in capsys.readouterr().err
