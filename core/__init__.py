@@ -11,7 +11,7 @@ from .errors import CablebotError, InvalidLevelError, InvalidWordError, NoPathEr
 from .freegroup import Word
 from .geometry import Point
 from .homotopy import homology_vector, homotopy_word
-from .level import Level, Scenario, load_level, parse_level
+from .level import Level, Scenario, load_level, parse_level, save_level
 from .search import HomotopyPath, SearchStats, shortest_in_class, shortest_path, successive_classes
 from .visibility import VisibilityGraph
 
@@ -19,5 +19,5 @@ __all__ = [
     "CablebotError", "Environment", "HomotopyPath", "InvalidLevelError", "InvalidWordError",
     "Level", "NoPathError", "Obstacle", "Point", "Scenario", "SearchStats", "VisibilityGraph",
     "Word", "homology_vector", "homotopy_word", "load_level", "parse_level",
-    "shortest_in_class", "shortest_path", "successive_classes",
+    "save_level", "shortest_in_class", "shortest_path", "successive_classes",
 ]
