@@ -106,8 +106,11 @@ def pushed_word(word: Word, reps: np.ndarray, i: int, z1, s, t, ids=IDS) -> Word
 
 
 def _x_gap(reps: np.ndarray, s, t) -> float:
-    xs = sorted([float(x) for x in reps[:, 0]] + [s[0], t[0]])
-    return min((b - a for a, b in itertools.pairwise(xs)), default=math.inf)
+    """Smallest x gap between points, or between a point and an end (exact ties allowed there)."""
+    xs = sorted(float(x) for x in reps[:, 0])
+    gaps = [b - a for a, b in itertools.pairwise(xs)]
+    gaps += [abs(x - e[0]) for x in xs for e in (s, t) if x != e[0]]
+    return min(gaps, default=math.inf)
 
 
 def _positions(reps: np.ndarray, scenario: Scenario, ids, t: float) -> np.ndarray:

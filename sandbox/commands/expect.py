@@ -1,0 +1,97 @@
+"""``cablebot expect``: workspaces under moving obstacles and their expected area (§IV-C)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from core.reconfigure import Configuration, Expectation, level_expectations
+
+from ._common import UsageError, add_level_arg, open_level, print_json, rounded
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "expect",
+        help="deformed workspaces, expected area and maximum cable lengths under the level's scenarios",
+        description="For each boundary (the level's cables' workspace, or with --limit every valid "
+        "workspace up to that length) and each potential obstacle configuration: the stages of "
+        "the motion, the revised words, the new area and the maximum cable lengths; then the "
+        "expected area and the boundary with the largest expectation (paper §IV-C).",
+    )
+    add_level_arg(p)
+    p.add_argument("--limit", type=float, metavar="L",
+                   help="evaluate every valid workspace up to total length L instead of the cables' one "
+                   "(levels without cables use their own limit)")
+    p.add_argument("--top", type=int, default=0, metavar="K",
+                   help="show only the K boundaries with the largest expectation (default: all)")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(run=run)
+
+
+def _config_json(c: Configuration) -> dict[str, Any]:
+    d: dict[str, Any] = {
+        "name": c.name,
+        "words": [str(w) for w in c.words],
+        "area": round(c.area, 6),
+        "length": round(c.boundary.length, 6),
+        "cable_lengths": [round(x, 6) for x in c.cable_lengths],
+        "ring": rounded(c.boundary.ring),
+    }
+    if c.probability is not None:
+        d["probability"] = c.probability
+        d["stages"] = [str(s) for s in c.stages]
+        d["history"] = [[str(w) for w in row] for row in c.history]
+    return d
+
+
+def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
+    return {
+        "source": source,
+        "boundaries": [
+            {
+                "current": _config_json(e.current),
+                "scenarios": [_config_json(c) for c in e.scenarios],
+                "expected_area": round(e.expected_area, 6),
+                "max_cable_lengths": [round(x, 6) for x in e.max_cable_lengths],
+            }
+            for e in ranked
+        ],
+        "best": 0 if ranked else None,
+    }
+
+
+def _words(c: Configuration) -> str:
+    return " | ".join(str(w) or "e" for w in c.words)
+
+
+def _print_config(c: Configuration) -> None:
+    cables = " ".join(f"{x:.2f}" for x in c.cable_lengths)
+    head = "current" if c.probability is None else f"{c.name} (p={c.probability:g})"
+    print(f"  {head:<16} area {c.area:>10.2f}   cables {cables}  (sum {sum(c.cable_lengths):.2f})")
+    print(f"  {'':<16} words {_words(c)}")
+    if c.probability is not None:
+        for s, row in zip(c.stages, c.history, strict=True):
+            print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) or 'e' for w in row)}")
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.top < 0:
+        raise UsageError(f"--top must be at least 0, got {args.top}")
+    level = open_level(args)
+    ranked, source = level_expectations(level, limit=args.limit)
+    shown = ranked[: args.top] if args.top else ranked
+    if args.json:
+        print_json(_json(shown, source))
+        return 0
+    what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
+    print(f"{level.name}: {what} under {len(level.scenarios)} potential configurations")
+    for k, e in enumerate(shown, 1):
+        lengths = " ".join(f"{x:.2f}" for x in e.max_cable_lengths)
+        print(f"\n#{k}  expected area {e.expected_area:.2f}   max cable lengths {lengths} "
+              f"(sum {sum(e.max_cable_lengths):.2f})")
+        for c in (e.current, *e.scenarios):
+            _print_config(c)
+    if ranked:
+        print(f"\nbest: #1, expected area {ranked[0].expected_area:.2f}: {_words(ranked[0].current)}")
+    return 0
