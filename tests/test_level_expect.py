@@ -96,6 +96,7 @@ CHECKED_ELSEWHERE: dict[str, str] = {
     "tour_workspace": "test_tour.py",
     "tour_length": "test_tour.py",
     "tour_order": "test_tour.py",
+    "expectation": "test_reconfigure.py",
 }
 
 
