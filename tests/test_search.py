@@ -4,7 +4,7 @@ import itertools
 import math
 
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from core.environment import Environment, Obstacle
@@ -27,18 +27,17 @@ coords = st.tuples(st.integers(0, 10**6), st.integers(0, 10**6), st.integers(0, 
 
 
 def make(scene, c):
+    """A random scene, two distinct free points in it, and its visibility graph."""
     n, seed, concave = scene
     env = random_environment(n, seed, size=120, concave=concave)
     s, t = free_point(env, c[0], c[1]), free_point(env, c[2], c[3])
-    return env, s, t
+    assume(s is not None and t is not None and s != t)
+    return env, s, t, VisibilityGraph(env)
 
 
 @given(scenes, coords)
 def test_successive_classes_are_valid_taut_labelled_distinct_and_ordered(scene, c):
-    env, s, t = make(scene, c)
-    if s is None or t is None or s == t:
-        return
-    g = VisibilityGraph(env)
+    env, s, t, g = make(scene, c)
     paths = list(itertools.islice(successive_classes(g, s, t), 8))
     assert len(paths) == 8 or not env.obstacles
     words = [p.word for p in paths]
@@ -56,10 +55,7 @@ def test_successive_classes_are_valid_taut_labelled_distinct_and_ordered(scene, 
 
 @given(scenes, coords)
 def test_first_class_is_the_plain_shortest_path(scene, c):
-    env, s, t = make(scene, c)
-    if s is None or t is None or s == t:
-        return
-    g = VisibilityGraph(env)
+    env, s, t, g = make(scene, c)
     first = next(successive_classes(g, s, t))
     oracle = naive_shortest_length(env, s, t)
     assert math.isclose(first.length, oracle, rel_tol=1e-9)
@@ -70,10 +66,7 @@ def test_first_class_is_the_plain_shortest_path(scene, c):
 
 @given(scenes, coords, st.integers(0, 7))
 def test_shortest_in_class_finds_each_enumerated_class(scene, c, k):
-    env, s, t = make(scene, c)
-    if s is None or t is None or s == t or not env.obstacles:
-        return
-    g = VisibilityGraph(env)
+    env, s, t, g = make(scene, c)
     target = list(itertools.islice(successive_classes(g, s, t), k + 1))[-1]
     found = shortest_in_class(g, s, t, target.word)
     assert found.word == target.word
