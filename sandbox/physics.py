@@ -67,7 +67,7 @@ class PhysicsConfig:
     """The winch force cap, and the tension used by the stability rule."""
     winch_pretension: float = 30.0
     winch_stiffness: float = 1000.0
-    winch_damping: float = 60.0
+    winch_damping: float = 20.0
     robot_mass: float = 1.0
     robot_radius: float = 0.5
     stability: float = 0.2

@@ -95,7 +95,7 @@ class Servo:
 
     pretension: float = 30.0
     stiffness: float = 1000.0
-    damping: float = 60.0
+    damping: float = 20.0
     max_force: float = 300.0
 
 
@@ -228,20 +228,24 @@ class Winch:
 
     def update(self) -> None:
         """Before a step: insert or remove whole links and move the spool with the reel rate."""
-        while self.gap() > self.link * (1.0 + _REMOVE_GAP):
-            self._insert_first()
-        while (
-            len(self.links) > 1
-            and self.command - len(self.links) * self.link < 0.0
-            and self.gap() < _REMOVE_GAP * self.link
-        ):
-            self._remove_first()
-        x, y = self.near_end()
-        d = math.hypot(x - self.anchor[0], y - self.anchor[1])
-        self._spool.position = self.anchor
-        if d > 0:
-            r = self.command_rate / d
-            self._spool.velocity = ((x - self.anchor[0]) * r, (y - self.anchor[1]) * r)
+        ax, ay = self.anchor
+        while True:
+            x, y = self.near_end()
+            d = math.hypot(x - ax, y - ay)
+            if d > self.link * (1.0 + _REMOVE_GAP):
+                self._insert_first()
+            elif (
+                d < _REMOVE_GAP * self.link
+                and len(self.links) > 1
+                and self.command < len(self.links) * self.link
+            ):
+                self._remove_first()
+            else:
+                break
+        spool = self._spool
+        spool.position = self.anchor
+        r = self.command_rate / d if d > 0 else 0.0
+        spool.velocity = ((x - ax) * r, (y - ay) * r)
 
 
 def rope_length(points: Sequence[Point], radius: float) -> float:
