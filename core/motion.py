@@ -41,9 +41,9 @@ from shapely.geometry import Polygon
 
 from .environment import Environment
 from .errors import CablebotError, NoPathError
-from .freegroup import Word
+from .freegroup import Word, reduce_codes
 from .geometry import Point, as_point
-from .homotopy import polyline_codes
+from .homotopy import polyline_codes, segment_codes
 from .search import HomotopyPath, shortest_in_class
 from .visibility import VisibilityGraph
 
@@ -287,6 +287,30 @@ class WorkspaceMotion:
         r = self.require_inside("robot", robot)
         return self.walk_word(self.anchor_position(i), above or self.alternative_point(r))
 
+    def cable_words(self, robot: Sequence[float]) -> list[Word]:
+        """Every cable's class from one walk round the boundary (Fig. 13).
+
+        From the robot's ``r'`` the walk meets the anchors one after another; the word up to
+        anchor ``i`` is ``h(r' c_i)``, and cable ``i`` runs the other way: ``h(c_i r') = h(r' c_i)^-1``.
+        """
+        r = self.require_inside("robot", robot)
+        above = self.alternative_point(r)
+        n = len(self.ring)
+        pts = [above.point]
+        codes: list[int] = []
+        prefix: dict[int, tuple[int, ...]] = {}
+        k = above.edge
+        for _ in range(n):
+            k = (k + 1) % n
+            codes.extend(segment_codes(pts[-1], self.ring[k], self.env.reps))
+            pts.append(self.ring[k])
+            prefix[k] = reduce_codes(codes)
+        if above.t == 0.0:  # r' is the ring vertex itself: its anchor needs no walk
+            prefix[above.edge] = ()
+        return [
+            Word.from_codes(prefix[k], self.env.ids).inverse() for k in self.anchor_ring
+        ]
+
     def cable(self, i: int, robot: Sequence[float]) -> HomotopyPath:
         """Cable ``i``'s configuration: the shortest path in its class from anchor ``i`` to the robot."""
         return self.cables(robot, [i])[0]
@@ -297,9 +321,9 @@ class WorkspaceMotion:
         The robot is added to the visibility graph once and every cable is searched to it.
         """
         r = self.require_inside("robot", robot)
-        above = self.alternative_point(r)
         ids = range(len(self.anchors)) if which is None else which
-        words = [self.cable_word(i, r, above) for i in ids]
+        every = self.cable_words(r)
+        words = [every[i] for i in ids]
         g = self.graph
         n = len(g)
         try:

@@ -103,6 +103,15 @@ def test_walk_word_is_the_same_both_ways_round(fig7):
         assert forward == backward
 
 
+def test_one_walk_round_gives_every_cable_word(fig7, random_workspaces):
+    """Fig. 13's single walk from r' past every anchor equals one walk per cable (anchor -> r')."""
+    cases = [fig7] + [(env, b, m) for _, env, b, m in random_workspaces]
+    for env, _, m in cases:
+        pts = inside_points(m, env, 6, seed=8) + [m.anchors[1], m.ring[3]]
+        for r in pts:
+            assert m.cable_words(r) == [m.cable_word(i, r) for i in range(len(m.anchors))]
+
+
 def test_points_above_and_below_give_the_same_class(fig7):
     env, _, m = fig7
     for s, g in itertools.pairwise(inside_points(m, env, 12, seed=4)):
