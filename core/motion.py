@@ -61,7 +61,7 @@ class OutsideWorkspaceError(CablebotError):
 
 
 class BoundaryLike(Protocol):
-    """What this module needs of a workspace boundary (``core.workspace.Boundary``)."""
+    """What this module needs of a workspace boundary (``core.boundary.Boundary``)."""
 
     @property
     def paths(self) -> tuple[HomotopyPath, ...]: ...
@@ -202,6 +202,11 @@ class WorkspaceMotion:
         self.polygon = polygon if polygon is not None else workspace_polygon(self.ring)
         self.graph = graph if graph is not None else VisibilityGraph(env, self.anchors)
         self.tolerance = TOLERANCE * max(env.width, env.height)
+
+    @classmethod
+    def of(cls, env: Environment, boundary: BoundaryLike, graph: VisibilityGraph | None = None) -> WorkspaceMotion:
+        """For a ``Boundary`` (its ``paths``, and its ``polygon`` when it has one)."""
+        return cls(env, boundary.paths, graph, polygon=getattr(boundary, "polygon", None))
 
     # ------------------------------------------------------------------ the boundary
     def contains(self, p: Sequence[float]) -> bool:

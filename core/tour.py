@@ -33,7 +33,7 @@ import shapely
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .geometry import Point, as_point
-from .motion import CableState, OutsideWorkspaceError, Sample, WorkspaceMotion, boundary_ring, workspace_polygon
+from .motion import CableState, OutsideWorkspaceError, Sample, WorkspaceMotion
 from .visibility import VisibilityGraph
 
 Array = npt.NDArray[np.float64]
@@ -315,10 +315,7 @@ def _outside(motion: WorkspaceMotion, points: Sequence[Point]) -> list[int]:
 
 
 def _motion(env: Environment, boundary: Any, graph: VisibilityGraph | None = None) -> WorkspaceMotion:
-    poly = getattr(boundary, "polygon", None)
-    if poly is None:
-        poly = workspace_polygon(boundary_ring(boundary.paths)[0])
-    return WorkspaceMotion(env, boundary.paths, graph, polygon=poly)
+    return WorkspaceMotion.of(env, boundary, graph)
 
 
 def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | None, points: Sequence[Point]) -> int:
