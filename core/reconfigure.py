@@ -29,7 +29,7 @@ to the given one, so the revision is well defined.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -50,6 +50,8 @@ __all__ = [
 
 Frac = Fraction
 _XY = tuple[Fraction, Fraction]
+_Event = tuple[tuple[Fraction, Fraction, Fraction], Stage]
+"""A stage with its sort key: exact time, then the two orders of the tie-breaking shift."""
 
 
 # ---------------------------------------------------------------------------------- motion
@@ -100,37 +102,38 @@ def _root(t0: Fraction, t1: Fraction, f0: Fraction, f1: Fraction) -> Fraction:
 
 def _pair_events(
     env: Environment, t0: Fraction, t1: Fraction, p0: list[_XY], p1: list[_XY]
-) -> list[tuple[tuple[Fraction, Fraction, Fraction], Stage]]:
+) -> list[_Event]:
     """Crossings of ``zeta_u`` over ``r_l`` within one leg, with their perturbed sort keys."""
-    ids, out = env.ids, []
+    ids = env.ids
+    out: list[_Event] = []
     n = len(ids)
     for u in range(n):
-        for l in range(n):
-            if u == l:
+        for lo in range(n):
+            if u == lo:
                 continue
-            f0, f1 = p0[u][0] - p0[l][0], p1[u][0] - p1[l][0]
-            right0 = f0 > 0 or (f0 == 0 and u < l)
-            right1 = f1 > 0 or (f1 == 0 and u < l)
+            f0, f1 = p0[u][0] - p0[lo][0], p1[u][0] - p1[lo][0]
+            right0 = f0 > 0 or (f0 == 0 and u < lo)
+            right1 = f1 > 0 or (f1 == 0 and u < lo)
             if right0 == right1:
                 continue
             t = _root(t0, t1, f0, f1)
             a = (t - t0) / (t1 - t0)
             yu = p0[u][1] + a * (p1[u][1] - p0[u][1])
-            yl = p0[l][1] + a * (p1[l][1] - p0[l][1])
+            yl = p0[lo][1] + a * (p1[lo][1] - p0[lo][1])
             if yu <= yl:
                 continue  # zeta_u passes below zeta_l: that is zeta_l crossing r_u
             slope = (f1 - f0) / (t1 - t0)
-            along = f"{ids[l]}^-1" if right1 else ids[l]
-            key = (t, Frac(0), Frac(u - l) / slope)
-            out.append((key, Crossing(float(t), ids[u], ids[l], along)))
+            along = f"{ids[lo]}^-1" if right1 else ids[lo]
+            key = (t, Frac(0), Frac(u - lo) / slope)
+            out.append((key, Crossing(float(t), ids[u], ids[lo], along)))
     return out
 
 
 def _sweep_events(
     env: Environment, t0: Fraction, t1: Fraction, p0: list[_XY], p1: list[_XY], points: Sequence[_XY]
-) -> list[tuple[tuple[Fraction, Fraction, Fraction], Stage]]:
+) -> list[_Event]:
     """Rays sweeping over the fixed ``points`` within one leg, with their perturbed sort keys."""
-    out = []
+    out: list[_Event] = []
     for i, oid in enumerate(env.ids):
         for k, (ex, ey) in enumerate(points):
             f0, f1 = ex - p0[i][0], ex - p1[i][0]
@@ -157,7 +160,7 @@ def motion_stages(
     _check_scenario(env, scenario)
     fixed = [(Frac(float(p[0])), Frac(float(p[1]))) for p in points]
     times = _breakpoints(scenario)
-    events: list[tuple[tuple[Fraction, Fraction, Fraction], Stage]] = []
+    events: list[_Event] = []
     prev = _reps_at(env, scenario, times[0])
     for t0, t1 in zip(times, times[1:], strict=False):
         cur = _reps_at(env, scenario, t1)

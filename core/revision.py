@@ -28,7 +28,7 @@ paper's rules for comparison.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal
 
@@ -121,8 +121,10 @@ def sweep_endpoint(word: Word | str, ray: str, *, at: End, direction: Direction)
     A ray moving right past the end point appends ``ray``; moving left appends ``ray^-1``.  At
     the start point the same sweep prepends the inverse letter.
 
-    >>> str(sweep_endpoint("a b", "b", at="end", direction="left")), str(sweep_endpoint("a", "a", at="start", direction="right"))
-    ('a', '')
+    >>> str(sweep_endpoint("a b", "b", at="end", direction="left"))
+    'a'
+    >>> str(sweep_endpoint("a", "a", at="start", direction="right"))
+    ''
     """
     if at not in ("start", "end"):
         raise ValueError(f"at must be 'start' or 'end', got {at!r}")

@@ -19,7 +19,12 @@ from core.freegroup import Word
 from core.homotopy import homology_vector, homotopy_word
 from core.level import Level, Scenario, builtin_levels, load_level
 from core.reconfigure import (
-    Expectation, best_expectation, deform, expectations, level_expectations, max_cable_lengths,
+    Expectation,
+    best_expectation,
+    deform,
+    expectations,
+    level_expectations,
+    max_cable_lengths,
     motion_stages,
 )
 from core.revision import Crossing, Sweep
@@ -121,7 +126,8 @@ def winding(ring, p) -> int:
 def winding_region(ring):
     """The points the loop winds round (shapely faces of the noded ring), and their windings."""
     n = len(ring)
-    lines = shapely.unary_union([LineString([ring[i], ring[(i + 1) % n]]) for i in range(n) if ring[i] != ring[(i + 1) % n]])
+    edges = [(ring[i], ring[(i + 1) % n]) for i in range(n)]
+    lines = shapely.unary_union([LineString(e) for e in edges if e[0] != e[1]])
     faces = list(shapely.polygonize([lines]).geoms)
     marks = [winding(ring, (q.x, q.y)) for q in (f.representative_point() for f in faces)]
     inside = [f for f, w in zip(faces, marks, strict=True) if w != 0]

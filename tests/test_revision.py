@@ -314,7 +314,8 @@ def test_straight_motion_of_any_path(reps_l, path, move) -> None:
     expected = read_word(tip, new, ids)
     sc = Scenario("p", 1.0, {"a": (tuple(map(float, move)),)})
     stages = motion_stages(env_of(reps, ids), sc, [path[0], path[-1]])
-    event(f"crossings: {sum(isinstance(x, Crossing) for x in stages)}, sweeps: {sum(isinstance(x, Sweep) for x in stages)}")
+    crossings = sum(isinstance(x, Crossing) for x in stages)
+    event(f"crossings: {crossings}, sweeps: {len(stages) - crossings}")
     assert exact_word(w0, reps, sc, path[0], path[-1], ids) == expected
 
 
