@@ -252,3 +252,15 @@ def test_cli_gif_option_calls_the_gif_writer(monkeypatch, tmp_path, capsys):
     monkeypatch.setitem(sys.modules, "sandbox.gif", None)  # as if the module were missing
     assert main(["tour", "paper-fig15", "--gif", str(out), "--dt", "1"]) == 2
     assert "GIF export is unavailable" in capsys.readouterr().err
+
+
+def test_in_workspace_edges_give_the_paper_class_paths(fig7):  # noqa: F811
+    """Distances over the restricted graph equal P(v, v', h(v' v'')) of §V-A, pair by pair."""
+    from core.tour import _dijkstra
+
+    env, b, mo = fig7
+    pts = inside_points(mo, env, 6, seed=31)
+    wg = workspace_graph(env, b.polygon, pts)
+    for i, j in itertools.combinations(range(len(pts)), 2):
+        d = _dijkstra(wg.adjacency, wg.query[i])[wg.query[j]]
+        assert d == pytest.approx(mo.path(pts[i], pts[j]).length, abs=1e-9)
