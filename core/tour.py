@@ -33,7 +33,15 @@ import shapely
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .geometry import Point, as_point
-from .motion import CableState, OutsideWorkspaceError, Sample, WorkspaceMotion
+from .motion import (
+    TOLERANCE,
+    CableState,
+    OutsideWorkspaceError,
+    Sample,
+    WorkspaceMotion,
+    boundary_ring,
+    workspace_polygon,
+)
 from .visibility import VisibilityGraph
 
 Array = npt.NDArray[np.float64]
@@ -314,6 +322,15 @@ def _outside(motion: WorkspaceMotion, points: Sequence[Point]) -> list[int]:
     return [i for i, p in enumerate(points) if not motion.contains(p)]
 
 
+def _holds(env: Environment, boundary: Any, points: Sequence[Point]) -> bool:
+    """Does the workspace hold every point?  (No visibility graph needed.)"""
+    poly = getattr(boundary, "polygon", None)
+    if poly is None:
+        poly = workspace_polygon(boundary_ring(boundary.paths)[0])
+    tol = TOLERANCE * max(env.width, env.height)
+    return all(poly.distance(shapely.Point(p)) <= tol for p in points)
+
+
 def _motion(env: Environment, boundary: Any, graph: VisibilityGraph | None = None) -> WorkspaceMotion:
     return WorkspaceMotion.of(env, boundary, graph)
 
@@ -332,7 +349,7 @@ def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | Non
         return workspace
     env = level.environment
     for k, b in enumerate(boundaries):
-        if not _outside(_motion(env, b), points):
+        if _holds(env, b, points):
             return k
     raise OutsideWorkspaceError("no workspace holds the robot, the goal and all tasks together")
 
