@@ -141,10 +141,10 @@ def revise_literal(word: Word | str, mover: str, along: Word | str) -> Word:
     """The paper's literal rules b)-d) for one crossing stage, kept for comparison with :func:`revise`.
 
     Scanning the mover's letters from left to right: *interchange* a letter ``mover^e`` with a
-    neighbour ``ray^e`` of the same exponent (the right neighbour first); else, when neither
-    neighbour is ``ray^±1``, *insert* ``b^e`` on its left and ``b^-e`` on its right (``along = b^e``);
-    otherwise leave it; finally *simplify* (free reduction).  Not always right: see the module
-    docstring.
+    neighbour ``ray^e`` of the same exponent (the right neighbour first; a letter moves at most
+    once); else, when neither neighbour in the given word is ``ray^±1``, *insert* ``b^e`` on
+    its left and ``b^-e`` on its right (``along = b^e``); otherwise leave it; finally *simplify*
+    (free reduction).  Not always right: see the module docstring.
 
     >>> str(revise_literal("a^-1 b^-1 g^-1", "a", "b^-1")), str(revise_literal("g b g^-1", "b", "g^-1"))
     ('b^-1 a^-1 g^-1', 'b')
@@ -160,13 +160,13 @@ def revise_literal(word: Word | str, mover: str, along: Word | str) -> Word:
             out.append(letters[i])
             i += 1
             continue
+        left = letters[i - 1] if i > 0 else None  # neighbours in the word as given
         right = letters[i + 1] if i + 1 < len(letters) else None
-        left = out[-1] if out else None
         if right == (ray, exp):
             out.extend([right, (name, exp)])
             i += 2
             continue
-        if left == (ray, exp):
+        if left == (ray, exp) and out and out[-1] == left:  # not already moved by a swap
             out[-1:] = [(name, exp), left]
         elif (left is None or left[0] != ray) and (right is None or right[0] != ray):
             out.extend([(ray, e), (name, exp), (ray, -e)])

@@ -267,11 +267,12 @@ def literal_disagreements(max_len: int = 3) -> list[tuple[str, str, str, str]]:
 def test_literal_rules_disagree_with_the_push() -> None:
     """Where the paper's four rules go wrong, the explicit push sides with :func:`revise`.
 
-    Mover ``a`` crossing ``r_b``.  Along ``b^-1`` the interchange is right for ``b a`` and
-    ``a^-1 b^-1`` but wrong for ``a b`` (push: ``b^-1 a b b``) and ``b^-1 a^-1`` (push:
-    ``b^-1 b^-1 a^-1 b``); along ``b`` it is wrong for ``b a`` and ``a^-1 b^-1``.  A lone ``a``
-    next to ``b^-1`` (``a b^-1`` along ``b^-1``) gets no pair inserted by the rules, yet the
-    push gives ``b^-1 a``.
+    Mover ``a`` crossing ``r_b``.  Of the 16 two-letter cases (``a^±1`` next to ``b^±1``, either
+    direction) the rules are right in only four, the interchanges ``b a``, ``a^-1 b^-1`` along
+    ``b^-1`` and ``a b``, ``b^-1 a^-1`` along ``b``.  Wrong, e.g.: ``a b`` along ``b^-1``
+    (rules ``b a``, push ``b^-1 a b b``), ``b a`` along ``b`` (``a b`` vs ``b b a b^-1``), and
+    every ``a`` next to a ``b`` of the opposite exponent, which the rules leave alone
+    (``a b^-1`` along ``b^-1``: push ``b^-1 a``).  110 disagreements up to three letters.
     """
     found = literal_disagreements(3)
     table = {(w, al): (lit, ex) for w, al, lit, ex in found}
@@ -280,7 +281,8 @@ def test_literal_rules_disagree_with_the_push() -> None:
     assert table[("b a", "b")] == ("a b", "b b a b^-1")
     assert table[("a b^-1", "b^-1")] == ("a b^-1", "b^-1 a")
     assert ("b a", "b^-1") not in table and ("a^-1 b^-1", "b^-1") not in table
-    assert len(found) > 20
+    assert len(found) == 110
+    assert len(literal_disagreements(2)) == 12
     for w, along, lit, ex in found:
         pushed = _one_stage(Word.parse(w), 0, 1, along == "b^-1")
         assert str(pushed) == ex != lit, (w, along)
