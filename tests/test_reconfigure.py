@@ -186,6 +186,19 @@ def test_expected_area_and_best_boundary_by_brute_force() -> None:
     assert max(bs, key=lambda b: b.area).words != chosen.current.words
 
 
+@pytest.mark.parametrize("name", ["paper-fig10", "paper-fig11"])
+def test_level_revisions_match_the_push(name: str) -> None:
+    """Each boundary path's revised word equals the stepwise push of the level's own motion."""
+    level, results = ranked(name)
+    env = level.environment
+    for e in results[:3]:
+        for c, sc in zip(e.scenarios, level.scenarios, strict=True):
+            for k, w in enumerate(e.current.words):
+                s, t = level.anchors[k], level.anchors[(k + 1) % 4]
+                pushed = oracle_scenario(w, env.reps, sc, env.ids, s, t, 40)
+                assert pushed == c.words[k], (name, sc.name, k)
+
+
 def test_static_scenario_changes_nothing() -> None:
     level = load_level("paper-fig10")
     still = Scenario("still", 1.0, {})
@@ -208,6 +221,9 @@ def test_sweep_of_an_anchor_revises_and_stays_valid() -> None:
         before, after = e.current.words, c.words
         assert after[1] == before[1] * Word.parse("a") and after[2] == Word.parse("a^-1") * before[2]
         assert_valid_deformation(c.environment, list(after), c.boundary.ring, c.boundary.paths, c.area)
+        for k in (1, 2):
+            s, t = anchors[k], anchors[k + 1]
+            assert oracle_scenario(before[k], env.reps, sc, env.ids, s, t, 30) == after[k]
 
 
 # ------------------------------------------------------------------------------- cable lengths
