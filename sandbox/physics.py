@@ -46,6 +46,12 @@ __all__ = [
     "Scene",
     "convex_pieces",
     "buffered",
+    "initial_layouts",
+    "Run",
+    "Player",
+    "settle",
+    "run_scenario",
+    "run_drive",
 ]
 
 OBSTACLE, CABLE, ROBOT = 0b001, 0b010, 0b100
@@ -498,28 +504,51 @@ def run_scenario(scene: Scene, scenario: Scenario, seconds: float, settle_second
     return settle(scene, settle_seconds)
 
 
-def run_drive(scene: Scene, drive: Drive, settle_seconds: float = 1.0) -> Run:
-    """Settle, then free the robot and play ``drive`` on the winches (feed-forward lengths).
+class Player:
+    """Plays a :class:`~sandbox.winch.Drive` on a scene one frame at a time (for front ends).
 
-    Each winch is zeroed once after settling (its offset between the physical taut length and
-    the planned one: chain stretch and the radius model), then follows the planned lengths.
+    Construction settles the cables with the robot held, then zeroes each winch once (the
+    offset between its physical taut length and the planned one: chain stretch and the radius
+    model); :meth:`advance` then commands the planned lengths and their rates (feed-forward)
+    and records the tracking error whenever a leg end is passed.
     """
-    settle(scene, settle_seconds)
-    offsets = [w.length_paid() - c for w, c in zip(scene.winches, drive.commands(0.0), strict=True)]
-    scene.pin(False)
-    fps = scene.config.fps
-    start = scene.frame
-    pending = sorted(drive.leg_ends)
-    errors: list[float] = []
-    for f in range(1, math.ceil(drive.duration * fps - 1e-9) + 1):
-        t = f / fps
-        now, before = drive.commands(t), drive.commands(t - 1 / fps)
-        scene.set_lengths(
-            [c + o for c, o in zip(now, offsets, strict=True)],
+
+    def __init__(self, scene: Scene, drive: Drive, settle_seconds: float = 1.0) -> None:
+        self.scene, self.drive = scene, drive
+        settle(scene, settle_seconds)
+        self.offsets = [w.length_paid() - c for w, c in zip(scene.winches, drive.commands(0.0), strict=True)]
+        scene.pin(False)
+        self.start = scene.frame
+        self.pending = sorted(drive.leg_ends)
+        self.errors: list[float] = []
+
+    @property
+    def t(self) -> float:
+        """Time since the drive started."""
+        return (self.scene.frame - self.start) / self.scene.config.fps
+
+    @property
+    def finished(self) -> bool:
+        return self.t >= self.drive.duration - 1e-9
+
+    def advance(self) -> None:
+        """One frame of the drive."""
+        fps = self.scene.config.fps
+        t = self.t + 1 / fps
+        now, before = self.drive.commands(t), self.drive.commands(t - 1 / fps)
+        self.scene.set_lengths(
+            [c + o for c, o in zip(now, self.offsets, strict=True)],
             [(a - b) * fps for a, b in zip(now, before, strict=True)],
         )
-        scene.step()
-        while pending and pending[0] <= (scene.frame - start) / fps + 1e-9:
-            p = drive.target(pending.pop(0))
-            errors.append(math.dist(scene.snapshot().robot, p))
-    return _finish(scene, errors)
+        self.scene.step()
+        while self.pending and self.pending[0] <= self.t + 1e-9:
+            rp = self.scene.robot.position
+            self.errors.append(math.dist((rp.x, rp.y), self.drive.target(self.pending.pop(0))))
+
+
+def run_drive(scene: Scene, drive: Drive, settle_seconds: float = 1.0) -> Run:
+    """Settle, then free the robot and let the winches play ``drive`` to its end."""
+    player = Player(scene, drive, settle_seconds)
+    while not player.finished:
+        player.advance()
+    return _finish(scene, player.errors)
