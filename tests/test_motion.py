@@ -289,3 +289,15 @@ def test_samples_carry_every_cable(fig7):
     assert samples[0].robot == path[0] and samples[-1].robot == path[-1]
     assert all(len(s.cables) == 4 for s in samples)
     assert [s.t for s in samples] == sorted(s.t for s in samples)
+
+
+def test_robot_on_boundary_corners_and_edges(fig7):
+    """The robot at the workspace's own corners (obstacle corners) and on its edges."""
+    env, b, m = fig7
+    spots = [p for p in m.ring if p not in ANCHORS]
+    spots += [((p[0] + q[0]) / 2, (p[1] + q[1]) / 2) for p, q in itertools.pairwise(m.ring)]
+    for r in spots:
+        for c in m.cables_at(r):
+            anchor = ANCHORS[c.anchor]
+            assert c.length == pytest.approx(polygon_shortest(b.polygon, anchor, r), abs=TOL), (r, c.anchor)
+            assert covered(b.polygon, c.points)

@@ -264,3 +264,16 @@ def test_in_workspace_edges_give_the_paper_class_paths(fig7):  # noqa: F811
     for i, j in itertools.combinations(range(len(pts)), 2):
         d = _dijkstra(wg.adjacency, wg.query[i])[wg.query[j]]
         assert d == pytest.approx(mo.path(pts[i], pts[j]).length, abs=1e-9)
+
+
+def test_tasks_on_the_workspace_boundary(fig7):  # noqa: F811
+    """Tasks at obstacle corners of the boundary and on its edges (the top edge, a wrapped side)."""
+    env, b, mo = fig7
+    tasks = [(55.0, 140.0), (65.0, 100.0), (100.0, 200.0), (127.5, 20.0), (27.5, 57.5)]
+    start = (100.0, 60.0)
+    wg = workspace_graph(env, b.polygon, [start, start, *tasks])
+    tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    expected = held_karp(oracle_distances(b.polygon, [start, start, *tasks]))
+    assert tour.length == pytest.approx(expected, abs=1e-6)
+    plan = plan_tour(fig7_level(tasks), boundaries=[b], dt=0.5)
+    assert plan.length == pytest.approx(expected, abs=1e-6)
