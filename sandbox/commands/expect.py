@@ -10,7 +10,7 @@ from core.reconfigure import Configuration, Expectation, level_expectations
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "expect",
         help="deformed workspaces, expected area and maximum cable lengths under the level's scenarios",
