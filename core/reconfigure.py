@@ -288,7 +288,16 @@ def deform(
     stages, then take the shortest path in each revised class in the moved environment.
 
     ``words[k]`` is the word of the path from anchor ``k`` to anchor ``k + 1`` (mod n).  With
-    ``cables`` the maximum cable lengths (§IV-C-4) are computed too.
+    ``cables`` the maximum cable lengths (§IV-C-4) are computed too.  (``search`` is an
+    internal cache of the moved environment's graph, shared by :func:`expectations`.)
+
+    >>> from core.environment import Environment, Obstacle
+    >>> env = Environment(200, 200, (Obstacle.make("a", [(40, 120), (60, 120), (60, 140), (40, 140)], (50, 130)),
+    ...                              Obstacle.make("b", [(120, 40), (140, 40), (140, 60), (120, 60)], (130, 50))))
+    >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
+    >>> c = deform(env, corners, ["a", "a^-1 b^-1", "", "b"], Scenario("right", 1.0, {"a": ((100.0, 0.0),)}))
+    >>> [str(s) for s in c.stages], [str(w) for w in c.words], c.area
+    (['a along b^-1'], ['b^-1 a b', 'b^-1 a^-1', '', 'b'], 15800.0)
     """
     pts = [as_point(a) for a in anchors]
     ws = [Word.parse(w) if isinstance(w, str) else w for w in words]
@@ -345,6 +354,15 @@ def expectations(
 
     ``boundaries`` are :class:`Boundary` objects or word lists.  One visibility graph is built
     per configuration and shortest paths are shared between boundaries.
+
+    >>> from core.environment import Environment, Obstacle
+    >>> env = Environment(200, 200, (Obstacle.make("a", [(40, 120), (60, 120), (60, 140), (40, 140)], (50, 130)),
+    ...                              Obstacle.make("b", [(120, 40), (140, 40), (140, 60), (120, 60)], (130, 50))))
+    >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
+    >>> still, right = Scenario("still", 0.25, {}), Scenario("right", 0.75, {"a": ((100.0, 0.0),)})
+    >>> [e] = expectations(env, corners, [["a", "a^-1 b^-1", "", "b"]], [still, right])
+    >>> [c.area for c in e.scenarios], e.expected_area
+    ([26800.0, 15800.0], 18550.0)
     """
     if not scenarios:
         raise InvalidLevelError("scenarios", "expected areas need at least one scenario")
