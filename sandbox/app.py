@@ -76,19 +76,20 @@ class App:
     """One level in a pygame window (or an off-screen surface when headless)."""
 
     def __init__(self, level: Level, *, size: tuple[int, int] = (800, 800), headless: bool = False,
-                 threaded: bool = True, save_path: str | Path | None = None,
+                 recompute: str = "process", save_path: str | Path | None = None,
                  physics: bool = True) -> None:
         import pygame
 
         if headless:
             os.environ["SDL_VIDEODRIVER"] = "dummy"
+        self.headless = headless or os.environ.get("SDL_VIDEODRIVER") == "dummy"
         pygame.display.init()
         pygame.font.init()
         self.pg = pygame
         self.screen = pygame.display.set_mode(size)
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
-        self.model = Model(level, threaded=threaded)
+        self.model = Model(level, mode=recompute)
         self.view = make_view(level.environment, size)
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
@@ -106,6 +107,8 @@ class App:
         self._plan_edits = -1
         self._graph: Any = None
         self._graph_key: Any = None
+        self._statics_key: Any = None
+        self._statics: tuple[list[Any], str] = ([], "")
 
     # -- events -------------------------------------------------------------------------
     def handle(self, ev: Any) -> None:
@@ -276,6 +279,7 @@ class App:
             forces=forces[0], statics=forces[1], status=self.status(),
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
             own=m.own if self.playback is None else None,
+            cable_words=None if self.playback is not None else [str(w) or "1" for w in m.words()],
         )
 
     def graph(self) -> Any:
@@ -293,7 +297,11 @@ class App:
             return [], ""
         from .render import statics_arrows
 
-        return statics_arrows(robot, cables, self.model.env)
+        key = (robot, tuple(c[1] for c in cables if len(c) >= 2), self.model.env)
+        if key != self._statics_key and (self.drag is None or not self._statics[0]):
+            # while dragging the cables change every frame: keep the frame rate, update on release
+            self._statics, self._statics_key = statics_arrows(robot, cables, self.model.env), key
+        return self._statics
 
     def status(self) -> str:
         m = self.model
@@ -336,7 +344,8 @@ class App:
             self.handle(ev)
         self.update(dt)
         self.draw()
-        self.pg.display.flip()
+        if not self.headless:
+            self.pg.display.flip()
         self.frames += 1
         self.frame_seconds = 0.9 * self.frame_seconds + 0.1 * (time.perf_counter() - t0)
 

@@ -19,7 +19,7 @@ import dataclasses
 import math
 import time
 from collections.abc import Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -36,6 +36,9 @@ from core.visibility import VisibilityGraph
 
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
            "snap_to_boundary"]
+
+MODES = ("sync", "thread", "process")
+"""Where the workspaces are recomputed: in the caller, a worker thread, a worker process."""
 
 STEP = 2.0
 """Largest obstacle motion (world units) checked and pushed at once: fast drags are split."""
@@ -171,19 +174,41 @@ def _cable_workspace(workspaces: Sequence[Any], words: Sequence[Word]) -> int | 
 
 
 class Recomputer:
-    """Runs :func:`recompute` now (``threaded=False``) or on one worker thread, latest-wins."""
+    """Runs :func:`recompute` now (``mode="sync"``), on a worker thread or in a worker process.
 
-    def __init__(self, threaded: bool) -> None:
-        self.pool = ThreadPoolExecutor(1, thread_name_prefix="cablebot-recompute") if threaded else None
+    Latest wins: while one job runs, newer snapshots replace the queued one.  The process mode
+    is what keeps the app's frame rate: the search runs on another core instead of sharing the
+    interpreter lock with the drawing.
+    """
+
+    def __init__(self, mode: str) -> None:
+        if mode not in MODES:
+            raise CablebotError(f"recompute mode {mode!r}: use one of {', '.join(MODES)}")
+        self.mode = mode
+        self.pool: Executor | None = None
         self.future: Future[Result] | None = None
         self.queued: Snapshot | None = None
         self.done: Result | None = None
 
-    def submit(self, snap: Snapshot) -> None:
+    def _executor(self) -> Executor:
         if self.pool is None:
+            if self.mode == "thread":
+                self.pool = ThreadPoolExecutor(1, thread_name_prefix="cablebot-recompute")
+            else:
+                import multiprocessing
+
+                # fork where there is one: spawn would re-run the caller's main module (a
+                # script or a notebook); the forked worker only runs numpy/shapely code
+                methods = multiprocessing.get_all_start_methods()
+                ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+                self.pool = ProcessPoolExecutor(1, mp_context=ctx)
+        return self.pool
+
+    def submit(self, snap: Snapshot) -> None:
+        if self.mode == "sync":
             self.done = recompute(snap)
         elif self.future is None:
-            self.future = self.pool.submit(recompute, snap)
+            self.future = self._executor().submit(recompute, snap)
         else:
             self.queued = snap
 
@@ -203,6 +228,7 @@ class Recomputer:
     def close(self) -> None:
         if self.pool is not None:
             self.pool.shutdown(wait=True, cancel_futures=True)
+            self.pool = None
 
 
 @dataclass
@@ -210,7 +236,7 @@ class Model:
     """The editable state of one level; see the module docstring."""
 
     level: Level
-    threaded: bool = False
+    mode: str = "sync"
     env: Environment = field(init=False)
     anchors: list[Point] = field(init=False)
     tasks: list[Point] = field(init=False)
@@ -225,18 +251,22 @@ class Model:
     seconds: float | None = None
     error: str | None = None
     own: int | None = None
+    updates: int = 0
 
     def __post_init__(self) -> None:
         lv = self.level
         self.env, self.anchors, self.tasks = lv.environment, list(lv.anchors), list(lv.tasks)
         self.robot = lv.robot
         self.limit = float(lv.limit) if lv.limit else 5.0 * (lv.environment.width + lv.environment.height)
-        self._runner = Recomputer(self.threaded)
+        self._runner = Recomputer("sync")
         self._motions: list[tuple[int, Point, Point]] = []
         self._structural = 0
         self._first = True
+        self._words_key: tuple[int, int] | None = None
+        self._words: list[Word] = []
         self.cables = [list(c) for c in lv.cables] if lv.cables else self._straight_cables()
-        self._schedule()
+        self._schedule()  # the first result at once, so the scene starts complete
+        self._runner = Recomputer(self.mode)
 
     # -- state ---------------------------------------------------------------------
     @property
@@ -244,7 +274,12 @@ class Model:
         return self.computed != self.version
 
     def words(self) -> list[Word]:
-        return [homotopy_word(c, self.env) for c in self.cables]
+        """The cables' h-signatures (§II-C), cached until the scene or the cables change."""
+        key = (self.version, self.updates)
+        if self._words_key != key:
+            self._words = [homotopy_word(c, self.env) for c in self.cables]
+            self._words_key = key
+        return list(self._words)
 
     def snapshot(self) -> Snapshot:
         return Snapshot(self.version, self.env, tuple(self.anchors), self.limit, self.robot,
@@ -290,6 +325,7 @@ class Model:
     def _apply(self, res: Result) -> None:
         old = tuple(self.workspaces[self.selected].words) if self.workspaces else None
         self.workspaces, self.seconds, self.error = res.workspaces, res.seconds, res.error
+        self.updates += 1
         self.computed = max(self.computed, res.version)
         if res.cables and res.version >= self._structural and len(res.cables) == len(self.anchors):
             cables = [list(c) for c in res.cables]

@@ -107,6 +107,14 @@ class Canvas:
         self._log("text", pos=p, text=text, size=size, screen=screen)
         self._paint_text(p if screen else self.view.to_screen(p), text, color, size, anchor, background)
 
+    def polygons(self, polys: Sequence[Sequence[WorldPoint]], *, fill: Color) -> None:
+        """Several polygons filled with one (translucent) colour, overlaps not darkened."""
+        shapes = [[(float(x), float(y)) for x, y in pts] for pts in polys]
+        self._log("polygons", polys=shapes, fill=fill)
+        screen = [[self.view.to_screen(p) for p in pts] for pts in shapes if len(pts) >= 3]
+        if screen:
+            self._paint_polygons(screen, fill)
+
     def panel(self, rect: tuple[int, int, int, int], color: Color) -> None:
         """A screen-space rectangle (overlays: help, status line); may be translucent."""
         self._log("panel", rect=rect, color=color)
@@ -125,6 +133,7 @@ class Canvas:
     def _paint_text(self, p: tuple[float, float], text: str, color: Color, size: int,
                     anchor: str, background: Color | None) -> None: ...
     def _paint_panel(self, rect: tuple[int, int, int, int], color: Color) -> None: ...
+    def _paint_polygons(self, polys: list[list[tuple[float, float]]], fill: Color) -> None: ...
 
 
 class RecordingCanvas(Canvas):
@@ -154,6 +163,7 @@ class PygameCanvas(Canvas):
         if not pygame.font.get_init():
             pygame.font.init()
         self._fonts: dict[int, Any] = {}
+        self._wash: Any = None
 
     def font(self, size: int) -> Any:
         if size not in self._fonts:
@@ -174,6 +184,20 @@ class PygameCanvas(Canvas):
 
     def _paint_clear(self, color: Color) -> None:
         self.surface.fill(color)
+
+    def _paint_polygons(self, polys: list[list[tuple[float, float]]], fill: Color) -> None:
+        # one shared translucent layer (reused between frames), blitted once
+        size = self.surface.get_size()
+        if self._wash is None or self._wash.get_size() != size:
+            self._wash = self.pg.Surface(size, self.pg.SRCALPHA)
+        xs = [p[0] for pts in polys for p in pts]
+        ys = [p[1] for pts in polys for p in pts]
+        box = self.pg.Rect(int(min(xs)) - 1, int(min(ys)) - 1, int(max(xs) - min(xs)) + 3,
+                           int(max(ys) - min(ys)) + 3).clip(self._wash.get_rect())
+        self._wash.fill((0, 0, 0, 0), box)
+        for pts in polys:
+            self.pg.draw.polygon(self._wash, fill, pts)
+        self.surface.blit(self._wash, box.topleft, box)
 
     def _paint_polygon(self, pts: list[tuple[float, float]], fill: Color | None,
                        outline: Color | None, width: int) -> None:

@@ -45,7 +45,7 @@ OBSTACLE_COLORS: tuple[Color, ...] = (
 CABLE_COLORS: tuple[Color, ...] = (
     (200, 30, 30), (30, 90, 200), (20, 140, 60), (170, 60, 170), (220, 120, 0), (0, 140, 150),
 )
-WORKSPACE_FILL: Color = (120, 180, 255, 26)
+WORKSPACE_FILL: Color = (120, 180, 255, 40)
 WORKSPACE_EDGE: Color = (120, 160, 210)
 HIGHLIGHT_FILL: Color = (255, 205, 60, 95)
 HIGHLIGHT_EDGE: Color = (200, 130, 0)
@@ -126,9 +126,10 @@ def _obstacle_color(i: int) -> Color:
 
 
 def _draw_workspaces(c: Canvas, s: Scene) -> None:
-    for i, b in enumerate(s.workspaces):
-        if i != s.highlight:
-            c.polygon(b.ring, fill=WORKSPACE_FILL, outline=WORKSPACE_EDGE, width=1)
+    others = [b.ring for i, b in enumerate(s.workspaces) if i != s.highlight]
+    c.polygons(others, fill=WORKSPACE_FILL)
+    for ring in others:
+        c.polyline(ring, WORKSPACE_EDGE, width=1, closed=True)
     if s.highlight is not None and 0 <= s.highlight < len(s.workspaces):
         b = s.workspaces[s.highlight]
         c.polygon(b.ring, fill=HIGHLIGHT_FILL, outline=HIGHLIGHT_EDGE, width=3)

@@ -40,7 +40,7 @@ def make_app():
     apps = []
 
     def make(level, **kw):
-        kw.setdefault("threaded", False)
+        kw.setdefault("recompute", "sync")
         kw.setdefault("physics", False)
         app = App(level, headless=True, size=(600, 600), **kw)
         apps.append(app)
@@ -55,11 +55,11 @@ def _words(state):
     return [tuple(w["words"]) for w in state["workspaces"]]
 
 
-@pytest.mark.parametrize("threaded", [False, True])
-def test_drag_across_rays_changes_workspaces_and_cable_words(make_app, tmp_path, threaded):
+@pytest.mark.parametrize("mode", ["sync", "process"])
+def test_drag_across_rays_changes_workspaces_and_cable_words(make_app, tmp_path, mode):
     """Scenario P1 of Fig. 10 by hand: ``a`` rises, then slides right over ``b`` and ``g``."""
     level = load_level("paper-fig10")
-    app = make_app(level, threaded=threaded)
+    app = make_app(level, recompute=mode)
     before = app_state(app)
     run_script(app, [
         {"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 4},

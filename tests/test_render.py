@@ -108,10 +108,12 @@ def test_trace_cables_carry_their_words(trace, square):
 
 def test_trace_workspaces_one_highlighted_with_area(trace):
     canvas, scene = trace
-    polys = canvas.in_layer("workspaces", "polygon")
-    assert len(polys) == len(scene.workspaces) >= 4  # one convex obstacle: four wrapped sides
-    hi = [p for p in polys if p.args["fill"] == HIGHLIGHT_FILL]
-    assert len(hi) == 1
+    (faint,) = canvas.in_layer("workspaces", "polygons")
+    hi = canvas.in_layer("workspaces", "polygon")
+    assert len(faint.args["polys"]) + 1 == len(scene.workspaces) >= 4  # four wrapped sides
+    assert len(hi) == 1 and hi[0].args["fill"] == HIGHLIGHT_FILL
+    others = [b for k, b in enumerate(scene.workspaces) if k != scene.highlight]
+    assert faint.args["polys"] == [[tuple(map(float, p)) for p in b.ring] for b in others]
     b = scene.workspaces[scene.highlight]
     assert hi[0].args["points"] == [tuple(map(float, p)) for p in b.ring]
     info = " ".join(t.args["text"] for t in canvas.in_layer("info", "text"))

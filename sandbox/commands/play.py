@@ -29,8 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [LEVEL-edited.json]")
     p.add_argument("--no-physics", action="store_true",
                    help="play tours from the planned samples instead of the pymunk scene")
-    p.add_argument("--sync", action="store_true",
-                   help="recompute workspaces on the main loop (deterministic; slower frames)")
+    p.add_argument("--recompute", choices=("process", "thread", "sync"), default="process",
+                   help="where workspaces are recomputed while you edit: a worker process "
+                   "(keeps the frame rate), a thread, or in the frame [process]")
     p.set_defaults(run=run)
 
 
@@ -61,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
     from sandbox.app import App
 
     return App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
-               threaded=not args.sync).run()
+               recompute=args.recompute).run()
 
 
 def _picture(args: argparse.Namespace, level: Any) -> int:
@@ -86,7 +87,7 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
 
     steps = load_script(args.script)
     app = App(level, size=args.size, headless=headless, save_path=args.save,
-              physics=not args.no_physics, threaded=not args.sync)
+              physics=not args.no_physics, recompute=args.recompute)
     try:
         run_script(app, steps)
         if not headless and app.running:
