@@ -152,7 +152,7 @@ def _sweep_events(
 def motion_stages(
     env: Environment, scenario: Scenario, points: Iterable[Sequence[float]] = ()
 ) -> list[Stage]:
-    """The ordered stages of a scenario's motion (§IV-C-2): crossings, then sweeps of ``points``.
+    """The stages of a scenario's motion (§IV-C-2), in time order: crossings and sweeps.
 
     ``points`` are fixed points whose sweeps matter (the anchors); a :class:`Sweep` names its
     point by index in ``points``.  See the module docstring for ties.
@@ -261,8 +261,11 @@ def _configuration(
     cables: bool,
 ) -> Configuration:
     n = len(words)
-    paths = [search.path(i, (i + 1) % n, words[i]) for i in range(n)]
-    lengths = _cable_lengths(search, words) if cables else ()
+    try:
+        paths = [search.path(i, (i + 1) % n, words[i]) for i in range(n)]
+        lengths = _cable_lengths(search, words) if cables else ()
+    except NoPathError as exc:
+        raise NoPathError(f"configuration {name!r}: {exc}") from None
     return Configuration(
         name, probability, search.graph.env, tuple(stages), tuple(history), make_boundary(paths), lengths
     )
