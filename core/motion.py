@@ -31,11 +31,15 @@ a motion sampled in time, each cable's length and its velocity by the paper's fo
 
 from __future__ import annotations
 
+import heapq
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
+import numpy as np
+import numpy.typing as npt
 import shapely
 from shapely.geometry import Polygon
 
@@ -49,8 +53,11 @@ from .visibility import VisibilityGraph
 
 __all__ = [
     "BoundaryLike", "CableState", "Sample", "RingPosition", "WorkspaceMotion", "OutsideWorkspaceError",
-    "boundary_ring", "workspace_polygon", "sample_motion", "cable_velocity", "TOLERANCE",
+    "CableTracker", "WorkspaceGraph", "workspace_graph", "boundary_ring", "workspace_polygon",
+    "sample_motion", "cable_velocity", "TOLERANCE",
 ]
+
+Array = npt.NDArray[np.float64]
 
 TOLERANCE = 1e-7
 """Relative tolerance (times the environment's size) for "inside the workspace" tests."""
@@ -347,19 +354,167 @@ class WorkspaceMotion:
         finally:
             g.truncate(max(n, g.n_fixed))
 
-    def cables_at(self, robot: Sequence[float], velocity: Sequence[float] = (0.0, 0.0)) -> tuple[CableState, ...]:
-        """Every cable's state with the robot at ``robot`` moving at ``velocity`` (§V-B)."""
+    @cached_property
+    def tracker(self) -> CableTracker:
+        """The fast cable solver for this workspace (built on first use)."""
+        return CableTracker(self)
+
+    def cables_at(
+        self, robot: Sequence[float], velocity: Sequence[float] = (0.0, 0.0), *, fast: bool = False
+    ) -> tuple[CableState, ...]:
+        """Every cable's state with the robot at ``robot`` moving at ``velocity`` (§V-B).
+
+        ``fast=False`` follows the paper (class from the boundary walk, then the h-augmented
+        search); ``fast=True`` uses :class:`CableTracker`, which gives the same cables.
+        """
         r = as_point(robot)
         v = as_point(velocity)
         out = []
-        for i, p in enumerate(self.cables(r)):
+        for i, p in enumerate(self.tracker.cables(r) if fast else self.cables(r)):
             pts = tuple(reversed(p.points))
             control = pts[1]
             out.append(CableState(i, pts, p.length, cable_velocity(r, control, v), control, p.word))
         return tuple(out)
 
-    def samples(self, points: Sequence[Point], speed: float, dt: float) -> tuple[Sample, ...]:
+    def samples(self, points: Sequence[Point], speed: float, dt: float, *, fast: bool = True) -> tuple[Sample, ...]:
         """The motion along ``points`` sampled every ``dt`` at ``speed``, with all cables."""
         return tuple(
-            Sample(t, r, self.cables_at(r, v)) for t, r, v in sample_motion(points, speed, dt)
+            Sample(t, r, self.cables_at(r, v, fast=fast)) for t, r, v in sample_motion(points, speed, dt)
         )
+
+
+class CableTracker:
+    """Fast exact cables for a moving robot: shortest paths inside the workspace polygon.
+
+    Inside a workspace the shortest path in a cable's class (§V-B) is the shortest path inside
+    the workspace (module docstring), so Dijkstra trees from every anchor over the in-workspace
+    graph (:func:`workspace_graph`) give each cable as ``min_v d_i(v) + |v r|`` over the
+    vertices ``v`` that the robot sees inside the workspace.  One vectorised ``covers`` test per
+    robot position replaces a graph insertion and one h-augmented search per cable; the tests
+    check that both give the same cables.
+    """
+
+    def __init__(self, motion: WorkspaceMotion) -> None:
+        self.motion = motion
+        env = motion.env
+        wg = workspace_graph(env, motion.polygon, motion.anchors, graph=VisibilityGraph(env))
+        self.points = np.asarray(wg.points, float).reshape(-1, 2)
+        self.trees = [_dijkstra_tree(wg.adjacency, q) for q in wg.query]
+        self.dist = [np.asarray(d, float) for d, _ in self.trees]
+        self.grown = motion.polygon.buffer(motion.tolerance)
+        shapely.prepare(self.grown)
+
+    def cables(self, robot: Sequence[float]) -> list[HomotopyPath]:
+        """Every cable, anchor to robot, as in :meth:`WorkspaceMotion.cables`."""
+        r = self.motion.require_inside("robot", robot)
+        pts = self.points
+        gap = np.hypot(pts[:, 0] - r[0], pts[:, 1] - r[1])
+        segs = shapely.linestrings(np.stack([np.broadcast_to(np.asarray(r), pts.shape), pts], axis=1))
+        seen = shapely.covers(self.grown, segs) | (gap == 0)
+        out = []
+        for i, (dist, pred) in enumerate(zip(self.dist, (p for _, p in self.trees), strict=True)):
+            total = np.where(seen, dist + gap, math.inf)
+            v = int(np.argmin(total))
+            if math.isinf(total[v]):
+                raise NoPathError(f"cable {i}: the robot at {r} sees no vertex of the workspace")
+            chain = [v]
+            while pred[chain[-1]] >= 0:
+                chain.append(pred[chain[-1]])
+            path = [as_point(pts[k]) for k in reversed(chain)]
+            if path[-1] != r or len(path) == 1:
+                path.append(r)
+            word = Word.from_codes(polyline_codes(path, self.motion.env.reps), self.motion.env.ids)
+            out.append(HomotopyPath(word, float(total[v]), tuple(path), ()))
+        return out
+
+
+@dataclass(frozen=True)
+class WorkspaceGraph:
+    """Vertices inside a workspace and the visibility edges lying in it (``(w, length)`` lists).
+
+    ``query[k]`` is the vertex of the ``k``-th query point given to :func:`workspace_graph`.
+    """
+
+    points: tuple[Point, ...]
+    adjacency: tuple[tuple[tuple[int, float], ...], ...]
+    query: tuple[int, ...]
+
+
+def workspace_graph(
+    env: Environment,
+    polygon: shapely.Geometry,
+    points: Sequence[Sequence[float]],
+    *,
+    graph: VisibilityGraph | None = None,
+    tolerance: float | None = None,
+) -> WorkspaceGraph:
+    """The visibility graph restricted to a workspace, with the query ``points`` added (§VI).
+
+    Corners outside the workspace are dropped, and an edge is kept when the workspace (grown by
+    ``tolerance``, default ``1e-7`` times the environment's size) covers its segment.  Equal query
+    points share one vertex.
+    """
+    tol = 1e-7 * max(env.width, env.height) if tolerance is None else tolerance
+    g = graph if graph is not None else VisibilityGraph(env)
+    grown = polygon.buffer(tol)
+    shapely.prepare(grown)
+    unique: dict[Point, int] = {}
+    for p in points:
+        unique.setdefault(as_point(p), len(unique))
+    with g.temporary_points(list(unique)) as qids:
+        pts = np.asarray(g.points, float)
+        keep = np.flatnonzero(shapely.covers(grown, shapely.points(pts)))
+        new_id = {int(v): k for k, v in enumerate(keep)}
+        adj = _inside_edges(g, pts, new_id, grown)
+        vids = [new_id.get(v, -1) for v in qids]
+    missing = [p for p, v in zip(unique, vids, strict=True) if v < 0]
+    if missing:
+        listed = ", ".join(f"({x:g}, {y:g})" for x, y in missing)
+        raise OutsideWorkspaceError(f"points outside the workspace: {listed}")
+    query = tuple(vids[unique[as_point(p)]] for p in points)
+    return WorkspaceGraph(tuple(as_point(p) for p in pts[keep]), tuple(tuple(a) for a in adj), query)
+
+
+def _inside_edges(
+    g: VisibilityGraph, pts: Array, new_id: dict[int, int], grown: shapely.Geometry
+) -> list[list[tuple[int, float]]]:
+    """Adjacency (renumbered by ``new_id``) of the graph's edges that ``grown`` covers."""
+    us, ws, ls = [], [], []
+    for u in new_id:
+        for w, length, _ in g.adjacency[u]:
+            if u < w and w in new_id:
+                us.append(u)
+                ws.append(w)
+                ls.append(length)
+    adj: list[list[tuple[int, float]]] = [[] for _ in new_id]
+    if not us:
+        return adj
+    ok = shapely.covers(grown, shapely.linestrings(np.stack([pts[us], pts[ws]], axis=1)))
+    for u, w, ln, good in zip(us, ws, ls, ok.tolist(), strict=True):
+        if good:
+            adj[new_id[u]].append((new_id[w], ln))
+            adj[new_id[w]].append((new_id[u], ln))
+    return adj
+
+
+def _dijkstra_tree(adj: Sequence[Sequence[tuple[int, float]]], source: int) -> tuple[list[float], list[int]]:
+    """Distances from ``source`` and each vertex's predecessor (``-1`` at the source/unreached)."""
+    dist = [math.inf] * len(adj)
+    pred = [-1] * len(adj)
+    dist[source] = 0.0
+    heap = [(0.0, source)]
+    while heap:
+        d, v = heapq.heappop(heap)
+        if d > dist[v]:
+            continue
+        for w, ln in adj[v]:
+            nd = d + ln
+            if nd < dist[w]:
+                dist[w] = nd
+                pred[w] = v
+                heapq.heappush(heap, (nd, w))
+    return dist, pred
+
+
+def _dijkstra(adj: Sequence[Sequence[tuple[int, float]]], source: int) -> list[float]:
+    return _dijkstra_tree(adj, source)[0]

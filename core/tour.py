@@ -38,8 +38,11 @@ from .motion import (
     CableState,
     OutsideWorkspaceError,
     Sample,
+    WorkspaceGraph,
     WorkspaceMotion,
+    _dijkstra,
     boundary_ring,
+    workspace_graph,
     workspace_polygon,
 )
 from .visibility import VisibilityGraph
@@ -58,18 +61,6 @@ DEFAULT_DT = 0.1
 MAX_TASKS = 20
 """More tasks than this would need ``|V| 2^M`` memory beyond any interactive use."""
 _TABLE_LIMIT = 1 << 21  # precompute the heuristic's task bounds when |V| 2^M is at most this
-
-
-@dataclass(frozen=True)
-class WorkspaceGraph:
-    """Vertices inside a workspace and the visibility edges lying in it (``(w, length)`` lists).
-
-    ``query[k]`` is the vertex of the ``k``-th query point given to :func:`workspace_graph`.
-    """
-
-    points: tuple[Point, ...]
-    adjacency: tuple[tuple[tuple[int, float], ...], ...]
-    query: tuple[int, ...]
 
 
 @dataclass(frozen=True)
@@ -94,79 +85,6 @@ class TourPlan:
     path: tuple[Point, ...]
     samples: tuple[Sample, ...]
     expanded: int
-
-
-def workspace_graph(
-    env: Environment,
-    polygon: shapely.Geometry,
-    points: Sequence[Sequence[float]],
-    *,
-    graph: VisibilityGraph | None = None,
-    tolerance: float | None = None,
-) -> WorkspaceGraph:
-    """The visibility graph restricted to a workspace, with the query ``points`` added (§VI).
-
-    Corners outside the workspace are dropped, and an edge is kept when the workspace (grown by
-    ``tolerance``, default ``1e-7`` times the environment's size) covers its segment.  Equal query
-    points share one vertex.
-    """
-    tol = 1e-7 * max(env.width, env.height) if tolerance is None else tolerance
-    g = graph if graph is not None else VisibilityGraph(env)
-    grown = polygon.buffer(tol)
-    shapely.prepare(grown)
-    unique: dict[Point, int] = {}
-    for p in points:
-        unique.setdefault(as_point(p), len(unique))
-    with g.temporary_points(list(unique)) as qids:
-        pts = np.asarray(g.points, float)
-        keep = np.flatnonzero(shapely.covers(grown, shapely.points(pts)))
-        new_id = {int(v): k for k, v in enumerate(keep)}
-        adj = _inside_edges(g, pts, new_id, grown)
-        vids = [new_id.get(v, -1) for v in qids]
-    missing = [p for p, v in zip(unique, vids, strict=True) if v < 0]
-    if missing:
-        listed = ", ".join(f"({x:g}, {y:g})" for x, y in missing)
-        raise OutsideWorkspaceError(f"points outside the workspace: {listed}")
-    query = tuple(vids[unique[as_point(p)]] for p in points)
-    return WorkspaceGraph(tuple(as_point(p) for p in pts[keep]), tuple(tuple(a) for a in adj), query)
-
-
-def _inside_edges(
-    g: VisibilityGraph, pts: Array, new_id: dict[int, int], grown: shapely.Geometry
-) -> list[list[tuple[int, float]]]:
-    """Adjacency (renumbered by ``new_id``) of the graph's edges that ``grown`` covers."""
-    us, ws, ls = [], [], []
-    for u in new_id:
-        for w, length, _ in g.adjacency[u]:
-            if u < w and w in new_id:
-                us.append(u)
-                ws.append(w)
-                ls.append(length)
-    adj: list[list[tuple[int, float]]] = [[] for _ in new_id]
-    if not us:
-        return adj
-    ok = shapely.covers(grown, shapely.linestrings(np.stack([pts[us], pts[ws]], axis=1)))
-    for u, w, ln, good in zip(us, ws, ls, ok.tolist(), strict=True):
-        if good:
-            adj[new_id[u]].append((new_id[w], ln))
-            adj[new_id[w]].append((new_id[u], ln))
-    return adj
-
-
-def _dijkstra(adj: Sequence[Sequence[tuple[int, float]]], source: int) -> list[float]:
-    dist = [math.inf] * len(adj)
-    dist[source] = 0.0
-    heap = [(0.0, source)]
-    while heap:
-        d, v = heapq.heappop(heap)
-        if d > dist[v]:
-            continue
-        for w, ln in adj[v]:
-            nd = d + ln
-            if nd < dist[w]:
-                dist[w] = nd
-                heapq.heappush(heap, (nd, w))
-    return dist
 
 
 def _mst(nodes: Sequence[int], dist: Sequence[Sequence[float]]) -> float:

@@ -301,3 +301,27 @@ def test_robot_on_boundary_corners_and_edges(fig7):
             anchor = ANCHORS[c.anchor]
             assert c.length == pytest.approx(polygon_shortest(b.polygon, anchor, r), abs=TOL), (r, c.anchor)
             assert covered(b.polygon, c.points)
+
+
+def _tour_like_route(m, env, seed):
+    pts = inside_points(m, env, 5, seed=seed)
+    route = [pts[0]]
+    for s, g in itertools.pairwise(pts):
+        route.extend(m.path(s, g).points[1:])
+    return route
+
+
+def test_fast_cable_tracker_equals_the_paper_method(fig7, random_workspaces):
+    """CableTracker (geodesics in the polygon) vs boundary-walk class + h-augmented search."""
+    cases = [(0, *fig7)] + list(random_workspaces)
+    for seed, env, _, m in cases:
+        route = _tour_like_route(m, env, seed + 60)
+        fast = m.samples(route, 10.0, 0.5, fast=True)
+        slow = m.samples(route, 10.0, 0.5, fast=False)
+        assert len(fast) == len(slow) > 10
+        for a, b in zip(fast, slow, strict=True):
+            for c, d in zip(a.cables, b.cables, strict=True):
+                assert c.length == pytest.approx(d.length, abs=1e-9)
+                assert c.velocity == pytest.approx(d.velocity, abs=1e-9)
+                assert c.word == d.word
+                assert c.points == d.points
