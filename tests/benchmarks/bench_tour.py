@@ -49,6 +49,12 @@ def main() -> None:
         rows.append([f"tour search, {name}", len(wg.points) * 2 ** len(level.tasks), res.expanded,
                      median_time(search, repeat=3) * 1e3, cpu_time(search) * 1e3])
     plan = plan_tour(level, boundaries=boundaries)
+    for name, fast in (("paper: boundary-walk class + h-augmented search", False), ("CableTracker", True)):
+        def sampling(fast: bool = fast) -> Any:
+            return motion.samples(plan.path, 40.0, 0.1, fast=fast)
+
+        rows.append([f"{len(plan.samples)} cable samples, {name}", "-", "-",
+                     median_time(sampling, repeat=3) * 1e3, cpu_time(sampling) * 1e3])
     def whole() -> Any:
         return plan_tour(level, boundaries=boundaries)
 
