@@ -13,6 +13,11 @@ Cables use the same rule with ``s = c_i`` (an anchor, on the boundary) and ``g``
 a motion sampled in time, each cable's length and its velocity by the paper's formula, with the
 *temporary control point* (the cable's bend nearest the robot) in place of the anchor.
 
+For the same reason the shortest paths inside a workspace can be computed without words: the
+visibility graph restricted to the workspace (:func:`workspace_graph`, also the tour's graph, §VI)
+and :class:`CableTracker` (Dijkstra trees from the anchors) give the same cables several times
+faster; the tests check the two against each other and against a polygon-only oracle.
+
 >>> from core.environment import Environment, Obstacle
 >>> from core.search import shortest_in_class
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 1), (6, 1), (5, 2)], (5, 1.5)),))

@@ -297,10 +297,12 @@ def test_robot_on_boundary_corners_and_edges(fig7):
     spots = [p for p in m.ring if p not in ANCHORS]
     spots += [((p[0] + q[0]) / 2, (p[1] + q[1]) / 2) for p, q in itertools.pairwise(m.ring)]
     for r in spots:
-        for c in m.cables_at(r):
-            anchor = ANCHORS[c.anchor]
-            assert c.length == pytest.approx(polygon_shortest(b.polygon, anchor, r), abs=TOL), (r, c.anchor)
-            assert covered(b.polygon, c.points)
+        for fast in (False, True):
+            for c in m.cables_at(r, fast=fast):
+                anchor = ANCHORS[c.anchor]
+                assert c.length == pytest.approx(polygon_shortest(b.polygon, anchor, r), abs=TOL), (r, c.anchor)
+                assert covered(b.polygon, c.points)
+                assert c.points[0] == r and c.points[-1] == anchor
 
 
 def _tour_like_route(m, env, seed):
