@@ -268,9 +268,11 @@ class App:
         m = self.model
         robot, cables, done = m.robot, [tuple(c) for c in m.cables], frozenset()
         tour: tuple[Any, ...] = ()
+        ghost = None
         if self.playback is not None:
             robot, cables, done = self.playback.state()
             tour = self.playback.plan.path
+            ghost = self.playback.planned_robot() if self.playback.scene is not None else None
         forces = self.forces(robot, cables)
         return Scene(
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
@@ -278,7 +280,7 @@ class App:
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
             forces=forces[0], statics=forces[1], status=self.status(),
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
-            own=m.own if self.playback is None else None,
+            own=m.own if self.playback is None else None, ghost=ghost,
             cable_words=None if self.playback is not None else [str(w) or "1" for w in m.words()],
         )
 
@@ -318,6 +320,9 @@ class App:
         if pb is not None:
             state = "done" if pb.finished else "paused" if pb.paused else "playing"
             parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
+            err = pb.tracking_error()
+            if err is not None:
+                parts.append(f"physics: robot {err:.1f} from the plan (hollow circle)")
         parts.append(self.message)
         return "  |  ".join(parts)
 

@@ -1,9 +1,10 @@
-"""Tour playback for the app (paper §VI, §V-B; DESIGN §5).
+"""Tour playback for the app and the notebook (paper §VI, §V-B; DESIGN §5).
 
 A :class:`Playback` owns a planned :class:`core.tour.TourPlan` and a clock.  With physics on,
-a pymunk scene (:mod:`sandbox.physics`) is built from the current cables and the winches are
-commanded the planned cable lengths ``Sample.cables[i].length`` at every frame, so the robot is
-really pulled along by its cables; otherwise the planned samples are shown directly.
+a pymunk scene is built with each cable laid out in its planned class and the physics
+``Player`` (:mod:`sandbox.physics`) commands the winches the planned cable lengths, so the robot
+is really pulled along by its cables (on the physics drive's own timing, which stops at every
+vertex of the path); otherwise the planned samples are shown directly.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ class Playback:
         self.t = 0.0
         self.speed = 1.0
         self.paused = False
-        self.scene: Any = None
+        self.player: Any = None
         self.physics_error: str | None = None
         self.visits = self._visits(level.tasks)
         if physics:
@@ -45,52 +46,83 @@ class Playback:
 
     def _build_physics(self, level: Level) -> None:
         try:
-            from .physics import Scene
+            from . import physics
+            from .winch import drive_from_plan
 
-            self.scene = Scene.from_level(level, pinned=False)
+            config = physics.PhysicsConfig()
+            drive = drive_from_plan(self.plan, config.radius)
+            layouts = physics.initial_layouts(level, config, drive.cables)
+            assert level.robot is not None
+            scene = physics.Scene(level.environment, level.anchors, level.robot, layouts, config,
+                                  pinned=False)
+            self.player = physics.Player(scene, drive)
         except Exception as exc:  # physics is optional: show the planned samples instead
             self.physics_error = f"physics off ({type(exc).__name__}: {exc})"
-            self.scene = None
+            self.player = None
+
+    @property
+    def scene(self) -> Any:
+        return None if self.player is None else self.player.scene
 
     @property
     def duration(self) -> float:
+        if self.player is not None:
+            return float(self.player.drive.duration)
         return self.times[-1] if self.times else 0.0
 
     @property
     def finished(self) -> bool:
-        return self.t >= self.duration
+        return self.t >= self.duration - 1e-9
 
     def sample(self) -> Any:
         """The planned sample at the current time (the last one at or before it)."""
-        i = max(0, bisect.bisect_right(self.times, self.t) - 1)
+        i = max(0, bisect.bisect_right(self.times, self._plan_time()) - 1)
         return self.samples[i]
+
+    def _plan_time(self) -> float:
+        """The plan's own time at the playback's time (the physics drive has its own timing)."""
+        if self.player is None or not self.times:
+            return self.t
+        d = self.player.drive
+        speed = d.arcs[-1] / self.times[-1] if self.times[-1] > 0 else 1.0
+        return d.arc_at(self.t) / speed
 
     def advance(self, dt: float, *, force: bool = False) -> None:
         """Move the clock one frame (``force`` single-steps while paused)."""
         if (self.paused and not force) or self.finished:
             return
-        self.t = min(self.duration, self.t + dt * self.speed)
-        if self.scene is not None:
-            frames = max(1, round(self.speed))
-            for _ in range(frames):
-                self.scene.set_lengths(self._lengths(self.scene.time + 1 / self.scene.config.fps))
-                self.scene.step(1)
+        if self.player is None:
+            self.t = min(self.duration, self.t + dt * self.speed)
+            return
+        for _ in range(max(1, round(self.speed * dt * self.player.scene.config.fps))):
+            if self.player.finished:
+                break
+            self.player.advance()
+        self.t = min(self.duration, self.player.t)
 
-    def _lengths(self, t: float) -> list[float]:
-        i = max(0, bisect.bisect_right(self.times, t) - 1)
-        return [c.length for c in self.samples[i].cables]
+    def planned_robot(self) -> Point:
+        """Where the plan has the robot now (the physical robot may lag behind it)."""
+        if self.player is not None:
+            return self.player.drive.target(self.t)
+        return self.sample().robot
+
+    def tracking_error(self) -> float | None:
+        """Distance from the physical robot to the planned one (None without physics)."""
+        if self.player is None:
+            return None
+        return math.dist(self.player.scene.snapshot().robot, self.planned_robot())
 
     def state(self) -> tuple[Point, list[tuple[Point, ...]], frozenset[int]]:
-        """Robot position, cable polylines (robot first) and the number of tasks done."""
-        s = self.sample()
+        """Robot position, cable polylines (robot first) and the tasks visited so far."""
         done = self.tasks_done()
-        if self.scene is not None:
-            snap = self.scene.snapshot()
+        if self.player is not None:
+            snap = self.player.scene.snapshot()
             return snap.robot, [robot_first(c.points, snap.robot) for c in snap.cables], done
+        s = self.sample()
         return s.robot, [robot_first(c.points, s.robot) for c in s.cables], done
 
     def _visits(self, tasks: Sequence[Point]) -> list[tuple[float, int]]:
-        """``(time, task index)`` of each task's first visit along the planned samples."""
+        """``(plan time, task index)`` of each task's first visit along the planned samples."""
         out, start = [], 0
         for k in self.plan.order:
             if not 0 <= k < len(tasks):
@@ -105,4 +137,5 @@ class Playback:
 
     def tasks_done(self) -> frozenset[int]:
         """The task indices the robot has reached so far."""
-        return frozenset(k for t, k in self.visits if t <= self.t + 1e-9)
+        now = self._plan_time()
+        return frozenset(k for t, k in self.visits if t <= now + 1e-9)

@@ -222,7 +222,7 @@ class PygameCanvas(Canvas):
             draw.aalines(self.surface, color, closed, pts)
             return
         draw.lines(self.surface, color, closed, pts, width)
-        if width >= 3:  # round joints so thick bends do not show notches
+        if width >= 3 and len(pts) <= 24:  # round joints so thick bends do not show notches
             for p in pts:
                 draw.circle(self.surface, color, p, width / 2 - 0.5)
 

@@ -86,6 +86,7 @@ class Scene:
     status: str = ""
     selected: str | None = None
     own: int | None = None
+    ghost: Point | None = None
     cable_words: list[str] | None = field(default=None)
 
     def words(self) -> list[str]:
@@ -190,8 +191,9 @@ def _draw_cables(c: Canvas, s: Scene) -> None:
     for i, cable in enumerate(s.cables):
         col = CABLE_COLORS[i % len(CABLE_COLORS)]
         c.polyline(cable, col, width=3)
-        for p in cable[1:-1]:
-            c.circle(p, 4, fill=col)
+        if len(cable) <= 12:  # a planned cable: mark its bends (a physical chain has many links)
+            for p in cable[1:-1]:
+                c.circle(p, 4, fill=col)
     for i, cable in enumerate(s.cables):
         col = CABLE_COLORS[i % len(CABLE_COLORS)]
         c.text(_label_point(cable), f"b{i + 1}: {words[i]}", color=col, size=20,
@@ -221,6 +223,8 @@ def _draw_tasks(c: Canvas, s: Scene) -> None:
 
 
 def _draw_robot(c: Canvas, s: Scene) -> None:
+    if s.ghost is not None:  # the planned position, when the physical robot lags behind it
+        c.circle(s.ghost, 10, outline=ROBOT, width=2)
     if s.robot is not None:
         c.circle(s.robot, 10, fill=ROBOT, outline=(255, 255, 255), width=2)
 

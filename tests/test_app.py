@@ -184,7 +184,8 @@ def test_physics_playback_moves_the_robot(make_app):
         pytest.skip(pb.physics_error or "physics unavailable")
     robot, cables, _ = pb.state()
     assert len(cables) == 4 and all(len(c) >= 2 for c in cables)
-    assert robot != tuple(SQUARE["robot"])  # the winches pulled it off its start
+    assert pb.t > 0 and robot != tuple(SQUARE["robot"])  # the winches pulled it off its start
+    assert pb.tracking_error() < 3.0  # ... along the planned tour
 
 
 def test_save_level_round_trips(make_app, tmp_path):
