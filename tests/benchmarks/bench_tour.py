@@ -13,7 +13,8 @@ from collections.abc import Callable
 from typing import Any
 
 from core.level import load_level
-from core.tour import _motion, plan_tour, tour_search, workspace_graph
+from core.motion import WorkspaceMotion
+from core.tour import plan_tour, tour_search, workspace_graph
 from core.workspace import level_workspaces
 
 from ._results import machine, median_time, table, write_section
@@ -32,7 +33,7 @@ def cpu_time(fn: Callable[[], Any], repeat: int = 3) -> float:
 def main() -> None:
     level = load_level("paper-fig15")
     boundaries = level_workspaces(level)
-    motion = _motion(level.environment, boundaries[0])
+    motion = WorkspaceMotion.of(level.environment, boundaries[0])
     pts = [level.robot, level.robot, *level.tasks]
     wg = workspace_graph(level.environment, motion.polygon, pts)
     q = wg.query
