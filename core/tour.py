@@ -256,7 +256,8 @@ def _motion(env: Environment, boundary: Any, graph: VisibilityGraph | None = Non
 def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | None, points: Sequence[Point]) -> int:
     """Index of the workspace to use: ``workspace``, or the largest holding all ``points``.
 
-    ``boundaries`` are sorted by area, largest first (``level_workspaces`` order).
+    ``points`` are the robot, the goal, then the tasks; ``boundaries`` are sorted by area,
+    largest first (``level_workspaces`` order).
     """
     if not boundaries:
         raise NoPathError(f"level {level.name!r} has no valid workspace")
@@ -269,6 +270,11 @@ def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | Non
     for k, b in enumerate(boundaries):
         if _holds(env, b, points):
             return k
+    names = ["the robot", "the goal", *(f"task {i}" for i in range(len(points) - 2))]
+    lost = [f"{n} ({p[0]:g}, {p[1]:g})" for n, p in zip(names, points, strict=False)
+            if not any(_holds(env, b, [p]) for b in boundaries)]
+    if lost:
+        raise OutsideWorkspaceError(f"{', '.join(lost)} {'is' if len(lost) == 1 else 'are'} in no workspace")
     raise OutsideWorkspaceError("no workspace holds the robot, the goal and all tasks together")
 
 

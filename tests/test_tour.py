@@ -13,6 +13,7 @@ import random
 from dataclasses import replace
 
 import pytest
+import shapely
 from shapely.geometry import LineString
 
 from core.errors import CablebotError
@@ -143,7 +144,7 @@ def test_tasks_outside_the_workspace_are_named(fig7):  # noqa: F811
     level = fig7_level([(30.0, 40.0), (170.0, 150.0), (10.0, 100.0)])
     with pytest.raises(OutsideWorkspaceError, match=r"tasks 1 \(170, 150\), 2 \(10, 100\) outside workspace 0"):
         plan_tour(level, boundaries=[b], workspace=0)
-    with pytest.raises(OutsideWorkspaceError, match="no workspace holds"):
+    with pytest.raises(OutsideWorkspaceError, match=r"task 1 \(170, 150\), task 2 \(10, 100\) are in no workspace"):
         plan_tour(level, boundaries=[b])
     with pytest.raises(CablebotError, match="workspace 3 does not exist"):
         plan_tour(level, boundaries=[b], workspace=3)
@@ -201,7 +202,7 @@ def test_cli_tour_table_and_errors(capsys):
     assert main(["tour", "paper-fig15", "--speed", "-1"]) == 2
     assert "speed" in capsys.readouterr().err
     assert main(["tour", "paper-fig15", "--goal", "100,30"]) == 2  # inside obstacle a
-    assert "error" in capsys.readouterr().err
+    assert "the goal (100, 30) is in no workspace" in capsys.readouterr().err
 
 
 def test_segments_of_tour_stay_inside(fig15):
@@ -277,3 +278,18 @@ def test_tasks_on_the_workspace_boundary(fig7):  # noqa: F811
     assert tour.length == pytest.approx(expected, abs=1e-6)
     plan = plan_tour(fig7_level(tasks), boundaries=[b], dt=0.5)
     assert plan.length == pytest.approx(expected, abs=1e-6)
+
+
+def test_tasks_split_between_workspaces_are_reported():
+    from core.workspace import level_workspaces
+
+    level = load_level("paper-fig7")
+    ws = level_workspaces(level)[:2]
+    grid = [(float(x), float(y)) for x in range(5, 200, 10) for y in range(5, 200, 10)]
+    only = [[p for p in grid if ws[k].polygon.contains(shapely.Point(p))
+             and not ws[1 - k].polygon.buffer(1e-3).contains(shapely.Point(p))] for k in (0, 1)]
+    both = [p for p in grid if all(w.polygon.contains(shapely.Point(p)) for w in ws)]
+    assert only[0] and only[1] and both
+    split = replace(level, robot=both[0], tasks=(only[0][0], only[1][0]))
+    with pytest.raises(OutsideWorkspaceError, match="no workspace holds the robot, the goal and all tasks together"):
+        plan_tour(split, boundaries=ws)
