@@ -152,6 +152,9 @@ def test_path_property_against_oracle(fig7, s, g):
     p = m.path(s, g)
     assert covered(b.polygon, p.points)
     assert p.length == pytest.approx(polygon_shortest(b.polygon, s, g), abs=TOL)
+    back = m.path(g, s)  # reversal inverts the class and keeps the length
+    assert m.class_between(g, s) == m.class_between(s, g).inverse()
+    assert back.length == pytest.approx(p.length, abs=1e-9)
 
 
 def test_points_on_the_boundary_work(fig7):
