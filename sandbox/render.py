@@ -87,6 +87,7 @@ class Scene:
     selected: str | None = None
     own: int | None = None
     ghost: Point | None = None
+    paths: Sequence[tuple[Sequence[Point], str, Color]] = ()
     cable_words: list[str] | None = field(default=None)
 
     def words(self) -> list[str]:
@@ -170,6 +171,12 @@ def _draw_obstacles(c: Canvas, s: Scene) -> None:
 def _draw_tour(c: Canvas, s: Scene) -> None:
     if len(s.tour) >= 2:
         c.polyline(s.tour, TOUR, width=3, dashed=True)
+    for points, label, color in s.paths:  # other planned paths, each with its label
+        c.polyline(points, color, width=4)
+    for points, label, color in s.paths:
+        c.circle(points[0], 7, fill=INK)
+        c.circle(points[-1], 7, fill=INK)
+        c.text(_label_point(points), label, color=color, size=22, background=(255, 255, 255, 220))
 
 
 def _label_point(points: Sequence[Point]) -> Point:
@@ -262,6 +269,8 @@ def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environ
 
 
 def _workspace_line(s: Scene) -> str:
+    if not s.anchors:
+        return ""
     if not s.workspaces:
         return "no valid workspace with this L"
     if s.highlight is None or not 0 <= s.highlight < len(s.workspaces):

@@ -17,6 +17,37 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(run=run)
 
 
+CONCEPT_PATHS = (("", (20, 140, 60)), ("a b a^-1 b^-1", (200, 30, 30)), ("a b^-1", (30, 90, 200)))
+"""Words of the concept picture's paths: two share the H-signature (0, 0), not the h-signature."""
+
+
+def concept_scene() -> object:
+    """Homotopy vs homology (§II-C) in the two-obstacles level: three paths, same ends.
+
+    The empty word and the commutator ``a b a^-1 b^-1`` have the same H-signature (exponent
+    sums 0, 0) but different h-signatures: only the reduced word tells them apart, which is
+    why workspaces are built from words (Proposition 1), not from homology.
+    """
+    from core.homotopy import homology_vector
+    from core.level import load_level
+    from core.search import shortest_in_class
+    from core.visibility import VisibilityGraph
+    from sandbox.render import Scene
+
+    level = load_level("two-obstacles")
+    env = level.environment
+    g = VisibilityGraph(env)
+    start, goal = (10.0, 20.0), (190.0, 180.0)
+    paths = []
+    for word, color in CONCEPT_PATHS:
+        p = shortest_in_class(g, start, goal, word)
+        h = tuple(int(v) for v in homology_vector(p.points, env))
+        paths.append((p.points, f"h = {word or '1'}   H = {h}", color))
+    return Scene(env, (), title="Homotopy (h-signature) vs homology (H-signature)", paths=paths,
+                 status="Paths from the bottom-left to the top-right point. Green and red have "
+                        "the same H-signature (0, 0) but different words: they are not homotopic.")
+
+
 def run(args: argparse.Namespace) -> int:
     from core.level import builtin_levels, load_level
     from sandbox.render import level_scene, render_surface, save_png
@@ -34,4 +65,7 @@ def run(args: argparse.Namespace) -> int:
         level = load_level(p)
         out = save_png(render_surface(level_scene(level)), args.out / f"{p.stem}.png")
         print(out)
+    if not args.only:
+        layers = frozenset({"rays", "obstacles", "tour", "info"})
+        print(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
     return 0
