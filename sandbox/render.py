@@ -171,7 +171,7 @@ def _draw_obstacles(c: Canvas, s: Scene) -> None:
 def _draw_tour(c: Canvas, s: Scene) -> None:
     if len(s.tour) >= 2:
         c.polyline(s.tour, TOUR, width=3, dashed=True)
-    for points, label, color in s.paths:  # other planned paths, each with its label
+    for points, _label, color in s.paths:  # other planned paths, each with its label
         c.polyline(points, color, width=4)
     for points, label, color in s.paths:
         c.circle(points[0], 7, fill=INK)
