@@ -56,6 +56,8 @@ TASK: Color = (0, 150, 110)
 TASK_DONE: Color = (170, 200, 190)
 FORCE: Color = (230, 60, 140)
 INFO_BG: Color = (255, 255, 255, 215)
+MAX_OUTLINED = 6
+"""Non-highlighted workspaces are outlined only when there are at most this many."""
 BOTTOM = 62
 """Pixels under the drawing: the workspace line and up to two status lines."""
 
@@ -130,8 +132,9 @@ def _obstacle_color(i: int) -> Color:
 def _draw_workspaces(c: Canvas, s: Scene) -> None:
     others = [b.ring for i, b in enumerate(s.workspaces) if i != s.highlight]
     c.polygons(others, fill=WORKSPACE_FILL)
-    for ring in others:
-        c.polyline(ring, WORKSPACE_EDGE, width=1, closed=True)
+    if len(others) <= MAX_OUTLINED:  # beyond that the outlines are a tangle: the wash is enough
+        for ring in others:
+            c.polyline(ring, WORKSPACE_EDGE, width=1, closed=True)
     if s.highlight is not None and 0 <= s.highlight < len(s.workspaces):
         b = s.workspaces[s.highlight]
         c.polygon(b.ring, fill=HIGHLIGHT_FILL, outline=HIGHLIGHT_EDGE, width=3)
