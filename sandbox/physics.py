@@ -14,19 +14,21 @@ Snapshots are plain dataclasses: the robot, each cable as a polyline from the ro
 (the same orientation as ``Level.cables``, so ``core.homotopy.homotopy_word`` reads the cable's
 h-signature, §II-C), its bend points (obstacle corners it touches) and contact points.
 
-``max_penetration`` is measured geometrically after every frame: for each link, its radius minus
-the distance (shapely) from the link's centre line to each obstacle, i.e. how far the rounded
-link reaches into the polygon; positive means overlap.
+``max_penetration`` is recorded after every frame from pymunk's contact distances between cable
+links and obstacles: how far a rounded link (its radius included) reaches into a polygon.
+:meth:`Scene.geometric_penetration` computes the same depth with shapely (radius minus the
+distance from a link's centre line to the polygon); the tests check the two agree.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pymunk
+import pymunk.batch
 import shapely
 
 from core.environment import Environment, Obstacle
@@ -67,7 +69,7 @@ class PhysicsConfig:
     fps: int = 60
     substeps: int | None = None
     """Steps per frame; ``None`` picks the fewest that satisfy the stability rule."""
-    iterations: int = 30
+    iterations: int = 10
     damping: float = 0.5
     winch_force: float = 300.0
     """The winch force cap, and the tension used by the stability rule."""
@@ -224,7 +226,6 @@ class _Mover:
 @dataclass
 class _Tracker:
     max_penetration: float = 0.0
-    polygons: list[shapely.Geometry] = field(default_factory=list)
 
 
 class Scene:
@@ -277,6 +278,8 @@ class Scene:
             for a, layout in zip(self.anchors, layouts, strict=True)
         ]
         self._tracker = _Tracker()
+        self._buffer = pymunk.batch.Buffer()
+        self._robot_id = self.robot.id
 
     @classmethod
     def from_level(
@@ -353,6 +356,8 @@ class Scene:
         """Advance ``frames`` fixed frames, then record the deepest link penetration."""
         dt = 1.0 / (self.config.fps * self.substeps)
         for _ in range(frames):
+            for w in self.winches:
+                w.steer()
             for _ in range(self.substeps):
                 for w in self.winches:
                     w.update()
@@ -379,20 +384,41 @@ class Scene:
                 rows.append((a.x, a.y, b.x, b.y))
         return np.array(rows, dtype=float).reshape(-1, 2, 2)
 
-    def _track(self) -> None:
-        r = self.config.radius
-        env = self.environment() if self._movers else self.env
-        for o in env.obstacles:
+    def geometric_penetration(self) -> float:
+        """Deepest link overlap with any obstacle now, from shapely distances (an oracle for
+        the contact depths :meth:`step` records)."""
+        r, deepest = self.config.radius, 0.0
+        for o in self.environment().obstacles:
             segs = self._segments_near(o)
             if len(segs) == 0:
                 continue
             lines = shapely.linestrings(segs)
             d = shapely.distance(lines, o.polygon)
-            depth = float(r - d.min())
+            deepest = max(deepest, float(r - d.min()))
             if (d == 0).any():
                 inside = shapely.intersection(lines[d == 0], o.polygon)
                 pts = shapely.points(shapely.get_coordinates(inside))
-                depth = r + float(shapely.distance(pts, o.polygon.exterior).max())
+                deepest = max(deepest, r + float(shapely.distance(pts, o.polygon.exterior).max()))
+        return deepest
+
+    def _track(self) -> None:
+        """Record the deepest cable contact of the last step (pymunk's contact distances)."""
+        buf = self._buffer
+        buf.clear()
+        fields = pymunk.batch.ArbiterFields
+        pymunk.batch.get_space_arbiters(
+            self.space,
+            fields.BODY_A_ID | fields.BODY_B_ID | fields.CONTACT_COUNT | fields.DISTANCE_1 | fields.DISTANCE_2,
+            buf,
+        )
+        ints = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, 3)
+        if len(ints) == 0:
+            return
+        dist = np.frombuffer(buf.float_buf(), dtype=float).reshape(-1, 2).copy()
+        dist[ints[:, 2] < 2, 1] = 0.0
+        cable = (ints[:, 0] != self._robot_id) & (ints[:, 1] != self._robot_id)
+        if cable.any():
+            depth = float(-dist[cable].min())
             self._tracker.max_penetration = max(self._tracker.max_penetration, depth)
 
     @property

@@ -146,6 +146,7 @@ class Winch:
         space.add(self._spool)
         self.command = self.length_paid()
         self.command_rate = 0.0
+        self._gap = self.gap()
         self._spring = self._make_spring(self.links[0])
 
     # -- building -------------------------------------------------------------------------
@@ -173,6 +174,7 @@ class Winch:
         spring = pymunk.DampedSpring(self._spool, body, (0, 0), (-self.link / 2, 0), 0.0, sv.stiffness, sv.damping)
 
         def force(_: pymunk.DampedSpring, dist: float) -> float:
+            self._gap = dist
             target = self.command - len(self.links) * self.link
             pull = sv.pretension + sv.stiffness * (dist - target)
             return -min(max(pull, 0.0), sv.max_force)
@@ -227,7 +229,28 @@ class Winch:
         self._spring = self._make_spring(body)
 
     def update(self) -> None:
-        """Before a step: insert or remove whole links and move the spool with the reel rate."""
+        """Before a step: insert or remove whole links; keep the spool at the anchor.
+
+        The gap is the spring length pymunk measured in the last step (cheap); links are
+        checked against it and the spool's velocity follows the commanded reel rate.
+        """
+        d = self._gap
+        if d > self.link * (1.0 + _REMOVE_GAP) or (
+            d < _REMOVE_GAP * self.link and self.command < len(self.links) * self.link
+        ):
+            self._relink()
+        self._spool.position = self.anchor
+
+    def steer(self) -> None:
+        """Once a frame: point the spool's velocity along the cable at the commanded rate."""
+        x, y = self.near_end()
+        ax, ay = self.anchor
+        d = math.hypot(x - ax, y - ay)
+        self._gap = d
+        r = self.command_rate / d if d > 0 else 0.0
+        self._spool.velocity = ((x - ax) * r, (y - ay) * r)
+
+    def _relink(self) -> None:
         ax, ay = self.anchor
         while True:
             x, y = self.near_end()
@@ -241,11 +264,8 @@ class Winch:
             ):
                 self._remove_first()
             else:
-                break
-        spool = self._spool
-        spool.position = self.anchor
-        r = self.command_rate / d if d > 0 else 0.0
-        spool.velocity = ((x - ax) * r, (y - ay) * r)
+                self._gap = d
+                return
 
 
 def rope_length(points: Sequence[Point], radius: float) -> float:
@@ -310,7 +330,7 @@ class Drive:
     """The planned cables (robot to anchor) at the start: they fix each cable's class."""
     stops: tuple[float, ...]
     speed: float = 20.0
-    accel: float = 40.0
+    accel: float = 20.0
 
     def _starts(self) -> list[float]:
         out, t, prev = [], 0.0, 0.0
@@ -358,7 +378,7 @@ def _cumulative(points: Sequence[Point]) -> list[float]:
     return out
 
 
-def drive_from_plan(plan: object, radius: float, *, speed: float = 20.0, accel: float = 40.0) -> Drive:
+def drive_from_plan(plan: object, radius: float, *, speed: float = 20.0, accel: float = 20.0) -> Drive:
     """A :class:`Drive` from a tour plan (``core.tour.TourPlan``: ``path`` and ``samples`` of
     §V-B cable states taken at constant speed), lengths corrected for the cable radius.
 
@@ -387,7 +407,7 @@ def straight_drive(
     waypoints: Sequence[Point],
     *,
     speed: float = 20.0,
-    accel: float = 40.0,
+    accel: float = 20.0,
     ds: float = 2.0,
     radius: float = 0.5,
 ) -> Drive:
