@@ -137,38 +137,27 @@ def loop_crosses(ring: Sequence[Point]) -> bool:
     of that segment's line; two visits of the same point whose in/out directions interleave
     around it.  Touching and running along a shared segment are allowed.
     """
-    n = len(ring)
-    if n < 4:
+    if len(ring) < 4:
         return False
-    pts = np.asarray(ring, dtype=float)
-    if _proper_segment_crossing(pts):
-        return True
-    return _vertex_on_segment_crossing(pts) or _shared_vertex_crossing(ring)
+    return _segment_crossing(np.asarray(ring, dtype=float)) or _shared_vertex_crossing(ring)
 
 
-def _proper_segment_crossing(pts: NDArray[np.float64]) -> bool:
-    a, b = pts, np.roll(pts, -1, axis=0)
-    d = b - a
-    # o[i, j]: side of a[j] w.r.t. segment i
-    o = d[:, None, 0] * (a[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (a[None, :, 0] - a[:, None, 0])
-    ob = np.roll(o, -1, axis=1)  # side of b[j] w.r.t. segment i
-    straddle = (o * ob) < 0
-    return bool((straddle & straddle.T).any())
-
-
-def _vertex_on_segment_crossing(pts: NDArray[np.float64]) -> bool:
+def _segment_crossing(pts: NDArray[np.float64]) -> bool:
+    """Proper segment/segment crossings and vertices crossing through another segment."""
     n = len(pts)
-    a, b = pts, np.roll(pts, -1, axis=0)
-    d = b - a
-    o = d[:, None, 0] * (a[None, :, 1] - a[:, None, 1]) - d[:, None, 1] * (a[None, :, 0] - a[:, None, 0])
-    dot = (a[None, :, 0] - a[:, None, 0]) * d[:, None, 0] + (a[None, :, 1] - a[:, None, 1]) * d[:, None, 1]
-    dd = (d * d).sum(axis=1)[:, None]
-    seg, k = np.nonzero((o == 0) & (dot > 0) & (dot < dd))  # vertex k strictly inside segment seg
-    for s, v in zip(seg.tolist(), k.tolist(), strict=True):
-        before, after = o[s, (v - 1) % n], o[s, (v + 1) % n]
-        if before * after < 0:
-            return True
-    return False
+    d = np.roll(pts, -1, axis=0) - pts
+    rel = pts[None, :, :] - pts[:, None, :]  # rel[i, j] = a[j] - a[i]
+    side = d[:, None, 0] * rel[:, :, 1] - d[:, None, 1] * rel[:, :, 0]  # side of a[j] w.r.t. segment i
+    side_next = np.roll(side, -1, axis=1)
+    straddle = side * side_next < 0
+    if (straddle & straddle.T).any():
+        return True
+    along = rel[:, :, 0] * d[:, None, 0] + rel[:, :, 1] * d[:, None, 1]
+    seg, k = np.nonzero((side == 0) & (along > 0) & (along < (d * d).sum(axis=1)[:, None]))
+    if len(seg) == 0:  # no vertex lies strictly inside another segment
+        return False
+    before, after = side[seg, (k - 1) % n], side_next[seg, k]
+    return bool((before * after < 0).any())
 
 
 def _shared_vertex_crossing(ring: Sequence[Point]) -> bool:
