@@ -164,6 +164,7 @@ class PygameCanvas(Canvas):
             pygame.font.init()
         self._fonts: dict[int, Any] = {}
         self._wash: Any = None
+        self._texts: dict[tuple[str, int, tuple[int, ...]], Any] = {}
 
     def font(self, size: int) -> Any:
         if size not in self._fonts:
@@ -186,6 +187,10 @@ class PygameCanvas(Canvas):
         self.surface.fill(color)
 
     def _paint_polygons(self, polys: list[list[tuple[float, float]]], fill: Color) -> None:
+        if len(fill) < 4 or fill[3] == 255:
+            for pts in polys:
+                self.pg.draw.polygon(self.surface, fill[:3], pts)
+            return
         # one shared translucent layer (reused between frames), blitted once
         size = self.surface.get_size()
         if self._wash is None or self._wash.get_size() != size:
@@ -249,7 +254,12 @@ class PygameCanvas(Canvas):
 
     def _paint_text(self, p: tuple[float, float], text: str, color: Color, size: int,
                     anchor: str, background: Color | None) -> None:
-        img = self.font(size).render(text, True, color[:3])
+        key = (text, size, color[:3])
+        img = self._texts.get(key)
+        if img is None:  # rendering glyphs is a good part of a frame: labels repeat, keep them
+            if len(self._texts) > 1024:
+                self._texts.clear()
+            img = self._texts[key] = self.font(size).render(text, True, color[:3])
         rect = img.get_rect(**{anchor: (round(p[0]), round(p[1]))})
         if background is not None:
             pad = rect.inflate(8, 4)

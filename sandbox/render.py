@@ -129,15 +129,27 @@ def _obstacle_color(i: int) -> Color:
     return OBSTACLE_COLORS[i % len(OBSTACLE_COLORS)]
 
 
+def over_white(color: Color) -> Color:
+    """The opaque colour a translucent one shows over white."""
+    if len(color) < 4:
+        return color
+    k = color[3] / 255
+    return tuple(round(k * v + (1 - k) * 255) for v in color[:3])  # type: ignore[return-value]
+
+
 def _draw_workspaces(c: Canvas, s: Scene) -> None:
-    others = [b.ring for i, b in enumerate(s.workspaces) if i != s.highlight]
-    c.polygons(others, fill=WORKSPACE_FILL)
-    if len(others) <= MAX_OUTLINED:  # beyond that the outlines are a tangle: the wash is enough
+    # the bottom layer lies on the white rectangle, so opaque fills look translucent and cost
+    # no per-pixel blending (the app redraws them every frame)
+    hi = s.highlight if s.highlight is not None and 0 <= s.highlight < len(s.workspaces) else None
+    others = [b.ring for i, b in enumerate(s.workspaces) if i != hi]
+    c.polygons(others, fill=over_white(WORKSPACE_FILL))
+    if hi is not None:
+        c.polygon(s.workspaces[hi].ring, fill=over_white(HIGHLIGHT_FILL))
+    if len(others) <= MAX_OUTLINED:  # beyond that the outlines are a tangle: the fill is enough
         for ring in others:
             c.polyline(ring, WORKSPACE_EDGE, width=1, closed=True)
-    if s.highlight is not None and 0 <= s.highlight < len(s.workspaces):
-        b = s.workspaces[s.highlight]
-        c.polygon(b.ring, fill=HIGHLIGHT_FILL, outline=HIGHLIGHT_EDGE, width=3)
+    if hi is not None:
+        c.polyline(s.workspaces[hi].ring, HIGHLIGHT_EDGE, width=3, closed=True)
 
 
 def _draw_graph(c: Canvas, s: Scene) -> None:

@@ -20,6 +20,7 @@ from sandbox.render import (
     draw_scene,
     level_scene,
     make_view,
+    over_white,
     parse_layers,
     render_surface,
 )
@@ -111,7 +112,9 @@ def test_trace_workspaces_one_highlighted_with_area(trace):
     (faint,) = canvas.in_layer("workspaces", "polygons")
     hi = canvas.in_layer("workspaces", "polygon")
     assert len(faint.args["polys"]) + 1 == len(scene.workspaces) >= 4  # four wrapped sides
-    assert len(hi) == 1 and hi[0].args["fill"] == HIGHLIGHT_FILL
+    assert len(hi) == 1 and hi[0].args["fill"] == over_white(HIGHLIGHT_FILL)
+    outlines = canvas.in_layer("workspaces", "polyline")
+    assert outlines[-1].args["points"] == hi[0].args["points"] and outlines[-1].args["width"] == 3
     others = [b for k, b in enumerate(scene.workspaces) if k != scene.highlight]
     assert faint.args["polys"] == [[tuple(map(float, p)) for p in b.ring] for b in others]
     b = scene.workspaces[scene.highlight]
