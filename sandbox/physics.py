@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pymunk
@@ -373,14 +374,15 @@ class Scene:
         """The environment with the obstacles where they are now (moved reps and rays)."""
         return self.env.moved({k: v for k, v in self.offsets.items() if v != (0.0, 0.0)})
 
-    def _segments_near(self, o: Obstacle) -> np.ndarray:
+    def _segments_near(self, o: Obstacle) -> np.ndarray[Any, np.dtype[np.float64]]:
         """Centre lines ``(k, 2, 2)`` of the links whose bounding boxes touch ``o``'s."""
         (x0, y0), (x1, y1) = np.min(o.points, axis=0), np.max(o.points, axis=0)
         bb = pymunk.BB(float(x0), float(y0), float(x1), float(y1))
         rows = []
         for shape in self.space.bb_query(bb, pymunk.ShapeFilter(mask=CABLE)):
-            if isinstance(shape, pymunk.Segment):
-                a, b = shape.body.local_to_world(shape.a), shape.body.local_to_world(shape.b)
+            body = shape.body
+            if isinstance(shape, pymunk.Segment) and body is not None:
+                a, b = body.local_to_world(shape.a), body.local_to_world(shape.b)
                 rows.append((a.x, a.y, b.x, b.y))
         return np.array(rows, dtype=float).reshape(-1, 2, 2)
 
@@ -401,8 +403,8 @@ class Scene:
                 deepest = max(deepest, r + float(shapely.distance(pts, o.polygon.exterior).max()))
         return deepest
 
-    def _track(self) -> None:
-        """Record the deepest cable contact of the last step (pymunk's contact distances)."""
+    def contact_penetration(self) -> float:
+        """Deepest cable-obstacle contact of the last step, from pymunk's contact distances."""
         buf = self._buffer
         buf.clear()
         fields = pymunk.batch.ArbiterFields
@@ -412,14 +414,15 @@ class Scene:
             buf,
         )
         ints = np.frombuffer(buf.int_buf(), dtype=np.uintp).reshape(-1, 3)
-        if len(ints) == 0:
-            return
+        cable = (ints[:, 0] != self._robot_id) & (ints[:, 1] != self._robot_id)
+        if not cable.any():
+            return 0.0
         dist = np.frombuffer(buf.float_buf(), dtype=float).reshape(-1, 2).copy()
         dist[ints[:, 2] < 2, 1] = 0.0
-        cable = (ints[:, 0] != self._robot_id) & (ints[:, 1] != self._robot_id)
-        if cable.any():
-            depth = float(-dist[cable].min())
-            self._tracker.max_penetration = max(self._tracker.max_penetration, depth)
+        return max(0.0, float(-dist[cable].min()))
+
+    def _track(self) -> None:
+        self._tracker.max_penetration = max(self._tracker.max_penetration, self.contact_penetration())
 
     @property
     def max_penetration(self) -> float:

@@ -421,7 +421,7 @@ def straight_drive(
     if level.robot is None:
         raise CablebotError(f"level {level.name!r} has no robot position")
     env = level.environment
-    path = [level.robot, *(tuple(map(float, p)) for p in waypoints)]
+    path: list[Point] = [level.robot, *((float(x), float(y)) for x, y in waypoints)]
     cum = _cumulative(path)
     g = VisibilityGraph(env, level.anchors)
     start_words = [homotopy_word(c, env) for c in level.cables]

@@ -150,6 +150,7 @@ def test_settled_cable_has_the_planner_word_and_length(name):
         if start[i] > ref * 1.002:
             assert cable.links < start[i] / CFG.link  # the winch reeled in
     assert run.snapshot.max_penetration < 0.1
+    assert scene.contact_penetration() == pytest.approx(scene.geometric_penetration(), abs=0.01)
 
 
 def test_bend_points_are_the_wrapped_corners():
@@ -192,8 +193,9 @@ def test_tour_tracks_the_plan_and_keeps_cables_out_of_obstacles():
     level = load_level("paper-fig8")
     plan = plan_tour(level)
     drive = drive_from_plan(plan, CFG.radius)
-    assert drive.duration >= 15.0
-    scene = Scene(level.environment, level.anchors, level.robot, initial_layouts(level, CFG, drive.cables), CFG, pinned=False)
+    assert drive.duration >= 20.0
+    layouts = initial_layouts(level, CFG, drive.cables)
+    scene = Scene(level.environment, level.anchors, level.robot, layouts, CFG, pinned=False)
     run = run_drive(scene, drive)
     assert len(run.leg_errors) == len(drive.stops)
     assert max(run.leg_errors) <= 0.5

@@ -1,14 +1,15 @@
 """``cablebot simulate``: run the physics scene headless and print the final snapshot (DESIGN §5).
 
 Without options the robot is held at the level's position and the winches pull the cables
-taut for ``--seconds``; ``--scenario NAME`` moves the obstacles along that scenario (§IV-C)
-over ``--seconds`` with the cables kept taut; ``--tour`` plans the level's tour (§VI) and lets
+taut for --seconds; --scenario NAME moves the obstacles along that scenario (§IV-C)
+over --seconds with the cables kept taut; --tour plans the level's tour (§VI) and lets
 the winches drive the robot through it.  The same input gives the same output, byte for byte.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 from typing import Any
 
 from core.errors import CablebotError
@@ -16,6 +17,8 @@ from core.errors import CablebotError
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 DEFAULT_SECONDS = 3.0
+SCENARIO_SPEED = 10.0
+"""Default obstacle speed (units per second) when ``--scenario`` is given without --seconds."""
 
 
 def register(subparsers: Any) -> None:
@@ -27,13 +30,23 @@ def register(subparsers: Any) -> None:
     add_level_arg(p)
     p.add_argument(
         "--seconds", type=float, default=None,
-        help=f"settling time, or the scenario's motion time [{DEFAULT_SECONDS:g}]; not with --tour",
+        help=f"settling time [{DEFAULT_SECONDS:g}], or the scenario's motion time "
+        f"[the longest obstacle path at {SCENARIO_SPEED:g} units/s]; not with --tour",
     )
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--tour", action="store_true", help="drive the robot through the level's planned tour")
     mode.add_argument("--scenario", metavar="NAME", help="move the obstacles along this scenario of the level")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=run)
+
+
+def _travel(scenario: Any) -> float:
+    """Length of the longest obstacle path of a scenario (waypoint offsets from the origin)."""
+    longest = 0.0
+    for waypoints in scenario.moves.values():
+        pts = [(0.0, 0.0), *waypoints]
+        longest = max(longest, sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False)))
+    return longest
 
 
 def _seconds(args: argparse.Namespace) -> float:
@@ -70,6 +83,8 @@ def run(args: argparse.Namespace) -> int:
             names = ", ".join(s.name for s in level.scenarios) or "none"
             raise UsageError(f"level {level.name!r} has no scenario {args.scenario!r} (it has: {names})")
         _require_cables(level)
+        if args.seconds is None:
+            seconds = max(1.0, _travel(scenario) / SCENARIO_SPEED)
         scene = physics.Scene.from_level(level, config, moving=sorted(scenario.moves))
         result = physics.run_scenario(scene, scenario, seconds)
     else:
@@ -109,7 +124,8 @@ def _print_text(name: str, out: dict[str, Any]) -> None:
     x, y = out["robot"]
     print(f"{name}: {out['seconds']:g} s simulated, robot at ({x:g}, {y:g})")
     for i, c in enumerate(out["cables"]):
-        print(f"  cable {i + 1}: length {c['length']:.2f}, {len(c['points']) - 2} joints, word {c['word'] or '(empty)'}")
+        word = c["word"] or "(empty)"
+        print(f"  cable {i + 1}: length {c['length']:.2f}, {len(c['points']) - 2} joints, word {word}")
     print(f"  max penetration {out['max_penetration']:.4f}")
     if "tracking_errors" in out:
         print("  tracking error at leg ends: " + ", ".join(f"{e:.3f}" for e in out["tracking_errors"]))

@@ -54,7 +54,8 @@ def main() -> None:
         "",
         f"{machine()}; 1-minute load average {load:.1f} when run (the machine is shared).",
         f"Scene paper-fig10, 4 cables, 1 s settling then a 4-leg drive; fps {cfg.fps}, "
-        f"{cfg.iterations} iterations, winch force {cfg.winch_force:g}, substeps from `dt*sqrt(T/mu)/link <= 0.2`. Tracking error: robot to plan "
+        f"{cfg.iterations} iterations, winch force {cfg.winch_force:g}, substeps from `dt*sqrt(T/mu)/link <= 0.2`. "
+        "Tracking error: robot to plan "
         "at each leg end. Goal: >= 5x real time at 100 links. CPU time is this process's own "
         "(the wall figure suffers from the other processes sharing the cores).",
         "",
