@@ -30,7 +30,7 @@ from functools import cached_property
 import numpy as np
 import shapely
 from numpy.typing import NDArray
-from shapely.geometry import Polygon
+from shapely.geometry import LineString, Polygon
 
 from .freegroup import Word
 from .geometry import Point, signed_area
@@ -130,20 +130,31 @@ def _segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool:
 
 
 def loop_crosses(ring: Sequence[Point]) -> bool:
-    """Does the closed loop through ``ring`` cross itself properly (§III-E, DESIGN §4.3)?
+    """Does the closed loop through ``ring`` cross itself (§III-E, DESIGN §4.3)?
 
-    Three kinds of crossing are detected: two segments crossing at a point interior to both;
-    a vertex lying inside another segment with its two neighbours strictly on opposite sides
-    of that segment's line; two visits of the same point whose in/out directions interleave
-    around it.  Touching and running along a shared segment are allowed.
+    Touching itself and running along a shared segment are allowed; passing through is not.
+    Cheap tests settle most loops: two segments crossing at a point interior to both, a vertex
+    inside another segment with its neighbours strictly on opposite sides, or two visits of
+    one point whose directions interleave around it.  A loop that touches itself and passes
+    those is settled exactly by its faces: it is weakly simple exactly when every bounded face
+    of the noded loop is enclosed once, with one orientation, i.e. when their areas add up to
+    the shoelace area (a crossing makes a neighbouring face's winding 0, 2 or opposite).
     """
     if len(ring) < 4:
         return False
-    return _segment_crossing(np.asarray(ring, dtype=float)) or _shared_vertex_crossing(ring)
+    crossing, touching = _segment_crossing(np.asarray(ring, dtype=float))
+    if crossing:
+        return True
+    repeated = len(set(ring)) < len(ring)
+    if not (touching or repeated):
+        return False
+    if repeated and _shared_vertex_crossing(ring):
+        return True
+    return _faces_disagree(ring)
 
 
-def _segment_crossing(pts: NDArray[np.float64]) -> bool:
-    """Proper segment/segment crossings and vertices crossing through another segment."""
+def _segment_crossing(pts: NDArray[np.float64]) -> tuple[bool, bool]:
+    """``(crosses, touches)``: definite crossings, and whether a vertex lies inside a segment."""
     n = len(pts)
     d = np.roll(pts, -1, axis=0) - pts
     rel = pts[None, :, :] - pts[:, None, :]  # rel[i, j] = a[j] - a[i]
@@ -151,13 +162,20 @@ def _segment_crossing(pts: NDArray[np.float64]) -> bool:
     side_next = np.roll(side, -1, axis=1)
     straddle = side * side_next < 0
     if (straddle & straddle.T).any():
-        return True
+        return True, True
     along = rel[:, :, 0] * d[:, None, 0] + rel[:, :, 1] * d[:, None, 1]
     seg, k = np.nonzero((side == 0) & (along > 0) & (along < (d * d).sum(axis=1)[:, None]))
     if len(seg) == 0:  # no vertex lies strictly inside another segment
-        return False
+        return False, False
     before, after = side[seg, (k - 1) % n], side_next[seg, k]
-    return bool((before * after < 0).any())
+    return bool((before * after < 0).any()), True
+
+
+def _faces_disagree(ring: Sequence[Point]) -> bool:
+    """Do the bounded faces of the noded loop cover more than its shoelace area?"""
+    faces = shapely.polygonize(shapely.node(LineString([*ring, ring[0]])).geoms)
+    total = sum(f.area for f in faces.geoms)
+    return not math.isclose(total, abs(signed_area(ring)), rel_tol=1e-9, abs_tol=1e-6)
 
 
 def _shared_vertex_crossing(ring: Sequence[Point]) -> bool:

@@ -196,6 +196,11 @@ def test_loop_crossings() -> None:
     assert loop_crosses([(0, 0), (10, 0), (10, 5), (5, 0), (5, -5), (0, -5)])
     # ... or on the same side: a touch
     assert not loop_crosses([(0, 0), (10, 0), (10, 5), (5, 0), (2, 5), (0, 5)])
+    # two lobes joined by a doubled segment (5,5)-(10,5): with opposite orientations they cross
+    # through it (a figure eight), with the same orientation they form a dumbbell that only touches
+    lobe = [(5, 5), (10, 5), (15, 0), (20, 0), (20, 10), (15, 10), (10, 5), (5, 5)]
+    assert loop_crosses([(0, 10), *lobe, (0, 0)])
+    assert not loop_crosses([(0, 0), *lobe, (0, 10)])
 
 
 def test_contains_matches_shapely() -> None:
