@@ -27,7 +27,7 @@ from core.level import Level
 from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
-from .render import DEFAULT_LAYERS, LAYERS, Scene, draw_scene, make_view
+from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
 
@@ -281,7 +281,7 @@ class App:
             forces=forces[0], statics=forces[1], status=self.status(),
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
             own=m.own if self.playback is None else None, ghost=ghost,
-            cable_words=None if self.playback is not None else [str(w) or "1" for w in m.words()],
+            cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
         )
 
     def graph(self) -> Any:

@@ -205,7 +205,7 @@ class CablebotWidget:
         finally:
             self._busy = False
         self.image.value = self.png()
-        words = " | ".join(str(x) or "1" for x in m.words())
+        words = " | ".join(str(x) or "(empty)" for x in m.words())
         self.status.value = (f"{len(m.workspaces)} valid workspaces with L = {m.limit:g}; "
                              f"cable words {words or '-'}" + (f"; {m.error}" if m.error else ""))
         self.table.value = f"<pre>{self.table_text()}</pre>"

@@ -28,7 +28,7 @@ from .canvas import Canvas, Color, PygameCanvas
 from .view import View
 
 __all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "render_surface",
-           "save_png", "png_bytes", "parse_layers", "statics_arrows", "level_scene"]
+           "save_png", "png_bytes", "parse_layers", "statics_arrows", "level_scene", "EMPTY"]
 
 LAYERS = ("workspaces", "graph", "rays", "obstacles", "tour", "cables", "anchors", "tasks",
           "statics", "robot", "info")
@@ -56,6 +56,8 @@ TASK: Color = (0, 150, 110)
 TASK_DONE: Color = (170, 200, 190)
 FORCE: Color = (230, 60, 140)
 INFO_BG: Color = (255, 255, 255, 215)
+EMPTY = "(empty)"
+"""How the empty word (a path crossing no ray, the group's identity) is shown."""
 MAX_OUTLINED = 6
 """Non-highlighted workspaces are outlined only when there are at most this many."""
 BOTTOM = 62
@@ -95,7 +97,7 @@ class Scene:
     def words(self) -> list[str]:
         """The cables' h-signature words (§II-C), read from their polylines."""
         if self.cable_words is None:
-            self.cable_words = [str(homotopy_word(c, self.environment)) or "1"
+            self.cable_words = [str(homotopy_word(c, self.environment)) or EMPTY
                                 for c in self.cables]
         return self.cable_words
 
@@ -291,9 +293,9 @@ def _workspace_line(s: Scene) -> str:
     if s.highlight is None or not 0 <= s.highlight < len(s.workspaces):
         return f"{len(s.workspaces)} valid workspaces"
     b = s.workspaces[s.highlight]
-    words = " | ".join(str(w) or "1" for w in b.words)
+    words = " | ".join(str(w) or EMPTY for w in b.words)
     own = "  (the cables' own)" if s.highlight == s.own else ""
-    return (f"workspace {s.highlight + 1}/{len(s.workspaces)}{own}   area {b.area:.0f}   "
+    return (f"workspace #{s.highlight + 1}/{len(s.workspaces)}{own}   area {b.area:.0f}   "
             f"length {b.length:.1f}   words {words}")
 
 

@@ -221,11 +221,11 @@ def test_play_without_display_writes_picture_and_table(tmp_path):
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "cablebot-paper-fig10.png").stat().st_size > 1000
     lines = r.stdout.splitlines()
-    assert any(line.startswith("#") and "words" in line and "area" in line for line in lines)
+    assert any(line.split()[:3] == ["#", "area", "length"] for line in lines if line.strip())
     ws = Model(load_level("paper-fig10")).workspaces
-    rows = [line for line in lines if line[:1].isdigit()]
+    rows = [line for line in lines if line.strip()[:1].isdigit()]
     assert len(rows) == len(ws)
-    assert f"{ws[0].area:.1f}" in rows[0]
+    assert rows[0].split()[:3] == ["1", f"{ws[0].area:.1f}", f"{ws[0].length:.2f}"]
 
 
 def test_play_script_cli_writes_screenshots(tmp_path):

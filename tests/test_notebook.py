@@ -86,7 +86,7 @@ def test_example_notebook_runs_on_a_real_kernel(tmp_path):
 
     n = len(Model(load_level("paper-fig7")).workspaces)
     table = "".join(o.get("text", "") for o in nb.cells[3].outputs)
-    assert n > 0 and len([ln for ln in table.splitlines() if ln[:1].isdigit()]) == n
+    assert n > 0 and len([ln for ln in table.splitlines() if ln.strip()[:1].isdigit()]) == n
     before = next(line for line in text.splitlines() if line.startswith("cable words before"))
     after = next(line for line in text.splitlines() if line.startswith("cable words after"))
     assert before.split(":", 1)[1] != after.split(":", 1)[1]

@@ -101,7 +101,7 @@ def test_trace_cables_carry_their_words(trace, square):
     for i, line in enumerate(lines):
         pts = line.args["points"]
         assert pts[0] == square.robot and pts[-1] == square.anchors[i]
-        word = str(homotopy_word(pts, square.environment)) or "1"
+        word = str(homotopy_word(pts, square.environment)) or "(empty)"
         assert labels[i] == f"b{i + 1}: {word}"
         # the cable is taut in the level's own class
         assert homotopy_word(pts, square.environment) == homotopy_word(square.cables[i], square.environment)
@@ -121,7 +121,7 @@ def test_trace_workspaces_one_highlighted_with_area(trace):
     assert hi[0].args["points"] == [tuple(map(float, p)) for p in b.ring]
     info = " ".join(t.args["text"] for t in canvas.in_layer("info", "text"))
     assert f"area {b.area:.0f}" in info and f"length {b.length:.1f}" in info
-    assert f"workspace {scene.highlight + 1}/{len(scene.workspaces)}" in info
+    assert f"workspace #{scene.highlight + 1}/{len(scene.workspaces)}" in info
 
 
 def test_trace_tasks_robot_statics(trace, square):

@@ -1,9 +1,10 @@
-"""``cablebot play [LEVEL]``: the interactive sandbox, or its headless forms.
+"""cablebot play [LEVEL]: the interactive sandbox, or its headless forms.
 
-With a display: a window (drag obstacles, anchors, tasks, tours; ``h`` for help).  With no
-display (or ``--headless``) and no script: render the level with its valid workspaces to
-``cablebot-LEVEL.png`` (or ``-o``), print the workspace table and exit.  With ``--script FILE``:
-play the scripted input events headless, writing the screenshots the script asks for.
+With a display: a window (drag obstacles, anchors, tasks, tours; h for help).  With no
+display (or --headless) and no script: render the level with its valid workspaces to
+cablebot-LEVEL.png (or -o), print the workspace table and exit.  With --script FILE: play the
+scripted input events headless (see sandbox/app_script.py), writing the screenshots the script
+asks for.
 """
 
 from __future__ import annotations
@@ -36,15 +37,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def workspace_table(workspaces: Sequence[Any], selected: int | None = None) -> str:
-    """The valid workspaces as a text table: index, boundary words, length, area."""
-    rows = [("#", "words (c1->c2 | c2->c3 | ...)", "length", "area")]
+    """The valid workspaces as ``cablebot workspaces`` prints them (``#`` = K + 1); ``*`` marks
+    ``selected``."""
+    lines = [f"  #  {'area':>10} {'length':>10}  words (path i: anchor i -> i+1)"]
     for k, b in enumerate(workspaces):
-        words = " | ".join(str(w) or "1" for w in b.words)
+        words = " | ".join(str(w) or "(empty)" for w in b.words)
         mark = "*" if k == selected else " "
-        rows.append((f"{k}{mark}", words, f"{b.length:.2f}", f"{b.area:.1f}"))
-    widths = [max(len(r[i]) for r in rows) for i in range(4)]
-    lines = [f"{r[0]:<{widths[0]}}  {r[1]:<{widths[1]}}  {r[2]:>{widths[2]}}  {r[3]:>{widths[3]}}"
-             for r in rows]
+        lines.append(f"{k + 1:>3}{mark} {b.area:>10.1f} {b.length:>10.2f}  {words}")
     return "\n".join(lines)
 
 
@@ -76,7 +75,8 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
           + (f" ({model.error})" if model.error else ""))
     if model.workspaces:
         print(workspace_table(model.workspaces, model.selected))
-        print("* the workspace the level's cables define (highlighted)" if model.selected is not None else "")
+        own = ": the workspace the level's cables define" if model.own == model.selected else ""
+        print(f"* highlighted in the picture{own}")
     print(f"picture: {out}  (no display: run with a display for the interactive window)")
     return 0
 

@@ -42,7 +42,7 @@ def concept_scene() -> object:
     for word, color in CONCEPT_PATHS:
         p = shortest_in_class(g, start, goal, word)
         h = tuple(int(v) for v in homology_vector(p.points, env))
-        paths.append((p.points, f"h = {word or '1'}   H = {h}", color))
+        paths.append((p.points, f"h = {word or '(empty)'}   H = {h}", color))
     return Scene(env, (), title="Homotopy (h-signature) vs homology (H-signature)", paths=paths,
                  status="Paths from the bottom-left to the top-right point. Green and red have "
                         "the same H-signature (0, 0) but different words: they are not homotopic.")
