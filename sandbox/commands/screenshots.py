@@ -68,4 +68,24 @@ def run(args: argparse.Namespace) -> int:
     if not args.only:
         layers = frozenset({"rays", "obstacles", "tour", "info"})
         print(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
+        print(app_tour_shot(args.out / "app-tour.png"))
     return 0
+
+
+def app_tour_shot(path: Path) -> Path:
+    """The app half way through the paper-fig15 tour, the robot pulled by its winches."""
+    import os
+
+    os.environ["SDL_VIDEODRIVER"] = "dummy"
+    from core.level import load_level
+    from sandbox.app import App
+    from sandbox.app_script import run_script
+
+    app = App(load_level("paper-fig15"), headless=True, recompute="sync")
+    try:
+        run_script(app, [{"do": "key", "key": "space"}, {"do": "key", "key": "="},
+                         {"do": "key", "key": "="}, {"do": "wait", "frames": 240},
+                         {"do": "screenshot", "path": str(path)}])
+    finally:
+        app.close()
+    return path
