@@ -18,7 +18,7 @@ from core.environment import Environment, Obstacle
 from core.errors import CablebotError, InvalidLevelError
 from core.homotopy import homology_vector, homotopy_word
 from core.level import level_path, load_level
-from core.search import successive_classes
+from core.search import shortest_path, successive_classes
 from core.visibility import VisibilityGraph
 from core.workspace import (
     boundary_from_cables,
@@ -251,6 +251,22 @@ def test_straight_cables_from_any_free_robot(ix: int, iy: int) -> None:
     b = boundary_from_cables(env, CORNERS, robot, [[robot, c] for c in CORNERS], graph=g)
     assert b.contains(robot) and math.isclose(b.area, 25600)
     assert any(w.words == b.words for w in valid_boundaries(env, CORNERS, b.length + 1, graph=g))
+
+
+@settings(max_examples=30)
+@given(st.integers(1, 3), st.integers(0, 10_000), st.integers(1, 19), st.integers(1, 19))
+def test_shortest_cables_in_random_scenes(n: int, seed: int, ix: int, iy: int) -> None:
+    """Cables along the shortest paths from the robot never tangle: their workspace is enumerated."""
+    env = random_environment(n, seed, size=100, radius=(5, 12))
+    anchors = [(0.0, 0.0), (0.0, 100.0), (100.0, 100.0), (100.0, 0.0)]
+    robot = (5.0 * ix + 0.5, 5.0 * iy + 0.25)  # off the grid: never on an edge's line
+    assume(env.contains_free(robot))
+    g = VisibilityGraph(env, anchors)
+    cables = [shortest_path(g, robot, c).points for c in anchors]
+    b = boundary_from_cables(env, anchors, robot, cables, graph=g)
+    assert b.contains(robot)
+    match = [w for w in valid_boundaries(env, anchors, b.length + 1, graph=g) if w.words == b.words]
+    assert len(match) == 1 and math.isclose(match[0].area, b.area)
 
 
 def test_tangled_or_wrong_cables_are_refused() -> None:
