@@ -108,6 +108,7 @@ def pair_classes(
     limit: float,
     *,
     parallel: bool = False,
+    progress: Progress | None = None,
 ) -> list[list[HomotopyPath]]:
     """Algorithm 1 (§III-F) for every neighbouring pair: ``result[i]`` runs from ``c_i`` to ``c_i+1``.
 
@@ -131,7 +132,11 @@ def pair_classes(
             futures = [pool.submit(_pair_worker, g.env, tuple(pts), i, caps[i]) for i in range(n)]
             found = [f.result() for f in futures]
     else:
-        found = [_pair_search(g, ids[i], ids[(i + 1) % n], caps[i]) for i in range(n)]
+        found = []
+        for i in range(n):
+            found.append(_pair_search(g, ids[i], ids[(i + 1) % n], caps[i]))
+            if progress:
+                progress(f"pair {i + 1}/{n}: {len(found[-1])} classes within length {caps[i]:.6g}")
     if any(not f for f in found):
         return [[] for _ in range(n)]  # some pair has no path within the limit: no boundary at all
     firsts = [f[0].length for f in found]
@@ -160,9 +165,9 @@ def valid_boundaries(
     g = _graph(env, pts, graph)
     if progress:
         progress(f"searching {len(pts)} anchor pairs up to L = {limit:g}")
-    classes = pair_classes(g, pts, limit, parallel=parallel)
+    classes = pair_classes(g, pts, limit, parallel=parallel, progress=progress)
     if progress:
-        progress("paths per pair: " + ", ".join(str(len(c)) for c in classes) + f"; joining ({method})")
+        progress("kept per pair: " + ", ".join(str(len(c)) for c in classes) + f"; joining ({method})")
     join = _join_mitm if method == "mitm" else _join_nested if method == "nested" else None
     if join is None:
         raise WorkspaceError(f"unknown method {method!r}: use 'mitm' or 'nested'")

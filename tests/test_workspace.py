@@ -177,6 +177,13 @@ def test_parallel_pairs_match_sequential() -> None:
     assert [b.words for b in seq] == [b.words for b in par] and len(seq) > 0
 
 
+def test_progress_messages() -> None:
+    level = load_level("paper-fig8")
+    messages: list[str] = []
+    level_workspaces(level, progress=messages.append)
+    assert len(messages) == 6 and messages[1].startswith("pair 1/4") and "joining" in messages[-1]
+
+
 # ----------------------------------------------------------------- geometry predicates
 def test_self_tangles() -> None:
     assert not self_tangles([(0, 0), (10, 0), (10, 10)])
