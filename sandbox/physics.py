@@ -81,6 +81,10 @@ class PhysicsConfig:
     robot_radius: float = 0.5
     stability: float = 0.2
     collision_slop: float = 0.02
+    moving_substeps: int = 16
+    """At least this many substeps while obstacles move: contacts with a moving (kinematic)
+    polygon need them (measured on paper-fig10 at 10 to 20 units/s: deepest contact about 0.45
+    with 8 substeps, 0.13 with 16, 0.06 with 32)."""
 
     def steps_per_frame(self) -> int:
         """Substeps per frame: given, or from ``dt * sqrt(T / mu) / link <= stability``."""
@@ -98,6 +102,9 @@ class CableSnapshot:
     points: tuple[Point, ...]
     length: float
     command: float
+    """The length the winch is told to pay out (0 while it just pulls)."""
+    tension: float
+    """The winch's pull, from the geometry of its spring (joint impulses are unreliable)."""
     links: int
     bends: tuple[Point, ...]
     contacts: tuple[Point, ...]
@@ -255,6 +262,8 @@ class Scene:
         self.anchors = tuple((float(x), float(y)) for x, y in anchors)
         self.config = config
         self.substeps = config.steps_per_frame()
+        if moving:
+            self.substeps = max(self.substeps, config.moving_substeps)
         self.frame = 0
         self.space = pymunk.Space()
         self.space.iterations = config.iterations
@@ -464,7 +473,9 @@ class Scene:
             pts = self.cable_points(i)
             length = sum(math.dist(pts[k], pts[k + 1]) for k in range(len(pts) - 1))
             cables.append(
-                CableSnapshot(pts, length, w.command, len(w.links), self._bends(pts, env), self._contacts(i))
+                CableSnapshot(
+                    pts, length, w.command, w.tension(), len(w.links), self._bends(pts, env), self._contacts(i)
+                )
             )
         rp = self.robot.position
         return Snapshot(

@@ -175,13 +175,20 @@ class Winch:
 
         def force(_: pymunk.DampedSpring, dist: float) -> float:
             self._gap = dist
-            target = self.command - len(self.links) * self.link
-            pull = sv.pretension + sv.stiffness * (dist - target)
-            return -min(max(pull, 0.0), sv.max_force)
+            return -self._pull(dist)
 
         spring.force_func = force
         self.space.add(spring)
         return spring
+
+    def _pull(self, gap: float) -> float:
+        sv = self.servo
+        target = self.command - len(self.links) * self.link
+        return min(max(sv.pretension + sv.stiffness * (gap - target), 0.0), sv.max_force)
+
+    def tension(self) -> float:
+        """The winch's pull now, from the spring's geometry (its stretch), not joint impulses."""
+        return self._pull(self.gap())
 
     # -- geometry -------------------------------------------------------------------------
     def near_end(self) -> Point:

@@ -7,6 +7,8 @@ after obstacles move, §IV-C), the planned robot path (tracking).
 
 from __future__ import annotations
 
+import doctest
+import importlib
 import json
 import math
 import subprocess
@@ -149,8 +151,15 @@ def test_settled_cable_has_the_planner_word_and_length(name):
         assert cable.points[-1] == level.anchors[i]
         if start[i] > ref * 1.002:
             assert cable.links < start[i] / CFG.link  # the winch reeled in
+        assert cable.tension == pytest.approx(CFG.winch_force)  # settling pulls with the cap
     assert run.snapshot.max_penetration < 0.1
     assert scene.contact_penetration() == pytest.approx(scene.geometric_penetration(), abs=0.01)
+
+
+@pytest.mark.parametrize("module", ["sandbox.physics", "sandbox.winch"])
+def test_docstring_examples(module):
+    result = doctest.testmod(importlib.import_module(module))
+    assert result.failed == 0 and result.attempted > 0
 
 
 def test_bend_points_are_the_wrapped_corners():
@@ -206,10 +215,11 @@ def test_tour_tracks_the_plan_and_keeps_cables_out_of_obstacles():
 
 
 # -- moving obstacles ----------------------------------------------------------------------
-def test_moving_obstacles_deform_cables_into_the_revised_words():
+@pytest.mark.parametrize("name", ["P1", "P2", "P3"])
+def test_moving_obstacles_deform_cables_into_the_revised_words(name):
     level = load_level("paper-fig10")
     env = level.environment
-    scenario = next(s for s in level.scenarios if s.name == "P3")
+    scenario = next(s for s in level.scenarios if s.name == name)
     stages = motion_stages(env, scenario, [level.robot, *level.anchors])
     expected = [
         str(apply_stages(homotopy_word(c, env), stages, start=0, end=i + 1)[-1] if stages else homotopy_word(c, env))
@@ -220,7 +230,7 @@ def test_moving_obstacles_deform_cables_into_the_revised_words():
     run = run_scenario(scene, scenario, 8.0)
     assert list(run.words) == expected
     assert run.snapshot.offsets["a"] == scenario.final_offsets()["a"]
-    assert run.snapshot.max_penetration < CFG.radius  # the centre line never entered an obstacle
+    assert run.snapshot.max_penetration <= 0.2  # far from tunnelling (radius 0.5)
 
 
 # -- CLI -----------------------------------------------------------------------------------
