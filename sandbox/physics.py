@@ -225,17 +225,6 @@ def _convex_corners(o: Obstacle) -> list[Point]:
 
 
 # -- the scene ----------------------------------------------------------------------------
-@dataclass
-class _Mover:
-    body: pymunk.Body
-    obstacle: Obstacle
-
-
-@dataclass
-class _Tracker:
-    max_penetration: float = 0.0
-
-
 class Scene:
     """A pymunk space holding one level's obstacles, robot and cables (DESIGN §5).
 
@@ -258,6 +247,9 @@ class Scene:
     ) -> None:
         if len(layouts) != len(anchors):
             raise CablebotError(f"{len(layouts)} cable layouts for {len(anchors)} anchors")
+        unknown = sorted(set(moving) - set(env.ids))
+        if unknown:
+            raise CablebotError(f"no obstacle {', '.join(map(repr, unknown))} to move")
         self.env = env
         self.anchors = tuple((float(x), float(y)) for x, y in anchors)
         self.config = config
@@ -287,7 +279,7 @@ class Scene:
             )
             for a, layout in zip(self.anchors, layouts, strict=True)
         ]
-        self._tracker = _Tracker()
+        self._deepest = 0.0
         self._buffer = pymunk.batch.Buffer()
         self._robot_id = self.robot.id
 
@@ -431,12 +423,12 @@ class Scene:
         return max(0.0, float(-dist[cable].min()))
 
     def _track(self) -> None:
-        self._tracker.max_penetration = max(self._tracker.max_penetration, self.contact_penetration())
+        self._deepest = max(self._deepest, self.contact_penetration())
 
     @property
     def max_penetration(self) -> float:
         """Deepest any link reached into any obstacle so far (0 when never touching)."""
-        return self._tracker.max_penetration
+        return self._deepest
 
     def cable_points(self, i: int) -> tuple[Point, ...]:
         """Cable ``i`` as a polyline from the robot to its anchor."""
@@ -555,6 +547,9 @@ class Player:
 
     def __init__(self, scene: Scene, drive: Drive, settle_seconds: float = 1.0) -> None:
         self.scene, self.drive = scene, drive
+        rp = scene.robot.position
+        if math.dist((rp.x, rp.y), drive.target(0.0)) > 1e-6 * max(1.0, scene.env.width):
+            raise CablebotError(f"the drive starts at {drive.target(0.0)} but the robot is at {(rp.x, rp.y)}")
         settle(scene, settle_seconds)
         self.offsets = [w.length_paid() - c for w, c in zip(scene.winches, drive.commands(0.0), strict=True)]
         scene.pin(False)

@@ -32,6 +32,7 @@ from core.visibility import VisibilityGraph
 from sandbox.cli import main
 from sandbox.physics import (
     PhysicsConfig,
+    Player,
     Scene,
     buffered,
     convex_pieces,
@@ -205,13 +206,18 @@ def test_tour_tracks_the_plan_and_keeps_cables_out_of_obstacles():
     assert drive.duration >= 20.0
     layouts = initial_layouts(level, CFG, drive.cables)
     scene = Scene(level.environment, level.anchors, level.robot, layouts, CFG, pinned=False)
-    run = run_drive(scene, drive)
-    assert len(run.leg_errors) == len(drive.stops)
-    assert max(run.leg_errors) <= 0.5
-    assert run.snapshot.max_penetration <= 0.1
+    player = Player(scene, drive)
+    # zeroing the winches after settling: the taut cables already match the planned lengths
+    for offset, planned in zip(player.offsets, drive.commands(0.0)):
+        assert abs(offset) <= 0.005 * planned
+    while not player.finished:
+        player.advance()
+    assert len(player.errors) == len(drive.stops)
+    assert max(player.errors) <= 0.5
+    assert scene.max_penetration <= 0.1
     env = level.environment
     planned = [str(homotopy_word(c.points, env)) for c in plan.samples[-1].cables]
-    assert list(run.words) == planned
+    assert scene.words() == planned
 
 
 # -- moving obstacles ----------------------------------------------------------------------
