@@ -94,7 +94,7 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
             return app.run()
         state = app_state(app)
         print(f"{app.frames} frames; {len(state['workspaces'])} workspaces; "
-              f"cable words {' | '.join(state['cable_words']) or '-'}")
+              f"cable words {' | '.join(w or '(empty)' for w in state['cable_words']) or '-'}")
         if args.output:
             app.screenshot(args.output)
     finally:
