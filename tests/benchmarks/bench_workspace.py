@@ -1,6 +1,7 @@
 """Workspace enumeration on paper-fig7 as the length limit grows (Alg. 1 + Alg. 2, §III-F..G).
 
-Run ``python -m tests.benchmarks.bench_workspace [--budget SECONDS]``.  For each L it times
+Run ``python -m tests.benchmarks.bench_workspace [--budget SECONDS]``; with ``--scenes`` it
+instead times every built-in level at its own limit (the "recompute while dragging" case).  For each L it times
 the visibility graph, Alg. 1 (pair searches), the meet-in-the-middle join, the paper's nested
 loop (only while its product of class counts stays small) and the pair searches in worker
 processes.  Once one L's sequential run takes longer than the budget, larger L are not run.
@@ -12,7 +13,7 @@ import argparse
 import math
 import time
 
-from core.level import load_level
+from core.level import builtin_levels, load_level
 from core.visibility import VisibilityGraph
 from core.workspace import _finish, _join_mitm, pair_classes, valid_boundaries
 
@@ -20,6 +21,7 @@ from ._results import machine, median_time, table, write_section
 
 LIMITS = [900, 1000, 1100, 1200, 1300, 1400, 1600, 1800, 2000]
 NESTED_MAX = 300_000  # combinations; the nested loop's cost is their number
+PARALLEL_MAX = 20.0  # seconds of sequential pair search beyond which the parallel run is skipped
 
 
 def _ms(seconds: float) -> float:
@@ -38,22 +40,50 @@ def measure(limit: float, repeat: int) -> tuple[list[object], float]:
     if repeat > 1:
         pairs_t = median_time(lambda: pair_classes(g, anchors, limit), repeat)
     join_t = median_time(lambda: _finish(classes, _join_mitm(classes, env, limit)), repeat)
-    n_valid = len(valid_boundaries(env, anchors, limit, graph=g))
+    n_valid = len(_finish(classes, _join_mitm(classes, env, limit)))
     combos = math.prod(counts)
     if combos <= NESTED_MAX:
         nested_t = _ms(median_time(lambda: valid_boundaries(env, anchors, limit, graph=g, method="nested"), 1))
     else:
         nested_t = f"skipped ({combos:.2g} combinations)"  # type: ignore[assignment]
-    par_t = median_time(lambda: valid_boundaries(env, anchors, limit, parallel=True), 1)
+    par_t: object = "skipped (slow)"
+    if pairs_t < PARALLEL_MAX:
+        par_t = _ms(median_time(lambda: valid_boundaries(env, anchors, limit, parallel=True), 1))
     row = [int(limit), "/".join(map(str, counts)), n_valid, _ms(graph_t), _ms(pairs_t),
-           _ms(join_t), _ms(graph_t + pairs_t + join_t), nested_t, _ms(par_t)]
+           _ms(join_t), _ms(graph_t + pairs_t + join_t), nested_t, par_t]
     return row, graph_t + pairs_t + join_t
+
+
+def scenes() -> None:
+    """Each level with a limit: graph + full enumeration at its own L, as the sandbox redoes it."""
+    rows: list[list[object]] = []
+    for path in builtin_levels():
+        level = load_level(path.stem)
+        if level.limit is None or len(level.anchors) < 2:
+            continue
+        env, anchors, limit = level.environment, list(level.anchors), level.limit
+
+        def run() -> int:
+            return len(valid_boundaries(env, anchors, limit, graph=VisibilityGraph(env, anchors)))
+
+        t = median_time(run, 7)
+        rows.append([level.name, int(limit), len(env.obstacles), run(), _ms(t)])
+    body = (
+        "`python -m tests.benchmarks.bench_workspace --scenes` (" + machine() + ", shared machine):"
+        " visibility graph + Alg. 1 + meet in the middle + checks, median of 7.\n\n"
+        + table(["level", "L", "obstacles", "valid", "ms"], rows)
+    )
+    write_section("workspace-scenes", body)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--budget", type=float, default=60.0, help="stop after an L slower than this (s)")
+    parser.add_argument("--scenes", action="store_true", help="time the built-in levels at their own L")
     args = parser.parse_args()
+    if args.scenes:
+        scenes()
+        return
     rows: list[list[object]] = []
     skipped: list[int] = []
     for limit in LIMITS:
