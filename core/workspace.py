@@ -115,7 +115,9 @@ def pair_classes(
     Each list is in increasing length and stops by lines 4-7: path ``k`` of pair ``i`` is kept
     while its length plus the other pairs' first path lengths is at most ``limit``.  The
     searches themselves are capped by the straight-line lower bound of the other pairs, so
-    nothing the bound keeps is cut.  ``parallel`` runs the pairs in worker processes.
+    nothing the bound keeps is cut.  ``parallel`` runs the pairs in worker processes, each
+    building ``VisibilityGraph(env, anchors)`` (whose vertex ids the paths then refer to); it
+    only pays when the searches take seconds (see tests/benchmarks/RESULTS.md).
 
     >>> from core.environment import Environment
     >>> env = Environment(100, 50)
