@@ -275,3 +275,29 @@ def test_environment_without_obstacles_builds():
     scene = Scene(Environment(50, 50), [(0, 0)], (25, 25), [[(25, 25), (0, 0)]], CFG)
     scene.step(2)
     assert scene.max_penetration == 0.0
+
+
+@pytest.mark.parametrize("force", [300.0, 3000.0])
+def test_thin_plate_is_wrapped_not_tunnelled(force):
+    data = {
+        "format": 1, "name": "plate", "bounds": [100, 100],
+        "obstacles": [{"id": "p", "points": [[20, 60], [80, 60], [80, 61], [20, 61]], "rep": [50, 60.5]}],
+        "anchors": [[40, 100], [0, 0], [100, 0]], "robot": [50, 30],
+        "cables": [[[50, 30], [81, 59], [81, 62], [40, 100]], [[50, 30], [0, 0]], [[50, 30], [100, 0]]],
+    }
+    level = parse_level(data)
+    word = homotopy_word(level.cables[0], level.environment)
+    assert str(word) == "p"
+    run = settle(Scene.from_level(level, PhysicsConfig(winch_force=force)), 2.0)
+    assert run.words[0] == "p"
+    assert run.snapshot.cables[0].bends == ((80.0, 60.0), (80.0, 61.0))
+    assert run.snapshot.max_penetration <= 0.1
+
+
+def test_cli_tour_drives_the_robot_back_to_its_start(capsys):
+    assert main(["simulate", "concave-pocket", "--tour", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    level = load_level("concave-pocket")
+    assert out["robot"] == pytest.approx(list(level.robot), abs=0.5)
+    assert out["tracking_errors"] and max(out["tracking_errors"]) <= 0.5
+    assert out["max_penetration"] <= 0.1
