@@ -266,7 +266,8 @@ class App:
 
     def scene(self) -> Scene:
         m = self.model
-        robot, cables, done = m.robot, [tuple(c) for c in m.cables], frozenset()
+        robot, cables = m.robot, [tuple(c) for c in m.cables]
+        done: frozenset[int] = frozenset()
         tour: tuple[Any, ...] = ()
         ghost = None
         if self.playback is not None:

@@ -85,7 +85,7 @@ class Playback:
             return self.t
         d = self.player.drive
         speed = d.arcs[-1] / self.times[-1] if self.times[-1] > 0 else 1.0
-        return d.arc_at(self.t) / speed
+        return float(d.arc_at(self.t)) / speed
 
     def advance(self, dt: float, *, force: bool = False) -> None:
         """Move the clock one frame (``force`` single-steps while paused)."""
@@ -103,8 +103,10 @@ class Playback:
     def planned_robot(self) -> Point:
         """Where the plan has the robot now (the physical robot may lag behind it)."""
         if self.player is not None:
-            return self.player.drive.target(self.t)
-        return self.sample().robot
+            x, y = self.player.drive.target(self.t)
+        else:
+            x, y = self.sample().robot
+        return (float(x), float(y))
 
     def tracking_error(self) -> float | None:
         """Distance from the physical robot to the planned one (None without physics)."""

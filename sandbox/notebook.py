@@ -12,7 +12,6 @@ pygame surface encoded as PNG (no display needed).
 
 from __future__ import annotations
 
-import os
 from typing import Any
 
 from core.errors import CablebotError
@@ -21,8 +20,6 @@ from core.level import Level, builtin_levels, load_level
 from .app_model import Model
 from .app_play import Playback
 from .render import DEFAULT_LAYERS, Scene, level_scene, png_bytes, render_surface
-
-os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 
 __all__ = ["CablebotWidget"]
 
@@ -98,7 +95,7 @@ class CablebotWidget:
     def _ipython_display_(self) -> None:
         from IPython.display import display
 
-        display(self.box)
+        display(self.box)  # type: ignore[no-untyped-call]
 
     # -- actions (also the public, scriptable API) ---------------------------------------
     def load(self, level: str | Level) -> None:

@@ -178,7 +178,7 @@ def _draw_rays(c: Canvas, s: Scene) -> None:
 def _draw_obstacles(c: Canvas, s: Scene) -> None:
     for i, o in enumerate(s.environment.obstacles):
         col = _obstacle_color(i)
-        light = tuple(int(0.55 * v + 0.45 * 255) for v in col[:3])
+        light = over_white((*col[:3], 140))
         edge = INK if o.id == s.selected else col
         c.polygon(o.points, fill=light, outline=edge, width=4 if o.id == s.selected else 2)
         c.circle(o.rep, 4, fill=col)
@@ -396,7 +396,8 @@ def level_scene(level: Any, *, workspace: int | None = None,
 
         graph = VisibilityGraph(m.env, m.anchors)
     cables = [tuple(c) for c in m.cables]
-    forces, label = ([], "")
+    forces: list[tuple[Point, Point]] = []
+    label = ""
     if "statics" in layers and m.robot is not None and cables:
         forces, label = statics_arrows(m.robot, cables, m.env)
     status = m.error or f"L = {m.limit:g}.  {level.description}"

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from sandbox.render import Scene
 
 SCREENSHOTS = Path(__file__).resolve().parents[2] / "screenshots"
 
@@ -21,7 +25,7 @@ CONCEPT_PATHS = (("", (20, 140, 60)), ("a b a^-1 b^-1", (200, 30, 30)), ("a b^-1
 """Words of the concept picture's paths: two share the H-signature (0, 0), not the h-signature."""
 
 
-def concept_scene() -> object:
+def concept_scene() -> Scene:
     """Homotopy vs homology (§II-C) in the two-obstacles level: three paths, same ends.
 
     The empty word and the commutator ``a b a^-1 b^-1`` have the same H-signature (exponent
@@ -33,7 +37,6 @@ def concept_scene() -> object:
     from core.search import shortest_in_class
     from core.visibility import VisibilityGraph
     from sandbox.render import Scene
-
     level = load_level("two-obstacles")
     env = level.environment
     g = VisibilityGraph(env)
