@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import doctest
 import importlib
+import itertools
 import json
 import math
 import subprocess
@@ -41,7 +42,7 @@ from sandbox.physics import (
     run_scenario,
     settle,
 )
-from sandbox.winch import drive_from_plan, rope_length, straight_drive, walk_joints
+from sandbox.winch import Drive, drive_from_plan, rope_length, straight_drive, walk_joints
 
 CFG = PhysicsConfig()
 L_SHAPE = [(65, 100), (125, 100), (125, 135), (85, 135), (85, 110), (65, 110)]
@@ -301,3 +302,17 @@ def test_cli_tour_drives_the_robot_back_to_its_start(capsys):
     assert out["robot"] == pytest.approx(list(level.robot), abs=0.5)
     assert out["tracking_errors"] and max(out["tracking_errors"]) <= 0.5
     assert out["max_penetration"] <= 0.1
+
+
+@given(st.lists(st.floats(0.5, 80), min_size=1, max_size=5), st.floats(2, 30), st.floats(5, 60))
+def test_drive_timing_stops_at_every_leg_end_within_speed_and_acceleration(legs, speed, accel):
+    stops = tuple(itertools.accumulate(legs))
+    drive = Drive((0.0, stops[-1]), ((0.0, 0.0), (stops[-1], 0.0)), ((1.0,), (1.0,)), (), stops, speed, accel)
+    for t, stop in zip(drive.leg_ends, stops):
+        assert drive.arc_at(t) == pytest.approx(stop, abs=1e-9)
+        assert drive.arc_at(t - 1e-4) <= stop + 1e-9
+    dt = drive.duration / 400
+    arcs = [drive.arc_at(k * dt) for k in range(401)]
+    v = [(b - a) / dt for a, b in zip(arcs, arcs[1:])]
+    assert min(v) >= -1e-9 and max(v) <= speed * (1 + 1e-6)
+    assert max(abs(b - a) / dt for a, b in zip(v, v[1:])) <= accel * (1 + 1e-3) + 1e-6
