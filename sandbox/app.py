@@ -261,6 +261,9 @@ class App:
     # -- frame --------------------------------------------------------------------------
     def update(self, dt: float) -> None:
         self.model.poll()
+        if self.playback is not None and self._plan_edits != self.model.edits:
+            self.playback = None  # the scene changed under the tour: its plan no longer holds
+            self.message = "scene changed: tour stopped (space plans it again)"
         if self.playback is not None:
             self.playback.advance(dt)
 

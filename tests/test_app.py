@@ -244,3 +244,11 @@ def test_play_script_cli_bad_file(tmp_path):
     bad.write_text("{not json")
     r = _cli(["play", "paper-fig10", "--script", str(bad)], tmp_path)
     assert r.returncode == 2 and "not valid JSON" in r.stderr
+
+
+def test_editing_the_scene_stops_the_tour(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "space"}, {"do": "wait", "frames": 3}])
+    assert app.playback is not None
+    run_script(app, [{"do": "mouse_down", "world": [30, 150]}, {"do": "mouse_up", "world": [30, 150]}])
+    assert app.playback is None and "tour stopped" in app.message
