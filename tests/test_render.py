@@ -266,3 +266,20 @@ def test_concept_picture_same_homology_different_words():
     labels = [t.args["text"] for t in canvas.in_layer("tour", "text")]
     assert labels[1] == "h = a b a^-1 b^-1   H = (0, 0)"
     assert (SCREENSHOTS / "concept-homotopy.png").exists()
+
+
+def test_screenshots_command_writes_the_golden_file_names(tmp_path):
+    assert main(["screenshots", "--only", "one-square", "--out", str(tmp_path)]) == 0
+    now = pygame.image.load(str(tmp_path / "one-square.png"))
+    assert _differing(now, pygame.image.load(str(SCREENSHOTS / "one-square.png"))) <= TOLERANCE
+    assert main(["screenshots", "--only", "no-such-level", "--out", str(tmp_path)]) == 2
+
+
+def test_render_command_draws_the_tour(tmp_path, square, capsys):
+    from core.level import save_level
+
+    path = save_level(square, tmp_path / "sq.json")
+    plain, toured = tmp_path / "plain.png", tmp_path / "tour.png"
+    assert main(["render", str(path), "-o", str(plain)]) == 0
+    assert main(["render", str(path), "-o", str(toured), "--tour"]) == 0
+    assert _differing(pygame.image.load(str(plain)), pygame.image.load(str(toured))) > 0
