@@ -9,6 +9,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
 from shapely.geometry import LineString
 
 from core.homotopy import homotopy_word
@@ -252,3 +254,39 @@ def test_editing_the_scene_stops_the_tour(make_app):
     assert app.playback is not None
     run_script(app, [{"do": "mouse_down", "world": [30, 150]}, {"do": "mouse_up", "world": [30, 150]}])
     assert app.playback is None and "tour stopped" in app.message
+
+
+def _two_points(a, b):
+    from core.environment import Environment, Obstacle
+
+    def sq(id_, p):
+        x, y = p
+        return Obstacle.make(id_, [(x - 0.5, y - 0.5), (x + 0.5, y - 0.5), (x + 0.5, y + 0.5), (x - 0.5, y + 0.5)], p)
+
+    return Environment(200, 200, (sq("a", a), sq("b", b)))
+
+
+_coord = st.floats(0, 200, allow_nan=False).map(lambda v: round(v, 3))
+
+
+@given(
+    start=st.tuples(_coord, st.floats(0, 20).map(lambda v: round(v, 3))),
+    end=st.tuples(_coord, st.floats(0, 20).map(lambda v: round(v, 3))),
+    middle=st.lists(st.tuples(_coord, _coord), max_size=4),
+    height=st.floats(60, 190).map(lambda v: round(v, 3)),
+    rightwards=st.booleans(),
+)
+def test_point_push_matches_the_free_group_revision(start, end, middle, height, rightwards):
+    """Oracle: core.revision.revise.  zeta_a passes over zeta_b = (100, 50) along a horizontal
+    line, above it; the cable's ends lie below that line, so no ray sweeps them."""
+    b = (100.0, 50.0)
+    p, q = ((40.0, height), (160.0, height)) if rightwards else ((160.0, height), (40.0, height))
+    pts = [start, *middle, end]
+    line = LineString(pts)
+    from shapely.geometry import Point as P
+
+    assume(all(line.distance(P(*r)) > 1e-3 for r in (b, p, q)))
+    assume(all(LineString([p, q]).distance(P(*v)) > 1e-3 for v in pts))
+    before = homotopy_word(pts, _two_points(p, b))
+    after = homotopy_word(push_polyline(pts, p, q), _two_points(q, b))
+    assert after == revise(before, "a", "b^-1" if rightwards else "b")
