@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, event, given
 from hypothesis import strategies as st
 from shapely.geometry import LineString
 
@@ -289,4 +289,5 @@ def test_point_push_matches_the_free_group_revision(start, end, middle, height, 
     assume(all(LineString([p, q]).distance(P(*v)) > 1e-3 for v in pts))
     before = homotopy_word(pts, _two_points(p, b))
     after = homotopy_word(push_polyline(pts, p, q), _two_points(q, b))
+    event("pushed: word changed" if after != before else "pushed: word kept")
     assert after == revise(before, "a", "b^-1" if rightwards else "b")
