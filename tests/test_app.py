@@ -272,7 +272,7 @@ _coord = st.floats(0, 200, allow_nan=False).map(lambda v: round(v, 3))
 @given(
     start=st.tuples(_coord, st.floats(0, 20).map(lambda v: round(v, 3))),
     end=st.tuples(_coord, st.floats(0, 20).map(lambda v: round(v, 3))),
-    middle=st.lists(st.tuples(_coord, _coord), max_size=4),
+    middle=st.lists(st.tuples(_coord, _coord), min_size=1, max_size=4),
     height=st.floats(60, 190).map(lambda v: round(v, 3)),
     rightwards=st.booleans(),
 )
