@@ -289,5 +289,6 @@ def test_point_push_matches_the_free_group_revision(start, end, middle, height, 
     assume(all(LineString([p, q]).distance(P(*v)) > 1e-3 for v in pts))
     before = homotopy_word(pts, _two_points(p, b))
     after = homotopy_word(push_polyline(pts, p, q), _two_points(q, b))
-    event("pushed: word changed" if after != before else "pushed: word kept")
+    event("cable crossed the motion" if line.intersects(LineString([p, q])) else "no crossing")
+    event("word changed" if after != before else "word kept")
     assert after == revise(before, "a", "b^-1" if rightwards else "b")
