@@ -313,7 +313,7 @@ class App:
         m = self.model
         parts = [f"L {m.limit:g}", f"{len(m.workspaces)} workspaces"]
         if m.seconds is not None:
-            parts.append(f"{1000 * m.seconds:.0f} ms")
+            parts.append(f"recomputed in {1000 * m.seconds:.0f} ms")
         if m.pending:
             parts.append("pending...")
         if m.error:
@@ -324,6 +324,8 @@ class App:
         if pb is not None:
             state = "done" if pb.finished else "paused" if pb.paused else "playing"
             parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
+            if self.plan_seconds is not None:
+                parts.append(f"planned in {1000 * self.plan_seconds:.0f} ms")
             err = pb.tracking_error()
             if err is not None:
                 parts.append(f"physics: robot {err:.1f} from the plan (hollow circle)")
