@@ -49,7 +49,7 @@ def scenes(draw: st.DrawFn) -> tuple[Environment, list[tuple[float, float]], flo
     seed = draw(st.integers(0, 10_000))
     env = random_environment(n, seed, size=100, radius=(5, 12))
     ring = _perimeter_points(env.width)
-    picks = draw(st.lists(st.integers(0, 7), min_size=3, max_size=4, unique=True))
+    picks = draw(st.lists(st.integers(0, 7), min_size=3, max_size=5, unique=True))
     anchors = [ring[i] for i in sorted(picks)]
     if draw(st.booleans()):
         anchors.reverse()
@@ -58,8 +58,8 @@ def scenes(draw: st.DrawFn) -> tuple[Environment, list[tuple[float, float]], flo
     return env, anchors, limit
 
 
-def _combos(bs: list[Boundary]) -> set[tuple[tuple[float, ...], ...]]:
-    return {tuple(tuple(map(tuple, p.points)) for p in b.paths) for b in bs}  # type: ignore[misc]
+def _combos(bs: list[Boundary]) -> set[tuple[tuple[tuple[float, float], ...], ...]]:
+    return {tuple(p.points for p in b.paths) for b in bs}
 
 
 # ----------------------------------------------------------------- Alg. 2: nested == mitm
