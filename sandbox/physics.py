@@ -276,6 +276,7 @@ class Scene:
                 mass_per_length=config.mass_per_length, shape_filter=cable_filter,
                 servo=Servo(config.winch_pretension, config.winch_stiffness, config.winch_damping,
                             config.winch_force),
+                dt=1.0 / (config.fps * self.substeps),
             )
             for a, layout in zip(self.anchors, layouts, strict=True)
         ]
@@ -361,8 +362,6 @@ class Scene:
             for w in self.winches:
                 w.steer()
             for _ in range(self.substeps):
-                for w in self.winches:
-                    w.update()
                 self.space.step(dt)
             for oid, body in self._movers.items():
                 body.position = self.offsets[oid]  # remove integration drift

@@ -9,7 +9,7 @@ anchor with ``T0 + k (gap - s)`` (clamped to ``[0, max_force]``) and damps the d
 between the gap's rate and the commanded rate (pymunk solves that damping implicitly, so it is
 stable however light the link).  When ``s`` is negative and the first link has reached the
 anchor, that link is removed (reel in); when the first link has been pulled more than a link
-and a quarter away, a link is inserted (reel out).
+and a quarter away, a link is inserted (reel out); both are checked once a frame.
 
 A hard rope constraint per winch would over-constrain the robot (four lengths for two degrees
 of freedom): any small inconsistency (chain stretch, the radius model) makes the winches fight
@@ -120,6 +120,7 @@ class Winch:
         mass_per_length: float,
         shape_filter: pymunk.ShapeFilter,
         servo: Servo = Servo(),
+        dt: float = 1 / 480,
     ) -> None:
         self.space = space
         self.anchor = (float(anchor[0]), float(anchor[1]))
@@ -127,6 +128,7 @@ class Winch:
         self.radius = radius
         self.mass = mass_per_length * link
         self.servo = servo
+        self.dt = dt
         self.filter = shape_filter
         self.links: list[pymunk.Body] = []
         self._pivots: list[pymunk.PivotJoint] = []  # _pivots[k] joins links[k] to links[k + 1]
@@ -146,7 +148,7 @@ class Winch:
         space.add(self._spool)
         self.command = self.length_paid()
         self.command_rate = 0.0
-        self._gap = self.gap()
+        self._steps = 0
         self._spring = self._make_spring(self.links[0])
 
     # -- building -------------------------------------------------------------------------
@@ -174,8 +176,10 @@ class Winch:
         spring = pymunk.DampedSpring(self._spool, body, (0, 0), (-self.link / 2, 0), 0.0, sv.stiffness, sv.damping)
 
         def force(_: pymunk.DampedSpring, dist: float) -> float:
-            self._gap = dist
-            return -self._pull(dist)
+            # the spool has moved along the cable since the frame began: add that back
+            gap = dist + self._steps * self.dt * self.command_rate
+            self._steps += 1
+            return -self._pull(gap)
 
         spring.force_func = force
         self.space.add(spring)
@@ -235,27 +239,18 @@ class Winch:
         self._pivots.insert(0, pivot)
         self._spring = self._make_spring(body)
 
-    def update(self) -> None:
-        """Before a step: insert or remove whole links; keep the spool at the anchor.
-
-        The gap is the spring length pymunk measured in the last step (cheap); links are
-        checked against it and the spool's velocity follows the commanded reel rate.
-        """
-        d = self._gap
-        if d > self.link * (1.0 + _REMOVE_GAP) or (
-            d < _REMOVE_GAP * self.link and self.command < len(self.links) * self.link
-        ):
-            self._relink()
-        self._spool.position = self.anchor
-
     def steer(self) -> None:
-        """Once a frame: point the spool's velocity along the cable at the commanded rate."""
+        """Once a frame, before its steps: insert or remove whole links, put the spool back at
+        the anchor and point its velocity along the cable at the commanded reel rate (so that
+        the spring's damping acts on the rate error; pymunk solves it implicitly)."""
+        self._relink()
         x, y = self.near_end()
         ax, ay = self.anchor
         d = math.hypot(x - ax, y - ay)
-        self._gap = d
         r = self.command_rate / d if d > 0 else 0.0
+        self._spool.position = self.anchor
         self._spool.velocity = ((x - ax) * r, (y - ay) * r)
+        self._steps = 0
 
     def _relink(self) -> None:
         ax, ay = self.anchor
@@ -271,7 +266,6 @@ class Winch:
             ):
                 self._remove_first()
             else:
-                self._gap = d
                 return
 
 
