@@ -3,9 +3,13 @@
 The oracle is geometric and shares no code with :mod:`core.revision`: a polyline is deformed
 by an explicit point-push (wherever it crosses the moving representative point's straight
 motion it detours round the point's new position), then its word is read with the moved rays
-(:func:`core.homotopy.polyline_codes`).  Longer motions are cut into small steps; before each
-step the word is realised as a fresh polyline (lassos hanging from a corridor below every
-point), so the detours never pile up.
+(:func:`core.homotopy.polyline_codes`).  A simultaneous motion is cut into sub-steps in which
+the movers are pushed one after the other, each along its chord; that is the same braid as
+moving them together when, within the sub-step, the convex hulls of the movers' positions keep
+apart from each other, from the points at rest and from the path's ends (the cube of partial
+moves then has no collision).  Before each push the word is realised as a fresh polyline
+(lassos hanging from a corridor below every point), so the detours never pile up; that needs
+distinct ``x`` in every configuration visited, the partial ones included.
 """
 
 from __future__ import annotations
@@ -15,9 +19,9 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, event, given
+from hypothesis import assume, event, example, given
 from hypothesis import strategies as st
-from shapely.geometry import LineString, Point
+from shapely.geometry import LineString, MultiPoint, Point
 
 from core.environment import Environment, Obstacle
 from core.errors import InvalidWordError
@@ -79,7 +83,13 @@ def push(points, z0, z1, delta: float):
 
 
 def realise(word: Word, reps: np.ndarray, ids, s, t, margin_points=(), shrink: float = 1.0):
-    """A polyline from ``s`` to ``t`` whose word is ``word``: one thin lasso per letter."""
+    """A polyline from ``s`` to ``t`` whose word is ``word``: one thin lasso per letter.
+
+    A lasso is the strip ``|x - x_i| < eps`` from below every point to above it, so it holds
+    only ``zeta_i`` when the points' ``x`` are distinct.
+    """
+    if len({float(x) for x in reps[:, 0]}) != len(reps):
+        raise AssertionError(f"realise: two points share an x, a lasso would hold both: {reps.tolist()}")
     xs = sorted({float(x) for x in reps[:, 0]} | {s[0], t[0]})
     gaps = [b - a for a, b in itertools.pairwise(xs)]
     eps = shrink * min(gaps + [1.0]) / 4
@@ -96,13 +106,20 @@ def realise(word: Word, reps: np.ndarray, ids, s, t, margin_points=(), shrink: f
 
 def pushed_word(word: Word, reps: np.ndarray, i: int, z1, s, t, ids=IDS) -> Word:
     """Oracle for one straight move of representative point ``i``: realise, push, read."""
+    track = LineString([reps[i], z1])
+    others = [Point(r) for k, r in enumerate(reps) if k != i]
     for k in range(8):  # keep the lassos off the point's new position
         pts, eps = realise(word, reps, ids, s, t, margin_points=[z1], shrink=0.77**k)
         if LineString(pts).distance(Point(z1)) > eps / 10:
             break
+    else:
+        raise AssertionError(f"pushed_word: every realisation passes through {z1}")
+    delta = eps * 1e-3
+    if any(track.distance(q) <= 2 * delta for q in others):  # the fingers run within delta
+        raise AssertionError("pushed_word: the track passes over another point")
     new = reps.copy()
     new[i] = z1
-    return read_word(push(pts, tuple(reps[i]), tuple(z1), eps * 1e-3), new, ids)
+    return read_word(push(pts, tuple(reps[i]), tuple(z1), delta), new, ids)
 
 
 def _x_gap(reps: np.ndarray, s, t) -> float:
@@ -118,31 +135,76 @@ def _positions(reps: np.ndarray, scenario: Scenario, ids, t: float) -> np.ndarra
     return np.array([reps[i] + np.array(off.get(o, (0.0, 0.0))) for i, o in enumerate(ids)])
 
 
-def _step_times(reps: np.ndarray, scenario: Scenario, ids, s, t, steps: int) -> list[float]:
-    """Step times, nudged so that no intermediate configuration has two nearly equal x."""
-    out = [0.0]
-    for k in range(1, steps + 1):  # breakpoints need no special care: each step is short
-        tk = k / steps
-        for nudge in range(50):
-            cand = min(1.0, tk + nudge * 1e-3 / steps) if k < steps else 1.0
-            a, b = _positions(reps, scenario, ids, out[-1]), _positions(reps, scenario, ids, cand)
-            mixed = [np.where(np.arange(len(ids))[:, None] < m, b, a) for m in range(len(ids) + 1)]
-            if k == steps or all(_x_gap(c, s, t) > 1e-4 for c in mixed[1:-1] + [b]):
-                break
-        out.append(cand)
+def _track(p0, p1):
+    return Point(p0) if np.array_equal(p0, p1) else LineString([p0, p1])
+
+
+TRACK_SEP = 1e-3  # within a sub-step, tracks keep this far apart (and from the path's ends)
+X_SEP = 1e-4  # every configuration visited keeps its x this far apart
+
+
+def _substep_ok(reps: np.ndarray, scenario: Scenario, ids, s, t, t0: float, t1: float) -> bool:
+    """Do sequential straight pushes over ``[t0, t1]`` (movers in index order) realise the motion?
+
+    Each mover stays in the convex hull of its positions at ``t0``, ``t1`` and the breakpoints
+    between (its chord and its bent path both lie there); disjoint hulls make every partial
+    motion collision-free, so the pushes along the chords give the same braid.
+    """
+    times = [t0, *(b for b in scenario.breakpoints() if t0 < b < t1), t1]
+    pos = [_positions(reps, scenario, ids, u) for u in times]
+    hulls = [MultiPoint([p[i] for p in pos]).convex_hull for i in range(len(ids))]
+    hulls += [Point(s), Point(t)]
+    moving = [i for i in range(len(ids)) if any(not np.array_equal(p[i], pos[0][i]) for p in pos)]
+    for i in moving:
+        if any(j != i and not (j in moving and j < i) and hulls[i].distance(hulls[j]) <= TRACK_SEP
+               for j in range(len(hulls))):
+            return False
+    mixed = pos[0].copy()
+    for i in moving:
+        mixed[i] = pos[-1][i]
+        if _x_gap(mixed, s, t) <= X_SEP:
+            return False
+    return True
+
+
+def _cut(reps: np.ndarray, scenario: Scenario, ids, s, t, t0: float, t1: float) -> float:
+    """A time near the middle of ``(t0, t1)`` whose configuration has distinct x."""
+    for j in range(1, 50):
+        tm = (t0 + t1) / 2 + (j // 2) * (-1) ** j * 1e-3 * (t1 - t0)
+        if _x_gap(_positions(reps, scenario, ids, tm), s, t) > X_SEP:
+            return tm
+    raise AssertionError(f"oracle: no configuration with distinct x near t={(t0 + t1) / 2}")
+
+
+def substeps(reps: np.ndarray, scenario: Scenario, ids, s, t, steps: int = 1) -> list[tuple[float, float]]:
+    """The motion cut into ``steps`` (nudged) equal parts, each bisected until :func:`_substep_ok`."""
+    cuts = [0.0, *(_cut(reps, scenario, ids, s, t, (k - 1) / steps, (k + 1) / steps) for k in range(1, steps)), 1.0]
+    todo = list(itertools.pairwise(cuts))[::-1]
+    out = []
+    while todo:
+        t0, t1 = todo.pop()
+        if _substep_ok(reps, scenario, ids, s, t, t0, t1):
+            out.append((t0, t1))
+            continue
+        if t1 - t0 < 1e-9:
+            raise AssertionError(f"oracle: cannot cut the motion near t={t0}")
+        tm = _cut(reps, scenario, ids, s, t, t0, t1)
+        todo += [(tm, t1), (t0, tm)]
     return out
 
 
-def oracle_scenario(word: Word, reps: np.ndarray, scenario: Scenario, ids, s, t, steps: int) -> Word:
-    """Oracle for a simultaneous motion: small steps, each mover pushed in turn."""
-    cur = reps.copy()
-    for t1 in _step_times(reps, scenario, ids, s, t, steps)[1:]:
-        target = _positions(reps, scenario, ids, t1)
+def oracle_scenario(word: Word, reps: np.ndarray, scenario: Scenario, ids, s, t, steps: int = 1) -> Word:
+    """Oracle for a simultaneous motion: in each sub-step, each mover pushed in turn.
+
+    ``steps`` only refines the cutting (the answer must not depend on it).
+    """
+    for t0, t1 in substeps(reps, scenario, ids, s, t, steps):
+        p0, p1 = _positions(reps, scenario, ids, t0), _positions(reps, scenario, ids, t1)
+        cur = p0.copy()
         for i in range(len(ids)):
-            if np.array_equal(target[i], cur[i]):
-                continue
-            word = pushed_word(word, cur, i, target[i], s, t, ids)
-            cur[i] = target[i]
+            if not np.array_equal(p0[i], p1[i]):
+                word = pushed_word(word, cur, i, p1[i], s, t, ids)
+                cur[i] = p1[i]
     return word
 
 
@@ -321,13 +383,20 @@ def test_straight_motion_of_any_path(reps_l, path, move) -> None:
     assert exact_word(w0, reps, sc, path[0], path[-1], ids) == expected
 
 
-def _min_gap(reps: np.ndarray, sc: Scenario, ids) -> float:
+def _min_gap(reps: np.ndarray, sc: Scenario, ids, fixed=()) -> float:
+    """Exact closest approach of two points, or of a point and a ``fixed`` one, over the motion.
+
+    On each leg the difference of two positions moves straight, so its least norm is the
+    distance from the origin to a segment.
+    """
     best = math.inf
-    for t in np.linspace(0, 1, 101):
-        off = sc.offsets_at(float(t))
-        pos = np.array([reps[i] + np.array(off.get(o, (0.0, 0.0))) for i, o in enumerate(ids)])
-        d = np.linalg.norm(pos[:, None] - pos[None], axis=2)
-        best = min(best, float(d[np.triu_indices(len(ids), 1)].min()))
+    for t0, t1 in itertools.pairwise(sc.breakpoints()):
+        p0, p1 = _positions(reps, sc, ids, t0), _positions(reps, sc, ids, t1)
+        q0 = np.vstack([p0, np.reshape(fixed, (-1, 2))])
+        q1 = np.vstack([p1, np.reshape(fixed, (-1, 2))])
+        for i, j in itertools.combinations(range(len(q0)), 2):
+            if i < len(reps):
+                best = min(best, _track(q0[i] - q0[j], q1[i] - q1[j]).distance(Point(0, 0)))
     return best
 
 
@@ -340,6 +409,10 @@ step_st = st.tuples(st.integers(-12, 12), st.integers(-6, 6)).map(lambda p: (flo
     words_st,
     st.sampled_from([((0.0, 0.0), (20.0, 0.0)), ((5.5, 15.0), (14.5, 15.0)), ((9.0, 15.0), (13.0, 0.0))]),
 )
+@example(  # a partial step of the old uniform oracle put c right above a (equal x)
+    [(3, 3), (16, 7), (9, 3)], {"c": [(5.0, 4.0)], "a": [(11.0, 0.0)]}, Word.parse("a"),
+    ((0.0, 0.0), (20.0, 0.0)),
+)
 def test_simultaneous_motion_matches_stepwise_push(reps_l, moves, w, ends) -> None:
     """Several points moving at once through waypoints, paths between boundary points."""
     reps = np.array(reps_l, float) + np.array([0.1, 0.37]) * np.arange(3)[:, None]
@@ -349,14 +422,21 @@ def test_simultaneous_motion_matches_stepwise_push(reps_l, moves, w, ends) -> No
     final = [reps[i] + np.array(sc.offsets_at(1.0).get(o, (0, 0))) for i, o in enumerate(ids)]
     assume(len({float(p[0]) for p in final}) == 3)
     assume(all(0.5 < p[1] < 14.5 for p in final))
-    gap = _min_gap(reps, sc, ids)
-    assume(gap > 1.0)
-    steps = min(200, max(8, math.ceil(3 * 16 / gap)))
     s, t = ends
+    assume(_min_gap(reps, sc, ids) > 0.2)  # near passes included: the oracle cuts finer there
+    assume(_min_gap(reps, sc, ids, [s, t]) > 0.01)  # a point over an end: the path is undefined
     exact = exact_word(w, reps, sc, s, t, ids)
     assume(len(exact) <= 60)
     event(f"stages: {len(motion_stages(env_of(reps, ids), sc, [s, t]))}")
-    assert oracle_scenario(w, reps, sc, ids, s, t, steps) == exact
+    event(f"sub-steps: {len(substeps(reps, sc, ids, s, t))}")
+    assert oracle_scenario(w, reps, sc, ids, s, t) == exact
+
+
+def test_the_oracle_fails_loudly_on_equal_x() -> None:
+    """Two points on one vertical: a lasso would hold both, so the oracle refuses."""
+    reps = np.array([[14.0, 3.0], [16.1, 7.37], [14.0, 7.58]])
+    with pytest.raises(AssertionError, match="share an x"):
+        pushed_word(Word.parse("a"), reps, 2, (14.2, 7.74), (0.0, 0.0), (20.0, 0.0), IDS[:3])
 
 
 def test_revision_depends_on_the_motion_not_only_the_end() -> None:
@@ -369,4 +449,4 @@ def test_revision_depends_on_the_motion_not_only_the_end() -> None:
     got = {exact_word(w, reps, sc, s, t, IDS[:2]) for sc in (over, under)}
     assert got == {Word.parse("b^-1 a b"), Word.parse("a")}
     for sc in (over, under):
-        assert oracle_scenario(w, reps, sc, IDS[:2], s, t, 30) == exact_word(w, reps, sc, s, t, IDS[:2])
+        assert oracle_scenario(w, reps, sc, IDS[:2], s, t) == exact_word(w, reps, sc, s, t, IDS[:2])
