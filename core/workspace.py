@@ -203,7 +203,7 @@ def _join_nested(classes: list[list[HomotopyPath]], env: Environment, limit: flo
 
 
 def _half(
-    classes: list[list[HomotopyPath]], codes: list[list[tuple[int, ...]]], keep: list[list[int]],
+    classes: list[list[HomotopyPath]], codes: list[dict[int, tuple[int, ...]]], keep: list[list[int]],
     pairs: range, budget: float,
 ) -> list[tuple[float, tuple[int, ...], tuple[int, ...]]]:
     """All length-feasible choices for ``pairs``: ``(length, product word, choice)``."""
@@ -223,10 +223,10 @@ def _join_mitm(classes: list[list[HomotopyPath]], env: Environment, limit: float
     """Meet in the middle on reduced prefix words: ``prefix * suffix = 1`` iff ``prefix = suffix^-1``."""
     n = len(classes)
     m = n // 2
-    codes = _codes_of(classes, env)
     keep = _untangled(classes)
     if any(not k for k in keep):
         return set()
+    codes = [{k: classes[i][k].word.codes(env.index) for k in ks} for i, ks in enumerate(keep)]
     mins = [min(classes[i][k].length for k in keep[i]) for i in range(n)]
     budget = limit + 1e-9
     left = _half(classes, codes, keep, range(m), budget - sum(mins[m:]))
