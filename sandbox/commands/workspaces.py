@@ -24,7 +24,7 @@ def _limit(text: str) -> float:
     return value
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "workspaces",
         help="valid workspaces of a level, largest first",
