@@ -33,7 +33,7 @@ from numpy.typing import NDArray
 from shapely.geometry import LineString, Polygon
 
 from .freegroup import Word
-from .geometry import Point, signed_area
+from .geometry import Point, on_segment, orient, segments_meet, signed_area
 from .search import HomotopyPath
 
 __all__ = ["Boundary", "make_boundary", "self_tangles", "loop_crosses", "boundary_ring"]
@@ -94,10 +94,6 @@ def make_boundary(paths: Sequence[HomotopyPath]) -> Boundary:
     return Boundary(tuple(paths), float(sum(p.length for p in paths)), ring, abs(signed_area(ring)))
 
 
-def _orient(p: Point, q: Point, r: Point) -> float:
-    return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
-
-
 def self_tangles(points: Sequence[Point]) -> bool:
     """Is the polyline not simple: does it revisit a vertex or touch/cross one of its segments?
 
@@ -108,25 +104,9 @@ def self_tangles(points: Sequence[Point]) -> bool:
     segs = len(points) - 1
     for i in range(segs):
         for j in range(i + 2, segs):
-            if _segments_meet(points[i], points[i + 1], points[j], points[j + 1]):
+            if segments_meet(points[i], points[i + 1], points[j], points[j + 1]):
                 return True
     return False
-
-
-def _on_segment(p: Point, q: Point, r: Point) -> bool:
-    """Is ``r`` on the closed segment ``pq`` (given collinearity)?"""
-    return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
-
-
-def _segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool:
-    """Do the closed segments ``ab`` and ``cd`` share a point?"""
-    o1, o2, o3, o4 = _orient(a, b, c), _orient(a, b, d), _orient(c, d, a), _orient(c, d, b)
-    if o1 * o2 < 0 and o3 * o4 < 0:
-        return True
-    return (
-        (o1 == 0 and _on_segment(a, b, c)) or (o2 == 0 and _on_segment(a, b, d))
-        or (o3 == 0 and _on_segment(c, d, a)) or (o4 == 0 and _on_segment(c, d, b))
-    )
 
 
 def loop_crosses(ring: Sequence[Point]) -> bool:
@@ -216,7 +196,7 @@ def ring_contains(ring: Sequence[Point], p: Point) -> bool:
     x, y = p
     for i in range(n):
         a, b = ring[i], ring[(i + 1) % n]
-        if _orient(a, b, p) == 0 and _on_segment(a, b, p):
+        if orient(a, b, p) == 0 and on_segment(a, b, p):
             return True
         if (a[1] > y) != (b[1] > y):
             xc = a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1])

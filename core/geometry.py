@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["FloatArray", "IntArray", "BoolArray", "Point", "cross", "orient", "signed_area", "polyline_length", "as_point"]
+__all__ = ["FloatArray", "IntArray", "BoolArray", "Point", "cross", "orient", "on_segment", "segments_meet", "signed_area", "polyline_length", "as_point"]
 
 Point = tuple[float, float]
 FloatArray = npt.NDArray[np.float64]
@@ -29,6 +29,26 @@ def cross(ax: float, ay: float, bx: float, by: float) -> float:
 def orient(p: Point, q: Point, r: Point) -> float:
     """Positive when ``p, q, r`` turn left (counter-clockwise), negative right, zero collinear."""
     return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+
+
+def on_segment(p: Point, q: Point, r: Point) -> bool:
+    """Is ``r`` on the closed segment ``pq``, given that the three are collinear?"""
+    return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+
+
+def segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool:
+    """Do the closed segments ``ab`` and ``cd`` share a point?
+
+    >>> segments_meet((0, 0), (2, 2), (0, 2), (2, 0)), segments_meet((0, 0), (1, 0), (2, 0), (3, 0))
+    (True, False)
+    """
+    o1, o2, o3, o4 = orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b)
+    if o1 * o2 < 0 and o3 * o4 < 0:
+        return True
+    return (
+        (o1 == 0 and on_segment(a, b, c)) or (o2 == 0 and on_segment(a, b, d))
+        or (o3 == 0 and on_segment(c, d, a)) or (o4 == 0 and on_segment(c, d, b))
+    )
 
 
 def signed_area(points: Sequence[Point]) -> float:

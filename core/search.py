@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from .errors import NoPathError
 from .freegroup import Word, multiply_codes
-from .geometry import Point
+from .geometry import Point, on_segment, orient, segments_meet
 from .homotopy import polyline_codes
 from .visibility import Edge, VisibilityGraph
 
@@ -100,10 +100,12 @@ def _search(
     limit: float,
     taut: bool,
     stats: SearchStats | None,
+    simple: bool = False,
 ) -> Iterator[tuple[float, tuple[int, ...], list[int]]]:
     """Core best-first search; yields ``(cost, codes, vertex path)`` at first goal pops per class.
 
-    With ``target`` given it is A* (Euclidean heuristic) and stops at the first match.
+    With ``target`` given it is A* (Euclidean heuristic) and stops at the first match.  With
+    ``simple`` a transition that would make the path touch itself is not generated.
     """
     pts = g.points
     gx, gy = pts[goal]
@@ -141,6 +143,8 @@ def _search(
         edges = _taut_successors(g, prev, v) if prev >= 0 else adjacency[v]
         if stats is not None:
             stats.scanned += len(edges)
+        if simple:
+            edges = _untangled(g, _unwind(parent, key), edges)
         for w, length, ecodes in edges:
             if w == prev:
                 continue
@@ -153,6 +157,24 @@ def _search(
                 heapq.heappush(heap, (ncost + h(w), next(counter), ncost, nkey))
                 if stats is not None:
                     stats.pushed += 1
+
+
+def _untangled(g: VisibilityGraph, path: list[int], edges: list[Edge]) -> list[Edge]:
+    """The edges that extend ``path`` to a simple polyline (no revisit, no touching)."""
+    pts = [g.points[v] for v in path]
+    seen = set(pts)
+    last = pts[-1]
+    out = []
+    for e in edges:
+        q = g.points[e[0]]
+        if q in seen:
+            continue
+        if len(pts) >= 2 and orient(pts[-2], last, q) == 0 and on_segment(pts[-2], last, q):
+            continue
+        if any(segments_meet(pts[i], pts[i + 1], last, q) for i in range(len(pts) - 2)):
+            continue
+        out.append(e)
+    return out
 
 
 def _unwind(parent: dict[State, State | None], key: State) -> list[int]:
@@ -211,15 +233,22 @@ def successive_classes(
     limit: float = math.inf,
     taut: bool = True,
     stats: SearchStats | None = None,
+    simple: bool = False,
 ) -> Iterator[HomotopyPath]:
     """Shortest paths in successive homotopy classes, in increasing length (Alg. 1's inner loop).
 
     ``start`` and ``goal`` are points (added to the graph while the generator runs) or vertex
     ids.  Without a ``limit`` the generator is infinite.  Cost: each class costs the states of
     all cheaper classes (Dijkstra on the h-augmented graph); memory grows likewise.
+
+    ``simple=True`` keeps only classes whose shortest path is a simple polyline (it never
+    touches itself), as workspace boundaries need (Alg. 2, line 7).  That is exact: a class's
+    shortest path is its unique taut path, every prefix of which is itself taut, and a path
+    with a tangled prefix is tangled.  It turns the exponential growth of winding classes into
+    the far smaller growth of untangled ones.
     """
     with _endpoints(g, start, goal) as (s, t):
-        for cost, codes, vs in _search(g, s, t, target=None, limit=limit, taut=taut, stats=stats):
+        for cost, codes, vs in _search(g, s, t, target=None, limit=limit, taut=taut, stats=stats, simple=simple):
             yield _path(g, cost, codes, vs)
 
 

@@ -93,7 +93,8 @@ def _search_limits(anchors: Sequence[Point], limit: float) -> list[float]:
 
 
 def _pair_search(g: VisibilityGraph, s: int, t: int, cap: float) -> list[HomotopyPath]:
-    return list(successive_classes(g, s, t, limit=cap))
+    # Only untangled classes can be boundary sides (Alg. 2, line 7); the search prunes the rest.
+    return list(successive_classes(g, s, t, limit=cap, simple=True))
 
 
 def _pair_worker(env: Environment, anchors: tuple[Point, ...], i: int, cap: float) -> list[HomotopyPath]:

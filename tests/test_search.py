@@ -216,3 +216,17 @@ def test_visibility_matches_shapely(scene, picks, data):
     for a, b in itertools.combinations(pts, 2):
         if a != b:
             assert g.visible(a, b) == segment_free(env, a, b), (a, b)
+
+
+@given(st.integers(0, 10**6), st.integers(1, 5))
+def test_simple_search_keeps_exactly_the_untangled_classes(seed, n):
+    from core.boundary import self_tangles
+
+    env = random_environment(n, seed, size=100)
+    g = VisibilityGraph(env, [(0, 0), (100, 0)])
+    limit = 1.6 * 100 + 80
+    every = [p for p in successive_classes(g, (0, 0), (100, 0), limit=limit) if not self_tangles(p.points)]
+    simple = list(successive_classes(g, (0, 0), (100, 0), limit=limit, simple=True))
+    key = lambda p: (round(p.length, 9), str(p.word))  # noqa: E731
+    assert sorted(map(key, simple)) == sorted(map(key, every))
+    assert all(not self_tangles(p.points) for p in simple)

@@ -164,7 +164,8 @@ def test_pair_classes_follow_the_early_stop_of_algorithm_1() -> None:
     firsts = [c[0].length for c in classes]
     for i, c in enumerate(classes):
         bound = limit - (sum(firsts) - firsts[i])
-        reference = list(successive_classes(g, anchors[i], anchors[(i + 1) % 4], limit=bound))
+        everything = successive_classes(g, anchors[i], anchors[(i + 1) % 4], limit=bound)
+        reference = [p for p in everything if not self_tangles(p.points)]  # Alg. 2 drops the rest
         assert [p.word for p in c] == [p.word for p in reference]
         assert [p.length for p in c] == sorted(p.length for p in c)
 
