@@ -82,11 +82,12 @@ class App:
 
         if headless:
             os.environ["SDL_VIDEODRIVER"] = "dummy"
-        self.headless = headless or os.environ.get("SDL_VIDEODRIVER") == "dummy"
         pygame.display.init()
         pygame.font.init()
         self.pg = pygame
         self.screen = pygame.display.set_mode(size)
+        # SDL falls back to an off-screen driver when no display can be opened
+        self.headless = headless or pygame.display.get_driver() in ("dummy", "offscreen")
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.model = Model(level, mode=recompute)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -58,10 +59,22 @@ def run(args: argparse.Namespace) -> int:
         return _scripted(args, level, headless)
     if headless:
         return _picture(args, level)
+    import pygame
+
     from sandbox.app import App
 
-    return App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
-               recompute=args.recompute).run()
+    try:
+        app = App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
+                  recompute=args.recompute)
+    except pygame.error as exc:  # a DISPLAY that cannot be opened: fall back to the picture
+        print(f"cannot open a window ({exc}); writing the picture instead", file=sys.stderr)
+        os.environ["SDL_VIDEODRIVER"] = "dummy"
+        return _picture(args, level)
+    if pygame.display.get_driver() in ("dummy", "offscreen"):  # SDL found no usable screen
+        app.close()
+        print("no usable display; writing the picture instead", file=sys.stderr)
+        return _picture(args, level)
+    return app.run()
 
 
 def _picture(args: argparse.Namespace, level: Any) -> int:
@@ -90,7 +103,7 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
               physics=not args.no_physics, recompute=args.recompute)
     try:
         run_script(app, steps)
-        if not headless and app.running:
+        if not app.headless and app.running:
             return app.run()
         state = app_state(app)
         print(f"{app.frames} frames; {len(state['workspaces'])} workspaces; "
