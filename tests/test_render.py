@@ -283,3 +283,11 @@ def test_render_command_draws_the_tour(tmp_path, square, capsys):
     assert main(["render", str(path), "-o", str(plain)]) == 0
     assert main(["render", str(path), "-o", str(toured), "--tour"]) == 0
     assert _differing(pygame.image.load(str(plain)), pygame.image.load(str(toured))) > 0
+
+
+def test_view_doctest():
+    import doctest
+
+    import sandbox.view
+
+    assert doctest.testmod(sandbox.view).failed == 0
