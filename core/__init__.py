@@ -2,22 +2,59 @@
 
 Implements Wang & Bhattacharya, "A Topological Approach to Workspace and Motion Planning for a
 Cable-controlled Robot in Cluttered Environments": visibility graphs (§II-A), h-/H-signatures
-(§II-C), the h-augmented search (§II-D), workspaces (§III, §IV), moving obstacles (§IV-C),
-paths and cable velocities inside a workspace (§V) and multi-task tours (§VI).
+(§II-C), the h-augmented search (§II-D), workspaces (§III, §IV-A, §IV-B), moving obstacles
+(§IV-C), paths and cable velocities inside a workspace (§V), statics (§III-A..C) and
+multi-task tours (§VI).
+
+>>> from core import boundary_from_cables, level_workspaces, load_level
+>>> lv = load_level("paper-fig7")
+>>> b = boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables)
+>>> [str(w) for w in b.words], round(b.length, 2), b.area
+(['a', 'a^-1 b^-1 g^-1', 'g b g^-1', 'g'], 982.79, 16200.0)
+>>> [w.area for w in level_workspaces(lv)]
+[22662.5, 22587.5, 18962.5, 17325.0, 16200.0]
 """
 
+from .boundary import Boundary
 from .environment import Environment, Obstacle
 from .errors import CablebotError, InvalidLevelError, InvalidWordError, NoPathError
 from .freegroup import Word
 from .geometry import Point
 from .homotopy import homology_vector, homotopy_word
-from .level import Level, Scenario, load_level, parse_level, save_level
+from .level import Level, Scenario, builtin_levels, load_level, parse_level, save_level
+from .motion import CableState, CableTracker, OutsideWorkspaceError, Sample, WorkspaceMotion
+from .reconfigure import (
+    Expectation,
+    best_expectation,
+    deform,
+    expectations,
+    level_expectations,
+    max_cable_lengths,
+    motion_stages,
+)
+from .revision import apply_stages, revise, revise_literal, sweep_endpoint
 from .search import HomotopyPath, SearchStats, shortest_in_class, shortest_path, successive_classes
+from .statics import Statics, classify, tension_distribution
+from .tour import TourPlan, plan_tour, tour_search
 from .visibility import VisibilityGraph
+from .workspace import (
+    WorkspaceError,
+    boundary_from_cables,
+    covering,
+    level_workspaces,
+    pair_classes,
+    valid_boundaries,
+)
 
 __all__ = [
-    "CablebotError", "Environment", "HomotopyPath", "InvalidLevelError", "InvalidWordError",
-    "Level", "NoPathError", "Obstacle", "Point", "Scenario", "SearchStats", "VisibilityGraph",
-    "Word", "homology_vector", "homotopy_word", "load_level", "parse_level",
-    "save_level", "shortest_in_class", "shortest_path", "successive_classes",
+    "Boundary", "CableState", "CableTracker", "CablebotError", "Environment", "Expectation",
+    "HomotopyPath", "InvalidLevelError", "InvalidWordError", "Level", "NoPathError", "Obstacle",
+    "OutsideWorkspaceError", "Point", "Sample", "Scenario", "SearchStats", "Statics", "TourPlan",
+    "VisibilityGraph", "Word", "WorkspaceError", "WorkspaceMotion", "apply_stages",
+    "best_expectation", "boundary_from_cables", "builtin_levels", "classify", "covering", "deform",
+    "expectations", "homology_vector", "homotopy_word", "level_expectations", "level_workspaces",
+    "load_level", "max_cable_lengths", "motion_stages", "pair_classes", "parse_level",
+    "plan_tour", "revise", "revise_literal", "save_level", "shortest_in_class", "shortest_path",
+    "successive_classes", "sweep_endpoint", "tension_distribution", "tour_search",
+    "valid_boundaries",
 ]
