@@ -363,12 +363,25 @@ class App:
 
     def run(self) -> int:
         """The interactive loop (a window)."""
-        clock = self.pg.time.Clock()
         while self.running:
             self.frame()
-            clock.tick(FPS)
+            self.pace()
         self.close()
         return 0
+
+    def pace(self) -> None:
+        """Wait for the next 1/60 s tick: sleep most of it, spin the last millisecond
+        (a plain sleep overshoots on a busy machine and the frame rate falls short of 60)."""
+        period = 1 / FPS
+        now = time.perf_counter()
+        deadline = getattr(self, "_deadline", now) + period
+        if deadline < now - period:  # fell behind: do not try to catch up with a burst
+            deadline = now
+        if deadline - now > 0.002:
+            time.sleep(deadline - now - 0.0015)
+        while time.perf_counter() < deadline:
+            pass
+        self._deadline = deadline
 
     def close(self) -> None:
         self.model.close()

@@ -46,7 +46,6 @@ def run(mode: str, cap: bool, seconds: float = 4.0) -> dict[str, float]:
     if mode == "process":  # let the worker start and import before timing
         app.model.move_obstacle("a", 0, 0.5)
         app.model.settle()
-    clock = app.pg.time.Clock()
     pts = _positions(int(seconds * 60), 60.0)
     app.frame([_mouse(app, "mouse_down", tuple(round(v) for v in app.view.to_screen(pts[0])))])
     updates0, frame_times, recompute = app.model.updates, [], []
@@ -59,7 +58,7 @@ def run(mode: str, cap: bool, seconds: float = 4.0) -> dict[str, float]:
             recompute.append(app.model.seconds)
         frame_times.append(time.perf_counter() - t)
         if cap:
-            clock.tick(60)
+            app.pace()
         if time.perf_counter() - t0 > seconds:
             break
     wall = time.perf_counter() - t0
