@@ -257,12 +257,12 @@ def test_concept_picture_same_homology_different_words():
     canvas = RecordingCanvas(make_view(scene.environment))
     draw_scene(canvas, scene, frozenset(LAYERS))
     lines = canvas.in_layer("tour", "polyline")
-    assert len(lines) == 3
+    assert len(lines) == 2
     env = scene.environment
     words = [homotopy_word(c.args["points"], env) for c in lines]
     homs = [tuple(homology_vector(c.args["points"], env)) for c in lines]
     assert homs[0] == homs[1] == (0, 0) and words[0] != words[1]  # homologous, not homotopic
-    assert [str(w) for w in words] == ["", "a b a^-1 b^-1", "a b^-1"]
+    assert [str(w) for w in words] == ["", "a b a^-1 b^-1"]
     labels = [t.args["text"] for t in canvas.in_layer("tour", "text")]
     assert labels[1] == "h = a b a^-1 b^-1   H = (0, 0)"
     assert (SCREENSHOTS / "concept-homotopy.png").exists()

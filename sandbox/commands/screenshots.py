@@ -21,12 +21,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(run=run)
 
 
-CONCEPT_PATHS = (("", (20, 140, 60)), ("a b a^-1 b^-1", (200, 30, 30)), ("a b^-1", (30, 90, 200)))
-"""Words of the concept picture's paths: two share the H-signature (0, 0), not the h-signature."""
+CONCEPT_PATHS = (("", (20, 140, 60)), ("a b a^-1 b^-1", (200, 30, 30)))
+"""Words of the concept picture's paths: the same H-signature (0, 0), not the same h-signature."""
 
 
 def concept_scene() -> Scene:
-    """Homotopy vs homology (§II-C) in the two-obstacles level: three paths, same ends.
+    """Homotopy vs homology (§II-C) in the two-obstacles level: two paths, same ends.
 
     The empty word and the commutator ``a b a^-1 b^-1`` have the same H-signature (exponent
     sums 0, 0) but different h-signatures: only the reduced word tells them apart, which is
