@@ -26,8 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                        description="Render a level with its valid workspaces, cables and words to a PNG.")
     add_level_arg(p)
     p.add_argument("-o", "--output", help="PNG file to write [cablebot-LEVEL.png]")
-    p.add_argument("--layers", help=LAYER_HELP + "; layers: workspaces, graph, rays, obstacles, "
-                   "tour, cables, anchors, tasks, statics, robot, info")
+    from sandbox.render import LAYERS
+
+    p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
     p.add_argument("--workspace", type=int, metavar="K",
                    help="highlight workspace K (index in `cablebot workspaces` order)")
     p.add_argument("--size", type=size_arg, default=(800, 800), help="image size WxH [800x800]")
