@@ -285,7 +285,7 @@ class App:
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
             forces=forces[0], statics=forces[1], status=self.status(),
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
-            own=m.own if self.playback is None else None, ghost=ghost,
+            own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
         )
 

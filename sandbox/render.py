@@ -92,6 +92,7 @@ class Scene:
     own: int | None = None
     ghost: Point | None = None
     paths: Sequence[tuple[Sequence[Point], str, Color]] = ()
+    pending: bool = False
     cable_words: list[str] | None = field(default=None)
 
     def words(self) -> list[str]:
@@ -150,8 +151,8 @@ def _draw_workspaces(c: Canvas, s: Scene) -> None:
     if len(others) <= MAX_OUTLINED:  # beyond that the outlines are a tangle: the fill is enough
         for ring in others:
             c.polyline(ring, WORKSPACE_EDGE, width=1, closed=True)
-    if hi is not None:
-        c.polyline(s.workspaces[hi].ring, HIGHLIGHT_EDGE, width=3, closed=True)
+    if hi is not None:  # dashed while a recompute for the edited scene is on its way
+        c.polyline(s.workspaces[hi].ring, HIGHLIGHT_EDGE, width=3, closed=True, dashed=s.pending)
 
 
 def _draw_graph(c: Canvas, s: Scene) -> None:
