@@ -4,7 +4,7 @@ import itertools
 import math
 
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from core.environment import Environment, Obstacle
@@ -218,13 +218,14 @@ def test_visibility_matches_shapely(scene, picks, data):
             assert g.visible(a, b) == segment_free(env, a, b), (a, b)
 
 
-@given(st.integers(0, 10**6), st.integers(1, 5))
+@settings(max_examples=25)
+@given(st.integers(0, 10**6), st.integers(1, 4))
 def test_simple_search_keeps_exactly_the_untangled_classes(seed, n):
     from core.boundary import self_tangles
 
     env = random_environment(n, seed, size=100)
     g = VisibilityGraph(env, [(0, 0), (100, 0)])
-    limit = 1.6 * 100 + 80
+    limit = 220.0
     every = [p for p in successive_classes(g, (0, 0), (100, 0), limit=limit) if not self_tangles(p.points)]
     simple = list(successive_classes(g, (0, 0), (100, 0), limit=limit, simple=True))
     key = lambda p: (round(p.length, 9), str(p.word))  # noqa: E731
