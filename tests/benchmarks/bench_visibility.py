@@ -168,7 +168,43 @@ non-taut *transitions*: the edges examined per expansion.
 """)
 
 
+def bench_untangled():
+    """Expanded states of Alg. 1's pair search on paper-fig7, with and without simple-path pruning."""
+    from core.level import load_level
+
+    level = load_level("paper-fig7")
+    g = VisibilityGraph(level.environment, level.anchors)
+    s, t = g.n_corners, g.n_corners + 1
+    rows = []
+    for limit in (600, 800, 1000):
+        res = {}
+        for simple in (False, True):
+            st = SearchStats()
+
+            def run(st=st, simple=simple):
+                st.expanded = st.pushed = st.scanned = 0
+                return list(successive_classes(g, s, t, limit=limit, simple=simple, stats=st))
+
+            tm = median_time(run, 3)
+            paths = run()
+            res[simple] = (len(paths), st.expanded, tm)
+        rows.append([limit, res[False][0], res[True][0], res[False][1], res[True][1],
+                     res[False][1] / res[True][1], res[False][2], res[True][2], res[False][2] / res[True][2]])
+        print(rows[-1], file=sys.stderr)
+    write_section("untangled", f"""## Alg. 1 pair search: all classes vs untangled classes only
+
+Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). paper-fig7, pair c1 -> c2, every class
+up to the length limit (`successive_classes(..., simple=False)`) against only the classes whose shortest
+path is a simple polyline (`simple=True`, what Alg. 2 can use; tests check that it returns exactly the
+untangled subset). This is the pruning that makes the workspace enumeration fast at large L.
+
+{table(["limit", "classes (all)", "classes (untangled)", "expanded (all)", "expanded (untangled)",
+        "ratio", "time all s", "time untangled s", "speed-up"], rows)}
+""")
+
+
 if __name__ == "__main__":
     np.random.seed(0)
+    bench_untangled()
     bench_pruning()
     bench_visibility()
