@@ -19,8 +19,8 @@ from .render import DEFAULT_LAYERS, Scene, render_surface
 __all__ = ["write_tour_gif", "tour_frames"]
 
 
-def tour_frames(level: Level, plan: Any, *, frames: int = 120,
-                size: tuple[int, int] = (480, 480)) -> list[Any]:
+def tour_frames(level: Level, plan: Any, *, frames: int = 100,
+                size: tuple[int, int] = (560, 560)) -> list[Any]:
     """``frames`` pygame surfaces evenly spaced in time along the plan's samples."""
     samples = plan.samples
     if not samples:
@@ -49,8 +49,8 @@ def _visit_times(plan: Any, level: Level) -> list[tuple[float, int]]:
     return Playback(level, plan).visits
 
 
-def write_tour_gif(level: Level, plan: Any, path: str | Path, *, frames: int = 120,
-                   size: tuple[int, int] = (480, 480), seconds: float | None = None) -> Path:
+def write_tour_gif(level: Level, plan: Any, path: str | Path, *, frames: int = 100,
+                   size: tuple[int, int] = (560, 560), seconds: float | None = None) -> Path:
     """Write the tour as a looping GIF; ``seconds`` is its play time (default: real time, 4..20 s)."""
     try:
         from PIL import Image

@@ -170,10 +170,13 @@ def _draw_graph(c: Canvas, s: Scene) -> None:
 def _draw_rays(c: Canvas, s: Scene) -> None:
     env = s.environment
     for i, o in enumerate(env.obstacles):
-        col = _obstacle_color(i)
-        c.polyline([o.rep, (o.rep[0], env.height)], col, width=2, dashed=True)
-        top = c.view.to_screen((o.rep[0], env.height))
-        c.text((top[0], top[1] - 4), o.id, color=col, size=24, anchor="midbottom", screen=True)
+        c.polyline([o.rep, (o.rep[0], env.height)], _obstacle_color(i), width=2, dashed=True)
+    placed = -1e9  # letters of rays closer than a letter's width are nudged apart
+    for i, o in sorted(enumerate(env.obstacles), key=lambda io: io[1].rep[0]):
+        x, y = c.view.to_screen((o.rep[0], env.height))
+        x = max(x, placed + 9 + 6 * len(o.id))
+        placed = x
+        c.text((x, y - 4), o.id, color=_obstacle_color(i), size=24, anchor="midbottom", screen=True)
 
 
 def _draw_obstacles(c: Canvas, s: Scene) -> None:
@@ -316,9 +319,13 @@ def _draw_info(c: Canvas, s: Scene) -> None:
     c.panel((0, 0, w, 28), INFO_BG)
     c.text((10, 14), s.title, color=INK, size=24, anchor="midleft", screen=True)
     c.panel((0, h - BOTTOM, w, BOTTOM), INFO_BG)
-    c.text((10, h - BOTTOM + 12), _workspace_line(s),
+    head, status = _workspace_line(s), s.status
+    if len(head) * 6.5 > w - 20 and "   words " in head:  # a small picture: words go below
+        head, words = head.split("   words ", 1)
+        status = f"words {words}.  {status}"
+    c.text((10, h - BOTTOM + 12), head,
            color=HIGHLIGHT_EDGE if s.workspaces else MUTED, size=20, anchor="midleft", screen=True)
-    lines = wrap(s.status, max(20, (w - 20) // 8))
+    lines = wrap(status, max(20, (w - 20) // 8))
     if len(lines) > 2:
         lines = [lines[0], lines[1][: max(0, (w - 20) // 8 - 3)] + "..."]
     for i, line in enumerate(lines):
