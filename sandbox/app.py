@@ -77,7 +77,7 @@ class App:
 
     def __init__(self, level: Level, *, size: tuple[int, int] = (800, 800), headless: bool = False,
                  recompute: str = "process", save_path: str | Path | None = None,
-                 physics: bool = True) -> None:
+                 physics: bool = True, zoom: float = 1.0) -> None:
         import pygame
 
         if headless:
@@ -85,7 +85,12 @@ class App:
         pygame.display.init()
         pygame.font.init()
         self.pg = pygame
-        self.screen = pygame.display.set_mode(size)
+        if not 0.25 <= zoom <= 4:
+            raise CablebotError(f"zoom {zoom:g} out of range (0.25 .. 4)")
+        self.zoom = zoom
+        self.window = pygame.display.set_mode((round(size[0] * zoom), round(size[1] * zoom)))
+        # the scene is drawn at ``size`` and scaled to the window, so a projector gets big text
+        self.screen = self.window if zoom == 1 else pygame.Surface(size)
         # SDL falls back to an off-screen driver when no display can be opened
         self.headless = headless or pygame.display.get_driver() in ("dummy", "offscreen")
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
@@ -119,15 +124,19 @@ class App:
             if ev.type == pg.QUIT:
                 self.running = False
             elif ev.type == pg.MOUSEBUTTONDOWN:
-                self._mouse_down(ev.pos, ev.button)
+                self._mouse_down(self._unzoom(ev.pos), ev.button)
             elif ev.type == pg.MOUSEMOTION:
-                self._mouse_move(ev.pos)
+                self._mouse_move(self._unzoom(ev.pos))
             elif ev.type == pg.MOUSEBUTTONUP:
                 self._mouse_up()
             elif ev.type == pg.KEYDOWN:
                 self._key(ev.key, ev.mod)
         except CablebotError as exc:
             self.message = str(exc)
+
+    def _unzoom(self, pos: tuple[int, int]) -> tuple[int, int]:
+        """Window pixels to the scene's pixels."""
+        return (round(pos[0] / self.zoom), round(pos[1] / self.zoom))
 
     def _mouse_down(self, pos: tuple[int, int], button: int) -> None:
         m = self.model
@@ -255,7 +264,9 @@ class App:
             path = Path(f"cablebot-{self.level.name}-{self.shots:03d}.png")
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        self.pg.image.save(self.screen, str(path))
+        if self.window is not self.screen:
+            self.pg.transform.smoothscale(self.screen, self.window.get_size(), self.window)
+        self.pg.image.save(self.window, str(path))
         self.message = f"screenshot {path}"
         return path
 
@@ -356,6 +367,8 @@ class App:
             self.handle(ev)
         self.update(dt)
         self.draw()
+        if self.window is not self.screen:
+            self.pg.transform.smoothscale(self.screen, self.window.get_size(), self.window)
         if not self.headless:
             self.pg.display.flip()
         self.frames += 1

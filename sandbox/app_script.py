@@ -3,7 +3,8 @@
 A script is a JSON list of steps.  Points are ``"world": [x, y]`` (level units, y up) or
 ``"screen": [x, y]`` (pixels).  Steps:
 
-``{"do": "mouse_down", "world": [x, y], "button": 1}``  (also ``mouse_move``, ``mouse_up``)
+``{"do": "mouse_down", "world": [x, y], "button": 1}``  (also ``mouse_move``, ``mouse_up``;
+    ``"screen"`` points are window pixels)
 ``{"do": "drag", "from": [x, y], "to": [x, y], "steps": 20}``  down, ``steps`` moves (one a
     frame, world points unless ``"screen": true``), up
 ``{"do": "key", "key": "tab", "mod": "shift"}``  a key press by pygame name (``mod`` optional:
@@ -85,8 +86,10 @@ def _point(step: Mapping[str, Any], app: Any, key: str = "") -> tuple[int, int]:
         raise ScriptError(f"step {dict(step)} needs a 'world' or 'screen' point")
     if not (isinstance(p, Sequence) and len(p) == 2):
         raise ScriptError(f"step {dict(step)}: a point is [x, y]")
-    s = (float(p[0]), float(p[1])) if screen else app.view.to_screen(p)
-    return (round(s[0]), round(s[1]))
+    if screen:  # window pixels
+        return (round(float(p[0])), round(float(p[1])))
+    s = app.view.to_screen(p)
+    return (round(s[0] * app.zoom), round(s[1] * app.zoom))
 
 
 def _mouse(app: Any, kind: str, pos: tuple[int, int], button: int = 1) -> Any:

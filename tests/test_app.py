@@ -292,3 +292,11 @@ def test_point_push_matches_the_free_group_revision(start, end, middle, height, 
     event("cable crossed the motion" if line.intersects(LineString([p, q])) else "no crossing")
     event("word changed" if after != before else "word kept")
     assert after == revise(before, "a", "b^-1" if rightwards else "b")
+
+
+def test_zoomed_window_scales_picture_and_mouse(make_app, tmp_path):
+    app = make_app(load_level("paper-fig10"), zoom=1.5)
+    run_script(app, [{"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 4},
+                     {"do": "screenshot", "path": str(tmp_path / "z.png")}])
+    assert app.model.env.obstacle("a").rep[1] == pytest.approx(150, abs=0.5)
+    assert pygame.image.load(str(tmp_path / "z.png")).get_size() == (900, 900)

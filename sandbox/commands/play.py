@@ -27,7 +27,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--script", metavar="FILE", help="JSON list of input events to play (headless)")
     p.add_argument("-o", "--output", metavar="FILE.png",
                    help="headless: the picture to write [cablebot-LEVEL.png]")
-    p.add_argument("--size", type=size_arg, default=(800, 800), help="window size WxH [800x800]")
+    p.add_argument("--size", type=size_arg, default=(800, 800), help="scene size WxH [800x800]")
+    p.add_argument("--zoom", type=float, default=1.0,
+                   help="window = size x zoom, text included (e.g. 1.5 on a projector) [1]")
     p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [LEVEL-edited.json]")
     p.add_argument("--no-physics", action="store_true",
                    help="play tours from the planned samples instead of the pymunk scene")
@@ -65,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         app = App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
-                  recompute=args.recompute)
+                  recompute=args.recompute, zoom=args.zoom)
     except pygame.error as exc:  # a DISPLAY that cannot be opened: fall back to the picture
         print(f"cannot open a window ({exc}); writing the picture instead", file=sys.stderr)
         os.environ["SDL_VIDEODRIVER"] = "dummy"
@@ -100,7 +102,7 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
 
     steps = load_script(args.script)
     app = App(level, size=args.size, headless=headless, save_path=args.save,
-              physics=not args.no_physics, recompute=args.recompute)
+              physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom)
     try:
         run_script(app, steps)
         if not app.headless and app.running:
