@@ -300,3 +300,31 @@ def test_zoomed_window_scales_picture_and_mouse(make_app, tmp_path):
                      {"do": "screenshot", "path": str(tmp_path / "z.png")}])
     assert app.model.env.obstacle("a").rep[1] == pytest.approx(150, abs=0.5)
     assert pygame.image.load(str(tmp_path / "z.png")).get_size() == (900, 900)
+
+
+def test_model_edit_errors_are_clear():
+    from core.errors import CablebotError
+
+    m = Model(parse_level(SQUARE))
+    with pytest.raises(CablebotError, match="already an anchor"):
+        m.add_anchor((0, 0))
+    with pytest.raises(CablebotError, match="not in free space"):
+        m.add_task((100, 100))
+    with pytest.raises(CablebotError, match="must be positive"):
+        m.set_limit(0)
+    m.remove_anchor(0)
+    m.remove_anchor(0)
+    with pytest.raises(CablebotError, match="at least two anchors"):
+        m.remove_anchor(0)
+
+
+@pytest.mark.parametrize("p, expected", [
+    ((100, 3), (100.0, 0.0)), ((197.2, 50), (200.0, 50.0)), ((-5, 250), (0.0, 200.0)),
+    ((33.3, 199), (33.5, 200.0)),
+])
+def test_snap_to_boundary(p, expected):
+    from sandbox.app_model import perimeter_param, point_at_param, snap_to_boundary
+
+    s = snap_to_boundary(p, 200, 200)
+    assert s == expected
+    assert point_at_param(perimeter_param(s, 200, 200), 200, 200) == pytest.approx(s)
