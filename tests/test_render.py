@@ -291,3 +291,11 @@ def test_view_doctest():
     import sandbox.view
 
     assert doctest.testmod(sandbox.view).failed == 0
+
+
+def test_pending_recompute_dashes_the_highlight(square):
+    scene = level_scene(square)
+    scene.pending = True
+    canvas = RecordingCanvas(make_view(square.environment))
+    draw_scene(canvas, scene, {"workspaces"})
+    assert canvas.in_layer("workspaces", "polyline")[-1].args["dashed"]
