@@ -27,17 +27,12 @@ def path_valid(env: Environment, points) -> bool:
     return inside and all(segment_free(env, a, b) for a, b in itertools.pairwise(points))
 
 
-def naive_shortest_length(env: Environment, s, t) -> float:
-    """Dijkstra over ALL obstacle vertices with shapely visibility (no bitangent filter)."""
-    pts = [tuple(map(float, s)), tuple(map(float, t))]
-    pts += [p for o in env.obstacles for p in o.points]
-    solid = env.solid
-    if env.obstacles:
-        shapely.prepare(solid)
+def visibility_distance(pts, joinable) -> float:
+    """Dijkstra from ``pts[0]`` to ``pts[1]`` over the pairs of ``pts`` that ``joinable(a, b)`` allows."""
     n = len(pts)
     adj: list[list[tuple[int, float]]] = [[] for _ in range(n)]
     for i, j in itertools.combinations(range(n), 2):
-        if pts[i] != pts[j] and segment_free(env, pts[i], pts[j]):
+        if pts[i] == pts[j] or joinable(pts[i], pts[j]):
             d = math.dist(pts[i], pts[j])
             adj[i].append((j, d))
             adj[j].append((i, d))
@@ -55,6 +50,15 @@ def naive_shortest_length(env: Environment, s, t) -> float:
                 dist[w] = d + c
                 heapq.heappush(heap, (d + c, w))
     return math.inf
+
+
+def naive_shortest_length(env: Environment, s, t) -> float:
+    """Dijkstra over ALL obstacle vertices with shapely visibility (no bitangent filter)."""
+    pts = [tuple(map(float, s)), tuple(map(float, t))]
+    pts += [p for o in env.obstacles for p in o.points]
+    if env.obstacles:
+        shapely.prepare(env.solid)
+    return visibility_distance(pts, lambda a, b: segment_free(env, a, b))
 
 
 def crossing_word(env: Environment, points) -> list[tuple[str, int]]:

@@ -6,7 +6,6 @@ polygon's own corners built with shapely ``covers`` tests (no planner code).
 
 from __future__ import annotations
 
-import heapq
 import itertools
 import math
 import random
@@ -25,6 +24,7 @@ from core.homotopy import homotopy_word
 from core.motion import OutsideWorkspaceError, WorkspaceMotion, cable_velocity, sample_motion
 from core.search import shortest_in_class
 from core.visibility import VisibilityGraph
+from tests.oracles import visibility_distance
 
 ANCHORS = [(0.0, 0.0), (0.0, 200.0), (200.0, 200.0), (200.0, 0.0)]
 WORDS = ["a", "a^-1 b^-1 g^-1", "g b g^-1", "g"]  # Table I's current row (issue 3)
@@ -54,25 +54,7 @@ def polygon_shortest(poly, s, t) -> float:
     shapely.prepare(grown)
     corners = {(float(x), float(y)) for x, y in shapely.get_coordinates(poly)}
     pts = [tuple(s), tuple(t), *sorted(corners)]
-    n = len(pts)
-    adj: list[list[tuple[int, float]]] = [[] for _ in range(n)]
-    for i, j in itertools.combinations(range(n), 2):
-        if pts[i] == pts[j] or grown.covers(LineString([pts[i], pts[j]])):
-            d = math.dist(pts[i], pts[j])
-            adj[i].append((j, d))
-            adj[j].append((i, d))
-    dist = [math.inf] * n
-    dist[0] = 0.0
-    heap = [(0.0, 0)]
-    while heap:
-        d, v = heapq.heappop(heap)
-        if d > dist[v]:
-            continue
-        for w, ln in adj[v]:
-            if d + ln < dist[w]:
-                dist[w] = d + ln
-                heapq.heappush(heap, (d + ln, w))
-    return dist[1]
+    return visibility_distance(pts, lambda a, b: grown.covers(LineString([a, b])))
 
 
 def inside_points(motion: WorkspaceMotion, env: Environment, k: int, seed: int) -> list[tuple[float, float]]:
