@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, Polygon
 
 from core.boundary import Boundary, loop_crosses, self_tangles
+from core.statics import positively_spanning, unit_directions
 from core.environment import Environment, Obstacle
 from core.errors import CablebotError, InvalidLevelError
 from core.homotopy import homology_vector, homotopy_word
@@ -21,6 +22,7 @@ from core.level import level_path, load_level
 from core.search import shortest_path, successive_classes
 from core.visibility import VisibilityGraph
 from core.workspace import (
+    WorkspaceError,
     boundary_from_cables,
     covering,
     level_workspaces,
@@ -264,14 +266,23 @@ def test_straight_cables_from_any_free_robot(ix: int, iy: int) -> None:
 @settings(max_examples=30)
 @given(st.integers(1, 3), st.integers(0, 10_000), st.integers(1, 19), st.integers(1, 19))
 def test_shortest_cables_in_random_scenes(n: int, seed: int, ix: int, iy: int) -> None:
-    """Cables along the shortest paths from the robot never tangle: their workspace is enumerated."""
+    """Shortest-path cables: their workspace is enumerated, or the robot truly cannot be held there.
+
+    A robot in the pocket of a concave obstacle, say, has shortest cables that all pull to one side:
+    the boundary bridges the pocket and leaves the robot out, and ``boundary_from_cables`` refuses.
+    The independent check is the statics of §III-B: those cables do not positively span the plane.
+    """
     env = random_environment(n, seed, size=100, radius=(5, 12))
     anchors = [(0.0, 0.0), (0.0, 100.0), (100.0, 100.0), (100.0, 0.0)]
     robot = (5.0 * ix + 0.5, 5.0 * iy + 0.25)  # off the grid: never on an edge's line
     assume(env.contains_free(robot))
     g = VisibilityGraph(env, anchors)
     cables = [shortest_path(g, robot, c).points for c in anchors]
-    b = boundary_from_cables(env, anchors, robot, cables, graph=g)
+    try:
+        b = boundary_from_cables(env, anchors, robot, cables, graph=g)
+    except WorkspaceError:
+        assert not positively_spanning(unit_directions(robot, [c[1] for c in cables]))
+        return
     assert b.contains(robot)
     match = [w for w in valid_boundaries(env, anchors, b.length + 1, graph=g) if w.words == b.words]
     assert len(match) == 1 and math.isclose(match[0].area, b.area)
