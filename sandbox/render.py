@@ -383,6 +383,15 @@ def png_bytes(surface: Any) -> bytes:
     return buf.getvalue()
 
 
+def best_expected(level: Any, workspaces: Sequence[Any]) -> int:
+    """Index of the workspace with the largest expected area over the level's scenarios (§IV-C-3)."""
+    from core.reconfigure import best_expectation
+
+    best = best_expectation(level.environment, level.anchors, workspaces, level.scenarios)
+    words = [tuple(w.words) for w in workspaces]
+    return words.index(tuple(best.current.words))
+
+
 def level_scene(level: Any, *, workspace: int | None = None,
                 layers: frozenset[str] | set[str] = DEFAULT_LAYERS, model: Any = None) -> Scene:
     """The scene of a level as loaded: its valid workspaces (the cables' own one highlighted
@@ -398,6 +407,8 @@ def level_scene(level: Any, *, workspace: int | None = None,
             raise CablebotError(f"--workspace {workspace}: the level has {len(m.workspaces)} "
                                 f"valid workspaces (0 .. {len(m.workspaces) - 1})")
         m.selected = workspace
+    elif m.own is None and level.scenarios and m.workspaces:
+        m.selected = best_expected(level, m.workspaces)
     graph = None
     if "graph" in layers:
         from core.visibility import VisibilityGraph

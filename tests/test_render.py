@@ -299,3 +299,16 @@ def test_pending_recompute_dashes_the_highlight(square):
     canvas = RecordingCanvas(make_view(square.environment))
     draw_scene(canvas, scene, {"workspaces"})
     assert canvas.in_layer("workspaces", "polyline")[-1].args["dashed"]
+
+
+def test_scenario_level_without_cables_highlights_the_best_expected_workspace():
+    from core.level import load_level
+    from core.reconfigure import expectations
+    from sandbox.render import level_scene
+
+    level = load_level("paper-fig11")
+    scene = level_scene(level)
+    ranked = expectations(level.environment, level.anchors, scene.workspaces, level.scenarios, cables=False)
+    chosen = scene.workspaces[scene.highlight]
+    assert tuple(chosen.words) == tuple(ranked[0].current.words)
+    assert scene.highlight != 0  # not simply the largest current workspace
