@@ -8,7 +8,10 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["FloatArray", "IntArray", "BoolArray", "Point", "cross", "orient", "on_segment", "segments_meet", "signed_area", "polyline_length", "as_point"]
+__all__ = [
+    "FloatArray", "IntArray", "BoolArray", "Point", "cross", "orient", "on_segment", "segments_meet",
+    "signed_area", "polyline_length", "as_point",
+]
 
 Point = tuple[float, float]
 FloatArray = npt.NDArray[np.float64]

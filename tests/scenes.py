@@ -45,6 +45,13 @@ def _concave(rng: random.Random, cx: int, cy: int, r: int) -> list[tuple[int, in
     return out
 
 
+def _clash(p: Polygon, q: Polygon, gap: float) -> bool:
+    """Too close (``gap > 0``), or overlapping (``gap == 0``: touching is allowed)."""
+    if gap > 0:
+        return p.distance(q) < gap
+    return p.overlaps(q) or p.within(q) or q.within(p)
+
+
 def random_environment(
     n: int, seed: int, *, size: int | None = None, concave: float = 0.3, gap: float = 2.0,
     radius: tuple[int, int] = (4, 12),
@@ -63,7 +70,7 @@ def random_environment(
         poly = Polygon(pts)
         if not poly.is_valid or poly.area <= 0:
             continue
-        if any(poly.distance(q) < gap if gap > 0 else poly.overlaps(q) or poly.within(q) or q.within(poly) for q in placed):
+        if any(_clash(poly, q, gap) for q in placed):
             continue
         rep = poly.representative_point()
         rx, ry = rep.x, rep.y

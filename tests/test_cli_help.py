@@ -8,7 +8,8 @@ COMMANDS = sorted(build_parser()._subparsers._group_actions[0].choices)  # type:
 
 
 def test_expected_commands_exist():
-    assert {"path", "workspaces", "expect", "tour", "simulate", "render", "play", "screenshots", "bench"} <= set(COMMANDS)
+    expected = {"path", "workspaces", "expect", "tour", "simulate", "render", "play", "screenshots", "bench"}
+    assert expected <= set(COMMANDS)
 
 
 @pytest.mark.parametrize("name", COMMANDS)

@@ -14,12 +14,12 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, Polygon
 
 from core.boundary import Boundary, loop_crosses, self_tangles
-from core.statics import positively_spanning, unit_directions
 from core.environment import Environment, Obstacle
 from core.errors import CablebotError, InvalidLevelError
 from core.homotopy import homology_vector, homotopy_word
 from core.level import level_path, load_level
 from core.search import shortest_path, successive_classes
+from core.statics import positively_spanning, unit_directions
 from core.visibility import VisibilityGraph
 from core.workspace import (
     WorkspaceError,

@@ -42,7 +42,8 @@ def table(header: list[str], rows: list[list[Any]]) -> str:
 def write_section(name: str, body: str) -> None:
     """Replace (or append) the section ``name`` of RESULTS.md with ``body``."""
     start, end = f"<!-- bench:{name} -->", f"<!-- /bench:{name} -->"
-    text = RESULTS.read_text() if RESULTS.exists() else "# Benchmark results\n\nEach section: the command that produced it, then its table.\n"
+    header = "# Benchmark results\n\nEach section: the command that produced it, then its table.\n"
+    text = RESULTS.read_text() if RESULTS.exists() else header
     block = f"{start}\n{body.strip()}\n{end}"
     if start in text and end in text:
         head, rest = text.split(start, 1)
