@@ -101,8 +101,8 @@ class VisibilityGraph:
         self.n_corners = len(self.points)
         self.adjacency: list[list[Edge]] = [[] for _ in self.points]
         bis = []
-        for k in corner_ids:
-            u = self._eout[k] / np.hypot(*self._eout[k]) + self._ein[k] / np.hypot(*self._ein[k])
+        for c in corner_ids.tolist():
+            u = self._eout[c] / np.hypot(*self._eout[c]) + self._ein[c] / np.hypot(*self._ein[c])
             bis.append((float(u[0]), float(u[1])))
         self.bisector: list[Point | None] = list(bis)
         """Direction into the obstacle at each corner (``None`` for free points)."""
@@ -216,7 +216,8 @@ class VisibilityGraph:
         """Does direction ``t`` at ring vertex ``k`` point strictly into the obstacle?"""
         c1 = self._eout[k, 0] * t[:, 1] - self._eout[k, 1] * t[:, 0] > 0
         c2 = t[:, 0] * self._ein[k, 1] - t[:, 1] * self._ein[k, 0] > 0
-        return np.where(self._convex[k], c1 & c2, c1 | c2)
+        inside: BoolArray = np.where(self._convex[k], c1 & c2, c1 | c2)
+        return inside
 
     def _blocked(self, P: FloatArray, Q: FloatArray) -> BoolArray:
         """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?
