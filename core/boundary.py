@@ -59,13 +59,18 @@ class Boundary:
 
     @cached_property
     def polygon(self) -> shapely.Geometry:
-        """The enclosed region as a shapely polygon (repaired when the loop only touches itself)."""
+        """The enclosed region as a shapely polygon.
+
+        A loop that touches itself (a lasso round a moved obstacle, say) is not a valid shapely
+        ring; its region is the union of the faces of the noded loop that it encloses (odd
+        crossing number), which ``make_valid`` would get wrong by filling the lasso's hole.
+        """
         poly = Polygon(self.ring) if len(self.ring) >= 3 else Polygon()
         if poly.is_valid:
             return poly
-        fixed = shapely.make_valid(poly)
-        parts = [g for g in getattr(fixed, "geoms", [fixed]) if g.geom_type in ("Polygon", "MultiPolygon")]
-        return shapely.unary_union(parts) if parts else Polygon()
+        faces = shapely.polygonize(shapely.node(LineString(self.closed())).geoms).geoms
+        inside = [f for f in faces if ring_contains(self.ring, _interior_point(f))]
+        return shapely.unary_union(inside) if inside else Polygon()
 
     def contains(self, p: Sequence[float]) -> bool:
         """True when ``p`` is inside the workspace or on its boundary."""
@@ -78,6 +83,11 @@ class Boundary:
     def sort_key(self) -> tuple[float, float, tuple[str, ...]]:
         """Largest area first, then shortest, then by words: a deterministic total order."""
         return (-round(self.area, 6), round(self.length, 6), tuple(str(w) for w in self.words))
+
+
+def _interior_point(face: Polygon) -> Point:
+    p = face.representative_point()
+    return (float(p.x), float(p.y))
 
 
 def boundary_ring(paths: Sequence[HomotopyPath]) -> tuple[Point, ...]:

@@ -350,3 +350,21 @@ def test_cli_errors(capsys, argv, message) -> None:
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("cablebot expect: error:") and message in err
+
+
+def test_deformed_regions_as_polygons_match_their_shoelace_area() -> None:
+    """Lasso-shaped deformed loops (they touch themselves round a moved obstacle) still give the
+    right shapely region: its area is the shoelace area and it holds no obstacle."""
+    from core.workspace import level_workspaces
+
+    level = load_level("paper-fig11")
+    ranked = expectations(level.environment, level.anchors, level_workspaces(level), level.scenarios, cables=False)
+    lassos = 0
+    for e in ranked:
+        for c in (e.current, *e.scenarios):
+            b = c.boundary
+            region = b.polygon
+            lassos += not Polygon(b.ring).is_valid
+            assert math.isclose(region.area, b.area, rel_tol=1e-9, abs_tol=1e-6), [str(w) for w in b.words]
+            assert c.environment.solid.intersection(region).area < 1e-6
+    assert lassos > 0  # the case that make_valid got wrong is among them
