@@ -330,6 +330,8 @@ class App:
             parts.append("pending...")
         if m.error:
             parts.append(m.error)
+        elif m.cables and m.own is None and not m.pending:
+            parts.append("the cables' own workspace is not listed (longer than L or invalid)")
         fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
         parts.append(f"{fps:.0f} fps")
         pb = self.playback

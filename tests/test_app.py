@@ -328,3 +328,12 @@ def test_snap_to_boundary(p, expected):
     s = snap_to_boundary(p, 200, 200)
     assert s == expected
     assert point_at_param(perimeter_param(s, 200, 200), 200, 200) == pytest.approx(s)
+
+
+def test_status_says_when_the_cables_workspace_drops_out_of_the_list(make_app):
+    app = make_app(load_level("paper-fig7"))
+    assert app.model.own is not None and "not listed" not in app.status()
+    # a rises high: the cables' own boundary (round a) grows longer than L = 1000
+    run_script(app, [{"do": "drag", "from": [35, 125], "to": [100, 170], "steps": 20}, {"do": "wait", "until": "idle"}])
+    assert app.model.own is None
+    assert "the cables' own workspace is not listed" in app.status()
