@@ -36,7 +36,7 @@ from .freegroup import Word
 from .geometry import Point, on_segment, orient, segments_meet, signed_area
 from .search import HomotopyPath
 
-__all__ = ["Boundary", "make_boundary", "self_tangles", "loop_crosses", "boundary_ring"]
+__all__ = ["Boundary", "make_boundary", "self_tangles", "loop_crosses", "boundary_ring", "loop_region"]
 
 
 @dataclass(frozen=True)
@@ -59,18 +59,8 @@ class Boundary:
 
     @cached_property
     def polygon(self) -> shapely.Geometry:
-        """The enclosed region as a shapely polygon.
-
-        A loop that touches itself (a lasso round a moved obstacle, say) is not a valid shapely
-        ring; its region is the union of the faces of the noded loop that it encloses (odd
-        crossing number), which ``make_valid`` would get wrong by filling the lasso's hole.
-        """
-        poly = Polygon(self.ring) if len(self.ring) >= 3 else Polygon()
-        if poly.is_valid:
-            return poly
-        faces = shapely.polygonize(shapely.node(LineString(self.closed())).geoms).geoms
-        inside = [f for f in faces if ring_contains(self.ring, _interior_point(f))]
-        return shapely.unary_union(inside) if inside else Polygon()
+        """The enclosed region as a shapely polygon (see :func:`loop_region`)."""
+        return loop_region(self.ring)
 
     def contains(self, p: Sequence[float]) -> bool:
         """True when ``p`` is inside the workspace or on its boundary."""
@@ -83,6 +73,21 @@ class Boundary:
     def sort_key(self) -> tuple[float, float, tuple[str, ...]]:
         """Largest area first, then shortest, then by words: a deterministic total order."""
         return (-round(self.area, 6), round(self.length, 6), tuple(str(w) for w in self.words))
+
+
+def loop_region(ring: Sequence[Point]) -> shapely.Geometry:
+    """The region a closed loop encloses, as a shapely geometry (§III-H).
+
+    A loop that touches itself (a lasso round a moved obstacle, say) is not a valid shapely
+    ring; its region is the union of the faces of the noded loop that it encloses (odd
+    crossing number), which ``make_valid`` would get wrong by filling the lasso's hole.
+    """
+    poly = Polygon(ring) if len(ring) >= 3 else Polygon()
+    if poly.is_valid:
+        return poly
+    faces = shapely.polygonize(shapely.node(LineString([*ring, ring[0]])).geoms).geoms
+    inside = [f for f in faces if ring_contains(ring, _interior_point(f))]
+    return shapely.unary_union(inside) if inside else Polygon()
 
 
 def _interior_point(face: Polygon) -> Point:

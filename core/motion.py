@@ -46,8 +46,8 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 import shapely
-from shapely.geometry import Polygon
 
+from .boundary import boundary_ring, loop_region
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .freegroup import Word, reduce_codes
@@ -58,7 +58,7 @@ from .visibility import VisibilityGraph
 
 __all__ = [
     "BoundaryLike", "CableState", "Sample", "RingPosition", "WorkspaceMotion", "OutsideWorkspaceError",
-    "CableTracker", "WorkspaceGraph", "workspace_graph", "boundary_ring", "workspace_polygon",
+    "CableTracker", "WorkspaceGraph", "workspace_graph", "anchor_positions",
     "sample_motion", "cable_velocity", "TOLERANCE",
 ]
 
@@ -120,28 +120,19 @@ class RingPosition:
     point: Point
 
 
-def boundary_ring(paths: Sequence[HomotopyPath]) -> tuple[tuple[Point, ...], tuple[int, ...]]:
-    """The boundary loop's vertices (not closed) and the ring index of each anchor.
+def anchor_positions(paths: Sequence[HomotopyPath]) -> tuple[int, ...]:
+    """Index in the boundary ring (:func:`core.boundary.boundary_ring`) of each anchor.
 
     >>> from core.search import HomotopyPath
     >>> P = lambda *pts: HomotopyPath(Word(), 0.0, pts, ())
-    >>> boundary_ring([P((0, 0), (0, 1)), P((0, 1), (1, 1), (1, 0)), P((1, 0), (0, 0))])
-    (((0, 0), (0, 1), (1, 1), (1, 0)), (0, 1, 3))
+    >>> anchor_positions([P((0, 0), (0, 1)), P((0, 1), (1, 1), (1, 0)), P((1, 0), (0, 0))])
+    (0, 1, 3)
     """
-    ring: list[Point] = []
-    anchors: list[int] = []
+    out, k = [], 0
     for p in paths:
-        anchors.append(len(ring))
-        ring.extend(p.points[:-1])
-    return tuple(ring), tuple(anchors)
-
-
-def workspace_polygon(ring: Sequence[Point]) -> shapely.Geometry:
-    """The region enclosed by the loop; a loop that touches itself is repaired with ``make_valid``."""
-    poly = Polygon(ring)
-    if not poly.is_valid:
-        poly = shapely.make_valid(poly)
-    return poly
+        out.append(k)
+        k += len(p.points) - 1
+    return tuple(out)
 
 
 def cable_velocity(robot: Point, control: Point, velocity: Point) -> float:
@@ -210,8 +201,8 @@ class WorkspaceMotion:
         self.env = env
         self.paths = tuple(paths)
         self.anchors: tuple[Point, ...] = tuple(p.points[0] for p in self.paths)
-        self.ring, self.anchor_ring = boundary_ring(self.paths)
-        self.polygon = polygon if polygon is not None else workspace_polygon(self.ring)
+        self.ring, self.anchor_ring = boundary_ring(self.paths), anchor_positions(self.paths)
+        self.polygon = polygon if polygon is not None else loop_region(self.ring)
         self.graph = graph if graph is not None else VisibilityGraph(env, self.anchors)
         self.tolerance = TOLERANCE * max(env.width, env.height)
 

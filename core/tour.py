@@ -30,6 +30,7 @@ import numpy as np
 import numpy.typing as npt
 import shapely
 
+from .boundary import boundary_ring, loop_region
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .geometry import Point, as_point
@@ -41,9 +42,7 @@ from .motion import (
     WorkspaceGraph,
     WorkspaceMotion,
     _dijkstra,
-    boundary_ring,
     workspace_graph,
-    workspace_polygon,
 )
 from .visibility import VisibilityGraph
 
@@ -242,9 +241,7 @@ def _outside(motion: WorkspaceMotion, points: Sequence[Point]) -> list[int]:
 
 def _holds(env: Environment, boundary: Any, points: Sequence[Point]) -> bool:
     """Does the workspace hold every point?  (No visibility graph needed.)"""
-    poly = getattr(boundary, "polygon", None)
-    if poly is None:
-        poly = workspace_polygon(boundary_ring(boundary.paths)[0])
+    poly = loop_region(boundary_ring(boundary.paths))
     tol = TOLERANCE * max(env.width, env.height)
     return all(poly.distance(shapely.Point(p)) <= tol for p in points)
 
