@@ -80,3 +80,17 @@ def random_environment(
         placed.append(poly)
         obstacles.append(Obstacle.make(f"o{len(obstacles)}", pts, (rx, ry)))
     return Environment(float(size), float(size), tuple(obstacles))
+
+
+# One square, four corner winches, straight cables: the small level the front-end tests share.
+SQUARE = {
+    "format": 1, "name": "one-square-test", "title": "One obstacle",
+    "description": "Four corner winches and a square.",
+    "bounds": [200, 200],
+    "obstacles": [{"id": "a", "points": [[80, 80], [120, 80], [120, 120], [80, 120]], "rep": [100, 100]}],
+    "anchors": [[0, 0], [200, 0], [200, 200], [0, 200]],
+    "robot": [100, 40],
+    "cables": [[[100, 40], [0, 0]], [[100, 40], [200, 0]], [[100, 40], [200, 200]], [[100, 40], [0, 200]]],
+    "tasks": [[60, 40], [150, 40]],
+    "limit": 1000,
+}

@@ -18,21 +18,12 @@ from core.level import load_level, parse_level
 from core.revision import revise
 from sandbox.app_model import Model, push_polyline
 from sandbox.app_script import ScriptError, app_state, run_script
+from tests.scenes import SQUARE
 
 pygame = pytest.importorskip("pygame")
 
 ROOT = Path(__file__).resolve().parents[1]
 
-SQUARE = {
-    "format": 1, "name": "one-square-app", "title": "One obstacle",
-    "description": "Four corner winches and a square.", "bounds": [200, 200],
-    "obstacles": [{"id": "a", "points": [[80, 80], [120, 80], [120, 120], [80, 120]], "rep": [100, 100]}],
-    "anchors": [[0, 0], [200, 0], [200, 200], [0, 200]],
-    "robot": [100, 40],
-    "cables": [[[100, 40], [0, 0]], [[100, 40], [200, 0]], [[100, 40], [200, 200]], [[100, 40], [0, 200]]],
-    "tasks": [[60, 40], [150, 40]],
-    "limit": 1000,
-}
 
 
 @pytest.fixture

@@ -25,6 +25,7 @@ from sandbox.render import (
     render_surface,
 )
 from sandbox.view import View
+from tests.scenes import SQUARE
 
 pygame = pytest.importorskip("pygame")
 
@@ -33,17 +34,6 @@ SCREENSHOTS = ROOT / "screenshots"
 TOLERANCE = 0.01
 """Largest share of pixels that may differ from the golden image (fonts, anti-aliasing)."""
 
-SQUARE = {
-    "format": 1, "name": "one-square-test", "title": "One obstacle",
-    "description": "Four corner winches and a square.",
-    "bounds": [200, 200],
-    "obstacles": [{"id": "a", "points": [[80, 80], [120, 80], [120, 120], [80, 120]], "rep": [100, 100]}],
-    "anchors": [[0, 0], [200, 0], [200, 200], [0, 200]],
-    "robot": [100, 40],
-    "cables": [[[100, 40], [0, 0]], [[100, 40], [200, 0]], [[100, 40], [200, 200]], [[100, 40], [0, 200]]],
-    "tasks": [[60, 40], [150, 40]],
-    "limit": 1000,
-}
 
 
 @pytest.fixture(scope="module")

@@ -16,14 +16,19 @@ from typing import Any
 RESULTS = Path(__file__).with_name("RESULTS.md")
 
 
-def median_time(fn: Callable[[], Any], repeat: int = 5) -> float:
-    """Median wall time of ``fn()`` over ``repeat`` runs, in seconds."""
+def median_time(fn: Callable[[], Any], repeat: int = 5, clock: Callable[[], float] = time.perf_counter) -> float:
+    """Median time of ``fn()`` over ``repeat`` runs, in seconds (wall clock unless ``clock`` is given)."""
     times = []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = clock()
         fn()
-        times.append(time.perf_counter() - t)
+        times.append(clock() - t)
     return statistics.median(times)
+
+
+def cpu_time(fn: Callable[[], Any], repeat: int = 3) -> float:
+    """Median process (CPU) time: wall times on a shared machine include other people's work."""
+    return median_time(fn, repeat, time.process_time)
 
 
 def machine() -> str:

@@ -7,9 +7,6 @@ with the number of augmented states expanded.  Goal: the 12-task tour under 1 s.
 
 from __future__ import annotations
 
-import statistics
-import time
-from collections.abc import Callable
 from typing import Any
 
 from core.level import load_level
@@ -17,17 +14,7 @@ from core.motion import WorkspaceMotion
 from core.tour import plan_tour, tour_search, workspace_graph
 from core.workspace import level_workspaces
 
-from ._results import machine, median_time, table, write_section
-
-
-def cpu_time(fn: Callable[[], Any], repeat: int = 3) -> float:
-    """Median process (CPU) time: wall times on a shared machine include other people's work."""
-    times = []
-    for _ in range(repeat):
-        t = time.process_time()
-        fn()
-        times.append(time.process_time() - t)
-    return statistics.median(times)
+from ._results import cpu_time, machine, median_time, table, write_section
 
 
 def main() -> None:
