@@ -6,7 +6,7 @@ Cable-controlled Robot in Cluttered Environments": visibility graphs (§II-A), h
 (§IV-C), paths and cable velocities inside a workspace (§V), statics (§III-A..C) and
 multi-task tours (§VI).
 
->>> from core import boundary_from_cables, level_workspaces, load_level
+>>> from cablebot.core import boundary_from_cables, level_workspaces, load_level
 >>> lv = load_level("paper-fig7")
 >>> b = boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables)
 >>> [str(w) for w in b.words], round(b.length, 2), b.area

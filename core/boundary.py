@@ -9,8 +9,8 @@ revisits itself, as a path winding twice round an obstacle does), and the loop m
 All predicates are orientation tests on the vertices.  Boundary vertices are anchors and
 obstacle corners, so on a level's grid the tests are exact.
 
->>> from core.search import HomotopyPath
->>> from core.freegroup import Word
+>>> from cablebot.core.search import HomotopyPath
+>>> from cablebot.core.freegroup import Word
 >>> sq = [(0.0, 0.0), (0.0, 10.0), (10.0, 10.0), (10.0, 0.0)]
 >>> paths = [HomotopyPath(Word(), 10.0, (sq[i], sq[(i + 1) % 4]), ()) for i in range(4)]
 >>> b = make_boundary(paths)
@@ -104,7 +104,7 @@ def boundary_ring(paths: Sequence[HomotopyPath]) -> tuple[Point, ...]:
 
 
 def make_boundary(paths: Sequence[HomotopyPath]) -> Boundary:
-    """Assemble a :class:`Boundary` (no validity check; see :mod:`core.workspace`)."""
+    """Assemble a :class:`Boundary` (no validity check; see :mod:`cablebot.core.workspace`)."""
     ring = boundary_ring(paths)
     return Boundary(tuple(paths), float(sum(p.length for p in paths)), ring, abs(signed_area(ring)))
 

@@ -7,7 +7,7 @@ itself, ``y = H``, belongs to the ray).  A point with ``x == zeta_i.x`` counts a
 ray (half-open rule), so signatures add up along any subdivision of a path and a vertex on a
 ray's line is never counted twice.
 
->>> from core.environment import Environment, Obstacle
+>>> from cablebot.core.environment import Environment, Obstacle
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
 >>> str(homotopy_word([(8, 8), (2, 8)], env)), str(homotopy_word([(8, 2), (2, 2)], env))
 ('a', '')

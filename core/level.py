@@ -5,7 +5,7 @@ representative points), the control points (anchors) of §III, an optional robot
 (§IV-A), task points (§IV-B), a cable-length limit L (Alg. 1), the potential obstacle
 configurations of §IV-C (``scenarios``) and an ``expect`` block checked by tests.
 
-:func:`parse_level` checks everything and raises one :class:`~core.errors.InvalidLevelError`
+:func:`parse_level` checks everything and raises one :class:`~cablebot.core.errors.InvalidLevelError`
 naming the field and the reason; the rules are listed in its docstring.  :func:`load_level` reads
 a file (or a built-in level by name), :func:`save_level` writes one.
 """
@@ -17,6 +17,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from fractions import Fraction
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -53,7 +54,9 @@ __all__ = [
     "builtin_levels", "LEVELS_DIR", "FORMAT",
 ]
 
-LEVELS_DIR = Path(__file__).resolve().parent.parent / "levels"
+# In a wheel the levels are package data of ``cablebot.levels``; in a checkout (editable install)
+# the same lookup finds the working tree's ``levels/``.
+LEVELS_DIR = Path(str(resources.files("cablebot.levels")))
 FORMAT = 1
 """The only level format so far."""
 
@@ -197,7 +200,7 @@ def parse_level(data: Any, *, source: str = "level") -> Level:
     ...     "anchors": [[0, 0], [5, 5]]})
     Traceback (most recent call last):
         ...
-    core.errors.InvalidLevelError: anchors[1]: (5, 5) is not on the boundary of the 10 x 10 \
+    cablebot.core.errors.InvalidLevelError: anchors[1]: (5, 5) is not on the boundary of the 10 x 10 \
 rectangle: x must be 0 or 10, or y must be 0 or 10
     """
     try:
@@ -494,6 +497,8 @@ def level_path(name_or_path: str | Path) -> Path:
     p = Path(name_or_path)
     if p.is_file():
         return p
+    if p.parent != Path(".") or p.suffix not in ("", ".json"):
+        raise InvalidLevelError("", f"no level file {str(name_or_path)!r}")
     for cand in (LEVELS_DIR / p.name, LEVELS_DIR / f"{p.name}.json"):
         if cand.is_file():
             return cand

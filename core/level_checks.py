@@ -2,7 +2,7 @@
 
 Every reader takes the decoded JSON value and the *field path* it came from
 (``obstacles[1] (b).points``) and either returns a clean Python value or raises one
-:class:`~core.errors.InvalidLevelError` whose message names that field and says, in words a
+:class:`~cablebot.core.errors.InvalidLevelError` whose message names that field and says, in words a
 newcomer editing a level by hand understands, what is wrong and how to fix it.
 
 >>> read_point([3, 4.5], "robot")
@@ -10,7 +10,7 @@ newcomer editing a level by hand understands, what is wrong and how to fix it.
 >>> read_point([3, "4"], "robot")
 Traceback (most recent call last):
     ...
-core.errors.InvalidLevelError: robot[1]: must be a number, got a string ('4')
+cablebot.core.errors.InvalidLevelError: robot[1]: must be a number, got a string ('4')
 """
 
 from __future__ import annotations

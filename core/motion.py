@@ -18,8 +18,8 @@ visibility graph restricted to the workspace (:func:`workspace_graph`, also the 
 and :class:`CableTracker` (Dijkstra trees from the anchors) give the same cables several times
 faster; the tests check the two against each other and against a polygon-only oracle.
 
->>> from core.environment import Environment, Obstacle
->>> from core.search import shortest_in_class
+>>> from cablebot.core.environment import Environment, Obstacle
+>>> from cablebot.core.search import shortest_in_class
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 1), (6, 1), (5, 2)], (5, 1.5)),))
 >>> anchors = [(0, 0), (0, 10), (10, 10), (10, 0)]
 >>> g = VisibilityGraph(env, anchors)
@@ -121,9 +121,9 @@ class RingPosition:
 
 
 def anchor_positions(paths: Sequence[HomotopyPath]) -> tuple[int, ...]:
-    """Index in the boundary ring (:func:`core.boundary.boundary_ring`) of each anchor.
+    """Index in the boundary ring (:func:`cablebot.core.boundary.boundary_ring`) of each anchor.
 
-    >>> from core.search import HomotopyPath
+    >>> from cablebot.core.search import HomotopyPath
     >>> P = lambda *pts: HomotopyPath(Word(), 0.0, pts, ())
     >>> anchor_positions([P((0, 0), (0, 1)), P((0, 1), (1, 1), (1, 0)), P((1, 0), (0, 0))])
     (0, 1, 3)

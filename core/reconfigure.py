@@ -1,8 +1,8 @@
 """Workspaces under moving obstacles: stages, deformed boundaries, expected area (paper §IV-C).
 
-A :class:`~core.level.Scenario` moves obstacles simultaneously over ``t`` in ``[0, 1]`` along
+A :class:`~cablebot.core.level.Scenario` moves obstacles simultaneously over ``t`` in ``[0, 1]`` along
 waypoints (straight legs at constant velocity).  :func:`motion_stages` finds, exactly, the
-ordered events at which h-signatures change (see :mod:`core.revision`): a representative point
+ordered events at which h-signatures change (see :mod:`cablebot.core.revision`): a representative point
 crossing another obstacle's ray, and a ray sweeping over a fixed point (an anchor).
 :func:`deform` revises each path of a boundary through those stages, ``R_j`` of Eq. (1), and
 searches the shortest paths in the revised classes in the moved environment (Eq. (2)); it also
@@ -18,8 +18,8 @@ the same as shifting every ray left by ``eps + eps^2 * index``.  Events at the s
 ordered by that same shift: the order is the one of a genuine generic motion arbitrarily close
 to the given one, so the revision is well defined.
 
->>> from core.environment import Environment, Obstacle
->>> from core.level import Scenario
+>>> from cablebot.core.environment import Environment, Obstacle
+>>> from cablebot.core.level import Scenario
 >>> env = Environment(100, 100, (Obstacle.make("a", [(10, 60), (20, 60), (20, 70), (10, 70)], (15, 65)),
 ...                              Obstacle.make("b", [(40, 10), (50, 10), (50, 20), (40, 20)], (45, 15))))
 >>> [str(s) for s in motion_stages(env, Scenario("p", 1.0, {"a": ((60, 0),)}))]
@@ -241,7 +241,7 @@ def max_cable_lengths(
     ``c_i -> c_j`` in the class ``h(tau_i) h(tau_i+1) ... h(tau_j-1)`` (indices mod n) of the
     boundary words.  For a null-homotopic boundary the class is the same both ways round.
 
-    >>> from core.environment import Environment
+    >>> from cablebot.core.environment import Environment
     >>> corners = [(0, 0), (0, 10), (10, 10), (10, 0)]
     >>> [round(x, 3) for x in max_cable_lengths(Environment(10, 10), corners, ["", "", "", ""])]
     [14.142, 14.142, 14.142, 14.142]
@@ -294,7 +294,7 @@ def deform(
     ``cables`` the maximum cable lengths (§IV-C-4) are computed too.  (``search`` is an
     internal cache of the moved environment's graph, shared by :func:`expectations`.)
 
-    >>> from core.environment import Environment, Obstacle
+    >>> from cablebot.core.environment import Environment, Obstacle
     >>> env = Environment(200, 200, (Obstacle.make("a", [(40, 120), (60, 120), (60, 140), (40, 140)], (50, 130)),
     ...                              Obstacle.make("b", [(120, 40), (140, 40), (140, 60), (120, 60)], (130, 50))))
     >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
@@ -358,7 +358,7 @@ def expectations(
     ``boundaries`` are :class:`Boundary` objects or word lists.  One visibility graph is built
     per configuration and shortest paths are shared between boundaries.
 
-    >>> from core.environment import Environment, Obstacle
+    >>> from cablebot.core.environment import Environment, Obstacle
     >>> env = Environment(200, 200, (Obstacle.make("a", [(40, 120), (60, 120), (60, 140), (40, 140)], (50, 130)),
     ...                              Obstacle.make("b", [(120, 40), (140, 40), (140, 60), (120, 60)], (130, 50))))
     >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]

@@ -7,7 +7,7 @@ increasing cost, and the first pop of ``(goal, w)`` is the shortest path in homo
 path may only bend at an obstacle corner that it wraps; the shortest path of every class is
 taut, so the pruning is exact and removes the vast majority of states.
 
->>> from core.environment import Environment, Obstacle
+>>> from cablebot.core.environment import Environment, Obstacle
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
 >>> g = VisibilityGraph(env)
 >>> [(str(p.word), round(p.length, 3)) for p in successive_classes(g, (0, 5), (10, 5), limit=25)]

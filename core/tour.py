@@ -9,7 +9,7 @@ rule, computed once per edge).  The search is A* with the admissible, consistent
 ``max(d(v, goal), max over unfinished tasks t of d(v, t) + d(t, goal))`` on exact in-workspace
 distances; it is exact and expands a small fraction of the ``|V| 2^M`` states.
 
->>> from core.environment import Environment
+>>> from cablebot.core.environment import Environment
 >>> from shapely.geometry import box
 >>> env = Environment(10, 10)
 >>> g = workspace_graph(env, box(0, 0, 10, 10), [(5, 5), (1, 1), (9, 1), (5, 9)])

@@ -15,7 +15,7 @@ Visibility is decided with orientation predicates over all obstacle edges at onc
 The predicates are exact for coordinates on a grid (integers or halves); for arbitrary floats
 they are the usual double-precision ones.
 
->>> from core.environment import Environment, Obstacle
+>>> from cablebot.core.environment import Environment, Obstacle
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
 >>> g = VisibilityGraph(env, [(0, 5), (10, 5)])
 >>> g.visible((0, 5), (10, 5)), g.visible((0, 4), (10, 4)), g.visible((4, 4), (6, 6))
@@ -66,7 +66,7 @@ class VisibilityGraph:
 
     ``points`` are fixed extra vertices (the anchors).  Vertex ids: corners first, then the
     fixed points in the given order, then query points.  ``adjacency[v]`` lists
-    :data:`Edge` tuples; ``codes`` are the edge's ray crossings (see :mod:`core.homotopy`).
+    :data:`Edge` tuples; ``codes`` are the edge's ray crossings (see :mod:`cablebot.core.homotopy`).
     """
 
     def __init__(self, env: Environment, points: Iterable[Sequence[float]] = ()) -> None:

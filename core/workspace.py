@@ -10,7 +10,7 @@
   suffix words in a dictionary, and returns the same set.
 * :func:`boundary_from_cables` is §IV-A, :func:`covering` is §IV-B.
 
->>> from core.environment import Environment, Obstacle
+>>> from cablebot.core.environment import Environment, Obstacle
 >>> square = Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100))
 >>> env = Environment(200, 200, (square,))
 >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
@@ -120,7 +120,7 @@ def pair_classes(
     building ``VisibilityGraph(env, anchors)`` (whose vertex ids the paths then refer to); it
     only pays when the searches take seconds (see tests/benchmarks/RESULTS.md).
 
-    >>> from core.environment import Environment
+    >>> from cablebot.core.environment import Environment
     >>> env = Environment(100, 50)
     >>> g = VisibilityGraph(env, [(0, 0), (100, 0)])
     >>> [[round(p.length) for p in ps] for ps in pair_classes(g, [(0, 0), (100, 0)], 250)]
@@ -267,7 +267,7 @@ def boundary_from_cables(
     the shortest path from ``c_i`` to ``c_i+1`` in class ``h(b_i)^-1 h(b_i+1)``.  The robot
     must lie inside the result (else :class:`WorkspaceError`: the cables were tangled).
 
-    >>> from core.environment import Environment, Obstacle
+    >>> from cablebot.core.environment import Environment, Obstacle
     >>> square = Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100))
     >>> env = Environment(200, 200, (square,))
     >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]

@@ -1,16 +1,16 @@
 """The interactive sandbox, ``cablebot play`` (DESIGN §5): pygame-ce, a window or headless.
 
 The loop is: events, then a fixed-step update, then draw.  The app edits a
-:class:`~sandbox.app_model.Model` (which recomputes the valid workspaces, §III-H, off the main
+:class:`~cablebot.sandbox.app_model.Model` (which recomputes the valid workspaces, §III-H, off the main
 loop so dragging keeps the frame rate; the status line says "pending" meanwhile), plans tours
-with :func:`core.tour.plan_tour` (§VI) and plays them (:mod:`sandbox.app_play`).
+with :func:`cablebot.core.tour.plan_tour` (§VI) and plays them (:mod:`cablebot.sandbox.app_play`).
 
 Mouse: drag an obstacle to move it; drag an anchor to slide it along the boundary; click near
 the boundary to add an anchor; click in free space to add a task; right-click an anchor or a
 task to remove it.  Keys: see :data:`HELP` (``h`` shows it on screen).
 
 Headless (``SDL_VIDEODRIVER=dummy``) the same app runs a script of input events
-(:mod:`sandbox.app_script`), which is how the tests drive it.
+(:mod:`cablebot.sandbox.app_script`), which is how the tests drive it.
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from core.errors import CablebotError
-from core.level import Level
+from cablebot.core.errors import CablebotError
+from cablebot.core.level import Level
 
 from .app_model import Model
 from .app_play import Playback
@@ -233,7 +233,7 @@ class App:
 
     def play(self) -> Playback:
         """Plan the tour in the selected workspace (§VI) and start playing it."""
-        from core.tour import plan_tour
+        from cablebot.core.tour import plan_tour
 
         m = self.model
         m.settle()
@@ -250,7 +250,7 @@ class App:
         return self.playback
 
     def save(self) -> Path:
-        from core.level import save_level
+        from cablebot.core.level import save_level
 
         self.model.settle()
         path = save_level(self.model.to_level(), self.save_path)
@@ -305,7 +305,7 @@ class App:
             return None
         key = (self.model.env, tuple(self.model.anchors))
         if key != self._graph_key:
-            from core.visibility import VisibilityGraph
+            from cablebot.core.visibility import VisibilityGraph
 
             self._graph, self._graph_key = VisibilityGraph(*key), key
         return self._graph

@@ -25,14 +25,14 @@ from typing import Any
 
 from shapely.geometry import Point as ShapelyPoint
 
-from core.environment import Environment
-from core.errors import CablebotError
-from core.freegroup import Word
-from core.geometry import Point
-from core.homotopy import homotopy_word
-from core.level import Level
-from core.search import shortest_in_class, shortest_path
-from core.visibility import VisibilityGraph
+from cablebot.core.environment import Environment
+from cablebot.core.errors import CablebotError
+from cablebot.core.freegroup import Word
+from cablebot.core.geometry import Point
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import Level
+from cablebot.core.search import shortest_in_class, shortest_path
+from cablebot.core.visibility import VisibilityGraph
 
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
            "snap_to_boundary"]
@@ -145,7 +145,7 @@ class Result:
 
 def recompute(snap: Snapshot) -> Result:
     """Valid workspaces (Alg. 1 + 2) and taut cables of a snapshot; errors become a message."""
-    from core.workspace import valid_boundaries
+    from cablebot.core.workspace import valid_boundaries
 
     t0 = time.perf_counter()
     try:
@@ -286,7 +286,7 @@ class Model:
                         tuple(self.words()))
 
     def to_level(self) -> Level:
-        """The current scene as a :class:`core.level.Level` (taut cables: call :meth:`settle`)."""
+        """The current scene as a :class:`cablebot.core.level.Level` (taut cables: call :meth:`settle`)."""
         cables = tuple(tuple(c) for c in self.cables) if self.robot is not None else ()
         return dataclasses.replace(self.level, environment=self.env, anchors=tuple(self.anchors),
                                    tasks=tuple(self.tasks), cables=cables, limit=self.limit)

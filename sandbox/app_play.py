@@ -1,8 +1,8 @@
 """Tour playback for the app and the notebook (paper §VI, §V-B; DESIGN §5).
 
-A :class:`Playback` owns a planned :class:`core.tour.TourPlan` and a clock.  With physics on,
+A :class:`Playback` owns a planned :class:`cablebot.core.tour.TourPlan` and a clock.  With physics on,
 a pymunk scene is built with each cable laid out in its planned class and the physics
-``Player`` (:mod:`sandbox.physics`) commands the winches the planned cable lengths, so the robot
+``Player`` (:mod:`cablebot.sandbox.physics`) commands the winches the planned cable lengths, so the robot
 is really pulled along by its cables (on the physics drive's own timing, which stops at every
 vertex of the path); otherwise the planned samples are shown directly.
 """
@@ -14,8 +14,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from core.geometry import Point
-from core.level import Level
+from cablebot.core.geometry import Point
+from cablebot.core.level import Level
 
 __all__ = ["Playback", "robot_first"]
 

@@ -25,7 +25,7 @@ from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from core.errors import CablebotError
+from cablebot.core.errors import CablebotError
 
 __all__ = ["load_script", "run_script", "app_state", "ScriptError"]
 

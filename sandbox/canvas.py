@@ -4,7 +4,7 @@ The renderer draws a scene through :class:`Canvas` in *world* coordinates (y up)
 class records every call as a :class:`DrawCall` (tagged with the current layer), so a scene is
 testable as a trace without a display; :class:`RecordingCanvas` does only that.
 :class:`PygameCanvas` also paints onto a pygame surface, converting points with its
-:class:`~sandbox.view.View` (the one place y flips).  Sizes given as ``px`` are screen pixels, so
+:class:`~cablebot.sandbox.view.View` (the one place y flips).  Sizes given as ``px`` are screen pixels, so
 labels stay legible whatever the world's units.
 """
 

@@ -13,7 +13,7 @@ import pkgutil
 import sys
 from collections.abc import Sequence
 
-from core.errors import CablebotError
+from cablebot.core.errors import CablebotError
 
 from . import commands
 

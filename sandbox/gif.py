@@ -10,8 +10,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from core.errors import CablebotError
-from core.level import Level
+from cablebot.core.errors import CablebotError
+from cablebot.core.level import Level
 
 from .app_play import robot_first
 from .render import DEFAULT_LAYERS, Scene, render_surface

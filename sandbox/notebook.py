@@ -6,7 +6,7 @@ workspaces recomputed as in the app), task points (add at x, y; remove the last)
 (§VI): plan it, then play/pause or scrub through its samples.  Every control also has a method
 (:meth:`CablebotWidget.move`, :meth:`~CablebotWidget.plan`, ...), so a notebook can script it.
 
-The same :class:`~sandbox.app_model.Model` and renderer as the pygame app: the picture is a
+The same :class:`~cablebot.sandbox.app_model.Model` and renderer as the pygame app: the picture is a
 pygame surface encoded as PNG (no display needed).
 """
 
@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from core.errors import CablebotError
-from core.level import Level, builtin_levels, load_level
+from cablebot.core.errors import CablebotError
+from cablebot.core.level import Level, builtin_levels, load_level
 
 from .app_model import Model
 from .app_play import Playback
@@ -150,7 +150,7 @@ class CablebotWidget:
 
     def plan(self) -> Any:
         """Plan the tour in the highlighted workspace and show its first sample."""
-        from core.tour import plan_tour
+        from cablebot.core.tour import plan_tour
 
         m = self.model
         if m.robot is None:

@@ -2,7 +2,7 @@
 
 DESIGN §5.  Obstacles are static pymunk polygons (kinematic while a scenario moves them, paper
 §IV-C); concave ones are split into convex pieces, because pymunk's ``Poly`` silently takes the
-convex hull of its points.  Each cable is a :class:`~sandbox.winch.Winch`: a chain of short
+convex hull of its points.  Each cable is a :class:`~cablebot.sandbox.winch.Winch`: a chain of short
 segment bodies from the anchor to the robot.  Cables collide with obstacles only (collision
 categories), never with each other or the robot.
 
@@ -32,13 +32,13 @@ import pymunk
 import pymunk.batch
 import shapely
 
-from core.environment import Environment, Obstacle
-from core.errors import CablebotError, NoPathError
-from core.geometry import Point
-from core.homotopy import homotopy_word
-from core.level import Level, Scenario
-from core.search import shortest_in_class
-from core.visibility import VisibilityGraph
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.errors import CablebotError, NoPathError
+from cablebot.core.geometry import Point
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import Level, Scenario
+from cablebot.core.search import shortest_in_class
+from cablebot.core.visibility import VisibilityGraph
 
 from .winch import Drive, Servo, Winch
 
@@ -536,7 +536,7 @@ def run_scenario(scene: Scene, scenario: Scenario, seconds: float, settle_second
 
 
 class Player:
-    """Plays a :class:`~sandbox.winch.Drive` on a scene one frame at a time (for front ends).
+    """Plays a :class:`~cablebot.sandbox.winch.Drive` on a scene one frame at a time (for front ends).
 
     Construction settles the cables with the robot held, then zeroes each winch once (the
     offset between its physical taut length and the planned one: chain stretch and the radius

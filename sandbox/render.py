@@ -1,4 +1,4 @@
-"""The scene renderer: toggleable layers drawn through a :class:`~sandbox.canvas.Canvas` (DESIGN §5).
+"""The scene renderer: toggleable layers drawn through a :class:`~cablebot.sandbox.canvas.Canvas` (DESIGN §5).
 
 One drawing path serves the window, headless screenshots, GIF frames and the notebook.  A
 :class:`Scene` is plain data (what to show); :func:`draw_scene` paints it layer by layer, bottom
@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from core.environment import Environment
-from core.geometry import Point
-from core.homotopy import homotopy_word
+from cablebot.core.environment import Environment
+from cablebot.core.geometry import Point
+from cablebot.core.homotopy import homotopy_word
 
 from .canvas import Canvas, Color, PygameCanvas
 from .view import View
@@ -69,7 +69,7 @@ class Scene:
     """What to draw: the environment and whatever planning results are at hand.
 
     ``workspaces`` holds objects with ``ring``, ``area``, ``length`` and ``words`` (a
-    :class:`core.workspace.Boundary`); ``graph`` a :class:`core.visibility.VisibilityGraph`;
+    :class:`cablebot.core.workspace.Boundary`); ``graph`` a :class:`cablebot.core.visibility.VisibilityGraph`;
     ``cables`` polylines from the robot to anchor i; ``forces`` (start, vector) arrows in world
     units; ``tour`` the planned path.  ``status`` is the app's bottom line.
     """
@@ -105,7 +105,7 @@ class Scene:
 
 def parse_layers(text: str | None) -> frozenset[str]:
     """``"all"``, ``"default"``, ``"+graph"``, ``"-rays,-graph"`` or an explicit list."""
-    from core.errors import CablebotError
+    from cablebot.core.errors import CablebotError
 
     if not text or text == "default":
         return DEFAULT_LAYERS
@@ -268,13 +268,13 @@ def _draw_statics(c: Canvas, s: Scene) -> None:
 
 def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environment,
                    scale: float | None = None) -> tuple[list[tuple[Point, Point]], str]:
-    """Tension arrows at the robot and its static state (§III-A..C, :mod:`core.statics`).
+    """Tension arrows at the robot and its static state (§III-A..C, :mod:`cablebot.core.statics`).
 
     Each taut cable pulls towards its bend nearest the robot; arrows are the non-negative
     tensions scaled so the largest is ``scale`` world units (default: 12% of the width).
     Without a balancing distribution (a boundary state) no arrows are drawn.
     """
-    from core.statics import classify
+    from cablebot.core.statics import classify
 
     targets = [c[1] for c in cables if len(c) >= 2]
     if len(targets) < 2:
@@ -385,7 +385,7 @@ def png_bytes(surface: Any) -> bytes:
 
 def best_expected(level: Any, workspaces: Sequence[Any]) -> int:
     """Index of the workspace with the largest expected area over the level's scenarios (§IV-C-3)."""
-    from core.reconfigure import best_expectation
+    from cablebot.core.reconfigure import best_expectation
 
     best = best_expectation(level.environment, level.anchors, workspaces, level.scenarios)
     words = [tuple(w.words) for w in workspaces]
@@ -396,7 +396,7 @@ def level_scene(level: Any, *, workspace: int | None = None,
                 layers: frozenset[str] | set[str] = DEFAULT_LAYERS, model: Any = None) -> Scene:
     """The scene of a level as loaded: its valid workspaces (the cables' own one highlighted
     unless ``workspace`` is given), taut cables with their words, statics at the robot."""
-    from core.errors import CablebotError
+    from cablebot.core.errors import CablebotError
 
     from .app_model import Model
 
@@ -411,7 +411,7 @@ def level_scene(level: Any, *, workspace: int | None = None,
         m.selected = best_expected(level, m.workspaces)
     graph = None
     if "graph" in layers:
-        from core.visibility import VisibilityGraph
+        from cablebot.core.visibility import VisibilityGraph
 
         graph = VisibilityGraph(m.env, m.anchors)
     cables = [tuple(c) for c in m.cables]

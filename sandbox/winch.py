@@ -30,13 +30,13 @@ from dataclasses import dataclass
 import numpy as np
 import pymunk
 
-from core.errors import CablebotError
-from core.geometry import Point
-from core.homotopy import homotopy_word
-from core.level import Level
-from core.motion import Sample, sample_motion
-from core.search import shortest_in_class
-from core.visibility import VisibilityGraph
+from cablebot.core.errors import CablebotError
+from cablebot.core.geometry import Point
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import Level
+from cablebot.core.motion import Sample, sample_motion
+from cablebot.core.search import shortest_in_class
+from cablebot.core.visibility import VisibilityGraph
 
 __all__ = ["Servo", "Winch", "walk_joints", "rope_length", "Drive", "drive_from_plan", "straight_drive"]
 

@@ -9,7 +9,7 @@ import math
 import shapely
 from shapely.geometry import LineString, Point
 
-from core.environment import Environment
+from cablebot.core.environment import Environment
 
 
 def segment_free(env: Environment, a, b) -> bool:

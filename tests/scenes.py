@@ -11,7 +11,7 @@ import random
 
 from shapely.geometry import Polygon
 
-from core.environment import Environment, Obstacle
+from cablebot.core.environment import Environment, Obstacle
 
 
 def _convex(rng: random.Random, cx: int, cy: int, r: int) -> list[tuple[int, int]]:

@@ -13,11 +13,11 @@ from hypothesis import assume, event, given
 from hypothesis import strategies as st
 from shapely.geometry import LineString
 
-from core.homotopy import homotopy_word
-from core.level import load_level, parse_level
-from core.revision import revise
-from sandbox.app_model import Model, push_polyline
-from sandbox.app_script import ScriptError, app_state, run_script
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import load_level, parse_level
+from cablebot.core.revision import revise
+from cablebot.sandbox.app_model import Model, push_polyline
+from cablebot.sandbox.app_script import ScriptError, app_state, run_script
 from tests.scenes import SQUARE
 
 pygame = pytest.importorskip("pygame")
@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture
 def make_app():
-    from sandbox.app import App
+    from cablebot.sandbox.app import App
 
     apps = []
 
@@ -69,7 +69,7 @@ def test_drag_across_rays_changes_workspaces_and_cable_words(make_app, tmp_path,
     assert after["cable_words"] != before["cable_words"]
     assert _words(after) != _words(before)
     # the list is what the planner says for the moved environment
-    from core.workspace import valid_boundaries
+    from cablebot.core.workspace import valid_boundaries
 
     ref = valid_boundaries(app.model.env, app.model.anchors, app.model.limit)
     assert _words(after) == [tuple(str(w) for w in b.words) for b in ref]
@@ -205,7 +205,7 @@ def _cli(args, cwd):
     env = {**os.environ, "SDL_VIDEODRIVER": "dummy", "PYTHONPATH": str(ROOT)}
     env.pop("DISPLAY", None)
     env.pop("WAYLAND_DISPLAY", None)
-    return subprocess.run([sys.executable, "-m", "sandbox.cli", *args], cwd=cwd, env=env,
+    return subprocess.run([sys.executable, "-m", "cablebot.sandbox.cli", *args], cwd=cwd, env=env,
                           capture_output=True, text=True, timeout=300)
 
 
@@ -248,7 +248,7 @@ def test_editing_the_scene_stops_the_tour(make_app):
 
 
 def _two_points(a, b):
-    from core.environment import Environment, Obstacle
+    from cablebot.core.environment import Environment, Obstacle
 
     def sq(id_, p):
         x, y = p
@@ -294,7 +294,7 @@ def test_zoomed_window_scales_picture_and_mouse(make_app, tmp_path):
 
 
 def test_model_edit_errors_are_clear():
-    from core.errors import CablebotError
+    from cablebot.core.errors import CablebotError
 
     m = Model(parse_level(SQUARE))
     with pytest.raises(CablebotError, match="already an anchor"):
@@ -314,7 +314,7 @@ def test_model_edit_errors_are_clear():
     ((33.3, 199), (33.5, 200.0)),
 ])
 def test_snap_to_boundary(p, expected):
-    from sandbox.app_model import perimeter_param, point_at_param, snap_to_boundary
+    from cablebot.sandbox.app_model import perimeter_param, point_at_param, snap_to_boundary
 
     s = snap_to_boundary(p, 200, 200)
     assert s == expected

@@ -2,7 +2,7 @@
 
 import pytest
 
-from sandbox.cli import build_parser, main
+from cablebot.sandbox.cli import build_parser, main
 
 COMMANDS = sorted(build_parser()._subparsers._group_actions[0].choices)  # type: ignore[union-attr]
 

@@ -5,10 +5,10 @@ import math
 
 import pytest
 
-from core.freegroup import Word
-from core.homotopy import homotopy_word
-from core.level import parse_level
-from sandbox.cli import main
+from cablebot.core.freegroup import Word
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import parse_level
+from cablebot.sandbox.cli import main
 
 LEVEL = {
     "format": 1, "name": "cli-test", "bounds": [200, 200],

@@ -6,9 +6,9 @@ import pkgutil
 
 import pytest
 
-import core
+import cablebot.core as core
 
-MODULES = ["core"] + sorted(f"core.{m.name}" for m in pkgutil.iter_modules(core.__path__))
+MODULES = ["cablebot.core"] + sorted(f"cablebot.core.{m.name}" for m in pkgutil.iter_modules(core.__path__))
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -4,8 +4,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from core.errors import InvalidWordError
-from core.freegroup import Word, invert_codes, multiply_codes, reduce_codes
+from cablebot.core.errors import InvalidWordError
+from cablebot.core.freegroup import Word, invert_codes, multiply_codes, reduce_codes
 
 letters = st.tuples(st.sampled_from(["a", "b", "g", "d_2"]), st.sampled_from([1, -1]))
 words = st.lists(letters, max_size=12).map(Word)

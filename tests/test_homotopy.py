@@ -3,9 +3,9 @@
 from hypothesis import given
 from hypothesis import strategies as st
 
-from core.environment import Environment, Obstacle
-from core.freegroup import Word
-from core.homotopy import homology_vector, homotopy_word
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.freegroup import Word
+from cablebot.core.homotopy import homology_vector, homotopy_word
 from tests.oracles import crossing_word
 
 

@@ -15,9 +15,9 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-import core.level as level_mod
-from core.errors import CablebotError, InvalidLevelError
-from core.level import Level, Scenario, builtin_levels, load_level, parse_level, save_level
+import cablebot.core.level as level_mod
+from cablebot.core.errors import CablebotError, InvalidLevelError
+from cablebot.core.level import Level, Scenario, builtin_levels, load_level, parse_level, save_level
 
 Data = dict[str, Any]
 

@@ -16,9 +16,9 @@ from typing import Any
 
 import pytest
 
-from core.boundary import Boundary
-from core.level import Level, builtin_levels, load_level
-from core.workspace import boundary_from_cables, covering, level_workspaces
+from cablebot.core.boundary import Boundary
+from cablebot.core.level import Level, builtin_levels, load_level
+from cablebot.core.workspace import boundary_from_cables, covering, level_workspaces
 
 TESTS = Path(__file__).resolve().parent
 

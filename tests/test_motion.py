@@ -16,14 +16,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString
 
-from core.boundary import make_boundary
-from core.environment import Environment, Obstacle
-from core.errors import CablebotError
-from core.geometry import polyline_length
-from core.homotopy import homotopy_word
-from core.motion import OutsideWorkspaceError, WorkspaceMotion, cable_velocity, sample_motion
-from core.search import shortest_in_class
-from core.visibility import VisibilityGraph
+from cablebot.core.boundary import make_boundary
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.errors import CablebotError
+from cablebot.core.geometry import polyline_length
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.motion import OutsideWorkspaceError, WorkspaceMotion, cable_velocity, sample_motion
+from cablebot.core.search import shortest_in_class
+from cablebot.core.visibility import VisibilityGraph
 from tests.oracles import visibility_distance
 
 ANCHORS = [(0.0, 0.0), (0.0, 200.0), (200.0, 200.0), (200.0, 0.0)]
@@ -158,7 +158,7 @@ def test_start_or_goal_outside_the_workspace_is_a_clear_error(fig7):
 @pytest.fixture(scope="module")
 def random_workspaces():
     """The two largest workspaces of a few random scenes (convex and concave obstacles)."""
-    from core.workspace import valid_boundaries
+    from cablebot.core.workspace import valid_boundaries
     from tests.scenes import random_environment
 
     out = []

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from core.level import load_level
+from cablebot.core.level import load_level
 
 pytest.importorskip("ipywidgets")
 
@@ -18,7 +18,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture
 def widget():
-    from sandbox.notebook import CablebotWidget
+    from cablebot.sandbox.notebook import CablebotWidget
 
     return CablebotWidget("paper-fig10", size=320)
 
@@ -82,7 +82,7 @@ def test_example_notebook_runs_on_a_real_kernel(tmp_path):
     widget_views = [o for o in outputs if "application/vnd.jupyter.widget-view+json" in o.get("data", {})]
     assert widget_views, "the first code cell displays the widget"
     text = "".join(o.get("text", "") for o in outputs if o.output_type == "stream")
-    from sandbox.app_model import Model
+    from cablebot.sandbox.app_model import Model
 
     n = len(Model(load_level("paper-fig7")).workspaces)
     table = "".join(o.get("text", "") for o in nb.cells[3].outputs)

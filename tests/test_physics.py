@@ -22,16 +22,16 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 from shapely.ops import unary_union
 
-from core.environment import Environment
-from core.homotopy import homotopy_word
-from core.level import load_level, parse_level
-from core.reconfigure import motion_stages
-from core.revision import apply_stages
-from core.search import shortest_in_class
-from core.tour import plan_tour
-from core.visibility import VisibilityGraph
-from sandbox.cli import main
-from sandbox.physics import (
+from cablebot.core.environment import Environment
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import load_level, parse_level
+from cablebot.core.reconfigure import motion_stages
+from cablebot.core.revision import apply_stages
+from cablebot.core.search import shortest_in_class
+from cablebot.core.tour import plan_tour
+from cablebot.core.visibility import VisibilityGraph
+from cablebot.sandbox.cli import main
+from cablebot.sandbox.physics import (
     PhysicsConfig,
     Player,
     Scene,
@@ -42,7 +42,7 @@ from sandbox.physics import (
     run_scenario,
     settle,
 )
-from sandbox.winch import Drive, drive_from_plan, rope_length, straight_drive, walk_joints
+from cablebot.sandbox.winch import Drive, drive_from_plan, rope_length, straight_drive, walk_joints
 
 CFG = PhysicsConfig()
 L_SHAPE = [(65, 100), (125, 100), (125, 135), (85, 135), (85, 110), (65, 110)]
@@ -158,7 +158,7 @@ def test_settled_cable_has_the_planner_word_and_length(name):
     assert scene.contact_penetration() == pytest.approx(scene.geometric_penetration(), abs=0.01)
 
 
-@pytest.mark.parametrize("module", ["sandbox.physics", "sandbox.winch"])
+@pytest.mark.parametrize("module", ["cablebot.sandbox.physics", "cablebot.sandbox.winch"])
 def test_docstring_examples(module):
     result = doctest.testmod(importlib.import_module(module))
     assert result.failed == 0 and result.attempted > 0
@@ -242,7 +242,7 @@ def test_moving_obstacles_deform_cables_into_the_revised_words(name):
 
 # -- CLI -----------------------------------------------------------------------------------
 def _cli(*args):
-    return subprocess.run([sys.executable, "-m", "sandbox.cli", "simulate", *args],
+    return subprocess.run([sys.executable, "-m", "cablebot.sandbox.cli", "simulate", *args],
                           capture_output=True, text=True, timeout=120)
 
 

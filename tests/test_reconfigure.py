@@ -13,12 +13,12 @@ import pytest
 import shapely
 from shapely.geometry import LineString, Polygon
 
-from core.environment import Environment, Obstacle
-from core.errors import InvalidLevelError
-from core.freegroup import Word
-from core.homotopy import homology_vector, homotopy_word
-from core.level import Level, Scenario, builtin_levels, load_level
-from core.reconfigure import (
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.errors import InvalidLevelError
+from cablebot.core.freegroup import Word
+from cablebot.core.homotopy import homology_vector, homotopy_word
+from cablebot.core.level import Level, Scenario, builtin_levels, load_level
+from cablebot.core.reconfigure import (
     Expectation,
     best_expectation,
     deform,
@@ -27,11 +27,11 @@ from core.reconfigure import (
     max_cable_lengths,
     motion_stages,
 )
-from core.revision import Crossing, Sweep
-from core.search import shortest_path
-from core.visibility import VisibilityGraph
-from core.workspace import valid_boundaries
-from sandbox.cli import main
+from cablebot.core.revision import Crossing, Sweep
+from cablebot.core.search import shortest_path
+from cablebot.core.visibility import VisibilityGraph
+from cablebot.core.workspace import valid_boundaries
+from cablebot.sandbox.cli import main
 from tests.test_revision import IDS, env_of, exact_word, oracle_scenario
 
 
@@ -237,7 +237,7 @@ def test_cable_lengths_in_an_empty_room_are_distances() -> None:
 @pytest.mark.parametrize("name", ["paper-fig10", "paper-fig11"])
 def test_cable_lengths_inside_the_workspace_both_ways_round(name: str) -> None:
     """Max over anchors of the in-class shortest path; it lies in the workspace; either direction."""
-    from core.search import shortest_in_class
+    from cablebot.core.search import shortest_in_class
 
     level, results = ranked(name)
     e = results[0]
@@ -355,7 +355,7 @@ def test_cli_errors(capsys, argv, message) -> None:
 def test_deformed_regions_as_polygons_match_their_shoelace_area() -> None:
     """Lasso-shaped deformed loops (they touch themselves round a moved obstacle) still give the
     right shapely region: its area is the shoelace area and it holds no obstacle."""
-    from core.workspace import level_workspaces
+    from cablebot.core.workspace import level_workspaces
 
     level = load_level("paper-fig11")
     ranked = expectations(level.environment, level.anchors, level_workspaces(level), level.scenarios, cables=False)

@@ -9,11 +9,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from core.homotopy import homotopy_word
-from core.level import builtin_levels, load_level, parse_level
-from sandbox.canvas import RecordingCanvas
-from sandbox.cli import main
-from sandbox.render import (
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import builtin_levels, load_level, parse_level
+from cablebot.sandbox.canvas import RecordingCanvas
+from cablebot.sandbox.cli import main
+from cablebot.sandbox.render import (
     DEFAULT_LAYERS,
     HIGHLIGHT_FILL,
     LAYERS,
@@ -24,7 +24,7 @@ from sandbox.render import (
     parse_layers,
     render_surface,
 )
-from sandbox.view import View
+from cablebot.sandbox.view import View
 from tests.scenes import SQUARE
 
 pygame = pytest.importorskip("pygame")
@@ -155,7 +155,7 @@ def test_parse_layers(text, expected):
 
 
 def test_parse_layers_rejects_unknown():
-    from core.errors import CablebotError
+    from cablebot.core.errors import CablebotError
 
     with pytest.raises(CablebotError, match="unknown layer 'walls'"):
         parse_layers("obstacles,walls")
@@ -193,7 +193,7 @@ def test_golden_comparison_sees_a_moved_obstacle(square):
 
 
 def test_render_command_writes_png(tmp_path, square):
-    from core.level import save_level
+    from cablebot.core.level import save_level
 
     path = save_level(square, tmp_path / "sq.json")
     out = tmp_path / "out.png"
@@ -208,7 +208,7 @@ def test_render_command_writes_png(tmp_path, square):
     (["-o", "x.jpg"], "must be a .png"),
 ])
 def test_render_command_errors(tmp_path, square, capsys, args, fragment):
-    from core.level import save_level
+    from cablebot.core.level import save_level
 
     path = save_level(square, tmp_path / "sq.json")
     assert main(["render", str(path), *args]) == 2
@@ -223,8 +223,8 @@ def test_render_command_unknown_level(capsys):
 def test_tour_gif_records_the_tour(tmp_path, square):
     from PIL import Image
 
-    from core.tour import plan_tour
-    from sandbox.gif import write_tour_gif
+    from cablebot.core.tour import plan_tour
+    from cablebot.sandbox.gif import write_tour_gif
 
     plan = plan_tour(square)
     path = write_tour_gif(square, plan, tmp_path / "tour.gif", frames=12, size=(240, 240))
@@ -240,8 +240,8 @@ def test_tour_gif_records_the_tour(tmp_path, square):
 
 
 def test_concept_picture_same_homology_different_words():
-    from core.homotopy import homology_vector
-    from sandbox.commands.screenshots import concept_scene
+    from cablebot.core.homotopy import homology_vector
+    from cablebot.sandbox.commands.screenshots import concept_scene
 
     scene = concept_scene()
     canvas = RecordingCanvas(make_view(scene.environment))
@@ -266,7 +266,7 @@ def test_screenshots_command_writes_the_golden_file_names(tmp_path):
 
 
 def test_render_command_draws_the_tour(tmp_path, square, capsys):
-    from core.level import save_level
+    from cablebot.core.level import save_level
 
     path = save_level(square, tmp_path / "sq.json")
     plain, toured = tmp_path / "plain.png", tmp_path / "tour.png"
@@ -278,9 +278,9 @@ def test_render_command_draws_the_tour(tmp_path, square, capsys):
 def test_view_doctest():
     import doctest
 
-    import sandbox.view
+    import cablebot.sandbox.view
 
-    assert doctest.testmod(sandbox.view).failed == 0
+    assert doctest.testmod(cablebot.sandbox.view).failed == 0
 
 
 def test_pending_recompute_dashes_the_highlight(square):
@@ -292,9 +292,9 @@ def test_pending_recompute_dashes_the_highlight(square):
 
 
 def test_scenario_level_without_cables_highlights_the_best_expected_workspace():
-    from core.level import load_level
-    from core.reconfigure import expectations
-    from sandbox.render import level_scene
+    from cablebot.core.level import load_level
+    from cablebot.core.reconfigure import expectations
+    from cablebot.sandbox.render import level_scene
 
     level = load_level("paper-fig11")
     scene = level_scene(level)

@@ -1,9 +1,9 @@
 """Revision of h-signatures under moving obstacles (paper §IV-C-2, Table I, DESIGN §4.6).
 
-The oracle is geometric and shares no code with :mod:`core.revision`: a polyline is deformed
+The oracle is geometric and shares no code with :mod:`cablebot.core.revision`: a polyline is deformed
 by an explicit point-push (wherever it crosses the moving representative point's straight
 motion it detours round the point's new position), then its word is read with the moved rays
-(:func:`core.homotopy.polyline_codes`).  A simultaneous motion is cut into sub-steps in which
+(:func:`cablebot.core.homotopy.polyline_codes`).  A simultaneous motion is cut into sub-steps in which
 the movers are pushed one after the other, each along its chord; that is the same braid as
 moving them together when, within the sub-step, the convex hulls of the movers' positions keep
 apart from each other, from the points at rest and from the path's ends (the cube of partial
@@ -23,13 +23,13 @@ from hypothesis import assume, event, example, given
 from hypothesis import strategies as st
 from shapely.geometry import LineString, MultiPoint, Point
 
-from core.environment import Environment, Obstacle
-from core.errors import InvalidWordError
-from core.freegroup import Word
-from core.homotopy import polyline_codes
-from core.level import Scenario, load_level
-from core.reconfigure import motion_stages
-from core.revision import Crossing, Sweep, apply_stages, revise, revise_literal, sweep_endpoint
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.errors import InvalidWordError
+from cablebot.core.freegroup import Word
+from cablebot.core.homotopy import polyline_codes
+from cablebot.core.level import Scenario, load_level
+from cablebot.core.reconfigure import motion_stages
+from cablebot.core.revision import Crossing, Sweep, apply_stages, revise, revise_literal, sweep_endpoint
 
 IDS = ("a", "b", "c", "d")
 

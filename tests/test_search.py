@@ -7,12 +7,12 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from core.environment import Environment, Obstacle
-from core.errors import NoPathError
-from core.freegroup import Word
-from core.geometry import polyline_length
-from core.search import SearchStats, shortest_in_class, shortest_path, successive_classes
-from core.visibility import VisibilityGraph
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.errors import NoPathError
+from cablebot.core.freegroup import Word
+from cablebot.core.geometry import polyline_length
+from cablebot.core.search import SearchStats, shortest_in_class, shortest_path, successive_classes
+from cablebot.core.visibility import VisibilityGraph
 from tests.oracles import crossing_word, locally_taut, naive_shortest_length, path_valid, segment_free
 from tests.scenes import random_environment
 
@@ -221,7 +221,7 @@ def test_visibility_matches_shapely(scene, picks, data):
 @settings(max_examples=25)
 @given(st.integers(0, 10**6), st.integers(1, 4))
 def test_simple_search_keeps_exactly_the_untangled_classes(seed, n):
-    from core.boundary import self_tangles
+    from cablebot.core.boundary import self_tangles
 
     env = random_environment(n, seed, size=100)
     g = VisibilityGraph(env, [(0, 0), (100, 0)])

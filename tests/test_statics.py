@@ -13,7 +13,7 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from core.statics import (
+from cablebot.core.statics import (
     BOUNDARY,
     INTERIOR,
     TOUCHING,

@@ -16,11 +16,11 @@ import pytest
 import shapely
 from shapely.geometry import LineString
 
-from core.errors import CablebotError
-from core.level import Level, load_level
-from core.motion import OutsideWorkspaceError
-from core.tour import plan_tour, tour_search, workspace_graph
-from sandbox.cli import main
+from cablebot.core.errors import CablebotError
+from cablebot.core.level import Level, load_level
+from cablebot.core.motion import OutsideWorkspaceError
+from cablebot.core.tour import plan_tour, tour_search, workspace_graph
+from cablebot.sandbox.cli import main
 from tests.test_motion import (  # noqa: F401  (fixtures)
     ANCHORS,
     covered,
@@ -159,7 +159,7 @@ def test_tasks_outside_the_workspace_are_named(fig7):  # noqa: F811
 
 @pytest.fixture(scope="module")
 def fig15():
-    from core.workspace import level_workspaces
+    from cablebot.core.workspace import level_workspaces
 
     level = load_level("paper-fig15")
     return level, level_workspaces(level)
@@ -214,14 +214,14 @@ def test_segments_of_tour_stay_inside(fig15):
 
 def test_lazy_heuristic_path_agrees(fig7, monkeypatch):  # noqa: F811
     """Without the precomputed tables (used for large M) the search gives the same optimum."""
-    import core.tour
+    import cablebot.core.tour
 
     env, b, mo = fig7
     start = (100.0, 60.0)
     tasks = inside_points(mo, env, 8, seed=21)
     wg = workspace_graph(env, b.polygon, [start, start, *tasks])
     with_tables = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
-    monkeypatch.setattr(core.tour, "_TABLE_LIMIT", 0)
+    monkeypatch.setattr(cablebot.core.tour, "_TABLE_LIMIT", 0)
     lazy = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
     plain = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:], heuristic=False)
     assert lazy.length == pytest.approx(with_tables.length, abs=1e-9)
@@ -243,21 +243,21 @@ def test_cli_gif_option_calls_the_gif_writer(monkeypatch, tmp_path, capsys):
     import types
 
     calls = []
-    fake = types.ModuleType("sandbox.gif")
+    fake = types.ModuleType("cablebot.sandbox.gif")
     fake.write_tour_gif = lambda level, plan, path: calls.append((level.name, plan.length, path))
-    monkeypatch.setitem(sys.modules, "sandbox.gif", fake)
+    monkeypatch.setitem(sys.modules, "cablebot.sandbox.gif", fake)
     out = tmp_path / "tour.gif"
     assert main(["tour", "paper-fig15", "--gif", str(out), "--dt", "1"]) == 0
     assert calls == [("paper-fig15", pytest.approx(770.565, abs=1e-3), str(out))]
     capsys.readouterr()
-    monkeypatch.setitem(sys.modules, "sandbox.gif", None)  # as if the module were missing
+    monkeypatch.setitem(sys.modules, "cablebot.sandbox.gif", None)  # as if the module were missing
     assert main(["tour", "paper-fig15", "--gif", str(out), "--dt", "1"]) == 2
     assert "GIF export is unavailable" in capsys.readouterr().err
 
 
 def test_in_workspace_edges_give_the_paper_class_paths(fig7):  # noqa: F811
     """Distances over the restricted graph equal P(v, v', h(v' v'')) of §V-A, pair by pair."""
-    from core.tour import _dijkstra
+    from cablebot.core.tour import _dijkstra
 
     env, b, mo = fig7
     pts = inside_points(mo, env, 6, seed=31)
@@ -281,7 +281,7 @@ def test_tasks_on_the_workspace_boundary(fig7):  # noqa: F811
 
 
 def test_tasks_split_between_workspaces_are_reported():
-    from core.workspace import level_workspaces
+    from cablebot.core.workspace import level_workspaces
 
     level = load_level("paper-fig7")
     ws = level_workspaces(level)[:2]

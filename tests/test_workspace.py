@@ -13,15 +13,15 @@ from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import LineString, Point, Polygon
 
-from core.boundary import Boundary, loop_crosses, self_tangles
-from core.environment import Environment, Obstacle
-from core.errors import CablebotError, InvalidLevelError
-from core.homotopy import homology_vector, homotopy_word
-from core.level import level_path, load_level
-from core.search import shortest_path, successive_classes
-from core.statics import positively_spanning, unit_directions
-from core.visibility import VisibilityGraph
-from core.workspace import (
+from cablebot.core.boundary import Boundary, loop_crosses, self_tangles
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.errors import CablebotError, InvalidLevelError
+from cablebot.core.homotopy import homology_vector, homotopy_word
+from cablebot.core.level import level_path, load_level
+from cablebot.core.search import shortest_path, successive_classes
+from cablebot.core.statics import positively_spanning, unit_directions
+from cablebot.core.visibility import VisibilityGraph
+from cablebot.core.workspace import (
     WorkspaceError,
     boundary_from_cables,
     covering,
@@ -29,7 +29,7 @@ from core.workspace import (
     pair_classes,
     valid_boundaries,
 )
-from sandbox.cli import main
+from cablebot.sandbox.cli import main
 from tests.scenes import random_environment
 
 CORNERS = [(0.0, 0.0), (0.0, 200.0), (200.0, 200.0), (200.0, 0.0)]

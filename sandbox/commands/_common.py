@@ -7,8 +7,8 @@ import json
 import sys
 from typing import Any
 
-from core.errors import CablebotError
-from core.level import Level, load_level
+from cablebot.core.errors import CablebotError
+from cablebot.core.level import Level, load_level
 
 
 def point_arg(text: str) -> tuple[float, float]:

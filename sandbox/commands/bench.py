@@ -6,7 +6,7 @@ import argparse
 import subprocess
 import sys
 
-from core.level import LEVELS_DIR
+from cablebot.core.level import LEVELS_DIR
 
 from ._common import UsageError
 

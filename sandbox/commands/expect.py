@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from core.reconfigure import Configuration, Expectation, level_expectations
+from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
 
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 import itertools
 
-from core.freegroup import Word
-from core.search import shortest_in_class, successive_classes
-from core.visibility import VisibilityGraph
+from cablebot.core.freegroup import Word
+from cablebot.core.search import shortest_in_class, successive_classes
+from cablebot.core.visibility import VisibilityGraph
 
 from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
 

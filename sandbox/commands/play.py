@@ -51,7 +51,7 @@ def workspace_table(workspaces: Sequence[Any], selected: int | None = None) -> s
 
 
 def run(args: argparse.Namespace) -> int:
-    from sandbox.app import has_display
+    from cablebot.sandbox.app import has_display
 
     level = open_level(args)
     headless = args.headless or not has_display()
@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
         return _picture(args, level)
     import pygame
 
-    from sandbox.app import App
+    from cablebot.sandbox.app import App
 
     try:
         app = App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
@@ -80,8 +80,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _picture(args: argparse.Namespace, level: Any) -> int:
-    from sandbox.app_model import Model
-    from sandbox.render import level_scene, render_surface, save_png
+    from cablebot.sandbox.app_model import Model
+    from cablebot.sandbox.render import level_scene, render_surface, save_png
 
     model = Model(level)
     scene = level_scene(level, model=model)
@@ -97,8 +97,8 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
 
 
 def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
-    from sandbox.app import App
-    from sandbox.app_script import app_state, load_script, run_script
+    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app_script import app_state, load_script, run_script
 
     steps = load_script(args.script)
     app = App(level, size=args.size, headless=headless, save_path=args.save,

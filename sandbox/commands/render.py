@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                        description="Render a level with its valid workspaces, cables and words to a PNG.")
     add_level_arg(p)
     p.add_argument("-o", "--output", help="PNG file to write [cablebot-LEVEL.png]")
-    from sandbox.render import LAYERS
+    from cablebot.sandbox.render import LAYERS
 
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
     p.add_argument("--workspace", type=int, metavar="K",
@@ -37,13 +37,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from sandbox.render import level_scene, parse_layers, render_surface, save_png
+    from cablebot.sandbox.render import level_scene, parse_layers, render_surface, save_png
 
     level = open_level(args)
     layers = parse_layers(args.layers)
     scene = level_scene(level, workspace=args.workspace, layers=layers)
     if args.tour:
-        from core.tour import plan_tour
+        from cablebot.core.tour import plan_tour
 
         if level.robot is None:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from sandbox.render import Scene
+    from cablebot.sandbox.render import Scene
 
 SCREENSHOTS = Path(__file__).resolve().parents[2] / "screenshots"
 
@@ -32,11 +32,11 @@ def concept_scene() -> Scene:
     sums 0, 0) but different h-signatures: only the reduced word tells them apart, which is
     why workspaces are built from words (Proposition 1), not from homology.
     """
-    from core.homotopy import homology_vector
-    from core.level import load_level
-    from core.search import shortest_in_class
-    from core.visibility import VisibilityGraph
-    from sandbox.render import Scene
+    from cablebot.core.homotopy import homology_vector
+    from cablebot.core.level import load_level
+    from cablebot.core.search import shortest_in_class
+    from cablebot.core.visibility import VisibilityGraph
+    from cablebot.sandbox.render import Scene
     level = load_level("two-obstacles")
     env = level.environment
     g = VisibilityGraph(env)
@@ -52,8 +52,8 @@ def concept_scene() -> Scene:
 
 
 def run(args: argparse.Namespace) -> int:
-    from core.level import builtin_levels, load_level
-    from sandbox.render import level_scene, render_surface, save_png
+    from cablebot.core.level import builtin_levels, load_level
+    from cablebot.sandbox.render import level_scene, render_surface, save_png
 
     from ._common import UsageError
 
@@ -80,9 +80,9 @@ def app_tour_shot(path: Path) -> Path:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from core.level import load_level
-    from sandbox.app import App
-    from sandbox.app_script import run_script
+    from cablebot.core.level import load_level
+    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app_script import run_script
 
     app = App(load_level("paper-fig15"), headless=True, recompute="sync")
     try:

@@ -12,7 +12,7 @@ import argparse
 import math
 from typing import Any
 
-from core.errors import CablebotError
+from cablebot.core.errors import CablebotError
 
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
@@ -58,7 +58,7 @@ def _seconds(args: argparse.Namespace) -> float:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sandbox import physics
+    from cablebot.sandbox import physics
 
     level = open_level(args)
     if args.tour and args.seconds is not None:
@@ -67,8 +67,8 @@ def run(args: argparse.Namespace) -> int:
     config = physics.PhysicsConfig()
     errors: tuple[float, ...] = ()
     if args.tour:
-        from core.tour import plan_tour
-        from sandbox.winch import drive_from_plan
+        from cablebot.core.tour import plan_tour
+        from cablebot.sandbox.winch import drive_from_plan
 
         if level.robot is None:
             raise CablebotError(f"level {level.name!r} has no robot position")

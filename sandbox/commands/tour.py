@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
+from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
 from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
 
@@ -40,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.dt > 0:
         raise UsageError(f"--dt must be positive, got {args.dt:g}")
     level = open_level(args)
-    from core.workspace import level_workspaces
+    from cablebot.core.workspace import level_workspaces
 
     boundaries = level_workspaces(level, args.limit)
     plan = plan_tour(level, workspace=args.workspace, goal=args.goal, speed=args.speed,
@@ -56,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
     try:
-        from sandbox.gif import write_tour_gif
+        from cablebot.sandbox.gif import write_tour_gif
     except ImportError as exc:
         raise UsageError(f"GIF export is unavailable ({exc})") from None
     write_tour_gif(level, plan, path)

@@ -7,9 +7,9 @@ import math
 import sys
 from typing import Any
 
-from core.boundary import Boundary
-from core.level import Level
-from core.workspace import boundary_from_cables, check_anchors, covering, level_workspaces
+from cablebot.core.boundary import Boundary
+from cablebot.core.level import Level
+from cablebot.core.workspace import boundary_from_cables, check_anchors, covering, level_workspaces
 
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 

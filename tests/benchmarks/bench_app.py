@@ -18,9 +18,9 @@ import time
 
 os.environ["SDL_VIDEODRIVER"] = "dummy"
 
-from core.level import load_level  # noqa: E402
-from sandbox.app import App  # noqa: E402
-from sandbox.app_script import _mouse  # noqa: E402
+from cablebot.core.level import load_level  # noqa: E402
+from cablebot.sandbox.app import App  # noqa: E402
+from cablebot.sandbox.app_script import _mouse  # noqa: E402
 
 from ._results import machine, table, write_section  # noqa: E402
 

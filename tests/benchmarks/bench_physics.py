@@ -12,9 +12,9 @@ import os
 import statistics
 import time
 
-from core.level import load_level
-from sandbox.physics import PhysicsConfig, Player, Scene
-from sandbox.winch import straight_drive
+from cablebot.core.level import load_level
+from cablebot.sandbox.physics import PhysicsConfig, Player, Scene
+from cablebot.sandbox.winch import straight_drive
 
 from ._results import machine, table, write_section
 

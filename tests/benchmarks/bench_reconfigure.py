@@ -11,9 +11,9 @@ Run: ``python -m tests.benchmarks.bench_reconfigure``
 
 from __future__ import annotations
 
-from core.level import load_level
-from core.reconfigure import expectations, motion_stages
-from core.workspace import valid_boundaries
+from cablebot.core.level import load_level
+from cablebot.core.reconfigure import expectations, motion_stages
+from cablebot.core.workspace import valid_boundaries
 
 from ._results import machine, median_time, table, write_section
 

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from core.level import load_level
-from core.motion import WorkspaceMotion
-from core.tour import plan_tour, tour_search, workspace_graph
-from core.workspace import level_workspaces
+from cablebot.core.level import load_level
+from cablebot.core.motion import WorkspaceMotion
+from cablebot.core.tour import plan_tour, tour_search, workspace_graph
+from cablebot.core.workspace import level_workspaces
 
 from ._results import cpu_time, machine, median_time, table, write_section
 

@@ -16,8 +16,8 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString
 
-from core.search import SearchStats, shortest_path, successive_classes
-from core.visibility import VisibilityGraph
+from cablebot.core.search import SearchStats, shortest_path, successive_classes
+from cablebot.core.visibility import VisibilityGraph
 from tests.benchmarks._results import machine, median_time, table, write_section
 from tests.scenes import random_environment
 
@@ -170,7 +170,7 @@ non-taut *transitions*: the edges examined per expansion.
 
 def bench_untangled():
     """Expanded states of Alg. 1's pair search on paper-fig7, with and without simple-path pruning."""
-    from core.level import load_level
+    from cablebot.core.level import load_level
 
     level = load_level("paper-fig7")
     g = VisibilityGraph(level.environment, level.anchors)

@@ -13,9 +13,9 @@ import argparse
 import math
 import time
 
-from core.level import builtin_levels, load_level
-from core.visibility import VisibilityGraph
-from core.workspace import _finish, _join_mitm, pair_classes, valid_boundaries
+from cablebot.core.level import builtin_levels, load_level
+from cablebot.core.visibility import VisibilityGraph
+from cablebot.core.workspace import _finish, _join_mitm, pair_classes, valid_boundaries
 
 from ._results import machine, median_time, table, write_section
 
