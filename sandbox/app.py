@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +26,7 @@ from cablebot.core.level import Level
 from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
+from .pointer import PICK_PX, Drag, Pointer
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -65,13 +65,6 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-@dataclass
-class Drag:
-    kind: str  # "obstacle" or "anchor"
-    key: Any  # obstacle id or anchor index
-    last: tuple[float, float]  # anchors: the last mouse point; obstacles: grab offset from rep
-
-
 class App:
     """One level in a pygame window (or an off-screen surface when headless)."""
 
@@ -99,7 +92,7 @@ class App:
         self.view = make_view(level.environment, size)
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
-        self.drag: Drag | None = None
+        self.pointer = Pointer(self.model)
         self.playback: Playback | None = None
         self.physics = physics
         self.show_help = False
@@ -139,54 +132,20 @@ class App:
         return (round(pos[0] / self.zoom), round(pos[1] / self.zoom))
 
     def _mouse_down(self, pos: tuple[int, int], button: int) -> None:
-        m = self.model
-        w = self.view.to_world(pos)
-        r = 12 / self.view.scale
-        anchor = m.nearest(m.anchors, w, r)
-        task = m.nearest(m.tasks, w, r)
-        if button == 3:
-            if anchor is not None:
-                m.remove_anchor(anchor)
-                self.message = f"removed anchor c{anchor + 1}"
-            elif task is not None:
-                m.remove_task(task)
-                self.message = f"removed task t{task + 1}"
-            return
-        if button != 1:
-            return
-        oid = m.obstacle_at(w)
-        if anchor is not None:
-            self.drag = Drag("anchor", anchor, w)
-        elif oid is not None and task is None:
-            rep = m.env.obstacle(oid).rep
-            self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
-        elif self._near_boundary(w, r):
-            i = m.add_anchor(w)
-            self.message = f"added anchor c{i + 1} at ({m.anchors[i][0]:g}, {m.anchors[i][1]:g})"
-        elif self.view.contains_screen(pos):
-            m.add_task((round(w[0] * 2) / 2, round(w[1] * 2) / 2))
-            self.message = f"added task t{len(m.tasks)}"
-
-    def _near_boundary(self, w: tuple[float, float], r: float) -> bool:
-        env = self.model.env
-        x, y = w
-        inside = -r <= x <= env.width + r and -r <= y <= env.height + r
-        return inside and min(abs(x), abs(y), abs(env.width - x), abs(env.height - y)) <= r
+        msg = self.pointer.press(self.view.to_world(pos), button, radius=PICK_PX / self.view.scale,
+                                 inside=self.view.contains_screen(pos))
+        if msg is not None:
+            self.message = msg
 
     def _mouse_move(self, pos: tuple[int, int]) -> None:
-        if self.drag is None:
-            return
-        w = self.view.to_world(pos)
-        d = self.drag
-        if d.kind == "obstacle":
-            rep = self.model.env.obstacle(d.key).rep
-            target = (w[0] - d.last[0], w[1] - d.last[1])  # d.last holds the grab offset
-            self.model.move_obstacle(d.key, target[0] - rep[0], target[1] - rep[1])
-        elif self.model.slide_anchor(d.key, w):
-            d.last = w
+        self.pointer.move(self.view.to_world(pos))
 
     def _mouse_up(self) -> None:
-        self.drag = None
+        self.pointer.release()
+
+    @property
+    def drag(self) -> Drag | None:
+        return self.pointer.drag
 
     def _key(self, key: int, mod: int) -> None:
         pg, m = self.pg, self.model
@@ -295,7 +254,7 @@ class App:
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
             forces=forces[0], statics=forces[1], status=self.status(),
-            selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
+            selected=self.pointer.dragged_obstacle,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
         )

@@ -365,13 +365,25 @@ class Model:
         """Translate obstacle ``oid`` as far as it can go towards ``(dx, dy)``; True if it moved."""
         steps = max(1, math.ceil(math.hypot(dx, dy) / STEP))
         moved = False
-        for _ in range(steps):
-            if not self._step(oid, dx / steps, dy / steps):
+        done, x0 = 0.0, self.env.obstacle(oid).rep[0]
+        for k in range(1, steps + 1):
+            f = self._clear_fraction(oid, x0, dx, k, steps)
+            if not self._step(oid, dx * (f - done), dy * (f - done)):
                 break
-            moved = True
+            moved, done = True, f
         if moved:
             self._schedule()
         return moved
+
+    def _clear_fraction(self, oid: str, x0: float, dx: float, k: int, steps: int) -> float:
+        """``k / steps``, or half a step less when zeta would stop on another ray's line there
+        (two rays may not share an x, DESIGN §3): the motion passes that line instead of being
+        refused at it.  The last step keeps its end (the drag's target)."""
+        f = k / steps
+        if k < steps and any(u.id != oid and abs(u.rep[0] - (x0 + dx * f)) < 1e-9
+                             for u in self.env.obstacles):
+            return f - 0.5 / steps
+        return f
 
     def _step(self, oid: str, dx: float, dy: float) -> bool:
         env = self.env.moved({oid: (dx, dy)})

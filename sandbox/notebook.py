@@ -1,17 +1,30 @@
-"""The sandbox in Jupyter (DESIGN §5): the rendered scene as an ipywidgets ``Image`` plus controls.
+"""The sandbox in Jupyter (DESIGN §5): the scene on a live HTML canvas, driven like the app.
 
-Controls: level, the length limit L (§III-F), which valid workspace to highlight (§III-H),
-obstacle moves (pick an obstacle, nudge it with the arrow buttons: cables are pushed and the
-workspaces recomputed as in the app), task points (add at x, y; remove the last), and the tour
-(§VI): plan it, then play/pause or scrub through its samples.  Every control also has a method
-(:meth:`CablebotWidget.move`, :meth:`~CablebotWidget.plan`, ...), so a notebook can script it.
+``CablebotWidget("paper-fig7")`` shows the level on an ipycanvas canvas, drawn by the same
+renderer as the pygame window (:mod:`cablebot.sandbox.canvas_html`), and edits the same
+:class:`~cablebot.sandbox.app_model.Model` through the same :class:`~cablebot.sandbox.pointer.Pointer`:
 
-The same :class:`~cablebot.sandbox.app_model.Model` and renderer as the pygame app: the picture is a
-pygame surface encoded as PNG (no display needed).
+- **mouse on the canvas**: drag an obstacle (the cables are pushed and their words revised as
+  the obstacle's point crosses rays, §IV-C; the workspaces follow, §III-H), drag an anchor along
+  the boundary, click near the boundary to add an anchor, click in free space to add a task;
+  with the *remove* tool a click removes an anchor or a task;
+- **controls** for what a mouse cannot do: level, the length limit L (§III-F), previous / next
+  workspace, the tour (§VI: plan and play, pause, single step, slower / faster, stop), physics
+  on / off, layers.
+
+Every control is also a method (:meth:`~CablebotWidget.drag`, :meth:`~CablebotWidget.plan`,
+:meth:`~CablebotWidget.run`, ...), so a notebook can script what a person does, and
+:meth:`~CablebotWidget.show` returns the current picture as a PNG for outputs that must read
+without a kernel.  Inside a running kernel, recomputes happen on a worker thread and tours play
+on a timer; elsewhere (tests, scripts) everything happens at once, in order.
 """
 
 from __future__ import annotations
 
+import asyncio
+import html
+import time
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from cablebot.core.errors import CablebotError
@@ -19,190 +32,478 @@ from cablebot.core.level import Level, builtin_levels, load_level
 
 from .app_model import Model
 from .app_play import Playback
-from .render import DEFAULT_LAYERS, Scene, level_scene, png_bytes, render_surface
+from .canvas_html import HtmlCanvas
+from .pointer import PICK_PX, Pointer
+from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view, png_bytes, render_surface
 
-__all__ = ["CablebotWidget"]
+__all__ = ["CablebotWidget", "TOOLS", "TICK"]
+
+TOOLS = {"drag / add": 1, "remove": 3}
+"""The mouse tools and the app's mouse button each one stands for (right-click removes)."""
+TICK = 1 / 30
+"""Seconds between tour frames while playing (and the step of :meth:`CablebotWidget.run`)."""
+POLL = 0.03
+"""Seconds between looks for a finished background recompute."""
+
+
+def _running_loop() -> asyncio.AbstractEventLoop | None:
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
 
 
 class CablebotWidget:
     """A level in a notebook: ``CablebotWidget("paper-fig7")`` displays itself."""
 
-    def __init__(self, level: str | Level = "paper-fig7", *, size: int = 640) -> None:
+    def __init__(self, level: str | Level = "paper-fig7", *, size: int = 640,
+                 recompute: str = "auto", physics: bool = False) -> None:
+        import ipycanvas
         import ipywidgets as w
 
         self.w = w
         self.size = size
+        self.recompute = recompute
+        self.canvas = ipycanvas.Canvas(width=size, height=size, layout=w.Layout(width=f"{size}px"))
+        self.canvas.add_class("cablebot-canvas")
+        self.layers = set(DEFAULT_LAYERS)
         self.playback: Playback | None = None
-        self.image = w.Image(format="png", width=size, height=size)
-        self.status = w.HTML()
-        self.table = w.HTML()
+        self.message = "drag an obstacle or an anchor; click to add anchors and tasks"
+        self.draws = 0
+        self._plan_edits = -1
+        self._move_to: tuple[float, float] | None = None
+        self._timers: set[str] = set()
+        self._busy = False
+        self._build_controls(physics)
+        self._wire()
+        self.load(level)
+
+    # -- layout and events ------------------------------------------------------------
+    def _build_controls(self, physics: bool) -> None:
+        w = self.w
         names = [p.stem for p in builtin_levels()]
         self.level_picker = w.Dropdown(description="level", options=names or ["(none)"])
         self.limit = w.FloatSlider(description="L", min=100, max=4000, step=10,
                                    continuous_update=False, readout_format=".0f")
         self.workspace = w.Dropdown(description="workspace")
-        self.obstacle = w.Dropdown(description="obstacle")
-        self.nudge = w.FloatText(value=5.0, description="step", layout=w.Layout(width="150px"))
-        self.arrows = [w.Button(description=d, layout=w.Layout(width="44px")) for d in "←→↑↓"]
-        self.task_x = w.FloatText(description="task x", layout=w.Layout(width="150px"))
-        self.task_y = w.FloatText(description="y", layout=w.Layout(width="120px"))
-        self.add_task_button = w.Button(description="add task")
-        self.remove_task_button = w.Button(description="remove last task")
+        self.prev_button, self.next_button = w.Button(description="◀ previous"), w.Button(description="next ▶")
+        self.tool = w.ToggleButtons(description="mouse", options=list(TOOLS), value="drag / add")
         self.plan_button = w.Button(description="plan tour", button_style="primary")
-        self.player = w.Play(min=0, max=1, step=1, interval=60, description="play")
-        self.scrub = w.IntSlider(description="sample", min=0, max=1, continuous_update=True)
-        w.jslink((self.player, "value"), (self.scrub, "value"))
-        self._wire()
-        self.load(level)
+        labels = ("▶ play / pause", "step", "slower", "faster", "stop")
+        self.play_button, self.step_button, self.slower_button, self.faster_button, self.stop_button = (
+            w.Button(description=d, layout=w.Layout(width="auto")) for d in labels)
+        self.physics_box = w.Checkbox(description="physics (cables pull the robot)", value=physics)
+        self.layer_picker = w.SelectMultiple(description="layers", options=LAYERS,
+                                             value=tuple(n for n in LAYERS if n in self.layers), rows=4)
+        self.status = w.HTML()
+        self.status.add_class("cablebot-status")
+        self.words_html = w.HTML()
+        self.words_html.add_class("cablebot-words")
+        self.table = w.HTML()
 
-    # -- layout and events ------------------------------------------------------------
     def _wire(self) -> None:
+        self.canvas.on_mouse_down(lambda x, y: self._guard(self.mouse_down, x, y, TOOLS[self.tool.value]))
+        self.canvas.on_mouse_move(self._on_mouse_move)
+        self.canvas.on_mouse_up(lambda x, y: self._guard(self.mouse_up, x, y))
+        self.canvas.on_mouse_out(lambda x, y: self._guard(self.mouse_up, x, y))
         self.level_picker.observe(lambda ch: self._guard(self.load, ch["new"]), names="value")
         self.limit.observe(lambda ch: self._guard(self.set_limit, ch["new"]), names="value")
         self.workspace.observe(lambda ch: self._guard(self.select, ch["new"]), names="value")
-        moves = [(-1, 0), (1, 0), (0, 1), (0, -1)]
-        for b, (dx, dy) in zip(self.arrows, moves):
-            b.on_click(lambda _b, dx=dx, dy=dy: self._guard(
-                self.move, self.obstacle.value, dx * self.nudge.value, dy * self.nudge.value))
-        self.add_task_button.on_click(lambda _b: self._guard(
-            self.add_task, (self.task_x.value, self.task_y.value)))
-        self.remove_task_button.on_click(lambda _b: self._guard(self.remove_task))
-        self.plan_button.on_click(lambda _b: self._guard(self.plan))
-        self.scrub.observe(lambda ch: self._guard(self.frame, ch["new"]), names="value")
+        self.layer_picker.observe(lambda ch: self._guard(self.set_layers, ch["new"]), names="value")
+        self.physics_box.observe(lambda ch: self._guard(self.set_physics, ch["new"]), names="value")
+        clicks: list[tuple[Any, Callable[[], Any]]] = [
+            (self.prev_button, lambda: self.cycle(-1)), (self.next_button, lambda: self.cycle(1)),
+            (self.plan_button, self.plan), (self.play_button, self.toggle_play),
+            (self.step_button, self.step), (self.slower_button, self.slower),
+            (self.faster_button, self.faster), (self.stop_button, self.stop)]
+        for button, action in clicks:
+            button.on_click(lambda _b, action=action: self._guard(action))
 
-    def _guard(self, fn: Any, *args: Any) -> None:
+    def _guard(self, fn: Callable[..., Any], *args: Any) -> None:
         """Run a control's action; a user error goes to the status line, not a traceback."""
-        if getattr(self, "_busy", False):
+        if self._busy:
             return
         try:
             fn(*args)
         except CablebotError as exc:
-            self.status.value = f"<b style='color:#b00'>{exc}</b>"
+            self.message = str(exc)
+            self._show_status(error=True)
 
     @property
     def box(self) -> Any:
         w = self.w
-        return w.HBox([
-            self.image,
-            w.VBox([self.level_picker, self.limit, self.workspace,
-                    w.HBox([self.obstacle]), w.HBox([self.nudge, *self.arrows]),
-                    w.HBox([self.task_x, self.task_y]),
-                    w.HBox([self.add_task_button, self.remove_task_button]),
-                    w.HBox([self.plan_button, self.player]), self.scrub,
-                    self.status, self.table]),
-        ])
+        tour = w.HBox([self.plan_button, self.play_button, self.step_button, self.slower_button,
+                       self.faster_button, self.stop_button])
+        side = w.VBox([self.level_picker, self.limit, self.workspace,
+                       w.HBox([self.prev_button, self.next_button]), self.tool, tour,
+                       self.physics_box, self.layer_picker, self.table])
+        return w.VBox([w.HBox([self.canvas, side]), self.words_html, self.status])
 
-    def _ipython_display_(self) -> None:
-        from IPython.display import display
+    def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
+        """The live widget, plus the picture as PNG for readers without a kernel (a stored notebook)."""
+        import base64
 
-        display(self.box)  # type: ignore[no-untyped-call]
+        bundle = dict(self.box._repr_mimebundle_(**kwargs))
+        bundle["image/png"] = base64.b64encode(self.png()).decode("ascii")
+        return bundle
+
+    # -- the mouse, in canvas pixels (what ipycanvas reports) --------------------------
+    def mouse_down(self, x: float, y: float, button: int = 1) -> None:
+        """A press at canvas pixel ``(x, y)``: button 1 drags or adds, 3 removes (as in the app)."""
+        view = self.view
+        msg = self.pointer.press(view.to_world((x, y)), button, radius=PICK_PX / view.scale,
+                                 inside=view.contains_screen((x, y)))
+        if msg is not None:
+            self.message = msg
+        self._edited()
+
+    def _on_mouse_move(self, x: float, y: float) -> None:
+        # the browser sends every motion; a busy kernel applies only the latest one
+        if self.pointer.drag is None:
+            return
+        self._move_to = (x, y)
+        if not self._later("move", 0.0, self._flush_move):
+            self._flush_move()
+
+    def _flush_move(self) -> None:
+        if self._move_to is not None:
+            x, y = self._move_to
+            self._move_to = None
+            self._guard(self.mouse_move, x, y)
+
+    def mouse_move(self, x: float, y: float) -> None:
+        """The pointer moved to canvas pixel ``(x, y)`` (drags follow it)."""
+        if self.pointer.drag is None:
+            return
+        self.pointer.move(self.view.to_world((x, y)))
+        self._edited()
+
+    def mouse_up(self, x: float | None = None, y: float | None = None) -> None:
+        self._flush_move()
+        if self.pointer.drag is not None:
+            self.pointer.release()
+            self._edited()
+
+    def drag(self, start: Sequence[float], end: Sequence[float], steps: int = 20) -> None:
+        """Drag with the mouse from world point ``start`` to ``end`` in ``steps`` motions."""
+        to = self.view.to_screen
+        self.mouse_down(*to(start))
+        if self.pointer.drag is None:
+            raise CablebotError(f"nothing to drag at ({start[0]:g}, {start[1]:g})")
+        for k in range(1, steps + 1):
+            t = k / steps
+            self.mouse_move(*to((start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1]))))
+        self.mouse_up()
 
     # -- actions (also the public, scriptable API) ---------------------------------------
     def load(self, level: str | Level) -> None:
         """Open a built-in level by name, a level file, or a :class:`Level`."""
         lv = level if isinstance(level, Level) else load_level(level)
-        self.level = lv
-        self.model = Model(lv)
+        mode = self.recompute
+        if mode == "auto":
+            mode = "thread" if _running_loop() is not None else "sync"
+        if hasattr(self, "model"):
+            self.model.close()
+        self.level, self.model = lv, Model(lv, mode=mode)
+        self.pointer = Pointer(self.model)
+        self.view = make_view(lv.environment, (self.size, self.size))
+        self.painter = HtmlCanvas(self.canvas, self.view)
         self.playback = None
+        self._quiet(self._sync_limit)
+        self.redraw()
+
+    def _quiet(self, fn: Callable[[], None]) -> None:
+        """Set controls without their observers acting on it."""
         self._busy = True
         try:
-            if lv.name in self.level_picker.options:
-                self.level_picker.value = lv.name
-            self.limit.max = max(self.limit.max, 2 * self.model.limit)
-            self.limit.value = self.model.limit
-            self.obstacle.options = list(self.model.env.ids)
+            fn()
         finally:
             self._busy = False
-        self.refresh()
+
+    def _sync_limit(self) -> None:
+        if self.level.name in self.level_picker.options:
+            self.level_picker.value = self.level.name
+        self.limit.max = max(self.limit.max, 2 * self.model.limit)
+        self.limit.value = self.model.limit
 
     def set_limit(self, limit: float) -> None:
+        """The cables' length limit L (§III-F): fewer or more valid workspaces."""
         self.model.set_limit(float(limit))
-        self.playback = None
-        self.refresh()
+        self.message = f"L = {self.model.limit:g}"
+        self._quiet(lambda: setattr(self.limit, "value", self.model.limit))
+        self._edited()
 
     def select(self, k: int | None) -> None:
+        """Highlight valid workspace ``k`` (0-based, shown as #k+1)."""
         if k is not None and 0 <= k < len(self.model.workspaces):
             self.model.selected = k
-            self.refresh()
+            self.redraw()
+
+    def cycle(self, step: int = 1) -> None:
+        """Next (or with ``step=-1`` previous) workspace, as tab / shift-tab in the app."""
+        self.model.cycle(step)
+        self.redraw()
+
+    def set_layers(self, layers: Sequence[str]) -> None:
+        unknown = set(layers) - set(LAYERS)
+        if unknown:
+            raise CablebotError(f"unknown layer {sorted(unknown)[0]!r}; layers are {', '.join(LAYERS)}")
+        self.layers = set(layers)
+        self._quiet(lambda: setattr(self.layer_picker, "value", tuple(n for n in LAYERS if n in self.layers)))
+        self.redraw()
 
     def move(self, oid: str, dx: float, dy: float) -> bool:
-        """Move obstacle ``oid`` by ``(dx, dy)`` (as far as it fits); True if it moved."""
+        """Move obstacle ``oid`` by ``(dx, dy)`` as a drag would (cables pushed); True if it moved."""
         if oid not in self.model.env.index:
             raise CablebotError(f"no obstacle {oid!r}; obstacles are {', '.join(self.model.env.ids)}")
+        rep = self.model.env.obstacle(oid).rep
         moved = self.model.move_obstacle(oid, dx, dy)
-        self.playback = None
-        self.refresh()
-        if not moved:
-            self.status.value = f"obstacle {oid} cannot move that way (it would hit something)"
+        now = self.model.env.obstacle(oid).rep
+        if (now[0] - rep[0], now[1] - rep[1]) != (dx, dy):
+            self.message = f"obstacle {oid} stopped at ({now[0]:g}, {now[1]:g}): it would hit something"
+        self._edited()
         return moved
 
-    def add_task(self, p: tuple[float, float]) -> None:
-        self.model.add_task(p)
-        self.playback = None
-        self.refresh()
+    def add_anchor(self, p: Sequence[float]) -> int:
+        """A winch at the boundary point nearest ``p``; returns its index (c{index+1})."""
+        i = self.model.add_anchor(p)
+        self._edited()
+        return i
 
-    def remove_task(self) -> None:
+    def remove_anchor(self, i: int) -> None:
+        self.model.remove_anchor(i)
+        self._edited()
+
+    def slide_anchor(self, i: int, p: Sequence[float]) -> bool:
+        """Slide anchor ``i`` along the boundary to the point nearest ``p`` (not past its neighbours)."""
+        ok = self.model.slide_anchor(i, p)
+        self._edited()
+        return ok
+
+    def add_task(self, p: Sequence[float]) -> None:
+        self.model.add_task(p)
+        self._edited()
+
+    def remove_task(self, i: int = -1) -> None:
         if not self.model.tasks:
             raise CablebotError("there are no tasks to remove")
-        self.model.remove_task(len(self.model.tasks) - 1)
-        self.playback = None
-        self.refresh()
+        self.model.remove_task(i)
+        self._edited()
 
+    # -- the tour ---------------------------------------------------------------------
     def plan(self) -> Any:
-        """Plan the tour in the highlighted workspace and show its first sample."""
+        """Plan the tour in the highlighted workspace (§VI), ready to play from its start."""
         from cablebot.core.tour import plan_tour
 
         m = self.model
+        m.settle()
         if m.robot is None:
             raise CablebotError(f"level {self.level.name!r} has no robot: no tour")
+        if not m.tasks:
+            raise CablebotError("there are no tasks: click in free space to add some, then plan")
         level = m.to_level()
         plan = plan_tour(level, workspace=m.selected, boundaries=m.workspaces)
-        self.playback = Playback(level, plan)
-        self._busy = True
-        try:
-            self.scrub.max = self.player.max = len(plan.samples) - 1
-            self.scrub.value = self.player.value = 0
-        finally:
-            self._busy = False
-        self.refresh()
+        self.playback = Playback(level, plan, physics=self.physics_box.value)
+        self.playback.paused = True
+        self._plan_edits = m.edits
+        self.message = self.playback.physics_error or (
+            f"tour: {len(plan.order)} tasks, length {plan.length:.1f}")
+        self.redraw()
         return plan
 
-    def frame(self, k: int) -> None:
-        """Show tour sample ``k``."""
+    def play(self) -> None:
+        """Play the tour (planning it first if the scene changed), on a timer in a kernel."""
+        if self.playback is None or self._plan_edits != self.model.edits or self.playback.finished:
+            self.plan()
+        assert self.playback is not None
+        self.playback.paused = False
+        self._last_tick = time.perf_counter()
+        self._later("tour", TICK, self._tour_timer)
+        self.redraw()
+
+    def pause(self) -> None:
+        if self.playback is not None:
+            self.playback.paused = True
+            self.redraw()
+
+    def toggle_play(self) -> None:
+        """Play / pause, as the app's space bar."""
+        if self.playback is not None and not self.playback.paused and not self.playback.finished:
+            self.pause()
+        else:
+            self.play()
+
+    def step(self) -> None:
+        """One step of a paused tour (the app's ``n``)."""
         if self.playback is None:
+            self.plan()
+        assert self.playback is not None
+        self.playback.paused = True
+        self.playback.advance(10 * TICK / 2, force=True)
+        self.redraw()
+
+    def _set_speed(self, factor: float) -> None:
+        if self.playback is None:
+            raise CablebotError("plan a tour first")
+        self.playback.speed = max(0.25, min(16.0, self.playback.speed * factor))
+        self.message = f"speed {self.playback.speed:g}x"
+        self.redraw()
+
+    def slower(self) -> None:
+        self._set_speed(0.5)
+
+    def faster(self) -> None:
+        self._set_speed(2.0)
+
+    def stop(self) -> None:
+        self.playback = None
+        self.redraw()
+
+    def set_physics(self, on: bool) -> None:
+        """Physics for the next tour: pymunk cables pull the robot (§V-B) instead of the plan's samples."""
+        self._quiet(lambda: setattr(self.physics_box, "value", bool(on)))
+        self.message = f"physics {'on' if on else 'off'} (next tour)"
+        if self.playback is not None:
+            self.plan()
+        self.redraw()
+
+    def run(self, seconds: float) -> None:
+        """Play the tour for ``seconds`` of its time at once (scripts; the timer does it live)."""
+        if self.playback is None:
+            self.plan()
+        assert self.playback is not None
+        for _ in range(max(1, round(seconds / TICK))):
+            self.playback.advance(TICK, force=True)
+        self.redraw()
+
+    def _tour_timer(self) -> None:
+        pb = self.playback
+        if pb is None or pb.paused or pb.finished:
             return
-        samples = self.playback.samples
-        self.playback.t = samples[max(0, min(int(k), len(samples) - 1))].t
-        self.refresh()
+        now = time.perf_counter()
+        pb.advance(min(0.2, now - self._last_tick))
+        self._last_tick = now
+        self.redraw()
+        self._later("tour", TICK, self._tour_timer)
+
+    # -- timers (only inside a running event loop, i.e. a kernel) -------------------------
+    def _later(self, name: str, delay: float, fn: Callable[[], None]) -> bool:
+        """Run ``fn`` once after ``delay`` on the kernel's loop; False when there is no loop."""
+        loop = _running_loop()
+        if loop is None:
+            return False
+        if name not in self._timers:
+            self._timers.add(name)
+
+            def fire() -> None:
+                self._timers.discard(name)
+                fn()
+
+            loop.call_later(delay, fire)
+        return True
+
+    def _edited(self) -> None:
+        if self.playback is not None and self._plan_edits != self.model.edits:
+            self.playback = None
+            self.message = "scene changed: tour stopped (plan it again)"
+        self.redraw()
+        if self.model.pending:
+            self._later("poll", POLL, self._poll)
+
+    def _poll(self) -> None:
+        if self.model.poll():
+            self.redraw()
+        if self.model.pending:
+            self._later("poll", POLL, self._poll)
 
     # -- output ---------------------------------------------------------------------
+    def words(self) -> list[str]:
+        """The cables' h-signatures b1..bn (§II-C), robot -> anchor, once the scene is settled."""
+        self.model.settle()
+        return [str(x) or EMPTY for x in self.model.words()]
+
     def scene(self) -> Scene:
-        s = level_scene(self.level, model=self.model)
-        if self.playback is not None:
-            robot, cables, done = self.playback.state()
-            s.robot, s.cables, s.tasks_done, s.cable_words = robot, cables, done, None
-            s.tour, s.forces, s.statics = self.playback.plan.path, [], ""
-        return s
+        m = self.model
+        robot, cables = m.robot, [tuple(c) for c in m.cables]
+        done: frozenset[int] = frozenset()
+        tour: Sequence[Any] = ()
+        forces: tuple[list[Any], str] = ([], "")
+        pb = self.playback
+        if pb is not None:
+            robot, cables, done = pb.state()
+            tour = pb.plan.path
+        elif "statics" in self.layers and robot is not None and cables and self.pointer.drag is None:
+            from .render import statics_arrows
+
+            forces = statics_arrows(robot, cables, m.env)
+        graph = None
+        if "graph" in self.layers:
+            from cablebot.core.visibility import VisibilityGraph
+
+            graph = VisibilityGraph(m.env, m.anchors)
+        return Scene(
+            m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
+            tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
+            highlight=m.selected if m.workspaces else None, graph=graph, tour=tour,
+            forces=forces[0], statics=forces[1], status=self.status_text(),
+            selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None,
+            ghost=pb.planned_robot() if pb is not None and pb.scene is not None else None,
+            pending=m.pending, cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
+
+    def status_text(self) -> str:
+        m = self.model
+        parts = [f"L {m.limit:g}", f"{len(m.workspaces)} workspaces"]
+        if m.pending:
+            parts.append("pending...")
+        if m.error:
+            parts.append(m.error)
+        pb = self.playback
+        if pb is not None:
+            state = "done" if pb.finished else "paused" if pb.paused else "playing"
+            parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
+        parts.append(self.message)
+        return "  |  ".join(parts)
 
     def png(self) -> bytes:
-        """The current picture as PNG bytes."""
-        return png_bytes(render_surface(self.scene(), DEFAULT_LAYERS, (self.size, self.size)))
+        """The current picture as PNG bytes (the same renderer, on a pygame surface)."""
+        self.model.settle()
+        return png_bytes(render_surface(self.scene(), self.layers, (self.size, self.size)))
+
+    def show(self) -> Any:
+        """The current picture as an ``IPython.display.Image`` (readable in a stored notebook)."""
+        from IPython.display import Image
+
+        return Image(self.png())  # type: ignore[no-untyped-call]
 
     def table_text(self) -> str:
-        from .commands.play import workspace_table
-
-        return workspace_table(self.model.workspaces, self.model.selected)
-
-    def refresh(self) -> None:
+        """The valid workspaces (§III-H): ``>`` marks the highlighted one, ``*`` the cables' own (§IV-A)."""
         m = self.model
-        self._busy = True
-        try:
-            self.workspace.options = [(f"{k}: area {b.area:.0f}", k) for k, b in enumerate(m.workspaces)]
-            self.workspace.value = m.selected if m.workspaces else None
-        finally:
-            self._busy = False
-        self.image.value = self.png()
-        words = " | ".join(str(x) or "(empty)" for x in m.words())
-        self.status.value = (f"{len(m.workspaces)} valid workspaces with L = {m.limit:g}; "
-                             f"cable words {words or '-'}" + (f"; {m.error}" if m.error else ""))
-        self.table.value = f"<pre>{self.table_text()}</pre>"
+        lines = [f"  #    {'area':>9} {'length':>8}  words of the sides c_i -> c_i+1"]
+        for k, b in enumerate(m.workspaces):
+            mark = (">" if k == m.selected else " ") + ("*" if k == m.own else " ")
+            words = " | ".join(str(x) or EMPTY for x in b.words)
+            lines.append(f"{mark}{k + 1:>3}  {b.area:>9.1f} {b.length:>8.1f}  {words}")
+        return "\n".join(lines)
+
+    def redraw(self) -> None:
+        """Draw the scene on the canvas and update the controls and text around it."""
+        with self.painter.frame():
+            draw_scene(self.painter, self.scene(), self.layers)
+        self.draws += 1
+        self._quiet(self._sync_workspaces)
+        self._show_status()
+
+    def _sync_workspaces(self) -> None:
+        m = self.model
+        self.workspace.options = [(f"#{k + 1}: area {b.area:.0f}" + (" (cables' own)" if k == m.own else ""), k)
+                                  for k, b in enumerate(m.workspaces)]
+        self.workspace.value = m.selected if m.workspaces else None
+
+    def _show_status(self, error: bool = False) -> None:
+        m = self.model
+        words = "  ".join(f"b{i + 1}: {w}" for i, w in enumerate(str(x) or EMPTY for x in m.words()))
+        self.words_html.value = (f"<span class='words'>{html.escape(words or '-', quote=False)}</span>"
+                                 f" <span class='draws' style='color:#999'>draws {self.draws}</span>")
+        color = "#b00" if error else "#555"
+        self.status.value = f"<span style='color:{color}'>{html.escape(self.status_text(), quote=False)}</span>"
+        self.table.value = f"<pre>{html.escape(self.table_text())}</pre>"
