@@ -26,7 +26,7 @@ from cablebot.core.level import Level
 from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
-from .pointer import PICK_PX, Drag, Pointer
+from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -49,6 +49,7 @@ HELP = (
     ("escape", "stop the tour"),
     ("1 .. 5", "layers: " + "  ".join(f"{i + 1} {n}" for i, n in enumerate(LAYERS[:5]))),
     ("6 .. 0", "layers: " + "  ".join(f"{(i + 6) % 10} {n}" for i, n in enumerate(LAYERS[5:10]))),
+    *EDIT_KEYS,
     ("ctrl-s", "save the level"),
     ("p", "screenshot (PNG)"),
     ("h", "this help"),
@@ -150,7 +151,10 @@ class App:
     def _key(self, key: int, mod: int) -> None:
         pg, m = self.pg, self.model
         name = pg.key.name(key)
-        if name == "q":
+        edit = self.pointer.key(name, ctrl=bool(mod & pg.KMOD_CTRL), shift=bool(mod & pg.KMOD_SHIFT))
+        if edit is not None:
+            self.message = edit
+        elif name == "q":
             self.running = False
         elif name == "h" or key == pg.K_F1:
             self.show_help = not self.show_help
@@ -256,6 +260,7 @@ class App:
             forces=forces[0], statics=forces[1], status=self.status(),
             selected=self.pointer.dragged_obstacle,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
+            paths=self.pointer.draft_paths(),
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
         )
 
@@ -306,6 +311,9 @@ class App:
         return "  |  ".join(parts)
 
     def draw(self) -> None:
+        env = self.model.env
+        if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
+            self.view = self.canvas.view = make_view(env, self.view.size)
         draw_scene(self.canvas, self.scene(), self.layers)
         if self.show_help:
             self._draw_help()

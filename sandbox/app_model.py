@@ -34,6 +34,8 @@ from cablebot.core.level import Level
 from cablebot.core.search import shortest_in_class, shortest_path
 from cablebot.core.visibility import VisibilityGraph
 
+from .scene_edit import SceneEditing
+
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
            "snap_to_boundary"]
 
@@ -232,8 +234,9 @@ class Recomputer:
 
 
 @dataclass
-class Model:
-    """The editable state of one level; see the module docstring."""
+class Model(SceneEditing):
+    """The editable state of one level; see the module docstring (scene edits, undo and redo:
+    :mod:`cablebot.sandbox.scene_edit`)."""
 
     level: Level
     mode: str = "sync"
@@ -363,6 +366,7 @@ class Model:
 
     def move_obstacle(self, oid: str, dx: float, dy: float) -> bool:
         """Translate obstacle ``oid`` as far as it can go towards ``(dx, dy)``; True if it moved."""
+        self.checkpoint()
         steps = max(1, math.ceil(math.hypot(dx, dy) / STEP))
         moved = False
         done, x0 = 0.0, self.env.obstacle(oid).rep[0]
@@ -412,6 +416,7 @@ class Model:
     def set_limit(self, limit: float) -> None:
         if not limit > 0:
             raise CablebotError(f"the length limit L must be positive, got {limit:g}")
+        self.checkpoint()
         self.limit = float(limit)
         self._schedule()
 
@@ -420,10 +425,12 @@ class Model:
         pt = (float(p[0]), float(p[1]))
         if not self.env.contains_free(pt):
             raise CablebotError(f"task point ({pt[0]:g}, {pt[1]:g}) is not in free space")
+        self.checkpoint()
         self.tasks.append(pt)
         self.edits += 1
 
     def remove_task(self, i: int) -> None:
+        self.checkpoint()
         del self.tasks[i]
         self.edits += 1
 
@@ -439,6 +446,7 @@ class Model:
         a = snap_to_boundary(p, w, h)
         if a in self.anchors:
             raise CablebotError(f"there is already an anchor at {a}")
+        self.checkpoint()
         i = self._insert_index(perimeter_param(a, w, h))
         self.anchors.insert(i, a)
         if self.robot is not None:
@@ -467,6 +475,7 @@ class Model:
     def remove_anchor(self, i: int) -> None:
         if len(self.anchors) <= 2:
             raise CablebotError("a robot needs at least two anchors")
+        self.checkpoint()
         del self.anchors[i]
         if self.cables:
             del self.cables[i]
@@ -486,6 +495,7 @@ class Model:
         self.anchors = keep
         if j != i and not (i == 0 and j == len(rest)):
             return False
+        self.checkpoint()
         self.anchors[i] = a
         if self.cables:
             self.cables[i] = self.cables[i] + self._along_boundary(old, a)

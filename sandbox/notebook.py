@@ -38,8 +38,9 @@ from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view,
 
 __all__ = ["CablebotWidget", "TOOLS", "TICK"]
 
-TOOLS = {"drag / add": 1, "remove": 3}
-"""The mouse tools and the app's mouse button each one stands for (right-click removes)."""
+TOOLS = {"drag / add": ("move", 1), "remove": ("move", 3), "edit shape": ("edit", 1),
+         "remove shape": ("edit", 3)}
+"""The mouse tools: the pointer's tool and the app's mouse button each stands for (3 = right-click)."""
 TICK = 1 / 30
 """Seconds between tour frames while playing (and the step of :meth:`CablebotWidget.run`)."""
 POLL = 0.03
@@ -95,14 +96,34 @@ class CablebotWidget:
         self.physics_box = w.Checkbox(description="physics (cables pull the robot)", value=physics)
         self.layer_picker = w.SelectMultiple(description="layers", options=LAYERS,
                                              value=tuple(n for n in LAYERS if n in self.layers), rows=4)
+        self._build_edit_controls()
         self.status = w.HTML()
         self.status.add_class("cablebot-status")
         self.words_html = w.HTML()
         self.words_html.add_class("cablebot-words")
         self.table = w.HTML()
 
+    def _build_edit_controls(self) -> None:
+        from .scene_edit import SHAPES
+
+        w, small = self.w, self.w.Layout(width="auto")
+        self.shape_picker = w.Dropdown(options=list(SHAPES), layout=w.Layout(width="100px"))
+        self.drop_button = w.Button(description="drop", layout=small)
+        self.obstacle_picker = w.Dropdown(description="obstacle", layout=w.Layout(width="160px"))
+        self.grow_button, self.shrink_button, self.remove_obstacle_button = (
+            w.Button(description=d, layout=small) for d in ("grow", "shrink", "delete"))
+        self.close_button = w.Button(description="close the drawn shape", layout=small)
+        self.room_w = w.FloatText(description="room", layout=w.Layout(width="150px"))
+        self.room_h = w.FloatText(description="x", layout=w.Layout(width="120px"))
+        self.room_button = w.Button(description="resize room", layout=small)
+        self.undo_button, self.redo_button = (w.Button(description=d, layout=small) for d in ("undo", "redo"))
+        self.save_path = w.Text(value="my-level.json", layout=w.Layout(width="160px"))
+        self.save_button = w.Button(description="save", layout=small)
+
     def _wire(self) -> None:
-        self.canvas.on_mouse_down(lambda x, y: self._guard(self.mouse_down, x, y, TOOLS[self.tool.value]))
+        self.canvas.on_mouse_down(lambda x, y: self._guard(self.mouse_down, x, y, self._button()))
+        self.canvas.on_key_down(lambda key, shift, ctrl, meta: self._guard(self.key, key, ctrl or meta, shift))
+        self.tool.observe(lambda ch: self._guard(self._set_tool), names="value")
         self.canvas.on_mouse_move(self._on_mouse_move)
         self.canvas.on_mouse_up(lambda x, y: self._guard(self.mouse_up, x, y))
         self.canvas.on_mouse_out(lambda x, y: self._guard(self.mouse_up, x, y))
@@ -116,6 +137,15 @@ class CablebotWidget:
             (self.plan_button, self.plan), (self.play_button, self.toggle_play),
             (self.step_button, self.step), (self.slower_button, self.slower),
             (self.faster_button, self.faster), (self.stop_button, self.stop)]
+        clicks += [
+            (self.drop_button, lambda: self.drop_shape(self.shape_picker.value)),
+            (self.grow_button, lambda: self.resize_obstacle(self.obstacle_picker.value, 1.1)),
+            (self.shrink_button, lambda: self.resize_obstacle(self.obstacle_picker.value, 1 / 1.1)),
+            (self.remove_obstacle_button, lambda: self.remove_obstacle(self.obstacle_picker.value)),
+            (self.close_button, self.finish_shape),
+            (self.room_button, lambda: self.resize_room(self.room_w.value, self.room_h.value)),
+            (self.undo_button, self.undo), (self.redo_button, self.redo),
+            (self.save_button, lambda: self.save(self.save_path.value))]
         for button, action in clicks:
             button.on_click(lambda _b, action=action: self._guard(action))
 
@@ -136,8 +166,16 @@ class CablebotWidget:
                        self.faster_button, self.stop_button])
         side = w.VBox([self.level_picker, self.limit, self.workspace,
                        w.HBox([self.prev_button, self.next_button]), self.tool, tour,
-                       self.physics_box, self.layer_picker, self.table])
+                       self.physics_box, self.layer_picker, self._edit_box(), self.table])
         return w.VBox([w.HBox([self.canvas, side]), self.words_html, self.status])
+
+    def _edit_box(self) -> Any:
+        w = self.w
+        return w.VBox([
+            w.HBox([self.shape_picker, self.drop_button, self.close_button]),
+            w.HBox([self.obstacle_picker, self.grow_button, self.shrink_button, self.remove_obstacle_button]),
+            w.HBox([self.room_w, self.room_h, self.room_button]),
+            w.HBox([self.undo_button, self.redo_button, self.save_path, self.save_button])])
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
         """The live widget, plus the picture as PNG for readers without a kernel (a stored notebook)."""
@@ -146,6 +184,14 @@ class CablebotWidget:
         bundle = dict(self.box._repr_mimebundle_(**kwargs))
         bundle["image/png"] = base64.b64encode(self.png()).decode("ascii")
         return bundle
+
+    def _button(self) -> int:
+        return TOOLS[self.tool.value][1]
+
+    def _set_tool(self) -> None:
+        self.pointer.tool = TOOLS[self.tool.value][0]
+        self.pointer.draft = []
+        self.redraw()
 
     # -- the mouse, in canvas pixels (what ipycanvas reports) --------------------------
     def mouse_down(self, x: float, y: float, button: int = 1) -> None:
@@ -185,14 +231,16 @@ class CablebotWidget:
             self._edited()
 
     def drag(self, start: Sequence[float], end: Sequence[float], steps: int = 20) -> None:
-        """Drag with the mouse from world point ``start`` to ``end`` in ``steps`` motions."""
+        """Drag with the mouse from world point ``start`` to ``end`` in ``steps`` motions (a
+        refused motion, such as a corner that would make the outline cross itself, leaves the
+        reason on the status line, as the app does)."""
         to = self.view.to_screen
         self.mouse_down(*to(start))
         if self.pointer.drag is None:
             raise CablebotError(f"nothing to drag at ({start[0]:g}, {start[1]:g})")
-        for k in range(1, steps + 1):
+        for k in range(1, steps + 1):  # a refused motion is reported and the drag goes on, as in the app
             t = k / steps
-            self.mouse_move(*to((start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1]))))
+            self._guard(self.mouse_move, *to((start[0] + t * (end[0] - start[0]), start[1] + t * (end[1] - start[1]))))
         self.mouse_up()
 
     # -- actions (also the public, scriptable API) ---------------------------------------
@@ -206,10 +254,12 @@ class CablebotWidget:
             self.model.close()
         self.level, self.model = lv, Model(lv, mode=mode)
         self.pointer = Pointer(self.model)
+        self.pointer.tool = TOOLS[self.tool.value][0]
         self.view = make_view(lv.environment, (self.size, self.size))
         self.painter = HtmlCanvas(self.canvas, self.view)
         self.playback = None
         self._quiet(self._sync_limit)
+        self._quiet(lambda: self._sync_obstacles(None))
         self.redraw()
 
     def _quiet(self, fn: Callable[[], None]) -> None:
@@ -289,6 +339,76 @@ class CablebotWidget:
             raise CablebotError("there are no tasks to remove")
         self.model.remove_task(i)
         self._edited()
+
+    # -- building the scene (scene_edit) -------------------------------------------------
+    def key(self, name: str, ctrl: bool = False, shift: bool = False) -> None:
+        """A key pressed on the canvas: the app's editing keys (ctrl-z, ctrl-shift-z, o, t, l, ...)."""
+        msg = self.pointer.key(name, ctrl=ctrl, shift=shift)
+        if msg is not None:
+            self.message = msg
+            self._edited()
+
+    def drop_shape(self, kind: str, center: Sequence[float] | None = None, size: float | None = None) -> str:
+        """Drop a square, triangle or L (at ``center``, else the first free spot); returns its id."""
+        oid = self.model.drop_shape(kind, center, size)
+        self.message = f"added obstacle {oid} ({kind})"
+        self._edited(selected=oid)
+        return oid
+
+    def add_obstacle(self, points: Sequence[Sequence[float]]) -> str:
+        oid = self.model.add_obstacle(points)
+        self.message = f"added obstacle {oid}"
+        self._edited(selected=oid)
+        return oid
+
+    def finish_shape(self) -> str:
+        """Close the obstacle whose corners were clicked with the *edit shape* tool."""
+        if not self.pointer.draft:
+            raise CablebotError("click the corners of a new obstacle first (tool: edit shape)")
+        self.message = self.pointer.finish()
+        self._edited()
+        return self.model.env.ids[-1]
+
+    def remove_obstacle(self, oid: str | None) -> None:
+        self.model.remove_obstacle(str(oid))
+        self.message = f"removed obstacle {oid}"
+        self._edited()
+
+    def resize_obstacle(self, oid: str | None, factor: float) -> None:
+        self.model.resize_obstacle(str(oid), factor)
+        self._edited(selected=oid)
+
+    def move_vertex(self, oid: str, i: int, p: Sequence[float]) -> None:
+        """Move corner ``i`` (0-based) of obstacle ``oid`` to ``p``; refused with the reason."""
+        self.model.move_vertex(oid, i, p)
+        self._edited()
+
+    def resize_room(self, width: float, height: float) -> None:
+        self.model.resize_room(width, height)
+        self.message = f"room {width:g} x {height:g}"
+        self._edited()
+
+    def undo(self) -> bool:
+        done = self.model.undo()
+        self.message = "undone" if done else "nothing to undo"
+        self._edited()
+        return done
+
+    def redo(self) -> bool:
+        done = self.model.redo()
+        self.message = "redone" if done else "nothing to redo"
+        self._edited()
+        return done
+
+    def save(self, path: str | Any) -> Any:
+        """Save the scene as a level file (:func:`cablebot.core.level.save_level`); returns the path."""
+        from cablebot.core.level import save_level
+
+        self.model.settle()
+        out = save_level(self.model.to_level(), path)
+        self.message = f"saved {out}"
+        self._show_status()
+        return out
 
     # -- the tour ---------------------------------------------------------------------
     def plan(self) -> Any:
@@ -402,7 +522,11 @@ class CablebotWidget:
             loop.call_later(delay, fire)
         return True
 
-    def _edited(self) -> None:
+    def _edited(self, selected: str | None = None) -> None:
+        env = self.model.env
+        if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
+            self.view = self.painter.view = make_view(env, (self.size, self.size))
+        self._quiet(lambda: self._sync_obstacles(selected))
         if self.playback is not None and self._plan_edits != self.model.edits:
             self.playback = None
             self.message = "scene changed: tour stopped (plan it again)"
@@ -448,7 +572,8 @@ class CablebotWidget:
             forces=forces[0], statics=forces[1], status=self.status_text(),
             selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None,
             ghost=pb.planned_robot() if pb is not None and pb.scene is not None else None,
-            pending=m.pending, cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
+            pending=m.pending, paths=self.pointer.draft_paths(),
+            cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
 
     def status_text(self) -> str:
         m = self.model
@@ -492,6 +617,14 @@ class CablebotWidget:
         self.draws += 1
         self._quiet(self._sync_workspaces)
         self._show_status()
+
+    def _sync_obstacles(self, selected: str | None) -> None:
+        env = self.model.env
+        keep = self.obstacle_picker.value
+        self.obstacle_picker.options = list(env.ids)
+        pick = selected if selected in env.index else keep if keep in env.index else None
+        self.obstacle_picker.value = pick if pick is not None else (env.ids[-1] if env.ids else None)
+        self.room_w.value, self.room_h.value = env.width, env.height
 
     def _sync_workspaces(self) -> None:
         m = self.model
