@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import asyncio
 import html
-import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -33,6 +32,7 @@ from cablebot.core.level import Level, builtin_levels, load_level
 from .app_model import Model
 from .app_play import Playback
 from .canvas_html import HtmlCanvas
+from .notebook_tour import TICK, TourControls
 from .pointer import PICK_PX, Pointer
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view, png_bytes, render_surface
 
@@ -41,8 +41,6 @@ __all__ = ["CablebotWidget", "TOOLS", "TICK"]
 TOOLS = {"drag / add": ("move", 1), "remove": ("move", 3), "edit shape": ("edit", 1),
          "remove shape": ("edit", 3)}
 """The mouse tools: the pointer's tool and the app's mouse button each stands for (3 = right-click)."""
-TICK = 1 / 30
-"""Seconds between tour frames while playing (and the step of :meth:`CablebotWidget.run`)."""
 POLL = 0.03
 """Seconds between looks for a finished background recompute."""
 
@@ -54,7 +52,7 @@ def _running_loop() -> asyncio.AbstractEventLoop | None:
         return None
 
 
-class CablebotWidget:
+class CablebotWidget(TourControls):
     """A level in a notebook: ``CablebotWidget("paper-fig7")`` displays itself."""
 
     def __init__(self, level: str | Level = "paper-fig7", *, size: int = 640,
@@ -71,6 +69,7 @@ class CablebotWidget:
         self.playback: Playback | None = None
         self.message = "drag an obstacle or an anchor; click to add anchors and tasks"
         self.draws = 0
+        self.paths: list[tuple[list[tuple[float, float]], str, tuple[int, int, int]]] = []
         self._plan_edits = -1
         self._move_to: tuple[float, float] | None = None
         self._timers: set[str] = set()
@@ -340,6 +339,16 @@ class CablebotWidget:
         self.model.remove_task(i)
         self._edited()
 
+    def show_path(self, points: Sequence[Sequence[float]], label: str = "",
+                  color: tuple[int, int, int] = (20, 140, 60)) -> None:
+        """Draw an extra path with a label (teaching: a path and its word); :meth:`clear_paths` removes them."""
+        self.paths.append(([(float(x), float(y)) for x, y in points], label, color))
+        self.redraw()
+
+    def clear_paths(self) -> None:
+        self.paths = []
+        self.redraw()
+
     # -- building the scene (scene_edit) -------------------------------------------------
     def key(self, name: str, ctrl: bool = False, shift: bool = False) -> None:
         """A key pressed on the canvas: the app's editing keys (ctrl-z, ctrl-shift-z, o, t, l, ...)."""
@@ -410,102 +419,6 @@ class CablebotWidget:
         self._show_status()
         return out
 
-    # -- the tour ---------------------------------------------------------------------
-    def plan(self) -> Any:
-        """Plan the tour in the highlighted workspace (§VI), ready to play from its start."""
-        from cablebot.core.tour import plan_tour
-
-        m = self.model
-        m.settle()
-        if m.robot is None:
-            raise CablebotError(f"level {self.level.name!r} has no robot: no tour")
-        if not m.tasks:
-            raise CablebotError("there are no tasks: click in free space to add some, then plan")
-        level = m.to_level()
-        plan = plan_tour(level, workspace=m.selected, boundaries=m.workspaces)
-        self.playback = Playback(level, plan, physics=self.physics_box.value)
-        self.playback.paused = True
-        self._plan_edits = m.edits
-        self.message = self.playback.physics_error or (
-            f"tour: {len(plan.order)} tasks, length {plan.length:.1f}")
-        self.redraw()
-        return plan
-
-    def play(self) -> None:
-        """Play the tour (planning it first if the scene changed), on a timer in a kernel."""
-        if self.playback is None or self._plan_edits != self.model.edits or self.playback.finished:
-            self.plan()
-        assert self.playback is not None
-        self.playback.paused = False
-        self._last_tick = time.perf_counter()
-        self._later("tour", TICK, self._tour_timer)
-        self.redraw()
-
-    def pause(self) -> None:
-        if self.playback is not None:
-            self.playback.paused = True
-            self.redraw()
-
-    def toggle_play(self) -> None:
-        """Play / pause, as the app's space bar."""
-        if self.playback is not None and not self.playback.paused and not self.playback.finished:
-            self.pause()
-        else:
-            self.play()
-
-    def step(self) -> None:
-        """One step of a paused tour (the app's ``n``)."""
-        if self.playback is None:
-            self.plan()
-        assert self.playback is not None
-        self.playback.paused = True
-        self.playback.advance(10 * TICK / 2, force=True)
-        self.redraw()
-
-    def _set_speed(self, factor: float) -> None:
-        if self.playback is None:
-            raise CablebotError("plan a tour first")
-        self.playback.speed = max(0.25, min(16.0, self.playback.speed * factor))
-        self.message = f"speed {self.playback.speed:g}x"
-        self.redraw()
-
-    def slower(self) -> None:
-        self._set_speed(0.5)
-
-    def faster(self) -> None:
-        self._set_speed(2.0)
-
-    def stop(self) -> None:
-        self.playback = None
-        self.redraw()
-
-    def set_physics(self, on: bool) -> None:
-        """Physics for the next tour: pymunk cables pull the robot (§V-B) instead of the plan's samples."""
-        self._quiet(lambda: setattr(self.physics_box, "value", bool(on)))
-        self.message = f"physics {'on' if on else 'off'} (next tour)"
-        if self.playback is not None:
-            self.plan()
-        self.redraw()
-
-    def run(self, seconds: float) -> None:
-        """Play the tour for ``seconds`` of its time at once (scripts; the timer does it live)."""
-        if self.playback is None:
-            self.plan()
-        assert self.playback is not None
-        for _ in range(max(1, round(seconds / TICK))):
-            self.playback.advance(TICK, force=True)
-        self.redraw()
-
-    def _tour_timer(self) -> None:
-        pb = self.playback
-        if pb is None or pb.paused or pb.finished:
-            return
-        now = time.perf_counter()
-        pb.advance(min(0.2, now - self._last_tick))
-        self._last_tick = now
-        self.redraw()
-        self._later("tour", TICK, self._tour_timer)
-
     # -- timers (only inside a running event loop, i.e. a kernel) -------------------------
     def _later(self, name: str, delay: float, fn: Callable[[], None]) -> bool:
         """Run ``fn`` once after ``delay`` on the kernel's loop; False when there is no loop."""
@@ -543,7 +456,7 @@ class CablebotWidget:
     # -- output ---------------------------------------------------------------------
     def words(self) -> list[str]:
         """The cables' h-signatures b1..bn (§II-C), robot -> anchor, once the scene is settled."""
-        self.model.settle()
+        self.settle()
         return [str(x) or EMPTY for x in self.model.words()]
 
     def scene(self) -> Scene:
@@ -572,7 +485,7 @@ class CablebotWidget:
             forces=forces[0], statics=forces[1], status=self.status_text(),
             selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None,
             ghost=pb.planned_robot() if pb is not None and pb.scene is not None else None,
-            pending=m.pending, paths=self.pointer.draft_paths(),
+            pending=m.pending, paths=self.pointer.draft_paths() + self.paths,
             cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
 
     def status_text(self) -> str:
@@ -600,8 +513,24 @@ class CablebotWidget:
 
         return Image(self.png())  # type: ignore[no-untyped-call]
 
+    def settle(self) -> None:
+        """Wait for the background recompute (cells that read results call it; the canvas does not wait)."""
+        if self.model.pending:
+            self.model.settle()
+            self.redraw()
+
+    @property
+    def workspaces(self) -> list[Any]:
+        """The valid workspaces (§III-H) of the current scene, largest first."""
+        self.settle()
+        return list(self.model.workspaces)
+
     def table_text(self) -> str:
         """The valid workspaces (§III-H): ``>`` marks the highlighted one, ``*`` the cables' own (§IV-A)."""
+        self.settle()
+        return self._table()
+
+    def _table(self) -> str:
         m = self.model
         lines = [f"  #    {'area':>9} {'length':>8}  words of the sides c_i -> c_i+1"]
         for k, b in enumerate(m.workspaces):
@@ -639,4 +568,4 @@ class CablebotWidget:
                                  f" <span class='draws' style='color:#999'>draws {self.draws}</span>")
         color = "#b00" if error else "#555"
         self.status.value = f"<span style='color:{color}'>{html.escape(self.status_text(), quote=False)}</span>"
-        self.table.value = f"<pre>{html.escape(self.table_text())}</pre>"
+        self.table.value = f"<pre>{html.escape(self._table())}</pre>"

@@ -265,6 +265,34 @@ def _stream(nb):
                    if o.output_type == "stream")
 
 
+CLAIMS = {
+    "00-first-steps": ["after two undos: 4 winches, tasks []", "winch c3 added: 5 winches"],
+    "01-rays-and-words": ["letters written: g b b^-1 g^-1\nword: (empty)", "backwards: g b a"],
+    "02-homotopy-vs-homology": ["h = (empty)          H = (0, 0)", "h = a b a^-1 b^-1    H = (0, 0)",
+                                "H at (100, 60) and (100, 150): [1 0]"],
+    "03-workspaces-and-proposition-1": ["L = 900: 0 valid workspaces", "product: b^-1"],
+    "04-moving-obstacles-and-revision": ["revise says b2 becomes: b^-1 g^-1 a g b\n"
+                                         "b2 on the canvas:       b^-1 g^-1 a g b",
+                                         "point-push:    b^-1 a b b"],
+    "05-tours": ["refused: t3 (150, 40) outside workspace #5", "tour through tasks [1, 2]"],
+    "06-building-scenes": ["refused: cannot move corner 4 of obstacle a", "saved and loaded back: True"],
+}
+"""What each notebook's text says its cells show (the cells must do what the text says)."""
+
+
+def test_every_notebook_is_stored_with_outputs_and_pictures():
+    import nbformat
+
+    assert [p.stem for p in NOTEBOOKS] == sorted(CLAIMS)
+    for path in NOTEBOOKS:
+        nb = nbformat.read(path, as_version=4)
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        assert code and all(c.outputs for c in code), f"{path.name}: a code cell without stored output"
+        data = [o.get("data", {}) for c in code for o in c.outputs]
+        assert any("image/png" in d for d in data) and not any(
+            "application/vnd.jupyter.widget-view+json" in d for d in data), path.name
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
 def test_example_notebooks_run_on_a_real_kernel(path):
     nb = run_notebook(path)
@@ -275,8 +303,21 @@ def test_example_notebooks_run_on_a_real_kernel(path):
     assert views and all("image/png" in o["data"] for o in views), "the widget shows, with a picture"
     text = _stream(nb)
     for line in text.splitlines():
-        assert "length 0.0" not in line and "tasks []" not in line
+        assert "length 0.0" not in line and "tour through tasks []" not in line  # the old broken demo
+    for claim in CLAIMS[path.stem]:
+        assert claim in text, f"{path.name}: {claim!r} not in the output"
     if "cable words before" in text:
         before = next(ln for ln in text.splitlines() if ln.startswith("cable words before"))
         after = next(ln for ln in text.splitlines() if ln.startswith("cable words after"))
         assert before.split(":", 1)[1] != after.split(":", 1)[1]
+
+
+def test_notebooks_command_copies_them_and_keeps_a_students_edits(tmp_path, capsys):
+    from cablebot.sandbox.cli import main
+
+    assert main(["notebooks", "--dir", str(tmp_path), "--no-browser"]) == 0
+    assert sorted(p.name for p in tmp_path.glob("*.ipynb")) == [p.name for p in NOTEBOOKS]
+    (tmp_path / NOTEBOOKS[0].name).write_text("{}")
+    assert main(["notebooks", "--dir", str(tmp_path), "--no-browser"]) == 0
+    assert (tmp_path / NOTEBOOKS[0].name).read_text() == "{}"
+    assert "start with 00-first-steps.ipynb" in capsys.readouterr().out
