@@ -25,7 +25,7 @@ __all__ = ["HtmlCanvas", "css"]
 
 FONT_SCALE = 0.72
 """CSS pixels of sans-serif per unit of pygame's default-font size."""
-CHAR_WIDTH = 0.52
+CHAR_WIDTH = 0.6
 """Estimated width of a character, in font pixels (for label backgrounds)."""
 DASH = [9.0, 6.0]
 """The pygame canvas's dash pattern (9 on, 6 off), in pixels."""
@@ -61,7 +61,13 @@ class HtmlCanvas(Canvas):
     def frame(self) -> Iterator[None]:
         """Send everything drawn inside the block to the browser as one message."""
         from ipycanvas import hold_canvas
+        from ipycanvas.canvas import _CANVAS_MANAGER
 
+        # Each frame stands alone: commands sent before a page showed the canvas are lost
+        # (Voila runs the notebook first), so the batch names its canvas again and sets every
+        # style it uses instead of trusting what the browser was last told.
+        _CANVAS_MANAGER._current_canvas = None
+        self._state = {}
         with hold_canvas():
             yield
 

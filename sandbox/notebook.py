@@ -63,7 +63,8 @@ class CablebotWidget(TourControls):
         self.w = w
         self.size = size
         self.recompute = recompute
-        self.canvas = ipycanvas.Canvas(width=size, height=size, layout=w.Layout(width=f"{size}px"))
+        self.canvas = ipycanvas.Canvas(width=size, height=size,
+                                       layout=w.Layout(width=f"{size}px", height=f"{size}px", flex="none"))
         self.canvas.add_class("cablebot-canvas")
         self.layers = set(DEFAULT_LAYERS)
         self.playback: Playback | None = None
@@ -112,8 +113,9 @@ class CablebotWidget(TourControls):
         self.grow_button, self.shrink_button, self.remove_obstacle_button = (
             w.Button(description=d, layout=small) for d in ("grow", "shrink", "delete"))
         self.close_button = w.Button(description="close the drawn shape", layout=small)
-        self.room_w = w.FloatText(description="room", layout=w.Layout(width="150px"))
-        self.room_h = w.FloatText(description="x", layout=w.Layout(width="120px"))
+        narrow = {"description_width": "initial"}
+        self.room_w = w.FloatText(description="room", layout=w.Layout(width="120px"), style=narrow)
+        self.room_h = w.FloatText(description="x", layout=w.Layout(width="90px"), style=narrow)
         self.room_button = w.Button(description="resize room", layout=small)
         self.undo_button, self.redo_button = (w.Button(description=d, layout=small) for d in ("undo", "redo"))
         self.save_path = w.Text(value="my-level.json", layout=w.Layout(width="160px"))
@@ -124,6 +126,8 @@ class CablebotWidget(TourControls):
         self.canvas.on_key_down(lambda key, shift, ctrl, meta: self._guard(self.key, key, ctrl or meta, shift))
         self.tool.observe(lambda ch: self._guard(self._set_tool), names="value")
         self.canvas.on_mouse_move(self._on_mouse_move)
+        # drawing commands sent before a page shows the canvas are lost (Voila, a reloaded page)
+        self.canvas.on_client_ready(lambda: self._guard(self.redraw))
         self.canvas.on_mouse_up(lambda x, y: self._guard(self.mouse_up, x, y))
         self.canvas.on_mouse_out(lambda x, y: self._guard(self.mouse_up, x, y))
         self.level_picker.observe(lambda ch: self._guard(self.load, ch["new"]), names="value")
@@ -166,7 +170,8 @@ class CablebotWidget(TourControls):
         side = w.VBox([self.level_picker, self.limit, self.workspace,
                        w.HBox([self.prev_button, self.next_button]), self.tool, tour,
                        self.physics_box, self.layer_picker, self._edit_box(), self.table])
-        return w.VBox([w.HBox([self.canvas, side]), self.words_html, self.status])
+        return w.VBox([w.HBox([self.canvas, side], layout=w.Layout(align_items="flex-start")),
+                       self.words_html, self.status])
 
     def _edit_box(self) -> Any:
         w = self.w

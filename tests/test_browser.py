@@ -1,0 +1,68 @@
+"""The notebook in a real browser: Voila on localhost, headless Chromium, real mouse events.
+
+Obstacle a of paper-fig7 is dragged on the canvas up over b and right across the rays of b and
+g (the paper's scenario P1).  The cable words the page prints must change exactly as the
+free-group revision says (:func:`cablebot.core.revision.revise`, point-push of §IV-C), and the
+canvas pixels must change where the obstacle left and arrived.  The page's screenshot is saved
+for the README.  Skipped, with the reason, where Chromium, chromedriver, Voila or selenium are
+missing (``.ci/run`` installs Chromium on CI).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from cablebot.core.level import load_level
+from cablebot.core.revision import revise
+from tests import browser
+
+ROOT = Path(__file__).resolve().parents[1]
+SHOT = ROOT / "screenshots" / "notebook-browser.png"
+
+pytestmark = pytest.mark.skipif(browser.missing() is not None, reason=str(browser.missing()))
+
+
+def _path(view, points, step_px=5.0):
+    """Canvas pixels along a polyline of world points, about ``step_px`` apart."""
+    import math
+
+    out = [view.to_screen(points[0])]
+    for a, b in zip(points, points[1:]):
+        pa, pb = view.to_screen(a), view.to_screen(b)
+        n = max(1, round(math.dist(pa, pb) / step_px))
+        out += [(pa[0] + (pb[0] - pa[0]) * k / n, pa[1] + (pb[1] - pa[1]) * k / n) for k in range(1, n + 1)]
+    return out
+
+
+def _close(px, color, tol=12):
+    return all(abs(int(p) - int(c)) <= tol for p, c in zip(px, color))
+
+
+def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
+    from cablebot.sandbox.render import OBSTACLE_COLORS, make_view, over_white
+
+    level = load_level("paper-fig7")
+    view = make_view(level.environment, (browser.SIZE, browser.SIZE))
+    fill_a = over_white((*OBSTACLE_COLORS[0][:3], 140))
+    with browser.LivePage("paper-fig7") as page:
+        before = page.words()
+        assert before == ["(empty)", "a", "b^-1 g^-1", "g^-1"]
+        shot0 = page.pixels()
+        old, new = view.to_screen((30, 120)), view.to_screen((140, 145))  # inside a, before / after
+        assert _close(shot0.getpixel(old), fill_a) and not _close(shot0.getpixel(new), fill_a)
+
+        page.drag(_path(view, [(35, 125), (35, 150), (145, 150)]))
+        want = [before[0], str(revise(revise(before[1], "a", "b^-1"), "a", "g^-1")), *before[2:]]
+        assert want[1] == "b^-1 g^-1 a g b"
+        page.wait(lambda d: page.words() == want, timeout=60)
+        page.wait(lambda d: "pending" not in page.status(), timeout=60)
+
+        shot1 = page.pixels()
+        changed = sum(a != b for a, b in zip(shot0.tobytes(), shot1.tobytes())) / len(shot0.tobytes())
+        assert changed > 0.02, f"only {changed:.1%} of the canvas changed"
+        assert not _close(shot1.getpixel(old), fill_a) and _close(shot1.getpixel(new), fill_a)
+        moves, draws = page.timestamps()
+        assert len(moves) > 20 and draws, "the browser sent mouse moves and received redraws"
+        page.screenshot(SHOT)
