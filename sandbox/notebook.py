@@ -43,6 +43,10 @@ TOOLS = {"drag / add": ("move", 1), "remove": ("move", 3), "edit shape": ("edit"
 """The mouse tools: the pointer's tool and the app's mouse button each stands for (3 = right-click)."""
 POLL = 0.03
 """Seconds between looks for a finished background recompute."""
+COALESCE = 0.01
+"""Seconds a mouse motion waits before it is applied: the motions arriving meanwhile are read
+first (cheaply) and only the latest is applied.  With no wait the kernel would apply every
+motion the browser sends and fall behind the pointer on a slow machine."""
 
 
 def _running_loop() -> asyncio.AbstractEventLoop | None:
@@ -212,7 +216,7 @@ class CablebotWidget(TourControls):
         if self.pointer.drag is None:
             return
         self._move_to = (x, y)
-        if not self._later("move", 0.0, self._flush_move):
+        if not self._later("move", COALESCE, self._flush_move):
             self._flush_move()
 
     def _flush_move(self) -> None:

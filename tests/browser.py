@@ -65,9 +65,9 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def write_notebook(folder: Path, level: str) -> Path:
+def write_notebook(folder: Path, level: str, recompute: str = "auto") -> Path:
     cell = ("from cablebot.sandbox.notebook import CablebotWidget\n"
-            f"w = CablebotWidget({level!r}, size={SIZE})\nw")
+            f"w = CablebotWidget({level!r}, size={SIZE}, recompute={recompute!r})\nw")
     nb = {"cells": [{"cell_type": "code", "execution_count": None, "metadata": {}, "outputs": [],
                      "source": cell}],
           "metadata": {"kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"}},
@@ -80,8 +80,8 @@ def write_notebook(folder: Path, level: str) -> Path:
 class LivePage:
     """Voila serving a one-cell notebook with the widget on ``level``, open in headless Chromium."""
 
-    def __init__(self, level: str = "paper-fig7", timeout: float = 120.0) -> None:
-        self.level, self.timeout = level, timeout
+    def __init__(self, level: str = "paper-fig7", timeout: float = 120.0, recompute: str = "auto") -> None:
+        self.level, self.timeout, self.recompute = level, timeout, recompute
         self.folder = Path(tempfile.mkdtemp(prefix="cablebot-browser-"))
         self.server: subprocess.Popen[bytes] | None = None
         self.driver: Any = None
@@ -99,7 +99,7 @@ class LivePage:
         self.close()
 
     def _serve(self) -> None:
-        nb = write_notebook(self.folder, self.level)
+        nb = write_notebook(self.folder, self.level, self.recompute)
         self.port = _free_port()
         env = dict(os.environ, SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy",
                    JUPYTER_CONFIG_DIR=str(self.folder / "config"), JUPYTER_RUNTIME_DIR=str(self.folder / "rt"))
@@ -177,11 +177,12 @@ class LivePage:
         return Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGB")
 
     def drag(self, pixels: Sequence[tuple[float, float]], pause_ms: int = 16) -> None:
-        """Press at the first canvas pixel, move through the others, release: real mouse events."""
+        """Press at the first canvas pixel, move through the others ``pause_ms`` apart, release:
+        real mouse events, one per pixel given."""
         from selenium.webdriver.common.action_chains import ActionChains
 
         x0, y0 = pixels[0]
-        chain = ActionChains(self.driver, duration=pause_ms)
+        chain = ActionChains(self.driver, duration=0)
         # selenium offsets are from the element's centre
         chain.move_to_element_with_offset(self.canvas, round(x0 - SIZE / 2), round(y0 - SIZE / 2))
         chain.click_and_hold()
@@ -189,6 +190,8 @@ class LivePage:
         for x, y in pixels[1:]:
             p = (round(x), round(y))
             chain.move_by_offset(p[0] - last[0], p[1] - last[1])
+            if pause_ms:
+                chain.pause(pause_ms / 1000)
             last = p
         chain.release()
         chain.perform()
@@ -204,17 +207,22 @@ class LivePage:
         return path
 
     def server_cpu(self) -> float:
-        """CPU seconds used so far by the server and its kernel (the process group)."""
+        """CPU seconds used so far by the server and its descendants (the kernel)."""
         if self.server is None:
             return 0.0
-        total, tick = 0.0, os.sysconf("SC_CLK_TCK")
+        procs: dict[int, tuple[int, float]] = {}
+        tick = os.sysconf("SC_CLK_TCK")
         for stat in Path("/proc").glob("[0-9]*/stat"):
             try:
                 fields = stat.read_text().rsplit(")", 1)[1].split()
             except OSError:
                 continue
-            if int(fields[2]) == self.server.pid:  # field 5: process group id
-                total += (int(fields[11]) + int(fields[12])) / tick
+            procs[int(stat.parent.name)] = (int(fields[1]), (int(fields[11]) + int(fields[12])) / tick)
+        tree, total = {self.server.pid}, 0.0
+        for _ in range(4):  # a few generations: server -> kernel -> its helpers
+            tree |= {pid for pid, (ppid, _) in procs.items() if ppid in tree}
+        for pid in tree:
+            total += procs.get(pid, (0, 0.0))[1]
         return total
 
     def close(self) -> None:

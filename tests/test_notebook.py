@@ -72,6 +72,35 @@ def test_html_canvas_paints_what_the_renderer_records():
     assert [9.0, 6.0] in dashes and [] in dashes  # the rays are dashed, the cables are not
 
 
+def test_every_html_frame_names_its_canvas_and_sets_its_styles():
+    """Voila drops the commands sent before the page shows the canvas: a frame that relied on an
+    earlier "switch to this canvas" or on styles set earlier would draw nothing (found in Chromium)."""
+    import ipycanvas
+    from ipycanvas.canvas import _CANVAS_MANAGER, COMMANDS
+
+    from cablebot.sandbox.canvas_html import HtmlCanvas
+    from cablebot.sandbox.render import draw_scene, level_scene, make_view
+
+    level = load_level("one-square")
+    view = make_view(level.environment, (200, 200))
+    html = HtmlCanvas(ipycanvas.Canvas(width=200, height=200), view)
+    scene = level_scene(level)
+    sent = []
+    real = _CANVAS_MANAGER._send_custom
+    _CANVAS_MANAGER._send_custom = lambda command, buffers=(): sent.append(command)
+    try:
+        for _ in range(2):
+            with html.frame():
+                draw_scene(html, scene)
+    finally:
+        _CANVAS_MANAGER._send_custom = real
+    assert len(sent) == 2  # one message a frame
+    for batch in sent:
+        assert batch[0][0] == COMMANDS["switchCanvas"]
+        assert sum(1 for c in batch if c[0] == COMMANDS["set"]) > 5
+    assert len(sent[0]) == len(sent[1])
+
+
 def test_widget_draws_the_level_on_a_live_canvas(make_widget):
     import ipycanvas
 
@@ -217,11 +246,13 @@ def test_in_a_kernel_moves_coalesce_and_tours_play_on_a_timer(make_widget):
         assert w.model.mode == "thread"
         to = w.view.to_screen
         w.mouse_down(*to((35, 125)))
-        draws = w.draws
+        draws, applied = w.draws, []
+        move = w.model.move_obstacle
+        w.model.move_obstacle = lambda *a: applied.append(a) or move(*a)
         for k in range(1, 11):
             w._on_mouse_move(*to((35, 125 + 2 * k)))
-        await asyncio.sleep(0.01)
-        assert w.draws == draws + 1 and w.model.env.obstacle("a").rep == pytest.approx((35, 145))
+        await asyncio.sleep(0.1)
+        assert len(applied) == 1 and w.model.env.obstacle("a").rep == pytest.approx((35, 145))
         w.mouse_up()
         for _ in range(200):
             if not w.model.pending:
