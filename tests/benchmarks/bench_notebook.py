@@ -21,6 +21,7 @@ Run: ``python -m tests.benchmarks.bench_notebook``
 from __future__ import annotations
 
 import math
+import os
 import statistics
 import time
 
@@ -98,6 +99,13 @@ def _isolated(page: browser.LivePage, n: int = 8) -> list[float]:
     return out
 
 
+def _load() -> str:
+    try:
+        return ", ".join(f"{v:.1f}" for v in os.getloadavg())
+    except OSError:
+        return "n/a"
+
+
 def main() -> None:
     rows = []
     for recompute in ("thread", "sync"):
@@ -118,7 +126,9 @@ def main() -> None:
         "Voila, headless Chromium)\n\n"
         "The notebook widget on paper-fig7 in a real browser: obstacle `a` dragged with real mouse "
         f"events in a loop across the rays of `b` and `g` (a move every {MOVE_MS} ms, 90 units/s, ~5 s). "
-        f"Medians of {RUNS} fresh runs (server, kernel, browser). Goal: >= 20 canvas updates a second.\n\n"
+        f"Medians of {RUNS} fresh runs (server, kernel, browser). Goal: >= 20 canvas updates a second. "
+        "Load average while measuring: " + _load() + ". chromedriver delivers the moves more slowly than "
+        "asked (the mouse moves/s column), so the updates are bounded by it as much as by the kernel.\n\n"
         + table(["recompute", "updates/s", "ratio", "spread updates/s", "mouse moves/s", "median latency ms",
                  "p95 latency ms", "isolated move latency ms", "server CPU (cores)"], rows)
     )
