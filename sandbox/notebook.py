@@ -214,6 +214,9 @@ class CablebotWidget(TourControls):
     def _on_mouse_move(self, x: float, y: float) -> None:
         # the browser sends every motion; a busy kernel applies only the latest one
         if self.pointer.drag is None:
+            self.pointer.hover = self.view.to_world((x, y))  # where the editing keys act
+            if self.pointer.draft:  # the outline being drawn follows the pointer
+                self._later("hover", COALESCE, lambda: self._guard(self.redraw))
             return
         self._move_to = (x, y)
         if not self._later("move", COALESCE, self._flush_move):
@@ -364,6 +367,8 @@ class CablebotWidget(TourControls):
         msg = self.pointer.key(name, ctrl=ctrl, shift=shift)
         if msg is not None:
             self.message = msg
+            tool = next(t for t, (kind, button) in TOOLS.items() if kind == self.pointer.tool and button == 1)
+            self._quiet(lambda: setattr(self.tool, "value", tool))
             self._edited()
 
     def drop_shape(self, kind: str, center: Sequence[float] | None = None, size: float | None = None) -> str:
@@ -504,6 +509,8 @@ class CablebotWidget(TourControls):
             parts.append("pending...")
         if m.error:
             parts.append(m.error)
+        elif m.cables and m.own is None and not m.pending:
+            parts.append("the cables' own workspace is not listed (longer than L or invalid)")
         pb = self.playback
         if pb is not None:
             state = "done" if pb.finished else "paused" if pb.paused else "playing"

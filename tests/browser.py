@@ -137,7 +137,7 @@ class LivePage:
         self.driver.set_script_timeout(30)
         self.driver.get(self.url)
         self.canvas = self.wait(lambda d: d.find_element("css selector", "canvas.cablebot-canvas"))
-        self.wait(lambda d: "b1:" in self.words_text() and self.draws() >= 1)
+        self.wait(lambda d: "b1:" in self.words_text() and self.draws() >= 1 and self.painted() > 0.9)
         self.driver.execute_script(INSTRUMENT)
 
     def wait(self, cond: Any, timeout: float | None = None) -> Any:
@@ -168,6 +168,13 @@ class LivePage:
 
     def status(self) -> str:
         return self._text(".cablebot-status")
+
+    def painted(self) -> float:
+        """The fraction of the canvas's pixels drawn (not transparent) in the page."""
+        js = ("const c = arguments[0]; const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;"
+              "let n = 0, k = 0; for (let i = 3; i < d.length; i += 4 * 101) { k++; if (d[i] > 0) n++; }"
+              "return n / k;")
+        return float(self.driver.execute_script(js, self.canvas))
 
     def pixels(self) -> Any:
         """The canvas as the browser shows it, an RGB image (pillow)."""

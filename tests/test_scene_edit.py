@@ -221,6 +221,15 @@ def test_widget_edits_with_controls_and_mouse(tmp_path):
     assert w.model.env.width == 240
     w.remove_obstacle_button.click()
     assert "c" not in w.model.env.ids
+    w.tool.value = "drag / add"
+    w._on_mouse_move(*w.view.to_screen((150, 60)))  # hovering (no drag), then a key on the canvas
+    w.canvas._handle_frontend_event(None, {"event": "key_down", "key": "t", "shift_key": False,
+                                           "ctrl_key": False, "meta_key": False}, [])
+    tri = w.model.env.obstacle(w.model.env.ids[-1])
+    assert tri.polygon.contains(Polygon([(149, 59), (151, 59), (151, 61)]))
+    w.canvas._handle_frontend_event(None, {"event": "key_down", "key": "e", "shift_key": False,
+                                           "ctrl_key": False, "meta_key": False}, [])
+    assert w.tool.value == "edit shape" and w.pointer.tool == "edit"
     path = w.save(tmp_path / "mine.json")
     assert load_level(path).environment == w.model.env
 
