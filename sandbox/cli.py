@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.metadata
 import pkgutil
 import sys
 from collections.abc import Sequence
 
 from cablebot.core.errors import CablebotError
 
-from . import commands
+from . import commands, progress
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -23,18 +24,31 @@ def build_parser() -> argparse.ArgumentParser:
         prog="cablebot",
         description="Workspace and motion planning for cable-controlled robots (Wang & Bhattacharya).",
     )
+    parser.add_argument("--version", action="version", version=f"cablebot {version()}")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress bars and no 'wrote PATH' lines on stderr (errors still print)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
         if not info.name.startswith("_"):
             importlib.import_module(f"{commands.__name__}.{info.name}").register(sub)
+    for command in sub.choices.values():  # `cablebot render --quiet ...` works as well as `cablebot --quiet render`
+        command.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
+                             help="no progress bars and no 'wrote PATH' lines")
     return parser
 
 
+def version() -> str:
+    """The installed distribution's version (editable or wheel)."""
+    try:
+        return importlib.metadata.version("cablebot")
+    except importlib.metadata.PackageNotFoundError:  # imported from a checkout that was never installed
+        return "unknown (not installed)"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    progress.set_quiet(args.quiet)
     try:
         return int(args.run(args) or 0)
     except CablebotError as exc:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..progress import wrote
 from ._common import UsageError, add_level_arg, open_level
 
 LAYER_HELP = ("comma-separated layers: 'all', 'default', an explicit list, or changes to the "
@@ -52,6 +53,5 @@ def run(args: argparse.Namespace) -> int:
     out = args.output or f"cablebot-{level.name}.png"
     if not str(out).lower().endswith(".png"):
         raise UsageError(f"-o {out}: the output must be a .png file")
-    path = save_png(render_surface(scene, layers, args.size), out)
-    print(path)
+    wrote(save_png(render_surface(scene, layers, args.size), out))
     return 0
