@@ -27,6 +27,7 @@ from cablebot.core.level import Level
 from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
+from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -246,7 +247,7 @@ class App:
         self.playback = Playback(level, plan, physics=self.physics)
         self._plan_edits = m.edits
         self.message = self.playback.physics_error or (
-            f"tour: {len(plan.order)} tasks, length {plan.length:.1f}")
+            f"tour: {count(len(plan.order), 'task')}, length {plan.length:.1f}")
         return self.playback
 
     def save(self) -> Path:
@@ -261,7 +262,7 @@ class App:
         self.draw()
         if path is None:
             self.shots += 1
-            path = Path(f"cablebot-{self.level.name}-{self.shots:03d}.png")
+            path = default_output(f"{self.level.name}-{self.shots:03d}.png")
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         if self.window is not self.screen:
@@ -323,7 +324,7 @@ class App:
 
     def status(self) -> str:
         m = self.model
-        parts = [f"L {m.limit:g}", f"{len(m.workspaces)} workspaces"]
+        parts = [f"L {m.limit:g}", count(len(m.workspaces), "workspace")]
         if m.seconds is not None:
             parts.append(f"recomputed in {1000 * m.seconds:.0f} ms")
         if m.pending:

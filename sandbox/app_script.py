@@ -27,6 +27,8 @@ from typing import Any
 
 from cablebot.core.errors import CablebotError
 
+from .progress import wrote
+
 __all__ = ["load_script", "run_script", "app_state", "ScriptError"]
 
 MAX_WAIT_FRAMES = 100_000
@@ -134,11 +136,12 @@ def _frames(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
         yield from _wait(app, step)
     elif do == "screenshot":
         app.model.settle()
-        app.screenshot(step.get("path"))
+        wrote(app.screenshot(step.get("path")))
         yield []
     elif do == "dump":
         path = Path(str(step.get("path", "state.json")))
         path.write_text(json.dumps(app_state(app), indent=1))
+        wrote(path)
         yield []
     else:
         raise ScriptError(f"unknown step {dict(step)}: 'do' is one of mouse_down, mouse_move, "

@@ -6,6 +6,8 @@ One place for three habits of the ``cablebot`` tool:
   not a terminal (pipes, CI, tests) or when the user asked for ``--quiet``;
 * :func:`wrote` announces each written file by its path (``wrote PATH``), on stderr so that a
   command's stdout (tables, JSON) stays machine-readable; ``--quiet`` silences it too;
+* :func:`default_output` is where a file goes when the user did not name one: ``./cablebot-out/``
+  in the current folder (ignored by the repository's ``.gitignore``), never the installed package;
 * :func:`count` writes a number with its noun in the right number (``1 task``, ``2 tasks``).
 
 ``cablebot --quiet`` calls :func:`set_quiet` before the sub-command runs.
@@ -57,6 +59,15 @@ def wrote(path: str | os.PathLike[str]) -> Path:
     if not _quiet:
         print(f"wrote {path}", file=sys.stderr, flush=True)
     return path
+
+
+OUTPUT_DIR = Path("cablebot-out")
+"""Folder (relative to the current one) for files the user did not name."""
+
+
+def default_output(filename: str) -> Path:
+    """``cablebot-out/FILENAME`` under the current folder: obvious to find, and git ignores it."""
+    return OUTPUT_DIR / filename
 
 
 def count(n: int, noun: str, plural: str | None = None) -> str:

@@ -212,7 +212,8 @@ def _cli(args, cwd):
 def test_play_without_display_writes_picture_and_table(tmp_path):
     r = _cli(["play", "paper-fig10"], tmp_path)
     assert r.returncode == 0, r.stderr
-    assert (tmp_path / "cablebot-paper-fig10.png").stat().st_size > 1000
+    assert (tmp_path / "cablebot-out" / "paper-fig10.png").stat().st_size > 1000
+    assert "wrote cablebot-out/paper-fig10.png" in r.stderr.splitlines()
     lines = r.stdout.splitlines()
     assert any(line.split()[:3] == ["#", "area", "length"] for line in lines if line.strip())
     ws = Model(load_level("paper-fig10")).workspaces
@@ -229,6 +230,7 @@ def test_play_script_cli_writes_screenshots(tmp_path):
     r = _cli(["play", "paper-fig10", "--script", str(script)], tmp_path)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "one.png").exists()
+    assert {"wrote one.png", "wrote state.json"} <= set(r.stderr.splitlines())
     assert json.loads((tmp_path / "state.json").read_text())["obstacles"]["a"][1] > 140
 
 

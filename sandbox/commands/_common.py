@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Any
 
 from cablebot.core.errors import CablebotError
@@ -40,6 +41,16 @@ def print_json(obj: Any) -> None:
 def rounded(points: Any, ndigits: int = 6) -> list[list[float]]:
     """Points as JSON-friendly lists with rounded floats."""
     return [[round(float(x), ndigits), round(float(y), ndigits)] for x, y in points]
+
+
+def source_checkout() -> Path | None:
+    """The repository's root when cablebot runs from a source checkout (an editable install), else None.
+
+    A wheel installs this file as ``cablebot/sandbox/commands/_common.py`` in site-packages, where
+    no ``pyproject.toml`` sits two folders up; in the repository it is ``sandbox/commands/``.
+    """
+    root = Path(__file__).resolve().parents[2]
+    return root if (root / "pyproject.toml").is_file() and (root / "sandbox" / "commands").is_dir() else None
 
 
 class UsageError(CablebotError):

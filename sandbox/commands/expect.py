@@ -7,6 +7,7 @@ from typing import Any
 
 from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
 
+from ..progress import count
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 
@@ -85,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(_json(shown, source))
         return 0
     what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
-    print(f"{level.name}: {what} under {len(level.scenarios)} potential configurations")
+    print(f"{level.name}: {what} under {count(len(level.scenarios), 'potential configuration')}")
     for k, e in enumerate(shown, 1):
         lengths = " ".join(f"{x:.2f}" for x in e.max_cable_lengths)
         print(f"\n#{k}  expected area {e.expected_area:.2f}   max cable lengths {lengths} "

@@ -2,7 +2,7 @@
 
 With a display: a window (drag obstacles, anchors, tasks, tours; h for help).  With no
 display (or --headless) and no script: render the level with its valid workspaces to
-cablebot-LEVEL.png (or -o), print the workspace table and exit.  With --script FILE: play the
+cablebot-out/LEVEL.png (or -o), print the workspace table and exit.  With --script FILE: play the
 scripted input events headless (see sandbox/app_script.py), writing the screenshots the script
 asks for.
 """
@@ -15,6 +15,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from ..progress import count, default_output, wrote
 from ._common import add_level_arg, open_level
 from .render import size_arg
 
@@ -26,7 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--headless", action="store_true", help="no window even if a display exists")
     p.add_argument("--script", metavar="FILE", help="JSON list of input events to play (headless)")
     p.add_argument("-o", "--output", metavar="FILE.png",
-                   help="headless: the picture to write [cablebot-LEVEL.png]")
+                   help="headless: the picture to write [cablebot-out/LEVEL.png]")
     p.add_argument("--size", type=size_arg, default=(800, 800), help="scene size WxH [800x800]")
     p.add_argument("--zoom", type=float, default=1.0,
                    help="window = size x zoom, text included (e.g. 1.5 on a projector) [1]")
@@ -85,14 +86,15 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
 
     model = Model(level)
     scene = level_scene(level, model=model)
-    out = save_png(render_surface(scene, size=args.size), args.output or f"cablebot-{level.name}.png")
-    print(f"{level.title or level.name}: {len(model.workspaces)} valid workspaces with L = {model.limit:g}"
+    out = save_png(render_surface(scene, size=args.size), args.output or default_output(f"{level.name}.png"))
+    print(f"{level.title or level.name}: {count(len(model.workspaces), 'valid workspace')} with L = {model.limit:g}"
           + (f" ({model.error})" if model.error else ""))
     if model.workspaces:
         print(workspace_table(model.workspaces, model.selected))
         own = ": the workspace the level's cables define" if model.own == model.selected else ""
         print(f"* highlighted in the picture{own}")
     print(f"picture: {out}  (no display: run with a display for the interactive window)")
+    wrote(out)
     return 0
 
 
@@ -108,10 +110,10 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
         if not app.headless and app.running:
             return app.run()
         state = app_state(app)
-        print(f"{app.frames} frames; {len(state['workspaces'])} workspaces; "
+        print(f"{count(app.frames, 'frame')}; {count(len(state['workspaces']), 'workspace')}; "
               f"cable words {' | '.join(w or '(empty)' for w in state['cable_words']) or '-'}")
         if args.output:
-            app.screenshot(args.output)
+            wrote(app.screenshot(args.output))
     finally:
         app.close()
     return 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ..progress import wrote
+from ..progress import default_output, wrote
 from ._common import UsageError, add_level_arg, open_level
 
 LAYER_HELP = ("comma-separated layers: 'all', 'default', an explicit list, or changes to the "
@@ -26,7 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("render", help="render a level to a PNG (no window)",
                        description="Render a level with its valid workspaces, cables and words to a PNG.")
     add_level_arg(p)
-    p.add_argument("-o", "--output", help="PNG file to write [cablebot-LEVEL.png]")
+    p.add_argument("-o", "--output", help="PNG file to write [cablebot-out/LEVEL.png]")
     from cablebot.sandbox.render import LAYERS
 
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")
         plan = plan_tour(level, workspace=scene.highlight, boundaries=scene.workspaces)
         scene.tour = plan.path
-    out = args.output or f"cablebot-{level.name}.png"
+    out = args.output or default_output(f"{level.name}.png")
     if not str(out).lower().endswith(".png"):
         raise UsageError(f"-o {out}: the output must be a .png file")
     wrote(save_png(render_surface(scene, layers, args.size), out))

@@ -1,4 +1,9 @@
-"""``cablebot screenshots``: regenerate every ``screenshots/<level>.png`` from ``levels/``."""
+"""``cablebot screenshots``: regenerate every ``screenshots/<level>.png`` from the built-in levels.
+
+In a source checkout the default folder is the repository's ``screenshots/`` (the golden images of
+the render tests); from an installed wheel it is ``./screenshots`` in the current folder, never
+the installed package.
+"""
 
 from __future__ import annotations
 
@@ -9,13 +14,17 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from cablebot.sandbox.render import Scene
 
-SCREENSHOTS = Path(__file__).resolve().parents[2] / "screenshots"
+from ..progress import progress, wrote
+from ._common import source_checkout
+
+_ROOT = source_checkout()
+SCREENSHOTS = (_ROOT / "screenshots") if _ROOT else Path("screenshots")
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("screenshots", help="regenerate screenshots/<level>.png for every level",
-                       description="Render every built-in level (levels/*.json) headless into "
-                       "screenshots/<level>.png, the golden images of the render tests.")
+                       description="Render every built-in level headless into screenshots/<level>.png, the golden "
+                       "images of the render tests (--out: another folder).")
     p.add_argument("--out", type=Path, default=SCREENSHOTS, help=f"folder [{SCREENSHOTS}]")
     p.add_argument("--only", nargs="*", metavar="LEVEL", help="just these level names")
     p.set_defaults(run=run)
@@ -64,14 +73,13 @@ def run(args: argparse.Namespace) -> int:
         if missing:
             raise UsageError(f"no built-in level named {', '.join(missing)}; have {', '.join(names)}")
         paths = [names[n] for n in args.only]
-    for p in paths:
+    for p in progress(paths, desc="screenshots", unit="level"):
         level = load_level(p)
-        out = save_png(render_surface(level_scene(level)), args.out / f"{p.stem}.png")
-        print(out)
+        wrote(save_png(render_surface(level_scene(level)), args.out / f"{p.stem}.png"))
     if not args.only:
         layers = frozenset({"rays", "obstacles", "tour", "info"})
-        print(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
-        print(app_tour_shot(args.out / "app-tour.png"))
+        wrote(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
+        wrote(app_tour_shot(args.out / "app-tour.png"))
     return 0
 
 

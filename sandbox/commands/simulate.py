@@ -14,6 +14,7 @@ from typing import Any
 
 from cablebot.core.errors import CablebotError
 
+from ..progress import count
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 DEFAULT_SECONDS = 3.0
@@ -125,7 +126,7 @@ def _print_text(name: str, out: dict[str, Any]) -> None:
     print(f"{name}: {out['seconds']:g} s simulated, robot at ({x:g}, {y:g})")
     for i, c in enumerate(out["cables"]):
         word = c["word"] or "(empty)"
-        print(f"  cable {i + 1}: length {c['length']:.2f}, {len(c['points']) - 2} joints, word {word}")
+        print(f"  cable {i + 1}: length {c['length']:.2f}, {count(len(c['points']) - 2, 'joint')}, word {word}")
     print(f"  max penetration {out['max_penetration']:.4f}")
     if "tracking_errors" in out:
         print("  tracking error at leg ends: " + ", ".join(f"{e:.3f}" for e in out["tracking_errors"]))

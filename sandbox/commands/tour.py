@@ -7,6 +7,7 @@ from typing import Any
 
 from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
+from ..progress import count, wrote
 from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
 
 
@@ -59,7 +60,7 @@ def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
         from cablebot.sandbox.gif import write_tour_gif
     except ImportError as exc:
         raise UsageError(f"GIF export is unavailable ({exc})") from None
-    write_tour_gif(level, plan, path)
+    wrote(write_tour_gif(level, plan, path))
 
 
 def plan_json(plan: TourPlan) -> dict[str, Any]:
@@ -92,7 +93,7 @@ def _print_table(plan: TourPlan) -> None:
     print(f"order     {' '.join(str(i) for i in plan.order) or '(no tasks)'}")
     print(f"length    {plan.length:.2f}   ({plan.expanded} augmented states expanded)")
     duration = plan.samples[-1].t if plan.samples else 0.0
-    print(f"duration  {duration:.2f} s, {len(plan.samples)} samples")
+    print(f"duration  {duration:.2f} s, {count(len(plan.samples), 'sample')}")
     print("path      " + " ".join(f"({x:g},{y:g})" for x, y in plan.path))
     if plan.samples:
         widths = [max(len(str(c.anchor)), 8) for c in plan.samples[0].cables]
