@@ -28,12 +28,12 @@ SOURCES = ("core", "sandbox", "levels", "pyproject.toml", "README.md")
 PURE_TOP_LEVEL = {"core", "sandbox", "levels"}  # the repository's folders: never top-level modules
 
 
-def _run(argv: list[str], cwd: Path, **kw: object) -> subprocess.CompletedProcess[str]:
+def _run(argv: list[str], cwd: Path, code: int = 0) -> subprocess.CompletedProcess[str]:
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "PYTHONSTARTUP")}
     env.update(SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy")
-    r = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=300, **kw)  # type: ignore[call-overload]
-    assert r.returncode == 0, f"{argv} exited {r.returncode}\n{r.stdout}\n{r.stderr}"
-    return r  # type: ignore[no-any-return]
+    r = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+    assert r.returncode == code, f"{argv} exited {r.returncode}\n{r.stdout}\n{r.stderr}"
+    return r
 
 
 class Installed:
@@ -77,8 +77,8 @@ class Installed:
         return {str(p.relative_to(self.site)) for p in self.site.rglob("*")
                 if "__pycache__" not in p.parts}
 
-    def run(self, *args: str) -> subprocess.CompletedProcess[str]:
-        return _run([str(self.cablebot), *args], self.elsewhere)
+    def run(self, *args: str, code: int = 0) -> subprocess.CompletedProcess[str]:
+        return _run([str(self.cablebot), *args], self.elsewhere, code)
 
 
 @pytest.fixture(scope="module")
@@ -137,3 +137,8 @@ def test_files_are_written_here_never_into_site_packages(installed):
     assert r.stderr.splitlines() == ["wrote cablebot.ipynb"]
     assert json.loads((installed.elsewhere / "cablebot.ipynb").read_text())["cells"]
     assert installed.files() == before
+
+
+def test_bench_from_a_wheel_says_it_needs_the_checkout(installed):
+    r = installed.run("bench", "tour", code=2)
+    assert r.stderr.startswith("cablebot bench: error: the benchmarks live in the source checkout")

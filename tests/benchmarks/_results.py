@@ -1,19 +1,26 @@
 """Shared helpers for the benchmark scripts (run by hand, never by the default test command).
 
-Each script owns one section of ``RESULTS.md`` between ``<!-- bench:NAME -->`` markers and
-rewrites only that section, so scripts can be re-run independently.
+Each script owns one section of ``RESULTS.md`` between ``<!-- bench:NAME -->`` markers.  A run
+prints its sections (Markdown tables, readable in a terminal) on stdout; it rewrites its own
+section of the tracked RESULTS.md only when asked (``cablebot bench NAME --write``, which sets
+``CABLEBOT_BENCH_WRITE=1``), so scripts can be re-run independently and a trial run changes nothing.
+A script whose peers need their own environment lists them in ``PEERS`` (see ``cablebot bench``).
 """
 
 from __future__ import annotations
 
+import os
 import platform
 import statistics
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 RESULTS = Path(__file__).with_name("RESULTS.md")
+WRITE_ENV = "CABLEBOT_BENCH_WRITE"
+"""Set to ``1`` (``cablebot bench --write``) to record the sections in RESULTS.md."""
 
 
 def median_time(fn: Callable[[], Any], repeat: int = 5, clock: Callable[[], float] = time.perf_counter) -> float:
@@ -32,7 +39,18 @@ def cpu_time(fn: Callable[[], Any], repeat: int = 3) -> float:
 
 
 def machine() -> str:
-    return f"{platform.python_implementation()} {platform.python_version()}, {platform.machine()}"
+    """Interpreter, architecture and numpy (peers' environments may pin another numpy)."""
+    import numpy
+
+    return (f"{platform.python_implementation()} {platform.python_version()}, {platform.machine()}, "
+            f"numpy {numpy.__version__}")
+
+
+def note(row: Any) -> None:
+    """One measured row as it comes in, on stderr (the tables follow on stdout)."""
+    items = row.items() if isinstance(row, dict) else enumerate(row)
+    cells = (f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in items)
+    print("  " + " | ".join(cells), file=sys.stderr, flush=True)
 
 
 def table(header: list[str], rows: list[list[Any]]) -> str:
@@ -45,6 +63,16 @@ def table(header: list[str], rows: list[list[Any]]) -> str:
 
 
 def write_section(name: str, body: str) -> None:
+    """Print the section ``name``; with ``CABLEBOT_BENCH_WRITE=1`` also replace (or append) it in RESULTS.md."""
+    print(f"\n{body.strip()}\n", flush=True)
+    if os.environ.get(WRITE_ENV) != "1":
+        print(f"(RESULTS.md unchanged: cablebot bench --write records section {name!r})", file=sys.stderr)
+        return
+    record_section(name, body)
+    print(f"wrote {RESULTS} (section {name!r})", file=sys.stderr)
+
+
+def record_section(name: str, body: str) -> None:
     """Replace (or append) the section ``name`` of RESULTS.md with ``body``."""
     start, end = f"<!-- bench:{name} -->", f"<!-- /bench:{name} -->"
     header = "# Benchmark results\n\nEach section: the command that produced it, then its table.\n"

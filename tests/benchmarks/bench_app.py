@@ -22,7 +22,7 @@ from cablebot.core.level import load_level  # noqa: E402
 from cablebot.sandbox.app import App  # noqa: E402
 from cablebot.sandbox.app_script import _mouse  # noqa: E402
 
-from ._results import machine, table, write_section  # noqa: E402
+from ._results import machine, note, table, write_section  # noqa: E402
 
 PATH = [(35.0, 125.0), (35.0, 170.0), (150.0, 170.0), (35.0, 170.0)]
 SPEED = 90.0  # world units a second: a brisk drag
@@ -86,7 +86,7 @@ def main() -> None:
             r = run(mode, cap)
             rows.append([mode, "60" if cap else "none", r["fps"], r["updates"],
                          r["frame_ms"], r["p95_ms"], r["recompute_ms"], r["frames"]])
-            print(rows[-1], r["words"])
+            note([*rows[-1], r["words"]])
     body = (
         "Command: `python -m tests.benchmarks.bench_app` (" + machine() + ", 2 shared cores)\n\n"
         "Headless app, paper-fig7, obstacle `a` dragged in a loop across the rays of `b` and `g` "

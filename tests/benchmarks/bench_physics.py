@@ -16,7 +16,7 @@ from cablebot.core.level import load_level
 from cablebot.sandbox.physics import PhysicsConfig, Player, Scene
 from cablebot.sandbox.winch import straight_drive
 
-from ._results import machine, table, write_section
+from ._results import machine, note, table, write_section
 
 LOOP = [(80.0, 60.0), (80.0, 80.0), (40.0, 80.0), (60.0, 60.0)]
 
@@ -46,7 +46,7 @@ def measure(links: int) -> list[object]:
 def main() -> None:
     rows = [measure(n) for n in (50, 100, 200)]
     for r in rows:
-        print(r)
+        note(r)
     cfg = PhysicsConfig()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     body = "\n".join([

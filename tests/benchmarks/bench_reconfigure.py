@@ -49,7 +49,6 @@ def main() -> None:
         ),
     ])
     write_section("reconfigure", body)
-    print(body)
 
 
 if __name__ == "__main__":

@@ -56,7 +56,6 @@ def main() -> None:
         "CPU time is the fair figure on a shared machine (wall time includes waiting for a core)."
     )
     write_section("tour", body)
-    print(body)
 
 
 if __name__ == "__main__":

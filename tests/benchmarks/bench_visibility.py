@@ -1,8 +1,10 @@
 """Visibility-graph build and shortest-path queries, ours against peers in the same process.
 
-Run: ``python -m tests.benchmarks.bench_visibility`` (needs the ``bench`` extra:
-pyvisgraph, tqdm, extremitypathfinder).  Writes the ``visibility`` and ``pruning`` sections of
-RESULTS.md.  Same seeded environments for everyone (tests/scenes.py); query pairs are free points.
+Run: ``cablebot bench visibility [--write]``: the peers (``PEERS``; extremitypathfinder pins
+numpy < 2) run in their own virtual environment, which ``cablebot bench`` creates once and reuses,
+so the user's numpy stays as it is.  Prints (and with ``--write`` records) the ``untangled``,
+``pruning`` and ``visibility`` sections of RESULTS.md.
+Same seeded environments for everyone (tests/scenes.py); query pairs are free points.
 """
 
 from __future__ import annotations
@@ -10,7 +12,6 @@ from __future__ import annotations
 import itertools
 import math
 import random
-import sys
 
 import numpy as np
 import shapely
@@ -18,8 +19,11 @@ from shapely.geometry import LineString
 
 from cablebot.core.search import SearchStats, shortest_path, successive_classes
 from cablebot.core.visibility import VisibilityGraph
-from tests.benchmarks._results import machine, median_time, table, write_section
+from tests.benchmarks._results import machine, median_time, note, table, write_section
 from tests.scenes import random_environment
+
+PEERS = ["pyvisgraph>=0.2", "extremitypathfinder>=2.7"]
+"""What this script needs beyond cablebot: ``cablebot bench`` installs it in the peers' environment."""
 
 SIZES = (3, 10, 30, 100)
 QUERIES = 20
@@ -105,7 +109,7 @@ def bench_visibility():
         else:
             row["naive build s"] = "-"
         rows.append(row)
-        print(row, file=sys.stderr)
+        note(row)
     header = list(rows[-1].keys())
     body = table(header, [[r.get(h, "-") for h in header] for r in rows])
     ratio_rows = []
@@ -153,7 +157,7 @@ def bench_pruning():
         assert res[True][2] == res[False][2], "pruning changed the answer"
         rows.append([n, k, res[True][1], res[False][1], res[True][3], res[False][3],
                      res[False][3] / res[True][3], res[True][0], res[False][0], res[False][0] / res[True][0]])
-        print(rows[-1], file=sys.stderr)
+        note(rows[-1])
     write_section("pruning", f"""## k-class enumeration: tautness pruning on and off
 
 Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). The first k homotopy
@@ -190,7 +194,7 @@ def bench_untangled():
             res[simple] = (len(paths), st.expanded, tm)
         rows.append([limit, res[False][0], res[True][0], res[False][1], res[True][1],
                      res[False][1] / res[True][1], res[False][2], res[True][2], res[False][2] / res[True][2]])
-        print(rows[-1], file=sys.stderr)
+        note(rows[-1])
     write_section("untangled", f"""## Alg. 1 pair search: all classes vs untangled classes only
 
 Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). paper-fig7, pair c1 -> c2, every class

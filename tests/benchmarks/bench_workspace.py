@@ -17,7 +17,7 @@ from cablebot.core.level import builtin_levels, load_level
 from cablebot.core.visibility import VisibilityGraph
 from cablebot.core.workspace import _finish, _join_mitm, pair_classes, valid_boundaries
 
-from ._results import machine, median_time, table, write_section
+from ._results import machine, median_time, note, table, write_section
 
 LIMITS = [900, 1000, 1100, 1200, 1300, 1400, 1600, 1800, 2000]
 NESTED_MAX = 300_000  # combinations; the nested loop's cost is their number
@@ -91,7 +91,7 @@ def main() -> None:
             skipped.append(limit)
             continue
         row, _ = measure(float(limit), 5 if limit <= 1200 else 1)
-        print(row, flush=True)
+        note(row)
         rows.append(row)
     header = ["L", "classes per pair", "valid", "graph ms", "Alg. 1 ms", "join+checks ms",
               "total ms (graph + mitm)", "nested loop ms", "parallel pairs ms"]
