@@ -14,6 +14,7 @@ from cablebot.core.errors import CablebotError
 from cablebot.core.level import Level
 
 from .app_play import robot_first
+from .progress import progress
 from .render import DEFAULT_LAYERS, Scene, render_surface
 
 __all__ = ["write_tour_gif", "tour_frames"]
@@ -29,7 +30,7 @@ def tour_frames(level: Level, plan: Any, *, frames: int = 100,
     picks = [samples[round(k * (len(samples) - 1) / (n - 1))] for k in range(n)]
     visits = _visit_times(plan, level)
     out = []
-    for s in picks:
+    for s in progress(picks, desc="GIF frames", unit="frame"):
         done = frozenset(k for t, k in visits if t <= s.t + 1e-9)
         scene = Scene(
             level.environment, level.anchors, title=f"{level.title or level.name}: tour",

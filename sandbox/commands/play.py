@@ -93,7 +93,7 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
         print(workspace_table(model.workspaces, model.selected))
         own = ": the workspace the level's cables define" if model.own == model.selected else ""
         print(f"* highlighted in the picture{own}")
-    print(f"picture: {out}  (no display: run with a display for the interactive window)")
+    print("no display: run with a display for the interactive window", file=sys.stderr)
     wrote(out)
     return 0
 

@@ -11,6 +11,7 @@ from cablebot.core.boundary import Boundary
 from cablebot.core.level import Level
 from cablebot.core.workspace import boundary_from_cables, check_anchors, covering, level_workspaces
 
+from ..progress import bars_shown
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 
@@ -57,7 +58,7 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
     else:
         if args.limit is None and level.limit is None:
             raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
-        progress = _progress if sys.stderr.isatty() else None
+        progress = _progress if bars_shown() else None  # a terminal, and no --quiet
         found = level_workspaces(level, args.limit, progress=progress)
     if args.cover_tasks:
         if not level.tasks:

@@ -120,7 +120,7 @@ def bench_visibility():
     ratios = table(["obstacles", "build: best peer / ours", "query: best peer / ours"], ratio_rows)
     write_section("visibility", f"""## Visibility graph build and shortest-path query
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}, 2 cores; medians).
+Command: `cablebot bench visibility --write` ({machine()}, 2 cores; medians).
 Seeded environments from `tests/scenes.py` (30 % concave L/U/T shapes). Queries: {QUERIES} random
 free start/goal pairs, our time includes inserting both points into the graph. "max rel. longer":
 how much longer the peer's path was than ours at worst (negative would mean ours is longer).
@@ -160,7 +160,7 @@ def bench_pruning():
         note(rows[-1])
     write_section("pruning", f"""## k-class enumeration: tautness pruning on and off
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). The first k homotopy
+Command: `cablebot bench visibility --write` ({machine()}). The first k homotopy
 classes between two free points; both searches return the same lengths (checked).
 
 {table(HEADER, rows)}
@@ -197,7 +197,7 @@ def bench_untangled():
         note(rows[-1])
     write_section("untangled", f"""## Alg. 1 pair search: all classes vs untangled classes only
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). paper-fig7, pair c1 -> c2, every class
+Command: `cablebot bench visibility --write` ({machine()}). paper-fig7, pair c1 -> c2, every class
 up to the length limit (`successive_classes(..., simple=False)`) against only the classes whose shortest
 path is a simple polyline (`simple=True`, what Alg. 2 can use; tests check that it returns exactly the
 untangled subset). This is the pruning that makes the workspace enumeration fast at large L.
