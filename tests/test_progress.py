@@ -69,3 +69,9 @@ def test_quiet_flag_either_side_of_the_command(where, tmp_path, capsys):
     assert main(argv) == 0
     assert out.exists() and "wrote" not in capsys.readouterr().err
     assert progress.is_quiet()
+
+
+def test_docstring_examples():
+    import doctest
+
+    assert doctest.testmod(progress).failed == 0

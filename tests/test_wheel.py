@@ -119,6 +119,12 @@ def test_workspaces_from_another_folder(installed):
     assert len(expected) > 1
 
 
+def test_notebook_widget_from_the_wheel(installed):
+    code = ("from cablebot.sandbox.notebook import CablebotWidget; w = CablebotWidget('paper-fig7', size=200); "
+            "print(bytes(w.image.value)[:8] == b'\\x89PNG\\r\\n\\x1a\\n', len(w.model.workspaces))")
+    assert _run([str(installed.python), "-c", code], installed.elsewhere).stdout.split() == ["True", "5"]
+
+
 def test_version(installed):
     import importlib.metadata
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import itertools
 import math
 import random
+import sys
 
 import numpy as np
 import shapely
@@ -37,6 +38,17 @@ def free_points(env, k, seed):
         if env.why_not_free(p) is None and not env.solid.buffer(1e-6).contains(shapely.Point(p)):
             out.append(p)
     return out
+
+
+def require_peers():
+    """Stop at once, with what to run, when the peers are missing (not after minutes of our own timings)."""
+    import importlib.util
+
+    missing = [m for m in ("pyvisgraph", "extremitypathfinder") if importlib.util.find_spec(m) is None]
+    if missing:
+        print(f"bench_visibility: {', '.join(missing)} not installed here; run `cablebot bench visibility`, "
+              "which installs the peers in their own virtual environment", file=sys.stderr)
+        sys.exit(2)
 
 
 def peers(env):
@@ -208,6 +220,7 @@ untangled subset). This is the pruning that makes the workspace enumeration fast
 
 
 if __name__ == "__main__":
+    require_peers()
     np.random.seed(0)
     bench_untangled()
     bench_pruning()
