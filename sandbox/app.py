@@ -106,7 +106,7 @@ class App:
         self.show_help = False
         self.running = True
         self.message = "h: help"
-        self.save_path = Path(save_path) if save_path else Path(f"{level.name}-edited.json")
+        self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
         self.shots = 0
         self.frame_seconds = 1 / FPS
         self.frames = 0
@@ -254,6 +254,7 @@ class App:
         from cablebot.core.level import save_level
 
         self.model.settle()
+        self.save_path.parent.mkdir(parents=True, exist_ok=True)  # the default lives in ./cablebot-out/
         path = save_level(self.model.to_level(), self.save_path)
         self.message = f"saved {path}"
         return Path(path)

@@ -191,6 +191,15 @@ def test_save_level_round_trips(make_app, tmp_path):
     assert [str(homotopy_word(c, again.environment)) for c in again.cables] == app_state(app)["cable_words"]
 
 
+def test_unnamed_files_go_to_cablebot_out(make_app, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "s", "mod": "ctrl"}, {"do": "key", "key": "p"}])
+    assert load_level(tmp_path / "cablebot-out" / "one-square-test-edited.json").name == "one-square-test"
+    assert (tmp_path / "cablebot-out" / "one-square-test-001.png").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cablebot-out"]
+
+
 def test_bad_script_steps_are_clear(make_app):
     app = make_app(parse_level(SQUARE))
     with pytest.raises(ScriptError, match="unknown step"):

@@ -31,7 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--size", type=size_arg, default=(800, 800), help="scene size WxH [800x800]")
     p.add_argument("--zoom", type=float, default=1.0,
                    help="window = size x zoom, text included (e.g. 1.5 on a projector) [1]")
-    p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [LEVEL-edited.json]")
+    p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [cablebot-out/LEVEL-edited.json]")
     p.add_argument("--no-physics", action="store_true",
                    help="play tours from the planned samples instead of the pymunk scene")
     p.add_argument("--recompute", choices=("process", "thread", "sync"), default="process",
