@@ -102,13 +102,16 @@ def test_the_wheel_installs_only_under_cablebot(installed):
 
 
 def test_cablebot_is_imported_from_the_wheel_not_the_checkout(installed):
-    code = ("import importlib.util, cablebot, cablebot.core.level as lv; "
+    code = ("import importlib.util, sys, cablebot, cablebot.core, cablebot.core.level as lv; "
             "print(list(cablebot.__path__)); print(lv.LEVELS_DIR); "
-            "print([m for m in ('core', 'sandbox', 'levels') if importlib.util.find_spec(m)])")
-    paths, levels_dir, top = _run([str(installed.python), "-c", code], installed.elsewhere).stdout.splitlines()
+            "print([m for m in ('core', 'sandbox', 'levels') if importlib.util.find_spec(m)]); "
+            "print(sorted({'pygame', 'pymunk', 'ipywidgets'} & set(sys.modules)))")
+    out = _run([str(installed.python), "-c", code], installed.elsewhere).stdout
+    paths, levels_dir, top, front_ends = out.splitlines()
     assert paths == str([str(installed.site / "cablebot")])
     assert Path(levels_dir) == installed.site / "cablebot" / "levels"
     assert top == "[]"
+    assert front_ends == "[]"  # the planner stays pure when installed from the wheel too
 
 
 def test_workspaces_from_another_folder(installed):
