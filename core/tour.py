@@ -5,16 +5,22 @@ The robot starts at ``v_s`` with task indicator ``beta = 0...0`` and must reach 
 generated lazily over the workspace's graph, whose edges are the visibility-graph edges lying in
 the workspace (for two points inside a workspace the shortest path inside it is the shortest path
 in the class of §V-A, so restricting edges to the workspace is the paper's ``P(v, v', h(v' v''))``
-rule, computed once per edge).  The search is A* with the admissible, consistent heuristic
-``max(d(v, goal), max over unfinished tasks t of d(v, t) + d(t, goal))`` on exact in-workspace
-distances; it is exact and expands a small fraction of the ``|V| 2^M`` states.
+rule, computed once per edge).
+
+Two exact searches over it.  The default reduces the augmented graph to the tasks: one Dijkstra
+per task gives the exact in-workspace distances between task vertices, and a vectorised Held-Karp
+programme over them finds the best order (``O(M^2 2^M)``, 20 tasks in about 2 s).  The reference,
+today's search kept as ``method="reference"``, is A* over ``(v, beta)`` with the admissible,
+consistent heuristic ``max(d(v, goal), max over unfinished tasks t of d(v, t) + d(t, goal))``
+and an MST bound; it expands a small fraction of the ``|V| 2^M`` states but its heap grows to GBs
+beyond 16 tasks.  Both give the same length.
 
 >>> from cablebot.core.environment import Environment
 >>> from shapely.geometry import box
 >>> env = Environment(10, 10)
 >>> g = workspace_graph(env, box(0, 0, 10, 10), [(5, 5), (1, 1), (9, 1), (5, 9)])
 >>> t = tour_search(g, 0, 0, [1, 2, 3]); t.order, round(t.length, 4)
-((2, 0, 1), 26.6011)
+((2, 1, 0), 26.6011)
 """
 
 from __future__ import annotations
@@ -42,15 +48,18 @@ from .motion import (
     WorkspaceGraph,
     WorkspaceMotion,
     _dijkstra,
+    _dijkstra_tree,
     workspace_graph,
 )
 from .visibility import VisibilityGraph
 
 Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
 
 __all__ = [
     "CableState", "Sample", "TourPlan", "TourResult", "WorkspaceGraph", "workspace_graph",
-    "tour_search", "plan_tour", "choose_workspace", "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS",
+    "tour_search", "held_karp", "TOUR_METHODS", "plan_tour", "choose_workspace",
+    "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS",
 ]
 
 DEFAULT_SPEED = 40.0
@@ -173,15 +182,35 @@ def _prepare(
     return bits, dist_task, to_goal
 
 
+TOUR_METHODS = ("held-karp", "reference")
+"""``held-karp``: the DP over in-workspace distances (default); ``reference``: the augmented-graph A*."""
+
+
 def tour_search(
-    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int], *, heuristic: bool = True
+    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int], *, heuristic: bool = True,
+    method: str = "held-karp",
 ) -> TourResult:
     """The shortest walk from ``start`` to ``goal`` through every task vertex (§VI, exact).
 
-    A* over the task-indicator augmented graph ``(v, beta)`` (plain Dijkstra with
-    ``heuristic=False``); ``expanded`` counts the states popped.  Raises :class:`NoPathError`
-    when some task or the goal cannot be reached.
+    ``method="held-karp"`` runs a vectorised Held-Karp programme over the exact in-workspace
+    distances between the task vertices (one Dijkstra per task; ``O(M^2 2^M)`` time and
+    ``M 2^M`` floats: 168 MB at 20 tasks); ``expanded`` counts its finite states.
+    ``method="reference"`` is the A* over the task-indicator augmented graph ``(v, beta)`` of
+    §VI (plain Dijkstra with ``heuristic=False``); ``expanded`` counts the states popped.  Both
+    are exact and return the same length.  Raises :class:`NoPathError` when some task or the
+    goal cannot be reached.
     """
+    if method == "held-karp":
+        return _held_karp_search(graph, start, goal, tasks)
+    if method == "reference":
+        return _augmented_search(graph, start, goal, tasks, heuristic)
+    raise CablebotError(f"unknown tour method {method!r}: choose one of {', '.join(TOUR_METHODS)}")
+
+
+def _augmented_search(
+    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int], heuristic: bool
+) -> TourResult:
+    """Today's reference: A* over ``(v, beta)`` with the consistent bounds of :class:`_Heuristic`."""
     m = len(tasks)
     adj = graph.adjacency
     bits, dist_task, to_goal = _prepare(graph, start, goal, tasks)
@@ -212,6 +241,102 @@ def tour_search(
                 parent[nkey] = key
                 heapq.heappush(heap, (nc + h(w, nmask), next(counter), nc, nkey))
     raise NoPathError("no tour visits every task inside the workspace")
+
+
+def _key_trees(
+    graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int]
+) -> tuple[list[int], dict[int, tuple[list[float], list[int]]]]:
+    """Distinct task vertices and a shortest-path tree rooted at each of them and at the goal."""
+    if len(tasks) > MAX_TASKS:
+        raise CablebotError(f"{len(tasks)} tasks: at most {MAX_TASKS} are supported")
+    keys = list(dict.fromkeys(tasks))
+    trees = {v: _dijkstra_tree(graph.adjacency, v) for v in (*keys, goal)}
+    unreachable = [t for t, v in enumerate(tasks) if math.isinf(trees[v][0][start])]
+    if unreachable or math.isinf(trees[goal][0][start]):
+        what = f"tasks {unreachable}" if unreachable else "the goal"
+        raise NoPathError(f"{what} cannot be reached inside the workspace")
+    return keys, trees
+
+
+def _popcount_layers(k: int) -> list[IntArray]:
+    """The subsets of ``k`` keys as bit masks, grouped by size (index = size)."""
+    masks = np.arange(1 << k)
+    pop = np.zeros(1 << k, np.int64)
+    for j in range(k):
+        pop += masks >> j & 1
+    order = np.argsort(pop, kind="stable")
+    return np.split(order, np.cumsum(np.bincount(pop, minlength=k + 1))[:-1])
+
+
+def held_karp(d: Array, first: Array, last: Array) -> tuple[float, list[int]]:
+    """Shortest walk start -> every key once -> goal over key distances (Held & Karp, 1962).
+
+    ``d[i, j]`` is the distance between keys ``i`` and ``j``, ``first[j]`` from the start to key
+    ``j``, ``last[i]`` from key ``i`` to the goal.  ``dp[j, mask]``, the shortest walk from the
+    start through the keys of ``mask`` ending at ``j``, is filled one subset size at a time, each
+    size and end key as one numpy reduction.  Returns the length and the key order.
+
+    >>> d = np.array([[0.0, 1.0, 5.0], [1.0, 0.0, 1.0], [5.0, 1.0, 0.0]])
+    >>> held_karp(d, np.array([0.0, 1.0, 5.0]), np.array([5.0, 1.0, 0.0]))
+    (2.0, [0, 1, 2])
+    """
+    k = len(first)
+    if k == 0:
+        raise ValueError("held_karp needs at least one key")
+    one = 1 << np.arange(k)
+    dp = np.full((k, 1 << k), np.inf)  # one row per end key: the gathers below read long rows
+    dp[np.arange(k), one] = first
+    for layer in _popcount_layers(k)[2:]:
+        for j in range(k):
+            sel = layer[(layer >> j & 1) == 1]
+            prev = sel ^ one[j]
+            best = np.full(len(sel), np.inf)
+            for i in range(k):
+                if i != j:
+                    np.minimum(best, dp[i, prev] + d[i, j], out=best)
+            dp[j, sel] = best
+    mask = (1 << k) - 1
+    total = dp[:, mask] + last
+    j = int(np.argmin(total))
+    length, seq = float(total[j]), [j]
+    while mask != one[j]:
+        mask ^= int(one[j])
+        j = int(np.argmin(dp[:, mask] + d[:, j]))
+        seq.append(j)
+    return length, seq[::-1]
+
+
+def _held_karp_search(graph: WorkspaceGraph, start: int, goal: int, tasks: Sequence[int]) -> TourResult:
+    """Held-Karp over the in-workspace distances, then the walk along the shortest-path trees."""
+    keys, trees = _key_trees(graph, start, goal, tasks)
+    k = len(keys)
+    if k:
+        d = np.array([[trees[b][0][a] for b in keys] for a in keys], float).reshape(k, k)
+        first = np.array([trees[b][0][start] for b in keys], float)
+        last = np.array([trees[goal][0][a] for a in keys], float)
+        length, seq = held_karp(d, first, last)
+    else:
+        length, seq = trees[goal][0][start], []
+    stops = [start, *(keys[i] for i in seq), goal]
+    vertices = [start]
+    for a, b in itertools.pairwise(stops):
+        pred = trees[b][1]
+        while a != b:
+            a = pred[a]
+            vertices.append(a)
+    order = _first_visits(vertices, tasks)
+    return TourResult(order, length, tuple(vertices), tuple(graph.points[v] for v in vertices), k << max(k - 1, 0))
+
+
+def _first_visits(vertices: Sequence[int], tasks: Sequence[int]) -> tuple[int, ...]:
+    """Task indices in the order the walk first reaches their vertices (ties by index)."""
+    at: dict[int, list[int]] = {}
+    for t, v in enumerate(tasks):
+        at.setdefault(v, []).append(t)
+    order: list[int] = []
+    for v in vertices:
+        order.extend(at.pop(v, ()))
+    return tuple(order)
 
 
 def _result(

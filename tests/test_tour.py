@@ -12,8 +12,11 @@ import math
 import random
 from dataclasses import replace
 
+import numpy as np
 import pytest
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from shapely.geometry import LineString
 
 from cablebot.core.errors import CablebotError
@@ -220,10 +223,12 @@ def test_lazy_heuristic_path_agrees(fig7, monkeypatch):  # noqa: F811
     start = (100.0, 60.0)
     tasks = inside_points(mo, env, 8, seed=21)
     wg = workspace_graph(env, b.polygon, [start, start, *tasks])
-    with_tables = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    q = wg.query
+    with_tables = tour_search(wg, q[0], q[1], q[2:], method="reference")
     monkeypatch.setattr(cablebot.core.tour, "_TABLE_LIMIT", 0)
-    lazy = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
-    plain = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:], heuristic=False)
+    lazy = tour_search(wg, q[0], q[1], q[2:], method="reference")
+    plain = tour_search(wg, q[0], q[1], q[2:], heuristic=False, method="reference")
+    assert tour_search(wg, q[0], q[1], q[2:]).length == pytest.approx(with_tables.length, abs=1e-9)
     assert lazy.length == pytest.approx(with_tables.length, abs=1e-9)
     assert plain.length == pytest.approx(with_tables.length, abs=1e-9)
     assert with_tables.expanded < plain.expanded
@@ -293,3 +298,91 @@ def test_tasks_split_between_workspaces_are_reported():
     split = replace(level, robot=both[0], tasks=(only[0][0], only[1][0]))
     with pytest.raises(OutsideWorkspaceError, match="no workspace holds the robot, the goal and all tasks together"):
         plan_tour(split, boundaries=ws)
+
+
+# ---------------------------------------------------------------------------- Held-Karp at scale
+
+
+def brute_force(d: list[list[float]]) -> float:
+    """Every order of the tasks (node 0 start, 1 goal): the oracle for small instances."""
+    tasks = range(2, len(d))
+    return min(
+        sum(d[a][b] for a, b in itertools.pairwise([0, *perm, 1])) for perm in itertools.permutations(tasks)
+    )
+
+
+@given(st.integers(1, 7), st.integers(0, 2**32 - 1), st.booleans())
+@settings(deadline=None)
+def test_held_karp_equals_brute_force_on_random_metrics(k, seed, closed):
+    """Random graph metrics (shortest paths over random edge weights): the DP against every order."""
+    from cablebot.core.tour import held_karp as dp
+
+    rng = random.Random(seed)
+    n = k + 2
+    d = [[0.0 if i == j else rng.uniform(1, 100) for j in range(n)] for i in range(n)]
+    for i, j in itertools.combinations(range(n), 2):
+        d[j][i] = d[i][j]
+    for m, i, j in itertools.product(range(n), repeat=3):  # metric closure (Floyd-Warshall)
+        d[i][j] = min(d[i][j], d[i][m] + d[m][j])
+    if closed:
+        d[1] = list(d[0])
+        for row in d:
+            row[1] = row[0]
+    arr = np.asarray(d)
+    length, order = dp(arr[2:, 2:], arr[0, 2:], arr[2:, 1])
+    assert length == pytest.approx(brute_force(d), abs=1e-9)
+    assert sorted(order) == list(range(k))
+    walk = [0, *(i + 2 for i in order), 1]
+    assert sum(d[a][b] for a, b in itertools.pairwise(walk)) == pytest.approx(length, abs=1e-9)
+
+
+def test_held_karp_and_reference_agree_on_random_workspaces(random_workspaces):  # noqa: F811
+    """The default DP and today's augmented-graph A* give the same optimum (and the plain DP oracle)."""
+    for seed, env, b, m in random_workspaces:
+        for k in (4, 9):
+            start, goal, *tasks = inside_points(m, env, k + 2, seed=seed + 70 + k)
+            wg = workspace_graph(env, b.polygon, [start, goal, *tasks])
+            q = wg.query
+            fast = tour_search(wg, q[0], q[1], q[2:])
+            ref = tour_search(wg, q[0], q[1], q[2:], method="reference")
+            assert fast.length == pytest.approx(ref.length, abs=1e-9), seed
+            expected = held_karp(oracle_distances(b.polygon, [start, goal, *tasks]))
+            assert fast.length == pytest.approx(expected, abs=1e-6), seed
+            assert fast.points[0] == start and fast.points[-1] == goal and covered(b.polygon, fast.points)
+            recomputed = sum(math.dist(p, r) for p, r in itertools.pairwise(fast.points))
+            assert recomputed == pytest.approx(fast.length, abs=1e-9)
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_twenty_tasks_on_a_circle(seed):
+    """20 tasks in convex position in an empty room: the optimal closed tour is the polygon itself."""
+    from shapely.geometry import box
+
+    from cablebot.core.environment import Environment
+
+    rng = random.Random(seed)
+    angles = sorted(rng.uniform(0, 2 * math.pi) for _ in range(21))
+    pts = [(round(50 + 40 * math.cos(a), 6), round(50 + 40 * math.sin(a), 6)) for a in angles]
+    start, tasks = pts[0], pts[1:]
+    rng.shuffle(tasks)
+    wg = workspace_graph(Environment(100, 100), box(0, 0, 100, 100), [start, start, *tasks])
+    tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
+    perimeter = sum(math.dist(p, r) for p, r in itertools.pairwise([*pts, pts[0]]))
+    assert tour.length == pytest.approx(perimeter, abs=1e-9)
+    visited = [tasks[i] for i in tour.order]
+    assert visited in (pts[1:], pts[1:][::-1])
+
+
+def test_unknown_tour_method_is_named(fig7):  # noqa: F811
+    env, b, _ = fig7
+    wg = workspace_graph(env, b.polygon, [(100.0, 60.0)])
+    with pytest.raises(CablebotError, match="unknown tour method 'fast'"):
+        tour_search(wg, 0, 0, [], method="fast")
+
+
+def test_too_many_tasks_are_refused(fig7):  # noqa: F811
+    env, b, mo = fig7
+    pts = inside_points(mo, env, 21, seed=5)
+    wg = workspace_graph(env, b.polygon, [pts[0], *pts])
+    with pytest.raises(CablebotError, match="21 tasks: at most 20"):
+        tour_search(wg, wg.query[0], wg.query[0], wg.query[1:])

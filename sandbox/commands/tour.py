@@ -90,7 +90,7 @@ def _print_table(plan: TourPlan) -> None:
     area = getattr(b, "area", None)
     print(f"workspace {plan.workspace}" + (f" (area {area:g})" if area is not None else ""))
     print(f"order     {' '.join(str(i) for i in plan.order) or '(no tasks)'}")
-    print(f"length    {plan.length:.2f}   ({plan.expanded} augmented states expanded)")
+    print(f"length    {plan.length:.2f}   ({plan.expanded} search states)")
     duration = plan.samples[-1].t if plan.samples else 0.0
     print(f"duration  {duration:.2f} s, {len(plan.samples)} samples")
     print("path      " + " ".join(f"({x:g},{y:g})" for x, y in plan.path))
