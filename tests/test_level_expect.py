@@ -97,6 +97,7 @@ CHECKED_ELSEWHERE: dict[str, str] = {
     "tour_length": "test_tour.py",
     "tour_order": "test_tour.py",
     "expectation": "test_reconfigure.py",
+    "design": "test_design.py",
 }
 
 

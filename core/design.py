@@ -1,0 +1,496 @@
+"""Designing the rig: where to put the winches (control points) along the walls.
+
+The paper fixes the control points and names "optimization of location of control points" as
+future research (§VII).  This module searches for it, evaluating every candidate placement
+exactly with the planner:
+
+* ``"area"``: the largest valid workspace with boundary length at most ``L`` (§III-F..H);
+* ``"cover-tasks"``: the largest one enclosing every task point (§IV-B);
+* ``"expected-area"``: the best expected area under the level's scenarios (§IV-C-3);
+* ``"cable-length"``: the shortest cables (sum of the §IV-C-4 maximum cable lengths) the
+  largest workspace needs, among placements whose largest workspace has at least ``min_area``.
+
+A placement lists its anchors in order along the boundary (DESIGN §6), in the level's own
+direction; some anchors may be held fixed.  Candidates sit on a grid of perimeter positions on
+the chosen walls: :func:`design_search` evaluates every placement on a coarse grid, then refines
+the best ones locally (each free anchor moved one grid step either way, the step halved down to
+the finest), and returns the best ``top`` designs, their workspaces and the whole landscape.
+Candidates are independent, so they go through any :class:`concurrent.futures.Executor`
+(a process pool, a Dask client's executor) and the answer does not depend on which.
+
+A workspace lies inside the convex hull of its anchors (its convex vertices are anchors: at an
+obstacle corner a taut side turns towards the obstacle), so three anchors enclose at most half
+the room.  With no obstacle that bound is reached by every triangle on a whole wall:
+
+>>> from cablebot.core.environment import Environment
+>>> p = DesignProblem(Environment(200, 100), 3, 1000.0)
+>>> r = design_search(p, step=100, top=2)
+>>> [(e.anchors, e.value) for e in r.best]
+[(((0.0, 0.0), (200.0, 100.0), (200.0, 0.0)), 10000.0), (((0.0, 0.0), (100.0, 100.0), (200.0, 0.0)), 10000.0)]
+>>> r.stages, sum(e.value == 10000 for e in r.landscape)  # 3 apexes on each long wall tie
+(('grid step 100: 20 placements',), 6)
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
+from dataclasses import dataclass, field, replace
+
+from .boundary import Boundary
+from .environment import Environment
+from .errors import CablebotError, InvalidLevelError
+from .geometry import Point, as_point
+from .level import Level, Scenario
+from .reconfigure import expectations, max_cable_lengths
+from .workspace import covering, valid_boundaries
+
+__all__ = [
+    "WALLS", "OBJECTIVES", "DesignError", "DesignProblem", "Evaluation", "DesignResult",
+    "evaluate", "evaluate_all", "design_search", "winch_positions", "wall_point", "wall_parameter",
+    "is_clockwise",
+]
+
+WALLS = ("bottom", "right", "top", "left")
+"""The rectangle's walls in the order of the perimeter parameter (anticlockwise from (0, 0))."""
+
+OBJECTIVES = {"area": 1, "expected-area": 1, "cover-tasks": 1, "cable-length": -1}
+"""Each objective and its sense: +1 is maximised, -1 minimised."""
+
+Progress = Callable[["Evaluation", int, int], None]
+"""Called after each evaluation with it, the number done so far and the number submitted."""
+
+
+class DesignError(CablebotError):
+    """A design request that cannot be served (bad walls, anchors, objective or step)."""
+
+
+def wall_parameter(p: Sequence[float], width: float, height: float) -> float:
+    """Arc length from ``(0, 0)`` anticlockwise to the boundary point ``p``.
+
+    >>> wall_parameter((200, 50), 200, 100), wall_parameter((0, 0), 200, 100)
+    (250.0, 0.0)
+    """
+    x, y = float(p[0]), float(p[1])
+    if y == 0 and 0 <= x <= width:
+        return x
+    if x == width and 0 <= y <= height:
+        return width + y
+    if y == height and 0 <= x <= width:
+        return width + height + (width - x)
+    if x == 0 and 0 <= y <= height:
+        return 2 * width + height + (height - y)
+    raise DesignError(f"({x:g}, {y:g}) is not on the boundary of the {width:g} x {height:g} room")
+
+
+def wall_point(t: float, width: float, height: float) -> Point:
+    """The boundary point at perimeter parameter ``t`` (inverse of :func:`wall_parameter`).
+
+    >>> wall_point(250, 200, 100), wall_point(600, 200, 100)
+    ((200.0, 50.0), (0.0, 0.0))
+    """
+    t = float(t) % (2 * (width + height))
+    if t <= width:
+        return (t, 0.0)
+    if t <= width + height:
+        return (float(width), t - width)
+    if t <= 2 * width + height:
+        return (2 * width + height - t, float(height))
+    return (0.0, 2 * (width + height) - t)
+
+
+def is_clockwise(anchors: Sequence[Sequence[float]], width: float, height: float) -> bool:
+    """Are the anchors listed clockwise along the boundary (the paper's numbering, DESIGN §6)?
+
+    With fewer than three anchors the direction is not defined and the paper's (clockwise) is used.
+    """
+    ts = [wall_parameter(a, width, height) for a in anchors]
+    n = len(ts)
+    if n < 3:
+        return True
+    descents = sum(ts[(i + 1) % n] < ts[i] for i in range(n))
+    return descents != 1
+
+
+def _wall_range(wall: str, w: float, h: float) -> tuple[float, float]:
+    starts = {"bottom": 0.0, "right": w, "top": w + h, "left": 2 * w + h}
+    lengths = {"bottom": w, "right": h, "top": w, "left": h}
+    return starts[wall], starts[wall] + lengths[wall]
+
+
+@dataclass(frozen=True)
+class DesignProblem:
+    """What is designed: ``n_anchors`` winches on ``walls`` of ``env``, some ``fixed`` (§VII).
+
+    ``fixed`` are boundary points that every design keeps; the other ``n_anchors - len(fixed)``
+    are free.  ``clockwise`` is the listing direction of the designs' anchors.  ``tasks``
+    serve ``"cover-tasks"``, ``scenarios`` ``"expected-area"``; ``min_area`` bounds
+    ``"cable-length"`` designs from below (a workspace of no area needs no cable).
+    """
+
+    env: Environment
+    n_anchors: int
+    limit: float
+    objective: str = "area"
+    fixed: tuple[Point, ...] = ()
+    walls: tuple[str, ...] = WALLS
+    tasks: tuple[Point, ...] = ()
+    scenarios: tuple[Scenario, ...] = ()
+    clockwise: bool = True
+    min_area: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.objective not in OBJECTIVES:
+            raise DesignError(f"unknown objective {self.objective!r}: use one of {', '.join(OBJECTIVES)}")
+        if not self.limit > 0:
+            raise DesignError(f"the length limit must be positive, got {self.limit!r}")
+        bad = [w for w in self.walls if w not in WALLS]
+        if bad or not self.walls:
+            raise DesignError(f"unknown wall(s) {', '.join(bad) or '(none given)'}: use {', '.join(WALLS)}")
+        if self.n_anchors < 2:
+            raise DesignError(f"a workspace needs at least two anchors, asked for {self.n_anchors}")
+        if len(self.fixed) > self.n_anchors:
+            raise DesignError(f"{len(self.fixed)} fixed anchors but only {self.n_anchors} in all")
+        if len(set(self.fixed)) != len(self.fixed):
+            raise DesignError("a fixed anchor is given twice")
+        for p in self.fixed:
+            wall_parameter(p, self.env.width, self.env.height)  # raises when off the boundary
+        if self.objective == "cover-tasks" and not self.tasks:
+            raise DesignError("objective cover-tasks needs task points")
+        if self.objective == "expected-area" and not self.scenarios:
+            raise DesignError("objective expected-area needs scenarios (potential obstacle motions, §IV-C)")
+
+    @staticmethod
+    def from_level(level: Level, **kwargs: object) -> DesignProblem:
+        """A problem on a level's room with its tasks, scenarios, limit and anchor direction.
+
+        ``kwargs`` override the fields; ``n_anchors`` defaults to the level's anchor count.
+        """
+        env = level.environment
+        fields: dict[str, object] = {
+            "env": env, "n_anchors": len(level.anchors), "tasks": level.tasks, "scenarios": level.scenarios,
+            "clockwise": is_clockwise(level.anchors, env.width, env.height),
+        }
+        if level.limit is not None:
+            fields["limit"] = float(level.limit)
+        fields.update(kwargs)
+        if "limit" not in fields:
+            raise InvalidLevelError("limit", f"level {level.name!r} sets no length limit: give one")
+        return DesignProblem(**fields)  # type: ignore[arg-type]
+
+    @property
+    def n_free(self) -> int:
+        return self.n_anchors - len(self.fixed)
+
+    @property
+    def sense(self) -> int:
+        return OBJECTIVES[self.objective]
+
+    def positions(self, spacing: float) -> list[float]:
+        """Perimeter parameters of the grid points on the chosen walls, ``spacing`` apart on each
+        wall from its start, its end corner included; fixed anchors and points touching an
+        obstacle (a winch cannot sit in one) are left out."""
+        if not spacing > 0:
+            raise DesignError(f"the grid step must be positive, got {spacing!r}")
+        w, h = self.env.width, self.env.height
+        taken = {wall_parameter(p, w, h) for p in self.fixed}
+        out: set[float] = set()
+        for wall in self.walls:
+            lo, hi = _wall_range(wall, w, h)
+            k = math.floor((hi - lo) / spacing + 1e-9)
+            out.update(t for t in (*(lo + j * spacing for j in range(k + 1)), hi) if self._free(t))
+        per = 2 * (w + h)
+        return sorted({_key(t % per) for t in out} - {_key(t) for t in taken}, key=float)
+
+    def _free(self, t: float) -> bool:
+        import shapely
+
+        p = shapely.Point(*wall_point(t, self.env.width, self.env.height))
+        return not any(o.polygon.intersects(p) for o in self.env.obstacles)
+
+    def anchors(self, free: Sequence[float]) -> tuple[Point, ...]:
+        """The design's anchors: fixed and free merged in order along the boundary, starting
+        from the one nearest ``(0, 0)`` anticlockwise, listed in the problem's direction."""
+        w, h = self.env.width, self.env.height
+        ts = sorted({*(wall_parameter(p, w, h) for p in self.fixed), *(float(t) for t in free)})
+        if len(ts) != self.n_anchors:
+            raise DesignError(f"a design needs {self.n_anchors} distinct anchors, got {len(ts)}")
+        if self.clockwise:
+            ts = ts[:1] + ts[:0:-1]
+        return tuple(wall_point(t, w, h) for t in ts)
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """One candidate: its free perimeter positions, anchors, objective value and workspace.
+
+    ``value`` is ``None`` when the candidate is infeasible (``note`` says why); ``boundary`` is
+    the workspace attaining the value (``None`` when there is none).
+    """
+
+    free: tuple[float, ...]
+    anchors: tuple[Point, ...]
+    value: float | None
+    boundary: Boundary | None = None
+    note: str = ""
+
+    def rank_key(self, sense: int) -> tuple[bool, float, tuple[float, ...]]:
+        """Best first: feasible, then by the objective, then by position (a total order)."""
+        return (self.value is None, -sense * (self.value or 0.0), self.free)
+
+
+def _largest(problem: DesignProblem, anchors: Sequence[Point]) -> list[Boundary]:
+    return valid_boundaries(problem.env, anchors, problem.limit)
+
+
+def _objective(problem: DesignProblem, anchors: tuple[Point, ...]) -> tuple[float | None, Boundary | None, str]:
+    ws = _largest(problem, anchors)
+    kind = problem.objective
+    if kind == "cover-tasks":
+        ws = covering(ws, problem.tasks)
+    if kind == "expected-area" and ws:
+        best = expectations(problem.env, anchors, ws, problem.scenarios, cables=False)[0]
+        return best.expected_area, best.current.boundary, ""
+    if not ws:
+        what = "covers every task" if kind == "cover-tasks" else "within the limit"
+        return (None if kind == "cable-length" else 0.0), None, f"no valid workspace {what}"
+    if kind == "cable-length":
+        big = ws[0]
+        if not big.area > 0 or big.area < problem.min_area:
+            return None, big, f"largest workspace {big.area:g} is below the minimum area {problem.min_area:g}"
+        return float(sum(max_cable_lengths(problem.env, anchors, big.words))), big, ""
+    return ws[0].area, ws[0], ""
+
+
+def evaluate(problem: DesignProblem, free: Sequence[float]) -> Evaluation:
+    """Evaluate one candidate exactly (a top-level function, so executors can pickle it).
+
+    An anchor the planner refuses (outside the free space, swept over by a scenario) makes the
+    candidate infeasible with the planner's message; nothing else is caught.
+
+    >>> from cablebot.core.environment import Environment
+    >>> e = evaluate(DesignProblem(Environment(10, 10), 4, 100.0), [0, 10, 20, 30])
+    >>> e.anchors, e.value
+    (((0.0, 0.0), (0.0, 10.0), (10.0, 10.0), (10.0, 0.0)), 100.0)
+    """
+    key = tuple(float(t) for t in free)
+    anchors = problem.anchors(key)
+    try:
+        value, boundary, note = _objective(problem, anchors)
+    except CablebotError as exc:
+        return Evaluation(key, anchors, None, None, str(exc))
+    return Evaluation(key, anchors, value, boundary, note)
+
+
+def evaluate_all(
+    problem: DesignProblem,
+    candidates: Iterable[Sequence[float]],
+    *,
+    executor: Executor | None = None,
+    deadline: float | None = None,
+    progress: Progress | None = None,
+    in_flight: int = 8,
+) -> tuple[list[Evaluation], bool]:
+    """Evaluate candidates, in their order; ``(evaluations, complete)``.
+
+    With an ``executor`` at most ``in_flight`` candidates are submitted at once, so a
+    ``deadline`` (a :func:`time.monotonic` instant) is respected to within one evaluation:
+    when it passes, queued work is cancelled and ``complete`` is False.  Results are returned
+    in candidate order whatever order they finish in, so every executor gives the same answer.
+    """
+    todo = [tuple(float(t) for t in c) for c in candidates]
+    if executor is None:
+        return _evaluate_here(problem, todo, deadline, progress)
+    done: dict[int, Evaluation] = {}
+    pending: dict[Future[Evaluation], int] = {}
+    nxt, complete = 0, True
+    while nxt < len(todo) or pending:
+        if deadline is not None and time.monotonic() >= deadline:
+            complete = nxt >= len(todo) and not pending
+            break
+        while nxt < len(todo) and len(pending) < in_flight:
+            pending[executor.submit(evaluate, problem, todo[nxt])] = nxt
+            nxt += 1
+        timeout = None if deadline is None else max(0.0, deadline - time.monotonic())
+        finished, _ = wait(list(pending), timeout=timeout, return_when=FIRST_COMPLETED)
+        for f in finished:
+            ev = done[pending.pop(f)] = f.result()
+            if progress:
+                progress(ev, len(done), len(todo))
+    for f in pending:
+        f.cancel()
+    return [done[i] for i in sorted(done)], complete
+
+
+def _evaluate_here(
+    problem: DesignProblem, todo: list[tuple[float, ...]], deadline: float | None, progress: Progress | None
+) -> tuple[list[Evaluation], bool]:
+    out: list[Evaluation] = []
+    for c in todo:
+        if deadline is not None and time.monotonic() >= deadline:
+            return out, False
+        out.append(evaluate(problem, c))
+        if progress:
+            progress(out[-1], len(out), len(todo))
+    return out, True
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """The outcome of :func:`design_search`.
+
+    ``best`` holds the ``top`` best designs, best first; ``landscape`` every candidate evaluated
+    (the grid first, then the refinement steps) -- the objective's landscape; ``stages`` says
+    what each stage did; ``complete`` is False when the budget cut the search short.
+    """
+
+    problem: DesignProblem
+    best: tuple[Evaluation, ...]
+    landscape: tuple[Evaluation, ...]
+    stages: tuple[str, ...]
+    complete: bool
+    seconds: float
+
+
+@dataclass
+class _Sweep:
+    """The state of one search: every evaluation so far, the deadline, where work goes."""
+
+    problem: DesignProblem
+    executor: Executor | None
+    deadline: float | None
+    progress: Progress | None
+    seen: dict[tuple[float, ...], Evaluation] = field(default_factory=dict)
+    order: list[Evaluation] = field(default_factory=list)
+    complete: bool = True
+
+    def run(self, candidates: Iterable[tuple[float, ...]]) -> int:
+        fresh = [c for c in dict.fromkeys(candidates) if c not in self.seen]
+        evs, ok = evaluate_all(self.problem, fresh, executor=self.executor, deadline=self.deadline,
+                               progress=self.progress)
+        for e in evs:
+            self.seen[e.free] = e
+            self.order.append(e)
+        self.complete = self.complete and ok
+        return len(evs)
+
+    def ranked(self) -> list[Evaluation]:
+        return sorted(self.seen.values(), key=lambda e: e.rank_key(self.problem.sense))
+
+
+def _key(t: float) -> float:
+    return round(t, 9)
+
+
+def _grid_spacing(problem: DesignProblem, step: float, max_grid: int) -> float:
+    """The finest ``step * 2^k`` whose grid has at most ``max_grid`` placements (and enough points)."""
+    w, h = problem.env.width, problem.env.height
+    spacing = step
+    while 2 * spacing <= max(w, h) and math.comb(len(problem.positions(spacing)), problem.n_free) > max_grid:
+        if len(problem.positions(2 * spacing)) < problem.n_free:
+            break
+        spacing *= 2
+    return spacing
+
+
+def _neighbours(
+    problem: DesignProblem, free: tuple[float, ...], h: float, allowed: set[float]
+) -> list[tuple[float, ...]]:
+    """Each free anchor moved ``h`` along the boundary either way, where the grid allows."""
+    per = 2 * (problem.env.width + problem.env.height)
+    out = []
+    for j, t in enumerate(free):
+        for d in (-h, h):
+            u = _key((t + d) % per)
+            rest = free[:j] + free[j + 1:]
+            if u in allowed and u not in rest:
+                out.append(tuple(sorted((*rest, u))))
+    return out
+
+
+def _refine(sweep: _Sweep, h: float, seeds: int) -> int:
+    """Pattern search at grid step ``h`` from the best ``seeds`` designs so far; moves made."""
+    allowed = {_key(t) for t in sweep.problem.positions(h)}
+    sense = sweep.problem.sense
+    current = [e.free for e in sweep.ranked()[:seeds] if e.value is not None]
+    moves = 0
+    while current and sweep.complete:
+        sweep.run(n for c in current for n in _neighbours(sweep.problem, c, h, allowed))
+        moved = []
+        for c in current:
+            options = [sweep.seen[n] for n in _neighbours(sweep.problem, c, h, allowed) if n in sweep.seen]
+            best = min([sweep.seen[c], *options], key=lambda e: e.rank_key(sense))
+            if best.free != c and best.value != sweep.seen[c].value:
+                moved.append(best.free)
+        moves += len(moved)
+        current = list(dict.fromkeys(moved))
+    return moves
+
+
+def design_search(
+    problem: DesignProblem,
+    *,
+    step: float,
+    coarse: float | None = None,
+    top: int = 3,
+    executor: Executor | None = None,
+    budget: float | None = None,
+    progress: Progress | None = None,
+    max_grid: int = 400,
+) -> DesignResult:
+    """The best ``top`` placements of the free anchors, coarse to fine (the paper's §VII future work).
+
+    Every placement on a grid of ``coarse`` spacing (by default the finest ``step * 2^k`` with
+    at most ``max_grid`` placements) is evaluated; then the best ``top`` are refined by
+    pattern search, halving the grid step down to ``step``.  Each evaluation is exact
+    (:func:`evaluate`); local refinement finds a local optimum of the fine grid, the global one
+    whenever the coarse grid reaches its basin.  ``budget`` (seconds) stops the search: the
+    result is the best found so far with ``complete=False``.
+    """
+    if not step > 0:
+        raise DesignError(f"the grid step must be positive, got {step!r}")
+    if top < 1:
+        raise DesignError(f"top must be at least 1, got {top}")
+    t0 = time.monotonic()
+    sweep = _Sweep(problem, executor, None if budget is None else t0 + budget, progress)
+    spacing = coarse if coarse is not None else _grid_spacing(problem, step, max_grid)
+    grid = problem.positions(spacing)
+    if len(grid) < problem.n_free:
+        raise DesignError(f"{problem.n_free} free anchors but only {len(grid)} grid points on "
+                          f"{', '.join(problem.walls)} at step {spacing:g}")
+    count = sweep.run(tuple(_key(t) for t in c) for c in itertools.combinations(grid, problem.n_free))
+    stages = [f"grid step {spacing:g}: {count} placements"]
+    h = spacing
+    while sweep.complete and h > step * (1 + 1e-9):
+        h = max(h / 2, step)
+        before = len(sweep.order)
+        moves = _refine(sweep, h, top)
+        stages.append(f"refine step {h:g}: {len(sweep.order) - before} placements, {moves} moves")
+    best = tuple(sweep.ranked()[:top])
+    return DesignResult(problem, best, tuple(sweep.order), tuple(stages), sweep.complete, time.monotonic() - t0)
+
+
+def winch_positions(
+    problem: DesignProblem, anchors: Sequence[Sequence[float]], i: int, step: float
+) -> tuple[DesignProblem, list[float]]:
+    """Where anchor ``i`` can slide without passing its neighbours, and the problem to score it.
+
+    The problem holds the other anchors fixed; the positions are perimeter parameters on its
+    walls, ``step`` apart, strictly between the neighbours -- the heat strip of a dragged winch.
+    """
+    w, h = problem.env.width, problem.env.height
+    pts = [as_point(a) for a in anchors]
+    if not 0 <= i < len(pts):
+        raise DesignError(f"there is no anchor {i + 1} (the design has {len(pts)})")
+    others = tuple(pts[:i] + pts[i + 1:])
+    sub = replace(problem, n_anchors=len(pts), fixed=others, clockwise=is_clockwise(pts, w, h))
+    per = 2 * (w + h)
+    here = wall_parameter(pts[i], w, h)
+    a, b = wall_parameter(pts[i - 1], w, h), wall_parameter(pts[(i + 1) % len(pts)], w, h)
+    if (here - a) % per > (b - a) % per:
+        a, b = b, a  # the arc from a anticlockwise to b is the one holding anchor i
+    span = (b - a) % per or per
+    return sub, [t for t in sub.positions(step) if 0 < (t - a) % per < span]
