@@ -50,7 +50,7 @@ from .workspace import covering, valid_boundaries
 
 __all__ = [
     "WALLS", "OBJECTIVES", "DesignError", "DesignProblem", "Evaluation", "DesignResult",
-    "evaluate", "evaluate_all", "design_search", "winch_positions", "wall_point", "wall_parameter",
+    "evaluate", "evaluate_many", "evaluate_all", "design_search", "winch_positions", "wall_point", "wall_parameter",
     "is_clockwise",
 ]
 
@@ -285,6 +285,11 @@ def evaluate(problem: DesignProblem, free: Sequence[float]) -> Evaluation:
     return Evaluation(key, anchors, value, boundary, note)
 
 
+def evaluate_many(problem: DesignProblem, candidates: Sequence[Sequence[float]]) -> list[Evaluation]:
+    """:func:`evaluate` over a chunk of candidates: one task for an executor, less overhead."""
+    return [evaluate(problem, c) for c in candidates]
+
+
 def evaluate_all(
     problem: DesignProblem,
     candidates: Iterable[Sequence[float]],
@@ -293,36 +298,41 @@ def evaluate_all(
     deadline: float | None = None,
     progress: Progress | None = None,
     in_flight: int = 8,
+    chunk: int = 1,
 ) -> tuple[list[Evaluation], bool]:
     """Evaluate candidates, in their order; ``(evaluations, complete)``.
 
-    With an ``executor`` at most ``in_flight`` candidates are submitted at once, so a
-    ``deadline`` (a :func:`time.monotonic` instant) is respected to within one evaluation:
-    when it passes, queued work is cancelled and ``complete`` is False.  Results are returned
-    in candidate order whatever order they finish in, so every executor gives the same answer.
+    With an ``executor`` the candidates go in chunks of ``chunk`` (one task each) and at most
+    ``in_flight`` tasks are submitted at once, so a ``deadline`` (a :func:`time.monotonic`
+    instant) is respected to within one task: when it passes, queued work is cancelled and
+    ``complete`` is False.  Results are returned in candidate order whatever order they finish
+    in, so every executor gives the same answer.
     """
     todo = [tuple(float(t) for t in c) for c in candidates]
     if executor is None:
         return _evaluate_here(problem, todo, deadline, progress)
-    done: dict[int, Evaluation] = {}
-    pending: dict[Future[Evaluation], int] = {}
-    nxt, complete = 0, True
-    while nxt < len(todo) or pending:
+    tasks = [todo[i:i + chunk] for i in range(0, len(todo), max(1, chunk))]
+    done: dict[int, list[Evaluation]] = {}
+    pending: dict[Future[list[Evaluation]], int] = {}
+    nxt, count = 0, 0
+    while nxt < len(tasks) or pending:
         if deadline is not None and time.monotonic() >= deadline:
-            complete = nxt >= len(todo) and not pending
             break
-        while nxt < len(todo) and len(pending) < in_flight:
-            pending[executor.submit(evaluate, problem, todo[nxt])] = nxt
+        while nxt < len(tasks) and len(pending) < in_flight:
+            pending[executor.submit(evaluate_many, problem, tasks[nxt])] = nxt
             nxt += 1
         timeout = None if deadline is None else max(0.0, deadline - time.monotonic())
         finished, _ = wait(list(pending), timeout=timeout, return_when=FIRST_COMPLETED)
         for f in finished:
-            ev = done[pending.pop(f)] = f.result()
-            if progress:
-                progress(ev, len(done), len(todo))
+            evs = done[pending.pop(f)] = f.result()
+            for e in evs:
+                count += 1
+                if progress:
+                    progress(e, count, len(todo))
     for f in pending:
         f.cancel()
-    return [done[i] for i in sorted(done)], complete
+    out = [e for i in sorted(done) for e in done[i]]
+    return out, len(out) == len(todo)
 
 
 def _evaluate_here(
@@ -363,6 +373,8 @@ class _Sweep:
     executor: Executor | None
     deadline: float | None
     progress: Progress | None
+    in_flight: int = 8
+    chunk: int = 1
     seen: dict[tuple[float, ...], Evaluation] = field(default_factory=dict)
     order: list[Evaluation] = field(default_factory=list)
     complete: bool = True
@@ -370,7 +382,7 @@ class _Sweep:
     def run(self, candidates: Iterable[tuple[float, ...]]) -> int:
         fresh = [c for c in dict.fromkeys(candidates) if c not in self.seen]
         evs, ok = evaluate_all(self.problem, fresh, executor=self.executor, deadline=self.deadline,
-                               progress=self.progress)
+                               progress=self.progress, in_flight=self.in_flight, chunk=self.chunk)
         for e in evs:
             self.seen[e.free] = e
             self.order.append(e)
@@ -440,6 +452,8 @@ def design_search(
     budget: float | None = None,
     progress: Progress | None = None,
     max_grid: int = 400,
+    in_flight: int = 8,
+    chunk: int = 1,
 ) -> DesignResult:
     """The best ``top`` placements of the free anchors, coarse to fine (the paper's §VII future work).
 
@@ -448,14 +462,15 @@ def design_search(
     pattern search, halving the grid step down to ``step``.  Each evaluation is exact
     (:func:`evaluate`); local refinement finds a local optimum of the fine grid, the global one
     whenever the coarse grid reaches its basin.  ``budget`` (seconds) stops the search: the
-    result is the best found so far with ``complete=False``.
+    result is the best found so far with ``complete=False``.  ``in_flight`` and ``chunk`` tune
+    the executor's load (see :func:`evaluate_all`); they never change the answer.
     """
     if not step > 0:
         raise DesignError(f"the grid step must be positive, got {step!r}")
     if top < 1:
         raise DesignError(f"top must be at least 1, got {top}")
     t0 = time.monotonic()
-    sweep = _Sweep(problem, executor, None if budget is None else t0 + budget, progress)
+    sweep = _Sweep(problem, executor, None if budget is None else t0 + budget, progress, in_flight, chunk)
     spacing = coarse if coarse is not None else _grid_spacing(problem, step, max_grid)
     grid = problem.positions(spacing)
     if len(grid) < problem.n_free:

@@ -1,0 +1,267 @@
+"""``cablebot design``: where to put the winches (the paper's future work, §VII), swept in parallel.
+
+Candidates are independent, so they go through a :class:`concurrent.futures.Executor`: a local
+process pool by default, a Dask cluster's executor with ``--scheduler`` (the same results).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+from concurrent.futures import Executor, ProcessPoolExecutor
+from contextlib import ExitStack
+from typing import Any
+
+from cablebot.core.design import (
+    OBJECTIVES,
+    WALLS,
+    DesignProblem,
+    DesignResult,
+    Evaluation,
+    design_search,
+    evaluate,
+    wall_parameter,
+)
+from cablebot.core.geometry import Point
+from cablebot.core.level import Level
+
+from ._common import UsageError, add_level_arg, open_level, print_json, rounded
+
+CHUNK = 4
+"""Candidates per executor task."""
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text[:-1]) * 60 if text.endswith("m") else float(text.removesuffix("s"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1, got {text!r}")
+    return value
+
+
+def _walls(text: str) -> tuple[str, ...]:
+    names = tuple(w.strip() for w in text.split(",") if w.strip())
+    bad = [w for w in names if w not in WALLS]
+    if bad or not names:
+        named = ", ".join(bad) if bad else repr(text)
+        raise argparse.ArgumentTypeError(f"unknown wall(s) {named}: use {','.join(WALLS)}")
+    return names
+
+
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = sub.add_parser(
+        "design",
+        help="where to put the winches: the best anchor placements along the walls",
+        description="Search anchor placements along the walls (ordered along the boundary; some may "
+        "be fixed), each evaluated exactly by the planner: the largest valid workspace up to L "
+        "(area, paper section III), the largest covering the tasks (cover-tasks, IV-B), the best "
+        "expected area under the level's scenarios (expected-area, IV-C) or the shortest cables of "
+        "the largest workspace (cable-length, IV-C-4). A coarse grid first, then local refinement "
+        "down to --step; the best K designs. Candidates run in a local process pool, or on a Dask "
+        "cluster with --scheduler. Progress goes to stderr.",
+    )
+    add_level_arg(p)
+    p.add_argument("--anchors", type=_count, metavar="N", help="number of winches (default: the level's)")
+    p.add_argument("--fixed", nargs="+", default=[], metavar="P",
+                   help="winches every design keeps: X,Y on a wall, or cK for the level's anchor K (from 1)")
+    p.add_argument("--objective", choices=list(OBJECTIVES), default="area", help="what is optimised [area]")
+    p.add_argument("--walls", type=_walls, default=WALLS, metavar="W,W",
+                   help=f"walls the free winches may use [{','.join(WALLS)}]")
+    p.add_argument("--step", type=_positive, metavar="S", help="finest grid step along a wall (default: room/20)")
+    p.add_argument("--coarse", type=_positive, metavar="C",
+                   help="first grid step (default: the finest step*2^k with at most 400 placements)")
+    p.add_argument("--limit", type=_positive, metavar="L", help="boundary length limit (default: the level's)")
+    p.add_argument("--min-area", type=float, default=0.0, metavar="A",
+                   help="cable-length: ignore designs whose largest workspace is smaller than A")
+    p.add_argument("--budget", type=_positive, metavar="SECONDS",
+                   help="stop after this long (e.g. 30, 30s, 2m) and report the best so far")
+    p.add_argument("--top", type=_count, default=3, metavar="K", help="how many designs to report [3]")
+    p.add_argument("--workers", type=_count, metavar="N",
+                   help="local worker processes (default: one per core; 1 evaluates in this process)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="a Dask scheduler (e.g. tcp://host:8786); needs pip install 'dask[distributed]'")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(run=run)
+
+
+def _fixed(level: Level, tokens: list[str]) -> tuple[Point, ...]:
+    out = []
+    for tok in tokens:
+        if tok.lower().startswith("c") and tok[1:].isdigit():
+            k = int(tok[1:])
+            if not 1 <= k <= len(level.anchors):
+                raise UsageError(f"--fixed {tok}: the level has anchors c1..c{len(level.anchors)}")
+            out.append(level.anchors[k - 1])
+            continue
+        try:
+            x, y = (float(v) for v in tok.split(","))
+        except ValueError:
+            raise UsageError(f"--fixed {tok}: expected X,Y or cK") from None
+        out.append((x, y))
+    return tuple(out)
+
+
+def problem_of(level: Level, args: argparse.Namespace) -> DesignProblem:
+    """The :class:`DesignProblem` the options ask for."""
+    kwargs: dict[str, Any] = {"objective": args.objective, "walls": args.walls, "fixed": _fixed(level, args.fixed),
+                              "min_area": args.min_area}
+    if args.anchors is not None:
+        kwargs["n_anchors"] = args.anchors
+    if args.limit is not None:
+        kwargs["limit"] = args.limit
+    elif level.limit is None:
+        raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
+    return DesignProblem.from_level(level, **kwargs)
+
+
+def executor_for(args: argparse.Namespace, stack: ExitStack) -> tuple[Executor | None, int, str]:
+    """Where candidates run (a Dask client's executor, a local process pool, or here), how many
+    workers, and a description."""
+    if args.scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise UsageError("--scheduler needs dask.distributed: pip install 'dask[distributed]'") from None
+        try:
+            client = stack.enter_context(Client(args.scheduler, timeout="10s"))
+        except (OSError, TimeoutError) as exc:
+            raise UsageError(f"cannot reach the Dask scheduler {args.scheduler}: {exc}") from None
+        workers = len(client.scheduler_info().get("workers", {}))
+        return client.get_executor(), max(workers, 1), f"Dask scheduler {args.scheduler} ({workers} workers)"
+    n = args.workers or os.cpu_count() or 1
+    if n == 1:
+        return None, 1, "this process"
+    return stack.enter_context(ProcessPoolExecutor(n)), n, f"{n} local processes"
+
+
+class _Progress:
+    """Evaluations done, their rate and the best so far, on one stderr line (redrawn on a terminal)."""
+
+    def __init__(self, sense: int, quiet: bool) -> None:
+        self.sense, self.quiet, self.tty = sense, quiet, sys.stderr.isatty()
+        self.t0 = self.last = time.monotonic()
+        self.count, self.best = 0, None  # type: int, Evaluation | None
+
+    def __call__(self, e: Evaluation, done: int, total: int) -> None:
+        self.count += 1
+        if self.best is None or e.rank_key(self.sense) < self.best.rank_key(self.sense):
+            self.best = e
+        now = time.monotonic()
+        if self.quiet or (now - self.last < (0.2 if self.tty else 5.0) and done != total):
+            return
+        self.last = now
+        best = "-" if self.best is None or self.best.value is None else f"{self.best.value:.6g}"
+        rate = self.count / max(now - self.t0, 1e-9)
+        line = f"cablebot design: {done}/{total} of this stage, {self.count} evaluated ({rate:.0f}/s), best {best}"
+        print(("\r" + line + "\033[K") if self.tty else line, end="" if self.tty else "\n", file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self.tty and not self.quiet and self.count:
+            print(file=sys.stderr)
+
+
+def _design_json(e: Evaluation) -> dict[str, Any]:
+    b = e.boundary
+    return {
+        "anchors": rounded(e.anchors),
+        "value": None if e.value is None else round(e.value, 6),
+        "note": e.note,
+        "workspace": None if b is None else {
+            "words": [str(w) for w in b.words], "area": round(b.area, 6), "length": round(b.length, 6),
+            "boundary": rounded(b.ring),
+        },
+    }
+
+
+def as_json(result: DesignResult, current: Evaluation | None, where: str) -> dict[str, Any]:
+    p = result.problem
+    return {
+        "objective": p.objective,
+        "sense": "max" if p.sense > 0 else "min",
+        "anchors": p.n_anchors,
+        "fixed": rounded(p.fixed),
+        "walls": list(p.walls),
+        "limit": p.limit,
+        "complete": result.complete,
+        "seconds": round(result.seconds, 3),
+        "evaluated": len(result.landscape),
+        "executor": where,
+        "stages": list(result.stages),
+        "best": [_design_json(e) for e in result.best],
+        "current": None if current is None else _design_json(current),
+        "landscape": [{"anchors": rounded(e.anchors), "value": e.value} for e in result.landscape],
+    }
+
+
+def _current(level: Level, problem: DesignProblem) -> Evaluation | None:
+    """The level's own winches scored the same way, when they are a design of this problem."""
+    w, h = level.environment.width, level.environment.height
+    if len(level.anchors) != problem.n_anchors or not set(problem.fixed) <= set(level.anchors):
+        return None
+    free = [wall_parameter(a, w, h) for a in level.anchors if a not in problem.fixed]
+    return evaluate(problem, free)
+
+
+def _print_table(result: DesignResult, current: Evaluation | None, where: str) -> None:
+    p = result.problem
+    what = {"area": "largest workspace", "cover-tasks": "largest workspace covering the tasks",
+            "expected-area": "best expected area", "cable-length": "cable length (sum of maxima)"}[p.objective]
+    print(f"{p.n_anchors} winches ({len(p.fixed)} fixed) on {', '.join(p.walls)}; objective: {what}, L = {p.limit:g}")
+    print(f"{'; '.join(result.stages)}; {len(result.landscape)} evaluated in {result.seconds:.1f} s on {where}"
+          + ("" if result.complete else "; budget reached, best so far"))
+    print(f"{'#':>3}  {'value':>10}  anchors (c1 .. cn)  |  words (path i: anchor i -> i+1)")
+    for i, e in enumerate(result.best, 1):
+        print(f"{i:>3}  {_value(e):>10}  {_anchors(e)}  |  {_words(e)}")
+    if current is not None:
+        print(f"the level's own winches: {_value(current)}  {_anchors(current)}")
+
+
+def _value(e: Evaluation) -> str:
+    return "infeasible" if e.value is None else f"{e.value:.1f}"
+
+
+def _anchors(e: Evaluation) -> str:
+    return " ".join(f"({x:g}, {y:g})" for x, y in e.anchors)
+
+
+def _words(e: Evaluation) -> str:
+    if e.boundary is None:
+        return e.note
+    return " | ".join(str(w) or "(empty)" for w in e.boundary.words)
+
+
+def run(args: argparse.Namespace) -> int:
+    level = open_level(args)
+    problem = problem_of(level, args)
+    w, h = level.environment.width, level.environment.height
+    step = args.step if args.step is not None else max(w, h) / 20
+    progress = _Progress(problem.sense, quiet=False)
+    with ExitStack() as stack:
+        executor, workers, where = executor_for(args, stack)
+        try:
+            # a few candidates a task (Dask's per-task overhead is about a millisecond), two tasks a worker
+            result = design_search(problem, step=step, coarse=args.coarse, top=args.top, executor=executor,
+                                   budget=args.budget, progress=progress, in_flight=2 * workers, chunk=CHUNK)
+        finally:
+            progress.close()
+    current = _current(level, problem)
+    if args.json:
+        print_json(as_json(result, current, where))
+    else:
+        _print_table(result, current, where)
+    return 0
