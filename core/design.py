@@ -315,22 +315,24 @@ def evaluate_all(
     done: dict[int, list[Evaluation]] = {}
     pending: dict[Future[list[Evaluation]], int] = {}
     nxt, count = 0, 0
-    while nxt < len(tasks) or pending:
-        if deadline is not None and time.monotonic() >= deadline:
-            break
-        while nxt < len(tasks) and len(pending) < in_flight:
-            pending[executor.submit(evaluate_many, problem, tasks[nxt])] = nxt
-            nxt += 1
-        timeout = None if deadline is None else max(0.0, deadline - time.monotonic())
-        finished, _ = wait(list(pending), timeout=timeout, return_when=FIRST_COMPLETED)
-        for f in finished:
-            evs = done[pending.pop(f)] = f.result()
-            for e in evs:
-                count += 1
-                if progress:
-                    progress(e, count, len(todo))
-    for f in pending:
-        f.cancel()
+    try:
+        while nxt < len(tasks) or pending:
+            if deadline is not None and time.monotonic() >= deadline:
+                break
+            while nxt < len(tasks) and len(pending) < in_flight:
+                pending[executor.submit(evaluate_many, problem, tasks[nxt])] = nxt
+                nxt += 1
+            timeout = None if deadline is None else max(0.0, deadline - time.monotonic())
+            finished, _ = wait(list(pending), timeout=timeout, return_when=FIRST_COMPLETED)
+            for f in finished:
+                evs = done[pending.pop(f)] = f.result()
+                for e in evs:
+                    count += 1
+                    if progress:
+                        progress(e, count, len(todo))
+    finally:  # the deadline, or an exception from a task or from ``progress`` (a cancel)
+        for f in pending:
+            f.cancel()
     out = [e for i in sorted(done) for e in done[i]]
     return out, len(out) == len(todo)
 

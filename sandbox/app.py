@@ -27,6 +27,7 @@ from cablebot.core.level import Level
 from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
+from .design_view import WhatIf, draw_design_panel
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -43,6 +44,7 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
+    ("d", "design: the best winch positions (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
@@ -96,6 +98,8 @@ class App:
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.model = Model(level, mode=recompute)
+        # the what-if heat strip never blocks the frame: a "sync" app still scores it on a thread
+        self.whatif = WhatIf(self.model, mode="thread" if recompute == "sync" else recompute)
         self.view = make_view(level.environment, size)
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
@@ -157,6 +161,7 @@ class App:
         oid = m.obstacle_at(w)
         if anchor is not None:
             self.drag = Drag("anchor", anchor, w)
+            self.whatif.strip_for(anchor)
         elif oid is not None and task is None:
             rep = m.env.obstacle(oid).rep
             self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
@@ -187,11 +192,16 @@ class App:
 
     def _mouse_up(self) -> None:
         self.drag = None
+        self.whatif.clear_strip()
 
     def _key(self, key: int, mod: int) -> None:
         pg, m = self.pg, self.model
         name = pg.key.name(key)
-        if name == "q":
+        if self.whatif.panel_open and self._panel_key(name):
+            return
+        if name == "d":
+            self.whatif.start_design()
+        elif name == "q":
             self.running = False
         elif name == "h" or key == pg.K_F1:
             self.show_help = not self.show_help
@@ -223,6 +233,20 @@ class App:
             if i < len(LAYERS):
                 self.layers ^= {LAYERS[i]}
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
+
+    def _panel_key(self, name: str) -> bool:
+        """Keys of the open design panel: digits choose, return applies, escape closes."""
+        w = self.whatif
+        if name.isdigit() and name != "0":
+            w.choose(int(name) - 1)
+        elif name == "return":
+            w.apply()
+            self.message = w.message
+        elif name == "escape":
+            w.close_panel()
+        else:
+            return False
+        return True
 
     # -- actions ------------------------------------------------------------------------
     def _toggle_play(self) -> None:
@@ -273,6 +297,7 @@ class App:
     # -- frame --------------------------------------------------------------------------
     def update(self, dt: float) -> None:
         self.model.poll()
+        self.whatif.poll()
         if self.playback is not None and self._plan_edits != self.model.edits:
             self.playback = None  # the scene changed under the tour: its plan no longer holds
             self.message = "scene changed: tour stopped (space plans it again)"
@@ -298,6 +323,7 @@ class App:
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            strip=self.whatif.strip,
         )
 
     def graph(self) -> Any:
@@ -348,6 +374,8 @@ class App:
 
     def draw(self) -> None:
         draw_scene(self.canvas, self.scene(), self.layers)
+        if self.whatif.panel_open:
+            draw_design_panel(self.canvas, self.whatif)
         if self.show_help:
             self._draw_help()
 
@@ -399,5 +427,6 @@ class App:
         self._deadline = deadline
 
     def close(self) -> None:
+        self.whatif.close()
         self.model.close()
         self.pg.display.quit()

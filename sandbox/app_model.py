@@ -70,6 +70,13 @@ def point_at_param(t: float, w: float, h: float) -> Point:
     return (0.0, h - (t - 2 * w - h))
 
 
+def _anticlockwise(points: Sequence[Point], w: float, h: float) -> bool:
+    """Are the boundary points listed anticlockwise (their forward gaps go round once)?"""
+    ts = [perimeter_param(p, w, h) for p in points]
+    n, per = len(ts), 2 * (w + h)
+    return sum((ts[(k + 1) % n] - ts[k]) % per for k in range(n)) <= per + 1e-9
+
+
 def snap_to_boundary(p: Sequence[float], w: float, h: float) -> Point:
     """The nearest point of the rectangle's boundary, rounded to a 0.5 grid (exact predicates)."""
     x, y = min(max(float(p[0]), 0.0), w), min(max(float(p[1]), 0.0), h)
@@ -452,6 +459,20 @@ class Model:
                 return i + 1
         return n
 
+    def set_anchors(self, anchors: Sequence[Sequence[float]]) -> None:
+        """Replace every winch at once (a design, see :mod:`cablebot.sandbox.design_view`): points on
+        the walls, in order along them; the cables start as the shortest paths to them."""
+        w, h = self.env.width, self.env.height
+        pts = [(float(a[0]), float(a[1])) for a in anchors]
+        if len(pts) < 2:
+            raise CablebotError("a robot needs at least two anchors")
+        for a in pts:
+            if not (0 <= a[0] <= w and 0 <= a[1] <= h and min(a[0], a[1], w - a[0], h - a[1]) == 0):
+                raise CablebotError(f"anchor ({a[0]:g}, {a[1]:g}) is not on the walls")
+        self.anchors = pts
+        self.cables = self._straight_cables()
+        self._schedule(structural=True)
+
     def remove_anchor(self, i: int) -> None:
         if len(self.anchors) <= 2:
             raise CablebotError("a robot needs at least two anchors")
@@ -468,12 +489,16 @@ class Model:
         if a == old or a in self.anchors:
             return False
         rest = self.anchors[:i] + self.anchors[i + 1:]
-        keep = self.anchors
-        self.anchors = rest
-        j = self._insert_index(perimeter_param(a, w, h)) if len(rest) >= 2 else i
-        self.anchors = keep
-        if j != i and not (i == 0 and j == len(rest)):
-            return False
+        if len(rest) == 2:  # two others fix no direction: the three must keep theirs
+            if _anticlockwise(self.anchors, w, h) != _anticlockwise([*rest[:i], a, *rest[i:]], w, h):
+                return False
+        else:
+            keep = self.anchors
+            self.anchors = rest
+            j = self._insert_index(perimeter_param(a, w, h)) if len(rest) >= 2 else i
+            self.anchors = keep
+            if j != i and not (i == 0 and j == len(rest)):
+                return False
         self.anchors[i] = a
         if self.cables:
             self.cables[i] = self.cables[i] + self._along_boundary(old, a)

@@ -154,7 +154,8 @@ def _wait(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
     if until not in ("idle", "tour_end"):
         raise ScriptError(f"step {dict(step)}: 'until' is 'idle' or 'tour_end'")
     for _ in range(MAX_WAIT_FRAMES):
-        if until == "idle" and not app.model.pending:
+        whatif = getattr(app, "whatif", None)  # the design what-if's heat strip and sweep count too
+        if until == "idle" and not app.model.pending and not (whatif is not None and whatif.busy):
             return
         if until == "tour_end" and (app.playback is None or app.playback.finished):
             return

@@ -94,6 +94,7 @@ class Scene:
     paths: Sequence[tuple[Sequence[Point], str, Color]] = ()
     pending: bool = False
     cable_words: list[str] | None = field(default=None)
+    strip: Any = None  # a design_view.HeatStrip: the objective along the walls for a dragged winch
 
     def words(self) -> list[str]:
         """The cables' h-signature words (§II-C), read from their polylines."""
@@ -230,6 +231,10 @@ def _draw_cables(c: Canvas, s: Scene) -> None:
 
 def _draw_anchors(c: Canvas, s: Scene) -> None:
     env = s.environment
+    if s.strip is not None:
+        from .design_view import draw_heat_strip
+
+        draw_heat_strip(c, s.strip, s.anchors[s.strip.anchor] if s.strip.anchor < len(s.anchors) else None)
     for i, a in enumerate(s.anchors):
         col = CABLE_COLORS[i % len(CABLE_COLORS)] if s.cables else INK
         c.circle(a, 8, fill=col, outline=INK, width=2)

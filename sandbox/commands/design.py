@@ -13,6 +13,7 @@ import sys
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import ExitStack
+from pathlib import Path
 from typing import Any
 
 from cablebot.core.design import (
@@ -265,3 +266,22 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print_table(result, current, where)
     return 0
+
+
+def strip_shot(path: Path) -> Path:
+    """The app while winch c2 of three-winches is dragged up the left wall: its heat strip, complete."""
+    import os
+
+    os.environ["SDL_VIDEODRIVER"] = "dummy"
+    from cablebot.core.level import load_level
+    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app_script import run_script
+
+    app = App(load_level("three-winches"), headless=True, recompute="sync")
+    try:
+        run_script(app, [{"do": "mouse_down", "world": [0, 150]}, {"do": "mouse_move", "world": [0, 170]},
+                         {"do": "mouse_move", "world": [0, 185]}, {"do": "wait", "until": "idle"},
+                         {"do": "screenshot", "path": str(path)}])
+    finally:
+        app.close()
+    return path

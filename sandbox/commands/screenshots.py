@@ -72,6 +72,9 @@ def run(args: argparse.Namespace) -> int:
         layers = frozenset({"rays", "obstacles", "tour", "info"})
         print(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
         print(app_tour_shot(args.out / "app-tour.png"))
+        from .design import strip_shot
+
+        print(strip_shot(args.out / "app-design-strip.png"))
     return 0
 
 
