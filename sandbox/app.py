@@ -28,6 +28,7 @@ from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
 from .design_view import WhatIf, draw_design_panel
+from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -109,7 +110,7 @@ class App:
         self.show_help = False
         self.running = True
         self.message = "h: help"
-        self.save_path = Path(save_path) if save_path else Path(f"{level.name}-edited.json")
+        self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
         self.shots = 0
         self.frame_seconds = 1 / FPS
         self.frames = 0
@@ -270,13 +271,14 @@ class App:
         self.playback = Playback(level, plan, physics=self.physics)
         self._plan_edits = m.edits
         self.message = self.playback.physics_error or (
-            f"tour: {len(plan.order)} tasks, length {plan.length:.1f}")
+            f"tour: {count(len(plan.order), 'task')}, length {plan.length:.1f}")
         return self.playback
 
     def save(self) -> Path:
         from cablebot.core.level import save_level
 
         self.model.settle()
+        self.save_path.parent.mkdir(parents=True, exist_ok=True)  # the default lives in ./cablebot-out/
         path = save_level(self.model.to_level(), self.save_path)
         self.message = f"saved {path}"
         return Path(path)
@@ -285,7 +287,7 @@ class App:
         self.draw()
         if path is None:
             self.shots += 1
-            path = Path(f"cablebot-{self.level.name}-{self.shots:03d}.png")
+            path = default_output(f"{self.level.name}-{self.shots:03d}.png")
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         if self.window is not self.screen:
@@ -349,7 +351,7 @@ class App:
 
     def status(self) -> str:
         m = self.model
-        parts = [f"L {m.limit:g}", f"{len(m.workspaces)} workspaces"]
+        parts = [f"L {m.limit:g}", count(len(m.workspaces), "workspace")]
         if m.seconds is not None:
             parts.append(f"recomputed in {1000 * m.seconds:.0f} ms")
         if m.pending:

@@ -10,7 +10,6 @@ import argparse
 import math
 import os
 import sys
-import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import ExitStack
 from pathlib import Path
@@ -29,6 +28,7 @@ from cablebot.core.design import (
 from cablebot.core.geometry import Point
 from cablebot.core.level import Level
 
+from ..progress import bars_shown
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 CHUNK = 4
@@ -74,7 +74,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "expected area under the level's scenarios (expected-area, IV-C) or the shortest cables of "
         "the largest workspace (cable-length, IV-C-4). A coarse grid first, then local refinement "
         "down to --step; the best K designs. Candidates run in a local process pool, or on a Dask "
-        "cluster with --scheduler. Progress goes to stderr.",
+        "cluster with --scheduler. A progress bar on stderr (on a terminal).",
     )
     add_level_arg(p)
     p.add_argument("--anchors", type=_count, metavar="N", help="number of winches (default: the level's)")
@@ -151,29 +151,33 @@ def executor_for(args: argparse.Namespace, stack: ExitStack) -> tuple[Executor |
 
 
 class _Progress:
-    """Evaluations done, their rate and the best so far, on one stderr line (redrawn on a terminal)."""
+    """A tqdm bar per stage on stderr with the best value so far (the house rule of
+    :mod:`cablebot.sandbox.progress`: only on a terminal, never with ``--quiet``)."""
 
-    def __init__(self, sense: int, quiet: bool) -> None:
-        self.sense, self.quiet, self.tty = sense, quiet, sys.stderr.isatty()
-        self.t0 = self.last = time.monotonic()
-        self.count, self.best = 0, None  # type: int, Evaluation | None
+    def __init__(self, sense: int) -> None:
+        self.sense, self.bar, self.total = sense, None, -1  # type: int, Any, int
+        self.best: Evaluation | None = None
 
     def __call__(self, e: Evaluation, done: int, total: int) -> None:
-        self.count += 1
         if self.best is None or e.rank_key(self.sense) < self.best.rank_key(self.sense):
             self.best = e
-        now = time.monotonic()
-        if self.quiet or (now - self.last < (0.2 if self.tty else 5.0) and done != total):
+        if not bars_shown():
             return
-        self.last = now
-        best = "-" if self.best is None or self.best.value is None else f"{self.best.value:.6g}"
-        rate = self.count / max(now - self.t0, 1e-9)
-        line = f"cablebot design: {done}/{total} of this stage, {self.count} evaluated ({rate:.0f}/s), best {best}"
-        print(("\r" + line + "\033[K") if self.tty else line, end="" if self.tty else "\n", file=sys.stderr, flush=True)
+        if self.bar is None or done == 1 or total != self.total:
+            self.close()
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc="design", unit="candidate", file=sys.stderr, leave=False,
+                            dynamic_ncols=True)
+            self.total = total
+        best = "-" if self.best.value is None else f"{self.best.value:.6g}"
+        self.bar.set_postfix_str(f"best {best}", refresh=False)
+        self.bar.update(1)
 
     def close(self) -> None:
-        if self.tty and not self.quiet and self.count:
-            print(file=sys.stderr)
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 def _design_json(e: Evaluation) -> dict[str, Any]:
@@ -251,7 +255,7 @@ def run(args: argparse.Namespace) -> int:
     problem = problem_of(level, args)
     w, h = level.environment.width, level.environment.height
     step = args.step if args.step is not None else max(w, h) / 20
-    progress = _Progress(problem.sense, quiet=False)
+    progress = _Progress(problem.sense)
     with ExitStack() as stack:
         executor, workers, where = executor_for(args, stack)
         try:
