@@ -26,7 +26,9 @@ from cablebot.core.level import Level
 from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
+from .design_view import WhatIf, draw_design_panel
 from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer
+from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -43,6 +45,7 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
+    ("d", "design: the best winch positions (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
@@ -90,6 +93,8 @@ class App:
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.model = Model(level, mode=recompute)
+        # the what-if heat strip never blocks the frame: a "sync" app still scores it on a thread
+        self.whatif = WhatIf(self.model, mode="thread" if recompute == "sync" else recompute)
         self.view = make_view(level.environment, size)
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
@@ -99,7 +104,7 @@ class App:
         self.show_help = False
         self.running = True
         self.message = "h: help"
-        self.save_path = Path(save_path) if save_path else Path(f"{level.name}-edited.json")
+        self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
         self.shots = 0
         self.frame_seconds = 1 / FPS
         self.frames = 0
@@ -137,12 +142,15 @@ class App:
                                  inside=self.view.contains_screen(pos))
         if msg is not None:
             self.message = msg
+        if self.pointer.drag is not None and self.pointer.drag.kind == "anchor":
+            self.whatif.strip_for(self.pointer.drag.key)
 
     def _mouse_move(self, pos: tuple[int, int]) -> None:
         self.pointer.move(self.view.to_world(pos))
 
     def _mouse_up(self) -> None:
         self.pointer.release()
+        self.whatif.clear_strip()
 
     @property
     def drag(self) -> Drag | None:
@@ -151,9 +159,13 @@ class App:
     def _key(self, key: int, mod: int) -> None:
         pg, m = self.pg, self.model
         name = pg.key.name(key)
+        if self.whatif.panel_open and self._panel_key(name):
+            return
         edit = self.pointer.key(name, ctrl=bool(mod & pg.KMOD_CTRL), shift=bool(mod & pg.KMOD_SHIFT))
         if edit is not None:
             self.message = edit
+        elif name == "d":
+            self.whatif.start_design()
         elif name == "q":
             self.running = False
         elif name == "h" or key == pg.K_F1:
@@ -187,6 +199,20 @@ class App:
                 self.layers ^= {LAYERS[i]}
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
 
+    def _panel_key(self, name: str) -> bool:
+        """Keys of the open design panel: digits choose, return applies, escape closes."""
+        w = self.whatif
+        if name.isdigit() and name != "0":
+            w.choose(int(name) - 1)
+        elif name == "return":
+            w.apply()
+            self.message = w.message
+        elif name == "escape":
+            w.close_panel()
+        else:
+            return False
+        return True
+
     # -- actions ------------------------------------------------------------------------
     def _toggle_play(self) -> None:
         if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
@@ -209,13 +235,14 @@ class App:
         self.playback = Playback(level, plan, physics=self.physics)
         self._plan_edits = m.edits
         self.message = self.playback.physics_error or (
-            f"tour: {len(plan.order)} tasks, length {plan.length:.1f}")
+            f"tour: {count(len(plan.order), 'task')}, length {plan.length:.1f}")
         return self.playback
 
     def save(self) -> Path:
         from cablebot.core.level import save_level
 
         self.model.settle()
+        self.save_path.parent.mkdir(parents=True, exist_ok=True)  # the default lives in ./cablebot-out/
         path = save_level(self.model.to_level(), self.save_path)
         self.message = f"saved {path}"
         return Path(path)
@@ -224,7 +251,7 @@ class App:
         self.draw()
         if path is None:
             self.shots += 1
-            path = Path(f"cablebot-{self.level.name}-{self.shots:03d}.png")
+            path = default_output(f"{self.level.name}-{self.shots:03d}.png")
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         if self.window is not self.screen:
@@ -236,6 +263,7 @@ class App:
     # -- frame --------------------------------------------------------------------------
     def update(self, dt: float) -> None:
         self.model.poll()
+        self.whatif.poll()
         if self.playback is not None and self._plan_edits != self.model.edits:
             self.playback = None  # the scene changed under the tour: its plan no longer holds
             self.message = "scene changed: tour stopped (space plans it again)"
@@ -262,6 +290,7 @@ class App:
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             paths=self.pointer.draft_paths(),
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            strip=self.whatif.strip,
         )
 
     def graph(self) -> Any:
@@ -287,7 +316,7 @@ class App:
 
     def status(self) -> str:
         m = self.model
-        parts = [f"L {m.limit:g}", f"{len(m.workspaces)} workspaces"]
+        parts = [f"L {m.limit:g}", count(len(m.workspaces), "workspace")]
         if m.seconds is not None:
             parts.append(f"recomputed in {1000 * m.seconds:.0f} ms")
         if m.pending:
@@ -315,6 +344,8 @@ class App:
         if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
             self.view = self.canvas.view = make_view(env, self.view.size)
         draw_scene(self.canvas, self.scene(), self.layers)
+        if self.whatif.panel_open:
+            draw_design_panel(self.canvas, self.whatif)
         if self.show_help:
             self._draw_help()
 
@@ -366,5 +397,6 @@ class App:
         self._deadline = deadline
 
     def close(self) -> None:
+        self.whatif.close()
         self.model.close()
         self.pg.display.quit()

@@ -27,6 +27,8 @@ from typing import Any
 
 from cablebot.core.errors import CablebotError
 
+from .progress import wrote
+
 __all__ = ["load_script", "run_script", "app_state", "ScriptError"]
 
 MAX_WAIT_FRAMES = 100_000
@@ -134,11 +136,12 @@ def _frames(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
         yield from _wait(app, step)
     elif do == "screenshot":
         app.model.settle()
-        app.screenshot(step.get("path"))
+        wrote(app.screenshot(step.get("path")))
         yield []
     elif do == "dump":
         path = Path(str(step.get("path", "state.json")))
         path.write_text(json.dumps(app_state(app), indent=1))
+        wrote(path)
         yield []
     else:
         raise ScriptError(f"unknown step {dict(step)}: 'do' is one of mouse_down, mouse_move, "
@@ -154,7 +157,8 @@ def _wait(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
     if until not in ("idle", "tour_end"):
         raise ScriptError(f"step {dict(step)}: 'until' is 'idle' or 'tour_end'")
     for _ in range(MAX_WAIT_FRAMES):
-        if until == "idle" and not app.model.pending:
+        whatif = getattr(app, "whatif", None)  # the design what-if's heat strip and sweep count too
+        if until == "idle" and not app.model.pending and not (whatif is not None and whatif.busy):
             return
         if until == "tour_end" and (app.playback is None or app.playback.finished):
             return

@@ -191,6 +191,15 @@ def test_save_level_round_trips(make_app, tmp_path):
     assert [str(homotopy_word(c, again.environment)) for c in again.cables] == app_state(app)["cable_words"]
 
 
+def test_unnamed_files_go_to_cablebot_out(make_app, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "s", "mod": "ctrl"}, {"do": "key", "key": "p"}])
+    assert load_level(tmp_path / "cablebot-out" / "one-square-test-edited.json").name == "one-square-test"
+    assert (tmp_path / "cablebot-out" / "one-square-test-001.png").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cablebot-out"]
+
+
 def test_bad_script_steps_are_clear(make_app):
     app = make_app(parse_level(SQUARE))
     with pytest.raises(ScriptError, match="unknown step"):
@@ -212,7 +221,8 @@ def _cli(args, cwd):
 def test_play_without_display_writes_picture_and_table(tmp_path):
     r = _cli(["play", "paper-fig10"], tmp_path)
     assert r.returncode == 0, r.stderr
-    assert (tmp_path / "cablebot-paper-fig10.png").stat().st_size > 1000
+    assert (tmp_path / "cablebot-out" / "paper-fig10.png").stat().st_size > 1000
+    assert "wrote cablebot-out/paper-fig10.png" in r.stderr.splitlines()
     lines = r.stdout.splitlines()
     assert any(line.split()[:3] == ["#", "area", "length"] for line in lines if line.strip())
     ws = Model(load_level("paper-fig10")).workspaces
@@ -229,6 +239,7 @@ def test_play_script_cli_writes_screenshots(tmp_path):
     r = _cli(["play", "paper-fig10", "--script", str(script)], tmp_path)
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "one.png").exists()
+    assert {"wrote one.png", "wrote state.json"} <= set(r.stderr.splitlines())
     assert json.loads((tmp_path / "state.json").read_text())["obstacles"]["a"][1] > 140
 
 

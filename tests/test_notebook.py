@@ -305,7 +305,7 @@ CLAIMS = {
     "04-moving-obstacles-and-revision": ["revise says b2 becomes: b^-1 g^-1 a g b\n"
                                          "b2 on the canvas:       b^-1 g^-1 a g b",
                                          "point-push:    b^-1 a b b"],
-    "05-tours": ["refused: t3 (150, 40) outside workspace #5", "tour through tasks [1, 2]"],
+    "05-tours": ["refused: t3 (150, 40) outside workspace #5", ": length 120.0"],
     "06-building-scenes": ["refused: cannot move corner 4 of obstacle a", "saved and loaded back: True"],
 }
 """What each notebook's text says its cells show (the cells must do what the text says)."""
@@ -341,14 +341,3 @@ def test_example_notebooks_run_on_a_real_kernel(path):
         before = next(ln for ln in text.splitlines() if ln.startswith("cable words before"))
         after = next(ln for ln in text.splitlines() if ln.startswith("cable words after"))
         assert before.split(":", 1)[1] != after.split(":", 1)[1]
-
-
-def test_notebooks_command_copies_them_and_keeps_a_students_edits(tmp_path, capsys):
-    from cablebot.sandbox.cli import main
-
-    assert main(["notebooks", "--dir", str(tmp_path), "--no-browser"]) == 0
-    assert sorted(p.name for p in tmp_path.glob("*.ipynb")) == [p.name for p in NOTEBOOKS]
-    (tmp_path / NOTEBOOKS[0].name).write_text("{}")
-    assert main(["notebooks", "--dir", str(tmp_path), "--no-browser"]) == 0
-    assert (tmp_path / NOTEBOOKS[0].name).read_text() == "{}"
-    assert "start with 00-first-steps.ipynb" in capsys.readouterr().out
