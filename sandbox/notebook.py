@@ -515,6 +515,9 @@ class CablebotWidget(TourControls):
         if pb is not None:
             state = "done" if pb.finished else "paused" if pb.paused else "playing"
             parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
+            err = pb.tracking_error()
+            if err is not None:
+                parts.append(f"physics: robot {err:.1f} from the plan (hollow circle)")
         parts.append(self.message)
         return "  |  ".join(parts)
 

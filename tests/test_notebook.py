@@ -224,6 +224,8 @@ def test_tour_plays_with_the_apps_speed_controls(make_widget):
     w.physics_box.value = True
     w.play_button.click()
     assert w.playback is not None and w.playback.scene is not None  # pymunk cables pull the robot
+    w.run(1.0)
+    assert "physics: robot" in w.status.value and "from the plan" in w.status.value
 
 
 def test_errors_go_to_the_status_line(make_widget):
@@ -305,7 +307,7 @@ CLAIMS = {
     "04-moving-obstacles-and-revision": ["revise says b2 becomes: b^-1 g^-1 a g b\n"
                                          "b2 on the canvas:       b^-1 g^-1 a g b",
                                          "point-push:    b^-1 a b b"],
-    "05-tours": ["refused: t3 (150, 40) outside workspace #5", ": length 120.0"],
+    "05-tours": ["refused: t3 (150, 40) outside workspace #5", ": length 120.0", "units from the plan"],
     "06-building-scenes": ["refused: cannot move corner 4 of obstacle a", "saved and loaded back: True"],
 }
 """What each notebook's text says its cells show (the cells must do what the text says)."""
