@@ -315,27 +315,14 @@ class App:
         return self._statics
 
     def status(self) -> str:
-        m = self.model
-        parts = [f"L {m.limit:g}", count(len(m.workspaces), "workspace")]
-        if m.seconds is not None:
-            parts.append(f"recomputed in {1000 * m.seconds:.0f} ms")
-        if m.pending:
-            parts.append("pending...")
-        if m.error:
-            parts.append(m.error)
-        elif m.cables and m.own is None and not m.pending:
-            parts.append("the cables' own workspace is not listed (longer than L or invalid)")
+        parts = self.model.status_parts()
         fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
         parts.append(f"{fps:.0f} fps")
         pb = self.playback
         if pb is not None:
-            state = "done" if pb.finished else "paused" if pb.paused else "playing"
-            parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
+            parts += pb.status_parts()
             if self.plan_seconds is not None:
                 parts.append(f"planned in {1000 * self.plan_seconds:.0f} ms")
-            err = pb.tracking_error()
-            if err is not None:
-                parts.append(f"physics: robot {err:.1f} from the plan (hollow circle)")
         parts.append(self.message)
         return "  |  ".join(parts)
 

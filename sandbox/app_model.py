@@ -34,6 +34,7 @@ from cablebot.core.level import Level
 from cablebot.core.search import shortest_in_class, shortest_path
 from cablebot.core.visibility import VisibilityGraph
 
+from .progress import count
 from .scene_edit import SceneEditing
 
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
@@ -355,6 +356,20 @@ class Model(SceneEditing):
             self.selected = words.index(old)
         self._first = self._first and own is None
         self.selected = min(self.selected, max(0, len(self.workspaces) - 1))
+
+    def status_parts(self) -> list[str]:
+        """The scene's part of a status line (the app's and the notebook's): L, the workspaces,
+        the recompute, and why the cables' own workspace is missing when it is."""
+        parts = [f"L {self.limit:g}", count(len(self.workspaces), "workspace")]
+        if self.seconds is not None:
+            parts.append(f"recomputed in {1000 * self.seconds:.0f} ms")
+        if self.pending:
+            parts.append("pending...")
+        if self.error:
+            parts.append(self.error)
+        elif self.cables and self.own is None and not self.pending:
+            parts.append("the cables' own workspace is not listed (longer than L or invalid)")
+        return parts
 
     def cycle(self, step: int = 1) -> None:
         if self.workspaces:

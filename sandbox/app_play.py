@@ -114,6 +114,15 @@ class Playback:
             return None
         return math.dist(self.player.scene.snapshot().robot, self.planned_robot())
 
+    def status_parts(self) -> list[str]:
+        """The tour's part of a status line (the app's and the notebook's)."""
+        state = "done" if self.finished else "paused" if self.paused else "playing"
+        parts = [f"tour {state} {self.t:.1f}/{self.duration:.1f}s x{self.speed:g}"]
+        err = self.tracking_error()
+        if err is not None:
+            parts.append(f"physics: robot {err:.1f} from the plan (hollow circle)")
+        return parts
+
     def state(self) -> tuple[Point, list[tuple[Point, ...]], frozenset[int]]:
         """Robot position, cable polylines (robot first) and the tasks visited so far."""
         done = self.tasks_done()

@@ -136,6 +136,22 @@ class Canvas:
     def _paint_polygons(self, polys: list[list[tuple[float, float]]], fill: Color) -> None: ...
 
 
+def arrow_head(s: tuple[float, float], e: tuple[float, float]) -> tuple[
+        tuple[float, float], tuple[float, float], tuple[float, float]] | None:
+    """Screen points of an arrow from ``s`` to ``e``: where the shaft ends and the head's two
+    back corners (the tip is ``e``); None for an arrow of no length."""
+    dx, dy = e[0] - s[0], e[1] - s[1]
+    n = math.hypot(dx, dy)
+    if n < 1e-9:
+        return None
+    ux, uy = dx / n, dy / n
+    head = min(14.0, 0.5 * n)
+    base = (e[0] - ux * head, e[1] - uy * head)
+    left = (base[0] - uy * head * 0.5, base[1] + ux * head * 0.5)
+    right = (base[0] + uy * head * 0.5, base[1] - ux * head * 0.5)
+    return base, left, right
+
+
 class RecordingCanvas(Canvas):
     """Records the scene as a list of :class:`DrawCall` and draws nothing (tests)."""
 
@@ -240,16 +256,11 @@ class PygameCanvas(Canvas):
 
     def _paint_arrow(self, s: tuple[float, float], e: tuple[float, float], color: Color,
                      width: int) -> None:
-        dx, dy = e[0] - s[0], e[1] - s[1]
-        n = math.hypot(dx, dy)
-        if n < 1e-9:
+        head = arrow_head(s, e)
+        if head is None:
             return
-        ux, uy = dx / n, dy / n
-        head = min(14.0, 0.5 * n)
-        base = (e[0] - ux * head, e[1] - uy * head)
+        base, left, right = head
         self.pg.draw.line(self.surface, color, s, base, width)
-        left = (base[0] - uy * head * 0.5, base[1] + ux * head * 0.5)
-        right = (base[0] + uy * head * 0.5, base[1] - ux * head * 0.5)
         self.pg.draw.polygon(self.surface, color, [e, left, right])
 
     def _paint_text(self, p: tuple[float, float], text: str, color: Color, size: int,

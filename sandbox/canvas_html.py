@@ -18,7 +18,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
-from .canvas import Canvas, Color
+from .canvas import Canvas, Color, arrow_head
 from .view import View
 
 __all__ = ["HtmlCanvas", "css"]
@@ -126,19 +126,12 @@ class HtmlCanvas(Canvas):
 
     def _paint_arrow(self, s: tuple[float, float], e: tuple[float, float], color: Color,
                      width: int) -> None:
-        import math
-
-        dx, dy = e[0] - s[0], e[1] - s[1]
-        n = math.hypot(dx, dy)
-        if n < 1e-9:
+        head = arrow_head(s, e)
+        if head is None:
             return
-        ux, uy = dx / n, dy / n
-        head = min(14.0, 0.5 * n)
-        base = (e[0] - ux * head, e[1] - uy * head)
+        base, left, right = head
         self._stroke(color, width)
         self.target.stroke_lines([s, base])
-        left = (base[0] - uy * head * 0.5, base[1] + ux * head * 0.5)
-        right = (base[0] + uy * head * 0.5, base[1] - ux * head * 0.5)
         self._set("fill_style", css(color))
         self.target.fill_polygon([e, left, right])
 

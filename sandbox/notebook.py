@@ -503,21 +503,9 @@ class CablebotWidget(TourControls):
             cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
 
     def status_text(self) -> str:
-        m = self.model
-        parts = [f"L {m.limit:g}", f"{len(m.workspaces)} workspaces"]
-        if m.pending:
-            parts.append("pending...")
-        if m.error:
-            parts.append(m.error)
-        elif m.cables and m.own is None and not m.pending:
-            parts.append("the cables' own workspace is not listed (longer than L or invalid)")
-        pb = self.playback
-        if pb is not None:
-            state = "done" if pb.finished else "paused" if pb.paused else "playing"
-            parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
-            err = pb.tracking_error()
-            if err is not None:
-                parts.append(f"physics: robot {err:.1f} from the plan (hollow circle)")
+        parts = self.model.status_parts()
+        if self.playback is not None:
+            parts += self.playback.status_parts()
         parts.append(self.message)
         return "  |  ".join(parts)
 

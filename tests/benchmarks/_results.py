@@ -85,3 +85,13 @@ def record_section(name: str, body: str) -> None:
     else:
         text = text.rstrip() + "\n\n" + block + "\n"
     RESULTS.write_text(text)
+
+
+def load_average() -> str:
+    """The machine's 1, 5 and 15 minute load averages, for the tables' captions."""
+    import os
+
+    try:
+        return ", ".join(f"{v:.1f}" for v in os.getloadavg())
+    except OSError:
+        return "n/a"

@@ -21,7 +21,6 @@ Run: ``python -m tests.benchmarks.bench_notebook``
 from __future__ import annotations
 
 import math
-import os
 import statistics
 import time
 
@@ -29,7 +28,7 @@ from cablebot.core.level import load_level
 from cablebot.sandbox.render import make_view
 from tests import browser
 
-from ._results import machine, table, write_section
+from ._results import load_average, machine, table, write_section
 
 RUNS = 3
 LOOP = [(35.0, 125.0), (35.0, 170.0), (150.0, 170.0), (35.0, 170.0)]
@@ -99,13 +98,6 @@ def _isolated(page: browser.LivePage, n: int = 8) -> list[float]:
     return out
 
 
-def _load() -> str:
-    try:
-        return ", ".join(f"{v:.1f}" for v in os.getloadavg())
-    except OSError:
-        return "n/a"
-
-
 def main() -> None:
     rows = []
     for recompute in ("thread", "sync"):
@@ -127,7 +119,7 @@ def main() -> None:
         "The notebook widget on paper-fig7 in a real browser: obstacle `a` dragged with real mouse "
         f"events in a loop across the rays of `b` and `g` (a move every {MOVE_MS} ms, 90 units/s, ~5 s). "
         f"Medians of {RUNS} fresh runs (server, kernel, browser). Goal: >= 20 canvas updates a second. "
-        "Load average while measuring: " + _load() + ". chromedriver delivers the moves more slowly than "
+        "Load average while measuring: " + load_average() + ". chromedriver delivers the moves more slowly than "
         "asked (the mouse moves/s column), so the updates are bounded by it as much as by the kernel.\n\n"
         + table(["recompute", "updates/s", "ratio", "spread updates/s", "mouse moves/s", "median latency ms",
                  "p95 latency ms", "isolated move latency ms", "server CPU (cores)"], rows)
