@@ -307,7 +307,8 @@ CLAIMS = {
     "04-moving-obstacles-and-revision": ["revise says b2 becomes: b^-1 g^-1 a g b\n"
                                          "b2 on the canvas:       b^-1 g^-1 a g b",
                                          "point-push:    b^-1 a b b"],
-    "05-tours": ["refused: t3 (150, 40) outside workspace #5", ": length 120.0", "units from the plan"],
+    "05-tours": ["refused: t3 (150, 40) outside workspace #5", ": length 120.0", "units from the plan",
+                 "tour done: True, tasks visited [1, 2]"],
     "06-building-scenes": ["refused: cannot move corner 4 of obstacle a", "saved and loaded back: True"],
 }
 """What each notebook's text says its cells show (the cells must do what the text says)."""
