@@ -46,7 +46,10 @@ HELP = (
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
-    ("escape", "stop the tour"),
+    ("escape", "stop the tour or the scenarios"),
+    ("m", "scenarios (§IV-C): all, then each alone, then off; space pauses"),
+    (", / .", "scenarios: previous / next stage (pauses)"),
+    ("left / right", "scenarios: scrub back / forward 0.5 s"),
     ("1 .. 5", "layers: " + "  ".join(f"{i + 1} {n}" for i, n in enumerate(LAYERS[:5]))),
     ("6 .. 0", "layers: " + "  ".join(f"{(i + 6) % 10} {n}" for i, n in enumerate(LAYERS[5:10]))),
     ("ctrl-s", "save the level"),
@@ -160,6 +163,7 @@ class App:
         elif oid is not None and task is None:
             rep = m.env.obstacle(oid).rep
             self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
+            m.start_whatif(oid)
         elif self._near_boundary(w, r):
             i = m.add_anchor(w)
             self.message = f"added anchor c{i + 1} at ({m.anchors[i][0]:g}, {m.anchors[i][1]:g})"
@@ -186,6 +190,10 @@ class App:
             d.last = w
 
     def _mouse_up(self) -> None:
+        w = self.model.whatif
+        if w is not None and w.events:
+            self.message = f"drag of {w.oid}: {len(w.events)} stage(s), last: {w.events[-1].short}"
+        self.model.end_whatif()
         self.drag = None
 
     def _key(self, key: int, mod: int) -> None:
@@ -204,6 +212,8 @@ class App:
             self.save()
         elif name == "p":
             self.screenshot()
+        elif name in ("m", ",", ".", "left", "right") or (name == "space" and m.scenario):
+            self._scenario_key(name)
         elif name == "space":
             self._toggle_play()
         elif name == "n" and self.playback is not None:
@@ -218,6 +228,7 @@ class App:
             self.message = f"physics {'on' if self.physics else 'off'} (next tour)"
         elif name == "escape":
             self.playback = None
+            m.stop_scenarios()
         elif name.isdigit():
             i = (int(name) - 1) % 10
             if i < len(LAYERS):
@@ -225,6 +236,33 @@ class App:
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
 
     # -- actions ------------------------------------------------------------------------
+    def _scenario_key(self, name: str) -> None:
+        """Scenario playback (§IV-C): m cycles all / each / off; space, ',', '.', arrows drive it."""
+        m = self.model
+        if name == "m":
+            names = [s.name for s in self.level.scenarios]
+            choices: list[list[str] | None] = [None, *[[n] for n in names]]
+            k = self._scenario_choice = (getattr(self, "_scenario_choice", -1) + 1) % (len(choices) + 1)
+            if k == len(choices):
+                m.stop_scenarios()
+                self.message = "scenarios off"
+                return
+            self.playback = None
+            m.play_scenarios(choices[k])
+            self._scenario_edits = m.edits
+            self.message = f"playing {'all scenarios' if k == 0 else names[k - 1]} (m: next choice)"
+            return
+        sp = m.scenario
+        if sp is None:
+            self.message = "m plays the level's scenarios first"
+        elif name == "space":
+            sp.toggle()
+        elif name in (",", "."):
+            sp.step(-1 if name == "," else 1)
+        else:
+            sp.paused = True
+            sp.scrub(sp.t + (-0.5 if name == "left" else 0.5))
+
     def _toggle_play(self) -> None:
         if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
             self.playback.paused = not self.playback.paused
@@ -278,6 +316,12 @@ class App:
             self.message = "scene changed: tour stopped (space plans it again)"
         if self.playback is not None:
             self.playback.advance(dt)
+        if self.model.scenario is not None:
+            if self.model.edits != getattr(self, "_scenario_edits", None):
+                self.model.stop_scenarios()
+                self.message = "scene changed: scenarios stopped (m plays them again)"
+            else:
+                self.model.scenario.advance(dt)
 
     def scene(self) -> Scene:
         m = self.model
@@ -290,7 +334,7 @@ class App:
             tour = self.playback.plan.path
             ghost = self.playback.planned_robot() if self.playback.scene is not None else None
         forces = self.forces(robot, cables)
-        return Scene(
+        scene = Scene(
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
@@ -298,7 +342,13 @@ class App:
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            whatif=m.whatif.lines() if m.whatif is not None else (),
         )
+        if m.scenario is not None:
+            from .render_scenarios import playback_scene
+
+            scene = playback_scene(scene, m.scenario.frame())
+        return scene
 
     def graph(self) -> Any:
         if "graph" not in self.layers:
@@ -334,6 +384,10 @@ class App:
             parts.append("the cables' own workspace is not listed (longer than L or invalid)")
         fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
         parts.append(f"{fps:.0f} fps")
+        sp = m.scenario
+        if sp is not None:
+            state = "done" if sp.finished else "paused" if sp.paused else "playing"
+            parts.append(f"scenarios {state} {sp.t:.1f}/{sp.duration:.1f}s")
         pb = self.playback
         if pb is not None:
             state = "done" if pb.finished else "paused" if pb.paused else "playing"

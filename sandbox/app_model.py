@@ -252,6 +252,8 @@ class Model:
     error: str | None = None
     own: int | None = None
     updates: int = 0
+    scenario: Any = None  # a scenario_play.ScenarioPlayer while scenarios are played (§IV-C)
+    whatif: Any = None  # a scenario_play.DragWhatIf while an obstacle is dragged
 
     def __post_init__(self) -> None:
         lv = self.level
@@ -353,6 +355,35 @@ class Model:
     def close(self) -> None:
         self._runner.close()
 
+    # -- moving obstacles (§IV-C): scenario playback and drag what-if -------------------
+    def play_scenarios(self, which: Sequence[str | int] | None = None, **kw: Any) -> Any:
+        """Play the level's scenarios (all, or ``which`` by name or index) on the selected
+        workspace, with the cables; returns the :class:`~cablebot.sandbox.scenario_play.ScenarioPlayer`."""
+        from .scenario_play import ScenarioPlayer
+
+        self.settle()
+        n = len(self.anchors)
+        words = (list(self.workspaces[self.selected].words) if self.workspaces else
+                 [self.words()[i].inverse() * self.words()[(i + 1) % n] for i in range(n)])
+        self.scenario = ScenarioPlayer(self.env, self.anchors, words, self.level.scenarios,
+                                       robot=self.robot, cables=self.cables, which=which, **kw)
+        return self.scenario
+
+    def stop_scenarios(self) -> None:
+        self.scenario = None
+
+    def start_whatif(self, oid: str) -> Any:
+        """Start listing the stages of a drag of ``oid`` and the words they produce."""
+        from .scenario_play import DragWhatIf
+
+        ws = list(self.workspaces[self.selected].words) if self.workspaces else []
+        self.whatif = DragWhatIf(self.env, oid, self.anchors, self.robot,
+                                 self.words() if self.robot is not None else [], ws)
+        return self.whatif
+
+    def end_whatif(self) -> None:
+        self.whatif = None
+
     # -- edits -----------------------------------------------------------------------
     def obstacle_at(self, p: Sequence[float]) -> str | None:
         pt = ShapelyPoint(float(p[0]), float(p[1]))
@@ -371,6 +402,8 @@ class Model:
             moved = True
         if moved:
             self._schedule()
+            if self.whatif is not None and self.whatif.oid == oid:
+                self.whatif.moved_to(self.env.obstacle(oid).rep)
         return moved
 
     def _step(self, oid: str, dx: float, dy: float) -> bool:

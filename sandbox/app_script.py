@@ -67,6 +67,8 @@ def app_state(app: Any) -> dict[str, Any]:
         "layers": sorted(app.layers),
         "message": app.message,
     }
+    if m.scenario is not None:
+        state["scenario"] = m.scenario.state_dict()
     if pb is not None:
         robot, _cables, done = pb.state()
         state["tour"] = {"t": pb.t, "duration": pb.duration, "finished": pb.finished,

@@ -94,6 +94,8 @@ class Scene:
     paths: Sequence[tuple[Sequence[Point], str, Color]] = ()
     pending: bool = False
     cable_words: list[str] | None = field(default=None)
+    scenario: Any = None  # a scenario_play.ScenarioFrame: ghosts, motion, stages (§IV-C)
+    whatif: Sequence[str] = ()  # the drag's stages so far and the words they produced
 
     def words(self) -> list[str]:
         """The cables' h-signature words (§II-C), read from their polylines."""
@@ -352,6 +354,11 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         if name in layers:
             with canvas.layer(name):
                 _PAINTERS[name](canvas, scene)
+    if scene.scenario is not None or scene.whatif:
+        from .render_scenarios import draw_overlays
+
+        with canvas.layer("scenario"):
+            draw_overlays(canvas, scene)
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
