@@ -493,7 +493,7 @@ class DragWhatIf:
         for e in self.events[-8:]:
             out.append(f"{e.number}. {e.text}")
             if e.cable_words:
-                out.append("    cables " + " | ".join(_w(w) for w in e.cable_words))
+                out.append(f"    cables b1..b{len(e.cable_words)}: " + " | ".join(_w(w) for w in e.cable_words))
             elif self.boundary_words:
                 out.append("    words " + e.row)
         if not self.events:

@@ -217,3 +217,33 @@ def test_whatif_without_moves_says_so() -> None:
     level = load_level("paper-fig10")
     w = DragWhatIf(level.environment, "a", level.anchors, level.robot, [Word.parse("a")])
     assert w.lines()[-1] == "no ray crossed yet: the words stay a"
+
+
+def test_app_drag_shows_the_whatif_panel_while_dragging() -> None:
+    import os
+
+    os.environ["SDL_VIDEODRIVER"] = "dummy"
+    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app_script import run_script
+    from cablebot.sandbox.canvas import RecordingCanvas
+    from cablebot.sandbox.render import draw_scene
+
+    app = App(load_level("paper-fig10"), headless=True, recompute="sync")
+    try:
+        steps = [{"do": "mouse_down", "world": [35, 125]}, {"do": "mouse_move", "world": [35, 150]}]
+        steps += [{"do": "mouse_move", "world": [35 + 5 * i, 150]} for i in range(1, 23)]
+        run_script(app, steps)
+        panel = list(app.scene().whatif)
+        canvas = RecordingCanvas(app.view)
+        draw_scene(canvas, app.scene())
+        drawn = [c.args["text"] for c in canvas.in_layer("scenario", "text")]
+        run_script(app, [{"do": "mouse_up", "world": [145, 150]}])
+        after = app.scene().whatif
+    finally:
+        app.close()
+    assert panel[0] == "dragging a: 2 stage(s)"
+    assert panel[1] == "1. a crosses b's ray left to right: a -> b^-1 a b"
+    assert panel[3] == "2. a crosses g's ray left to right: a -> g^-1 a g"
+    assert panel[4].endswith("(empty) | b^-1 g^-1 a g b | b^-1 g^-1 | g^-1")
+    assert panel[1] in drawn
+    assert not after and "2 stage(s)" in app.message
