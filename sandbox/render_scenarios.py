@@ -28,7 +28,7 @@ from .canvas import Canvas, PygameCanvas
 from .render import DEFAULT_LAYERS, EMPTY, INK, MUTED, Scene, over_white, render_surface
 from .scenario_play import ScenarioFrame, ScenarioPlayer, cable_length_sums, expectation_lines
 
-__all__ = ["playback_scene", "draw_overlays", "scenario_sheet", "sheet_player",
+__all__ = ["playback_scene", "draw_overlays", "scenario_sheet", "sheet_player", "level_picture",
            "write_scenario_gif", "scenario_frames"]
 
 GHOST = (120, 120, 130)
@@ -187,6 +187,16 @@ def scenario_sheet(level: Level, *, panel: tuple[int, int] = (600, 600), columns
         pygame.draw.rect(out, MUTED, ((i % columns) * panel[0], (i // columns) * panel[1], *panel), 1)
     _expectation_strip(out, lines, panel[1] * rows)
     return out
+
+
+def level_picture(level: Level) -> Any:
+    """A level's screenshot: its scenario set as small multiples when it has scenarios, else
+    the level as loaded (:func:`cablebot.sandbox.render.level_scene`)."""
+    if level.scenarios:
+        return scenario_sheet(level)
+    from .render import level_scene
+
+    return render_surface(level_scene(level))
 
 
 def _draw_all_motions(surface: Any, level: Level, size: tuple[int, int]) -> None:

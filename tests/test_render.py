@@ -171,7 +171,8 @@ def _differing(a, b) -> float:
     return float(np.mean(np.abs(x - y).max(axis=2) > 48))
 
 
-LEVELS = [p.stem for p in builtin_levels()]
+LEVELS = [p.stem for p in builtin_levels() if not load_level(p).scenarios]
+"""Levels with scenarios are pictured as small multiples (tests/test_render_scenarios.py)."""
 
 
 @pytest.mark.parametrize("name", LEVELS)

@@ -31,8 +31,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
     p.add_argument("--workspace", type=int, metavar="K",
                    help="highlight workspace K (index in `cablebot workspaces` order)")
-    p.add_argument("--size", type=size_arg, default=(800, 800), help="image size WxH [800x800]")
+    p.add_argument("--size", type=size_arg, help="image size WxH [800x800]; for a scenario set, "
+                   "each panel's size [600x600]")
     p.add_argument("--tour", action="store_true", help="also plan the tour and draw it")
+    p.add_argument("--single", action="store_true",
+                   help="a level with scenarios: draw the level alone, not its scenario set (the "
+                   "current and each potential configuration side by side, paper Figs. 10-11)")
     p.set_defaults(run=run)
 
 
@@ -40,6 +44,14 @@ def run(args: argparse.Namespace) -> int:
     from cablebot.sandbox.render import level_scene, parse_layers, render_surface, save_png
 
     level = open_level(args)
+    out = args.output or f"cablebot-{level.name}.png"
+    if not str(out).lower().endswith(".png"):
+        raise UsageError(f"-o {out}: the output must be a .png file")
+    if level.scenarios and not (args.single or args.tour or args.workspace is not None):
+        from cablebot.sandbox.render_scenarios import scenario_sheet
+
+        print(save_png(scenario_sheet(level, panel=args.size or (600, 600)), out))
+        return 0
     layers = parse_layers(args.layers)
     scene = level_scene(level, workspace=args.workspace, layers=layers)
     if args.tour:
@@ -49,9 +61,6 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")
         plan = plan_tour(level, workspace=scene.highlight, boundaries=scene.workspaces)
         scene.tour = plan.path
-    out = args.output or f"cablebot-{level.name}.png"
-    if not str(out).lower().endswith(".png"):
-        raise UsageError(f"-o {out}: the output must be a .png file")
-    path = save_png(render_surface(scene, layers, args.size), out)
+    path = save_png(render_surface(scene, layers, args.size or (800, 800)), out)
     print(path)
     return 0

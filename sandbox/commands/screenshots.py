@@ -53,7 +53,8 @@ def concept_scene() -> Scene:
 
 def run(args: argparse.Namespace) -> int:
     from cablebot.core.level import builtin_levels, load_level
-    from cablebot.sandbox.render import level_scene, render_surface, save_png
+    from cablebot.sandbox.render import render_surface, save_png
+    from cablebot.sandbox.render_scenarios import level_picture
 
     from ._common import UsageError
 
@@ -66,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         paths = [names[n] for n in args.only]
     for p in paths:
         level = load_level(p)
-        out = save_png(render_surface(level_scene(level)), args.out / f"{p.stem}.png")
+        out = save_png(level_picture(level), args.out / f"{p.stem}.png")
         print(out)
     if not args.only:
         layers = frozenset({"rays", "obstacles", "tour", "info"})
