@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
+from cablebot.sandbox.scenario_play import cable_length_sums
 
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
@@ -45,6 +46,17 @@ def _config_json(c: Configuration) -> dict[str, Any]:
     return d
 
 
+def _sums_json(e: Expectation) -> dict[str, Any] | None:
+    """Both "max cable length" totals of §IV-C-4, each under a name that says what it sums."""
+    if not e.max_cable_lengths:
+        return None
+    s = cable_length_sums(e)
+    return {"per_configuration": {n: round(v, 6) for n, v in s.per_configuration},
+            "largest_configuration": s.largest_configuration,
+            "largest_configuration_sum": round(s.largest_configuration_sum, 6),
+            "sum_of_cable_maxima": round(s.sum_of_cable_maxima, 6)}
+
+
 def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
     return {
         "source": source,
@@ -54,6 +66,7 @@ def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
                 "scenarios": [_config_json(c) for c in e.scenarios],
                 "expected_area": round(e.expected_area, 6),
                 "max_cable_lengths": [round(x, 6) for x in e.max_cable_lengths],
+                "cable_length_sums": _sums_json(e),
             }
             for e in ranked
         ],
@@ -75,6 +88,17 @@ def _print_config(c: Configuration) -> None:
             print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) or 'e' for w in row)}")
 
 
+def _print_sums(e: Expectation) -> None:
+    if not e.max_cable_lengths:
+        return
+    s = cable_length_sums(e)
+    lengths = " ".join(f"{x:.2f}" for x in e.max_cable_lengths)
+    print(f"    largest configuration's cable length sum (the paper's \"max cable length sum\"): "
+          f"{s.largest_configuration_sum:.2f} ({s.largest_configuration})")
+    print(f"    each cable's max over all configurations: {lengths} "
+          f"(sum of cable maxima {s.sum_of_cable_maxima:.2f})")
+
+
 def run(args: argparse.Namespace) -> int:
     if args.top < 0:
         raise UsageError(f"--top must be at least 0, got {args.top}")
@@ -87,9 +111,8 @@ def run(args: argparse.Namespace) -> int:
     what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
     print(f"{level.name}: {what} under {len(level.scenarios)} potential configurations")
     for k, e in enumerate(shown, 1):
-        lengths = " ".join(f"{x:.2f}" for x in e.max_cable_lengths)
-        print(f"\n#{k}  expected area {e.expected_area:.2f}   max cable lengths {lengths} "
-              f"(sum {sum(e.max_cable_lengths):.2f})")
+        print(f"\n#{k}  expected area {e.expected_area:.2f}")
+        _print_sums(e)
         for c in (e.current, *e.scenarios):
             _print_config(c)
     if ranked:
