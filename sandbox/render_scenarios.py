@@ -230,21 +230,26 @@ def scenario_frames(player: ScenarioPlayer, base: Scene, *, fps: float = 6.0,
     out = []
     for t in times:
         player.scrub(t)
-        scene = playback_scene(base, player.frame())
+        f = player.frame()
+        where = f"{f.scenario.name} s = {f.s:.2f}  " if f.scenario is not None else ""
+        scene = dataclasses.replace(playback_scene(base, f), status=(
+            f"{where}{f.phase}   clock {t:.1f} / {player.duration:.1f} s.  {base.status}"))
         out.append((t, render_surface(scene, SHEET_LAYERS, size)))
     return out
 
 
-def write_scenario_gif(level: Level, path: str | Path, *, fps: float = 6.0,
-                       size: tuple[int, int] = (640, 640)) -> Path:
-    """Write the playback of the level's scenarios (its cables' or best-expected boundary)."""
+def write_scenario_gif(level: Level, path: str | Path, *, words: Sequence[Any] | None = None,
+                       fps: float = 6.0, size: tuple[int, int] = (640, 640)) -> Path:
+    """Write the playback of the level's scenarios as a looping GIF: the boundary of ``words``,
+    else the cables' one or the best-expected one (:func:`sheet_player`).  Each stage's frame
+    is held a little longer, so its announcement can be read."""
     try:
         from PIL import Image
     except ImportError:
         raise CablebotError("writing a GIF needs pillow: python3 -m pip install pillow") from None
     import pygame
 
-    player = sheet_player(level)
+    player = sheet_player(level) if words is None else ScenarioPlayer.from_level(level, words=words)
     base = Scene(level.environment, level.anchors, title=level.title or level.name,
                  robot=level.robot, status="scenario playback (paper §IV-C)")
     frames = scenario_frames(player, base, fps=fps, size=size)

@@ -92,3 +92,22 @@ def test_render_command_draws_the_scenario_set_or_the_single_level(tmp_path) -> 
     assert w == 600 and h > 600  # 2 x 2 panels of 300 and the expectation strip
     assert main(["render", "paper-fig10", "-o", str(out), "--single"]) == 0
     assert pygame.image.load(str(out)).get_size() == (800, 800)
+
+
+def test_expect_gif_plays_the_scenarios(tmp_path, capsys) -> None:
+    from PIL import Image
+
+    from cablebot.sandbox.render_scenarios import write_scenario_gif
+
+    path = write_scenario_gif(load_level("paper-fig10"), tmp_path / "s.gif", fps=1, size=(220, 220))
+    with Image.open(path) as im:
+        assert im.format == "GIF" and im.size == (220, 220) and im.n_frames >= 10
+        durations, pictures = [], []
+        for k in range(im.n_frames):
+            im.seek(k)
+            durations.append(im.info["duration"])
+            pictures.append(im.convert("RGB").tobytes())
+    assert len(set(pictures)) == len(pictures)  # the obstacles move from frame to frame
+    assert max(durations) >= 1500  # the stage frames are held to be read
+    assert main(["expect", "paper-fig10", "--gif", str(tmp_path / "x.png")]) == 2
+    assert "must be a .gif" in capsys.readouterr().err

@@ -27,6 +27,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--top", type=int, default=0, metavar="K",
                    help="show only the K boundaries with the largest expectation (default: all)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.add_argument("--gif", metavar="FILE", help="also write the scenario playback of the best "
+                   "boundary as an animated GIF (stages announced, words revised, areas, expectation)")
     p.set_defaults(run=run)
 
 
@@ -102,8 +104,14 @@ def _print_sums(e: Expectation) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.top < 0:
         raise UsageError(f"--top must be at least 0, got {args.top}")
+    if args.gif and not str(args.gif).lower().endswith(".gif"):
+        raise UsageError(f"--gif {args.gif}: the output must be a .gif file")
     level = open_level(args)
     ranked, source = level_expectations(level, limit=args.limit)
+    if args.gif and ranked:
+        from cablebot.sandbox.render_scenarios import write_scenario_gif
+
+        write_scenario_gif(level, args.gif, words=ranked[0].current.words)
     shown = ranked[: args.top] if args.top else ranked
     if args.json:
         print_json(_json(shown, source))
