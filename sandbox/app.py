@@ -45,7 +45,7 @@ HELP = (
     ("space", "plan the tour and play / pause"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
-    ("y", "physics on / off for the tour"),
+    ("y", "physics on / off for the tour and the scenarios"),
     ("escape", "stop the tour or the scenarios"),
     ("m", "scenarios (§IV-C): all, then each alone, then off; space pauses"),
     (", / .", "scenarios: previous / next stage (pauses)"),
@@ -225,7 +225,7 @@ class App:
             self.message = f"speed {pb.speed:g}x"
         elif name == "y":
             self.physics = not self.physics
-            self.message = f"physics {'on' if self.physics else 'off'} (next tour)"
+            self.message = f"physics {'on' if self.physics else 'off'} (next tour or scenarios)"
         elif name == "escape":
             self.playback = None
             m.stop_scenarios()
@@ -248,9 +248,12 @@ class App:
                 self.message = "scenarios off"
                 return
             self.playback = None
-            m.play_scenarios(choices[k])
+            physics = self.physics and m.robot is not None and bool(m.cables)
+            m.play_scenarios(choices[k], physics=physics)
             self._scenario_edits = m.edits
-            self.message = f"playing {'all scenarios' if k == 0 else names[k - 1]} (m: next choice)"
+            pushed = "physics and planner" if physics else "planner (y: physics)"
+            self.message = (f"playing {'all scenarios' if k == 0 else names[k - 1]}, cables pushed "
+                            f"by the {pushed} (m: next choice)")
             return
         sp = m.scenario
         if sp is None:

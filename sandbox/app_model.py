@@ -356,9 +356,11 @@ class Model:
         self._runner.close()
 
     # -- moving obstacles (§IV-C): scenario playback and drag what-if -------------------
-    def play_scenarios(self, which: Sequence[str | int] | None = None, **kw: Any) -> Any:
+    def play_scenarios(self, which: Sequence[str | int] | None = None, *, physics: bool = False,
+                       **kw: Any) -> Any:
         """Play the level's scenarios (all, or ``which`` by name or index) on the selected
-        workspace, with the cables; returns the :class:`~cablebot.sandbox.scenario_play.ScenarioPlayer`."""
+        workspace, with the cables (also pushed by the physics scene with ``physics``); returns
+        the :class:`~cablebot.sandbox.scenario_play.ScenarioPlayer`."""
         from .scenario_play import ScenarioPlayer
 
         self.settle()
@@ -366,7 +368,8 @@ class Model:
         words = (list(self.workspaces[self.selected].words) if self.workspaces else
                  [self.words()[i].inverse() * self.words()[(i + 1) % n] for i in range(n)])
         self.scenario = ScenarioPlayer(self.env, self.anchors, words, self.level.scenarios,
-                                       robot=self.robot, cables=self.cables, which=which, **kw)
+                                       robot=self.robot, cables=self.cables, which=which,
+                                       physics=self.to_level() if physics else None, **kw)
         return self.scenario
 
     def stop_scenarios(self) -> None:

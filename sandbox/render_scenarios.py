@@ -49,12 +49,13 @@ def _color(env: Environment, oid: str) -> tuple[int, int, int]:
 def playback_scene(base: Scene, frame: ScenarioFrame) -> Scene:
     """``base`` (the app's or a level's scene) as the playback shows it at ``frame``."""
     b = frame.boundary
-    has_cables = bool(frame.cables)
+    # physical chains are drawn with the words read off them; planned cables with the revision's
+    cables = frame.physical or frame.cables
+    words = None if frame.physical or not cables else [str(w) or EMPTY for w in frame.cable_words]
     return dataclasses.replace(
         base, environment=frame.environment, workspaces=[b] if b is not None else [],
         highlight=0 if b is not None else None, own=None, pending=False,
-        cables=list(frame.cables) if has_cables else [], forces=(), statics="",
-        cable_words=[str(w) or EMPTY for w in frame.cable_words] if has_cables else None,
+        cables=list(cables), forces=(), statics="", cable_words=words,
         tour=(), ghost=None, graph=None, scenario=frame)
 
 

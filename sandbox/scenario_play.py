@@ -21,6 +21,7 @@ the same bookkeeping for a person's drag: the stages so far and the words they p
 from __future__ import annotations
 
 import bisect
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -170,6 +171,10 @@ class ScenarioFrame:
     cables: tuple[tuple[Point, ...], ...]
     configuration: Configuration | None
     lines: tuple[str, ...]
+    physical: tuple[tuple[Point, ...], ...] = ()
+    """The physics scene's chains (robot first), when the physics is on."""
+    penetration: float | None = None
+    """The deepest a chain link has gone into an obstacle so far (physics only)."""
 
     @property
     def headline(self) -> str:
@@ -222,7 +227,7 @@ class ScenarioPlayer:
                  scenarios: Sequence[Scenario], *, robot: Point | None = None,
                  cables: Sequence[Sequence[Point]] = (), which: Sequence[str | int] | None = None,
                  move_seconds: float = MOVE_SECONDS, hold_seconds: float = HOLD_SECONDS,
-                 panel_seconds: float = PANEL_SECONDS) -> None:
+                 panel_seconds: float = PANEL_SECONDS, physics: Level | None = None) -> None:
         if not scenarios:
             raise CablebotError("this level has no scenarios (potential configurations) to play")
         if len(words) != len(anchors):
@@ -241,6 +246,11 @@ class ScenarioPlayer:
         self.t, self.speed, self.paused = 0.0, 1.0, False
         self._graphs: dict[Environment, VisibilityGraph] = {}
         self._cache: dict[tuple[int | None, float], ScenarioFrame] = {}
+        self.physics: Any = None
+        if physics is not None:
+            from .scenario_physics import PhysicsTrack
+
+            self.physics = PhysicsTrack(physics, move_seconds)
 
     @classmethod
     def from_level(cls, level: Level, which: Sequence[str | int] | None = None,
@@ -341,7 +351,12 @@ class ScenarioPlayer:
             if len(self._cache) > 2000:
                 self._cache.clear()
             self._cache[key] = self._panel() if seg.phase == "expectation" else self._state(seg, s)
-        return self._cache[key]
+        f = self._cache[key]
+        if self.physics is not None and f.scenario is not None:
+            chains, depth = self.physics.cables_at(f.scenario, s)
+            f = dataclasses.replace(f, physical=chains, penetration=depth,
+                                    lines=(*f.lines, _physics_line(f, chains, depth)))
+        return f
 
     def configuration(self, k: int) -> Configuration:
         return self.expectation.scenarios[k]
@@ -421,6 +436,18 @@ class ScenarioPlayer:
                 "paused": self.paused, "stages": [e.text for e in f.events],
                 "words": [str(w) for w in f.words], "cable_words": [str(w) for w in f.cable_words],
                 "lines": list(f.lines)}
+
+
+def _physics_line(f: ScenarioFrame, chains: Sequence[Sequence[Point]], depth: float) -> str:
+    """Do the physical chains carry the revised words?  (An independent check, §IV-C-2.)"""
+    from cablebot.core.homotopy import homotopy_word
+
+    read = [homotopy_word(c, f.environment) for c in chains]
+    off = [f"b{i + 1} reads {_w(r)}, revision {_w(w)}"
+           for i, (r, w) in enumerate(zip(read, f.cable_words, strict=True)) if r != w]
+    if off:
+        return "physics: " + "; ".join(off) + " (a chain lagging at a stage?)"
+    return f"physics: every chain carries its revised word (deepest link {depth:.2f} in an obstacle)"
 
 
 def _faces(ring: Sequence[Point]) -> str:

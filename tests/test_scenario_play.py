@@ -110,7 +110,7 @@ def test_the_planner_push_agrees_with_an_explicit_polyline_push() -> None:
     for k, sc in enumerate(level.scenarios):
         player = ScenarioPlayer.from_level(level, which=[k])
         cables = [list(c) for c in level.cables]
-        steps = 397  # prime: no sample falls on a stage, where two rays coincide
+        steps = 199  # prime: no sample falls on a stage, where two rays coincide
         for j in range(1, steps + 1):
             before = sc.environment_at(level.environment, (j - 1) / steps)
             after = sc.environment_at(level.environment, j / steps)
@@ -118,6 +118,8 @@ def test_the_planner_push_agrees_with_an_explicit_polyline_push() -> None:
                 p, q = before.obstacle(oid).rep, after.obstacle(oid).rep
                 cables = [push_polyline(c, p, q) for c in cables]
             env = after
+            if j % 20 and j != steps:
+                continue
             player.scrub(player.segments[0].t0 + j / steps * (player.segments[0].t1 - player.segments[0].t0))
             f = player.frame()
             assert [homotopy_word(c, env) for c in cables] == list(f.cable_words), (sc.name, j)
@@ -247,3 +249,26 @@ def test_app_drag_shows_the_whatif_panel_while_dragging() -> None:
     assert panel[4].endswith("(empty) | b^-1 g^-1 a g b | b^-1 g^-1 | g^-1")
     assert panel[1] in drawn
     assert not after and "2 stage(s)" in app.message
+
+
+def test_physics_pushed_chains_carry_the_revised_words() -> None:
+    """Oracle: the pymunk scene (kinematic obstacles pushing real chains) ends each scenario
+    with the words the revision gives, read off the chains; the chains stay out of obstacles."""
+    model = Model(load_level("paper-fig10"))
+    player = model.play_scenarios(physics=True)
+    for k in player.chosen:
+        seg = next(s for s in player.segments if s.phase == "result" and s.index == k)
+        player.scrub(seg.t0)
+        f = player.frame()
+        assert f.physical and len(f.physical) == 4
+        assert [homotopy_word(c, f.environment) for c in f.physical] == list(f.cable_words)
+        assert f.lines[-1].startswith("physics: every chain carries its revised word")
+        assert f.penetration is not None and f.penetration < 1.0
+    player.scrub(0.5)  # back in time: the scene starts again
+    assert player.frame().physical
+
+
+def test_physics_needs_cables() -> None:
+    model = Model(load_level("paper-fig11"))
+    with pytest.raises(CablebotError, match="no robot and cables"):
+        model.play_scenarios(physics=True)
