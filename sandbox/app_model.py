@@ -365,6 +365,9 @@ class Model:
 
         self.settle()
         n = len(self.anchors)
+        if not self.workspaces and (self.robot is None or len(self.cables) != n):
+            raise CablebotError("no workspace to play the scenarios on (no valid one with this L, "
+                                "no cables)")
         words = (list(self.workspaces[self.selected].words) if self.workspaces else
                  [self.words()[i].inverse() * self.words()[(i + 1) % n] for i in range(n)])
         self.scenario = ScenarioPlayer(self.env, self.anchors, words, self.level.scenarios,

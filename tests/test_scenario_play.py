@@ -272,3 +272,10 @@ def test_physics_needs_cables() -> None:
     model = Model(load_level("paper-fig11"))
     with pytest.raises(CablebotError, match="no robot and cables"):
         model.play_scenarios(physics=True)
+
+
+def test_no_workspace_and_no_cables_is_named() -> None:
+    model = Model(load_level("paper-fig11"))
+    model.set_limit(10)  # no valid workspace this short
+    with pytest.raises(CablebotError, match="no workspace to play the scenarios on"):
+        model.play_scenarios()
