@@ -8,6 +8,7 @@ from typing import Any
 from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
 from cablebot.sandbox.scenario_play import cable_length_sums
 
+from ..progress import count, wrote
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 
@@ -111,13 +112,13 @@ def run(args: argparse.Namespace) -> int:
     if args.gif and ranked:
         from cablebot.sandbox.render_scenarios import write_scenario_gif
 
-        write_scenario_gif(level, args.gif, words=ranked[0].current.words)
+        wrote(write_scenario_gif(level, args.gif, words=ranked[0].current.words))
     shown = ranked[: args.top] if args.top else ranked
     if args.json:
         print_json(_json(shown, source))
         return 0
     what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
-    print(f"{level.name}: {what} under {len(level.scenarios)} potential configurations")
+    print(f"{level.name}: {what} under {count(len(level.scenarios), 'potential configuration')}")
     for k, e in enumerate(shown, 1):
         print(f"\n#{k}  expected area {e.expected_area:.2f}")
         _print_sums(e)
