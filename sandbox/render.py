@@ -301,7 +301,8 @@ def _workspace_line(s: Scene) -> str:
     b = s.workspaces[s.highlight]
     words = " | ".join(str(w) or EMPTY for w in b.words)
     own = "  (the cables' own)" if s.highlight == s.own else ""
-    return (f"workspace #{s.highlight + 1}/{len(s.workspaces)}{own}   area {b.area:.0f}   "
+    name = "boundary" if s.scenario is not None else f"workspace #{s.highlight + 1}/{len(s.workspaces)}"
+    return (f"{name}{own}   area {b.area:.0f}   "
             f"length {b.length:.1f}   words {words}")
 
 

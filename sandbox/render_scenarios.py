@@ -71,6 +71,8 @@ def draw_overlays(c: Canvas, s: Scene) -> None:
                 _motion(c, f.start, f.scenario, label=False)
             for e in f.events:
                 _marker(c, e.where, str(e.number))
+            if f.configuration is not None:
+                _faces(c, f.ring)
         _text_panel(c, f.lines, big=f.phase == "expectation")
     if s.whatif:
         _text_panel(c, s.whatif, big=False)
@@ -98,6 +100,18 @@ def _motion(c: Canvas, env: Environment, sc: Scenario, *, label: bool) -> None:
         if label:
             c.text(pts[-1], sc.name, color=col, size=18, anchor="midleft",
                    background=(255, 255, 255, 200))
+
+
+def _faces(c: Canvas, ring: Sequence[Point]) -> None:
+    """Each face's area at a point inside it, when the deformed loop pinches into several."""
+    from cablebot.core.boundary import loop_region
+
+    region = loop_region(ring)
+    faces = list(getattr(region, "geoms", []))
+    for k, face in enumerate(faces if len(faces) > 1 else []):
+        p = face.representative_point()
+        c.text((p.x, p.y), f"face {k + 1}: {face.area:.2f}", color=HEAD, size=18,
+               background=(255, 255, 255, 200))
 
 
 def _marker(c: Canvas, p: Point, text: str) -> None:
@@ -145,10 +159,11 @@ def _current_scene(level: Level, player: ScenarioPlayer, sums: Any) -> Scene:
     cur = player.expectation.current
     cable = f", cable length sum {dict(sums.per_configuration)['current']:.2f}" if sums else ""
     moves = "; ".join(f"{s.name} (p = {s.probability:g})" for s in level.scenarios)
+    still = dataclasses.replace(player.frame_at(0.0), scenario=None, events=(), lines=())
     return Scene(level.environment, level.anchors, title=f"current: area {cur.area:.2f}{cable}",
                  robot=level.robot, cables=[tuple(c) for c in level.cables],
                  workspaces=[LiveBoundary.of(cur.boundary.ring, cur.words)], highlight=0,
-                 status=f"arrows: the potential motions {moves}")
+                 status=f"arrows: the potential motions {moves}", scenario=still)
 
 
 def _potential_scene(level: Level, player: ScenarioPlayer, k: int, sums: Any) -> Scene:

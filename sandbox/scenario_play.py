@@ -358,6 +358,11 @@ class ScenarioPlayer:
                                     lines=(*f.lines, _physics_line(f, chains, depth)))
         return f
 
+    def frame_at(self, t: float) -> ScenarioFrame:
+        """The frame at clock time ``t`` (the clock moves there)."""
+        self.scrub(t)
+        return self.frame()
+
     def configuration(self, k: int) -> Configuration:
         return self.expectation.scenarios[k]
 
