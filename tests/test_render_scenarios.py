@@ -111,3 +111,24 @@ def test_expect_gif_plays_the_scenarios(tmp_path, capsys) -> None:
     assert max(durations) >= 1500  # the stage frames are held to be read
     assert main(["expect", "paper-fig10", "--gif", str(tmp_path / "x.png")]) == 2
     assert "must be a .gif" in capsys.readouterr().err
+
+
+def test_pinched_deformed_boundaries_label_each_face() -> None:
+    """The face labels add up to the region the loop winds round (an independent winding-number
+    oracle), and to the configuration's area."""
+    import re
+
+    from tests.test_reconfigure import winding_region
+
+    level = load_level("paper-fig10")
+    player = sheet_player(level)
+    for k, conf in enumerate(player.expectation.scenarios):
+        scene = _potential_scene(level, player, k, None)
+        canvas = RecordingCanvas(make_view(level.environment))
+        draw_scene(canvas, scene)
+        labels = [c.args["text"] for c in canvas.in_layer("scenario", "text")
+                  if c.args["text"].startswith("face ")]
+        areas = [float(re.match(r"face \d+: ([\d.]+)", t).group(1)) for t in labels]
+        region, _ = winding_region(list(conf.boundary.ring))
+        assert len(areas) == len(getattr(region, "geoms", [region])) == 2
+        assert sum(areas) == pytest.approx(region.area, abs=0.01) == pytest.approx(conf.area, abs=0.01)
