@@ -37,6 +37,8 @@ PANEL_BG = (255, 255, 255, 185)
 HEAD = (150, 70, 0)
 SHEET_LAYERS = DEFAULT_LAYERS - {"statics"}
 STAGE_LINGER_MS = 1500
+LEGEND = ("dashed outline: where an obstacle starts; arrow: its motion; numbered circle: a stage, "
+          "where a point crosses a ray")
 
 
 def _color(env: Environment, oid: str) -> tuple[int, int, int]:
@@ -191,7 +193,8 @@ def scenario_sheet(level: Level, *, panel: tuple[int, int] = (600, 600), columns
     scenes = [_current_scene(level, player, sums)]
     scenes += [_potential_scene(level, player, k, sums) for k in player.chosen]
     rows = -(-len(scenes) // columns)
-    lines = [f"{level.title or level.name}", *expectation_lines(e), f"boundary: {source}"]
+    lines = [f"{level.title or level.name}", *expectation_lines(e), f"boundary: {source}",
+             LEGEND]
     strip = 20 + 24 * len(lines)
     out = pygame.Surface((panel[0] * columns, panel[1] * rows + strip))
     out.fill((255, 255, 255))

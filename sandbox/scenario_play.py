@@ -503,15 +503,24 @@ class DragWhatIf:
         self.events: list[StageEvent] = []
 
     def moved_to(self, rep: Sequence[float]) -> None:
-        """The obstacle's representative point is now at ``rep``: re-read the stages."""
+        """The obstacle's representative point is now at ``rep``: read the new leg's stages.
+
+        Leg by leg, as :func:`~cablebot.core.reconfigure.motion_stages` reads a scenario's
+        waypoints, so a long drag costs the same per move as a short one.
+        """
         off = (float(rep[0]) - self.origin[0], float(rep[1]) - self.origin[1])
-        if self.track and math.dist(self.track[-1], off) < 1e-12:
+        prev = self.track[-1] if self.track else (0.0, 0.0)
+        if math.dist(prev, off) < 1e-12:
             return
         self.track.append(off)
-        sc = Scenario("drag", 1.0, {self.oid: tuple(self.track)})
-        words = self.boundary_words or tuple(Word() for _ in self.anchors)
-        self.events = scenario_events(self.env, self.anchors, words, sc, self.robot,
-                                      self.cable_words)
+        env = self.env.moved({self.oid: prev})
+        leg = Scenario("drag", 1.0, {self.oid: ((off[0] - prev[0], off[1] - prev[1]),)})
+        last = self.events[-1] if self.events else None
+        words = last.words if last else (self.boundary_words or tuple(Word() for _ in self.anchors))
+        cables = last.cable_words if last else self.cable_words
+        new = scenario_events(env, self.anchors, words, leg, self.robot, cables)
+        n = len(self.events)
+        self.events += [dataclasses.replace(e, number=n + k + 1) for k, e in enumerate(new)]
 
     @property
     def words(self) -> tuple[Word, ...]:

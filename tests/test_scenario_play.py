@@ -279,3 +279,22 @@ def test_no_workspace_and_no_cables_is_named() -> None:
     model.set_limit(10)  # no valid workspace this short
     with pytest.raises(CablebotError, match="no workspace to play the scenarios on"):
         model.play_scenarios()
+
+
+def test_whatif_leg_by_leg_equals_the_whole_track_as_one_scenario() -> None:
+    """The incremental reading of a drag equals motion_stages over the whole track at once."""
+    from cablebot.core.level import Scenario
+    from cablebot.sandbox.scenario_play import scenario_events
+
+    level = load_level("paper-fig10")
+    env = level.environment
+    cable_words = [homotopy_word(c, env) for c in level.cables]
+    w = DragWhatIf(env, "a", level.anchors, level.robot, cable_words)
+    track = [(0, 25), (40, 25), (90, 30), (120, 26), (70, 26), (75, 28), (115, 27)]
+    for dx, dy in track:
+        w.moved_to((35 + dx, 125 + dy))
+    whole = scenario_events(env, level.anchors, [Word()] * 4, Scenario("t", 1.0, {"a": tuple(track)}),
+                            level.robot, cable_words)
+    assert [(e.number, e.text, e.cable_words) for e in w.events] == \
+        [(e.number, e.text, e.cable_words) for e in whole]
+    assert len(whole) == 4  # legs end exactly on the rays of g and b: the tie rule holds too
