@@ -28,12 +28,12 @@ SOURCES = ("core", "sandbox", "levels", "pyproject.toml", "README.md")
 PURE_TOP_LEVEL = {"core", "sandbox", "levels"}  # the repository's folders: never top-level modules
 
 
-def _run(argv: list[str], cwd: Path, **kw: object) -> subprocess.CompletedProcess[str]:
+def _run(argv: list[str], cwd: Path, code: int = 0) -> subprocess.CompletedProcess[str]:
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME", "PYTHONSTARTUP")}
     env.update(SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy")
-    r = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=300, **kw)  # type: ignore[call-overload]
-    assert r.returncode == 0, f"{argv} exited {r.returncode}\n{r.stdout}\n{r.stderr}"
-    return r  # type: ignore[no-any-return]
+    r = subprocess.run(argv, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+    assert r.returncode == code, f"{argv} exited {r.returncode}\n{r.stdout}\n{r.stderr}"
+    return r
 
 
 class Installed:
@@ -77,8 +77,8 @@ class Installed:
         return {str(p.relative_to(self.site)) for p in self.site.rglob("*")
                 if "__pycache__" not in p.parts}
 
-    def run(self, *args: str) -> subprocess.CompletedProcess[str]:
-        return _run([str(self.cablebot), *args], self.elsewhere)
+    def run(self, *args: str, code: int = 0) -> subprocess.CompletedProcess[str]:
+        return _run([str(self.cablebot), *args], self.elsewhere, code)
 
 
 @pytest.fixture(scope="module")
@@ -102,13 +102,16 @@ def test_the_wheel_installs_only_under_cablebot(installed):
 
 
 def test_cablebot_is_imported_from_the_wheel_not_the_checkout(installed):
-    code = ("import importlib.util, cablebot, cablebot.core.level as lv; "
+    code = ("import importlib.util, sys, cablebot, cablebot.core, cablebot.core.level as lv; "
             "print(list(cablebot.__path__)); print(lv.LEVELS_DIR); "
-            "print([m for m in ('core', 'sandbox', 'levels') if importlib.util.find_spec(m)])")
-    paths, levels_dir, top = _run([str(installed.python), "-c", code], installed.elsewhere).stdout.splitlines()
+            "print([m for m in ('core', 'sandbox', 'levels') if importlib.util.find_spec(m)]); "
+            "print(sorted({'pygame', 'pymunk', 'ipywidgets'} & set(sys.modules)))")
+    out = _run([str(installed.python), "-c", code], installed.elsewhere).stdout
+    paths, levels_dir, top, front_ends = out.splitlines()
     assert paths == str([str(installed.site / "cablebot")])
     assert Path(levels_dir) == installed.site / "cablebot" / "levels"
     assert top == "[]"
+    assert front_ends == "[]"  # the planner stays pure when installed from the wheel too
 
 
 def test_workspaces_from_another_folder(installed):
@@ -117,6 +120,12 @@ def test_workspaces_from_another_folder(installed):
     assert [w["words"] for w in out["workspaces"]] == [[str(x) for x in b.words] for b in expected]
     assert [w["area"] for w in out["workspaces"]] == pytest.approx([b.area for b in expected])
     assert len(expected) > 1
+
+
+def test_notebook_widget_from_the_wheel(installed):
+    code = ("from cablebot.sandbox.notebook import CablebotWidget; w = CablebotWidget('paper-fig7', size=200); "
+            "print(bytes(w.image.value)[:8] == b'\\x89PNG\\r\\n\\x1a\\n', len(w.model.workspaces))")
+    assert _run([str(installed.python), "-c", code], installed.elsewhere).stdout.split() == ["True", "5"]
 
 
 def test_version(installed):
@@ -137,3 +146,8 @@ def test_files_are_written_here_never_into_site_packages(installed):
     assert r.stderr.splitlines() == ["wrote cablebot.ipynb"]
     assert json.loads((installed.elsewhere / "cablebot.ipynb").read_text())["cells"]
     assert installed.files() == before
+
+
+def test_bench_from_a_wheel_says_it_needs_the_checkout(installed):
+    r = installed.run("bench", "tour", code=2)
+    assert r.stderr.startswith("cablebot bench: error: the benchmarks live in the source checkout")

@@ -31,7 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--size", type=size_arg, default=(800, 800), help="scene size WxH [800x800]")
     p.add_argument("--zoom", type=float, default=1.0,
                    help="window = size x zoom, text included (e.g. 1.5 on a projector) [1]")
-    p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [LEVEL-edited.json]")
+    p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [cablebot-out/LEVEL-edited.json]")
     p.add_argument("--no-physics", action="store_true",
                    help="play tours from the planned samples instead of the pymunk scene")
     p.add_argument("--recompute", choices=("process", "thread", "sync"), default="process",
@@ -93,7 +93,7 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
         print(workspace_table(model.workspaces, model.selected))
         own = ": the workspace the level's cables define" if model.own == model.selected else ""
         print(f"* highlighted in the picture{own}")
-    print(f"picture: {out}  (no display: run with a display for the interactive window)")
+    print("no display: run with a display for the interactive window", file=sys.stderr)
     wrote(out)
     return 0
 

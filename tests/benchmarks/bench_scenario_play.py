@@ -9,7 +9,7 @@ Measured in fresh processes, three runs each (medians, and the spread of the med
   recompute so the frame holds all the work), with the what-if panel against without it (today's
   code before the panel): the panel's cost per frame.
 
-Run: ``python -m tests.benchmarks.bench_scenario_play``
+Run: ``cablebot bench scenario_play`` (``--write`` records the table in RESULTS.md)
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import subprocess
 import sys
 import time
 
-from ._results import machine, table, write_section
+from ._results import machine, note, table, write_section
 
 RUNS = 3
 DRAG = [(35.0, 125.0), (35.0, 150.0), (145.0, 150.0), (35.0, 150.0)]
@@ -104,11 +104,12 @@ def main() -> None:
         spread = max(r["median_ms"] for r in runs) - min(r["median_ms"] for r in runs)
         medians[case] = med
         rows.append([case, med["median_ms"], spread, med["p95_ms"], med["cpu_ms"], int(med["frames"])])
-        print(rows[-1])
+        note(rows[-1])
     ratio = medians["drag, what-if panel"]["cpu_ms"] / medians["drag, no what-if"]["cpu_ms"]
     phys = medians["playback, physics"]["cpu_ms"] / medians["playback, planner"]["cpu_ms"]
     body = (
-        "Command: `python -m tests.benchmarks.bench_scenario_play` (" + machine() + ", 2 shared "
+        "## Scenario playback and the drag what-if panel: cost a frame\n\n"
+        "Command: `cablebot bench scenario_play --write` (" + machine() + ", 2 shared "
         f"cores; {RUNS} fresh processes a case, medians)\n\n"
         "Headless app, paper-fig10, uncapped frames. Playback: all three scenarios to the end "
         "(`m`). Drag: `a` over the rays of `b` and `g` and back, sync recompute. Load average "

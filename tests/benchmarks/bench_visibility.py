@@ -1,8 +1,10 @@
 """Visibility-graph build and shortest-path queries, ours against peers in the same process.
 
-Run: ``python -m tests.benchmarks.bench_visibility`` (needs the ``bench`` extra:
-pyvisgraph, tqdm, extremitypathfinder).  Writes the ``visibility`` and ``pruning`` sections of
-RESULTS.md.  Same seeded environments for everyone (tests/scenes.py); query pairs are free points.
+Run: ``cablebot bench visibility [--write]``: the peers (``PEERS``; extremitypathfinder pins
+numpy < 2) run in their own virtual environment, which ``cablebot bench`` creates once and reuses,
+so the user's numpy stays as it is.  Prints (and with ``--write`` records) the ``untangled``,
+``pruning`` and ``visibility`` sections of RESULTS.md.
+Same seeded environments for everyone (tests/scenes.py); query pairs are free points.
 """
 
 from __future__ import annotations
@@ -18,8 +20,11 @@ from shapely.geometry import LineString
 
 from cablebot.core.search import SearchStats, shortest_path, successive_classes
 from cablebot.core.visibility import VisibilityGraph
-from tests.benchmarks._results import machine, median_time, table, write_section
+from tests.benchmarks._results import machine, median_time, note, table, write_section
 from tests.scenes import random_environment
+
+PEERS = ["pyvisgraph>=0.2", "extremitypathfinder>=2.7"]
+"""What this script needs beyond cablebot: ``cablebot bench`` installs it in the peers' environment."""
 
 SIZES = (3, 10, 30, 100)
 QUERIES = 20
@@ -33,6 +38,17 @@ def free_points(env, k, seed):
         if env.why_not_free(p) is None and not env.solid.buffer(1e-6).contains(shapely.Point(p)):
             out.append(p)
     return out
+
+
+def require_peers():
+    """Stop at once, with what to run, when the peers are missing (not after minutes of our own timings)."""
+    import importlib.util
+
+    missing = [m for m in ("pyvisgraph", "extremitypathfinder") if importlib.util.find_spec(m) is None]
+    if missing:
+        print(f"bench_visibility: {', '.join(missing)} not installed here; run `cablebot bench visibility`, "
+              "which installs the peers in their own virtual environment", file=sys.stderr)
+        sys.exit(2)
 
 
 def peers(env):
@@ -105,7 +121,7 @@ def bench_visibility():
         else:
             row["naive build s"] = "-"
         rows.append(row)
-        print(row, file=sys.stderr)
+        note(row)
     header = list(rows[-1].keys())
     body = table(header, [[r.get(h, "-") for h in header] for r in rows])
     ratio_rows = []
@@ -116,7 +132,7 @@ def bench_visibility():
     ratios = table(["obstacles", "build: best peer / ours", "query: best peer / ours"], ratio_rows)
     write_section("visibility", f"""## Visibility graph build and shortest-path query
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}, 2 cores; medians).
+Command: `cablebot bench visibility --write` ({machine()}, 2 cores; medians).
 Seeded environments from `tests/scenes.py` (30 % concave L/U/T shapes). Queries: {QUERIES} random
 free start/goal pairs, our time includes inserting both points into the graph. "max rel. longer":
 how much longer the peer's path was than ours at worst (negative would mean ours is longer).
@@ -153,10 +169,10 @@ def bench_pruning():
         assert res[True][2] == res[False][2], "pruning changed the answer"
         rows.append([n, k, res[True][1], res[False][1], res[True][3], res[False][3],
                      res[False][3] / res[True][3], res[True][0], res[False][0], res[False][0] / res[True][0]])
-        print(rows[-1], file=sys.stderr)
+        note(rows[-1])
     write_section("pruning", f"""## k-class enumeration: tautness pruning on and off
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). The first k homotopy
+Command: `cablebot bench visibility --write` ({machine()}). The first k homotopy
 classes between two free points; both searches return the same lengths (checked).
 
 {table(HEADER, rows)}
@@ -190,10 +206,10 @@ def bench_untangled():
             res[simple] = (len(paths), st.expanded, tm)
         rows.append([limit, res[False][0], res[True][0], res[False][1], res[True][1],
                      res[False][1] / res[True][1], res[False][2], res[True][2], res[False][2] / res[True][2]])
-        print(rows[-1], file=sys.stderr)
+        note(rows[-1])
     write_section("untangled", f"""## Alg. 1 pair search: all classes vs untangled classes only
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). paper-fig7, pair c1 -> c2, every class
+Command: `cablebot bench visibility --write` ({machine()}). paper-fig7, pair c1 -> c2, every class
 up to the length limit (`successive_classes(..., simple=False)`) against only the classes whose shortest
 path is a simple polyline (`simple=True`, what Alg. 2 can use; tests check that it returns exactly the
 untangled subset). This is the pruning that makes the workspace enumeration fast at large L.
@@ -204,6 +220,7 @@ untangled subset). This is the pruning that makes the workspace enumeration fast
 
 
 if __name__ == "__main__":
+    require_peers()
     np.random.seed(0)
     bench_untangled()
     bench_pruning()
