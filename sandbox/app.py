@@ -169,7 +169,7 @@ class App:
         elif oid is not None and task is None:
             rep = m.env.obstacle(oid).rep
             self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
-            m.start_whatif(oid)
+            m.start_drag_whatif(oid)
         elif self._near_boundary(w, r):
             i = m.add_anchor(w)
             self.message = f"added anchor c{i + 1} at ({m.anchors[i][0]:g}, {m.anchors[i][1]:g})"
@@ -196,10 +196,10 @@ class App:
             d.last = w
 
     def _mouse_up(self) -> None:
-        w = self.model.whatif
+        w = self.model.drag_whatif
         if w is not None and w.events:
             self.message = f"drag of {w.oid}: {len(w.events)} stage(s), last: {w.events[-1].short}"
-        self.model.end_whatif()
+        self.model.end_drag_whatif()
         self.drag = None
         self.whatif.clear_strip()
 
@@ -372,7 +372,7 @@ class App:
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
-            whatif=m.whatif.lines() if m.whatif is not None else (),
+            drag_panel=m.drag_whatif.lines() if m.drag_whatif is not None else (),
             strip=self.whatif.strip,
         )
         if m.scenario is not None:

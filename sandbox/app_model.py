@@ -260,7 +260,7 @@ class Model:
     own: int | None = None
     updates: int = 0
     scenario: Any = None  # a scenario_play.ScenarioPlayer while scenarios are played (§IV-C)
-    whatif: Any = None  # a scenario_play.DragWhatIf while an obstacle is dragged
+    drag_whatif: Any = None  # a scenario_play.DragWhatIf while an obstacle is dragged
 
     def __post_init__(self) -> None:
         lv = self.level
@@ -385,17 +385,17 @@ class Model:
     def stop_scenarios(self) -> None:
         self.scenario = None
 
-    def start_whatif(self, oid: str) -> Any:
+    def start_drag_whatif(self, oid: str) -> Any:
         """Start listing the stages of a drag of ``oid`` and the words they produce."""
         from .scenario_play import DragWhatIf
 
         ws = list(self.workspaces[self.selected].words) if self.workspaces else []
-        self.whatif = DragWhatIf(self.env, oid, self.anchors, self.robot,
+        self.drag_whatif = DragWhatIf(self.env, oid, self.anchors, self.robot,
                                  self.words() if self.robot is not None else [], ws)
-        return self.whatif
+        return self.drag_whatif
 
-    def end_whatif(self) -> None:
-        self.whatif = None
+    def end_drag_whatif(self) -> None:
+        self.drag_whatif = None
 
     # -- edits -----------------------------------------------------------------------
     def obstacle_at(self, p: Sequence[float]) -> str | None:
@@ -415,8 +415,8 @@ class Model:
             moved = True
         if moved:
             self._schedule()
-            if self.whatif is not None and self.whatif.oid == oid:
-                self.whatif.moved_to(self.env.obstacle(oid).rep)
+            if self.drag_whatif is not None and self.drag_whatif.oid == oid:
+                self.drag_whatif.moved_to(self.env.obstacle(oid).rep)
         return moved
 
     def _step(self, oid: str, dx: float, dy: float) -> bool:

@@ -95,7 +95,7 @@ class Scene:
     pending: bool = False
     cable_words: list[str] | None = field(default=None)
     scenario: Any = None  # a scenario_play.ScenarioFrame: ghosts, motion, stages (§IV-C)
-    whatif: Sequence[str] = ()  # the drag's stages so far and the words they produced
+    drag_panel: Sequence[str] = ()  # the drag's stages so far and the words they produced
     strip: Any = None  # a design_view.HeatStrip: the objective along the walls for a dragged winch
 
     def words(self) -> list[str]:
@@ -360,7 +360,7 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         if name in layers:
             with canvas.layer(name):
                 _PAINTERS[name](canvas, scene)
-    if scene.scenario is not None or scene.whatif:
+    if scene.scenario is not None or scene.drag_panel:
         from .render_scenarios import draw_overlays
 
         with canvas.layer("scenario"):

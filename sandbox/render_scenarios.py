@@ -76,8 +76,8 @@ def draw_overlays(c: Canvas, s: Scene) -> None:
             if f.configuration is not None:
                 _faces(c, f.ring)
         _text_panel(c, f.lines, big=f.phase == "expectation")
-    if s.whatif:
-        _text_panel(c, s.whatif, big=False)
+    if s.drag_panel:
+        _text_panel(c, s.drag_panel, big=False)
 
 
 def _ghosts(c: Canvas, start: Environment, now: Environment) -> None:

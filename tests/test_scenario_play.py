@@ -192,7 +192,7 @@ def test_whatif_drag_lists_stages_and_matches_the_pushed_cables() -> None:
     """Drag a in paper-fig10 right over b's and g's rays, as P1 does: the panel lists both
     stages, and its revised words equal the words read off the Model's pushed cables."""
     model = Model(load_level("paper-fig10"))
-    w = model.start_whatif("a")
+    w = model.start_drag_whatif("a")
     for x, y in [(35, 150)] + [(35 + 5 * i, 150) for i in range(1, 23)]:
         rep = model.env.obstacle("a").rep
         model.move_obstacle("a", x - rep[0], y - rep[1])
@@ -201,14 +201,14 @@ def test_whatif_drag_lists_stages_and_matches_the_pushed_cables() -> None:
     assert list(w.words) == model.words()
     lines = w.lines()
     assert lines[0] == "dragging a: 2 stage(s)" and "cables" in lines[2]
-    model.end_whatif()
-    assert model.whatif is None
+    model.end_drag_whatif()
+    assert model.drag_whatif is None
 
 
 def test_whatif_back_and_forth_cancels() -> None:
     model = Model(load_level("paper-fig10"))
     before = model.words()
-    w = model.start_whatif("a")
+    w = model.start_drag_whatif("a")
     for x in (60, 110, 60, 35):  # over b's ray (x = 105) and back
         rep = model.env.obstacle("a").rep
         model.move_obstacle("a", x - rep[0], 150 - rep[1])
@@ -235,12 +235,12 @@ def test_app_drag_shows_the_whatif_panel_while_dragging() -> None:
         steps = [{"do": "mouse_down", "world": [35, 125]}, {"do": "mouse_move", "world": [35, 150]}]
         steps += [{"do": "mouse_move", "world": [35 + 5 * i, 150]} for i in range(1, 23)]
         run_script(app, steps)
-        panel = list(app.scene().whatif)
+        panel = list(app.scene().drag_panel)
         canvas = RecordingCanvas(app.view)
         draw_scene(canvas, app.scene())
         drawn = [c.args["text"] for c in canvas.in_layer("scenario", "text")]
         run_script(app, [{"do": "mouse_up", "world": [145, 150]}])
-        after = app.scene().whatif
+        after = app.scene().drag_panel
     finally:
         app.close()
     assert panel[0] == "dragging a: 2 stage(s)"

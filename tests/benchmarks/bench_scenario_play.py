@@ -57,7 +57,7 @@ def _drag(whatif: bool) -> dict[str, float]:
 
     app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=False)
     if not whatif:
-        app.model.start_whatif = lambda oid: None  # type: ignore[method-assign]
+        app.model.start_drag_whatif = lambda oid: None  # type: ignore[method-assign]
     pts = []
     for a, b in zip(DRAG, DRAG[1:]):
         pts += [(a[0] + (b[0] - a[0]) * k / 40, a[1] + (b[1] - a[1]) * k / 40) for k in range(1, 41)]
