@@ -387,7 +387,7 @@ class ScenarioPlayer:
             ring = conf.boundary.ring
         return ScenarioFrame(seg.phase, seg.index, sc, s, env, self.env, done, tuple(words),
                              tuple(cwords), tuple(ring), cables, conf,
-                             self._lines(seg, sc, done, words, conf))
+                             self._lines(sc, s, done, words, conf))
 
     def _clear_of_stages(self, k: int, s: float) -> float:
         """``s``, or a moment after it when a stage happens at ``s``: at the stage itself two
@@ -415,16 +415,18 @@ class ScenarioPlayer:
             ring.extend(p.points[:-1])
         return tuple(ring), cables
 
-    def _lines(self, seg: _Segment, sc: Scenario, done: Sequence[StageEvent],
+    def _lines(self, sc: Scenario, s: float, done: Sequence[StageEvent],
                words: Sequence[Word], conf: Configuration | None) -> tuple[str, ...]:
-        head = f"{sc.name} (p = {sc.probability:g})"
+        """The panel: what is happening now, each stage so far (at which scenario time s, from
+        0 to 1), the words now."""
+        head = f"{sc.name} (p = {sc.probability:g}), s = {s:.3f}"
         if conf is not None:
             first = f"{head}: deformed boundary, area {conf.area:.2f}{_faces(conf.boundary.ring)}"
         elif done:
             first = f"{head} stage {done[-1].number}: {done[-1].text}"
         else:
             first = f"{head}: the obstacles start to move"
-        rows = [f"{e.number}. {e.text}" for e in done]
+        rows = [f"{e.number}. at s = {e.time:.3f}: {e.text}" for e in done]
         return (first, *rows, "words: " + " | ".join(_w(w) for w in words))
 
     def _panel(self) -> ScenarioFrame:

@@ -79,7 +79,7 @@ def test_playback_overlay_draws_the_panel_of_stages() -> None:
     canvas = RecordingCanvas(make_view(level.environment))
     draw_scene(canvas, scene)
     texts = [c.args["text"] for c in canvas.in_layer("scenario", "text")]
-    assert "1. a crosses b's ray left to right: a -> b^-1 a b" in texts
+    assert "1. at s = 0.818: a crosses b's ray left to right: a -> b^-1 a b" in texts  # x = 105 at s = 1/2 + (70/110)/2
     assert any(t.startswith("words: b^-1 a b | ") for t in texts)
     cables = [c.args["text"] for c in canvas.in_layer("cables", "text")]
     assert "b2: b^-1 a b" in cables
