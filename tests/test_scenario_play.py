@@ -298,3 +298,81 @@ def test_whatif_leg_by_leg_equals_the_whole_track_as_one_scenario() -> None:
     assert [(e.number, e.text, e.cable_words) for e in w.events] == \
         [(e.number, e.text, e.cable_words) for e in whole]
     assert len(whole) == 4  # legs end exactly on the rays of g and b: the tie rule holds too
+
+
+def _clear_motion(env, oid: str, d: tuple[float, float], keep) -> bool:
+    """Does obstacle ``oid`` sweep (straight, by ``d``) clear of the others and the points?"""
+    from shapely.geometry import Point as P
+    from shapely.ops import unary_union
+
+    o = env.obstacle(oid)
+    swept = unary_union([o.polygon, o.translated(*d).polygon]).convex_hull.buffer(1.0)
+    x0, y0, x1, y1 = swept.bounds
+    if x0 < 0 or y0 < 0 or x1 > env.width or y1 > env.height:
+        return False
+    return (not any(u.id != oid and swept.intersects(u.polygon) for u in env.obstacles)
+            and not any(swept.contains(P(*p)) for p in keep))
+
+
+def _random_case(seed: int):
+    """A random scene with corner winches, straight cables, and the clear straight motion of one
+    obstacle that crosses the most rays (None when the scene has no clear motion)."""
+    import random
+
+    from cablebot.core.level import Scenario
+    from cablebot.core.reconfigure import motion_stages
+    from cablebot.core.search import shortest_path
+    from cablebot.core.visibility import VisibilityGraph
+    from cablebot.core.workspace import WorkspaceError, boundary_from_cables
+    from tests.scenes import random_environment
+
+    rng = random.Random(seed)
+    env = random_environment(5, seed)
+    w = env.width
+    anchors = [(0.0, 0.0), (0.0, w), (w, w), (w, 0.0)]
+    robot = next(p for p in ((rng.uniform(5, w - 5), rng.uniform(5, w - 5)) for _ in range(999))
+                 if env.contains_free(p))
+    g = VisibilityGraph(env, [*anchors, robot])
+    cables = [list(shortest_path(g, robot, a).points) for a in anchors]
+    moves = [Scenario("s", 1.0, {o.id: ((rng.uniform(-w, w) / 2, rng.uniform(-w, w) / 10),)})
+             for o in env.obstacles for _ in range(6)]
+    clear = [m for m in moves for oid, (d,) in m.moves.items() if _clear_motion(env, oid, d, [*anchors, robot])]
+    if not clear:
+        return None
+    sc = max(clear, key=lambda m: len(motion_stages(env, m, [*anchors, robot])))
+    try:
+        words = boundary_from_cables(env, anchors, robot, cables).words
+    except WorkspaceError:
+        return None
+    return env, anchors, robot, cables, sc, words
+
+
+def test_random_scenes_playback_matches_the_polyline_push() -> None:
+    """Random scenes: one obstacle moves straight over rays; at every sampled instant the cables
+    shown carry the words of the explicitly pushed polylines, and each boundary path its
+    revised word (in the environment as it is then)."""
+    with_stages = 0
+    for seed in range(12):
+        case = _random_case(seed)
+        if case is None:
+            continue
+        env, anchors, robot, cables, sc, words = case
+        [oid] = sc.moves
+        player = ScenarioPlayer(env, anchors, words, [sc], robot=robot, cables=cables)
+        with_stages += bool(player.events[0])
+        steps, seg = 101, player.segments[0]
+        for j in range(1, steps + 1):
+            p, q = (sc.environment_at(env, (j - 1) / steps).obstacle(oid).rep,
+                    sc.environment_at(env, j / steps).obstacle(oid).rep)
+            cables = [push_polyline(c, p, q) for c in cables]
+            if j % 10 and j != steps:
+                continue
+            f = player.frame_at(seg.t0 + j / steps * (seg.t1 - seg.t0))
+            assert [homotopy_word(c, f.environment) for c in cables] == list(f.cable_words), seed
+            assert [homotopy_word(c, f.environment) for c in f.cables] == list(f.cable_words), seed
+            idx = [f.ring.index(a) for a in anchors]
+            for k in range(4):
+                lo, hi = idx[k], idx[(k + 1) % 4] or len(f.ring)
+                path = [*f.ring[lo:hi], anchors[(k + 1) % 4]]
+                assert homotopy_word(path, f.environment) == f.words[k], seed
+    assert with_stages >= 9  # the oracle is exercised on real crossings, not only still words
