@@ -376,3 +376,12 @@ def test_random_scenes_playback_matches_the_polyline_push() -> None:
                 path = [*f.ring[lo:hi], anchors[(k + 1) % 4]]
                 assert homotopy_word(path, f.environment) == f.words[k], seed
     assert with_stages >= 9  # the oracle is exercised on real crossings, not only still words
+
+
+def test_docstring_examples_run() -> None:
+    import doctest
+
+    import cablebot.sandbox.scenario_play as module
+
+    result = doctest.testmod(module)
+    assert result.attempted >= 2 and result.failed == 0
