@@ -283,6 +283,9 @@ class App:
         sp = m.scenario
         if sp is None:
             self.message = "m plays the level's scenarios first"
+        elif name == "space" and sp.finished:
+            sp.scrub(0.0)  # from the start again
+            sp.paused = False
         elif name == "space":
             sp.toggle()
         elif name in (",", "."):

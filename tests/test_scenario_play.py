@@ -385,3 +385,24 @@ def test_docstring_examples_run() -> None:
 
     result = doctest.testmod(module)
     assert result.attempted >= 2 and result.failed == 0
+
+
+def test_app_space_pauses_and_restarts_a_finished_playback() -> None:
+    import os
+
+    os.environ["SDL_VIDEODRIVER"] = "dummy"
+    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app_script import run_script
+
+    app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=False)
+    try:
+        run_script(app, [{"do": "key", "key": "m"}, {"do": "key", "key": "space"}])
+        sp = app.model.scenario
+        assert sp.paused and app.playback is None  # space drove the scenarios, not a tour
+        sp.scrub(sp.duration)
+        run_script(app, [{"do": "key", "key": "space"}])
+        assert not sp.paused and sp.t < 0.1
+        run_script(app, [{"do": "key", "key": "escape"}])
+        assert app.model.scenario is None
+    finally:
+        app.close()
