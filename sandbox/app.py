@@ -45,7 +45,7 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
-    ("d", "design: the best winch positions (drag a winch: heat strip)"),
+    ("d / shift-d", "design: best winch positions / next objective (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
@@ -200,7 +200,9 @@ class App:
         name = pg.key.name(key)
         if self.whatif.panel_open and self._panel_key(name):
             return
-        if name == "d":
+        if name == "d" and mod & pg.KMOD_SHIFT:
+            self.message = f"design objective: {self.whatif.cycle_objective()}"
+        elif name == "d":
             self.whatif.start_design()
         elif name == "q":
             self.running = False

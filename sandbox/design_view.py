@@ -11,7 +11,7 @@ chosen one into the :class:`~cablebot.sandbox.app_model.Model`.
 
 The app and the notebook drive the same object: ``strip_for(i)`` when a winch drag starts,
 ``clear_strip()`` when it ends, ``poll()`` every frame, ``start_design()``, ``choose(k)``,
-``apply()``, ``close_panel()``, ``close()``.
+``apply()``, ``close_panel()``, ``cycle_objective()``, ``close()``.
 """
 
 from __future__ import annotations
@@ -297,6 +297,20 @@ class WhatIf:
             self.design.cancel.set()
             self.design = None
 
+    def objectives(self) -> list[str]:
+        """The objectives this scene can score: cover-tasks needs tasks, expected-area scenarios."""
+        out = ["area"] + (["cover-tasks"] if self.model.tasks else [])
+        return out + (["expected-area"] if self.model.level.scenarios else []) + ["cable-length"]
+
+    def cycle_objective(self) -> str:
+        """Score by the next objective; strips and results of the old one are dropped."""
+        names = self.objectives()
+        self.objective = names[(names.index(self.objective) + 1) % len(names)] if self.objective in names else "area"
+        self.clear_strip()
+        self.close_panel()
+        self.result = None
+        return self.objective
+
     def choose(self, k: int) -> None:
         if self.result is not None and 0 <= k < len(self.result.best):
             self.chosen = k
@@ -337,7 +351,10 @@ class WhatIf:
             if d.key != self._scene_key():
                 self.message = "the scene changed during the sweep: press d again"
             else:
-                self.result = d.future.result()
+                try:
+                    self.result = d.future.result()
+                except CablebotError as exc:  # a request the planner refuses: say so in the panel
+                    self.message = str(exc)
                 news = True
         return news
 

@@ -151,3 +151,25 @@ def test_docstring_examples_run() -> None:
 
     result = doctest.testmod(module)
     assert result.attempted >= 1 and result.failed == 0
+
+
+def test_objective_cycles_through_what_the_scene_supports() -> None:
+    w = WhatIf(Model(load_level("paper-fig10")), mode="sync", step=50)
+    assert w.objectives() == ["area", "expected-area", "cable-length"]  # no tasks in paper-fig10
+    assert [w.cycle_objective() for _ in range(3)] == ["expected-area", "cable-length", "area"]
+    w.cycle_objective()
+    strip = w.strip_for(1)
+    assert strip.objective == "expected-area" and strip.complete
+    sub, _ = winch_positions(w.problem(), w.model.anchors, 1, 50)
+    t = strip.positions[0]
+    assert strip.values[t].value == evaluate(sub, [t]).value and sub.objective == "expected-area"
+
+
+def test_a_refused_sweep_is_reported_in_the_panel() -> None:
+    model = Model(load_level("one-square"))
+    model.add_anchor((100, 0))  # five winches ...
+    w = WhatIf(model, mode="thread", step=1000)  # ... but a grid of the four corners only
+    w.start_design()
+    w.settle()  # the sweep raised on its thread; the panel says why instead of the app crashing
+    assert w.result is None and "grid points" in w.panel_lines()[0]
+    w.close()
