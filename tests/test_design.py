@@ -233,3 +233,18 @@ def test_winch_positions_stay_between_the_neighbours() -> None:
     evs, _ = evaluate_all(sub, [[t] for t in ts])
     assert all(e.anchors[0] == (0, 0) and e.anchors[2:] == level.anchors[2:] for e in evs)
     assert max(e.value or 0 for e in evs) == evaluate(sub, [wall_parameter((0, 200), 200, 200)]).value
+
+
+def test_symmetric_placements_tie_in_a_symmetric_room() -> None:
+    """one-square is symmetric under the 8 motions of the square: mirrored designs score the same."""
+    problem = DesignProblem.from_level(load_level("one-square"), n_anchors=3)
+    result = design_search(problem, step=50, coarse=50, top=1)
+    value = {frozenset(e.anchors): e.value for e in result.landscape}
+    assert len(value) == math.comb(16, 3)
+    motions = [lambda x, y: (200 - x, y), lambda x, y: (x, 200 - y), lambda x, y: (y, x), lambda x, y: (200 - y, x)]
+    for design, v in value.items():
+        for f in motions:
+            assert value[frozenset(f(x, y) for x, y in design)] == v
+    best = max(v for v in value.values() if v is not None)
+    ties = [d for d, v in value.items() if v == best]
+    assert len(ties) % 4 == 0  # whole orbits of the rotations
