@@ -27,6 +27,7 @@ from cablebot.core.design import (
     DesignResult,
     Evaluation,
     design_search,
+    evaluate,
     evaluate_many,
     wall_parameter,
     wall_point,
@@ -172,6 +173,7 @@ class _Design:
 
     future: Future[DesignResult]
     key: tuple[Any, ...]
+    current: Future[Evaluation] | None = None
     evaluated: int = 0
     best: float | None = None
     cancel: threading.Event = field(default_factory=threading.Event)
@@ -198,6 +200,7 @@ class WhatIf:
         self.strip: HeatStrip | None = None
         self.design: _Design | None = None
         self.result: DesignResult | None = None
+        self.current: Evaluation | None = None
         self.chosen = 0
         self.panel_open = False
         self.message = ""
@@ -275,6 +278,7 @@ class WhatIf:
         """Run the full sweep for the current scene in the background and open the panel."""
         self.cancel_design()
         self.panel_open, self.result, self.chosen, self.message = True, None, 0, ""
+        self.current = None
         problem = self.problem()
         if self._thread is None:
             self._thread = ThreadPoolExecutor(1, thread_name_prefix="cablebot-design")
@@ -290,6 +294,9 @@ class WhatIf:
         d.future = self._thread.submit(design_search, problem, step=self.step * 2, top=self.top,
                                        executor=self._executor(), budget=self.budget, progress=progress,
                                        in_flight=4, chunk=CHUNK)
+        m = self.model  # the winches as they are, scored the same way: what the designs improve on
+        free = [wall_parameter(a, m.env.width, m.env.height) for a in m.anchors]
+        d.current = self._thread.submit(evaluate, problem, free)
         self.design = d
 
     def cancel_design(self) -> None:
@@ -308,7 +315,7 @@ class WhatIf:
         self.objective = names[(names.index(self.objective) + 1) % len(names)] if self.objective in names else "area"
         self.clear_strip()
         self.close_panel()
-        self.result = None
+        self.result = self.current = None
         return self.objective
 
     def choose(self, k: int) -> None:
@@ -353,6 +360,7 @@ class WhatIf:
             else:
                 try:
                     self.result = d.future.result()
+                    self.current = d.current.result() if d.current is not None else None
                 except CablebotError as exc:  # a request the planner refuses: say so in the panel
                     self.message = str(exc)
                 news = True
@@ -390,6 +398,9 @@ class WhatIf:
             value = "infeasible" if e.value is None else f"{e.value:.6g}"
             where = " ".join(f"({x:g},{y:g})" for x, y in e.anchors)
             lines.append(f"{mark} {k + 1}  {value:>10}  {where}")
+        if self.current is not None:
+            value = "infeasible" if self.current.value is None else f"{self.current.value:.6g}"
+            lines.append(f"  now {value:>10}  " + " ".join(f"({x:g},{y:g})" for x, y in self.current.anchors))
         lines.append("1..9 choose, return: apply, esc: close")
         return lines
 

@@ -78,6 +78,7 @@ def test_design_panel_finds_and_applies_the_best_design(three: Model) -> None:
     assert w.result is not None and w.result.best[0].value == 20000
     lines = w.panel_lines()
     assert lines[1].startswith(">") and "20000" in lines[1] and lines[-1].startswith("1..9")
+    assert lines[-2].split() == ["now", "15000", "(0,0)", "(0,150)", "(200,50)"]  # the level's own winches
     canvas = RecordingCanvas(make_view(three.env, (600, 600)))
     w.choose(1)
     draw_design_panel(canvas, w)
