@@ -326,7 +326,7 @@ class WhatIf:
         """Put the chosen design's winches into the model; True if it changed anything."""
         if self.result is None or not self.result.best:
             return False
-        anchors = self.result.best[self.chosen].anchors
+        anchors = _matching_rotation(self.result.best[self.chosen].anchors, self.model.anchors)
         changed = tuple(anchors) != tuple(self.model.anchors)
         self.model.set_anchors(anchors)
         self.message = f"applied design {self.chosen + 1}"
@@ -403,6 +403,18 @@ class WhatIf:
             lines.append(f"  now {value:>10}  " + " ".join(f"({x:g},{y:g})" for x, y in self.current.anchors))
         lines.append("1..9 choose, return: apply, esc: close")
         return lines
+
+
+def _matching_rotation(new: Sequence[Point], old: Sequence[Point]) -> list[Point]:
+    """``new`` listed from the winch that keeps the numbering closest to ``old`` (c1 stays c1
+    where it can): the cyclic rotation that moves the winches least in all."""
+    import math
+
+    n = len(new)
+    if n != len(old):
+        return list(new)
+    shift = min(range(n), key=lambda r: sum(math.dist(new[(k + r) % n], old[k]) for k in range(n)))
+    return [new[(k + shift) % n] for k in range(n)]
 
 
 def draw_design_panel(c: Canvas, whatif: WhatIf) -> None:

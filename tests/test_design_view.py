@@ -174,3 +174,14 @@ def test_a_refused_sweep_is_reported_in_the_panel() -> None:
     w.settle()  # the sweep raised on its thread; the panel says why instead of the app crashing
     assert w.result is None and "grid points" in w.panel_lines()[0]
     w.close()
+
+
+def test_applying_a_design_keeps_the_winch_numbering() -> None:
+    model = Model(load_level("paper-fig7"))  # c1 (0, 0), c2 (0, 200), c3 (200, 200), c4 (200, 0)
+    w = WhatIf(model, mode="sync")
+    from cablebot.core.design import DesignResult, Evaluation
+
+    moved = ((200.0, 0.0), (0.0, 20.0), (0.0, 200.0), (200.0, 200.0))  # as design_search lists it
+    w.result = DesignResult(w.problem(), (Evaluation((), moved, 1.0),), (), (), True, 0.0)
+    assert w.apply()
+    assert model.anchors == [(0.0, 20.0), (0.0, 200.0), (200.0, 200.0), (200.0, 0.0)]
