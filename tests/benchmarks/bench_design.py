@@ -23,8 +23,6 @@ import multiprocessing
 import os
 import resource
 import statistics
-import subprocess
-import sys
 import time
 from collections.abc import Callable
 from concurrent.futures import Executor, ProcessPoolExecutor
@@ -34,6 +32,7 @@ from typing import Any
 from cablebot.core.design import DesignProblem, design_search, evaluate, evaluate_all
 from cablebot.core.level import load_level
 
+from ._fresh_process import run_fresh
 from ._results import machine, table, write_section
 
 CONFIGS = ("here", "pool-1", "pool-2", "dask-2")
@@ -90,14 +89,9 @@ def one(config: str, n: int) -> dict[str, Any]:
     return {"startup": t1 - t0, "wall": t2 - t1, "cpu": cpu, "check": sum(e.value or 0 for e in evs)}
 
 
-def _fresh(config: str, n: int) -> dict[str, Any]:
-    out = subprocess.run([sys.executable, "-m", "tests.benchmarks.bench_design", "--one", config,
-                          "--candidates", str(n)], capture_output=True, text=True, check=True)
-    return json.loads(out.stdout.strip().splitlines()[-1])  # type: ignore[no-any-return]
-
-
 def rates(repeat: int, n: int) -> list[list[object]]:
-    runs = {c: [_fresh(c, n) for _ in range(repeat)] for c in CONFIGS}
+    runs = {c: run_fresh("tests.benchmarks.bench_design", ["--one", c, "--candidates", str(n)], repeat)
+            for c in CONFIGS}
     checks = {r["check"] for rs in runs.values() for r in rs}
     assert len(checks) == 1, f"configurations disagree: {checks}"
     base = statistics.median(r["wall"] for r in runs["pool-1"])
