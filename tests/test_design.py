@@ -109,7 +109,7 @@ def test_values_are_bounded_by_shapely_oracles() -> None:
         _check_bounds(env, e, 900.0)
 
 
-@settings(max_examples=8)
+@settings(max_examples=max(4, settings.default.max_examples // 15))  # two sweeps an example
 @given(st.integers(0, 10_000))
 def test_random_rooms_search_never_loses_to_the_grid(seed: int) -> None:
     env = random_environment(2, seed, size=120)
