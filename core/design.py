@@ -45,6 +45,7 @@ from .environment import Environment
 from .errors import CablebotError, InvalidLevelError
 from .geometry import Point, as_point
 from .level import Level, Scenario
+from .level_checks import perimeter_parameter
 from .reconfigure import expectations, max_cable_lengths
 from .workspace import covering, valid_boundaries
 
@@ -75,15 +76,10 @@ def wall_parameter(p: Sequence[float], width: float, height: float) -> float:
     (250.0, 0.0)
     """
     x, y = float(p[0]), float(p[1])
-    if y == 0 and 0 <= x <= width:
-        return x
-    if x == width and 0 <= y <= height:
-        return width + y
-    if y == height and 0 <= x <= width:
-        return width + height + (width - x)
-    if x == 0 and 0 <= y <= height:
-        return 2 * width + height + (height - y)
-    raise DesignError(f"({x:g}, {y:g}) is not on the boundary of the {width:g} x {height:g} room")
+    t = perimeter_parameter((x, y), width, height)
+    if t is None:
+        raise DesignError(f"({x:g}, {y:g}) is not on the boundary of the {width:g} x {height:g} room")
+    return float(t)
 
 
 def wall_point(t: float, width: float, height: float) -> Point:
