@@ -1,6 +1,7 @@
 """Design sweeps (core/design.py): candidates evaluated per second, one process vs pools vs Dask.
 
-Run ``python -m tests.benchmarks.bench_design [--repeat 3] [--candidates 240] [--minute 60]``.
+Run ``python -m tests.benchmarks.bench_design [--repeat 3] [--candidates 240] [--minute 60]`` (or
+``cablebot bench design``; ``--write`` records the section in RESULTS.md).
 Each configuration runs in a fresh process (``--one CONFIG``), ``repeat`` times: the same
 candidates (4 winches on paper-fig7's walls, every placement of a 40-unit grid, the first
 ``candidates`` of them) evaluated through
@@ -156,7 +157,6 @@ def main() -> None:
         + table(["grid step", "placements", "evaluated", "finished", "wall s", "best area"], minute_rows)
     )
     write_section("design", body)
-    print(body)
 
 
 if __name__ == "__main__":
