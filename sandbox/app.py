@@ -45,11 +45,14 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
-    ("d", "design: the best winch positions (drag a winch: heat strip)"),
+    ("d / shift-d", "design: best winch positions / next objective (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
-    ("y", "physics on / off for the tour"),
-    ("escape", "stop the tour"),
+    ("y", "physics on / off for the tour and the scenarios"),
+    ("escape", "stop the tour or the scenarios"),
+    ("m", "scenarios (§IV-C): all, then each alone, then off; space pauses"),
+    (", / .", "scenarios: previous / next stage (pauses)"),
+    ("left / right", "scenarios: scrub back / forward 0.5 s"),
     ("1 .. 5", "layers: " + "  ".join(f"{i + 1} {n}" for i, n in enumerate(LAYERS[:5]))),
     ("6 .. 0", "layers: " + "  ".join(f"{(i + 6) % 10} {n}" for i, n in enumerate(LAYERS[5:10]))),
     *EDIT_KEYS,
@@ -142,13 +145,20 @@ class App:
                                  inside=self.view.contains_screen(pos))
         if msg is not None:
             self.message = msg
-        if self.pointer.drag is not None and self.pointer.drag.kind == "anchor":
-            self.whatif.strip_for(self.pointer.drag.key)
+        drag = self.pointer.drag
+        if drag is not None and drag.kind == "anchor":
+            self.whatif.strip_for(drag.key)
+        elif drag is not None and drag.kind == "obstacle":
+            self.model.start_drag_whatif(drag.key)
 
     def _mouse_move(self, pos: tuple[int, int]) -> None:
         self.pointer.move(self.view.to_world(pos))
 
     def _mouse_up(self) -> None:
+        w = self.model.drag_whatif
+        if w is not None and w.events:
+            self.message = f"drag of {w.oid}: {len(w.events)} stage(s), last: {w.events[-1].short}"
+        self.model.end_drag_whatif()
         self.pointer.release()
         self.whatif.clear_strip()
 
@@ -161,9 +171,14 @@ class App:
         name = pg.key.name(key)
         if self.whatif.panel_open and self._panel_key(name):
             return
-        edit = self.pointer.key(name, ctrl=bool(mod & pg.KMOD_CTRL), shift=bool(mod & pg.KMOD_SHIFT))
+        # while scenarios play, , and . step their stages; otherwise they resize an obstacle
+        scenario_key = m.scenario is not None and name in (",", ".")
+        edit = None if scenario_key else self.pointer.key(name, ctrl=bool(mod & pg.KMOD_CTRL),
+                                                           shift=bool(mod & pg.KMOD_SHIFT))
         if edit is not None:
             self.message = edit
+        elif name == "d" and mod & pg.KMOD_SHIFT:
+            self.message = f"design objective: {self.whatif.cycle_objective()}"
         elif name == "d":
             self.whatif.start_design()
         elif name == "q":
@@ -179,6 +194,8 @@ class App:
             self.save()
         elif name == "p":
             self.screenshot()
+        elif name in ("m", ",", ".", "left", "right") or (name == "space" and m.scenario):
+            self._scenario_key(name)
         elif name == "space":
             self._toggle_play()
         elif name == "n" and self.playback is not None:
@@ -190,9 +207,10 @@ class App:
             self.message = f"speed {pb.speed:g}x"
         elif name == "y":
             self.physics = not self.physics
-            self.message = f"physics {'on' if self.physics else 'off'} (next tour)"
+            self.message = f"physics {'on' if self.physics else 'off'} (next tour or scenarios)"
         elif name == "escape":
             self.playback = None
+            m.stop_scenarios()
         elif name.isdigit():
             i = (int(name) - 1) % 10
             if i < len(LAYERS):
@@ -214,6 +232,39 @@ class App:
         return True
 
     # -- actions ------------------------------------------------------------------------
+    def _scenario_key(self, name: str) -> None:
+        """Scenario playback (§IV-C): m cycles all / each / off; space, ',', '.', arrows drive it."""
+        m = self.model
+        if name == "m":
+            names = [s.name for s in self.level.scenarios]
+            choices: list[list[str] | None] = [None, *[[n] for n in names]]
+            k = self._scenario_choice = (getattr(self, "_scenario_choice", -1) + 1) % (len(choices) + 1)
+            if k == len(choices):
+                m.stop_scenarios()
+                self.message = "scenarios off"
+                return
+            self.playback = None
+            physics = self.physics and m.robot is not None and bool(m.cables)
+            m.play_scenarios(choices[k], physics=physics)
+            self._scenario_edits = m.edits
+            pushed = "physics and planner" if physics else "planner (y: physics)"
+            self.message = (f"playing {'all scenarios' if k == 0 else names[k - 1]}, cables pushed "
+                            f"by the {pushed} (m: next choice)")
+            return
+        sp = m.scenario
+        if sp is None:
+            self.message = "m plays the level's scenarios first"
+        elif name == "space" and sp.finished:
+            sp.scrub(0.0)  # from the start again
+            sp.paused = False
+        elif name == "space":
+            sp.toggle()
+        elif name in (",", "."):
+            sp.step(-1 if name == "," else 1)
+        else:
+            sp.paused = True
+            sp.scrub(sp.t + (-0.5 if name == "left" else 0.5))
+
     def _toggle_play(self) -> None:
         if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
             self.playback.paused = not self.playback.paused
@@ -269,6 +320,12 @@ class App:
             self.message = "scene changed: tour stopped (space plans it again)"
         if self.playback is not None:
             self.playback.advance(dt)
+        if self.model.scenario is not None:
+            if self.model.edits != getattr(self, "_scenario_edits", None):
+                self.model.stop_scenarios()
+                self.message = "scene changed: scenarios stopped (m plays them again)"
+            else:
+                self.model.scenario.advance(dt)
 
     def scene(self) -> Scene:
         m = self.model
@@ -281,7 +338,7 @@ class App:
             tour = self.playback.plan.path
             ghost = self.playback.planned_robot() if self.playback.scene is not None else None
         forces = self.forces(robot, cables)
-        return Scene(
+        scene = Scene(
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
@@ -290,8 +347,14 @@ class App:
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             paths=self.pointer.draft_paths(),
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            drag_panel=m.drag_whatif.lines() if m.drag_whatif is not None else (),
             strip=self.whatif.strip,
         )
+        if m.scenario is not None:
+            from .render_scenarios import playback_scene
+
+            scene = playback_scene(scene, m.scenario.frame())
+        return scene
 
     def graph(self) -> Any:
         if "graph" not in self.layers:
@@ -318,6 +381,10 @@ class App:
         parts = self.model.status_parts()
         fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
         parts.append(f"{fps:.0f} fps")
+        sp = self.model.scenario
+        if sp is not None:
+            state = "done" if sp.finished else "paused" if sp.paused else "playing"
+            parts.append(f"scenarios {state} {sp.t:.1f}/{sp.duration:.1f}s")
         pb = self.playback
         if pb is not None:
             parts += pb.status_parts()

@@ -263,6 +263,8 @@ class Model(SceneEditing):
     error: str | None = None
     own: int | None = None
     updates: int = 0
+    scenario: Any = None  # a scenario_play.ScenarioPlayer while scenarios are played (§IV-C)
+    drag_whatif: Any = None  # a scenario_play.DragWhatIf while an obstacle is dragged
 
     def __post_init__(self) -> None:
         lv = self.level
@@ -378,6 +380,41 @@ class Model(SceneEditing):
     def close(self) -> None:
         self._runner.close()
 
+    # -- moving obstacles (§IV-C): scenario playback and drag what-if -------------------
+    def play_scenarios(self, which: Sequence[str | int] | None = None, *, physics: bool = False,
+                       **kw: Any) -> Any:
+        """Play the level's scenarios (all, or ``which`` by name or index) on the selected
+        workspace, with the cables (also pushed by the physics scene with ``physics``); returns
+        the :class:`~cablebot.sandbox.scenario_play.ScenarioPlayer`."""
+        from .scenario_play import ScenarioPlayer
+
+        self.settle()
+        n = len(self.anchors)
+        if not self.workspaces and (self.robot is None or len(self.cables) != n):
+            raise CablebotError("no workspace to play the scenarios on (no valid one with this L, "
+                                "no cables)")
+        words = (list(self.workspaces[self.selected].words) if self.workspaces else
+                 [self.words()[i].inverse() * self.words()[(i + 1) % n] for i in range(n)])
+        self.scenario = ScenarioPlayer(self.env, self.anchors, words, self.level.scenarios,
+                                       robot=self.robot, cables=self.cables, which=which,
+                                       physics=self.to_level() if physics else None, **kw)
+        return self.scenario
+
+    def stop_scenarios(self) -> None:
+        self.scenario = None
+
+    def start_drag_whatif(self, oid: str) -> Any:
+        """Start listing the stages of a drag of ``oid`` and the words they produce."""
+        from .scenario_play import DragWhatIf
+
+        ws = list(self.workspaces[self.selected].words) if self.workspaces else []
+        self.drag_whatif = DragWhatIf(self.env, oid, self.anchors, self.robot,
+                                 self.words() if self.robot is not None else [], ws)
+        return self.drag_whatif
+
+    def end_drag_whatif(self) -> None:
+        self.drag_whatif = None
+
     # -- edits -----------------------------------------------------------------------
     def obstacle_at(self, p: Sequence[float]) -> str | None:
         pt = ShapelyPoint(float(p[0]), float(p[1]))
@@ -399,6 +436,8 @@ class Model(SceneEditing):
             moved, done = True, f
         if moved:
             self._schedule()
+            if self.drag_whatif is not None and self.drag_whatif.oid == oid:
+                self.drag_whatif.moved_to(self.env.obstacle(oid).rep)
         return moved
 
     def _clear_fraction(self, oid: str, x0: float, dx: float, k: int, steps: int) -> float:

@@ -41,7 +41,7 @@ EDIT_KEYS = (
     ("e", "edit tool: drag corners, click corners of a new obstacle"),
     ("enter", "close the obstacle being drawn"),
     ("o / t / l", "drop a square / triangle / L (at the pointer)"),
-    (", / .", "shrink / grow the obstacle under the pointer"),
+    (", / .", "shrink / grow the obstacle under the pointer (no scenarios playing)"),
     ("delete", "remove the obstacle under the pointer"),
     ("ctrl-arrows", "room narrower / wider / shorter / taller"),
 )

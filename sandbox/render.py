@@ -94,6 +94,8 @@ class Scene:
     paths: Sequence[tuple[Sequence[Point], str, Color]] = ()
     pending: bool = False
     cable_words: list[str] | None = field(default=None)
+    scenario: Any = None  # a scenario_play.ScenarioFrame: ghosts, motion, stages (§IV-C)
+    drag_panel: Sequence[str] = ()  # the drag's stages so far and the words they produced
     strip: Any = None  # a design_view.HeatStrip: the objective along the walls for a dragged winch
 
     def words(self) -> list[str]:
@@ -304,7 +306,8 @@ def _workspace_line(s: Scene) -> str:
     b = s.workspaces[s.highlight]
     words = " | ".join(str(w) or EMPTY for w in b.words)
     own = "  (the cables' own)" if s.highlight == s.own else ""
-    return (f"workspace #{s.highlight + 1}/{len(s.workspaces)}{own}   area {b.area:.0f}   "
+    name = "boundary" if s.scenario is not None else f"workspace #{s.highlight + 1}/{len(s.workspaces)}"
+    return (f"{name}{own}   area {b.area:.0f}   "
             f"length {b.length:.1f}   words {words}")
 
 
@@ -357,6 +360,11 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         if name in layers:
             with canvas.layer(name):
                 _PAINTERS[name](canvas, scene)
+    if scene.scenario is not None or scene.drag_panel:
+        from .render_scenarios import draw_overlays
+
+        with canvas.layer("scenario"):
+            draw_overlays(canvas, scene)
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
