@@ -14,6 +14,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from .contacts import blocking_rings, passes_pinch, pinch_points, sealed_solid
 from .geometry import FloatArray, Point, as_point, signed_area
 
 __all__ = ["Obstacle", "Environment"]
@@ -73,6 +74,35 @@ class Environment:
         """Union of the obstacles: obstacles sharing an edge form one solid block."""
         return shapely.unary_union([o.polygon for o in self.obstacles])
 
+    @cached_property
+    def sealed(self) -> shapely.Geometry:
+        """The solid that blocks motion: obstacles, and the walls they touch (DESIGN §3)."""
+        return sealed_solid(self.width, self.height, [o.polygon for o in self.obstacles])
+
+    @cached_property
+    def blocking_rings(self) -> list[FloatArray]:
+        """Boundary walks of :attr:`sealed`, solid on the left, re-joined at the pinches.
+
+        See :mod:`cablebot.core.contacts`; the visibility graph is built on these rings.
+        """
+        return blocking_rings(self.width, self.height, [o.polygon for o in self.obstacles])
+
+    @cached_property
+    def pinches(self) -> frozenset[Point]:
+        """Points where solids touch at a single point (contacts no path passes through)."""
+        return frozenset(as_point(p) for p in pinch_points(self.blocking_rings).tolist())
+
+    def passes_contact(self, p: Point, q: Point) -> bool:
+        """Does the segment ``pq`` pass through a pinch between two solids (DESIGN §3)?"""
+        t = (q[0] - p[0], q[1] - p[1])
+        for x in self.pinches:
+            on_line = t[0] * (x[1] - p[1]) - t[1] * (x[0] - p[0]) == 0
+            along = (x[0] - p[0]) * t[0] + (x[1] - p[1]) * t[1]
+            if on_line and 0 < along < t[0] * t[0] + t[1] * t[1]:
+                if passes_pinch(self.blocking_rings, x, t):
+                    return True
+        return False
+
     def obstacle(self, id: str) -> Obstacle:
         return self.obstacles[self.index[id]]
 
@@ -95,7 +125,39 @@ class Environment:
         if not self.obstacles:
             return None
         pt = shapely.Point(x, y)
-        if not self.solid.contains(pt):
-            return None
-        inside = [o.id for o in self.obstacles if o.polygon.intersects(pt)]
-        return "inside obstacle " + " and ".join(inside)
+        if self.solid.contains(pt):
+            inside = [o.id for o in self.obstacles if o.polygon.intersects(pt)]
+            return "inside obstacle " + " and ".join(inside)
+        if p in self.pinches or self.sealed.contains(pt):
+            return "on the contact of " + " and ".join(self.touching(p))
+        return None
+
+    @cached_property
+    def free_regions(self) -> list[Polygon]:
+        """The connected parts of the free space; more than one when contacts seal a pocket."""
+        free = shapely.box(0, 0, self.width, self.height).difference(self.sealed)
+        parts = list(getattr(free, "geoms", [free]))
+        return [q for q in parts if isinstance(q, Polygon) and not q.is_empty]
+
+    def region_of(self, p: Point) -> int | None:
+        """Index in :attr:`free_regions` of the part holding the free point ``p``."""
+        pt = shapely.Point(p)
+        hits = [i for i, q in enumerate(self.free_regions) if q.covers(pt)]
+        return hits[0] if len(hits) == 1 else None
+
+    def sealing(self, region: int) -> list[str]:
+        """Names of the solids that bound free region ``region`` (obstacle ids, "the wall")."""
+        ring = self.free_regions[region].exterior
+        names = [f"obstacle {o.id}" for o in self.obstacles if o.polygon.intersection(ring).length > 0]
+        x0, y0, x1, y1 = ring.bounds
+        if x0 <= 0 or y0 <= 0 or x1 >= self.width or y1 >= self.height:
+            names.append("the wall")
+        return names
+
+    def touching(self, p: Point) -> list[str]:
+        """Names of the solids whose boundary holds ``p``: obstacle ids, and "the wall"."""
+        pt = shapely.Point(p)
+        names = [f"obstacle {o.id}" for o in self.obstacles if o.polygon.intersects(pt)]
+        if p[0] in (0, self.width) or p[1] in (0, self.height):
+            names.append("the wall")
+        return names

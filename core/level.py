@@ -223,10 +223,10 @@ def _parse(data: Any) -> Level:
     width, height = _read_bounds(obj["bounds"])
     env = Environment(width, height, _read_obstacles(obj["obstacles"], width, height))
     anchors = _read_anchors(obj["anchors"], env)
-    robot = _read_free_point(obj["robot"], "robot", env) if "robot" in obj else None
+    robot = _read_free_point(obj["robot"], "robot", env, anchors[0]) if "robot" in obj else None
     cables = _read_cables(obj["cables"], robot, anchors, env) if "cables" in obj else ()
     tasks = tuple(
-        _read_free_point(t, f"tasks[{i}]", env)
+        _read_free_point(t, f"tasks[{i}]", env, anchors[0])
         for i, t in enumerate(read_list(obj.get("tasks", []), "tasks"))
     )
     limit = read_number(obj["limit"], "limit", positive=True) if "limit" in obj else None
@@ -346,10 +346,40 @@ def _read_anchors(value: Any, env: Environment) -> tuple[Point, ...]:
     problem = cyclic_order_problem(params)
     if problem:
         raise InvalidLevelError("anchors", problem)
+    _check_contacts(points, env)
     return points
 
 
-def _read_free_point(value: Any, field: str, env: Environment) -> Point:
+def _check_contacts(anchors: Sequence[Point], env: Environment) -> None:
+    """Contacts are solid (DESIGN §3): no anchor on one, all anchors in one part of free space."""
+    for i, p in enumerate(anchors):
+        why = env.why_not_free(p)
+        if why is not None:
+            raise InvalidLevelError(
+                f"anchors[{i}]", f"{fmt_point(p)} is {why}: a cable cannot leave a winch there")
+    home = env.region_of(anchors[0])
+    for i, p in enumerate(anchors[1:], 1):
+        if env.region_of(p) != home:
+            raise InvalidLevelError(
+                f"anchors[{i}]", f"{fmt_point(p)} is sealed off from anchors[0] "
+                f"{fmt_point(anchors[0])} by {_sealers(env, env.region_of(p))} (touching solids)")
+
+
+def _sealers(env: Environment, region: int | None) -> str:
+    return " and ".join(env.sealing(region)) if region is not None else "a contact"
+
+
+def _check_reachable(p: Point, field: str, env: Environment, home: Point) -> None:
+    """A free point must lie in the part of free space where the winches are (DESIGN §3)."""
+    if len(env.free_regions) < 2:
+        return
+    region = env.region_of(p)
+    if region != env.region_of(home):
+        raise InvalidLevelError(
+            field, f"{fmt_point(p)} is in a pocket sealed off from the anchors by {_sealers(env, region)}")
+
+
+def _read_free_point(value: Any, field: str, env: Environment, home: Point | None = None) -> Point:
     """A point in the rectangle, not strictly inside an obstacle (touching obstacles are one block)."""
     p = read_point(value, field)
     if not (0 <= p[0] <= env.width and 0 <= p[1] <= env.height):
@@ -358,6 +388,11 @@ def _read_free_point(value: Any, field: str, env: Environment) -> Point:
     if env.obstacles and env.solid.contains(shapely.Point(p)):
         inside = [o.id for o in env.obstacles if o.polygon.covers(shapely.Point(p))]
         raise InvalidLevelError(field, f"{fmt_point(p)} is inside obstacle {' / '.join(inside)}")
+    why = env.why_not_free(p)
+    if why is not None:
+        raise InvalidLevelError(field, f"{fmt_point(p)} is {why}")
+    if home is not None:
+        _check_reachable(p, field, env, home)
     return p
 
 
@@ -380,9 +415,9 @@ def _read_cables(
             raise InvalidLevelError(
                 f"{where}[{len(pts) - 1}]", f"{fmt_point(pts[-1])} must be anchors[{i}] {fmt_point(anchors[i])}")
         for j, p in enumerate(pts):
-            _read_free_point(list(p), f"{where}[{j}]", env)
+            _read_free_point(list(p), f"{where}[{j}]", env, anchors[0])
         for j in range(len(pts) - 1):
-            if segment_enters(pts[j], pts[j + 1], env.solid):
+            if segment_enters(pts[j], pts[j + 1], env.sealed) or env.passes_contact(pts[j], pts[j + 1]):
                 raise InvalidLevelError(
                     where, f"the segment from {fmt_point(pts[j])} to {fmt_point(pts[j + 1])} "
                     "passes through an obstacle (cables may touch obstacles, not cross them)")

@@ -4,7 +4,8 @@ Vertices are the convex corners of the obstacles (reflex corners never lie on a 
 plus fixed points (anchors) and query points (robot, start, goal, tasks).  Two vertices are
 joined when the open segment between them misses the interior of every obstacle: touching an
 edge or a corner is allowed, shortcuts across a concave obstacle's pocket are edges, and
-obstacles that share an edge act as one solid block (we test against their union).
+contacts are solid: obstacles touching each other or a wall block as one (the rings come from
+:mod:`cablebot.core.contacts`; a pinch blocks unless the segment stays in one of its gaps).
 
 Only *bitangent* edges are kept: at an obstacle corner the edge's line must leave both
 neighbouring corners on one side.  Every shortest path, in every homotopy class, bends only at
@@ -28,9 +29,8 @@ from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager
 
 import numpy as np
-from shapely.geometry import MultiPolygon, Polygon
-from shapely.geometry.polygon import orient as shapely_orient
 
+from .contacts import pinch_groups
 from .environment import Environment
 from .errors import NoPathError
 from .freegroup import invert_codes
@@ -45,22 +45,6 @@ Edge = tuple[int, float, tuple[int, ...]]
 _CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
 
 
-def _rings(solid: object) -> list[FloatArray]:
-    """Rings of the obstacle union, each ``(k, 2)``, oriented with the obstacle on the left."""
-    if solid is None or getattr(solid, "is_empty", True):
-        return []
-    polys = list(solid.geoms) if isinstance(solid, MultiPolygon) else [solid]
-    rings = []
-    for poly in polys:
-        if not isinstance(poly, Polygon):
-            continue
-        poly = shapely_orient(poly, sign=1.0)
-        for ring in [poly.exterior, *poly.interiors]:
-            pts = np.asarray(ring.coords, dtype=float)[:-1]
-            rings.append(pts)
-    return rings
-
-
 class VisibilityGraph:
     """Reduced visibility graph with cheap insertion of query points (no rebuild).
 
@@ -71,8 +55,9 @@ class VisibilityGraph:
 
     def __init__(self, env: Environment, points: Iterable[Sequence[float]] = ()) -> None:
         self.env = env
-        rings = _rings(env.solid)
+        rings = env.blocking_rings
         a = np.concatenate(rings) if rings else np.zeros((0, 2))
+        self._pinch, self._n_pinch = pinch_groups(a)
         nxt, prv, start = [], [], 0
         for r in rings:
             k = len(r)
@@ -219,6 +204,18 @@ class VisibilityGraph:
         inside: BoolArray = np.where(self._convex[k], c1 & c2, c1 | c2)
         return inside
 
+    def _at_pinches(self, seg: IntArray, k: IntArray, blocked: BoolArray) -> BoolArray:
+        """Where ring vertex ``k`` visits a pinch, the segment is blocked only if every visit
+        of that pinch blocks it: a visit's cone is the solid around its own gap (DESIGN §3)."""
+        g = self._pinch[k]
+        m = g >= 0
+        if not m.any():
+            return blocked
+        key = seg[m] * self._n_pinch + g[m]
+        out = blocked.copy()
+        out[m] = ~np.isin(key, key[~blocked[m]])
+        return out
+
     def _blocked(self, P: FloatArray, Q: FloatArray) -> BoolArray:
         """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?
 
@@ -281,12 +278,13 @@ class VisibilityGraph:
         on = np.flatnonzero((oa == 0) & (dot > 0) & (dot < dd))
         if len(on):
             t = d[on]
-            hit[on] |= self._inside_cone(k[on], t) | self._inside_cone(k[on], -t)
+            cone = self._inside_cone(k[on], t) | self._inside_cone(k[on], -t)
+            hit[on] |= self._at_pinches(seg[on], k[on], cone)
         ee = e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1]
         for end, sign, side in ((p, 1.0, sp), (q, -1.0, sq)):
             at = np.flatnonzero((A[:, 0] == end[:, 0]) & (A[:, 1] == end[:, 1]))
             if len(at):
-                hit[at] |= self._inside_cone(k[at], sign * d[at])
+                hit[at] |= self._at_pinches(seg[at], k[at], self._inside_cone(k[at], sign * d[at]))
             along = (end[:, 0] - A[:, 0]) * e[:, 0] + (end[:, 1] - A[:, 1]) * e[:, 1]
             mid = np.flatnonzero((side == 0) & (along > 0) & (along < ee))
             if len(mid):

@@ -12,13 +12,57 @@ from shapely.geometry import LineString, Point
 from cablebot.core.environment import Environment
 
 
-def segment_free(env: Environment, a, b) -> bool:
-    """Shapely: the open segment misses the interior of the obstacle union (touching allowed)."""
-    if a == b:
+def walled_solid(env: Environment):
+    """Shapely: the obstacles and everything outside the room, as one geometry."""
+    w, h = env.width, env.height
+    outside = shapely.box(-w, -h, 2 * w, 2 * h).difference(shapely.box(0, 0, w, h))
+    return shapely.unary_union([outside, *(o.polygon for o in env.obstacles)])
+
+
+def segment_free(env: Environment, a, b, *, r: float = 1e-4) -> bool:
+    """Shapely: the open segment misses the interior of the obstacles and walls, and passes no
+    contact between two solids (DESIGN §3: contacts are solid).
+
+    At every obstacle corner on the open segment, a small disc is cut in two by the segment's
+    line: when both halves hold some solid, the segment runs between two touching solids.
+    """
+    if a == b or not env.obstacles:
         return True
-    if not env.obstacles:
-        return True
-    return not env.solid.relate_pattern(LineString([a, b]), "T********")
+    solid = walled_solid(env)
+    line = LineString([a, b])
+    if solid.relate_pattern(line, "T********"):
+        return False
+    (ax, ay), (bx, by) = a, b
+    nx, ny = -(by - ay), bx - ax
+    big = 4 * (env.width + env.height)
+    for o in env.obstacles:
+        for v in o.points:
+            if v in (tuple(a), tuple(b)) or line.distance(Point(v)) > 1e-12:
+                continue
+            disc = Point(v).buffer(r)
+            halves = [shapely.Polygon([(ax - big * (bx - ax), ay - big * (by - ay)),
+                                       (bx + big * (bx - ax), by + big * (by - ay)),
+                                       (bx + big * (bx - ax) + s * big * nx, by + big * (by - ay) + s * big * ny),
+                                       (ax - big * (bx - ax) + s * big * nx, ay - big * (by - ay) + s * big * ny)])
+                      for s in (1, -1)]
+            if all(solid.intersection(disc.intersection(hp)).area > 1e-3 * r * r for hp in halves):
+                return False
+    return True
+
+
+def sealed_shortest_length(env: Environment, s, t, *, eps: float = 1e-6) -> float:
+    """Shortest path length with every obstacle grown by ``eps`` (mitred): a gap of width zero
+    closes, so contacts are solid without any knowledge of them.  Exact up to O(eps) per bend."""
+    w, h = env.width, env.height
+    grown = shapely.unary_union([o.polygon.buffer(eps, join_style="mitre") for o in env.obstacles])
+    free = shapely.box(0, 0, w, h).difference(grown)
+    pts = [tuple(map(float, s)), tuple(map(float, t))]
+    for poly in getattr(free, "geoms", [free]):
+        for ring in [poly.exterior, *poly.interiors]:
+            pts += [tuple(c) for c in ring.coords[:-1]]
+    room = free.buffer(1e-9)
+    shapely.prepare(room)
+    return visibility_distance(pts, lambda a, b: room.contains(LineString([a, b])))
 
 
 def path_valid(env: Environment, points) -> bool:

@@ -94,3 +94,53 @@ SQUARE = {
     "tasks": [[60, 40], [150, 40]],
     "limit": 1000,
 }
+
+
+def _snapped(rng: random.Random, pts: list[tuple[int, int]], placed: list[Polygon], size: int):
+    """Translate ``pts`` so that it stands on a wall or meets a placed obstacle corner to corner."""
+    xs, ys = [x for x, _ in pts], [y for _, y in pts]
+    mode = rng.random()
+    if mode < 0.35:
+        wall = rng.randrange(4)
+        dx = (-min(xs), 0, size - max(xs), 0)[wall]
+        dy = (0, -min(ys), 0, size - max(ys))[wall]
+    elif placed:
+        other = rng.choice(placed)
+        wx, wy = rng.choice(list(other.exterior.coords)[:-1])
+        vx, vy = rng.choice(pts)
+        dx, dy = int(wx - vx), int(wy - vy)
+    else:
+        return pts
+    return [(x + dx, y + dy) for x, y in pts]
+
+
+def touching_environment(n: int, seed: int, *, size: int = 100, concave: float = 0.3) -> Environment:
+    """``n`` obstacles that stand on walls and touch each other (edges, parts of edges, corners).
+
+    Obstacles are snapped to a wall or to a corner of an earlier one; overlaps are rejected, so
+    every contact is a touch.  Contacts are solid (DESIGN §3), so pockets may be sealed off.
+    """
+    rng = random.Random(seed)
+    placed: list[Polygon] = []
+    obstacles: list[Obstacle] = []
+    tries = 0
+    while len(obstacles) < n and tries < 300 * n:
+        tries += 1
+        r = rng.randint(4, 12)
+        cx, cy = rng.randint(r + 3, size - r - 3), rng.randint(r + 3, size - r - 3)
+        pts = _concave(rng, cx, cy, r) if rng.random() < concave else _convex(rng, cx, cy, r)
+        pts = _snapped(rng, pts, placed, size)
+        poly = Polygon(pts)
+        if not poly.is_valid or poly.area <= 0:
+            continue
+        if not all(0 <= x <= size and 0 <= y <= size for x, y in pts):
+            continue
+        if any(poly.intersection(q).area > 0 for q in placed):
+            continue
+        rep = poly.representative_point()
+        rx, ry = rep.x, rep.y
+        while any(abs(rx - o.rep[0]) < 1e-9 for o in obstacles):
+            rx += 0.001
+        placed.append(poly)
+        obstacles.append(Obstacle.make(f"o{len(obstacles)}", pts, (rx, ry)))
+    return Environment(float(size), float(size), tuple(obstacles))
