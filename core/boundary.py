@@ -66,6 +66,13 @@ class Boundary:
         """True when ``p`` is inside the workspace or on its boundary."""
         return ring_contains(self.ring, (float(p[0]), float(p[1])))
 
+    def on_ring(self, p: Sequence[float]) -> bool:
+        """True when ``p`` lies on the boundary loop itself (where an H-signature is undefined)."""
+        q = (float(p[0]), float(p[1]))
+        n = len(self.ring)
+        return any(orient(self.ring[i], self.ring[(i + 1) % n], q) == 0
+                   and on_segment(self.ring[i], self.ring[(i + 1) % n], q) for i in range(n))
+
     def closed(self) -> list[Point]:
         """The loop as a closed polyline (first point repeated at the end)."""
         return [*self.ring, self.ring[0]]

@@ -10,6 +10,12 @@ reduced, so ``==`` and ``hash`` are equality in the group and words can key dict
 True
 >>> Word.parse("a a^-1 b")
 Word.parse('b')
+
+The empty word is written ``(empty)`` (DESIGN §3), and that is the only spelling: obstacle ids
+are identifiers, so none can collide with it, and ``e`` or ``1`` are ordinary letters or errors.
+
+>>> str(Word()), Word.parse("(empty)") == Word.parse("") == Word()
+('(empty)', True)
 """
 
 from __future__ import annotations
@@ -19,12 +25,17 @@ from collections.abc import Iterable, Mapping, Sequence
 
 from .errors import InvalidWordError
 
-__all__ = ["Letter", "Word", "reduce_codes", "multiply_codes", "invert_codes"]
+__all__ = ["Letter", "Word", "EMPTY", "MAX_LETTERS", "reduce_codes", "multiply_codes", "invert_codes"]
 
 Letter = tuple[str, int]
 """``(obstacle_id, +1 | -1)``."""
 
 _TOKEN = re.compile(r"^([A-Za-z][A-Za-z0-9_]*)(?:\^\{?([+-]?\d+)\}?)?$")
+EMPTY = "(empty)"
+"""How the empty word is written, and read."""
+MAX_LETTERS = 10_000
+"""The longest word :meth:`Word.parse` builds (``a^k`` counts k letters): a typed word that
+expands further is refused rather than allocated."""
 
 
 def reduce_codes(codes: Iterable[int]) -> tuple[int, ...]:
@@ -54,6 +65,10 @@ def invert_codes(codes: Sequence[int]) -> tuple[int, ...]:
     return tuple(-c for c in reversed(codes))
 
 
+def _short(token: str) -> str:
+    return token if len(token) <= 40 else token[:37] + "..."
+
+
 class Word:
     """A freely reduced word; letters are ``(id, ±1)`` pairs.  Immutable and hashable."""
 
@@ -73,16 +88,24 @@ class Word:
 
     @classmethod
     def parse(cls, text: str) -> Word:
-        """Parse ``"a b^-1 g"`` (also ``a^2``, ``a^{-1}``, ``a^+1``); ``""``, ``"1"`` or ``"e"`` is empty."""
+        """Parse ``"a b^-1 g"`` (also ``a^2``, ``a^{-1}``, ``a^+1``); ``""`` or ``"(empty)"`` is empty.
+
+        At most :data:`MAX_LETTERS` letters after expanding powers.
+        """
         if not isinstance(text, str):
             raise InvalidWordError(f"a word must be a string, got {type(text).__name__}")
         letters: list[Letter] = []
         for token in text.split():
-            if token in ("1", "e", "ε"):
+            if token == EMPTY:
                 continue
             m = _TOKEN.match(token)
             if m is None:
-                raise InvalidWordError(f"cannot read {token!r} in word {text!r}: use forms like 'a b^-1'")
+                raise InvalidWordError(f"cannot read {_short(token)!r} in a word: use forms like 'a b^-1' or "
+                                       f"'{EMPTY}'")
+            digits = (m.group(2) or "1").lstrip("+-")
+            if len(digits) > len(str(MAX_LETTERS)) or len(letters) + int(digits) > MAX_LETTERS:
+                raise InvalidWordError(f"the word has more than {MAX_LETTERS} letters (at {_short(token)!r}): "
+                                       "write a shorter word")
             power = int(m.group(2)) if m.group(2) is not None else 1
             if power == 0:
                 raise InvalidWordError(f"exponent 0 in {token!r}")
@@ -133,7 +156,7 @@ class Word:
         return self._hash
 
     def __str__(self) -> str:
-        return " ".join(n if e == 1 else f"{n}^-1" for n, e in self._letters)
+        return " ".join(n if e == 1 else f"{n}^-1" for n, e in self._letters) or EMPTY
 
     def __repr__(self) -> str:
         return f"Word.parse({str(self)!r})"

@@ -10,7 +10,7 @@ ray's line is never counted twice.
 >>> from cablebot.core.environment import Environment, Obstacle
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
 >>> str(homotopy_word([(8, 8), (2, 8)], env)), str(homotopy_word([(8, 2), (2, 2)], env))
-('a', '')
+('a', '(empty)')
 >>> homology_vector([(8, 8), (2, 8), (2, 2), (8, 2), (8, 8)], env).tolist()
 [1]
 """

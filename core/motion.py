@@ -83,7 +83,8 @@ class BoundaryLike(Protocol):
 class CableState:
     """One cable at one instant (§V-B).
 
-    ``points`` run from the robot to the anchor; ``control_point`` is ``points[1]``, the bend
+    ``points`` run from the robot to the anchor, and so does ``word`` (its h-signature,
+    DESIGN §3: every word reads in the direction of its points); ``control_point`` is ``points[1]``, the bend
     nearest the robot (the anchor itself when the cable is straight).  ``velocity`` is the
     paper's ``v_c``: the projection of the robot's velocity on the direction from the robot to
     the control point, positive when the cable is reeled in, so ``d length / dt = -velocity``.
@@ -369,7 +370,8 @@ class WorkspaceMotion:
         for i, p in enumerate(self.tracker.cables(r) if fast else self.cables(r)):
             pts = tuple(reversed(p.points))
             control = pts[1]
-            out.append(CableState(i, pts, p.length, cable_velocity(r, control, v), control, p.word))
+            word = p.word.inverse()  # the search ran anchor -> robot; the cable reads robot -> anchor
+            out.append(CableState(i, pts, p.length, cable_velocity(r, control, v), control, word))
         return tuple(out)
 
     def samples(self, points: Sequence[Point], speed: float, dt: float, *, fast: bool = True) -> tuple[Sample, ...]:

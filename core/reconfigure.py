@@ -300,7 +300,7 @@ def deform(
     >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
     >>> c = deform(env, corners, ["a", "a^-1 b^-1", "", "b"], Scenario("right", 1.0, {"a": ((100.0, 0.0),)}))
     >>> [str(s) for s in c.stages], [str(w) for w in c.words], c.area
-    (['a along b^-1'], ['b^-1 a b', 'b^-1 a^-1', '', 'b'], 15800.0)
+    (['a along b^-1'], ['b^-1 a b', 'b^-1 a^-1', '(empty)', 'b'], 15800.0)
     """
     pts = [as_point(a) for a in anchors]
     ws = [Word.parse(w) if isinstance(w, str) else w for w in words]

@@ -124,7 +124,7 @@ def sweep_endpoint(word: Word | str, ray: str, *, at: End, direction: Direction)
     >>> str(sweep_endpoint("a b", "b", at="end", direction="left"))
     'a'
     >>> str(sweep_endpoint("a", "a", at="start", direction="right"))
-    ''
+    '(empty)'
     """
     if at not in ("start", "end"):
         raise ValueError(f"at must be 'start' or 'end', got {at!r}")

@@ -11,7 +11,7 @@ taut, so the pruning is exact and removes the vast majority of states.
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
 >>> g = VisibilityGraph(env)
 >>> [(str(p.word), round(p.length, 3)) for p in successive_classes(g, (0, 5), (10, 5), limit=25)]
-[('', 10.246), ('a^-1', 10.246), ('a', 18.246), ('a^-1 a^-1', 18.246)]
+[('(empty)', 10.246), ('a^-1', 10.246), ('a', 18.246), ('a^-1 a^-1', 18.246)]
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from .errors import NoPathError
 from .freegroup import Word, multiply_codes
-from .geometry import Point, on_segment, orient, segments_meet
+from .geometry import Point, as_point, on_segment, orient, segments_meet
 from .homotopy import polyline_codes
 from .visibility import Edge, VisibilityGraph
 
@@ -187,6 +187,7 @@ def _unwind(parent: dict[State, State | None], key: State) -> list[int]:
 
 
 def _path(g: VisibilityGraph, cost: float, codes: tuple[int, ...], vs: list[int]) -> HomotopyPath:
+    vs = vs if len(vs) > 1 else vs * 2  # a polyline from start to goal, even of length 0
     return HomotopyPath(
         Word.from_codes(codes, g.env.ids), cost, tuple(g.points[v] for v in vs), tuple(vs)
     )
@@ -215,9 +216,9 @@ def _endpoints(
     n = len(g)
     try:
         s = start if isinstance(start, int) else g.add_point(start)
-        t = goal if isinstance(goal, int) else g.add_point(goal)
-        if g.points[s] == g.points[t]:
-            raise NoPathError("start and goal coincide")
+        # start == goal: one vertex, so the first class found is the length-0 path (empty word)
+        t = s if not isinstance(goal, int) and as_point(goal) == g.points[s] else (
+            goal if isinstance(goal, int) else g.add_point(goal))
         if not _reachable(g, s, t):
             raise NoPathError(f"no path from {g.points[s]} to {g.points[t]}: they are not connected")
         yield s, t
@@ -279,6 +280,7 @@ def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequen
     """The plain shortest path, whatever its class: A* on the visibility graph, no words."""
     with _endpoints(g, start, goal) as (s, t):
         vs, cost = _astar(g, s, t)
+        vs = vs if len(vs) > 1 else vs * 2
         pts = [g.points[v] for v in vs]
         codes = polyline_codes(pts, g.env.reps)
         return HomotopyPath(Word.from_codes(codes, g.env.ids), cost, tuple(pts), tuple(vs))

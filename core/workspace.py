@@ -17,8 +17,12 @@
 >>> ws = valid_boundaries(env, corners, 1000)
 >>> [b.area for b in ws]  # one side wraps the square: 40000 - 14400
 [25600.0, 25600.0, 25600.0, 25600.0]
->>> [" | ".join(str(w) for w in b.words) for b in ws]
-[' |  |  | ', ' | a^-1 |  | a', ' | a^-1 | a | ', 'a | a^-1 |  | ']
+>>> for b in ws:
+...     print(" | ".join(str(w) for w in b.words))
+(empty) | (empty) | (empty) | (empty)
+(empty) | a^-1 | (empty) | a
+(empty) | a^-1 | a | (empty)
+a | a^-1 | (empty) | (empty)
 """
 
 from __future__ import annotations
@@ -273,7 +277,7 @@ def boundary_from_cables(
     >>> corners = [(0, 0), (0, 200), (200, 200), (200, 0)]
     >>> b = boundary_from_cables(env, corners, (100, 40), [[(100, 40), c] for c in corners])
     >>> [str(w) for w in b.words], b.area  # the top side dips under the square, above the robot
-    (['', '', '', ''], 25600.0)
+    (['(empty)', '(empty)', '(empty)', '(empty)'], 25600.0)
     """
     pts = check_anchors(anchors)
     r = as_point(robot)
@@ -313,10 +317,16 @@ def covering(boundaries: Iterable[Boundary], tasks: Sequence[Sequence[float]]) -
     """The boundaries enclosing every task point, largest first (§IV-B).
 
     A task point is enclosed when the loop's H-signature component for it (its own upward
-    ray) is non-zero; with no tasks every boundary qualifies.
+    ray) is non-zero; a task on the boundary loop counts as covered, as in :meth:`Boundary.contains`
+    and the tour (the closed workspace); with no tasks every boundary qualifies.
     """
     t = [as_point(p) for p in tasks]
-    out = [b for b in boundaries if not t or bool(np.all(homology_vector(b.closed(), t) != 0))]
+
+    def holds(b: Boundary) -> bool:
+        inner = [p for p in t if not b.on_ring(p)]
+        return not inner or bool(np.all(homology_vector(b.closed(), inner) != 0))
+
+    out = [b for b in boundaries if holds(b)]
     return sorted(out, key=Boundary.sort_key)
 
 

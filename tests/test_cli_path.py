@@ -73,12 +73,18 @@ def test_table_output(capsys, level_file):
     (["--start", "0,0", "--goal", "200,200", "--word", "zz"], "unknown obstacle 'zz'"),
     (["--start", "0,0", "--goal", "200,200", "--word", "a^x"], "cannot read"),
     (["--start", "0,0", "--goal", "200,200", "--classes", "0"], "--classes must be at least 1"),
-    (["--start", "0,0", "--goal", "0,0"], "coincide"),
 ])
 def test_bad_requests_exit_2_with_a_message(capsys, level_file, args, message):
     code, out, err = run(capsys, "path", level_file, *args)
     assert code == 2 and out == ""
     assert message in err and "Traceback" not in err
+
+
+def test_start_equal_to_goal_is_the_empty_path_of_length_0(capsys, level_file):
+    code, out, _ = run(capsys, "path", level_file, "--start", "0,0", "--goal", "0,0", "--json")
+    assert code == 0
+    first = json.loads(out)["paths"][0]
+    assert (first["word"], first["length"], first["points"]) == ("(empty)", 0, [[0, 0], [0, 0]])
 
 
 def test_missing_level_and_bad_point(capsys, tmp_path):

@@ -54,8 +54,8 @@ def test_code_words_agree_with_word(a, b):
 def test_parse_forms():
     assert str(Word.parse("a b^-1 g")) == "a b^-1 g"
     assert Word.parse("a^2 b^{-1}") == Word([("a", 1), ("a", 1), ("b", -1)])
-    assert Word.parse("a^+1 a^-1") == Word() == Word.parse("") == Word.parse("1")
-    assert str(Word()) == "" and not Word()
+    assert Word.parse("a^+1 a^-1") == Word() == Word.parse("") == Word.parse("(empty)")
+    assert str(Word()) == "(empty)" and not Word()
     assert Word.parse("g b g^-1").exponent_sums(["a", "b", "g"]) == [0, 1, 0]
 
 

@@ -64,16 +64,16 @@ def test_signs_follow_the_paper():
     env = env3()
     assert str(homotopy_word([(12, 15), (8, 15)], env)) == "b"  # right to left: +1
     assert str(homotopy_word([(8, 15), (12, 15)], env)) == "b^-1"
-    assert str(homotopy_word([(8, 5), (12, 5)], env)) == ""  # below the representative point
+    assert str(homotopy_word([(8, 5), (12, 5)], env)) == "(empty)"  # below the representative point
     assert str(homotopy_word([(0, 20), (20, 20)], env)) == "a^-1 b^-1 g^-1"  # the top edge counts
 
 
 def test_vertex_on_the_ray_line_counts_once():
     env = env3()
     # a path that touches x = 10 at a vertex and turns back crosses nothing
-    assert str(homotopy_word([(12, 15), (10, 16), (12, 17)], env)) == ""
+    assert str(homotopy_word([(12, 15), (10, 16), (12, 17)], env)) == "(empty)"
     # from the left, touching the line and going back left: x = 10 counts as right, so it crosses and returns
-    assert str(homotopy_word([(8, 15), (10, 16), (8, 17)], env)) == ""
+    assert str(homotopy_word([(8, 15), (10, 16), (8, 17)], env)) == "(empty)"
     assert str(homotopy_word([(8, 15), (10, 16), (12, 17)], env)) == "b^-1"
 
 

@@ -219,7 +219,7 @@ def test_cables_are_shortest_in_workspace_and_well_formed(fig7):
             assert c.length == pytest.approx(polyline_length(c.points), abs=1e-9)
             assert covered(b.polygon, c.points)
             assert c.length == pytest.approx(polygon_shortest(b.polygon, anchor, r), abs=TOL)
-            assert homotopy_word(c.points[::-1], env) == c.word
+            assert homotopy_word(c.points, env) == c.word  # robot -> anchor, like the points
             if len(c.points) > 2:  # the bend nearest the robot is an obstacle corner
                 assert any(c.control_point in o.points for o in env.obstacles)
 

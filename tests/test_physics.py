@@ -254,7 +254,7 @@ def test_cli_json_is_byte_identical_across_processes():
     out = json.loads(a.stdout)
     assert set(out) == {"robot", "cables", "max_penetration", "seconds"}
     assert out["seconds"] == 0.5
-    assert [c["word"] for c in out["cables"]] == ["", "a", "b^-1 g^-1", "g^-1"]
+    assert [c["word"] for c in out["cables"]] == ["(empty)", "a", "b^-1 g^-1", "g^-1"]
     assert all(set(c) == {"points", "word", "length"} for c in out["cables"])
 
 

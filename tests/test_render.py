@@ -252,7 +252,7 @@ def test_concept_picture_same_homology_different_words():
     words = [homotopy_word(c.args["points"], env) for c in lines]
     homs = [tuple(homology_vector(c.args["points"], env)) for c in lines]
     assert homs[0] == homs[1] == (0, 0) and words[0] != words[1]  # homologous, not homotopic
-    assert [str(w) for w in words] == ["", "a b a^-1 b^-1"]
+    assert [str(w) for w in words] == ["(empty)", "a b a^-1 b^-1"]
     labels = [t.args["text"] for t in canvas.in_layer("tour", "text")]
     assert labels[1] == "h = a b a^-1 b^-1   H = (0, 0)"
     assert (SCREENSHOTS / "concept-homotopy.png").exists()

@@ -99,7 +99,7 @@ def test_limit_stops_the_generator():
     env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
     g = VisibilityGraph(env)
     got = [(str(p.word), round(p.length, 3)) for p in successive_classes(g, (0, 5), (10, 5), limit=20)]
-    assert got == [("", 10.246), ("a^-1", 10.246), ("a", 18.246), ("a^-1 a^-1", 18.246)]
+    assert got == [("(empty)", 10.246), ("a^-1", 10.246), ("a", 18.246), ("a^-1 a^-1", 18.246)]
 
 
 # ---------------------------------------------------------------- degenerate cases

@@ -7,7 +7,7 @@ from typing import Any
 
 from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
 
-from ._common import UsageError, add_level_arg, open_level, print_json, rounded
+from ._common import UsageError, add_level_arg, bounded_number, open_level, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -20,7 +20,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "expected area and the boundary with the largest expectation (paper §IV-C).",
     )
     add_level_arg(p)
-    p.add_argument("--limit", type=float, metavar="L",
+    p.add_argument("--limit", type=bounded_number(1e-9, 1e12), metavar="L",
                    help="evaluate every valid workspace up to total length L instead of the cables' one "
                    "(levels without cables use their own limit)")
     p.add_argument("--top", type=int, default=0, metavar="K",
@@ -62,7 +62,7 @@ def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
 
 
 def _words(c: Configuration) -> str:
-    return " | ".join(str(w) or "e" for w in c.words)
+    return " | ".join(str(w) for w in c.words)
 
 
 def _print_config(c: Configuration) -> None:
@@ -72,7 +72,7 @@ def _print_config(c: Configuration) -> None:
     print(f"  {'':<16} words {_words(c)}")
     if c.probability is not None:
         for s, row in zip(c.stages, c.history, strict=True):
-            print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) or 'e' for w in row)}")
+            print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) for w in row)}")
 
 
 def run(args: argparse.Namespace) -> int:

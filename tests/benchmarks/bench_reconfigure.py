@@ -33,7 +33,7 @@ def main() -> None:
         rows.append([
             f"{limit:g}", len(bs), f"{plain * 1e3:.1f}", f"{full * 1e3:.1f}",
             f"{plain / len(bs) * 1e3:.2f}", f"{best.expected_area:.2f}",
-            "; ".join(str(w) or "e" for w in best.current.words),
+            "; ".join(str(w) for w in best.current.words),
         ])
     body = "\n".join([
         "## Expected area under moving obstacles (paper-fig10, 3 scenarios)",
