@@ -13,10 +13,10 @@ a file (or a built-in level by name), :func:`save_level` writes one.
 from __future__ import annotations
 
 import json
-import math
+import os
+import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
-from fractions import Fraction
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -32,10 +32,10 @@ from .level_checks import (
     cyclic_order_problem,
     default_rep,
     describe,
-    first_contact,
     fmt_num,
     fmt_point,
     interiors_overlap,
+    parse_int,
     perimeter_parameter,
     polygon_problem,
     read_identifier,
@@ -46,11 +46,11 @@ from .level_checks import (
     read_points,
     read_string,
     segment_enters,
-    sweep_hits,
 )
+from .scenario import Scenario, read_scenarios
 
 __all__ = [
-    "Scenario", "Level", "parse_level", "load_level", "save_level", "level_path",
+    "Scenario", "Level", "parse_level", "load_level", "save_level", "fitting_level", "level_path",
     "builtin_levels", "LEVELS_DIR", "FORMAT",
 ]
 
@@ -58,71 +58,18 @@ __all__ = [
 # the same lookup finds the working tree's ``levels/``.
 LEVELS_DIR = Path(str(resources.files("cablebot.levels")))
 FORMAT = 1
+MAX_LEVEL_BYTES = 16 * 2**20
+"""Level files larger than this are refused before they are read."""
+MAX_LEVEL_TASKS = 1000
+"""Task points a level may hold (a tour visits at most ``tour.MAX_TASKS`` of them)."""
+MAX_CORNERS = 20_000
+"""Obstacle corners a level may hold in all (the visibility graph is quadratic in them)."""
+MIN_EXTENT, MAX_EXTENT = 1e-6, 1e9
+"""The room sizes accepted: far enough from float underflow and overflow for exact predicates."""
 """The only level format so far."""
 
 _REQUIRED = ("format", "name", "bounds", "obstacles", "anchors")
 _OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scenarios", "expect")
-_PROBABILITY_TOLERANCE = 1e-9
-
-
-@dataclass(frozen=True)
-class Scenario:
-    """A potential obstacle configuration of §IV-C and the motion that leads to it.
-
-    ``moves[id]`` lists waypoint offsets ``(dx, dy)`` relative to the obstacle's initial position.
-    All moving obstacles move at once over the time ``t`` in ``[0, 1]``: an obstacle with ``k``
-    waypoints starts at offset ``(0, 0)``, reaches waypoint ``j`` at ``t = j / k`` and moves at
-    constant velocity on each leg.  Obstacles not in ``moves`` stay put.
-
-    >>> s = Scenario("p", 1.0, {"a": ((10.0, 0.0), (10.0, 10.0))})
-    >>> s.offsets_at(0.25), s.offsets_at(0.75), s.breakpoints()
-    ({'a': (5.0, 0.0)}, {'a': (10.0, 5.0)}, [0.0, 0.5, 1.0])
-    """
-
-    name: str
-    probability: float
-    moves: Mapping[str, tuple[Point, ...]]
-
-    def offsets_at(self, t: float) -> dict[str, Point]:
-        """Offset of every moving obstacle at time ``t`` (clamped to ``[0, 1]``)."""
-        t = min(max(float(t), 0.0), 1.0)
-        return {oid: _leg_offset(waypoints, t) for oid, waypoints in self.moves.items()}
-
-    def breakpoints(self) -> list[float]:
-        """Sorted times in ``[0, 1]`` where some obstacle starts a new leg, 0 and 1 included.
-
-        Between two consecutive breakpoints every obstacle moves along a straight line at
-        constant velocity.
-        """
-        times = {Fraction(0), Fraction(1)}
-        for waypoints in self.moves.values():
-            k = len(waypoints)
-            times.update(Fraction(j, k) for j in range(1, k))
-        return [float(t) for t in sorted(times)]
-
-    def final_offsets(self) -> dict[str, Point]:
-        """Where the motion ends: each moving obstacle's last waypoint."""
-        return {oid: waypoints[-1] for oid, waypoints in self.moves.items() if waypoints}
-
-    def environment_at(self, env: Environment, t: float) -> Environment:
-        """``env`` with the obstacles moved to their positions at time ``t``."""
-        return env.moved(self.offsets_at(t))
-
-
-def _leg_offset(waypoints: Sequence[Point], t: float) -> Point:
-    """Piecewise-linear offset through ``(0, 0)`` and the waypoints, reaching waypoint j at j/k."""
-    k = len(waypoints)
-    if k == 0:
-        return (0.0, 0.0)
-    s = t * k
-    j = round(s)
-    if abs(s - j) <= 1e-12 * k:  # exactly at a waypoint: return it exactly, not interpolated
-        return (0.0, 0.0) if j == 0 else waypoints[j - 1]
-    j = min(int(math.floor(s)), k - 1)
-    (x0, y0) = (0.0, 0.0) if j == 0 else waypoints[j - 1]
-    x1, y1 = waypoints[j]
-    f = s - j
-    return (x0 + f * (x1 - x0), y0 + f * (y1 - y0))
 
 
 @dataclass(frozen=True)
@@ -225,12 +172,13 @@ def _parse(data: Any) -> Level:
     anchors = _read_anchors(obj["anchors"], env)
     robot = _read_free_point(obj["robot"], "robot", env, anchors[0]) if "robot" in obj else None
     cables = _read_cables(obj["cables"], robot, anchors, env) if "cables" in obj else ()
-    tasks = tuple(
-        _read_free_point(t, f"tasks[{i}]", env, anchors[0])
-        for i, t in enumerate(read_list(obj.get("tasks", []), "tasks"))
-    )
+    task_items = read_list(obj.get("tasks", []), "tasks")
+    if len(task_items) > MAX_LEVEL_TASKS:
+        raise InvalidLevelError("tasks", f"{len(task_items)} task points is more than the {MAX_LEVEL_TASKS} a level "
+                                "may hold (cablebot.core.level.MAX_LEVEL_TASKS)")
+    tasks = tuple(_read_free_point(t, f"tasks[{i}]", env, anchors[0]) for i, t in enumerate(task_items))
     limit = read_number(obj["limit"], "limit", positive=True) if "limit" in obj else None
-    scenarios = _read_scenarios(obj.get("scenarios", []), env)
+    scenarios = read_scenarios(obj.get("scenarios", []), env)
     expect = dict(read_object(obj.get("expect", {}), "expect"))
     return Level(name, title, description, env, anchors, robot, cables, tasks, limit,
                  scenarios, expect, FORMAT)
@@ -239,8 +187,15 @@ def _parse(data: Any) -> Level:
 def _read_bounds(value: Any) -> tuple[float, float]:
     if not isinstance(value, (list, tuple)) or len(value) != 2:
         raise InvalidLevelError("bounds", f"must be [width, height], got {describe(value)}")
-    return (read_number(value[0], "bounds[0]", positive=True),
-            read_number(value[1], "bounds[1]", positive=True))
+    out = []
+    for i in range(2):
+        x = read_number(value[i], f"bounds[{i}]", positive=True)
+        if not MIN_EXTENT <= x <= MAX_EXTENT:
+            raise InvalidLevelError(
+                f"bounds[{i}]", f"{fmt_num(x)} is outside the sizes this planner handles "
+                f"({fmt_num(MIN_EXTENT)} to {fmt_num(MAX_EXTENT)}): scale the level's coordinates")
+        out.append(x)
+    return out[0], out[1]
 
 
 def _label(i: int, oid: str | None = None) -> str:
@@ -263,21 +218,27 @@ def _read_obstacles(value: Any, width: float, height: float) -> tuple[Obstacle, 
             raise InvalidLevelError(f"{_label(i)}.id", f"id {oid!r} is already used by {_label(first_seen[oid])}")
         first_seen[oid] = i
         raw.append(_read_obstacle(obj, _label(i, oid), width, height))
-    _check_overlaps([(oid, pts) for oid, pts, _ in raw], width * height)
+    corners = sum(len(pts) for _, pts, _ in raw)
+    if corners > MAX_CORNERS:
+        raise InvalidLevelError(
+            "obstacles", f"{corners} corners in all is more than the {MAX_CORNERS} a level may hold "
+            "(the visibility graph grows with their square); raise cablebot.core.level.MAX_CORNERS "
+            "to try anyway")
+    _check_overlaps([(oid, pts) for oid, pts, _ in raw])
     return _with_reps(raw, width, height)
 
 
 def _read_obstacle(obj: Mapping[str, Any], where: str, width: float, height: float) -> _RawObstacle:
     """One obstacle's simple polygon inside the bounds, and its rep when given (strictly inside)."""
     points = read_points(obj["points"], f"{where}.points")
-    problem = polygon_problem(points)
-    if problem:
-        raise InvalidLevelError(f"{where}.points", problem)
     for j, p in enumerate(points):
         if not (0 <= p[0] <= width and 0 <= p[1] <= height):
             raise InvalidLevelError(
                 f"{where}.points[{j}]",
                 f"{fmt_point(p)} is outside the bounds [0, {fmt_num(width)}] x [0, {fmt_num(height)}]")
+    problem = polygon_problem(points)
+    if problem:
+        raise InvalidLevelError(f"{where}.points", problem)
     rep = read_point(obj["rep"], f"{where}.rep") if "rep" in obj else None
     if rep is not None and not shapely.Polygon(points).contains(shapely.Point(rep)):
         raise InvalidLevelError(
@@ -285,13 +246,14 @@ def _read_obstacle(obj: Mapping[str, Any], where: str, width: float, height: flo
     return (str(obj["id"]), points, rep)
 
 
-def _check_overlaps(polys: Sequence[tuple[str, Sequence[Point]]], scale: float) -> None:
+def _check_overlaps(polys: Sequence[tuple[str, Sequence[Point]]]) -> None:
     """Interiors pairwise disjoint; touching along an edge or at a point is allowed."""
     shapes = [shapely.Polygon(pts) for _, pts in polys]
     boxes = [shape.bounds for shape in shapes]
     for j in range(len(shapes)):
         for i in range(j):
-            if boxes_overlap(boxes[i], boxes[j]) and interiors_overlap(shapes[i], shapes[j], area_scale=scale):
+            small = min(shapes[i].area, shapes[j].area)
+            if boxes_overlap(boxes[i], boxes[j]) and interiors_overlap(shapes[i], shapes[j], area_scale=small):
                 spot = shapes[i].intersection(shapes[j]).representative_point()
                 raise InvalidLevelError(
                     _label(j, polys[j][0]),
@@ -425,113 +387,14 @@ def _read_cables(
     return tuple(cables)
 
 
-def _read_scenarios(value: Any, env: Environment) -> tuple[Scenario, ...]:
-    """Potential configurations of §IV-C: unique names, probabilities summing to 1, valid motion."""
-    items = read_list(value, "scenarios", what="scenario")
-    scenarios: list[Scenario] = []
-    for i, item in enumerate(items):
-        obj = read_object(item, f"scenarios[{i}]")
-        check_keys(obj, f"scenarios[{i}]", ("name", "probability", "moves"), ())
-        name = read_string(obj["name"], f"scenarios[{i}].name", nonempty=True)
-        if any(s.name == name for s in scenarios):
-            raise InvalidLevelError(f"scenarios[{i}].name", f"the name {name!r} is used by an earlier scenario")
-        where = f"scenarios[{i}] ({name})"
-        p = read_number(obj["probability"], f"{where}.probability")
-        if not 0 <= p <= 1:
-            raise InvalidLevelError(f"{where}.probability", f"must be between 0 and 1, got {fmt_num(p)}")
-        scenario = Scenario(name, p, _read_moves(obj["moves"], f"{where}.moves", env))
-        _check_motion(scenario, where, env)
-        scenarios.append(scenario)
-    total = math.fsum(s.probability for s in scenarios)
-    if scenarios and abs(total - 1) > _PROBABILITY_TOLERANCE:
-        terms = " + ".join(fmt_num(s.probability) for s in scenarios)
-        raise InvalidLevelError(
-            "scenarios", f"the probabilities must add up to 1, but {terms} = {fmt_num(total)}")
-    return tuple(scenarios)
-
-
-def _read_moves(value: Any, field: str, env: Environment) -> dict[str, tuple[Point, ...]]:
-    obj = read_object(value, field)
-    moves: dict[str, tuple[Point, ...]] = {}
-    for oid, waypoints in obj.items():
-        if oid not in env.index:
-            known = ", ".join(env.ids) or "none"
-            raise InvalidLevelError(f"{field}.{oid}", f"there is no obstacle {oid!r} (obstacles: {known})")
-        moves[oid] = read_points(waypoints, f"{field}.{oid}", min_len=1)
-    return moves
-
-
-def _check_motion(scenario: Scenario, where: str, env: Environment) -> None:
-    """Obstacles stay in the bounds and pairwise disjoint for every t in [0, 1] (§IV-C).
-
-    Between breakpoints every obstacle translates linearly, so each pair's relative motion is
-    one straight translation, tested exactly by sweeping one polygon along it.  The rectangle is
-    convex, so staying inside it at the waypoints means staying inside all along.
-    """
-    for oid, waypoints in scenario.moves.items():
-        pts = env.obstacle(oid).points
-        for j, (dx, dy) in enumerate(waypoints):
-            xs, ys = [x + dx for x, _ in pts], [y + dy for _, y in pts]
-            if min(xs) < 0 or min(ys) < 0 or max(xs) > env.width or max(ys) > env.height:
-                raise InvalidLevelError(
-                    f"{where}.moves.{oid}[{j}]",
-                    f"offset {fmt_point((dx, dy))} takes obstacle {oid} outside the bounds "
-                    f"[0, {fmt_num(env.width)}] x [0, {fmt_num(env.height)}]")
-    times = scenario.breakpoints()
-    for t0, t1 in zip(times, times[1:]):
-        _check_interval(scenario, where, env, t0, t1)
-    final = env.moved(scenario.final_offsets()).obstacles
-    owner: dict[float, str] = {}
-    for o in final:
-        if o.rep[0] in owner:
-            raise InvalidLevelError(
-                f"{where}.moves",
-                f"at the end of the motion the reps of obstacles {owner[o.rep[0]]} and {o.id} both have "
-                f"x = {fmt_num(o.rep[0])}, so one sits on the other's ray; shift a move a little sideways")
-        owner[o.rep[0]] = o.id
-
-
-def _check_interval(scenario: Scenario, where: str, env: Environment, t0: float, t1: float) -> None:
-    start, end = scenario.offsets_at(t0), scenario.offsets_at(t1)
-    zero = (0.0, 0.0)
-    obs = env.obstacles
-    placed = [o.translated(*start.get(o.id, zero)).points for o in obs]
-    boxes = [_box(pts) for pts in placed]
-    steps = [_minus(end.get(o.id, zero), start.get(o.id, zero)) for o in obs]
-    for j in range(len(obs)):
-        for i in range(j):
-            v = _minus(steps[i], steps[j])
-            if v == zero:
-                continue  # no relative motion: the pair's position was checked at t0
-            swept_box = (boxes[i][0] + min(v[0], 0), boxes[i][1] + min(v[1], 0),
-                         boxes[i][2] + max(v[0], 0), boxes[i][3] + max(v[1], 0))
-            if not boxes_overlap(swept_box, boxes[j]):
-                continue
-            b0 = shapely.Polygon(placed[j])
-            scale = env.width * env.height
-            if sweep_hits(placed[i], v, b0, area_scale=scale):
-                t = t0 + first_contact(placed[i], v, b0, area_scale=scale) * (t1 - t0)
-                raise InvalidLevelError(
-                    f"{where}.moves",
-                    f"obstacles {obs[i].id} and {obs[j].id} collide during the motion, around t = {t:.3g} "
-                    f"(t runs from 0 to 1; between t = {t0:.3g} and {t1:.3g}); moving obstacles "
-                    "must stay disjoint all the way, not only at the end")
-
-
-def _box(points: Sequence[Point]) -> tuple[float, float, float, float]:
-    xs, ys = [x for x, _ in points], [y for _, y in points]
-    return (min(xs), min(ys), max(xs), max(ys))
-
-
-def _minus(p: Point, q: Point) -> Point:
-    return (p[0] - q[0], p[1] - q[1])
-
-
 def level_path(name_or_path: str | Path) -> Path:
     """A file path, or the name of a built-in level in ``levels/`` (with or without ``.json``)."""
     p = Path(name_or_path)
-    if p.is_file():
-        return p
+    try:
+        if p.is_file():
+            return p
+    except OSError as exc:  # a name too long for the file system, say
+        raise InvalidLevelError("", f"cannot open level file {_shown(str(name_or_path))!r}: {exc.strerror}") from None
     if p.parent != Path(".") or p.suffix not in ("", ".json"):
         raise InvalidLevelError("", f"no level file {str(name_or_path)!r}")
     for cand in (LEVELS_DIR / p.name, LEVELS_DIR / f"{p.name}.json"):
@@ -564,17 +427,40 @@ def load_level(name_or_path: str | Path) -> Level:
     """
     path = level_path(name_or_path)
     try:
+        size = path.stat().st_size
+        if size > MAX_LEVEL_BYTES:
+            raise InvalidLevelError("", f"{path.name} is {size} bytes, more than the {MAX_LEVEL_BYTES} a level "
+                                    "file may have (cablebot.core.level.MAX_LEVEL_BYTES)")
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise InvalidLevelError("", f"cannot read {path}: {exc}") from None
+    return parse_level(_decode(text, path.name), source=path.name)
+
+
+def _decode(text: str, name: str) -> Any:
+    """JSON text to values; every failure becomes one :class:`InvalidLevelError` with its place."""
     try:
-        data = json.loads(text, object_pairs_hook=_no_duplicate_keys)
+        return json.loads(text, object_pairs_hook=_no_duplicate_keys, parse_int=parse_int)
     except json.JSONDecodeError as exc:
         raise InvalidLevelError(
-            "", f"{path.name} is not valid JSON: line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
+            "", f"{name} is not valid JSON: line {exc.lineno}, column {exc.colno}: {exc.msg}") from None
+    except RecursionError:
+        raise InvalidLevelError("", f"{name} nests lists or objects too deeply (levels need a few)") from None
     except InvalidLevelError as exc:
-        raise InvalidLevelError("", f"{path.name}: {exc.reason}") from None
-    return parse_level(data, source=path.name)
+        raise InvalidLevelError("", f"{name}: {exc.reason}{_key_lines(text, exc.reason)}") from None
+
+
+def _key_lines(text: str, reason: str) -> str:
+    """Where a duplicate key appears (``" (lines 3 and 9)"``), when the message names one."""
+    key = reason.split("'")[1] if reason.count("'") >= 2 else None
+    if key is None:
+        return ""
+    lines = [text.count("\n", 0, m.start()) + 1 for m in re.finditer(re.escape(json.dumps(key)) + r"\s*:", text)]
+    return f" (lines {', '.join(map(str, lines[:5]))})" if len(lines) > 1 else ""
+
+
+def _shown(text: str) -> str:
+    return text if len(text) <= 80 else text[:40] + "..." + text[-30:]
 
 
 def save_level(level: Level, path: str | Path) -> Path:
@@ -588,8 +474,55 @@ def save_level(level: Level, path: str | Path) -> Path:
     True
     """
     out = Path(path)
+    data = level.to_dict()
     try:
-        out.write_text(json.dumps(level.to_dict(), indent=2) + "\n", encoding="utf-8")
-    except OSError as exc:
-        raise InvalidLevelError("", f"cannot write {out}: {exc}") from None
+        parse_level(data)
+    except InvalidLevelError as exc:
+        raise InvalidLevelError("", f"not saved: {out.name} would not load again ({exc})") from None
+    _write_atomically(out, json.dumps(data, indent=2) + "\n")
     return out
+
+
+def _write_atomically(out: Path, text: str) -> None:
+    """Write beside ``out``, then rename over it: a failed write leaves the old file as it was."""
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, out)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise InvalidLevelError("", f"cannot write {out}: {exc.strerror or exc}; nothing was changed") from None
+
+
+def fitting_level(level: Level) -> tuple[Level, list[str]]:
+    """The level as it can be saved after edits, and notes on what had to change.
+
+    Dragging obstacles can make a scenario's motion (§IV-C) leave the bounds or collide; such
+    scenarios are left out, the others' probabilities rescaled to sum to 1, and each note says
+    which scenario and why.  Raises :class:`InvalidLevelError` if the rest still does not load.
+    """
+    data = level.to_dict()
+    try:
+        parse_level(data)
+        return level, []
+    except InvalidLevelError:
+        pass
+    keep, notes = [], []
+    for s in level.scenarios:
+        alone = {**data, "scenarios": [{"name": s.name, "probability": 1.0,
+                                        "moves": {k: [list(p) for p in v] for k, v in s.moves.items()}}]}
+        try:
+            parse_level(alone)
+            keep.append(s)
+        except InvalidLevelError as exc:
+            notes.append(f"scenario {s.name} no longer fits ({exc.reason}): left out")
+    total = sum(s.probability for s in keep)
+    rescaled = [replace(s, probability=s.probability / total) for s in keep] if total > 0 else []
+    if notes and rescaled and abs(total - 1) > 1e-12:
+        notes.append("the other scenarios' probabilities were rescaled to sum to 1")
+    out = replace(level, scenarios=tuple(rescaled))
+    parse_level(out.to_dict())
+    return out, notes

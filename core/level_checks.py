@@ -29,7 +29,7 @@ from .errors import InvalidLevelError
 from .geometry import Point
 
 __all__ = [
-    "AREA_TOLERANCE", "describe", "fmt_num", "fmt_point", "read_object", "check_keys",
+    "AREA_TOLERANCE", "HugeInteger", "parse_int", "describe", "fmt_num", "fmt_point", "read_object", "check_keys",
     "read_number", "read_string", "read_point", "read_points", "read_list", "read_identifier",
     "polygon_problem", "interiors_overlap", "perimeter_parameter", "cyclic_order_problem",
     "default_rep", "segment_enters", "swept_pieces", "sweep_hits", "first_contact", "boxes_overlap",
@@ -41,8 +41,21 @@ AREA_TOLERANCE = 1e-9
 _IDENTIFIER = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
+class HugeInteger(str):
+    """An integer literal too long to convert (``json`` refuses > 4300 digits): kept as its text."""
+
+
+def parse_int(text: str) -> int | HugeInteger:
+    """``json.loads(parse_int=...)``: integers of more than 400 digits stay text (no float holds them)."""
+    return HugeInteger(text) if len(text) > 400 else int(text)
+
+
 def describe(value: Any) -> str:
     """A short human description of a JSON value, for error messages."""
+    if isinstance(value, HugeInteger):
+        return f"an integer with {len(value.lstrip('-'))} digits"
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10**300:
+        return f"an integer with {len(str(abs(value))) if abs(value) < 10**4000 else 'thousands of'} digits"
     if value is None:
         return "null"
     if isinstance(value, bool):
@@ -100,7 +113,10 @@ def read_number(value: Any, field: str, *, positive: bool = False) -> float:
     """A finite JSON number (not a bool, not a string, not NaN or infinity)."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InvalidLevelError(field, f"must be a number, got {describe(value)}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        raise InvalidLevelError(field, f"must be a finite number, got {describe(value)}") from None
     if not math.isfinite(x):
         raise InvalidLevelError(field, f"must be a finite number, got {describe(value)}")
     if positive and x <= 0:
@@ -110,8 +126,15 @@ def read_number(value: Any, field: str, *, positive: bool = False) -> float:
 
 def read_string(value: Any, field: str, *, nonempty: bool = False) -> str:
     """A JSON string."""
-    if not isinstance(value, str):
+    if not isinstance(value, str) or isinstance(value, HugeInteger):
         raise InvalidLevelError(field, f"must be a string, got {describe(value)}")
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError as exc:
+        bad = value[exc.start]
+        raise InvalidLevelError(
+            field, f"holds a lone surrogate {bad!r} at character {exc.start}: not text that can be "
+            "printed or saved; write the character itself, or a valid \\u pair") from None
     if nonempty and not value.strip():
         raise InvalidLevelError(field, "must not be empty")
     return value
@@ -183,7 +206,11 @@ def _validity_reason(text: str) -> str:
 
 
 def interiors_overlap(a: shapely.Geometry, b: shapely.Geometry, *, area_scale: float) -> bool:
-    """True when the interiors of two polygons meet (touching along edges or at points is fine)."""
+    """True when the interiors of two polygons meet (touching along edges or at points is fine).
+
+    Overlaps below ``AREA_TOLERANCE * area_scale`` are float noise; pass the smaller polygon's
+    area, so that the test does not loosen as the room grows.
+    """
     if not a.intersects(b) or a.touches(b):
         return False
     return bool(a.intersection(b).area > AREA_TOLERANCE * area_scale)

@@ -29,7 +29,8 @@ from .geometry import Point, as_point, on_segment, orient, segments_meet
 from .homotopy import polyline_codes
 from .visibility import Edge, VisibilityGraph
 
-__all__ = ["HomotopyPath", "SearchStats", "successive_classes", "shortest_in_class", "shortest_path"]
+__all__ = ["HomotopyPath", "SearchStats", "SearchBudgetError", "successive_classes", "shortest_in_class",
+           "shortest_path"]
 
 
 State = tuple[int, int, tuple[int, ...]]
@@ -101,6 +102,7 @@ def _search(
     taut: bool,
     stats: SearchStats | None,
     simple: bool = False,
+    max_states: int | None = None,
 ) -> Iterator[tuple[float, tuple[int, ...], list[int]]]:
     """Core best-first search; yields ``(cost, codes, vertex path)`` at first goal pops per class.
 
@@ -157,6 +159,8 @@ def _search(
                 heapq.heappush(heap, (ncost + h(w), next(counter), ncost, nkey))
                 if stats is not None:
                     stats.pushed += 1
+        if max_states is not None and len(best) > max_states:
+            raise SearchBudgetError(max_states)
 
 
 def _untangled(g: VisibilityGraph, path: list[int], edges: list[Edge]) -> list[Edge]:
@@ -175,6 +179,14 @@ def _untangled(g: VisibilityGraph, path: list[int], edges: list[Edge]) -> list[E
             continue
         out.append(e)
     return out
+
+
+class SearchBudgetError(NoPathError):
+    """The search kept more states than it was allowed (``max_states``)."""
+
+    def __init__(self, max_states: int) -> None:
+        super().__init__(f"gave up after {max_states} search states: the class needs a long, winding path")
+        self.max_states = max_states
 
 
 def _unwind(parent: dict[State, State | None], key: State) -> list[int]:
@@ -262,16 +274,19 @@ def shortest_in_class(
     taut: bool = True,
     limit: float = math.inf,
     stats: SearchStats | None = None,
+    max_states: int | None = None,
 ) -> HomotopyPath:
     """The shortest path from ``start`` to ``goal`` in the class of ``word`` (the paper's P).
 
     A* with the Euclidean heuristic on the h-augmented graph; every class of a connected free
-    space is realised, so the search ends (``limit`` bounds it explicitly).
+    space is realised, so the search ends (``limit`` bounds it explicitly).  The states grow
+    exponentially with the word's length; ``max_states`` bounds them (:class:`SearchBudgetError`).
     """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)
     with _endpoints(g, start, goal) as (s, t):
-        for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats):
+        for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats,
+                                       max_states=max_states):
             return _path(g, cost, codes, vs)
     raise NoPathError(f"no path in class {w or '(empty)'} within length {limit:g}")
 

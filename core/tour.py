@@ -50,7 +50,7 @@ Array = npt.NDArray[np.float64]
 
 __all__ = [
     "CableState", "Sample", "TourPlan", "TourResult", "WorkspaceGraph", "workspace_graph",
-    "tour_search", "plan_tour", "choose_workspace", "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS",
+    "tour_search", "plan_tour", "choose_workspace", "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS", "MAX_SAMPLES",
 ]
 
 DEFAULT_SPEED = 40.0
@@ -59,6 +59,8 @@ DEFAULT_DT = 0.1
 """Time step of the cable samples, in seconds."""
 MAX_TASKS = 20
 """More tasks than this would need ``|V| 2^M`` memory beyond any interactive use."""
+MAX_SAMPLES = 100_000
+"""At most this many samples along a tour (length / (speed * dt)); each holds every cable."""
 _TABLE_LIMIT = 1 << 21  # precompute the heuristic's task bounds when |V| 2^M is at most this
 
 
@@ -292,6 +294,11 @@ def plan_tour(
     """
     if level.robot is None:
         raise CablebotError(f"level {level.name!r} has no robot (start) position")
+    if len(level.tasks) > MAX_TASKS:
+        raise CablebotError(f"{len(level.tasks)} tasks: a tour visits at most {MAX_TASKS} (its search keeps "
+                            "|V| 2^M states); raise cablebot.core.tour.MAX_TASKS to try more")
+    if not (math.isfinite(speed) and speed > 0 and math.isfinite(dt) and dt > 0):
+        raise CablebotError(f"speed and dt must be positive finite numbers, got {speed!r} and {dt!r}")
     if boundaries is None:
         from .workspace import level_workspaces
 
@@ -312,6 +319,11 @@ def plan_tour(
     wg = workspace_graph(env, motion.polygon, [start, end, *tasks])
     tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
     path = _dedupe(tour.points)
+    steps = tour.length / (speed * dt)
+    if steps > MAX_SAMPLES:
+        raise CablebotError(
+            f"the tour ({tour.length:g} long) at speed {speed:g} sampled every {dt:g} needs {steps:.3g} samples, "
+            f"more than {MAX_SAMPLES}: raise the speed or dt (or cablebot.core.tour.MAX_SAMPLES)")
     samples = motion.samples(path, speed, dt)
     return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded)
 

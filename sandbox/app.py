@@ -106,6 +106,8 @@ class App:
         self.running = True
         self.message = "h: help"
         self.save_path = Path(save_path) if save_path else Path(f"{level.name}-edited.json")
+        self.save_error: str | None = None  # why the last ctrl-s did not save (scripts exit 2 on it)
+        self._may_overwrite: set[Path] = set()
         self.shots = 0
         self.frame_seconds = 1 / FPS
         self.frames = 0
@@ -250,12 +252,26 @@ class App:
         return self.playback
 
     def save(self) -> Path:
-        from cablebot.core.level import save_level
+        """Save atomically; an existing file is overwritten only on a second ctrl-s (it says so)."""
+        from cablebot.core.level import fitting_level, save_level
 
         self.model.settle()
-        path = save_level(self.model.to_level(), self.save_path)
-        self.message = f"saved {path}"
-        return Path(path)
+        path = self.save_path
+        if path.exists() and path not in self._may_overwrite:
+            self._may_overwrite.add(path)
+            self.save_error = f"{path} exists: not overwritten (ctrl-s again overwrites it)"
+            self.message = self.save_error
+            return path
+        try:
+            level, notes = fitting_level(self.model.to_level())
+            save_level(level, path)
+        except CablebotError as exc:
+            self.save_error = f"not saved: {exc}"
+            raise
+        self._may_overwrite.add(path)
+        self.save_error = None
+        self.message = "; ".join([f"saved {path}", *notes])
+        return path
 
     def screenshot(self, path: str | Path | None = None) -> Path:
         self.draw()

@@ -21,6 +21,7 @@ simulated ``1/60`` s, so a headless run reproduces the same frames every time.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -30,6 +31,7 @@ from cablebot.core.errors import CablebotError
 __all__ = ["load_script", "run_script", "app_state", "ScriptError"]
 
 MAX_WAIT_FRAMES = 100_000
+MAX_DRAG_STEPS = 10_000
 
 
 class ScriptError(CablebotError):
@@ -42,8 +44,12 @@ def load_script(path: str | Path) -> list[dict[str, Any]]:
         data = json.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ScriptError(f"no script file {str(p)!r}") from None
+    except UnicodeDecodeError as exc:
+        raise ScriptError(f"{p.name} is not UTF-8 text (byte {exc.start}): save the script as UTF-8") from None
     except json.JSONDecodeError as exc:
         raise ScriptError(f"{p.name} is not valid JSON: {exc}") from None
+    except (OSError, ValueError, RecursionError) as exc:
+        raise ScriptError(f"cannot read script {p.name}: {str(exc)[:120]}") from None
     if not isinstance(data, list) or not all(isinstance(s, dict) for s in data):
         raise ScriptError(f"{p.name}: a script is a JSON list of objects")
     return data
@@ -84,8 +90,8 @@ def _point(step: Mapping[str, Any], app: Any, key: str = "") -> tuple[int, int]:
         p, screen = step["screen"], True
     else:
         raise ScriptError(f"step {dict(step)} needs a 'world' or 'screen' point")
-    if not (isinstance(p, Sequence) and len(p) == 2):
-        raise ScriptError(f"step {dict(step)}: a point is [x, y]")
+    if not (isinstance(p, Sequence) and len(p) == 2 and all(_finite(v) for v in p)):
+        raise ScriptError(f"step {_shown(step)}: a point is [x, y] with finite numbers")
     if screen:  # window pixels
         return (round(float(p[0])), round(float(p[1])))
     s = app.view.to_screen(p)
@@ -119,10 +125,10 @@ def _frames(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
     """The events of each frame this step takes."""
     do = step.get("do")
     if do in ("mouse_down", "mouse_up", "mouse_move"):
-        yield [_mouse(app, do, _point(step, app), int(step.get("button", 1)))]
+        yield [_mouse(app, do, _point(step, app), _count(step, "button", 1, 1, 5))]
     elif do == "drag":
         a, b = _point(step, app, "from"), _point(step, app, "to")
-        n = max(1, int(step.get("steps", 20)))
+        n = _count(step, "steps", 20, 1, MAX_DRAG_STEPS)
         yield [_mouse(app, "mouse_down", a)]
         for k in range(1, n + 1):
             yield [_mouse(app, "mouse_move", (round(a[0] + (b[0] - a[0]) * k / n),
@@ -134,11 +140,14 @@ def _frames(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
         yield from _wait(app, step)
     elif do == "screenshot":
         app.model.settle()
-        app.screenshot(step.get("path"))
+        app.screenshot(_target(step, None))
         yield []
     elif do == "dump":
-        path = Path(str(step.get("path", "state.json")))
-        path.write_text(json.dumps(app_state(app), indent=1))
+        path = Path(_target(step, "state.json") or "state.json")
+        try:
+            path.write_text(json.dumps(app_state(app), indent=1))
+        except OSError as exc:
+            raise ScriptError(f"step {_shown(step)}: cannot write {path}: {exc.strerror}") from None
         yield []
     else:
         raise ScriptError(f"unknown step {dict(step)}: 'do' is one of mouse_down, mouse_move, "
@@ -148,7 +157,7 @@ def _frames(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
 def _wait(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
     until = step.get("until")
     if until is None:
-        for _ in range(int(step.get("frames", 1))):
+        for _ in range(_count(step, "frames", 1, 0, MAX_WAIT_FRAMES)):
             yield []
         return
     if until not in ("idle", "tour_end"):
@@ -160,6 +169,33 @@ def _wait(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
             return
         yield []
     raise ScriptError(f"step {dict(step)}: still waiting after {MAX_WAIT_FRAMES} frames")
+
+
+def _finite(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) < 1e9 and math.isfinite(v)
+
+
+def _count(step: Mapping[str, Any], key: str, default: int, lo: int, hi: int) -> int:
+    """An integer field of a step within ``[lo, hi]`` (bounded work for every step)."""
+    v = step.get(key, default)
+    if not (isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi):
+        raise ScriptError(f"step {_shown(step)}: {key!r} must be an integer from {lo} to {hi}")
+    return v
+
+
+def _target(step: Mapping[str, Any], default: str | None) -> str | None:
+    """A file a step writes: a string whose folder exists (scripts never create folders)."""
+    path = step.get("path", default)
+    if path is None:
+        return None
+    if not isinstance(path, str) or not Path(path).parent.is_dir():
+        raise ScriptError(f"step {_shown(step)}: 'path' must be a file in an existing folder")
+    return path
+
+
+def _shown(step: Mapping[str, Any]) -> str:
+    text = repr(dict(step))
+    return text if len(text) <= 120 else text[:100] + "...}"
 
 
 def run_script(app: Any, steps: Sequence[Mapping[str, Any]], *, dt: float = 1 / 60) -> None:

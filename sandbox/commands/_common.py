@@ -4,20 +4,70 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
+import re
 import sys
-from typing import Any
+from collections.abc import Callable, Sequence
+from typing import Any, NoReturn
 
 from cablebot.core.errors import CablebotError
 from cablebot.core.level import Level, load_level
 
 
 def point_arg(text: str) -> tuple[float, float]:
-    """argparse type for ``X,Y``."""
+    """argparse type for ``X,Y`` (two finite numbers)."""
     try:
         x, y = (float(v) for v in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {_shown(text)!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise argparse.ArgumentTypeError(f"expected X,Y with finite numbers, got {_shown(text)!r}")
     return (x, y)
+
+
+def bounded_number(lo: float, hi: float, *, integer: bool = False) -> Callable[[str], float]:
+    """argparse type: a finite number (an integer with ``integer``) in ``[lo, hi]``."""
+    def parse(text: str) -> float:
+        try:
+            x = int(text) if integer and len(text) < 30 else float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected {'an integer' if integer else 'a number'}, got {_shown(text)!r}") from None
+        if not (math.isfinite(x) and lo <= x <= hi):
+            raise argparse.ArgumentTypeError(f"{_shown(text)} is outside [{lo:g}, {hi:g}]")
+        return x
+    return parse
+
+
+def output_file(text: str) -> str:
+    """argparse type for a file to write: its folder must exist (commands never create folders)."""
+    folder = os.path.dirname(text) or "."
+    if not os.path.isdir(folder):
+        raise argparse.ArgumentTypeError(f"folder {_shown(folder)!r} does not exist (create it first)")
+    return text
+
+
+def negative_values(argv: Sequence[str]) -> list[str]:
+    """``--start -5,10`` as ``--start=-5,10``: argparse would take ``-5,10`` for an option."""
+    out: list[str] = []
+    for tok in argv:
+        if out and out[-1].startswith("--") and "=" not in out[-1] and re.match(r"^-[\d.]", tok):
+            out[-1] = f"{out[-1]}={tok}"
+        else:
+            out.append(tok)
+    return out
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """Usage errors on one line (``cablebot path: error: ... (see --help)``), exit code 2."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {_shown(message, 200)} (see {self.prog} --help)\n")
+
+
+def _shown(text: str, most: int = 60) -> str:
+    return text if len(text) <= most else text[: most - 20] + "..." + text[-10:]
 
 
 def add_level_arg(parser: argparse.ArgumentParser, *, optional: bool = False) -> None:

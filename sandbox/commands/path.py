@@ -6,10 +6,19 @@ import argparse
 import itertools
 
 from cablebot.core.freegroup import Word
-from cablebot.core.search import shortest_in_class, successive_classes
+from cablebot.core.search import SearchBudgetError, shortest_in_class, successive_classes
 from cablebot.core.visibility import VisibilityGraph
 
 from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
+
+MAX_CLASSES = 1000
+"""The most classes ``--classes`` lists."""
+MAX_STATES = 400_000
+"""The most search states a ``--word`` query keeps (a few hundred MB)."""
+
+
+def _count(k: int) -> str:
+    return str(k) if k < 10**12 else f"with {len(str(k))} digits"
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -34,10 +43,17 @@ def run(args: argparse.Namespace) -> int:
     level = open_level(args)
     graph = VisibilityGraph(level.environment)
     if args.word is not None:
-        paths = [shortest_in_class(graph, args.start, args.goal, Word.parse(args.word))]
+        try:
+            paths = [shortest_in_class(graph, args.start, args.goal, Word.parse(args.word), max_states=MAX_STATES)]
+        except SearchBudgetError as exc:
+            raise UsageError(f"{exc} (--word with {len(Word.parse(args.word))} letters); ask for a shorter "
+                             "word (the bound is cablebot.sandbox.commands.path.MAX_STATES)") from None
     else:
         if args.classes < 1:
             raise UsageError(f"--classes must be at least 1, got {args.classes}")
+        if args.classes > MAX_CLASSES:
+            raise UsageError(f"--classes {_count(args.classes)} is more than the {MAX_CLASSES} one query may list "
+                             "(each class costs the search of all shorter ones); ask for fewer")
         paths = list(itertools.islice(successive_classes(graph, args.start, args.goal), args.classes))
     if args.json:
         print_json({"paths": [

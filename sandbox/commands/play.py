@@ -15,7 +15,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from ._common import add_level_arg, open_level
+from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file
 from .render import size_arg
 
 
@@ -25,12 +25,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_level_arg(p, optional=True)
     p.add_argument("--headless", action="store_true", help="no window even if a display exists")
     p.add_argument("--script", metavar="FILE", help="JSON list of input events to play (headless)")
-    p.add_argument("-o", "--output", metavar="FILE.png",
+    p.add_argument("-o", "--output", metavar="FILE.png", type=output_file,
                    help="headless: the picture to write [cablebot-LEVEL.png]")
     p.add_argument("--size", type=size_arg, default=(800, 800), help="scene size WxH [800x800]")
-    p.add_argument("--zoom", type=float, default=1.0,
+    p.add_argument("--zoom", type=bounded_number(0.25, 4), default=1.0,
                    help="window = size x zoom, text included (e.g. 1.5 on a projector) [1]")
-    p.add_argument("--save", metavar="FILE", help="where ctrl-s saves the level [LEVEL-edited.json]")
+    p.add_argument("--save", metavar="FILE", type=output_file, help="where ctrl-s saves the level [LEVEL-edited.json]")
     p.add_argument("--no-physics", action="store_true",
                    help="play tours from the planned samples instead of the pymunk scene")
     p.add_argument("--recompute", choices=("process", "thread", "sync"), default="process",
@@ -105,6 +105,8 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
               physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom)
     try:
         run_script(app, steps)
+        if app.save_error:
+            raise UsageError(f"ctrl-s: {app.save_error}")
         if not app.headless and app.running:
             return app.run()
         state = app_state(app)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import UsageError, add_level_arg, open_level
+from ._common import UsageError, add_level_arg, open_level, output_file
 
 LAYER_HELP = ("comma-separated layers: 'all', 'default', an explicit list, or changes to the "
               "default such as '+graph,-rays'")
@@ -25,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("render", help="render a level to a PNG (no window)",
                        description="Render a level with its valid workspaces, cables and words to a PNG.")
     add_level_arg(p)
-    p.add_argument("-o", "--output", help="PNG file to write [cablebot-LEVEL.png]")
+    p.add_argument("-o", "--output", type=output_file, help="PNG file to write [cablebot-LEVEL.png]")
     from cablebot.sandbox.render import LAYERS
 
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))

@@ -40,6 +40,10 @@ def register(subparsers: Any) -> None:
     p.set_defaults(run=run)
 
 
+MAX_SECONDS = 120.0
+"""The longest settling time ``--seconds`` accepts."""
+
+
 def _travel(scenario: Any) -> float:
     """Length of the longest obstacle path of a scenario (waypoint offsets from the origin)."""
     longest = 0.0
@@ -52,8 +56,9 @@ def _travel(scenario: Any) -> float:
 def _seconds(args: argparse.Namespace) -> float:
     if args.seconds is None:
         return DEFAULT_SECONDS
-    if not args.seconds > 0 or args.seconds > 3600:
-        raise UsageError(f"--seconds must be in (0, 3600], got {args.seconds:g}")
+    if not args.seconds > 0 or args.seconds > MAX_SECONDS:
+        raise UsageError(f"--seconds must be in (0, {MAX_SECONDS:g}], got {args.seconds:g} (each simulated second "
+                         "runs hundreds of physics steps; the bound is cablebot.sandbox.commands.simulate.MAX_SECONDS)")
     return float(args.seconds)
 
 

@@ -7,7 +7,7 @@ from typing import Any
 
 from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
-from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
+from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -28,9 +28,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"robot speed in level units per second (default {DEFAULT_SPEED:g})")
     p.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
                    help=f"time between cable samples in seconds (default {DEFAULT_DT:g})")
-    p.add_argument("--limit", type=float, metavar="L", help="workspace length limit (default: the level's)")
+    p.add_argument("--limit", type=bounded_number(1e-9, 1e12), metavar="L",
+                   help="workspace length limit (default: the level's)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
-    p.add_argument("--gif", metavar="FILE", help="also write the tour as an animated GIF")
+    p.add_argument("--gif", metavar="FILE", type=output_file, help="also write the tour as an animated GIF")
     p.set_defaults(run=run)
 
 
