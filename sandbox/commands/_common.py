@@ -87,8 +87,10 @@ def print_json(obj: Any) -> None:
     sys.stdout.write("\n")
 
 
-def rounded(points: Any, ndigits: int = 6) -> list[list[float]]:
-    """Points as JSON-friendly lists with rounded floats."""
+def rounded(points: Any, ndigits: int | None = None) -> list[list[float]]:
+    """Points as JSON-friendly lists: full precision (``--json`` never rounds), or ``ndigits``."""
+    if ndigits is None:
+        return [[float(x), float(y)] for x, y in points]
     return [[round(float(x), ndigits), round(float(y), ndigits)] for x, y in points]
 
 

@@ -33,9 +33,9 @@ def _config_json(c: Configuration) -> dict[str, Any]:
     d: dict[str, Any] = {
         "name": c.name,
         "words": [str(w) for w in c.words],
-        "area": round(c.area, 6),
-        "length": round(c.boundary.length, 6),
-        "cable_lengths": [round(x, 6) for x in c.cable_lengths],
+        "area": float(c.area),
+        "length": float(c.boundary.length),
+        "cable_lengths": [float(x) for x in c.cable_lengths],
         "ring": rounded(c.boundary.ring),
     }
     if c.probability is not None:
@@ -52,8 +52,8 @@ def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
             {
                 "current": _config_json(e.current),
                 "scenarios": [_config_json(c) for c in e.scenarios],
-                "expected_area": round(e.expected_area, 6),
-                "max_cable_lengths": [round(x, 6) for x in e.max_cable_lengths],
+                "expected_area": float(e.expected_area),
+                "max_cable_lengths": [float(x) for x in e.max_cable_lengths],
             }
             for e in ranked
         ],

@@ -57,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
         paths = list(itertools.islice(successive_classes(graph, args.start, args.goal), args.classes))
     if args.json:
         print_json({"paths": [
-            {"word": str(p.word), "length": round(p.length, 6), "points": rounded(p.points)}
+            {"word": str(p.word), "length": float(p.length), "points": rounded(p.points)}
             for p in paths
         ]})
         return 0

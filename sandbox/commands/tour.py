@@ -68,15 +68,15 @@ def plan_json(plan: TourPlan) -> dict[str, Any]:
     return {
         "workspace": plan.workspace,
         "order": list(plan.order),
-        "length": round(plan.length, 6),
+        "length": float(plan.length),
         "expanded": plan.expanded,
         "path": rounded(plan.path),
         "samples": [
             {
-                "t": round(s.t, 6),
+                "t": float(s.t),
                 "robot": rounded([s.robot])[0],
                 "cables": [
-                    {"length": round(c.length, 6), "velocity": round(c.velocity, 6),
+                    {"length": float(c.length), "velocity": float(c.velocity),
                      "word": str(c.word), "points": rounded(c.points)}
                     for c in s.cables
                 ],

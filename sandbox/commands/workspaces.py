@@ -71,8 +71,8 @@ def as_json(boundaries: list[Boundary]) -> dict[str, Any]:
     return {"workspaces": [
         {
             "words": [str(w) for w in b.words],
-            "length": round(b.length, 6),
-            "area": round(b.area, 6),
+            "length": float(b.length),
+            "area": float(b.area),
             "paths": [rounded(p.points) for p in b.paths],
             "boundary": rounded(b.ring),
         }
