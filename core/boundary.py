@@ -66,6 +66,30 @@ class Boundary:
         """True when ``p`` is inside the workspace or on its boundary."""
         return ring_contains(self.ring, (float(p[0]), float(p[1])))
 
+    @cached_property
+    def faces(self) -> tuple[float, ...]:
+        """Areas of the enclosed region's faces, largest first (§III-H).
+
+        One for a simple loop.  After obstacles move (§IV-C) a deformed loop can pinch: a
+        segment the cable runs twice joins two faces, and the workspace is not connected
+        (a robot cannot pass from one face to the other).
+        """
+        region = self.polygon
+        parts = list(getattr(region, "geoms", [region]))
+        return tuple(sorted((float(g.area) for g in parts if g.area > 0), reverse=True))
+
+    @property
+    def connected(self) -> bool:
+        """One face: the robot can move between any two points of the workspace."""
+        return len(self.faces) <= 1
+
+    def describe_area(self) -> str:
+        """``"16200.0"``, or ``"11612.5 in 2 faces (7675 + 3937.5), not connected"`` when pinched."""
+        if self.connected:
+            return f"{self.area:.1f}"
+        parts = " + ".join(f"{a:g}" for a in self.faces)
+        return f"{self.area:.1f} in {len(self.faces)} faces ({parts}), not connected"
+
     def on_ring(self, p: Sequence[float]) -> bool:
         """True when ``p`` lies on the boundary loop itself (where an H-signature is undefined)."""
         q = (float(p[0]), float(p[1]))

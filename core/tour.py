@@ -241,6 +241,34 @@ def _outside(motion: WorkspaceMotion, points: Sequence[Point]) -> list[int]:
     return [i for i, p in enumerate(points) if not motion.contains(p)]
 
 
+def _check_inside(
+    motion: WorkspaceMotion, boundary: Any, k: int, points: tuple[Point, Point, Sequence[Point]]
+) -> None:
+    """The user's own points in the chosen workspace, in the user's numbering (#K, t1, ...)."""
+    start, end, tasks = points
+    label = f"workspace #{k + 1} (--workspace {k})"
+    pinched = "" if getattr(boundary, "connected", True) else "; it is pinched into separate faces"
+    for what, p in (("the robot", start), ("the goal", end)):
+        if not motion.contains(p):
+            raise OutsideWorkspaceError(f"{what} ({p[0]:g}, {p[1]:g}) is outside {label}{pinched}")
+    bad = _outside(motion, tasks)
+    if bad:
+        listed = ", ".join(f"t{i + 1} ({tasks[i][0]:g}, {tasks[i][1]:g})" for i in bad)
+        raise OutsideWorkspaceError(
+            f"task{'s' if len(bad) > 1 else ''} {listed} {'are' if len(bad) > 1 else 'is'} outside {label}"
+            f"{pinched}; `cablebot workspaces --cover-tasks` lists the workspaces holding every task")
+
+
+def _cable_trouble(motion: WorkspaceMotion, exc: Exception) -> str:
+    """Why the cables cannot follow, in terms of winches and cables rather than graph points."""
+    lost = [i for i, a in enumerate(motion.anchors) if not motion.contains(a)]
+    if lost:
+        names = ", ".join(f"c{i + 1} ({motion.anchors[i][0]:g}, {motion.anchors[i][1]:g})" for i in lost)
+        return (f"winch {names} {'lie' if len(lost) > 1 else 'lies'} outside the region its boundary "
+                "encloses (the boundary runs there twice, enclosing nothing)")
+    return f"a cable cannot reach the robot inside the workspace ({exc})"
+
+
 def _holds(env: Environment, boundary: Any, points: Sequence[Point]) -> bool:
     """Does the workspace hold every point?  (No visibility graph needed.)"""
     poly = loop_region(boundary_ring(boundary.paths))
@@ -269,7 +297,7 @@ def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | Non
     for k, b in enumerate(boundaries):
         if _holds(env, b, points):
             return k
-    names = ["the robot", "the goal", *(f"task {i}" for i in range(len(points) - 2))]
+    names = ["the robot", "the goal", *(f"task t{i + 1}" for i in range(len(points) - 2))]
     lost = [f"{n} ({p[0]:g}, {p[1]:g})" for n, p in zip(names, points, strict=False)
             if not any(_holds(env, b, [p]) for b in boundaries)]
     if lost:
@@ -310,12 +338,7 @@ def plan_tour(
     boundary = boundaries[k]
     env = level.environment
     motion = _motion(env, boundary)
-    motion.require_inside("robot", start)
-    motion.require_inside("goal", end)
-    bad = _outside(motion, tasks)
-    if bad:
-        listed = ", ".join(f"{i} ({tasks[i][0]:g}, {tasks[i][1]:g})" for i in bad)
-        raise OutsideWorkspaceError(f"task{'s' if len(bad) > 1 else ''} {listed} outside workspace {k}")
+    _check_inside(motion, boundary, k, (start, end, tasks))
     wg = workspace_graph(env, motion.polygon, [start, end, *tasks])
     tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
     path = _dedupe(tour.points)
@@ -324,7 +347,11 @@ def plan_tour(
         raise CablebotError(
             f"the tour ({tour.length:g} long) at speed {speed:g} sampled every {dt:g} needs {steps:.3g} samples, "
             f"more than {MAX_SAMPLES}: raise the speed or dt (or cablebot.core.tour.MAX_SAMPLES)")
-    samples = motion.samples(path, speed, dt)
+    try:
+        samples = motion.samples(path, speed, dt)
+    except (OutsideWorkspaceError, NoPathError) as exc:
+        raise CablebotError(f"workspace #{k + 1} (--workspace {k}) cannot drive the cables along the tour: "
+                            f"{_cable_trouble(motion, exc)}") from None
     return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded)
 
 

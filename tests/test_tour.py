@@ -142,9 +142,10 @@ def test_plan_tour_goal_and_samples(fig7):  # noqa: F811
 def test_tasks_outside_the_workspace_are_named(fig7):  # noqa: F811
     _, b, _ = fig7
     level = fig7_level([(30.0, 40.0), (170.0, 150.0), (10.0, 100.0)])
-    with pytest.raises(OutsideWorkspaceError, match=r"tasks 1 \(170, 150\), 2 \(10, 100\) outside workspace 0"):
+    outside = r"tasks t2 \(170, 150\), t3 \(10, 100\) are outside workspace #1 \(--workspace 0\)"
+    with pytest.raises(OutsideWorkspaceError, match=outside):
         plan_tour(level, boundaries=[b], workspace=0)
-    with pytest.raises(OutsideWorkspaceError, match=r"task 1 \(170, 150\), task 2 \(10, 100\) are in no workspace"):
+    with pytest.raises(OutsideWorkspaceError, match=r"task t2 \(170, 150\), task t3 \(10, 100\) are in no workspace"):
         plan_tour(level, boundaries=[b])
     with pytest.raises(CablebotError, match="workspace 3 does not exist"):
         plan_tour(level, boundaries=[b], workspace=3)

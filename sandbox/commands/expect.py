@@ -34,6 +34,8 @@ def _config_json(c: Configuration) -> dict[str, Any]:
         "name": c.name,
         "words": [str(w) for w in c.words],
         "area": float(c.area),
+        "faces": list(c.boundary.faces),
+        "connected": c.boundary.connected,
         "length": float(c.boundary.length),
         "cable_lengths": [float(x) for x in c.cable_lengths],
         "ring": rounded(c.boundary.ring),
@@ -69,6 +71,8 @@ def _print_config(c: Configuration) -> None:
     cables = " ".join(f"{x:.2f}" for x in c.cable_lengths)
     head = "current" if c.probability is None else f"{c.name} (p={c.probability:g})"
     print(f"  {head:<16} area {c.area:>10.2f}   cables {cables}  (sum {sum(c.cable_lengths):.2f})")
+    if not c.boundary.connected:
+        print(f"  {'':<16} pinched: {c.boundary.describe_area()}")
     print(f"  {'':<16} words {_words(c)}")
     if c.probability is not None:
         for s, row in zip(c.stages, c.history, strict=True):

@@ -73,6 +73,8 @@ def as_json(boundaries: list[Boundary]) -> dict[str, Any]:
             "words": [str(w) for w in b.words],
             "length": float(b.length),
             "area": float(b.area),
+            "faces": list(b.faces),
+            "connected": b.connected,
             "paths": [rounded(p.points) for p in b.paths],
             "boundary": rounded(b.ring),
         }
@@ -92,5 +94,6 @@ def run(args: argparse.Namespace) -> int:
     print(f"{'#':>3}  {'area':>10}  {'length':>9}  words (path i: anchor i -> i+1)")
     for i, b in enumerate(found, 1):
         words = " | ".join(str(w) or "(empty)" for w in b.words)
-        print(f"{i:>3}  {b.area:>10.1f}  {b.length:>9.2f}  {words}")
+        print(f"{i:>3}  {b.area:>10.1f}  {b.length:>9.2f}  {words}"
+              + ("" if b.connected else f"   ({b.describe_area()})"))
     return 0
