@@ -62,7 +62,7 @@ MAX_LEVEL_BYTES = 16 * 2**20
 """Level files larger than this are refused before they are read."""
 MAX_LEVEL_TASKS = 1000
 """Task points a level may hold (a tour visits at most ``tour.MAX_TASKS`` of them)."""
-MAX_CORNERS = 20_000
+MAX_CORNERS = 2_500
 """Obstacle corners a level may hold in all (the visibility graph is quadratic in them)."""
 MIN_EXTENT, MAX_EXTENT = 1e-6, 1e9
 """The room sizes accepted: far enough from float underflow and overflow for exact predicates."""

@@ -63,6 +63,21 @@ def test_the_families_are_refused_for_their_own_reason(tmp_path) -> None:
         assert reason in _load(f), data[:60]
 
 
+def test_unbounded_work_is_refused_with_the_limit(tmp_path) -> None:
+    import json
+    import math
+
+    ring = [[100 + 50 * math.cos(2 * math.pi * k / 3000), 100 + 50 * math.sin(2 * math.pi * k / 3000)]
+            for k in range(3000)]
+    level = {"format": 1, "name": "many", "bounds": [200, 200], "anchors": [[0, 0], [0, 200]],
+             "obstacles": [{"id": "a", "points": ring}]}
+    (tmp_path / "many.json").write_text(json.dumps(level))
+    assert "3000 corners in all is more than the 2500" in _load(tmp_path / "many.json")
+    with open(tmp_path / "big.json", "wb") as f:
+        f.truncate(17 * 2**20)
+    assert "more than the 16777216 a level file may have" in _load(tmp_path / "big.json")
+
+
 def test_overlap_tolerance_does_not_grow_with_the_room(tmp_path) -> None:
     level = ('{"format": 1, "name": "big", "bounds": [1000000, 1000000], "anchors": [[0, 0], [0, 1000000]],'
              ' "obstacles": [{"id": "a", "points": [[10, 10], [100, 10], [100, 100], [10, 100]]},'
