@@ -54,12 +54,14 @@ def _frame(width: float, height: float) -> Polygon:
     return box(-width, -height, 2 * width, 2 * height).difference(box(0, 0, width, height))
 
 
-def sealed_solid(width: float, height: float, polygons: Sequence[Polygon]) -> shapely.Geometry:
-    """Union of the obstacles, and of the walls when an obstacle touches one."""
-    parts = list(polygons)
-    if touches_wall(width, height, parts):
-        parts.append(_frame(width, height))
-    return shapely.unary_union(parts)
+def sealed_solid(
+    width: float, height: float, polygons: Sequence[Polygon], union: shapely.Geometry | None = None
+) -> shapely.Geometry:
+    """Union of the obstacles (``union``, when already known), and of the walls they touch."""
+    solid = shapely.unary_union(list(polygons)) if union is None else union
+    if touches_wall(width, height, polygons):
+        return shapely.union(solid, _frame(width, height))
+    return solid
 
 
 def _oriented_rings(solid: shapely.Geometry, width: float) -> list[FloatArray]:
@@ -80,9 +82,15 @@ def _oriented_rings(solid: shapely.Geometry, width: float) -> list[FloatArray]:
     return rings
 
 
-def blocking_rings(width: float, height: float, polygons: Sequence[Polygon]) -> list[FloatArray]:
-    """The blocking rings of the module docstring, each ``(k, 2)`` with the solid on its left."""
-    rings = _oriented_rings(sealed_solid(width, height, polygons), width)
+def blocking_rings(
+    width: float, height: float, polygons: Sequence[Polygon], sealed: shapely.Geometry | None = None
+) -> list[FloatArray]:
+    """The blocking rings of the module docstring, each ``(k, 2)`` with the solid on its left.
+
+    ``sealed`` is :func:`sealed_solid` of the same arguments, when already computed.
+    """
+    solid = sealed_solid(width, height, polygons) if sealed is None else sealed
+    rings = _oriented_rings(solid, width)
     if not rings:
         return rings
     return _rejoin_at_pinches(rings)

@@ -77,7 +77,7 @@ class Environment:
     @cached_property
     def sealed(self) -> shapely.Geometry:
         """The solid that blocks motion: obstacles, and the walls they touch (DESIGN §3)."""
-        return sealed_solid(self.width, self.height, [o.polygon for o in self.obstacles])
+        return sealed_solid(self.width, self.height, [o.polygon for o in self.obstacles], self.solid)
 
     @cached_property
     def blocking_rings(self) -> list[FloatArray]:
@@ -85,7 +85,7 @@ class Environment:
 
         See :mod:`cablebot.core.contacts`; the visibility graph is built on these rings.
         """
-        return blocking_rings(self.width, self.height, [o.polygon for o in self.obstacles])
+        return blocking_rings(self.width, self.height, [o.polygon for o in self.obstacles], self.sealed)
 
     @cached_property
     def pinches(self) -> frozenset[Point]:

@@ -300,3 +300,20 @@ def test_visibility_matches_the_contact_oracle(seed: int, n: int) -> None:
     for a, b in itertools.combinations(pts, 2):
         if a != b:
             assert g.visible(a, b) == segment_free(env, a, b), (a, b)
+
+
+@settings(max_examples=6, deadline=None)
+@given(st.integers(0, 10**6), st.integers(1, 4))
+def test_workspaces_among_touching_obstacles_hold_no_obstacle_and_no_gap(seed: int, n: int) -> None:
+    from cablebot.core.workspace import valid_boundaries
+
+    env = touching_environment(n, seed)
+    anchors = [(0.0, 0.0), (0.0, 100.0), (100.0, 100.0), (100.0, 0.0)]
+    if any(env.why_not_free(a) for a in anchors) or len({env.region_of(a) for a in anchors}) > 1:
+        return  # an obstacle seals a corner: such levels are refused at load
+    walled = shapely.unary_union([o.polygon for o in env.obstacles])
+    for b in valid_boundaries(env, anchors, 460.0):
+        assert walled.intersection(b.polygon).area < 1e-6
+        assert b.area == pytest.approx(b.polygon.area, abs=1e-6)
+        for side in b.paths:
+            assert path_valid(env, side.points), side.points

@@ -357,7 +357,7 @@ def test_cli_json_schema(capsys: pytest.CaptureFixture[str]) -> None:
     assert len(ws) == 5 and [w["area"] for w in ws] == sorted((w["area"] for w in ws), reverse=True)
     anchors = [[0, 0], [0, 200], [200, 200], [200, 0]]
     for w in ws:
-        assert set(w) == {"words", "length", "area", "paths", "boundary"}
+        assert set(w) == {"words", "length", "area", "faces", "connected", "paths", "boundary"}
         assert len(w["words"]) == len(w["paths"]) == 4
         for i, p in enumerate(w["paths"]):
             assert p[0] == anchors[i] and p[-1] == anchors[(i + 1) % 4]
