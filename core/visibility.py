@@ -45,6 +45,32 @@ Edge = tuple[int, float, tuple[int, ...]]
 _CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
 
 
+_RUN = 32  # ring vertices per pruning box
+
+
+def _pruning_boxes(rings: Sequence[FloatArray]) -> tuple[IntArray, IntArray, FloatArray, FloatArray]:
+    """Runs of at most ``_RUN`` consecutive ring vertices and the bounding box of their edges.
+
+    The visibility test prunes segment/edge pairs by these boxes.  Short runs keep the pruning
+    sharp on long rings (the walls with the obstacles standing on them form one ring around the
+    room, DESIGN §3).  Returns the runs' first vertex, their sizes, and the boxes' corners.
+    """
+    starts, counts, lo, hi = [], [], [], []
+    offset = 0
+    for r in rings:
+        k = len(r)
+        for s in range(0, k, _RUN):
+            n = min(_RUN, k - s)
+            pts = np.concatenate([r[s : s + n], r[(s + n) % k][None]])  # and the last edge's end
+            starts.append(offset + s)
+            counts.append(n)
+            lo.append(pts.min(axis=0))
+            hi.append(pts.max(axis=0))
+        offset += k
+    return (np.array(starts, int), np.array(counts, int),
+            np.array(lo, float).reshape(-1, 2), np.array(hi, float).reshape(-1, 2))
+
+
 class VisibilityGraph:
     """Reduced visibility graph with cheap insertion of query points (no rebuild).
 
@@ -65,10 +91,7 @@ class VisibilityGraph:
             nxt.append(np.roll(idx, -1))
             prv.append(np.roll(idx, 1))
             start += k
-        self._ring_count = np.array([len(r) for r in rings], int)
-        self._ring_start = np.cumsum(self._ring_count) - self._ring_count
-        self._ring_lo = np.array([r.min(axis=0) for r in rings]).reshape(-1, 2)
-        self._ring_hi = np.array([r.max(axis=0) for r in rings]).reshape(-1, 2)
+        self._ring_start, self._ring_count, self._ring_lo, self._ring_hi = _pruning_boxes(rings)
         self._A = a
         self._next = np.concatenate(nxt) if nxt else np.zeros(0, int)
         self._B = a[self._next] if len(a) else a
