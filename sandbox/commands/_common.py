@@ -9,6 +9,7 @@ import os
 import re
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import Any, NoReturn
 
 from cablebot.core.errors import CablebotError
@@ -92,6 +93,16 @@ def rounded(points: Any, ndigits: int | None = None) -> list[list[float]]:
     if ndigits is None:
         return [[float(x), float(y)] for x, y in points]
     return [[round(float(x), ndigits), round(float(y), ndigits)] for x, y in points]
+
+
+def source_checkout() -> Path | None:
+    """The repository's root when cablebot runs from a source checkout (an editable install), else None.
+
+    A wheel installs this file as ``cablebot/sandbox/commands/_common.py`` in site-packages, where
+    no ``pyproject.toml`` sits two folders up; in the repository it is ``sandbox/commands/``.
+    """
+    root = Path(__file__).resolve().parents[2]
+    return root if (root / "pyproject.toml").is_file() and (root / "sandbox" / "commands").is_dir() else None
 
 
 class UsageError(CablebotError):
