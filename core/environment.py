@@ -118,7 +118,8 @@ class Environment:
         return self.why_not_free(p) is None
 
     def why_not_free(self, p: Point) -> str | None:
-        """``None`` for a free point, else why not ("outside the rectangle", "inside obstacle a")."""
+        """``None`` for a free point, else why not ("outside the rectangle", "inside obstacle a",
+        "on the contact of obstacle a and the wall": contacts are solid, DESIGN §3)."""
         x, y = p
         if not (0 <= x <= self.width and 0 <= y <= self.height):
             return f"outside the rectangle [0, {self.width:g}] x [0, {self.height:g}]"
@@ -128,7 +129,7 @@ class Environment:
         if self.solid.contains(pt):
             inside = [o.id for o in self.obstacles if o.polygon.intersects(pt)]
             return "inside obstacle " + " and ".join(inside)
-        if p in self.pinches or self.sealed.contains(pt):
+        if p in self.pinches or (self.sealed is not self.solid and self.sealed.contains(pt)):
             return "on the contact of " + " and ".join(self.touching(p))
         return None
 

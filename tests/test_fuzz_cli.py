@@ -62,6 +62,10 @@ CASES: list[tuple[tuple[str, ...], str]] = [
     (("workspaces", "missing/" + "x" * 5000 + ".json"), "level"),
     (("workspaces", "/nonexistent/dir/paper-fig7.json"), "no level file"),
     (("nonsense",), "invalid choice"),
+    (("design", "three-winches", "--step", "1e-9"), "more than 4000"),
+    (("design", "three-winches", "--coarse", "1e-300"), "more than 4000"),
+    (("design", "three-winches", "--workers", "100000"), "4 per CPU"),
+    (("design", "three-winches", "--anchors", "99999999999999999999"), "grid points"),
 ]
 
 SCRIPTS = {

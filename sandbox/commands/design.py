@@ -250,11 +250,27 @@ def _words(e: Evaluation) -> str:
     return " | ".join(str(w) or "(empty)" for w in e.boundary.words)
 
 
+MAX_POSITIONS = 4000
+"""Winch positions along the walls a grid step may give (the finest and the coarse grid)."""
+
+
+def _check_bounded(args: argparse.Namespace, step: float, perimeter: float) -> None:
+    """Refuse grids and pools that would run without bound, naming the limit (issue 11)."""
+    for flag, value in (("--step", step), ("--coarse", args.coarse)):
+        if value is not None and perimeter / value > MAX_POSITIONS:
+            raise UsageError(f"{flag} {value:g} gives {perimeter / value:.3g} winch positions along the walls, "
+                             f"more than {MAX_POSITIONS}: use at least {perimeter / MAX_POSITIONS:.3g}")
+    most = 4 * (os.cpu_count() or 1)
+    if args.workers is not None and args.workers > most:
+        raise UsageError(f"--workers {args.workers} is more than {most} (4 per CPU on this machine)")
+
+
 def run(args: argparse.Namespace) -> int:
     level = open_level(args)
     problem = problem_of(level, args)
     w, h = level.environment.width, level.environment.height
     step = args.step if args.step is not None else max(w, h) / 20
+    _check_bounded(args, step, 2 * (w + h))
     progress = _Progress(problem.sense)
     with ExitStack() as stack:
         executor, workers, where = executor_for(args, stack)
