@@ -113,16 +113,16 @@ def _require_cables(level: Any) -> None:
 def _report(result: Any, errors: tuple[float, ...]) -> dict[str, Any]:
     snap = result.snapshot
     out: dict[str, Any] = {
-        "robot": rounded([snap.robot], 4)[0],
+        "robot": rounded([snap.robot])[0],
         "cables": [
-            {"points": rounded(c.points, 4), "word": w, "length": round(c.length, 4)}
+            {"points": rounded(c.points), "word": w, "length": float(c.length)}
             for c, w in zip(snap.cables, result.words, strict=True)
         ],
-        "max_penetration": round(snap.max_penetration, 4),
-        "seconds": round(snap.time, 4),
+        "max_penetration": float(snap.max_penetration),
+        "seconds": float(snap.time),
     }
     if errors:
-        out["tracking_errors"] = [round(e, 4) for e in errors]
+        out["tracking_errors"] = [float(e) for e in errors]
     return out
 
 
