@@ -65,7 +65,7 @@ def _replace_value(rng: random.Random, base: dict) -> bytes:
 def _bad_geometry(rng: random.Random, base: dict) -> bytes:
     obj = copy.deepcopy(base)
     w, h = obj["bounds"]
-    kind = rng.randrange(9)
+    kind = rng.randrange(11)
     obstacles = obj.get("obstacles") or [{"id": "a", "points": [[1, 1], [2, 1], [2, 2]]}]
     obj["obstacles"] = obstacles
     o = rng.choice(obstacles)
@@ -83,6 +83,16 @@ def _bad_geometry(rng: random.Random, base: dict) -> bytes:
         obj["anchors"] = list(reversed(obj["anchors"]))[:1]
     elif kind == 6:
         obj["anchors"] = [[w / 2, h / 2], [0, 0]]
+    elif kind == 9:  # an obstacle standing on the floor, a winch under it (on the contact)
+        xs = [p[0] for p in o["points"]]
+        y0 = min(p[1] for p in o["points"])
+        o["points"] = [[x, y - y0] for x, y in o["points"]]
+        o.pop("rep", None)
+        obj["anchors"] = [[0, 0], [(min(xs) + max(xs)) / 2, 0], *obj["anchors"][2:]]
+    elif kind == 10 and len(obstacles) > 1:  # two obstacles meeting corner to corner
+        (x0, y0), (x1, y1) = obstacles[0]["points"][0], obstacles[1]["points"][0]
+        obstacles[1]["points"] = [[x - x1 + x0, y - y1 + y0] for x, y in obstacles[1]["points"]]
+        obstacles[1].pop("rep", None)
     elif kind == 7:
         obj["bounds"] = [rng.choice([1e300, 1e-300, 1e12, 3]), rng.choice([1e300, 1e-9, 200])]
     else:
