@@ -45,11 +45,14 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
-    ("d", "design: the best winch positions (drag a winch: heat strip)"),
+    ("d / shift-d", "design: best winch positions / next objective (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
-    ("y", "physics on / off for the tour"),
-    ("escape", "stop the tour"),
+    ("y", "physics on / off for the tour and the scenarios"),
+    ("escape", "stop the tour or the scenarios"),
+    ("m", "scenarios (§IV-C): all, then each alone, then off; space pauses"),
+    (", / .", "scenarios: previous / next stage (pauses)"),
+    ("left / right", "scenarios: scrub back / forward 0.5 s"),
     ("1 .. 5", "layers: " + "  ".join(f"{i + 1} {n}" for i, n in enumerate(LAYERS[:5]))),
     ("6 .. 0", "layers: " + "  ".join(f"{(i + 6) % 10} {n}" for i, n in enumerate(LAYERS[5:10]))),
     ("ctrl-s", "save the level"),
@@ -169,6 +172,7 @@ class App:
         elif oid is not None and task is None:
             rep = m.env.obstacle(oid).rep
             self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
+            m.start_drag_whatif(oid)
         elif self._near_boundary(w, r):
             i = m.add_anchor(w)
             self.message = f"added anchor c{i + 1} at ({m.anchors[i][0]:g}, {m.anchors[i][1]:g})"
@@ -195,6 +199,10 @@ class App:
             d.last = w
 
     def _mouse_up(self) -> None:
+        w = self.model.drag_whatif
+        if w is not None and w.events:
+            self.message = f"drag of {w.oid}: {len(w.events)} stage(s), last: {w.events[-1].short}"
+        self.model.end_drag_whatif()
         self.drag = None
         self.whatif.clear_strip()
 
@@ -203,7 +211,9 @@ class App:
         name = pg.key.name(key)
         if self.whatif.panel_open and self._panel_key(name):
             return
-        if name == "d":
+        if name == "d" and mod & pg.KMOD_SHIFT:
+            self.message = f"design objective: {self.whatif.cycle_objective()}"
+        elif name == "d":
             self.whatif.start_design()
         elif name == "q":
             self.running = False
@@ -218,6 +228,8 @@ class App:
             self.save()
         elif name == "p":
             self.screenshot()
+        elif name in ("m", ",", ".", "left", "right") or (name == "space" and m.scenario):
+            self._scenario_key(name)
         elif name == "space":
             self._toggle_play()
         elif name == "n" and self.playback is not None:
@@ -229,9 +241,10 @@ class App:
             self.message = f"speed {pb.speed:g}x"
         elif name == "y":
             self.physics = not self.physics
-            self.message = f"physics {'on' if self.physics else 'off'} (next tour)"
+            self.message = f"physics {'on' if self.physics else 'off'} (next tour or scenarios)"
         elif name == "escape":
             self.playback = None
+            m.stop_scenarios()
         elif name.isdigit():
             i = (int(name) - 1) % 10
             if i < len(LAYERS):
@@ -253,6 +266,39 @@ class App:
         return True
 
     # -- actions ------------------------------------------------------------------------
+    def _scenario_key(self, name: str) -> None:
+        """Scenario playback (§IV-C): m cycles all / each / off; space, ',', '.', arrows drive it."""
+        m = self.model
+        if name == "m":
+            names = [s.name for s in self.level.scenarios]
+            choices: list[list[str] | None] = [None, *[[n] for n in names]]
+            k = self._scenario_choice = (getattr(self, "_scenario_choice", -1) + 1) % (len(choices) + 1)
+            if k == len(choices):
+                m.stop_scenarios()
+                self.message = "scenarios off"
+                return
+            self.playback = None
+            physics = self.physics and m.robot is not None and bool(m.cables)
+            m.play_scenarios(choices[k], physics=physics)
+            self._scenario_edits = m.edits
+            pushed = "physics and planner" if physics else "planner (y: physics)"
+            self.message = (f"playing {'all scenarios' if k == 0 else names[k - 1]}, cables pushed "
+                            f"by the {pushed} (m: next choice)")
+            return
+        sp = m.scenario
+        if sp is None:
+            self.message = "m plays the level's scenarios first"
+        elif name == "space" and sp.finished:
+            sp.scrub(0.0)  # from the start again
+            sp.paused = False
+        elif name == "space":
+            sp.toggle()
+        elif name in (",", "."):
+            sp.step(-1 if name == "," else 1)
+        else:
+            sp.paused = True
+            sp.scrub(sp.t + (-0.5 if name == "left" else 0.5))
+
     def _toggle_play(self) -> None:
         if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
             self.playback.paused = not self.playback.paused
@@ -323,6 +369,12 @@ class App:
             self.message = "scene changed: tour stopped (space plans it again)"
         if self.playback is not None:
             self.playback.advance(dt)
+        if self.model.scenario is not None:
+            if self.model.edits != getattr(self, "_scenario_edits", None):
+                self.model.stop_scenarios()
+                self.message = "scene changed: scenarios stopped (m plays them again)"
+            else:
+                self.model.scenario.advance(dt)
 
     def scene(self) -> Scene:
         m = self.model
@@ -335,7 +387,7 @@ class App:
             tour = self.playback.plan.path
             ghost = self.playback.planned_robot() if self.playback.scene is not None else None
         forces = self.forces(robot, cables)
-        return Scene(
+        scene = Scene(
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
@@ -343,8 +395,14 @@ class App:
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            drag_panel=m.drag_whatif.lines() if m.drag_whatif is not None else (),
             strip=self.whatif.strip,
         )
+        if m.scenario is not None:
+            from .render_scenarios import playback_scene
+
+            scene = playback_scene(scene, m.scenario.frame())
+        return scene
 
     def graph(self) -> Any:
         if "graph" not in self.layers:
@@ -380,6 +438,10 @@ class App:
             parts.append("the cables' own workspace is not listed (longer than L or invalid)")
         fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
         parts.append(f"{fps:.0f} fps")
+        sp = m.scenario
+        if sp is not None:
+            state = "done" if sp.finished else "paused" if sp.paused else "playing"
+            parts.append(f"scenarios {state} {sp.t:.1f}/{sp.duration:.1f}s")
         pb = self.playback
         if pb is not None:
             state = "done" if pb.finished else "paused" if pb.paused else "playing"

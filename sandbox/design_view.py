@@ -11,7 +11,7 @@ chosen one into the :class:`~cablebot.sandbox.app_model.Model`.
 
 The app and the notebook drive the same object: ``strip_for(i)`` when a winch drag starts,
 ``clear_strip()`` when it ends, ``poll()`` every frame, ``start_design()``, ``choose(k)``,
-``apply()``, ``close_panel()``, ``close()``.
+``apply()``, ``close_panel()``, ``cycle_objective()``, ``close()``.
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ from cablebot.core.design import (
     DesignResult,
     Evaluation,
     design_search,
+    evaluate,
     evaluate_many,
     wall_parameter,
     wall_point,
@@ -172,6 +173,7 @@ class _Design:
 
     future: Future[DesignResult]
     key: tuple[Any, ...]
+    current: Future[Evaluation] | None = None
     evaluated: int = 0
     best: float | None = None
     cancel: threading.Event = field(default_factory=threading.Event)
@@ -198,6 +200,7 @@ class WhatIf:
         self.strip: HeatStrip | None = None
         self.design: _Design | None = None
         self.result: DesignResult | None = None
+        self.current: Evaluation | None = None
         self.chosen = 0
         self.panel_open = False
         self.message = ""
@@ -275,6 +278,7 @@ class WhatIf:
         """Run the full sweep for the current scene in the background and open the panel."""
         self.cancel_design()
         self.panel_open, self.result, self.chosen, self.message = True, None, 0, ""
+        self.current = None
         problem = self.problem()
         if self._thread is None:
             self._thread = ThreadPoolExecutor(1, thread_name_prefix="cablebot-design")
@@ -290,12 +294,29 @@ class WhatIf:
         d.future = self._thread.submit(design_search, problem, step=self.step * 2, top=self.top,
                                        executor=self._executor(), budget=self.budget, progress=progress,
                                        in_flight=4, chunk=CHUNK)
+        m = self.model  # the winches as they are, scored the same way: what the designs improve on
+        free = [wall_parameter(a, m.env.width, m.env.height) for a in m.anchors]
+        d.current = self._thread.submit(evaluate, problem, free)
         self.design = d
 
     def cancel_design(self) -> None:
         if self.design is not None:
             self.design.cancel.set()
             self.design = None
+
+    def objectives(self) -> list[str]:
+        """The objectives this scene can score: cover-tasks needs tasks, expected-area scenarios."""
+        out = ["area"] + (["cover-tasks"] if self.model.tasks else [])
+        return out + (["expected-area"] if self.model.level.scenarios else []) + ["cable-length"]
+
+    def cycle_objective(self) -> str:
+        """Score by the next objective; strips and results of the old one are dropped."""
+        names = self.objectives()
+        self.objective = names[(names.index(self.objective) + 1) % len(names)] if self.objective in names else "area"
+        self.clear_strip()
+        self.close_panel()
+        self.result = self.current = None
+        return self.objective
 
     def choose(self, k: int) -> None:
         if self.result is not None and 0 <= k < len(self.result.best):
@@ -305,7 +326,7 @@ class WhatIf:
         """Put the chosen design's winches into the model; True if it changed anything."""
         if self.result is None or not self.result.best:
             return False
-        anchors = self.result.best[self.chosen].anchors
+        anchors = _matching_rotation(self.result.best[self.chosen].anchors, self.model.anchors)
         changed = tuple(anchors) != tuple(self.model.anchors)
         self.model.set_anchors(anchors)
         self.message = f"applied design {self.chosen + 1}"
@@ -337,7 +358,11 @@ class WhatIf:
             if d.key != self._scene_key():
                 self.message = "the scene changed during the sweep: press d again"
             else:
-                self.result = d.future.result()
+                try:
+                    self.result = d.future.result()
+                    self.current = d.current.result() if d.current is not None else None
+                except CablebotError as exc:  # a request the planner refuses: say so in the panel
+                    self.message = str(exc)
                 news = True
         return news
 
@@ -373,8 +398,23 @@ class WhatIf:
             value = "infeasible" if e.value is None else f"{e.value:.6g}"
             where = " ".join(f"({x:g},{y:g})" for x, y in e.anchors)
             lines.append(f"{mark} {k + 1}  {value:>10}  {where}")
+        if self.current is not None:
+            value = "infeasible" if self.current.value is None else f"{self.current.value:.6g}"
+            lines.append(f"  now {value:>10}  " + " ".join(f"({x:g},{y:g})" for x, y in self.current.anchors))
         lines.append("1..9 choose, return: apply, esc: close")
         return lines
+
+
+def _matching_rotation(new: Sequence[Point], old: Sequence[Point]) -> list[Point]:
+    """``new`` listed from the winch that keeps the numbering closest to ``old`` (c1 stays c1
+    where it can): the cyclic rotation that moves the winches least in all."""
+    import math
+
+    n = len(new)
+    if n != len(old):
+        return list(new)
+    shift = min(range(n), key=lambda r: sum(math.dist(new[(k + r) % n], old[k]) for k in range(n)))
+    return [new[(k + shift) % n] for k in range(n)]
 
 
 def draw_design_panel(c: Canvas, whatif: WhatIf) -> None:

@@ -184,10 +184,10 @@ def _design_json(e: Evaluation) -> dict[str, Any]:
     b = e.boundary
     return {
         "anchors": rounded(e.anchors),
-        "value": None if e.value is None else round(e.value, 6),
+        "value": None if e.value is None else float(e.value),
         "note": e.note,
         "workspace": None if b is None else {
-            "words": [str(w) for w in b.words], "area": round(b.area, 6), "length": round(b.length, 6),
+            "words": [str(w) for w in b.words], "area": float(b.area), "length": float(b.length),
             "boundary": rounded(b.ring),
         },
     }

@@ -6,8 +6,9 @@ import argparse
 from typing import Any
 
 from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
+from cablebot.sandbox.scenario_play import cable_length_sums
 
-from ..progress import count
+from ..progress import count, wrote
 from ._common import UsageError, add_level_arg, bounded_number, open_level, print_json, rounded
 
 
@@ -27,6 +28,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--top", type=int, default=0, metavar="K",
                    help="show only the K boundaries with the largest expectation (default: all)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.add_argument("--gif", metavar="FILE", help="also write the scenario playback of the best "
+                   "boundary as an animated GIF (stages announced, words revised, areas, expectation)")
     p.set_defaults(run=run)
 
 
@@ -48,6 +51,17 @@ def _config_json(c: Configuration) -> dict[str, Any]:
     return d
 
 
+def _sums_json(e: Expectation) -> dict[str, Any] | None:
+    """Both "max cable length" totals of §IV-C-4, each under a name that says what it sums."""
+    if not e.max_cable_lengths:
+        return None
+    s = cable_length_sums(e)
+    return {"per_configuration": {n: float(v) for n, v in s.per_configuration},
+            "largest_configuration": s.largest_configuration,
+            "largest_configuration_sum": float(s.largest_configuration_sum),
+            "sum_of_cable_maxima": float(s.sum_of_cable_maxima)}
+
+
 def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
     return {
         "source": source,
@@ -57,6 +71,7 @@ def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
                 "scenarios": [_config_json(c) for c in e.scenarios],
                 "expected_area": float(e.expected_area),
                 "max_cable_lengths": [float(x) for x in e.max_cable_lengths],
+                "cable_length_sums": _sums_json(e),
             }
             for e in ranked
         ],
@@ -80,11 +95,28 @@ def _print_config(c: Configuration) -> None:
             print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) for w in row)}")
 
 
+def _print_sums(e: Expectation) -> None:
+    if not e.max_cable_lengths:
+        return
+    s = cable_length_sums(e)
+    lengths = " ".join(f"{x:.2f}" for x in e.max_cable_lengths)
+    print(f"    largest configuration's cable length sum (the paper's \"max cable length sum\"): "
+          f"{s.largest_configuration_sum:.2f} ({s.largest_configuration})")
+    print(f"    each cable's max over all configurations: {lengths} "
+          f"(sum of cable maxima {s.sum_of_cable_maxima:.2f})")
+
+
 def run(args: argparse.Namespace) -> int:
     if args.top < 0:
         raise UsageError(f"--top must be at least 0, got {args.top}")
+    if args.gif and not str(args.gif).lower().endswith(".gif"):
+        raise UsageError(f"--gif {args.gif}: the output must be a .gif file")
     level = open_level(args)
     ranked, source = level_expectations(level, limit=args.limit)
+    if args.gif and ranked:
+        from cablebot.sandbox.render_scenarios import write_scenario_gif
+
+        wrote(write_scenario_gif(level, args.gif, words=ranked[0].current.words))
     shown = ranked[: args.top] if args.top else ranked
     if args.json:
         print_json(_json(shown, source))
@@ -92,9 +124,8 @@ def run(args: argparse.Namespace) -> int:
     what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
     print(f"{level.name}: {what} under {count(len(level.scenarios), 'potential configuration')}")
     for k, e in enumerate(shown, 1):
-        lengths = " ".join(f"{x:.2f}" for x in e.max_cable_lengths)
-        print(f"\n#{k}  expected area {e.expected_area:.2f}   max cable lengths {lengths} "
-              f"(sum {sum(e.max_cable_lengths):.2f})")
+        print(f"\n#{k}  expected area {e.expected_area:.2f}")
+        _print_sums(e)
         for c in (e.current, *e.scenarios):
             _print_config(c)
     if ranked:
