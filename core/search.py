@@ -11,7 +11,7 @@ taut, so the pruning is exact and removes the vast majority of states.
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
 >>> g = VisibilityGraph(env)
 >>> [(str(p.word), round(p.length, 3)) for p in successive_classes(g, (0, 5), (10, 5), limit=25)]
-[('', 10.246), ('a^-1', 10.246), ('a', 18.246), ('a^-1 a^-1', 18.246)]
+[('(empty)', 10.246), ('a^-1', 10.246), ('a', 18.246), ('a^-1 a^-1', 18.246)]
 """
 
 from __future__ import annotations
@@ -25,11 +25,12 @@ from dataclasses import dataclass
 
 from .errors import NoPathError
 from .freegroup import Word, multiply_codes
-from .geometry import Point, on_segment, orient, segments_meet
+from .geometry import Point, as_point, on_segment, orient, segments_meet
 from .homotopy import polyline_codes
 from .visibility import Edge, VisibilityGraph
 
-__all__ = ["HomotopyPath", "SearchStats", "successive_classes", "shortest_in_class", "shortest_path"]
+__all__ = ["HomotopyPath", "SearchStats", "SearchBudgetError", "successive_classes", "shortest_in_class",
+           "shortest_path"]
 
 
 State = tuple[int, int, tuple[int, ...]]
@@ -101,6 +102,7 @@ def _search(
     taut: bool,
     stats: SearchStats | None,
     simple: bool = False,
+    max_states: int | None = None,
 ) -> Iterator[tuple[float, tuple[int, ...], list[int]]]:
     """Core best-first search; yields ``(cost, codes, vertex path)`` at first goal pops per class.
 
@@ -157,6 +159,8 @@ def _search(
                 heapq.heappush(heap, (ncost + h(w), next(counter), ncost, nkey))
                 if stats is not None:
                     stats.pushed += 1
+        if max_states is not None and len(best) > max_states:
+            raise SearchBudgetError(max_states)
 
 
 def _untangled(g: VisibilityGraph, path: list[int], edges: list[Edge]) -> list[Edge]:
@@ -177,6 +181,14 @@ def _untangled(g: VisibilityGraph, path: list[int], edges: list[Edge]) -> list[E
     return out
 
 
+class SearchBudgetError(NoPathError):
+    """The search kept more states than it was allowed (``max_states``)."""
+
+    def __init__(self, max_states: int) -> None:
+        super().__init__(f"gave up after {max_states} search states: the class needs a long, winding path")
+        self.max_states = max_states
+
+
 def _unwind(parent: dict[State, State | None], key: State) -> list[int]:
     out = []
     k: State | None = key
@@ -187,6 +199,7 @@ def _unwind(parent: dict[State, State | None], key: State) -> list[int]:
 
 
 def _path(g: VisibilityGraph, cost: float, codes: tuple[int, ...], vs: list[int]) -> HomotopyPath:
+    vs = vs if len(vs) > 1 else vs * 2  # a polyline from start to goal, even of length 0
     return HomotopyPath(
         Word.from_codes(codes, g.env.ids), cost, tuple(g.points[v] for v in vs), tuple(vs)
     )
@@ -215,9 +228,9 @@ def _endpoints(
     n = len(g)
     try:
         s = start if isinstance(start, int) else g.add_point(start)
-        t = goal if isinstance(goal, int) else g.add_point(goal)
-        if g.points[s] == g.points[t]:
-            raise NoPathError("start and goal coincide")
+        # start == goal: one vertex, so the first class found is the length-0 path (empty word)
+        t = s if not isinstance(goal, int) and as_point(goal) == g.points[s] else (
+            goal if isinstance(goal, int) else g.add_point(goal))
         if not _reachable(g, s, t):
             raise NoPathError(f"no path from {g.points[s]} to {g.points[t]}: they are not connected")
         yield s, t
@@ -261,16 +274,19 @@ def shortest_in_class(
     taut: bool = True,
     limit: float = math.inf,
     stats: SearchStats | None = None,
+    max_states: int | None = None,
 ) -> HomotopyPath:
     """The shortest path from ``start`` to ``goal`` in the class of ``word`` (the paper's P).
 
     A* with the Euclidean heuristic on the h-augmented graph; every class of a connected free
-    space is realised, so the search ends (``limit`` bounds it explicitly).
+    space is realised, so the search ends (``limit`` bounds it explicitly).  The states grow
+    exponentially with the word's length; ``max_states`` bounds them (:class:`SearchBudgetError`).
     """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)
     with _endpoints(g, start, goal) as (s, t):
-        for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats):
+        for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats,
+                                       max_states=max_states):
             return _path(g, cost, codes, vs)
     raise NoPathError(f"no path in class {w or '(empty)'} within length {limit:g}")
 
@@ -279,6 +295,7 @@ def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequen
     """The plain shortest path, whatever its class: A* on the visibility graph, no words."""
     with _endpoints(g, start, goal) as (s, t):
         vs, cost = _astar(g, s, t)
+        vs = vs if len(vs) > 1 else vs * 2
         pts = [g.points[v] for v in vs]
         codes = polyline_codes(pts, g.env.reps)
         return HomotopyPath(Word.from_codes(codes, g.env.ids), cost, tuple(pts), tuple(vs))

@@ -31,7 +31,7 @@ def test_json_pool_and_one_process_agree(capsys: pytest.CaptureFixture[str]) -> 
         assert one[key] == two[key]
     best = one["best"]
     assert isinstance(best, list) and [b["value"] for b in best] == [20000.0] * 5
-    assert best[0]["workspace"]["words"] == ["", "", ""]
+    assert best[0]["workspace"]["words"] == ["(empty)", "(empty)", "(empty)"]
     assert one["current"]["value"] == 15000.0 and one["complete"] is True
 
 
