@@ -40,6 +40,14 @@ def _close(px, color, tol=12):
     return all(abs(int(p) - int(c)) <= tol for p, c in zip(px, color))
 
 
+def _share(image, view, box, color):
+    """The fraction of the canvas pixels inside world box (x0, y0, x1, y1) close to ``color``
+    (labels, cables and rays may cover parts of an obstacle, never most of it)."""
+    (x0, y1), (x1, y0) = view.to_screen(box[:2]), view.to_screen(box[2:])
+    pts = [(x, y) for x in range(round(x0), round(x1)) for y in range(round(y0), round(y1))]
+    return sum(_close(image.getpixel(p), color) for p in pts) / len(pts)
+
+
 def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
     from cablebot.sandbox.render import OBSTACLE_COLORS, make_view, over_white
 
@@ -50,8 +58,8 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
         before = page.words()
         assert before == ["(empty)", "a", "b^-1 g^-1", "g^-1"]
         shot0 = page.pixels()
-        old, new = view.to_screen((30, 120)), view.to_screen((140, 145))  # inside a, before / after
-        assert _close(shot0.getpixel(old), fill_a) and not _close(shot0.getpixel(new), fill_a)
+        old, new = (22, 117, 53, 138), (132, 142, 163, 163)  # a's box before and after, 2 units in
+        assert _share(shot0, view, old, fill_a) > 0.5 and _share(shot0, view, new, fill_a) < 0.05
 
         page.drag(_path(view, [(35, 125), (35, 150), (145, 150)]))
         want = [before[0], str(revise(revise(before[1], "a", "b^-1"), "a", "g^-1")), *before[2:]]
@@ -62,7 +70,7 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
         shot1 = page.pixels()
         changed = sum(a != b for a, b in zip(shot0.tobytes(), shot1.tobytes())) / len(shot0.tobytes())
         assert changed > 0.02, f"only {changed:.1%} of the canvas changed"
-        assert not _close(shot1.getpixel(old), fill_a) and _close(shot1.getpixel(new), fill_a)
+        assert _share(shot1, view, old, fill_a) < 0.05 and _share(shot1, view, new, fill_a) > 0.5
         moves, draws = page.timestamps()
         assert len(moves) > 20 and draws, "the browser sent mouse moves and received redraws"
         page.screenshot(SHOT)
