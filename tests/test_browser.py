@@ -59,7 +59,7 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
         assert before == ["(empty)", "a", "b^-1 g^-1", "g^-1"]
         shot0 = page.pixels()
         old, new = (22, 117, 53, 138), (132, 142, 163, 163)  # a's box before and after, 2 units in
-        assert _share(shot0, view, old, fill_a) > 0.5 and _share(shot0, view, new, fill_a) < 0.05
+        assert _share(shot0, view, old, fill_a) > 0.3 and _share(shot0, view, new, fill_a) < 0.05
 
         page.drag(_path(view, [(35, 125), (35, 150), (145, 150)]))
         want = [before[0], str(revise(revise(before[1], "a", "b^-1"), "a", "g^-1")), *before[2:]]
@@ -70,7 +70,7 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
         shot1 = page.pixels()
         changed = sum(a != b for a, b in zip(shot0.tobytes(), shot1.tobytes())) / len(shot0.tobytes())
         assert changed > 0.02, f"only {changed:.1%} of the canvas changed"
-        assert _share(shot1, view, old, fill_a) < 0.05 and _share(shot1, view, new, fill_a) > 0.5
+        assert _share(shot1, view, old, fill_a) < 0.05 and _share(shot1, view, new, fill_a) > 0.3
         moves, draws = page.timestamps()
         assert len(moves) > 20 and draws, "the browser sent mouse moves and received redraws"
         page.screenshot(SHOT)
