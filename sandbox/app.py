@@ -30,6 +30,15 @@ from .design_view import WhatIf, draw_design_panel
 from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer
 from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
+from .whatif_scene import (
+    begin_drag,
+    end_drag,
+    overlay,
+    scenario_choices,
+    scenario_state,
+    start_scenarios,
+    tick_scenarios,
+)
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
 
@@ -148,22 +157,14 @@ class App:
                                  inside=self.view.contains_screen(pos))
         if msg is not None:
             self.message = msg
-        drag = self.pointer.drag
-        if drag is not None and drag.kind == "anchor":
-            self.whatif.strip_for(drag.key)
-        elif drag is not None and drag.kind == "obstacle":
-            self.model.start_drag_whatif(drag.key)
+        begin_drag(self.model, self.whatif, self.pointer.drag)
 
     def _mouse_move(self, pos: tuple[int, int]) -> None:
         self.pointer.move(self.view.to_world(pos))
 
     def _mouse_up(self) -> None:
-        w = self.model.drag_whatif
-        if w is not None and w.events:
-            self.message = f"drag of {w.oid}: {len(w.events)} stage(s), last: {w.events[-1].short}"
-        self.model.end_drag_whatif()
+        self.message = end_drag(self.model, self.whatif) or self.message
         self.pointer.release()
-        self.whatif.clear_strip()
 
     @property
     def drag(self) -> Drag | None:
@@ -239,20 +240,15 @@ class App:
         """Scenario playback (§IV-C): m cycles all / each / off; space, ',', '.', arrows drive it."""
         m = self.model
         if name == "m":
-            names = [s.name for s in self.level.scenarios]
-            choices: list[list[str] | None] = [None, *[[n] for n in names]]
+            choices = [which for _, which in scenario_choices(self.level)]
             k = self._scenario_choice = (getattr(self, "_scenario_choice", -1) + 1) % (len(choices) + 1)
             if k == len(choices):
                 m.stop_scenarios()
                 self.message = "scenarios off"
                 return
             self.playback = None
-            physics = self.physics and m.robot is not None and bool(m.cables)
-            m.play_scenarios(choices[k], physics=physics)
+            self.message = start_scenarios(m, choices[k], self.physics) + " (y: physics, m: next choice)"
             self._scenario_edits = m.edits
-            pushed = "physics and planner" if physics else "planner (y: physics)"
-            self.message = (f"playing {'all scenarios' if k == 0 else names[k - 1]}, cables pushed "
-                            f"by the {pushed} (m: next choice)")
             return
         sp = m.scenario
         if sp is None:
@@ -338,12 +334,7 @@ class App:
             self.message = "scene changed: tour stopped (space plans it again)"
         if self.playback is not None:
             self.playback.advance(dt)
-        if self.model.scenario is not None:
-            if self.model.edits != getattr(self, "_scenario_edits", None):
-                self.model.stop_scenarios()
-                self.message = "scene changed: scenarios stopped (m plays them again)"
-            else:
-                self.model.scenario.advance(dt)
+        self.message = tick_scenarios(self.model, dt, getattr(self, "_scenario_edits", None)) or self.message
 
     def scene(self) -> Scene:
         m = self.model
@@ -365,14 +356,8 @@ class App:
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             paths=self.pointer.draft_paths(),
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
-            drag_panel=m.drag_whatif.lines() if m.drag_whatif is not None else (),
-            strip=self.whatif.strip,
         )
-        if m.scenario is not None:
-            from .render_scenarios import playback_scene
-
-            scene = playback_scene(scene, m.scenario.frame())
-        return scene
+        return overlay(scene, m, self.whatif)
 
     def graph(self) -> Any:
         if "graph" not in self.layers:
@@ -401,8 +386,7 @@ class App:
         parts.append(f"{fps:.0f} fps")
         sp = self.model.scenario
         if sp is not None:
-            state = "done" if sp.finished else "paused" if sp.paused else "playing"
-            parts.append(f"scenarios {state} {sp.t:.1f}/{sp.duration:.1f}s")
+            parts.append(scenario_state(sp))
         pb = self.playback
         if pb is not None:
             parts += pb.status_parts()

@@ -32,9 +32,12 @@ from cablebot.core.level import Level, builtin_levels, load_level
 from .app_model import Model
 from .app_play import Playback
 from .canvas_html import HtmlCanvas
+from .design_view import draw_design_panel
 from .notebook_tour import TICK, TourControls
+from .notebook_whatif import WhatIfControls
 from .pointer import PICK_PX, Pointer
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view, png_bytes, render_surface
+from .whatif_scene import begin_drag, end_drag, overlay, scenario_state
 
 __all__ = ["CablebotWidget", "TOOLS", "TICK"]
 
@@ -56,7 +59,7 @@ def _running_loop() -> asyncio.AbstractEventLoop | None:
         return None
 
 
-class CablebotWidget(TourControls):
+class CablebotWidget(TourControls, WhatIfControls):
     """A level in a notebook: ``CablebotWidget("paper-fig7")`` displays itself."""
 
     def __init__(self, level: str | Level = "paper-fig7", *, size: int = 640,
@@ -101,6 +104,7 @@ class CablebotWidget(TourControls):
         self.layer_picker = w.SelectMultiple(description="layers", options=LAYERS,
                                              value=tuple(n for n in LAYERS if n in self.layers), rows=4)
         self._build_edit_controls()
+        self._build_whatif_controls()
         self.status = w.HTML()
         self.status.add_class("cablebot-status")
         self.words_html = w.HTML()
@@ -155,6 +159,7 @@ class CablebotWidget(TourControls):
             (self.save_button, lambda: self.save(self.save_path.value))]
         for button, action in clicks:
             button.on_click(lambda _b, action=action: self._guard(action))
+        self._wire_whatif()
 
     def _guard(self, fn: Callable[..., Any], *args: Any) -> None:
         """Run a control's action; a user error goes to the status line, not a traceback."""
@@ -173,7 +178,7 @@ class CablebotWidget(TourControls):
                        self.faster_button, self.stop_button])
         side = w.VBox([self.level_picker, self.limit, self.workspace,
                        w.HBox([self.prev_button, self.next_button]), self.tool, tour,
-                       self.physics_box, self.layer_picker, self._edit_box(), self.table])
+                       self.physics_box, self.layer_picker, self._edit_box(), self._whatif_box(), self.table])
         return w.VBox([w.HBox([self.canvas, side], layout=w.Layout(align_items="flex-start")),
                        self.words_html, self.status])
 
@@ -209,7 +214,9 @@ class CablebotWidget(TourControls):
                                  inside=view.contains_screen((x, y)))
         if msg is not None:
             self.message = msg
+        begin_drag(self.model, self.whatif, self.pointer.drag)  # the strip or the drag what-if
         self._edited()
+        self._poll_whatif()
 
     def _on_mouse_move(self, x: float, y: float) -> None:
         # the browser sends every motion; a busy kernel applies only the latest one
@@ -238,6 +245,7 @@ class CablebotWidget(TourControls):
     def mouse_up(self, x: float | None = None, y: float | None = None) -> None:
         self._flush_move()
         if self.pointer.drag is not None:
+            self.message = end_drag(self.model, self.whatif) or self.message
             self.pointer.release()
             self._edited()
 
@@ -269,6 +277,7 @@ class CablebotWidget(TourControls):
         self.view = make_view(lv.environment, (self.size, self.size))
         self.painter = HtmlCanvas(self.canvas, self.view)
         self.playback = None
+        self._new_whatif()
         self._quiet(self._sync_limit)
         self._quiet(lambda: self._sync_obstacles(None))
         self.redraw()
@@ -363,7 +372,10 @@ class CablebotWidget(TourControls):
 
     # -- building the scene (scene_edit) -------------------------------------------------
     def key(self, name: str, ctrl: bool = False, shift: bool = False) -> None:
-        """A key pressed on the canvas: the app's editing keys (ctrl-z, ctrl-shift-z, o, t, l, ...)."""
+        """A key pressed on the canvas: the app's editing keys (ctrl-z, ctrl-shift-z, o, t, l, ...),
+        and while scenarios play ``,`` ``.`` step their stages and space pauses them."""
+        if self._whatif_key(name.lower(), shift):
+            return
         msg = self.pointer.key(name, ctrl=ctrl, shift=shift)
         if msg is not None:
             self.message = msg
@@ -457,14 +469,15 @@ class CablebotWidget(TourControls):
         if self.playback is not None and self._plan_edits != self.model.edits:
             self.playback = None
             self.message = "scene changed: tour stopped (plan it again)"
+        self._tick_scenarios(0.0)  # an edit stops the scenarios, as in the app
         self.redraw()
         if self.model.pending:
             self._later("poll", POLL, self._poll)
 
     def _poll(self) -> None:
-        if self.model.poll():
+        if self.model.poll() | self.whatif.poll():
             self.redraw()
-        if self.model.pending:
+        if self.model.pending or self.whatif.busy:
             self._later("poll", POLL, self._poll)
 
     # -- output ---------------------------------------------------------------------
@@ -492,7 +505,7 @@ class CablebotWidget(TourControls):
             from cablebot.core.visibility import VisibilityGraph
 
             graph = VisibilityGraph(m.env, m.anchors)
-        return Scene(
+        scene = Scene(
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=graph, tour=tour,
@@ -501,18 +514,26 @@ class CablebotWidget(TourControls):
             ghost=pb.planned_robot() if pb is not None and pb.scene is not None else None,
             pending=m.pending, paths=self.pointer.draft_paths() + self.paths,
             cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
+        return overlay(scene, m, self.whatif)
 
     def status_text(self) -> str:
         parts = self.model.status_parts()
         if self.playback is not None:
             parts += self.playback.status_parts()
+        if self.model.scenario is not None:
+            parts.append(scenario_state(self.model.scenario))
         parts.append(self.message)
         return "  |  ".join(parts)
 
     def png(self) -> bytes:
         """The current picture as PNG bytes (the same renderer, on a pygame surface)."""
+        from .canvas import PygameCanvas
+
         self.model.settle()
-        return png_bytes(render_surface(self.scene(), self.layers, (self.size, self.size)))
+        surface = render_surface(self.scene(), self.layers, (self.size, self.size))
+        if self.whatif.panel_open:
+            draw_design_panel(PygameCanvas(surface, self.view), self.whatif)
+        return png_bytes(surface)
 
     def show(self) -> Any:
         """The current picture as an ``IPython.display.Image`` (readable in a stored notebook)."""
@@ -550,8 +571,11 @@ class CablebotWidget(TourControls):
         """Draw the scene on the canvas and update the controls and text around it."""
         with self.painter.frame():
             draw_scene(self.painter, self.scene(), self.layers)
+            if self.whatif.panel_open:
+                draw_design_panel(self.painter, self.whatif)
         self.draws += 1
         self._quiet(self._sync_workspaces)
+        self._quiet(self._show_whatif)
         self._show_status()
 
     def _sync_obstacles(self, selected: str | None) -> None:

@@ -3,13 +3,16 @@
 Obstacle a of paper-fig7 is dragged on the canvas up over b and right across the rays of b and
 g (the paper's scenario P1).  The cable words the page prints must change exactly as the
 free-group revision says (:func:`cablebot.core.revision.revise`, point-push of §IV-C), and the
-canvas pixels must change where the obstacle left and arrived.  The page's screenshot is saved
-for the README.  Skipped, with the reason, where Chromium, chromedriver, Voila or selenium are
-missing (``.ci/run`` installs Chromium on CI).
+canvas pixels must change where the obstacle left and arrived.  The page's screenshot goes to
+pytest's temporary folder; ``CABLEBOT_WRITE_SCREENSHOTS=1`` writes it over the README's
+``screenshots/notebook-browser.png`` instead (so a plain run leaves the checkout unmodified).
+Skipped, with the reason, where Chromium, chromedriver, Voila or selenium are missing (``.ci/run``
+installs Chromium on CI).
 """
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -48,7 +51,19 @@ def _share(image, view, box, color):
     return sum(_close(image.getpixel(p), color) for p in pts) / len(pts)
 
 
-def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
+def screenshot_path(tmp_path: Path) -> Path:
+    """Where the page's screenshot goes: the README's picture only when asked to rewrite it."""
+    return SHOT if os.environ.get("CABLEBOT_WRITE_SCREENSHOTS") == "1" else tmp_path / SHOT.name
+
+
+def test_the_screenshot_is_rewritten_only_when_asked(tmp_path, monkeypatch):
+    monkeypatch.delenv("CABLEBOT_WRITE_SCREENSHOTS", raising=False)
+    assert screenshot_path(tmp_path) == tmp_path / "notebook-browser.png"
+    monkeypatch.setenv("CABLEBOT_WRITE_SCREENSHOTS", "1")
+    assert screenshot_path(tmp_path) == SHOT
+
+
+def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words(tmp_path):
     from cablebot.sandbox.render import OBSTACLE_COLORS, make_view, over_white
 
     level = load_level("paper-fig7")
@@ -73,4 +88,4 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words():
         assert _share(shot1, view, old, fill_a) < 0.05 and _share(shot1, view, new, fill_a) > 0.3
         moves, draws = page.timestamps()
         assert len(moves) > 20 and draws, "the browser sent mouse moves and received redraws"
-        page.screenshot(SHOT)
+        page.screenshot(screenshot_path(tmp_path))
