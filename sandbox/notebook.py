@@ -530,6 +530,7 @@ class CablebotWidget(TourControls, WhatIfControls):
         from .canvas import PygameCanvas
 
         self.model.settle()
+        self.whatif.settle()  # the strip and the sweep, as the model: a picture shows results
         surface = render_surface(self.scene(), self.layers, (self.size, self.size))
         if self.whatif.panel_open:
             draw_design_panel(PygameCanvas(surface, self.view), self.whatif)

@@ -80,7 +80,7 @@ class WhatIfControls:
         self.stage_next_button.on_click(lambda _b: g(self.step_stage, 1))
         self.scenario_stop_button.on_click(lambda _b: g(self.stop_scenarios))
         self.scenario_clock.observe(lambda ch: g(self.scrub, ch["new"]), names="value")
-        self.design_button.on_click(lambda _b: g(self.design))
+        self.design_button.on_click(lambda _b: g(self.design, False))
         self.objective_button.on_click(lambda _b: g(self.cycle_objective))
         self.design_picker.observe(lambda ch: g(self.choose_design, ch["new"]), names="value")
         self.apply_button.on_click(lambda _b: g(self.apply_design))
@@ -199,22 +199,22 @@ class WhatIfControls:
     # -- the rig design what-if ----------------------------------------------------------
     def show_strip(self, i: int) -> Any:
         """The heat strip of winch ``i`` (0-based, c{i+1}), as a drag of it shows it, kept on
-        screen until the next drag or :meth:`clear_strip`; outside a kernel it waits for all cells."""
+        screen until the next drag or :meth:`clear_strip`; it waits for all cells (a drag does not)."""
         if not 0 <= i < len(self.model.anchors):
             raise CablebotError(f"no winch c{i + 1}; the scene has {len(self.model.anchors)}")
         strip = self.whatif.strip_for(i)
-        self._wait_whatif()
+        self._wait_whatif(True)
         return strip
 
     def clear_strip(self) -> None:
         self.whatif.clear_strip()
         self.redraw()
 
-    def design(self) -> list[str]:
-        """Search the best winch positions for the scene (in the background) and open the panel;
-        outside a kernel it waits for the sweep.  Returns the panel's lines."""
+    def design(self, wait: bool = True) -> list[str]:
+        """Search the best winch positions for the scene and open the panel; returns its lines.
+        ``wait=False`` (the button) lets a kernel fill the panel in as the sweep goes."""
         self.whatif.start_design()
-        self._wait_whatif()
+        self._wait_whatif(wait)
         return self.whatif.panel_lines()
 
     def cycle_objective(self) -> str:
@@ -244,7 +244,15 @@ class WhatIfControls:
 
     def _whatif_key(self, name: str, shift: bool) -> bool:
         """The app's scenario and design keys; True if ``name`` was one."""
-        if self.model.scenario is not None and name in (",", ".", " ", "space"):
+        wi = self.whatif
+        if wi.panel_open and (name in ("enter", "return", "escape") or name in "123456789" and len(name) == 1):
+            if name in ("enter", "return"):
+                self.apply_design()
+            elif name == "escape":
+                self.close_design()
+            else:
+                self.choose_design(int(name) - 1)
+        elif self.model.scenario is not None and name in (",", ".", " ", "space"):
             if name in (",", "."):
                 self.step_stage(-1 if name == "," else 1)
             else:
@@ -252,7 +260,7 @@ class WhatIfControls:
         elif name == "d":
             self.message = f"design objective: {self.cycle_objective()}" if shift else self.message
             if not shift:
-                self.design()
+                self.design(wait=False)
         else:
             return False
         return True
@@ -260,10 +268,10 @@ class WhatIfControls:
     def _edited(self, selected: str | None = None) -> None:
         raise NotImplementedError
 
-    def _wait_whatif(self) -> None:
+    def _wait_whatif(self, wait: bool) -> None:
         from .notebook import _running_loop
 
-        if _running_loop() is None:
+        if wait or _running_loop() is None:
             self.whatif.settle()
         self.redraw()
         self._poll_whatif()

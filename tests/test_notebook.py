@@ -299,14 +299,18 @@ def _stream(nb):
 
 
 CLAIMS = {
-    "00-first-steps": ["after two undos: 4 winches, tasks []", "winch c3 added: 5 winches"],
+    "00-first-steps": ["after two undos: 4 winches, tasks []", "winch c3 added: 5 winches",
+                       "c2 at (0.0, 150.0): area 15000; best along its walls: area 20000 with c2 at (0.0, 200.0)"],
     "01-rays-and-words": ["letters written: g b b^-1 g^-1\nword: (empty)", "backwards: g b a"],
     "02-homotopy-vs-homology": ["h = (empty)          H = (0, 0)", "h = a b a^-1 b^-1    H = (0, 0)",
                                 "H at (100, 60) and (100, 150): [1 0]"],
     "03-workspaces-and-proposition-1": ["L = 900: 0 valid workspaces", "product: b^-1"],
     "04-moving-obstacles-and-revision": ["revise says b2 becomes: b^-1 g^-1 a g b\n"
                                          "b2 on the canvas:       b^-1 g^-1 a g b",
-                                         "point-push:    b^-1 a b b"],
+                                         "point-push:    b^-1 a b b",
+                                         "P1 stage 2: a crosses g's ray left to right: a -> g^-1 a g\n"
+                                         "    boundary words b^-1 g^-1 a g b | b^-1 g^-1 a^-1 | g b g^-1 | g",
+                                         "P3 stage 1: b crosses a's ray right to left: b -> a b a^-1"],
     "05-tours": ["refused: t3 (150, 40) outside workspace #5", ": length 120.0", "units from the plan",
                  "tour done: True, tasks visited [1, 2]"],
     "06-building-scenes": ["refused: cannot move corner 4 of obstacle a", "saved and loaded back: True"],
