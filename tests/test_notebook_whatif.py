@@ -133,3 +133,33 @@ def test_design_panel_buttons_find_choose_and_apply(make_widget) -> None:
     assert w.undo() and tuple(w.model.anchors) == w.level.anchors
     assert w.cycle_objective() == "cable-length"  # no tasks, no scenarios: area, then cable length
     assert w.objective_button.description == "objective: cable-length" and w.whatif.result is None
+
+
+def test_in_a_kernel_the_scenarios_play_and_the_strip_fills_in_on_timers(make_widget) -> None:
+    """With a running event loop (a kernel) nothing waits: timers advance the clock and pick
+    up the strip's cells as the worker thread scores them, redrawing the canvas each time."""
+    import asyncio
+
+    async def main() -> None:
+        w = make_widget("three-winches")
+        w.whatif.step = 10
+        w.mouse_down(*w.view.to_screen(w.model.anchors[1]))
+        draws = w.draws
+        for _ in range(500):
+            if w.whatif.strip.complete:
+                break
+            await asyncio.sleep(0.01)
+        await asyncio.sleep(0.1)
+        assert w.whatif.strip.complete and w.draws > draws  # the poll timer redrew with the cells
+        w.mouse_up()
+        s = make_widget("paper-fig10")
+        sp = s.play_scenarios(["P1"])
+        draws = s.draws
+        await asyncio.sleep(0.3)
+        assert not sp.paused and sp.t > 0 and s.draws > draws + 3
+        s.scenario_play_button.click()  # pause
+        t = sp.t
+        await asyncio.sleep(0.1)
+        assert sp.paused and sp.t == t
+
+    asyncio.run(main())
