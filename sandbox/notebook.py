@@ -10,7 +10,7 @@ renderer as the pygame window (:mod:`cablebot.sandbox.canvas_html`), and edits t
   with the *remove* tool a click removes an anchor or a task;
 - **controls** for what a mouse cannot do: level, the length limit L (§III-F), previous / next
   workspace, the tour (§VI: plan and play, pause, single step, slower / faster, stop), physics
-  on / off, layers.
+  on / off, layers, the scenarios and the design what-if (:mod:`cablebot.sandbox.notebook_whatif`).
 
 Every control is also a method (:meth:`~CablebotWidget.drag`, :meth:`~CablebotWidget.plan`,
 :meth:`~CablebotWidget.run`, ...), so a notebook can script what a person does, and
@@ -580,8 +580,7 @@ class CablebotWidget(TourControls, WhatIfControls):
         self._show_status()
 
     def _sync_obstacles(self, selected: str | None) -> None:
-        env = self.model.env
-        keep = self.obstacle_picker.value
+        env, keep = self.model.env, self.obstacle_picker.value
         self.obstacle_picker.options = list(env.ids)
         pick = selected if selected in env.index else keep if keep in env.index else None
         self.obstacle_picker.value = pick if pick is not None else (env.ids[-1] if env.ids else None)

@@ -61,6 +61,7 @@ class TourControls:
                                 f"{'it' if len(outside) == 1 else 'them'}, or highlight another workspace")
         level = m.to_level()
         plan = plan_tour(level, workspace=m.selected, boundaries=m.workspaces)
+        m.stop_scenarios()  # a tour and the scenarios do not play at once, as in the app
         self.playback = Playback(level, plan, physics=self.physics_box.value)
         self.playback.paused = True
         self._plan_edits = m.edits

@@ -76,6 +76,12 @@ def test_scripted_scenarios_play_to_the_end_and_an_edit_stops_them(make_widget) 
     w.scrub(0)
     w.move("g", 0, -5)
     assert w.model.scenario is None and "scenarios stopped" in w.message
+    w.add_task((60, 60))
+    w.play_scenarios()
+    w.plan()  # a tour and the scenarios never play at once (as in the app)
+    assert w.model.scenario is None and w.playback is not None
+    w.play_scenarios()
+    assert w.playback is None
 
 
 def test_dragging_an_obstacle_on_the_canvas_lists_its_stages(make_widget) -> None:
