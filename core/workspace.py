@@ -152,7 +152,7 @@ def valid_boundaries(
     anchors: Sequence[Sequence[float]],
     limit: float,
     *,
-    method: Literal["mitm", "nested"] = "mitm",
+    method: Literal["fast", "reference", "nested"] = "fast",
     graph: VisibilityGraph | None = None,
     parallel: bool = False,
     progress: Progress | None = None,
@@ -160,20 +160,32 @@ def valid_boundaries(
     """Every valid workspace boundary of total length at most ``limit`` (Alg. 1 + Alg. 2).
 
     Sorted by area, largest first (ties: shorter first, then by words).  ``progress``, when
-    given, receives short status messages.
+    given, receives short status messages.  ``method="fast"`` is the goal-directed search and
+    join of :mod:`cablebot.core.enumeration`; ``"reference"`` is the plain Dijkstra pair search
+    (:func:`pair_classes`) with the meet-in-the-middle join below, and ``"nested"`` the same
+    searches with the paper's nested loops.  All three return the same list.  ``parallel``
+    runs the reference pair searches in worker processes.
     """
     pts = check_anchors(anchors)
     if not limit > 0:
         raise InvalidLevelError("limit", f"the length limit must be positive, got {limit!r}")
+    if method not in ("fast", "reference", "nested"):
+        raise WorkspaceError(f"unknown method {method!r}: use 'fast', 'reference' or 'nested'")
     g = _graph(env, pts, graph)
+    if method == "fast":
+        if parallel:
+            raise WorkspaceError("parallel pair searches are for method='reference' or 'nested'; "
+                                 "the fast search does not need them")
+        from .enumeration import enumerate_workspaces
+
+        report = None if progress is None else (lambda p: progress(str(p)))
+        return enumerate_workspaces(env, pts, limit, graph=g, progress=report).workspaces
     if progress:
         progress(f"searching {len(pts)} anchor pairs up to L = {limit:g}")
     classes = pair_classes(g, pts, limit, parallel=parallel, progress=progress)
     if progress:
         progress("kept per pair: " + ", ".join(str(len(c)) for c in classes) + f"; joining ({method})")
-    join = _join_mitm if method == "mitm" else _join_nested if method == "nested" else None
-    if join is None:
-        raise WorkspaceError(f"unknown method {method!r}: use 'mitm' or 'nested'")
+    join = _join_nested if method == "nested" else _join_mitm
     combos = join(classes, env, limit)
     return _finish(classes, combos)
 

@@ -71,7 +71,7 @@ def test_nested_and_meet_in_the_middle_agree(scene: tuple[Environment, list, flo
     g = VisibilityGraph(env, anchors)
     classes = pair_classes(g, anchors, limit)
     assume(math.prod(len(c) for c in classes) <= 3000)
-    mitm = valid_boundaries(env, anchors, limit, graph=g)
+    mitm = valid_boundaries(env, anchors, limit, graph=g, method="reference")
     nested = valid_boundaries(env, anchors, limit, graph=g, method="nested")
     event(f"valid boundaries: {min(len(mitm), 3)}{'+' if len(mitm) >= 3 else ''}")
     assert [b.words for b in mitm] == [b.words for b in nested]
@@ -116,8 +116,9 @@ def test_paper_fig7_larger_limit_is_valid_and_agrees_with_nested() -> None:
     level = load_level("paper-fig7")
     env, anchors = level.environment, list(level.anchors)
     g = VisibilityGraph(env, anchors)
-    mitm = valid_boundaries(env, anchors, 1100, graph=g)
+    mitm = valid_boundaries(env, anchors, 1100, graph=g, method="reference")
     assert _combos(mitm) == _combos(valid_boundaries(env, anchors, 1100, graph=g, method="nested"))
+    assert _combos(mitm) == _combos(valid_boundaries(env, anchors, 1100, graph=g))
     _check_valid(env, anchors, 1100, mitm)
 
 
@@ -176,15 +177,18 @@ def test_parallel_pairs_match_sequential() -> None:
     level = load_level("paper-fig7")
     env, anchors = level.environment, list(level.anchors)
     seq = valid_boundaries(env, anchors, 1050)
-    par = valid_boundaries(env, anchors, 1050, parallel=True)
+    par = valid_boundaries(env, anchors, 1050, parallel=True, method="reference")
     assert [b.words for b in seq] == [b.words for b in par] and len(seq) > 0
 
 
 def test_progress_messages() -> None:
     level = load_level("paper-fig8")
     messages: list[str] = []
-    level_workspaces(level, progress=messages.append)
+    level_workspaces(level, progress=messages.append, method="reference")
     assert len(messages) == 6 and messages[1].startswith("pair 1/4") and "joining" in messages[-1]
+    fast: list[str] = []
+    level_workspaces(level, progress=fast.append)
+    assert fast[-1] == "done: 2 workspaces, complete (classes per pair 2/2/2/2)"
 
 
 # ----------------------------------------------------------------- geometry predicates

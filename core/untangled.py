@@ -1,0 +1,282 @@
+"""Goal-directed search for the untangled homotopy classes between two anchors (§II-D, Alg. 1).
+
+Algorithm 1 asks, for one neighbouring anchor pair, for the shortest path of every homotopy
+class up to a length cap whose path does not tangle (Alg. 2, line 7).  The reference search in
+:mod:`cablebot.core.search` does that with Dijkstra on the h-augmented graph; this module does
+the same enumeration faster, with the same answers:
+
+* **Goal direction (A*).**  A state at vertex ``v`` with cost ``g`` is pruned when
+  ``g + d(v) > cap``, where ``d`` is the plain shortest distance from ``v`` to the goal in the
+  visibility graph (one Dijkstra from the goal).  ``d`` ignores words, tautness and tangles, so
+  it is an admissible and consistent bound: goal states still pop in increasing cost and the
+  first pop of each class is its shortest path.  The distance of the start is the pair's
+  shortest path, which Alg. 1's early stop (lines 4-7) needs before any search runs.
+* **Incremental untangling.**  A path is simple when its new segment meets none of its earlier
+  segments but the one it continues.  Each state carries its visited vertices and its
+  segments as bit sets over the graph's vertices and edges; the segments each edge meets are
+  one precomputed bit set per edge, so the test is one ``&`` instead of a scan of the path.
+* **No path rebuild per state.**  The path is a shared linked list (``(vertex, parent)``) that
+  is unwound only for the classes returned.
+
+The predicates are the ones of :func:`cablebot.core.geometry.segments_meet`, evaluated once per
+edge pair; for coordinates on a grid (integers, halves) they are exact, so the enumeration
+returns exactly the reference's classes.  Only the graph's fixed vertices (corners and
+anchors) are used: a boundary path never passes through a query point.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import math
+import weakref
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .freegroup import multiply_codes
+from .geometry import FloatArray
+from .search import SearchStats, _taut
+from .visibility import VisibilityGraph
+
+__all__ = ["UntangledTables", "tables", "remaining_lengths", "shortest_length", "untangled_classes"]
+
+Successor = tuple[int, int, float, tuple[int, ...], int]
+"""``(directed edge, head vertex, length, codes, undirected edge)`` of a taut continuation."""
+Trail = tuple[int, "Trail | None"]
+"""A path as a linked list from its last vertex back to the start."""
+
+_SLACK = 1e-7
+"""Relative slack on the cap: distances summed backwards may exceed forward sums by rounding."""
+
+
+@dataclass
+class UntangledTables:
+    """Edge tables of a graph's fixed part (corners and anchors), built lazily and cached.
+
+    ``out[v]`` lists the directed edges leaving ``v`` as :data:`Successor` tuples; undirected
+    edge ``k`` joins ``ends[k]``.  ``meets(k)`` is the bit set of undirected edges whose closed
+    segment meets edge ``k``'s; ``taut(de)`` the continuations of directed edge ``de`` that
+    wrap its head corner (cached as the search asks for them).
+    """
+
+    graph: VisibilityGraph
+    out: list[list[Successor]] = field(default_factory=list)
+    tail: list[int] = field(default_factory=list)
+    head: list[int] = field(default_factory=list)
+    undirected: list[int] = field(default_factory=list)
+    length: list[float] = field(default_factory=list)
+    ends: FloatArray = field(default_factory=lambda: np.zeros((0, 4)))
+    canon: list[int] = field(default_factory=list)
+    _meets: dict[int, int] = field(default_factory=dict)
+    _taut: dict[int, list[Successor]] = field(default_factory=dict)
+    _pred: list[list[int]] | None = None
+
+    @classmethod
+    def build(cls, g: VisibilityGraph) -> UntangledTables:
+        nf = g.n_fixed
+        t = cls(g, out=[[] for _ in range(nf)])
+        first: dict[tuple[float, float], int] = {}
+        t.canon = [first.setdefault(g.points[v], v) for v in range(nf)]
+        index: dict[tuple[int, int], int] = {}
+        segs: list[tuple[float, float, float, float]] = []
+        for u in range(nf):
+            for w, length, codes in g.adjacency[u]:
+                if w >= nf:
+                    continue
+                key = (min(u, w), max(u, w))
+                k = index.get(key)
+                if k is None:
+                    k = index[key] = len(segs)
+                    (ax, ay), (bx, by) = g.points[key[0]], g.points[key[1]]
+                    segs.append((ax, ay, bx, by))
+                t.out[u].append((len(t.head), w, length, codes, k))
+                t.tail.append(u)
+                t.head.append(w)
+                t.undirected.append(k)
+                t.length.append(length)
+        t.ends = np.asarray(segs, float).reshape(-1, 4)
+        return t
+
+    def meets(self, k: int) -> int:
+        """Bit set of the edges whose closed segments share a point with edge ``k``."""
+        got = self._meets.get(k)
+        if got is None:
+            got = self._meets[k] = _bits(_segments_meet_row(self.ends, k))
+        return got
+
+    def taut(self, de: int) -> list[Successor]:
+        """Continuations ``u -> v -> w`` of directed edge ``de = u -> v`` that wrap corner ``v``."""
+        got = self._taut.get(de)
+        if got is None:
+            u, v = self.tail[de], self.head[de]
+            g = self.graph
+            got = [e for e in self.out[v] if _taut(g, u, v, e[1])] if g.bisector[v] is not None else []
+            self._taut[de] = got
+        return got
+
+
+    def predecessors(self) -> list[list[int]]:
+        """For each directed edge ``v -> w``, the edges ``u -> v`` it continues tautly."""
+        if self._pred is None:
+            pred: list[list[int]] = [[] for _ in self.head]
+            for de in range(len(self.head)):
+                for e in self.taut(de):
+                    pred[e[0]].append(de)
+            self._pred = pred
+        return self._pred
+
+
+_CACHE: weakref.WeakKeyDictionary[VisibilityGraph, tuple[int, UntangledTables]] = weakref.WeakKeyDictionary()
+
+
+def tables(g: VisibilityGraph) -> UntangledTables:
+    """The cached :class:`UntangledTables` of ``g`` (rebuilt if its fixed part changed)."""
+    key = g.n_fixed
+    hit = _CACHE.get(g)
+    if hit is None or hit[0] != key:
+        hit = (key, UntangledTables.build(g))
+        _CACHE[g] = hit
+    return hit[1]
+
+
+def _bits(row: np.ndarray) -> int:
+    return int.from_bytes(np.packbits(row, bitorder="little").tobytes(), "little")
+
+
+def _segments_meet_row(ends: FloatArray, k: int) -> np.ndarray:
+    """:func:`~cablebot.core.geometry.segments_meet` of segment ``k`` against every segment."""
+    ax, ay, bx, by = ends[k]
+    cx, cy, dx, dy = ends[:, 0], ends[:, 1], ends[:, 2], ends[:, 3]
+    o1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    o2 = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax)
+    o3 = (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
+    o4 = (dx - cx) * (by - cy) - (dy - cy) * (bx - cx)
+
+    def on(px: FloatArray | float, py: FloatArray | float, qx: FloatArray | float, qy: FloatArray | float,
+           rx: FloatArray | float, ry: FloatArray | float) -> np.ndarray:
+        return ((np.minimum(px, qx) <= rx) & (rx <= np.maximum(px, qx))
+                & (np.minimum(py, qy) <= ry) & (ry <= np.maximum(py, qy)))
+
+    out: np.ndarray = ((o1 * o2 < 0) & (o3 * o4 < 0)) | (
+        ((o1 == 0) & on(ax, ay, bx, by, cx, cy)) | ((o2 == 0) & on(ax, ay, bx, by, dx, dy))
+        | ((o3 == 0) & on(cx, cy, dx, dy, ax, ay)) | ((o4 == 0) & on(cx, cy, dx, dy, bx, by))
+    )
+    return out
+
+
+def remaining_lengths(g: VisibilityGraph, goal: int) -> list[float]:
+    """For each directed edge ``u -> v``: the shortest taut way on from ``v`` to ``goal``.
+
+    The search's bound.  A path that arrived at corner ``v`` from ``u`` can only go on round
+    ``v``'s obstacle (it must stay taut, §II-D), so this is often far more than the straight
+    distance.  Dijkstra from the goal backwards over taut transitions; words and tangles are
+    ignored, so the bound is admissible, and it is consistent by construction
+    (``r(u->v) <= |vw| + r(v->w)`` for every taut ``v -> w``).  ``0`` for the edges into the
+    goal, ``inf`` where the goal cannot be reached.
+    """
+    t = tables(g)
+    pred = t.predecessors()
+    rest = [math.inf] * len(t.head)
+    heap = []
+    for de, w in enumerate(t.head):
+        if w == goal:
+            rest[de] = 0.0
+            heap.append((0.0, de))
+    heapq.heapify(heap)
+    length = t.length
+    while heap:
+        r, de = heapq.heappop(heap)
+        if r > rest[de]:
+            continue
+        nr = r + length[de]
+        for pe in pred[de]:
+            if nr < rest[pe] and t.head[pe] != goal:
+                rest[pe] = nr
+                heapq.heappush(heap, (nr, pe))
+    return rest
+
+
+def shortest_length(g: VisibilityGraph, s: int, rest: list[float]) -> float:
+    """The plain shortest path length from fixed vertex ``s``, given :func:`remaining_lengths`."""
+    t = tables(g)
+    return min((e[2] + rest[e[0]] for e in t.out[s]), default=math.inf)
+
+
+def _unwind(trail: Trail | None) -> list[int]:
+    out = []
+    while trail is not None:
+        out.append(trail[0])
+        trail = trail[1]
+    return out[::-1]
+
+
+def untangled_classes(
+    g: VisibilityGraph,
+    s: int,
+    goal: int,
+    cap: float,
+    *,
+    rest: list[float] | None = None,
+    stats: SearchStats | None = None,
+    cancelled: Callable[[], bool] | None = None,
+) -> Iterator[tuple[float, tuple[int, ...], list[int]]]:
+    """``(length, codes, vertices)`` of the shortest path of every untangled class, by length.
+
+    ``s`` and ``goal`` are fixed vertices (anchors); every class whose shortest path is simple
+    and at most ``cap`` long is yielded once, in increasing length (ties in any order), exactly
+    as ``successive_classes(g, s, goal, limit=cap, simple=True)`` does.  ``rest`` are the
+    :func:`remaining_lengths` to ``goal`` when the caller has them.  ``cancelled`` is polled now
+    and then; when it returns True the generator stops.
+    """
+    t = tables(g)
+    r = remaining_lengths(g, goal) if rest is None else rest
+    bound = cap + _SLACK * max(1.0, abs(cap))
+    first = shortest_length(g, s, r)
+    if first > bound:
+        return
+    canon = t.canon
+    counter = itertools.count()
+    # (f, tie, cost, arriving directed edge, codes, visited vertex bits, segment bits but the last, trail)
+    heap: list[tuple[float, int, float, int, tuple[int, ...], int, int, Trail]] = [
+        (first, next(counter), 0.0, -1, (), 1 << canon[s], 0, (s, None))]
+    done: set[tuple[int, tuple[int, ...]]] = set()
+    found: set[tuple[int, ...]] = set()
+    polls = 0
+    while heap:
+        _, _, cost, de, codes, vbits, sbits, trail = heapq.heappop(heap)
+        key = (de, codes)
+        if key in done:
+            continue
+        done.add(key)
+        polls += 1
+        if cancelled is not None and polls % 512 == 0 and cancelled():
+            return
+        if stats is not None:
+            stats.expanded += 1
+        v = trail[0]
+        if v == goal:
+            if codes not in found:
+                found.add(codes)
+                yield cost, codes, _unwind(trail)
+            continue
+        if de < 0:
+            edges, tangled = t.out[v], 0
+        else:
+            edges, tangled = t.taut(de), sbits
+        if stats is not None:
+            stats.scanned += len(edges)
+        last_bit = 0 if de < 0 else 1 << t.undirected[de]
+        for nde, w, length, ecodes, k in edges:
+            ncost = cost + length
+            f = ncost + r[nde]
+            if f > bound:
+                continue
+            cw = 1 << canon[w]
+            if vbits & cw or t.meets(k) & tangled:
+                continue
+            nc = multiply_codes(codes, ecodes) if ecodes else codes
+            heapq.heappush(heap, (f, next(counter), ncost, nde, nc, vbits | cw, sbits | last_bit, (w, trail)))
+            if stats is not None:
+                stats.pushed += 1

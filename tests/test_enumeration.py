@@ -1,0 +1,171 @@
+"""The fast, anytime workspace enumeration against the reference (§III-F..H) and brute force."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from cablebot.core.enumeration import Budget, enumerate_workspaces, stream_workspaces
+from cablebot.core.environment import Environment
+from cablebot.core.freegroup import multiply_codes, reduce_codes
+from cablebot.core.geometry import segments_meet
+from cablebot.core.join import matches
+from cablebot.core.search import successive_classes
+from cablebot.core.untangled import remaining_lengths, shortest_length, tables, untangled_classes
+from cablebot.core.visibility import VisibilityGraph
+from cablebot.core.workspace import WorkspaceError, valid_boundaries
+from tests.scenes import random_environment
+
+
+def _corners(env: Environment) -> list[tuple[float, float]]:
+    s = env.width
+    return [(0.0, 0.0), (0.0, s), (s, s), (s, 0.0)]
+
+
+@st.composite
+def cluttered(draw: st.DrawFn) -> tuple[Environment, list[tuple[float, float]], float]:
+    """Random scenes as in the benchmarks (4 corner anchors, L a multiple of the perimeter)."""
+    n = draw(st.integers(1, 7))
+    env = random_environment(n, draw(st.integers(0, 10_000)), size=draw(st.sampled_from([100, 140, 180])))
+    anchors = _corners(env)
+    if draw(st.booleans()):
+        anchors.reverse()
+    return env, anchors, 4 * env.width * draw(st.floats(1.0, 1.22))
+
+
+def _key(bs: list) -> list:
+    return [(b.words, round(b.area, 9), round(b.length, 9), tuple(p.points for p in b.paths)) for b in bs]
+
+
+# ------------------------------------------------------------------ equality with the reference
+@given(cluttered())
+def test_fast_equals_reference_on_random_scenes(scene: tuple) -> None:
+    env, anchors, limit = scene
+    g = VisibilityGraph(env, anchors)
+    fast = valid_boundaries(env, anchors, limit, graph=g)
+    assert _key(fast) == _key(valid_boundaries(env, anchors, limit, graph=g, method="reference"))
+
+
+@given(cluttered())
+@settings(max_examples=25)
+def test_pair_search_equals_reference_search(scene: tuple) -> None:
+    env, anchors, limit = scene
+    g = VisibilityGraph(env, anchors)
+    s, t = g.n_corners, g.n_corners + 1
+    cap = limit / 3
+    fast = sorted((round(c, 9), codes) for c, codes, _ in untangled_classes(g, s, t, cap))
+    ref = sorted((round(p.length, 9), p.word.codes(env.index))
+                 for p in successive_classes(g, s, t, limit=cap, simple=True))
+    assert fast == ref
+
+
+@pytest.mark.parametrize("n, seed, factor", [(10, 0, 1.1), (10, 1, 1.15), (12, 3, 1.1)])
+def test_fast_equals_reference_on_cluttered_scenes(n: int, seed: int, factor: float) -> None:
+    env = random_environment(n, seed)
+    anchors = _corners(env)
+    g = VisibilityGraph(env, anchors)
+    limit = factor * 4 * env.width
+    fast = valid_boundaries(env, anchors, limit, graph=g)
+    assert _key(fast) == _key(valid_boundaries(env, anchors, limit, graph=g, method="reference"))
+
+
+def test_classes_come_in_increasing_length() -> None:
+    env = random_environment(8, 5)
+    g = VisibilityGraph(env, _corners(env))
+    lengths = [c for c, _, _ in untangled_classes(g, g.n_corners, g.n_corners + 1, 1.2 * 2 * env.width)]
+    assert len(lengths) > 20 and lengths == sorted(lengths)
+
+
+# ------------------------------------------------------------------ the pieces against oracles
+def test_edge_meets_table_is_segments_meet() -> None:
+    env = random_environment(6, 11, size=120)
+    g = VisibilityGraph(env, _corners(env))
+    t = tables(g)
+    segs = [((a, b), (c, d)) for a, b, c, d in t.ends.tolist()]
+    for k, (p, q) in enumerate(segs):
+        row = t.meets(k)
+        assert [bool(row >> j & 1) for j in range(len(segs))] == [segments_meet(p, q, r, s) for r, s in segs]
+
+
+@given(st.integers(0, 10_000))
+@settings(max_examples=20)
+def test_remaining_lengths_are_consistent_and_exact_at_the_start(seed: int) -> None:
+    from cablebot.core.search import shortest_path
+
+    env = random_environment(5, seed, size=120)
+    anchors = _corners(env)
+    g = VisibilityGraph(env, anchors)
+    t = tables(g)
+    s, goal = g.n_corners, g.n_corners + 2
+    rest = remaining_lengths(g, goal)
+    for de in range(len(t.head)):
+        for nde, _, length, _, _ in t.taut(de):
+            assert rest[de] <= length + rest[nde] + 1e-9
+    assert math.isclose(shortest_length(g, s, rest), shortest_path(g, anchors[0], anchors[2]).length)
+
+
+@given(st.lists(st.lists(st.lists(st.sampled_from([1, -1, 2, -2, 3]), max_size=3), min_size=1, max_size=5),
+                min_size=2, max_size=4),
+       st.integers(0, 1000))
+def test_join_matches_brute_force(words: list[list[list[int]]], seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    codes = [[reduce_codes(w) for w in ws] for ws in words]
+    lengths = [sorted(rng.uniform(1, 3, len(ws)).tolist()) for ws in words]
+    limit = float(rng.uniform(2, 3.0 * len(words)))
+    brute = set()
+    for choice in itertools.product(*(range(len(ws)) for ws in codes)):
+        q: tuple[int, ...] = ()
+        for i, k in enumerate(choice):
+            q = multiply_codes(q, codes[i][k])
+        if not q and sum(lengths[i][k] for i, k in enumerate(choice)) <= limit:
+            brute.add(choice)
+    got = list(matches(lengths, codes, limit))
+    assert len(got) == len(set(got)) and set(got) == brute
+
+
+# ------------------------------------------------------------------ anytime: stream, budget, cancel
+def test_stream_delivers_the_full_list_in_deepening_steps() -> None:
+    env = random_environment(8, 3)
+    anchors = _corners(env)
+    limit = 1.2 * 4 * env.width
+    reports = list(stream_workspaces(env, anchors, limit, levels=4, interval=0.0))
+    streamed = [b for r in reports for b in r.new]
+    full = valid_boundaries(env, anchors, limit)
+    assert sorted(_key(streamed), key=str) == sorted(_key(full), key=str) and len(full) > 10
+    assert reports[-1].complete and reports[-1].found == len(full)
+    found = [r.found for r in reports]
+    assert found == sorted(found)
+    # after each step every workspace no longer than its length has been streamed
+    for k, r in enumerate(reports):
+        so_far = {b.words for q in reports[: k + 1] for b in q.new}
+        assert {b.words for b in full if b.length <= r.length} <= so_far
+
+
+def test_budget_stops_with_a_partial_valid_list() -> None:
+    env = random_environment(10, 0)
+    anchors = _corners(env)
+    limit = 1.3 * 4 * env.width
+    calls = itertools.count()
+    run = enumerate_workspaces(env, anchors, limit, cancelled=lambda: next(calls) > 3)
+    assert not run.complete and run.progress.stopped == "cancelled"
+    full = {b.words for b in valid_boundaries(env, anchors, limit)}
+    assert {b.words for b in run.workspaces} <= full
+    assert {b.words for b in valid_boundaries(env, anchors, run.progress.length)} <= {b.words for b in run.workspaces}
+    timed = enumerate_workspaces(env, anchors, limit, budget=Budget(seconds=1e-6))
+    assert not timed.complete and timed.progress.stopped == "budget"
+    assert str(timed.progress).startswith(f"stopped at budget: {len(timed.workspaces)} found, not complete")
+
+
+def test_memory_budget_and_bad_budgets() -> None:
+    env = random_environment(3, 1, size=100)
+    run = enumerate_workspaces(env, _corners(env), 1.1 * 400, budget=Budget(megabytes=500))
+    assert run.complete
+    with pytest.raises(WorkspaceError, match="seconds must be positive"):
+        Budget(seconds=0)
+    with pytest.raises(WorkspaceError, match="parallel"):
+        valid_boundaries(env, _corners(env), 500, parallel=True)
