@@ -169,3 +169,32 @@ def test_memory_budget_and_bad_budgets() -> None:
         Budget(seconds=0)
     with pytest.raises(WorkspaceError, match="parallel"):
         valid_boundaries(env, _corners(env), 500, parallel=True)
+
+
+# ------------------------------------------------------------------ the command line
+def test_cli_json_says_complete_and_the_budget_marks_a_partial_list(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from cablebot.sandbox.cli import main
+
+    assert main(["workspaces", "paper-fig7", "--json"]) == 0
+    full = json.loads(capsys.readouterr().out)
+    assert full["complete"] is True and len(full["workspaces"]) > 0
+    assert main(["workspaces", "paper-fig7", "--limit", "1600", "--budget", "1e-6", "--json"]) == 0
+    out = capsys.readouterr()
+    partial = json.loads(out.out)
+    assert partial["complete"] is False
+    assert "stopped at budget:" in out.err and "not complete" in out.err
+    assert main(["expect", "paper-fig11", "--limit", "1300", "--budget", "1e-6", "--json"]) == 0
+    out = capsys.readouterr()
+    assert json.loads(out.out)["complete"] is False and "cablebot expect: stopped at budget" in out.err
+    assert main(["expect", "paper-fig11", "--limit", "1300", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["complete"] is True
+
+
+def test_cli_rejects_a_bad_budget(capsys: pytest.CaptureFixture[str]) -> None:
+    from cablebot.sandbox.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["workspaces", "paper-fig7", "--budget", "-1"])
+    assert exc.value.code == 2 and "--budget: must be a positive number" in capsys.readouterr().err

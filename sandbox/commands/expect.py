@@ -5,9 +5,11 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
+from cablebot.core.level import Level
+from cablebot.core.reconfigure import Configuration, Expectation, expectations, level_expectations
 
 from ..progress import count
+from ._budget import add_budget_args, enumerate_level
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 
@@ -27,6 +29,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--top", type=int, default=0, metavar="K",
                    help="show only the K boundaries with the largest expectation (default: all)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    add_budget_args(p)
     p.set_defaults(run=run)
 
 
@@ -46,9 +49,10 @@ def _config_json(c: Configuration) -> dict[str, Any]:
     return d
 
 
-def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
+def _json(ranked: list[Expectation], source: str, complete: bool = True) -> dict[str, Any]:
     return {
         "source": source,
+        "complete": complete,
         "boundaries": [
             {
                 "current": _config_json(e.current),
@@ -76,16 +80,27 @@ def _print_config(c: Configuration) -> None:
             print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) or 'e' for w in row)}")
 
 
+def _ranked(level: Level, args: argparse.Namespace) -> tuple[list[Expectation], str, bool]:
+    """As :func:`level_expectations`, with every valid workspace enumerated on the budget."""
+    if not level.scenarios or (level.cables and args.limit is None):
+        ranked, source = level_expectations(level, limit=args.limit)
+        return ranked, source, True
+    run = enumerate_level(level, args.limit, args, "expect")
+    return expectations(level.environment, level.anchors, run.workspaces, level.scenarios), "limit", run.complete
+
+
 def run(args: argparse.Namespace) -> int:
     if args.top < 0:
         raise UsageError(f"--top must be at least 0, got {args.top}")
     level = open_level(args)
-    ranked, source = level_expectations(level, limit=args.limit)
+    ranked, source, complete = _ranked(level, args)
     shown = ranked[: args.top] if args.top else ranked
     if args.json:
-        print_json(_json(shown, source))
+        print_json(_json(shown, source, complete))
         return 0
     what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
+    if not complete:
+        what += " (not complete: the budget stopped the search)"
     print(f"{level.name}: {what} under {count(len(level.scenarios), 'potential configuration')}")
     for k, e in enumerate(shown, 1):
         lengths = " ".join(f"{x:.2f}" for x in e.max_cable_lengths)

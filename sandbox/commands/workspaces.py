@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from typing import Any
 
 from cablebot.core.boundary import Boundary
 from cablebot.core.level import Level
-from cablebot.core.workspace import boundary_from_cables, check_anchors, covering, level_workspaces
+from cablebot.core.workspace import boundary_from_cables, check_anchors, covering
 
+from ._budget import add_budget_args, enumerate_level
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
 
 
@@ -40,15 +40,16 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--cover-tasks", action="store_true",
                    help="only the workspaces enclosing every task point (section IV-B)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    add_budget_args(p)
     p.set_defaults(run=run)
 
 
-def _progress(message: str) -> None:
-    print(f"cablebot workspaces: {message}", file=sys.stderr, flush=True)
-
-
 def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
-    """The workspaces the options ask for (raises :class:`UsageError` for impossible requests)."""
+    """The workspaces the options ask for (raises :class:`UsageError` for impossible requests).
+
+    ``args.complete`` is set to whether the list is all of them (False when the budget stopped it).
+    """
+    args.complete = True
     check_anchors(level.anchors)
     if args.from_cables:
         if not level.cables or level.robot is None:
@@ -57,8 +58,8 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
     else:
         if args.limit is None and level.limit is None:
             raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
-        progress = _progress if sys.stderr.isatty() else None
-        found = level_workspaces(level, args.limit, progress=progress)
+        run = enumerate_level(level, args.limit, args, "workspaces")
+        found, args.complete = run.workspaces, run.complete
     if args.cover_tasks:
         if not level.tasks:
             raise UsageError(f"level {level.name!r} has no task points: --cover-tasks needs them")
@@ -66,9 +67,10 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
     return found
 
 
-def as_json(boundaries: list[Boundary]) -> dict[str, Any]:
-    """The JSON schema of the issue: words, length, area, paths, boundary."""
-    return {"workspaces": [
+def as_json(boundaries: list[Boundary], complete: bool = True) -> dict[str, Any]:
+    """The JSON schema of the issue: words, length, area, paths, boundary; ``complete`` is False
+    when a budget stopped the enumeration (the list is then a part of the valid workspaces)."""
+    return {"complete": complete, "workspaces": [
         {
             "words": [str(w) for w in b.words],
             "length": round(b.length, 6),
@@ -84,13 +86,16 @@ def run(args: argparse.Namespace) -> int:
     level = open_level(args)
     found = find(level, args)
     if args.json:
-        print_json(as_json(found))
+        print_json(as_json(found, args.complete))
         return 0
     if not found:
-        print("no valid workspace" + (" covers every task" if args.cover_tasks else " within the limit"))
+        print("no valid workspace" + (" covers every task" if args.cover_tasks else " within the limit")
+              + ("" if args.complete else " found before the budget ran out (not complete)"))
         return 0
     print(f"{'#':>3}  {'area':>10}  {'length':>9}  words (path i: anchor i -> i+1)")
     for i, b in enumerate(found, 1):
         words = " | ".join(str(w) or "(empty)" for w in b.words)
         print(f"{i:>3}  {b.area:>10.1f}  {b.length:>9.2f}  {words}")
+    if not args.complete:
+        print(f"not complete: the budget stopped the search after {len(found)} workspaces")
     return 0
