@@ -38,7 +38,7 @@ from .errors import InvalidLevelError
 from .freegroup import Word
 from .join import matches
 from .search import HomotopyPath
-from .untangled import remaining_lengths, shortest_length, untangled_classes
+from .untangled import Trail, remaining_lengths, shortest_length, untangled_classes, unwind
 from .visibility import VisibilityGraph
 from .workspace import WorkspaceError, _anchor_ids, _graph, check_anchors
 
@@ -91,6 +91,16 @@ class Progress:
         n = len(self.classes)
         return (f"searching: pairs {self.pairs_done}/{n} done, classes per pair {counts}, "
                 f"{self.found} workspaces found, complete up to length {self.length:.6g}")
+
+
+    def brief(self) -> str:
+        """A few words for a status line."""
+        if self.complete:
+            return f"all {self.found} workspaces"
+        if self.stopped is not None:
+            return f"stopped at {self.stopped}: {self.found} found, not complete"
+        upto = f", all up to length {self.length:.0f}" if self.length > 0 else ""
+        return f"listing... {self.found} found{upto} (pairs {self.pairs_done}/{len(self.classes)})"
 
 
 @dataclass(frozen=True)
@@ -168,11 +178,11 @@ def _peak_megabytes() -> float:
 class _Pair:
     """The resumable class search of one anchor pair, in increasing length."""
 
-    search: Iterator[tuple[float, tuple[int, ...], list[int]]]
+    search: Iterator[tuple[float, tuple[int, ...], Trail]]
     lengths: list[float] = field(default_factory=list)
     codes: list[tuple[int, ...]] = field(default_factory=list)
-    vertices: list[list[int]] = field(default_factory=list)
-    ahead: tuple[float, tuple[int, ...], list[int]] | None = None
+    trails: list[Trail] = field(default_factory=list)
+    ahead: tuple[float, tuple[int, ...], Trail] | None = None
     exhausted: bool = False
     _paths: dict[int, HomotopyPath] = field(default_factory=dict)
 
@@ -187,19 +197,19 @@ class _Pair:
                     self.exhausted = True
                     return
                 self.ahead = nxt
-            cost, codes, vs = self.ahead
+            cost, codes, trail = self.ahead
             if cost > cap:
                 return
             self.ahead = None
             self.lengths.append(cost)
             self.codes.append(codes)
-            self.vertices.append(vs)
+            self.trails.append(trail)
 
     def path(self, g: VisibilityGraph, ids: tuple[str, ...], k: int) -> HomotopyPath:
         """Class ``k`` as a :class:`HomotopyPath` (built when a boundary first uses it)."""
         got = self._paths.get(k)
         if got is None:
-            vs = self.vertices[k]
+            vs = unwind(self.trails[k])
             got = HomotopyPath(Word.from_codes(self.codes[k], ids), self.lengths[k],
                                tuple(g.points[v] for v in vs), tuple(vs))
             self._paths[k] = got

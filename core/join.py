@@ -20,6 +20,7 @@ The length test is the reference's, ``(l_1 + l_2) + (l_3 + l_4) <= L``, in the s
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Iterator, Sequence
 
 import numpy as np
@@ -61,10 +62,12 @@ def word_matrices(words: Sequence[Sequence[int]], letters: int) -> IntMatrix:
     """The homomorphic image of each code word (letters ``1..letters``), one row per word."""
     fwd, inv = _letters(letters)
     out = np.tile(np.array([1, 0, 0, 1], dtype=np.int64), (len(words), 1))
-    longest = max((len(w) for w in words), default=0)
-    for j in range(longest):
-        rows = np.array([i for i, w in enumerate(words) if len(w) > j], dtype=np.intp)
-        code = np.array([words[i][j] for i in rows], dtype=np.int64)
+    sizes = np.fromiter((len(w) for w in words), dtype=np.intp, count=len(words))
+    flat = np.fromiter(itertools.chain.from_iterable(words), dtype=np.int64, count=int(sizes.sum()))
+    starts = np.cumsum(sizes) - sizes
+    for j in range(int(sizes.max(initial=0))):
+        rows = np.flatnonzero(sizes > j)
+        code = flat[starts[rows] + j]
         mats = np.where((code > 0)[:, None], fwd[np.abs(code)], inv[np.abs(code)])
         out[rows] = _mul(out[rows], mats)
     return out

@@ -70,7 +70,7 @@ class UntangledTables:
     ends: FloatArray = field(default_factory=lambda: np.zeros((0, 4)))
     canon: list[int] = field(default_factory=list)
     _meets: dict[int, int] = field(default_factory=dict)
-    _taut: dict[int, list[Successor]] = field(default_factory=dict)
+    _all: list[list[Successor]] | None = None
     _pred: list[list[int]] | None = None
 
     @classmethod
@@ -108,21 +108,24 @@ class UntangledTables:
 
     def taut(self, de: int) -> list[Successor]:
         """Continuations ``u -> v -> w`` of directed edge ``de = u -> v`` that wrap corner ``v``."""
-        got = self._taut.get(de)
-        if got is None:
-            u, v = self.tail[de], self.head[de]
-            g = self.graph
-            got = [e for e in self.out[v] if _taut(g, u, v, e[1])] if g.bisector[v] is not None else []
-            self._taut[de] = got
-        return got
+        return self.all_taut()[de]
 
+    def all_taut(self) -> list[list[Successor]]:
+        """:meth:`taut` of every directed edge (computed once)."""
+        if self._all is None:
+            g = self.graph
+            self._all = [
+                [e for e in self.out[v] if _taut(g, u, v, e[1])] if g.bisector[v] is not None else []
+                for u, v in zip(self.tail, self.head, strict=True)
+            ]
+        return self._all
 
     def predecessors(self) -> list[list[int]]:
         """For each directed edge ``v -> w``, the edges ``u -> v`` it continues tautly."""
         if self._pred is None:
             pred: list[list[int]] = [[] for _ in self.head]
-            for de in range(len(self.head)):
-                for e in self.taut(de):
+            for de, succ in enumerate(self.all_taut()):
+                for e in succ:
                     pred[e[0]].append(de)
             self._pred = pred
         return self._pred
@@ -204,7 +207,8 @@ def shortest_length(g: VisibilityGraph, s: int, rest: list[float]) -> float:
     return min((e[2] + rest[e[0]] for e in t.out[s]), default=math.inf)
 
 
-def _unwind(trail: Trail | None) -> list[int]:
+def unwind(trail: Trail | None) -> list[int]:
+    """The vertices of a path from its trail (start first)."""
     out = []
     while trail is not None:
         out.append(trail[0])
@@ -221,14 +225,20 @@ def untangled_classes(
     rest: list[float] | None = None,
     stats: SearchStats | None = None,
     cancelled: Callable[[], bool] | None = None,
-) -> Iterator[tuple[float, tuple[int, ...], list[int]]]:
-    """``(length, codes, vertices)`` of the shortest path of every untangled class, by length.
+) -> Iterator[tuple[float, tuple[int, ...], Trail]]:
+    """``(length, codes, trail)`` of the shortest path of every untangled class, by length.
 
     ``s`` and ``goal`` are fixed vertices (anchors); every class whose shortest path is simple
     and at most ``cap`` long is yielded once, in increasing length (ties in any order), exactly
-    as ``successive_classes(g, s, goal, limit=cap, simple=True)`` does.  ``rest`` are the
-    :func:`remaining_lengths` to ``goal`` when the caller has them.  ``cancelled`` is polled now
-    and then; when it returns True the generator stops.
+    as ``successive_classes(g, s, goal, limit=cap, simple=True)`` does; :func:`unwind` turns a
+    trail into the path's vertices.  ``rest`` are the :func:`remaining_lengths` to ``goal``
+    when the caller has them.  ``cancelled`` is polled now and then; when it returns True the
+    generator stops.
+
+    Unlike the reference, states are not de-duplicated: a taut path is a local geodesic, and in
+    a polygonal domain a homotopy class holds one (the universal cover is CAT(0)), so two
+    states never share a last edge and a word -- except through vertices that coincide, which
+    trace the same polyline and so the same class and length (the goal keeps the first).
     """
     t = tables(g)
     r = remaining_lengths(g, goal) if rest is None else rest
@@ -236,47 +246,46 @@ def untangled_classes(
     first = shortest_length(g, s, r)
     if first > bound:
         return
-    canon = t.canon
+    canon, undirected, meets_cache = t.canon, t.undirected, t._meets
+    taut = t.all_taut()
     counter = itertools.count()
+    push, pop = heapq.heappush, heapq.heappop
     # (f, tie, cost, arriving directed edge, codes, visited vertex bits, segment bits but the last, trail)
     heap: list[tuple[float, int, float, int, tuple[int, ...], int, int, Trail]] = [
         (first, next(counter), 0.0, -1, (), 1 << canon[s], 0, (s, None))]
-    done: set[tuple[int, tuple[int, ...]]] = set()
     found: set[tuple[int, ...]] = set()
     polls = 0
     while heap:
-        _, _, cost, de, codes, vbits, sbits, trail = heapq.heappop(heap)
-        key = (de, codes)
-        if key in done:
-            continue
-        done.add(key)
+        _, _, cost, de, codes, vbits, sbits, trail = pop(heap)
         polls += 1
         if cancelled is not None and polls % 512 == 0 and cancelled():
             return
-        if stats is not None:
-            stats.expanded += 1
-        v = trail[0]
-        if v == goal:
+        if trail[0] == goal:
             if codes not in found:
                 found.add(codes)
-                yield cost, codes, _unwind(trail)
+                yield cost, codes, trail
             continue
         if de < 0:
-            edges, tangled = t.out[v], 0
+            edges, tangled, nbits = t.out[trail[0]], 0, 0
         else:
-            edges, tangled = t.taut(de), sbits
+            edges, tangled, nbits = taut[de], sbits, sbits | 1 << undirected[de]
         if stats is not None:
+            stats.expanded += 1
             stats.scanned += len(edges)
-        last_bit = 0 if de < 0 else 1 << t.undirected[de]
         for nde, w, length, ecodes, k in edges:
             ncost = cost + length
             f = ncost + r[nde]
             if f > bound:
                 continue
             cw = 1 << canon[w]
-            if vbits & cw or t.meets(k) & tangled:
+            if vbits & cw:
+                continue
+            m = meets_cache.get(k)
+            if m is None:
+                m = t.meets(k)
+            if m & tangled:
                 continue
             nc = multiply_codes(codes, ecodes) if ecodes else codes
-            heapq.heappush(heap, (f, next(counter), ncost, nde, nc, vbits | cw, sbits | last_bit, (w, trail)))
+            push(heap, (f, next(counter), ncost, nde, nc, vbits | cw, nbits, (w, trail)))
             if stats is not None:
                 stats.pushed += 1

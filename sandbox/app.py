@@ -328,7 +328,7 @@ class App:
         if m.seconds is not None:
             parts.append(f"recomputed in {1000 * m.seconds:.0f} ms")
         if m.pending:
-            parts.append("pending...")
+            parts.append(m.progress or "pending...")
         if m.error:
             parts.append(m.error)
         elif m.cables and m.own is None and not m.pending:

@@ -141,6 +141,9 @@ class Result:
     cable_workspace: int | None
     seconds: float
     error: str | None = None
+    complete: bool = True
+    """False while the full list is still streaming in (``workspaces`` is then a part of it)."""
+    progress: str | None = None
 
 
 def recompute(snap: Snapshot) -> Result:
@@ -171,6 +174,13 @@ def _cable_workspace(workspaces: Sequence[Any], words: Sequence[Word]) -> int | 
         if tuple(b.words) == want:
             return k
     return None
+
+
+def _streamed_result(acc: Any, chunk: Any) -> Result:
+    """A :class:`Result` from a streaming worker's accumulated list (see :mod:`.recompute`)."""
+    ws = list(acc.workspaces)
+    return Result(acc.version, ws, acc.cables, _cable_workspace(ws, acc.words), chunk.seconds,
+                  chunk.error, chunk.complete, chunk.progress)
 
 
 class Recomputer:
@@ -252,6 +262,8 @@ class Model:
     error: str | None = None
     own: int | None = None
     updates: int = 0
+    progress: str | None = None
+    """While the workspace list streams in: how far the search is (for the status line)."""
 
     def __post_init__(self) -> None:
         lv = self.level
@@ -265,8 +277,28 @@ class Model:
         self._words_key: tuple[int, int] | None = None
         self._words: list[Word] = []
         self.cables = [list(c) for c in lv.cables] if lv.cables else self._straight_cables()
-        self._schedule()  # the first result at once, so the scene starts complete
-        self._runner = Recomputer(self.mode)
+        if self.mode == "process":
+            self._start_streaming()
+        else:
+            self._schedule()  # the first result at once, so the scene starts complete
+            self._runner = Recomputer(self.mode)
+
+    def _start_streaming(self) -> None:
+        """First frame at once: the cables' own workspace now, every workspace from the worker."""
+        from .recompute import StreamingRecomputer, own_stage
+
+        self.version += 1
+        self.edits += 1
+        snap = self.snapshot()
+        try:
+            _, chunk = own_stage(snap)
+            own = list(chunk.new)
+            self._apply(Result(snap.version, own, chunk.cables or (), _cable_workspace(own, snap.words),
+                               chunk.seconds, complete=False, progress=chunk.progress))
+        except CablebotError as exc:
+            self._apply(Result(snap.version, [], (), None, 0.0, str(exc)))
+        self._runner = StreamingRecomputer(_streamed_result)  # type: ignore[assignment]
+        self._runner.submit(snap)
 
     # -- state ---------------------------------------------------------------------
     @property
@@ -326,7 +358,9 @@ class Model:
         old = tuple(self.workspaces[self.selected].words) if self.workspaces else None
         self.workspaces, self.seconds, self.error = res.workspaces, res.seconds, res.error
         self.updates += 1
-        self.computed = max(self.computed, res.version)
+        self.progress = None if res.complete else res.progress
+        if res.complete:
+            self.computed = max(self.computed, res.version)
         if res.cables and res.version >= self._structural and len(res.cables) == len(self.anchors):
             cables = [list(c) for c in res.cables]
             for v, p, q in self._motions:

@@ -1,0 +1,206 @@
+"""The app's background recompute: the cables' own workspace first, then every valid one streamed in.
+
+DESIGN §5 asks that nothing a person does blocks the window.  A recompute of one snapshot of the
+scene has two stages:
+
+1. **The cables' own workspace** (§IV-A): the taut cables and, for each neighbouring anchor
+   pair, one shortest path in the class ``h(b_i)^-1 h(b_i+1)``.  One search per pair: cheap, so
+   it is shown at once and keeps up with a drag.
+2. **Every valid workspace** (Alg. 1 + 2), streamed by
+   :func:`cablebot.core.enumeration.stream_workspaces`: the list grows while the search works,
+   shortest workspaces first, with its progress for the status line.
+
+:class:`StreamingRecomputer` runs both in one long-lived worker process that reads snapshots
+from a pipe.  A newer snapshot waiting in the pipe *is* the cancellation: the stream polls the
+pipe and stops, and the worker goes on with the newest snapshot.  No signal is involved (SDL
+turns SIGTERM into a quit event, so a forked worker would ignore ``terminate()``); closing sends
+a sentinel and, if the worker does not answer in time, kills it.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import signal
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from multiprocessing.connection import Connection
+from typing import Any
+
+from cablebot.core.boundary import Boundary, loop_crosses, make_boundary, self_tangles
+from cablebot.core.enumeration import stream_workspaces
+from cablebot.core.errors import CablebotError
+from cablebot.core.freegroup import Word
+from cablebot.core.geometry import Point
+from cablebot.core.search import shortest_in_class
+from cablebot.core.visibility import VisibilityGraph
+
+__all__ = ["Chunk", "own_stage", "stream_snapshot", "StreamingRecomputer"]
+
+INTERVAL = 0.15
+"""Seconds between partial results of the full list (a status line needs no more)."""
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """What a worker sends: workspaces ``new`` for ``version`` since its previous chunk."""
+
+    version: int
+    new: tuple[Boundary, ...]
+    cables: tuple[tuple[Point, ...], ...] | None
+    complete: bool
+    progress: str
+    seconds: float
+    error: str | None = None
+
+
+def _cables_boundary(snap: Any, g: VisibilityGraph) -> Boundary | None:
+    """The cables' own workspace (§IV-A) when it is a valid one within the limit, else None."""
+    n = len(snap.anchors)
+    words = snap.words
+    if len(words) != n or n < 2:
+        return None
+    paths = [shortest_in_class(g, snap.anchors[i], snap.anchors[(i + 1) % n],
+                               words[i].inverse() * words[(i + 1) % n]) for i in range(n)]
+    b = make_boundary(paths)
+    if b.length > snap.limit + 1e-9 or any(self_tangles(p.points) for p in paths) or loop_crosses(b.ring):
+        return None
+    return b
+
+
+def own_stage(snap: Any) -> tuple[VisibilityGraph, Chunk]:
+    """Stage 1: the taut cables and the cables' own workspace, as the first chunk."""
+    t0 = time.perf_counter()
+    g = VisibilityGraph(snap.env, snap.anchors)
+    cables: tuple[tuple[Point, ...], ...] = ()
+    if snap.robot is not None:
+        cables = tuple(tuple(shortest_in_class(g, snap.robot, a, w).points)
+                       for a, w in zip(snap.anchors, snap.words, strict=False))
+    own = _cables_boundary(snap, g) if snap.robot is not None else None
+    text = "the cables' own workspace; listing every workspace..."
+    return g, Chunk(snap.version, (own,) if own else (), cables, False, text, time.perf_counter() - t0)
+
+
+def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
+                    interval: float = INTERVAL) -> Iterator[Chunk]:
+    """Both stages of one snapshot as chunks; the last is ``complete`` unless ``cancelled``."""
+    t0 = time.perf_counter()
+    try:
+        g, first = own_stage(snap)
+        yield first
+        if len(snap.anchors) < 2:
+            yield Chunk(snap.version, (), None, True, "", time.perf_counter() - t0)
+            return
+        for p in stream_workspaces(snap.env, snap.anchors, snap.limit, graph=g, cancelled=cancelled,
+                                   interval=interval):
+            if p.stopped is not None:
+                return  # cancelled: a newer snapshot is waiting
+            yield Chunk(snap.version, p.new, None, p.complete, p.brief(), time.perf_counter() - t0)
+    except CablebotError as exc:
+        yield Chunk(snap.version, (), (), True, "", time.perf_counter() - t0, str(exc))
+
+
+def _worker(conn: Connection) -> None:
+    """The worker process: recompute the newest snapshot, stream its chunks back, repeat."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a forked child inherits SDL's handler
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the app's to handle
+    snap = conn.recv()
+    while snap is not None:
+        for chunk in stream_snapshot(snap, cancelled=conn.poll):
+            conn.send(chunk)
+        snap = conn.recv()
+        while snap is not None and conn.poll():
+            snap = conn.recv()
+
+
+@dataclass
+class _Accumulated:
+    """The full list of one version, grown chunk by chunk (each workspace once, by its words)."""
+
+    version: int
+    words: tuple[Word, ...] = ()
+    """The cables' words of the snapshot (to find the cables' own workspace in the list)."""
+    workspaces: list[Boundary] = field(default_factory=list)
+    listed: set[tuple[Word, ...]] = field(default_factory=set)
+    cables: tuple[tuple[Point, ...], ...] = ()
+
+    def add(self, chunk: Chunk) -> None:
+        for b in chunk.new:
+            if b.words not in self.listed:
+                self.listed.add(b.words)
+                self.workspaces.append(b)
+        self.workspaces.sort(key=Boundary.sort_key)
+        if chunk.cables is not None:
+            self.cables = chunk.cables
+
+
+class StreamingRecomputer:
+    """The ``process`` recompute mode: one worker process, latest snapshot wins, results stream in.
+
+    ``make_result(acc, chunk)`` turns the accumulated list into whatever the caller shows (the
+    :class:`~cablebot.sandbox.app_model.Model` builds its ``Result``).
+    """
+
+    def __init__(self, make_result: Callable[[_Accumulated, Chunk], Any]) -> None:
+        self.make_result = make_result
+        self.conn: Connection | None = None
+        self.proc: multiprocessing.process.BaseProcess | None = None
+        self.latest = -1
+        self.finished = -1
+        self.acc: _Accumulated | None = None
+        self.words: dict[int, tuple[Word, ...]] = {}
+
+    def _start(self) -> Connection:
+        if self.conn is None:
+            # fork where there is one: spawn would re-run the caller's main module (a script
+            # or a notebook); the forked worker only runs numpy/shapely code
+            methods = multiprocessing.get_all_start_methods()
+            ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+            ours, theirs = ctx.Pipe()
+            self.proc = ctx.Process(target=_worker, args=(theirs,), daemon=True, name="cablebot-recompute")
+            self.proc.start()
+            theirs.close()
+            self.conn = ours
+        return self.conn
+
+    def submit(self, snap: Any) -> None:
+        self._start().send(snap)
+        self.latest = snap.version
+        self.words[snap.version] = tuple(snap.words)
+
+    def poll(self) -> Any | None:
+        """The newest result (partial or complete) that arrived since the last poll, if any."""
+        conn = self.conn
+        if conn is None:
+            return None
+        last: Chunk | None = None
+        while conn.poll():
+            last = conn.recv()
+            if self.acc is None or self.acc.version != last.version:
+                self.acc = _Accumulated(last.version, words=self.words.pop(last.version, ()))
+                self.words = {v: w for v, w in self.words.items() if v > last.version}
+            self.acc.add(last)
+            if last.complete:
+                self.finished = max(self.finished, last.version)
+        if last is None or self.acc is None:
+            return None
+        return self.make_result(self.acc, last)
+
+    @property
+    def busy(self) -> bool:
+        return self.conn is not None and self.finished < self.latest
+
+    def close(self, timeout: float = 2.0) -> None:
+        if self.conn is None:
+            return
+        try:
+            self.conn.send(None)
+        except (BrokenPipeError, OSError):
+            pass
+        if self.proc is not None:
+            self.proc.join(timeout)
+            if self.proc.is_alive():
+                self.proc.kill()  # SIGKILL: no handler can turn it into a quit event
+                self.proc.join(timeout)
+        self.conn.close()
+        self.conn, self.proc = None, None
