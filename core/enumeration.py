@@ -267,7 +267,12 @@ def stream_workspaces(
     n = len(pts)
     ids = _anchor_ids(g, pts)
     state = _Run(guard, limit, n, interval)
-    rests = [remaining_lengths(g, ids[(i + 1) % n]) for i in range(n)]
+    rests = []
+    for i in range(n):
+        if guard():
+            yield state.report(stopped=guard.stopped)
+            return
+        rests.append(remaining_lengths(g, ids[(i + 1) % n]))
     firsts = [shortest_length(g, ids[i], rests[i]) for i in range(n)]
     shortest = sum(firsts)
     if not shortest <= limit + _TOL * max(1.0, limit) + 1e-6:

@@ -47,6 +47,8 @@ Successor = tuple[int, int, float, tuple[int, ...], int]
 Trail = tuple[int, "Trail | None"]
 """A path as a linked list from its last vertex back to the start."""
 
+_BLOCK = 1 << 18
+"""Edge pairs tested at once when the tangle table is filled."""
 _SLACK = 1e-7
 """Relative slack on the cap: distances summed backwards may exceed forward sums by rounding."""
 
@@ -100,10 +102,20 @@ class UntangledTables:
         return t
 
     def meets(self, k: int) -> int:
-        """Bit set of the edges whose closed segments share a point with edge ``k``."""
+        """Bit set of the edges whose closed segments share a point with edge ``k``.
+
+        Computed for a block of edges at a time (numpy over block x all edges), on demand.
+        """
         got = self._meets.get(k)
         if got is None:
-            got = self._meets[k] = _bits(_segments_meet_row(self.ends, k))
+            m = len(self.ends)
+            step = max(1, _BLOCK // max(1, m))
+            lo = k - k % step
+            rows = _segments_meet_rows(self.ends, lo, min(m, lo + step))
+            packed = np.packbits(rows, axis=1, bitorder="little")
+            for j in range(len(rows)):
+                self._meets[lo + j] = int.from_bytes(packed[j].tobytes(), "little")
+            got = self._meets[k]
         return got
 
     def taut(self, de: int) -> list[Successor]:
@@ -144,21 +156,17 @@ def tables(g: VisibilityGraph) -> UntangledTables:
     return hit[1]
 
 
-def _bits(row: np.ndarray) -> int:
-    return int.from_bytes(np.packbits(row, bitorder="little").tobytes(), "little")
-
-
-def _segments_meet_row(ends: FloatArray, k: int) -> np.ndarray:
-    """:func:`~cablebot.core.geometry.segments_meet` of segment ``k`` against every segment."""
-    ax, ay, bx, by = ends[k]
-    cx, cy, dx, dy = ends[:, 0], ends[:, 1], ends[:, 2], ends[:, 3]
+def _segments_meet_rows(ends: FloatArray, lo: int, hi: int) -> np.ndarray:
+    """:func:`~cablebot.core.geometry.segments_meet` of segments ``lo..hi-1`` against every segment."""
+    ax, ay, bx, by = (ends[lo:hi, i, None] for i in range(4))
+    cx, cy, dx, dy = (ends[None, :, i] for i in range(4))
     o1 = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
     o2 = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax)
     o3 = (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
     o4 = (dx - cx) * (by - cy) - (dy - cy) * (bx - cx)
 
-    def on(px: FloatArray | float, py: FloatArray | float, qx: FloatArray | float, qy: FloatArray | float,
-           rx: FloatArray | float, ry: FloatArray | float) -> np.ndarray:
+    def on(px: FloatArray, py: FloatArray, qx: FloatArray, qy: FloatArray,
+           rx: FloatArray, ry: FloatArray) -> np.ndarray:
         return ((np.minimum(px, qx) <= rx) & (rx <= np.maximum(px, qx))
                 & (np.minimum(py, qy) <= ry) & (ry <= np.maximum(py, qy)))
 

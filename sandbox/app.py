@@ -237,7 +237,9 @@ class App:
         from cablebot.core.tour import plan_tour
 
         m = self.model
-        m.settle()
+        m.settle(partial=True)  # the cables' own workspace is enough to plan in
+        if not m.workspaces:
+            m.settle()
         if m.robot is None:
             raise CablebotError("this level has no robot: nothing to play")
         level = m.to_level()

@@ -264,6 +264,8 @@ class Model:
     updates: int = 0
     progress: str | None = None
     """While the workspace list streams in: how far the search is (for the status line)."""
+    shown: int = -1
+    """Version of the scene the shown workspaces belong to (complete or still streaming)."""
 
     def __post_init__(self) -> None:
         lv = self.level
@@ -346,9 +348,13 @@ class Model:
         self._apply(res)
         return True
 
-    def settle(self) -> None:
-        """Wait until the workspaces and cables match the current scene."""
-        while self.pending:
+    def settle(self, partial: bool = False) -> None:
+        """Wait until the workspaces and cables match the current scene.
+
+        With ``partial`` wait only for the first result of the current scene (the cables' own
+        workspace, while the full list may still be streaming in).
+        """
+        while self.pending and not (partial and self.shown == self.version):
             if not self._runner.busy:
                 self._runner.submit(self.snapshot())
             if not self.poll():
@@ -358,6 +364,7 @@ class Model:
         old = tuple(self.workspaces[self.selected].words) if self.workspaces else None
         self.workspaces, self.seconds, self.error = res.workspaces, res.seconds, res.error
         self.updates += 1
+        self.shown = res.version
         self.progress = None if res.complete else res.progress
         if res.complete:
             self.computed = max(self.computed, res.version)

@@ -60,8 +60,9 @@ def _cables_boundary(snap: Any, g: VisibilityGraph) -> Boundary | None:
     words = snap.words
     if len(words) != n or n < 2:
         return None
-    paths = [shortest_in_class(g, snap.anchors[i], snap.anchors[(i + 1) % n],
-                               words[i].inverse() * words[(i + 1) % n]) for i in range(n)]
+    ids = [g.n_corners + i for i in range(n)]  # the anchors are the graph's fixed points, in order
+    paths = [shortest_in_class(g, ids[i], ids[(i + 1) % n], words[i].inverse() * words[(i + 1) % n])
+             for i in range(n)]
     b = make_boundary(paths)
     if b.length > snap.limit + 1e-9 or any(self_tangles(p.points) for p in paths) or loop_crosses(b.ring):
         return None
@@ -73,10 +74,12 @@ def own_stage(snap: Any) -> tuple[VisibilityGraph, Chunk]:
     t0 = time.perf_counter()
     g = VisibilityGraph(snap.env, snap.anchors)
     cables: tuple[tuple[Point, ...], ...] = ()
+    own = None
     if snap.robot is not None:
-        cables = tuple(tuple(shortest_in_class(g, snap.robot, a, w).points)
-                       for a, w in zip(snap.anchors, snap.words, strict=False))
-    own = _cables_boundary(snap, g) if snap.robot is not None else None
+        with g.temporary_points([snap.robot]) as (robot,):
+            cables = tuple(tuple(shortest_in_class(g, robot, g.n_corners + i, w).points)
+                           for i, w in enumerate(snap.words[: len(snap.anchors)]))
+        own = _cables_boundary(snap, g)
     text = "the cables' own workspace; listing every workspace..."
     return g, Chunk(snap.version, (own,) if own else (), cables, False, text, time.perf_counter() - t0)
 
@@ -88,6 +91,8 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
     try:
         g, first = own_stage(snap)
         yield first
+        if cancelled is not None and cancelled():
+            return  # a newer snapshot is waiting: do not start the full search
         if len(snap.anchors) < 2:
             yield Chunk(snap.version, (), None, True, "", time.perf_counter() - t0)
             return

@@ -155,7 +155,14 @@ def test_budget_stops_with_a_partial_valid_list() -> None:
     assert not run.complete and run.progress.stopped == "cancelled"
     full = {b.words for b in valid_boundaries(env, anchors, limit)}
     assert {b.words for b in run.workspaces} <= full
-    assert {b.words for b in valid_boundaries(env, anchors, run.progress.length)} <= {b.words for b in run.workspaces}
+    # cancel once the first deepening step is done: everything up to its length is there
+    stop = False
+    got = []
+    for report in stream_workspaces(env, anchors, limit, cancelled=lambda: stop, interval=0.0):
+        got += report.new
+        stop = report.length > 0
+    assert report.stopped == "cancelled" and 0 < report.length < limit
+    assert {b.words for b in valid_boundaries(env, anchors, report.length)} <= {b.words for b in got} < full
     timed = enumerate_workspaces(env, anchors, limit, budget=Budget(seconds=1e-6))
     assert not timed.complete and timed.progress.stopped == "budget"
     assert str(timed.progress).startswith(f"stopped at budget: {len(timed.workspaces)} found, not complete")

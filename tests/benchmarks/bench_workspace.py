@@ -1,7 +1,9 @@
 """Workspace enumeration on paper-fig7 as the length limit grows (Alg. 1 + Alg. 2, §III-F..G).
 
 Run ``python -m tests.benchmarks.bench_workspace [--budget SECONDS]``; with ``--scenes`` it
-instead times every built-in level at its own limit (the "recompute while dragging" case).  For each L it times
+instead times every built-in level at its own limit (the "recompute while dragging" case);
+with ``--growth`` it fills the cluttered-scene growth table of issue 12 (obstacles x slack,
+random scenes, fast method against the reference, each seed in a fresh process).  For each L it times
 the visibility graph, Alg. 1 (pair searches), the meet-in-the-middle join, the paper's nested
 loop (only while its product of class counts stays small) and the pair searches in worker
 processes.  Once one L's sequential run takes longer than the budget, larger L are not run.
@@ -10,7 +12,11 @@ processes.  Once one L's sequential run takes longer than the budget, larger L a
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import statistics
+import subprocess
+import sys
 import time
 
 from cablebot.core.level import builtin_levels, load_level
@@ -48,7 +54,7 @@ def measure(limit: float, repeat: int) -> tuple[list[object], float]:
         nested_t = f"skipped ({combos:.2g} combinations)"  # type: ignore[assignment]
     par_t: object = "skipped (slow)"
     if pairs_t < PARALLEL_MAX:
-        par_t = _ms(median_time(lambda: valid_boundaries(env, anchors, limit, parallel=True), 1))
+        par_t = _ms(median_time(lambda: valid_boundaries(env, anchors, limit, parallel=True, method="reference"), 1))
     row = [int(limit), "/".join(map(str, counts)), n_valid, _ms(graph_t), _ms(pairs_t),
            _ms(join_t), _ms(graph_t + pairs_t + join_t), nested_t, par_t]
     return row, graph_t + pairs_t + join_t
@@ -76,11 +82,114 @@ def scenes() -> None:
     write_section("workspace-scenes", body)
 
 
+GROWTH_OBSTACLES = [5, 10, 20, 40]
+GROWTH_SLACK = [1.05, 1.1, 1.25, 1.5]
+GROWTH_SEEDS = [0, 1, 2]
+REFERENCE_TIMEOUT = 65.0  # seconds per fresh process, as in the issue's table
+FAST_BUDGET = 120.0  # seconds: the fast method's own budget (a stopped run is reported as such)
+
+
+def cell(n: int, slack: float, seed: int, reference: bool) -> None:
+    """Child process: one scene, the fast method, then (optionally) the reference; JSON lines."""
+    from cablebot.core.enumeration import Budget, enumerate_workspaces
+    from tests.scenes import random_environment
+
+    env = random_environment(n, seed)
+    s = env.width
+    anchors = [(0.0, 0.0), (0.0, s), (s, s), (s, 0.0)]
+    limit = slack * 4 * s
+    c, w = time.process_time(), time.perf_counter()
+    run = enumerate_workspaces(env, anchors, limit, budget=Budget(seconds=FAST_BUDGET))
+    fast = {"method": "fast", "cpu": time.process_time() - c, "wall": time.perf_counter() - w,
+            "valid": len(run.workspaces), "complete": run.complete,
+            "classes": "/".join(map(str, run.progress.classes))}
+    print(json.dumps(fast), flush=True)
+    if reference:
+        c, w = time.process_time(), time.perf_counter()
+        ref = valid_boundaries(env, anchors, limit, method="reference")
+        same = [(b.words, round(b.area, 6)) for b in ref] == [(b.words, round(b.area, 6)) for b in run.workspaces]
+        print(json.dumps({"method": "reference", "cpu": time.process_time() - c, "wall": time.perf_counter() - w,
+                          "valid": len(ref), "same": same}), flush=True)
+
+
+def _child(n: int, slack: float, seed: int, reference: bool) -> list[dict[str, object]]:
+    cmd = [sys.executable, "-m", "tests.benchmarks.bench_workspace", "--cell", str(n), str(slack), str(seed)]
+    if reference:
+        cmd.append("--reference")
+    try:
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=REFERENCE_TIMEOUT + FAST_BUDGET)
+        out = done.stdout
+    except subprocess.TimeoutExpired as exc:
+        out = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
+    return [json.loads(line) for line in out.splitlines() if line.startswith("{")]
+
+
+def _run_reference(n: int, slack: float) -> bool:
+    """The issue measured these cells at > 65 s for today's code: do not run them again."""
+    return not ((n >= 20 and slack >= 1.25) or (n >= 40) or (n >= 10 and slack > 1.5))
+
+
+def growth() -> None:
+    rows: list[list[object]] = []
+    for n in GROWTH_OBSTACLES:
+        for slack in GROWTH_SLACK:
+            runs = [_child(n, slack, seed, _run_reference(n, slack)) for seed in GROWTH_SEEDS]
+            rows.append(_growth_row(n, slack, runs))
+            print(rows[-1], flush=True)
+    header = ["obstacles", "L / P", "valid (per seed)", "fast CPU s (median)", "fast CPU spread",
+              "fast wall s", "complete", "reference CPU s (median)", "ratio ref/fast (median)", "same"]
+    body = (
+        "## Cluttered scenes: growth (issue 12)\n\n"
+        "`python -m tests.benchmarks.bench_workspace --growth` (" + machine() + "; a shared 2-core machine). "
+        "`random_environment(n, seed)` of `tests/scenes.py` (30 % concave), 4 corner anchors, "
+        f"L = slack x room perimeter P, seeds {GROWTH_SEEDS}, each seed in a fresh process: the fast "
+        "method (visibility graph + Alg. 1 + 2), then today's algorithm (`method=\"reference\"`) in the same "
+        f"process, killed after {REFERENCE_TIMEOUT:g} s (\"> 65\"); cells the issue already measured above "
+        "65 s are not re-run (\"not run\"). Medians over the seeds; spread = min-max; ratio = median of the "
+        "per-seed CPU ratios; same = identical workspaces (words, areas) in every seed that finished.\n\n"
+        + table(header, rows)
+    )
+    write_section("workspace-growth", body)
+
+
+def _growth_row(n: int, slack: float, runs: list[list[dict[str, object]]]) -> list[object]:
+    fast = [r[0] for r in runs if r]
+    refs = [r[1] if len(r) > 1 else None for r in runs]
+    cpu = [float(f["cpu"]) for f in fast]  # type: ignore[arg-type]
+    ratios = [float(r["cpu"]) / float(f["cpu"]) for f, r in zip(fast, refs, strict=False) if r]  # type: ignore[arg-type]
+    ref_cpu: object
+    if not _run_reference(n, slack):
+        ref_cpu = "not run"
+    elif all(r is not None for r in refs):
+        ref_cpu = round(statistics.median(float(r["cpu"]) for r in refs if r), 3)  # type: ignore[arg-type]
+    else:
+        ref_cpu = f"> {REFERENCE_TIMEOUT:g} ({sum(r is None for r in refs)} of {len(refs)})"
+    return [
+        n, slack, "/".join(str(f["valid"]) for f in fast),
+        round(statistics.median(cpu), 3) if cpu else "-",
+        f"{min(cpu):.3g}-{max(cpu):.3g}" if cpu else "-",
+        round(statistics.median(float(f["wall"]) for f in fast), 3) if fast else "-",  # type: ignore[arg-type]
+        "yes" if all(f["complete"] for f in fast) else "no",
+        ref_cpu,
+        f"{statistics.median(ratios):.1f}x" if ratios else "-",
+        "yes" if all(r["same"] for r in refs if r) and any(refs) else "-",
+    ]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--budget", type=float, default=60.0, help="stop after an L slower than this (s)")
     parser.add_argument("--scenes", action="store_true", help="time the built-in levels at their own L")
+    parser.add_argument("--growth", action="store_true", help="the cluttered-scene growth table (issue 12)")
+    parser.add_argument("--cell", nargs=3, metavar=("N", "SLACK", "SEED"), help=argparse.SUPPRESS)
+    parser.add_argument("--reference", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.cell:
+        cell(int(args.cell[0]), float(args.cell[1]), int(args.cell[2]), args.reference)
+        return
+    if args.growth:
+        growth()
+        return
     if args.scenes:
         scenes()
         return

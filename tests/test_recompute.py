@@ -1,0 +1,129 @@
+"""The app's streaming recompute: the cables' workspace first, the full list later, stale work cancelled."""
+
+from __future__ import annotations
+
+import dataclasses
+import signal
+import time
+
+import pytest
+
+from cablebot.core.homotopy import homotopy_word
+from cablebot.core.level import load_level
+from cablebot.core.workspace import boundary_from_cables, valid_boundaries
+from cablebot.sandbox.app_model import Model, Snapshot
+from cablebot.sandbox.recompute import StreamingRecomputer, stream_snapshot
+
+
+def _wait(pred, seconds: float = 60.0) -> None:  # type: ignore[no-untyped-def]
+    end = time.monotonic() + seconds
+    while not pred():
+        assert time.monotonic() < end, "the worker did not answer"
+        time.sleep(0.005)
+
+
+def test_first_result_is_the_cables_workspace_then_the_full_list_streams_in() -> None:
+    level = load_level("cluttered-20")
+    m = Model(level, mode="process")
+    try:
+        own = boundary_from_cables(level.environment, level.anchors, level.robot, level.cables)
+        # at once, before any worker answered: the cables' own workspace, selected, and pending
+        assert [b.words for b in m.workspaces] == [own.words]
+        assert m.own == 0 and m.selected == 0 and m.pending and m.progress
+        m.settle()
+        assert not m.pending and m.progress is None
+        ref = valid_boundaries(level.environment, level.anchors, level.limit)
+        assert [b.words for b in m.workspaces] == [b.words for b in ref]
+        assert m.workspaces[m.own].words == own.words and m.selected == m.own
+    finally:
+        m.close()
+
+
+def _heavy(level_name: str = "cluttered-20") -> Snapshot:
+    """A snapshot whose full enumeration would run for minutes (a very long limit)."""
+    level = load_level(level_name)
+    words = tuple(homotopy_word(c, level.environment) for c in level.cables)
+    return Snapshot(1, level.environment, level.anchors, 1.6 * 4 * level.environment.width, level.robot, words)
+
+
+def test_stream_stops_when_cancelled_after_the_first_chunk() -> None:
+    chunks = list(stream_snapshot(_heavy(), cancelled=lambda: True))
+    assert len(chunks) == 1 and not chunks[0].complete and chunks[0].cables
+
+
+def test_a_newer_snapshot_cancels_the_stale_recompute() -> None:
+    seen: list[tuple[int, bool]] = []
+    r = StreamingRecomputer(lambda acc, chunk: seen.append((chunk.version, chunk.complete)) or chunk)
+    try:
+        heavy = _heavy()
+        r.submit(heavy)
+        _wait(lambda: r.poll() is not None)  # the worker is on the heavy search now
+        light = dataclasses.replace(heavy, version=2, limit=850.0)  # below every loop: no workspace
+        r.submit(light)
+        _wait(lambda: (r.poll(), r.finished == 2)[1])
+        assert (2, True) in seen and (1, True) not in seen
+        assert not r.busy
+    finally:
+        r.close()
+
+
+def test_close_ends_a_busy_worker_and_terminate_works_despite_a_parent_sigterm_handler() -> None:
+    old = signal.signal(signal.SIGTERM, signal.SIG_IGN)  # as SDL does in the app's process
+    try:
+        r = StreamingRecomputer(lambda acc, chunk: chunk)
+        r.submit(_heavy())
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    proc = r.proc
+    assert proc is not None
+    _wait(lambda: r.poll() is not None)
+    proc.terminate()  # the worker restored the default action: this ends it
+    proc.join(10)
+    assert not proc.is_alive()
+    r.close()
+    busy = StreamingRecomputer(lambda acc, chunk: chunk)
+    busy.submit(_heavy())
+    _wait(lambda: busy.poll() is not None)
+    worker = busy.proc
+    busy.close(timeout=10)
+    assert worker is not None and not worker.is_alive()
+
+
+@pytest.mark.parametrize("name", ["paper-fig7", "two-obstacles"])
+def test_streaming_and_sync_models_agree(name: str) -> None:
+    level = load_level(name)
+    a, b = Model(level, mode="process"), Model(level, mode="sync")
+    try:
+        a.move_obstacle(level.environment.obstacles[0].id, 3, 2)
+        b.move_obstacle(level.environment.obstacles[0].id, 3, 2)
+        a.settle()
+        assert [w.words for w in a.workspaces] == [w.words for w in b.workspaces]
+        assert a.own == b.own and a.cables == b.cables
+    finally:
+        a.close()
+        b.close()
+
+
+def test_app_opens_cluttered_20_at_once_and_plays_its_tour() -> None:
+    pytest.importorskip("pygame")
+    from cablebot.sandbox.app import App
+
+    level = load_level("cluttered-20")
+    app = App(level, headless=True, recompute="process", physics=False, size=(600, 600))
+    try:
+        app.frame([])
+        assert len(app.model.workspaces) == 1 and app.model.own == 0  # the cables' own, first
+        assert "listing every workspace" in app.status()
+        pb = app.play()  # plans in the cables' workspace without waiting for the full list
+        assert sorted(pb.plan.order) == list(range(len(level.tasks)))
+        for _ in range(200):
+            if pb.finished:
+                break
+            app.update(0.25)
+        assert pb.finished
+        _, _, done = pb.state()
+        assert done == frozenset(range(len(level.tasks)))
+        app.model.settle()
+        assert len(app.model.workspaces) == level.expect["workspaces"]
+    finally:
+        app.close()
