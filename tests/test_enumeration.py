@@ -156,11 +156,11 @@ def test_budget_stops_with_a_partial_valid_list() -> None:
     full = {b.words for b in valid_boundaries(env, anchors, limit)}
     assert {b.words for b in run.workspaces} <= full
     # cancel once the first deepening step is done: everything up to its length is there
-    stop = False
+    stop = [False]
     got = []
-    for report in stream_workspaces(env, anchors, limit, cancelled=lambda: stop, interval=0.0):
+    for report in stream_workspaces(env, anchors, limit, cancelled=lambda: stop[0], interval=0.0):
         got += report.new
-        stop = report.length > 0
+        stop[0] = report.length > 0
     assert report.stopped == "cancelled" and 0 < report.length < limit
     assert {b.words for b in valid_boundaries(env, anchors, report.length)} <= {b.words for b in got} < full
     timed = enumerate_workspaces(env, anchors, limit, budget=Budget(seconds=1e-6))
