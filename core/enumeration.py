@@ -36,7 +36,7 @@ from .boundary import Boundary, loop_crosses, make_boundary
 from .environment import Environment
 from .errors import InvalidLevelError
 from .freegroup import Word
-from .join import matches
+from .join import JoinTooLarge, matches
 from .search import HomotopyPath
 from .untangled import Trail, remaining_lengths, shortest_length, untangled_classes, unwind
 from .visibility import VisibilityGraph
@@ -286,6 +286,11 @@ def stream_workspaces(
             yield from state.deepen(g, pairs, firsts, step)
     except _Stop as stop:
         yield state.report(stopped=stop.why, pairs=pairs)
+        return
+    except JoinTooLarge:
+        if budget is None:
+            raise  # no budget was asked for: the caller learns why there is no answer
+        yield state.report(stopped="budget", pairs=pairs)
         return
     yield state.report(complete=True, length=limit, pairs=pairs)
 

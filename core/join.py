@@ -25,15 +25,29 @@ from collections.abc import Callable, Iterator, Sequence
 
 import numpy as np
 
+from .errors import CablebotError
 from .freegroup import multiply_codes
 from .geometry import FloatArray
 
-__all__ = ["word_matrices", "matches"]
+__all__ = ["word_matrices", "matches", "JoinTooLarge", "MAX_ROWS"]
 
 _P = 2_147_483_647  # the prime 2^31 - 1: products of two residues stay below 2^62
 _SEED = 20240613
 _CHUNK = 1 << 20  # half-product rows built at once
 IntMatrix = np.ndarray  # (..., 4) int64 rows: the entries a, b, c, d of [[a, b], [c, d]] mod p
+
+
+MAX_ROWS = 10_000_000
+"""Most half choices the join builds (about 60 bytes each): beyond, :class:`JoinTooLarge`."""
+
+
+class JoinTooLarge(CablebotError):
+    """The meet in the middle would build more half choices than :data:`MAX_ROWS`."""
+
+    def __init__(self, rows: int) -> None:
+        super().__init__(f"the join of Alg. 2 would build {rows:,} half choices (more than {MAX_ROWS:,}): "
+                         "give a smaller length limit, or a budget to get the shorter workspaces")
+        self.rows = rows
 
 
 def _letters(n: int) -> tuple[IntMatrix, IntMatrix]:
@@ -103,6 +117,8 @@ def _half(
         nl = lengths[j]
         room = budget - rest[j] - length
         cnt = np.searchsorted(nl, room + 1e-9 * max(1.0, abs(budget)), side="right")
+        if int(cnt.sum()) > MAX_ROWS:
+            raise JoinTooLarge(int(cnt.sum()))
         row = np.repeat(np.arange(len(length)), cnt)
         col = np.arange(len(row)) - np.repeat(np.cumsum(cnt) - cnt, cnt)
         total = length[row] + nl[col]
@@ -144,21 +160,25 @@ def matches(
     right_l, right_m, right_c = _half(lens[m:], mats[m:], limit - sum(mins[:m]))
     by_len = np.argsort(right_l, kind="stable")
     for s in range(0, len(by_len), _CHUNK):
-        if tick is not None:
-            tick()
         part = by_len[s:s + _CHUNK]
         want = _key(_inverse(right_m[part]))
         lo = np.searchsorted(lkeys, want, side="left")
-        hi = np.searchsorted(lkeys, want, side="right")
-        cnt = hi - lo
-        ridx = np.repeat(part, cnt)
-        lpos = np.arange(len(ridx)) - np.repeat(np.cumsum(cnt) - cnt, cnt) + np.repeat(lo, cnt)
-        lidx = order[lpos]
-        ok = left_l[lidx] + right_l[ridx] <= limit
-        for li, ri in zip(lidx[ok].tolist(), ridx[ok].tolist(), strict=True):
-            choice = (*left_c[li].tolist(), *right_c[ri].tolist())
-            if _empty(codes, choice):
-                yield choice
+        cnt = np.searchsorted(lkeys, want, side="right") - lo
+        # candidate pairs in slices of at most about MAX_ROWS, never all at once
+        ends = np.cumsum(cnt)
+        cuts = np.searchsorted(ends, np.arange(MAX_ROWS, int(ends[-1]) if len(ends) else 0, MAX_ROWS), side="right")
+        for a, b in itertools.pairwise([0, *np.unique(cuts).tolist(), len(part)]):
+            if tick is not None:
+                tick()
+            c = cnt[a:b]
+            ridx = np.repeat(part[a:b], c)
+            lpos = np.arange(len(ridx)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(lo[a:b], c)
+            lidx = order[lpos]
+            ok = left_l[lidx] + right_l[ridx] <= limit
+            for li, ri in zip(lidx[ok].tolist(), ridx[ok].tolist(), strict=True):
+                choice = (*left_c[li].tolist(), *right_c[ri].tolist())
+                if _empty(codes, choice):
+                    yield choice
 
 
 def _empty(codes: Sequence[Sequence[Sequence[int]]], choice: tuple[int, ...]) -> bool:

@@ -28,7 +28,7 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 from cablebot.core.boundary import Boundary, loop_crosses, make_boundary, self_tangles
-from cablebot.core.enumeration import stream_workspaces
+from cablebot.core.enumeration import Budget, stream_workspaces
 from cablebot.core.errors import CablebotError
 from cablebot.core.freegroup import Word
 from cablebot.core.geometry import Point
@@ -39,6 +39,8 @@ __all__ = ["Chunk", "own_stage", "stream_snapshot", "StreamingRecomputer"]
 
 INTERVAL = 0.15
 """Seconds between partial results of the full list (a status line needs no more)."""
+MEMORY_MB = 1500.0
+"""Growth of the worker's peak memory at which a search stops with what it has found."""
 
 
 @dataclass(frozen=True)
@@ -97,10 +99,12 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
             yield Chunk(snap.version, (), None, True, "", time.perf_counter() - t0)
             return
         for p in stream_workspaces(snap.env, snap.anchors, snap.limit, graph=g, cancelled=cancelled,
-                                   interval=interval):
-            if p.stopped is not None:
-                return  # cancelled: a newer snapshot is waiting
-            yield Chunk(snap.version, p.new, None, p.complete, p.brief(), time.perf_counter() - t0)
+                                   interval=interval, budget=Budget(megabytes=MEMORY_MB)):
+            if p.stopped == "cancelled":
+                return  # a newer snapshot is waiting
+            # a run the memory budget stopped is over: say so where errors are shown
+            yield Chunk(snap.version, p.new, None, p.complete or p.stopped is not None, p.brief(),
+                        time.perf_counter() - t0, p.brief() if p.stopped else None)
     except CablebotError as exc:
         yield Chunk(snap.version, (), (), True, "", time.perf_counter() - t0, str(exc))
 

@@ -205,3 +205,16 @@ def test_cli_rejects_a_bad_budget(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:
         main(["workspaces", "paper-fig7", "--budget", "-1"])
     assert exc.value.code == 2 and "--budget: must be a positive number" in capsys.readouterr().err
+
+
+def test_join_in_slices_and_too_large_a_join(monkeypatch: pytest.MonkeyPatch) -> None:
+    import cablebot.core.join as join
+
+    codes = [[(), ()]] * 4  # every choice closes: 16 candidates from 4 x 4 half choices
+    lengths = [[1.0, 2.0]] * 4
+    monkeypatch.setattr(join, "MAX_ROWS", 4)  # halves fit, the 16 candidates come in slices
+    got = list(matches(lengths, codes, 100.0))
+    assert len(got) == 16 and set(got) == set(itertools.product(range(2), repeat=4))
+    monkeypatch.setattr(join, "MAX_ROWS", 3)
+    with pytest.raises(join.JoinTooLarge, match="smaller length limit"):
+        list(matches(lengths, codes, 100.0))

@@ -127,3 +127,15 @@ def test_app_opens_cluttered_20_at_once_and_plays_its_tour() -> None:
         assert len(app.model.workspaces) == level.expect["workspaces"]
     finally:
         app.close()
+
+
+def test_a_search_the_memory_budget_stops_ends_with_a_message(monkeypatch: pytest.MonkeyPatch) -> None:
+    import itertools
+
+    import cablebot.core.enumeration as en
+
+    growth = itertools.count(0, 1000)  # each look at the peak memory finds 1000 MB more
+    monkeypatch.setattr(en, "_peak_megabytes", lambda: float(next(growth)))
+    chunks = list(stream_snapshot(_heavy()))
+    last = chunks[-1]
+    assert last.complete and last.error is not None and "stopped at budget" in last.error

@@ -7,13 +7,19 @@ recompute result arriving, §III-H), and the recompute time, for each place the 
 run: a worker process (the app's default), a worker thread (shares the interpreter lock with
 the drawing), or synchronously inside the frame.
 
-Run: ``python -m tests.benchmarks.bench_app``
+Run: ``python -m tests.benchmarks.bench_app``; ``--cluttered`` instead measures the level
+``cluttered-20`` (issue 12) in fresh processes: time to the first frame, to the full workspace
+list, and, while an obstacle is dragged, how often the cables' own workspace is updated.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import os
 import statistics
+import subprocess
+import sys
 import time
 
 os.environ["SDL_VIDEODRIVER"] = "dummy"
@@ -79,7 +85,71 @@ def _load() -> str:
         return "n/a"
 
 
+def cluttered_child(seconds: float = 4.0) -> None:
+    """One fresh process: open cluttered-20, wait for the full list, then drag ``o19`` to and fro."""
+    import math
+
+    c0, w0 = time.process_time(), time.perf_counter()
+    app = App(load_level("cluttered-20"), headless=True, recompute="process", physics=False)
+    app.frame([])
+    first = {"first_wall": time.perf_counter() - w0, "first_cpu": time.process_time() - c0}
+    while app.model.pending:
+        app.frame([])
+        app.pace()
+    first["complete_wall"] = time.perf_counter() - w0
+    rep = app.model.env.obstacle("o19").rep
+    app.frame([_mouse(app, "mouse_down", tuple(round(v) for v in app.view.to_screen(rep)))])
+    shown, versions, frames = app.model.shown, 0, 0
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        x = rep[0] + 12 * math.sin(2 * math.pi * (time.perf_counter() - t0) / 2.0)
+        app.frame([_mouse(app, "mouse_move", tuple(round(v) for v in app.view.to_screen((x, rep[1]))))])
+        frames += 1
+        if app.model.shown != shown:
+            shown, versions = app.model.shown, versions + 1
+        app.pace()
+    wall = time.perf_counter() - t0
+    app.close()
+    print(json.dumps({**first, "fps": frames / wall, "own_updates": versions / wall}), flush=True)
+
+
+def cluttered(runs: int = 3) -> None:
+    results = []
+    for _ in range(runs):
+        out = subprocess.run([sys.executable, "-m", "tests.benchmarks.bench_app", "--cluttered-child"],
+                             capture_output=True, text=True, timeout=300).stdout
+        results.append(json.loads(out.strip().splitlines()[-1]))
+        print(results[-1], flush=True)
+    keys = [("first_wall", "first frame s (wall)"), ("first_cpu", "first frame s (CPU)"),
+            ("complete_wall", "full list s (wall)"), ("fps", "FPS while dragging (cap 60)"),
+            ("own_updates", "cables' workspace updates/s while dragging")]
+    rows = [[label, round(statistics.median(r[k] for r in results), 3),
+             f"{min(r[k] for r in results):.3g}-{max(r[k] for r in results):.3g}"] for k, label in keys]
+    body = (
+        "## cluttered-20 in the app (issue 12)\n\n"
+        "Command: `python -m tests.benchmarks.bench_app --cluttered` (" + machine() + ", 2 shared cores). "
+        f"Headless app, recompute in the streaming worker process, {runs} fresh processes (medians, "
+        "min-max spread). First frame: from constructing the app (level loaded) to the first drawn frame, "
+        "which holds the cables' own workspace; full list: until all valid workspaces have streamed in. "
+        "Then obstacle o19 is dragged to and fro (one mouse move a frame, 60 FPS cap) for 4 s; an update "
+        "is a new scene version's result shown. Goals: first frame <= 1 s, 60 FPS, >= 10 updates/s. "
+        "Load average while measuring: " + _load() + "\n\n"
+        + table(["measure", "median", "spread"], rows)
+    )
+    write_section("app-cluttered", body)
+
+
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--cluttered", action="store_true", help="cluttered-20 in fresh processes")
+    parser.add_argument("--cluttered-child", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.cluttered_child:
+        cluttered_child()
+        return
+    if args.cluttered:
+        cluttered()
+        return
     rows = []
     for mode in ("process", "thread", "sync"):
         for cap in (True, False):
