@@ -20,7 +20,9 @@ The length test is the reference's, ``(l_1 + l_2) + (l_3 + l_4) <= L``, in the s
 
 from __future__ import annotations
 
+import functools
 import itertools
+import random
 from collections.abc import Callable, Iterator, Sequence
 
 import numpy as np
@@ -50,17 +52,17 @@ class JoinTooLarge(CablebotError):
         self.rows = rows
 
 
+@functools.lru_cache(maxsize=8)
 def _letters(n: int) -> tuple[IntMatrix, IntMatrix]:
     """Random matrices of determinant 1 for letters 1..n (row k), and their inverses."""
-    rng = np.random.default_rng(_SEED)
-    a = rng.integers(1, _P, n + 1, dtype=np.int64)
-    b = rng.integers(0, _P, n + 1, dtype=np.int64)
-    c = rng.integers(0, _P, n + 1, dtype=np.int64)
-    inv_a = np.array([pow(int(x), _P - 2, _P) for x in a], dtype=np.int64)
-    d = (1 + (b * c) % _P) % _P * inv_a % _P
-    m = np.stack([a, b, c, d], axis=1)
-    inv = np.stack([d, (_P - b) % _P, (_P - c) % _P, a], axis=1)
-    return m, inv
+    rng = random.Random(_SEED)  # fixed: the same words always get the same matrices
+    rows, inverses = [], []
+    for _ in range(n + 1):
+        a, b, c = rng.randrange(1, _P), rng.randrange(_P), rng.randrange(_P)
+        d = (1 + b * c) * pow(a, _P - 2, _P) % _P
+        rows.append((a, b, c, d))
+        inverses.append((d, -b % _P, -c % _P, a))
+    return np.array(rows, dtype=np.int64), np.array(inverses, dtype=np.int64)
 
 
 def _mul(x: IntMatrix, y: IntMatrix) -> IntMatrix:
@@ -167,7 +169,7 @@ def matches(
         # candidate pairs in slices of at most about MAX_ROWS, never all at once
         ends = np.cumsum(cnt)
         cuts = np.searchsorted(ends, np.arange(MAX_ROWS, int(ends[-1]) if len(ends) else 0, MAX_ROWS), side="right")
-        for a, b in itertools.pairwise([0, *np.unique(cuts).tolist(), len(part)]):
+        for a, b in itertools.pairwise([0, *sorted(set(cuts.tolist())), len(part)]):
             if tick is not None:
                 tick()
             c = cnt[a:b]

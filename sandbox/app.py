@@ -255,7 +255,7 @@ class App:
     def save(self) -> Path:
         from cablebot.core.level import save_level
 
-        self.model.settle()
+        self.model.settle(partial=True)  # the taut cables come with the first result
         path = save_level(self.model.to_level(), self.save_path)
         self.message = f"saved {path}"
         return Path(path)
