@@ -85,8 +85,9 @@ def scenes() -> None:
 GROWTH_OBSTACLES = [5, 10, 20, 40]
 GROWTH_SLACK = [1.05, 1.1, 1.25, 1.5]
 GROWTH_SEEDS = [0, 1, 2]
-REFERENCE_TIMEOUT = 65.0  # seconds per fresh process, as in the issue's table
-FAST_BUDGET = 120.0  # seconds: the fast method's own budget (a stopped run is reported as such)
+REFERENCE_TIMEOUT = 65.0  # CPU seconds for today's algorithm, as in the issue's table
+FAST_BUDGET = 120.0  # wall seconds: the fast method's own budget (a stopped run is reported as such)
+WALL_TIMEOUT = 900.0  # wall seconds per child process, a safety net on a loaded machine
 
 
 def cell(n: int, slack: float, seed: int, reference: bool) -> None:
@@ -105,6 +106,11 @@ def cell(n: int, slack: float, seed: int, reference: bool) -> None:
             "classes": "/".join(map(str, run.progress.classes))}
     print(json.dumps(fast), flush=True)
     if reference:
+        import resource
+
+        # today's algorithm gets REFERENCE_TIMEOUT seconds of CPU (SIGXCPU ends the process)
+        used = math.ceil(time.process_time())
+        resource.setrlimit(resource.RLIMIT_CPU, (used + int(REFERENCE_TIMEOUT), used + int(REFERENCE_TIMEOUT) + 5))
         c, w = time.process_time(), time.perf_counter()
         ref = valid_boundaries(env, anchors, limit, method="reference")
         same = [(b.words, round(b.area, 6)) for b in ref] == [(b.words, round(b.area, 6)) for b in run.workspaces]
@@ -117,7 +123,7 @@ def _child(n: int, slack: float, seed: int, reference: bool) -> list[dict[str, o
     if reference:
         cmd.append("--reference")
     try:
-        done = subprocess.run(cmd, capture_output=True, text=True, timeout=REFERENCE_TIMEOUT + FAST_BUDGET)
+        done = subprocess.run(cmd, capture_output=True, text=True, timeout=WALL_TIMEOUT)
         out = done.stdout
     except subprocess.TimeoutExpired as exc:
         out = exc.stdout.decode() if isinstance(exc.stdout, bytes) else (exc.stdout or "")
@@ -144,7 +150,7 @@ def growth() -> None:
         "`random_environment(n, seed)` of `tests/scenes.py` (30 % concave), 4 corner anchors, "
         f"L = slack x room perimeter P, seeds {GROWTH_SEEDS}, each seed in a fresh process: the fast "
         "method (visibility graph + Alg. 1 + 2), then today's algorithm (`method=\"reference\"`) in the same "
-        f"process, killed after {REFERENCE_TIMEOUT:g} s (\"> 65\"); cells the issue already measured above "
+        f"process, stopped after {REFERENCE_TIMEOUT:g} s of CPU (\"> 65\"); cells the issue already measured above "
         "65 s are not re-run (\"not run\"). Medians over the seeds; spread = min-max; ratio = median of the "
         "per-seed CPU ratios; same = identical workspaces (words, areas) in every seed that finished.\n\n"
         + table(header, rows)
