@@ -4,10 +4,12 @@
   shortest paths in successive homotopy classes, stopped by the bound of lines 4-7.
 * :func:`valid_boundaries` is Algorithm 2: every choice of one path per pair whose
   concatenated word is empty (Proposition 1), no path of which self-tangles, whose loop has
-  no proper crossing and whose total length is at most ``L``.  ``method="nested"`` is the
-  paper's n nested loops, kept as the reference; ``method="mitm"`` (the default) joins the
-  reduced prefix words of the first half of the pairs with the inverses of the second half's
-  suffix words in a dictionary, and returns the same set.
+  no proper crossing and whose total length is at most ``L``.  ``method="fast"`` (the
+  default) is the goal-directed search and vectorised join of :mod:`cablebot.core.enumeration`;
+  ``method="reference"`` is the plain Dijkstra of :func:`pair_classes` with a dictionary join of
+  the reduced prefix words of the first half of the pairs and the inverses of the second half's
+  suffix words; ``method="nested"`` the paper's n nested loops on the same classes.  All three
+  return the same list.
 * :func:`boundary_from_cables` is §IV-A, :func:`covering` is §IV-B.
 
 >>> from cablebot.core.environment import Environment, Obstacle

@@ -80,6 +80,9 @@ def run(args: argparse.Namespace) -> int:
         layers = frozenset({"rays", "obstacles", "tour", "info"})
         wrote(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
         wrote(app_tour_shot(args.out / "app-tour.png"))
+        from .design import strip_shot
+
+        wrote(strip_shot(args.out / "app-design-strip.png"))
     return 0
 
 
