@@ -240,6 +240,20 @@ def _steps(first: float, limit: float, levels: int) -> list[float]:
     return [first + slack * 2.0 ** (k - levels + 1) for k in range(levels - 1)] + [limit]
 
 
+def _pair_searches(g: VisibilityGraph, ids: list[int], limit: float, guard: _Guard) -> tuple[list[_Pair], list[float]]:
+    """Each pair's resumable class search, capped by Alg. 1's early stop, and its shortest path."""
+    n = len(ids)
+    rests = []
+    for i in range(n):
+        guard.check()
+        rests.append(remaining_lengths(g, ids[(i + 1) % n]))
+    firsts = [shortest_length(g, ids[i], rests[i]) for i in range(n)]
+    others = [sum(firsts) - f for f in firsts]
+    pairs = [_Pair(untangled_classes(g, ids[i], ids[(i + 1) % n], limit + _TOL - others[i], rest=rests[i],
+                                     cancelled=guard)) for i in range(n)]
+    return pairs, firsts
+
+
 def stream_workspaces(
     env: Environment,
     anchors: Sequence[Sequence[float]],
@@ -264,23 +278,16 @@ def stream_workspaces(
         raise WorkspaceError(f"levels must be at least 1, got {levels}")
     guard = _Guard(budget, cancelled)
     g = _graph(env, pts, graph)
-    n = len(pts)
-    ids = _anchor_ids(g, pts)
-    state = _Run(guard, limit, n, interval)
-    rests = []
-    for i in range(n):
-        if guard():
-            yield state.report(stopped=guard.stopped)
-            return
-        rests.append(remaining_lengths(g, ids[(i + 1) % n]))
-    firsts = [shortest_length(g, ids[i], rests[i]) for i in range(n)]
+    state = _Run(guard, limit, len(pts), interval)
+    try:
+        pairs, firsts = _pair_searches(g, _anchor_ids(g, pts), limit, guard)
+    except _Stop as stop:
+        yield state.report(stopped=stop.why)
+        return
     shortest = sum(firsts)
     if not shortest <= limit + _TOL * max(1.0, limit) + 1e-6:
         yield state.report(complete=True, length=limit)
         return
-    caps = [limit + _TOL - (shortest - f) for f in firsts]
-    pairs = [_Pair(untangled_classes(g, ids[i], ids[(i + 1) % n], caps[i], rest=rests[i], cancelled=guard))
-             for i in range(n)]
     try:
         for step in _steps(shortest, limit, levels):
             yield from state.deepen(g, pairs, firsts, step)

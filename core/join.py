@@ -147,40 +147,47 @@ def matches(
     yielded once, in increasing right-half length.
     """
     n = len(lengths)
-    if n == 0 or any(len(ln) == 0 for ln in lengths):
+    if n < 2:
+        raise CablebotError(f"the join needs at least two anchor pairs, got {n}")
+    if any(len(ln) == 0 for ln in lengths):
         return
     nletters = letters if letters is not None else max((abs(c) for ws in codes for w in ws for c in w), default=0)
     lens = [np.asarray(ln, float) for ln in lengths]
     mats = [word_matrices(ws, nletters) for ws in codes]
-    m = n // 2  # n >= 2 anchors: both halves hold a pair
+    m = n // 2
     mins = [float(ln[0]) for ln in lens]
     left_l, left_m, left_c = _half(lens[:m], mats[:m], limit - sum(mins[m:]))
     if len(left_l) == 0:
         return
     order = np.argsort(_key(left_m), kind="stable")
-    lkeys = _key(left_m)[order]
     right_l, right_m, right_c = _half(lens[m:], mats[m:], limit - sum(mins[:m]))
+    lkeys = _key(left_m)[order]
     by_len = np.argsort(right_l, kind="stable")
     for s in range(0, len(by_len), _CHUNK):
         part = by_len[s:s + _CHUNK]
-        want = _key(_inverse(right_m[part]))
-        lo = np.searchsorted(lkeys, want, side="left")
-        cnt = np.searchsorted(lkeys, want, side="right") - lo
-        # candidate pairs in slices of at most about MAX_ROWS, never all at once
-        ends = np.cumsum(cnt)
-        cuts = np.searchsorted(ends, np.arange(MAX_ROWS, int(ends[-1]) if len(ends) else 0, MAX_ROWS), side="right")
-        for a, b in itertools.pairwise([0, *sorted(set(cuts.tolist())), len(part)]):
-            if tick is not None:
-                tick()
-            c = cnt[a:b]
-            ridx = np.repeat(part[a:b], c)
-            lpos = np.arange(len(ridx)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(lo[a:b], c)
-            lidx = order[lpos]
+        for lidx, ridx in _candidates(lkeys, order, part, _key(_inverse(right_m[part])), tick):
             ok = left_l[lidx] + right_l[ridx] <= limit
             for li, ri in zip(lidx[ok].tolist(), ridx[ok].tolist(), strict=True):
                 choice = (*left_c[li].tolist(), *right_c[ri].tolist())
                 if _empty(codes, choice):
                     yield choice
+
+
+def _candidates(
+    lkeys: np.ndarray, order: np.ndarray, part: np.ndarray, want: np.ndarray, tick: Callable[[], None] | None
+) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """``(left, right)`` index arrays of equal keys, in slices of at most about :data:`MAX_ROWS`."""
+    lo = np.searchsorted(lkeys, want, side="left")
+    cnt = np.searchsorted(lkeys, want, side="right") - lo
+    ends = np.cumsum(cnt)
+    cuts = np.searchsorted(ends, np.arange(MAX_ROWS, int(ends[-1]) if len(ends) else 0, MAX_ROWS), side="right")
+    for a, b in itertools.pairwise([0, *sorted(set(cuts.tolist())), len(part)]):
+        if tick is not None:
+            tick()
+        c = cnt[a:b]
+        ridx = np.repeat(part[a:b], c)
+        lpos = np.arange(len(ridx)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(lo[a:b], c)
+        yield order[lpos], ridx
 
 
 def _empty(codes: Sequence[Sequence[Sequence[int]]], choice: tuple[int, ...]) -> bool:

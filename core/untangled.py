@@ -17,6 +17,10 @@ the same enumeration faster, with the same answers:
   one precomputed bit set per edge, so the test is one ``&`` instead of a scan of the path.
 * **No path rebuild per state.**  The path is a shared linked list (``(vertex, parent)``) that
   is unwound only for the classes returned.
+* **No de-duplication.**  A taut path is a local geodesic, and in a polygonal domain a homotopy
+  class holds only one (the universal cover is CAT(0)), so two states never share a last edge
+  and a word -- except through vertices that coincide, which trace the same polyline and so the
+  same class and length (the goal keeps the first).  The reference's ``best``/``done`` tables go.
 
 The predicates are the ones of :func:`cablebot.core.geometry.segments_meet`, evaluated once per
 edge pair; for coordinates on a grid (integers, halves) they are exact, so the enumeration
@@ -241,12 +245,7 @@ def untangled_classes(
     as ``successive_classes(g, s, goal, limit=cap, simple=True)`` does; :func:`unwind` turns a
     trail into the path's vertices.  ``rest`` are the :func:`remaining_lengths` to ``goal``
     when the caller has them.  ``cancelled`` is polled now and then; when it returns True the
-    generator stops.
-
-    Unlike the reference, states are not de-duplicated: a taut path is a local geodesic, and in
-    a polygonal domain a homotopy class holds one (the universal cover is CAT(0)), so two
-    states never share a last edge and a word -- except through vertices that coincide, which
-    trace the same polyline and so the same class and length (the goal keeps the first).
+    generator stops.  States are not de-duplicated (see the module docstring).
     """
     t = tables(g)
     r = remaining_lengths(g, goal) if rest is None else rest
