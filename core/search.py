@@ -29,7 +29,8 @@ from .geometry import Point, on_segment, orient, segments_meet
 from .homotopy import polyline_codes
 from .visibility import Edge, VisibilityGraph
 
-__all__ = ["HomotopyPath", "SearchStats", "successive_classes", "shortest_in_class", "shortest_path"]
+__all__ = ["HomotopyPath", "SearchStats", "successive_classes", "shortest_in_class", "shortest_path",
+           "graph_distances"]
 
 
 State = tuple[int, int, tuple[int, ...]]
@@ -101,6 +102,7 @@ def _search(
     taut: bool,
     stats: SearchStats | None,
     simple: bool = False,
+    bound: Sequence[float] | None = None,
 ) -> Iterator[tuple[float, tuple[int, ...], list[int]]]:
     """Core best-first search; yields ``(cost, codes, vertex path)`` at first goal pops per class.
 
@@ -111,7 +113,9 @@ def _search(
     gx, gy = pts[goal]
 
     def h(v: int) -> float:
-        return math.hypot(pts[v][0] - gx, pts[v][1] - gy) if target is not None else 0.0
+        if target is None:
+            return 0.0
+        return bound[v] if bound is not None else math.hypot(pts[v][0] - gx, pts[v][1] - gy)
 
     counter = itertools.count()
     # A state is (previous vertex, vertex, word); without pruning the previous vertex is -1.
@@ -261,16 +265,22 @@ def shortest_in_class(
     taut: bool = True,
     limit: float = math.inf,
     stats: SearchStats | None = None,
+    bound: Sequence[float] | None = None,
 ) -> HomotopyPath:
     """The shortest path from ``start`` to ``goal`` in the class of ``word`` (the paper's P).
 
-    A* with the Euclidean heuristic on the h-augmented graph; every class of a connected free
-    space is realised, so the search ends (``limit`` bounds it explicitly).
+    A* on the h-augmented graph, with the Euclidean heuristic or, when given, ``bound[v]``: a
+    consistent lower bound on the length from vertex ``v`` to the goal (such as
+    :func:`graph_distances`; ``start`` and ``goal`` must then be vertex ids).  Every class of a
+    connected free space is realised, so the search ends (``limit`` bounds it explicitly).
     """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)
+    if bound is not None and not (isinstance(start, int) and isinstance(goal, int)):
+        raise ValueError("a bound table needs start and goal as vertex ids")
     with _endpoints(g, start, goal) as (s, t):
-        for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats):
+        for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats,
+                                       bound=bound):
             return _path(g, cost, codes, vs)
     raise NoPathError(f"no path in class {w or '(empty)'} within length {limit:g}")
 
@@ -282,6 +292,32 @@ def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequen
         pts = [g.points[v] for v in vs]
         codes = polyline_codes(pts, g.env.reps)
         return HomotopyPath(Word.from_codes(codes, g.env.ids), cost, tuple(pts), tuple(vs))
+
+
+def graph_distances(g: VisibilityGraph, goal: int) -> list[float]:
+    """Plain shortest distance from every vertex to vertex ``goal`` (``inf`` when cut off).
+
+    Dijkstra from the goal; paths pass through corners only (free points are ends, never way
+    points).  Ignoring words, it is a consistent lower bound for :func:`shortest_in_class`.
+
+    >>> from cablebot.core.environment import Environment, Obstacle
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> g = VisibilityGraph(env, [(0, 5), (10, 5)])
+    >>> round(graph_distances(g, g.n_corners + 1)[g.n_corners], 3)
+    10.246
+    """
+    dist = [math.inf] * len(g)
+    dist[goal] = 0.0
+    heap = [(0.0, goal)]
+    while heap:
+        d, v = heapq.heappop(heap)
+        if d > dist[v] or (v != goal and g.bisector[v] is None):
+            continue
+        for w, length, _ in g.adjacency[v]:
+            if d + length < dist[w]:
+                dist[w] = d + length
+                heapq.heappush(heap, (d + length, w))
+    return dist
 
 
 def _astar(g: VisibilityGraph, s: int, t: int) -> tuple[list[int], float]:

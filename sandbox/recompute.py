@@ -32,7 +32,7 @@ from cablebot.core.enumeration import Budget, stream_workspaces
 from cablebot.core.errors import CablebotError
 from cablebot.core.freegroup import Word
 from cablebot.core.geometry import Point
-from cablebot.core.search import shortest_in_class
+from cablebot.core.search import graph_distances, shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
 
 __all__ = ["Chunk", "own_stage", "stream_snapshot", "StreamingRecomputer"]
@@ -63,8 +63,8 @@ def _cables_boundary(snap: Any, g: VisibilityGraph) -> Boundary | None:
     if len(words) != n or n < 2:
         return None
     ids = [g.n_corners + i for i in range(n)]  # the anchors are the graph's fixed points, in order
-    paths = [shortest_in_class(g, ids[i], ids[(i + 1) % n], words[i].inverse() * words[(i + 1) % n])
-             for i in range(n)]
+    paths = [shortest_in_class(g, ids[i], ids[(i + 1) % n], words[i].inverse() * words[(i + 1) % n],
+                               bound=graph_distances(g, ids[(i + 1) % n])) for i in range(n)]
     b = make_boundary(paths)
     if b.length > snap.limit + 1e-9 or any(self_tangles(p.points) for p in paths) or loop_crosses(b.ring):
         return None
@@ -79,7 +79,8 @@ def own_stage(snap: Any) -> tuple[VisibilityGraph, Chunk]:
     own = None
     if snap.robot is not None:
         with g.temporary_points([snap.robot]) as (robot,):
-            cables = tuple(tuple(shortest_in_class(g, robot, g.n_corners + i, w).points)
+            cables = tuple(tuple(shortest_in_class(g, robot, g.n_corners + i, w,
+                                                   bound=graph_distances(g, g.n_corners + i)).points)
                            for i, w in enumerate(snap.words[: len(snap.anchors)]))
         own = _cables_boundary(snap, g)
     text = "the cables' own workspace; listing every workspace..."
@@ -113,13 +114,16 @@ def _worker(conn: Connection) -> None:
     """The worker process: recompute the newest snapshot, stream its chunks back, repeat."""
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a forked child inherits SDL's handler
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the app's to handle
-    snap = conn.recv()
-    while snap is not None:
-        for chunk in stream_snapshot(snap, cancelled=conn.poll):
-            conn.send(chunk)
+    try:
         snap = conn.recv()
-        while snap is not None and conn.poll():
+        while snap is not None:
+            for chunk in stream_snapshot(snap, cancelled=conn.poll):
+                conn.send(chunk)
             snap = conn.recv()
+            while snap is not None and conn.poll():
+                snap = conn.recv()
+    except (EOFError, OSError):
+        pass  # the app is gone (its end of the pipe closed): so is the worker's work
 
 
 @dataclass
@@ -158,6 +162,12 @@ class StreamingRecomputer:
         self.finished = -1
         self.acc: _Accumulated | None = None
         self.words: dict[int, tuple[Word, ...]] = {}
+        self.sent = -1
+        """Version of the last snapshot sent to the worker."""
+        self.started = -1
+        """Newest version the worker has answered (it has begun that snapshot)."""
+        self.waiting: Any | None = None
+        """The newest snapshot not sent yet."""
 
     def _start(self) -> Connection:
         if self.conn is None:
@@ -173,14 +183,27 @@ class StreamingRecomputer:
         return self.conn
 
     def submit(self, snap: Any) -> None:
-        self._start().send(snap)
+        """Recompute ``snap`` next (a newer submit replaces it if it has not been sent yet).
+
+        At most one snapshot waits in the pipe: the next is sent once the worker has begun the
+        previous one (its first chunk arrived).  So a send never blocks on a full pipe while
+        the worker blocks sending its chunks back.
+        """
         self.latest = snap.version
         self.words[snap.version] = tuple(snap.words)
+        self.waiting = snap
+        self._send()
+
+    def _send(self) -> None:
+        if self.waiting is not None and self.sent <= self.started:
+            self._start().send(self.waiting)
+            self.sent, self.waiting = self.waiting.version, None
 
     def poll(self) -> Any | None:
         """The newest result (partial or complete) that arrived since the last poll, if any."""
         conn = self.conn
         if conn is None:
+            self._send()
             return None
         last: Chunk | None = None
         while conn.poll():
@@ -189,8 +212,10 @@ class StreamingRecomputer:
                 self.acc = _Accumulated(last.version, words=self.words.pop(last.version, ()))
                 self.words = {v: w for v, w in self.words.items() if v > last.version}
             self.acc.add(last)
+            self.started = max(self.started, last.version)
             if last.complete:
                 self.finished = max(self.finished, last.version)
+        self._send()
         if last is None or self.acc is None:
             return None
         return self.make_result(self.acc, last)

@@ -139,3 +139,15 @@ def test_a_search_the_memory_budget_stops_ends_with_a_message(monkeypatch: pytes
     chunks = list(stream_snapshot(_heavy()))
     last = chunks[-1]
     assert last.complete and last.error is not None and "stopped at budget" in last.error
+
+
+def test_a_burst_of_edits_never_blocks_and_ends_with_the_newest_scene() -> None:
+    level = load_level("cluttered-20")
+    m = Model(level, mode="process")
+    try:
+        for k in range(200):  # far more snapshots than a pipe holds, without polling in between
+            m._runner.submit(dataclasses.replace(m.snapshot(), version=1000 + k))
+        _wait(lambda: (m._runner.poll(), m._runner.started == 1199)[1])
+        assert m._runner.sent == 1199 and m._runner.waiting is None
+    finally:
+        m.close()

@@ -86,7 +86,7 @@ GROWTH_OBSTACLES = [5, 10, 20, 40]
 GROWTH_SLACK = [1.05, 1.1, 1.25, 1.5]
 GROWTH_SEEDS = [0, 1, 2]
 REFERENCE_TIMEOUT = 65.0  # CPU seconds for today's algorithm, as in the issue's table
-FAST_BUDGET = 120.0  # wall seconds: the fast method's own budget (a stopped run is reported as such)
+FAST_BUDGET = 30.0  # wall seconds: the fast method's own budget (a stopped run is reported as such)
 WALL_TIMEOUT = 900.0  # wall seconds per child process, a safety net on a loaded machine
 
 
@@ -135,13 +135,17 @@ def _run_reference(n: int, slack: float) -> bool:
     return not ((n >= 20 and slack >= 1.25) or (n >= 40) or (n >= 10 and slack > 1.5))
 
 
-def growth() -> None:
-    rows: list[list[object]] = []
+def growth(cells: list[tuple[int, float]] | None = None, previous: list[list[object]] | None = None) -> None:
+    """The table; ``cells`` restricts the run, ``previous`` rows (from a log) are kept in it."""
+    rows: list[list[object]] = list(previous or [])
     for n in GROWTH_OBSTACLES:
         for slack in GROWTH_SLACK:
+            if cells is not None and (n, slack) not in cells:
+                continue
             runs = [_child(n, slack, seed, _run_reference(n, slack)) for seed in GROWTH_SEEDS]
             rows.append(_growth_row(n, slack, runs))
             print(rows[-1], flush=True)
+    rows.sort(key=lambda r: (r[0], r[1]))  # type: ignore[arg-type, return-value]
     header = ["obstacles", "L / P", "valid (per seed)", "fast CPU s (median)", "fast CPU spread",
               "fast wall s", "complete", "reference CPU s (median)", "ratio ref/fast (median)", "same"]
     body = (
@@ -187,6 +191,8 @@ def main() -> None:
     parser.add_argument("--budget", type=float, default=60.0, help="stop after an L slower than this (s)")
     parser.add_argument("--scenes", action="store_true", help="time the built-in levels at their own L")
     parser.add_argument("--growth", action="store_true", help="the cluttered-scene growth table (issue 12)")
+    parser.add_argument("--cells", nargs="*", metavar="N:SLACK", help="only these growth cells, e.g. 40:1.05")
+    parser.add_argument("--keep", metavar="LOG", help="rows of an earlier --growth run (its printed lines) to keep")
     parser.add_argument("--cell", nargs=3, metavar=("N", "SLACK", "SEED"), help=argparse.SUPPRESS)
     parser.add_argument("--reference", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
@@ -194,7 +200,13 @@ def main() -> None:
         cell(int(args.cell[0]), float(args.cell[1]), int(args.cell[2]), args.reference)
         return
     if args.growth:
-        growth()
+        import ast
+        from pathlib import Path
+
+        cells = [(int(c.split(":")[0]), float(c.split(":")[1])) for c in args.cells] if args.cells else None
+        previous = [ast.literal_eval(line) for line in Path(args.keep).read_text().splitlines()
+                    if line.startswith("[")] if args.keep else None
+        growth(cells, previous)
         return
     if args.scenes:
         scenes()
