@@ -218,3 +218,20 @@ def test_join_in_slices_and_too_large_a_join(monkeypatch: pytest.MonkeyPatch) ->
     monkeypatch.setattr(join, "MAX_ROWS", 3)
     with pytest.raises(join.JoinTooLarge, match="smaller length limit"):
         list(matches(lengths, codes, 100.0))
+
+
+@given(st.integers(0, 10_000), st.integers(0, 7))
+@settings(max_examples=20)
+def test_shortest_in_class_with_graph_distances_equals_the_euclidean_search(seed: int, k: int) -> None:
+    from cablebot.core.search import graph_distances, shortest_in_class
+
+    env = random_environment(5, seed, size=120)
+    anchors = _corners(env)
+    g = VisibilityGraph(env, anchors)
+    s, t = g.n_corners, g.n_corners + 2
+    target = list(itertools.islice(successive_classes(g, s, t), k + 1))[-1]
+    plain = shortest_in_class(g, s, t, target.word)
+    bounded = shortest_in_class(g, s, t, target.word, bound=graph_distances(g, t))
+    assert bounded.word == plain.word and math.isclose(bounded.length, plain.length, rel_tol=1e-12)
+    with pytest.raises(ValueError, match="vertex ids"):
+        shortest_in_class(g, anchors[0], t, target.word, bound=graph_distances(g, t))
