@@ -171,7 +171,8 @@ def _differing(a, b) -> float:
     return float(np.mean(np.abs(x - y).max(axis=2) > 48))
 
 
-LEVELS = [p.stem for p in builtin_levels()]
+LEVELS = [p.stem for p in builtin_levels() if not load_level(p).scenarios]
+"""Levels with scenarios are pictured as small multiples (tests/test_render_scenarios.py)."""
 
 
 @pytest.mark.parametrize("name", LEVELS)
@@ -252,7 +253,7 @@ def test_concept_picture_same_homology_different_words():
     words = [homotopy_word(c.args["points"], env) for c in lines]
     homs = [tuple(homology_vector(c.args["points"], env)) for c in lines]
     assert homs[0] == homs[1] == (0, 0) and words[0] != words[1]  # homologous, not homotopic
-    assert [str(w) for w in words] == ["", "a b a^-1 b^-1"]
+    assert [str(w) for w in words] == ["(empty)", "a b a^-1 b^-1"]
     labels = [t.args["text"] for t in canvas.in_layer("tour", "text")]
     assert labels[1] == "h = a b a^-1 b^-1   H = (0, 0)"
     assert (SCREENSHOTS / "concept-homotopy.png").exists()

@@ -41,6 +41,10 @@ def register(subparsers: Any) -> None:
     p.set_defaults(run=run)
 
 
+MAX_SECONDS = 120.0
+"""The longest settling time ``--seconds`` accepts."""
+
+
 def _travel(scenario: Any) -> float:
     """Length of the longest obstacle path of a scenario (waypoint offsets from the origin)."""
     longest = 0.0
@@ -53,8 +57,9 @@ def _travel(scenario: Any) -> float:
 def _seconds(args: argparse.Namespace) -> float:
     if args.seconds is None:
         return DEFAULT_SECONDS
-    if not args.seconds > 0 or args.seconds > 3600:
-        raise UsageError(f"--seconds must be in (0, 3600], got {args.seconds:g}")
+    if not args.seconds > 0 or args.seconds > MAX_SECONDS:
+        raise UsageError(f"--seconds must be in (0, {MAX_SECONDS:g}], got {args.seconds:g} (each simulated second "
+                         "runs hundreds of physics steps; the bound is cablebot.sandbox.commands.simulate.MAX_SECONDS)")
     return float(args.seconds)
 
 
@@ -108,16 +113,16 @@ def _require_cables(level: Any) -> None:
 def _report(result: Any, errors: tuple[float, ...]) -> dict[str, Any]:
     snap = result.snapshot
     out: dict[str, Any] = {
-        "robot": rounded([snap.robot], 4)[0],
+        "robot": rounded([snap.robot])[0],
         "cables": [
-            {"points": rounded(c.points, 4), "word": w, "length": round(c.length, 4)}
+            {"points": rounded(c.points), "word": w, "length": float(c.length)}
             for c, w in zip(snap.cables, result.words, strict=True)
         ],
-        "max_penetration": round(snap.max_penetration, 4),
-        "seconds": round(snap.time, 4),
+        "max_penetration": float(snap.max_penetration),
+        "seconds": float(snap.time),
     }
     if errors:
-        out["tracking_errors"] = [round(e, 4) for e in errors]
+        out["tracking_errors"] = [float(e) for e in errors]
     return out
 
 

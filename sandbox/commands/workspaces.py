@@ -73,8 +73,10 @@ def as_json(boundaries: list[Boundary], complete: bool = True) -> dict[str, Any]
     return {"complete": complete, "workspaces": [
         {
             "words": [str(w) for w in b.words],
-            "length": round(b.length, 6),
-            "area": round(b.area, 6),
+            "length": float(b.length),
+            "area": float(b.area),
+            "faces": list(b.faces),
+            "connected": b.connected,
             "paths": [rounded(p.points) for p in b.paths],
             "boundary": rounded(b.ring),
         }
@@ -95,7 +97,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"{'#':>3}  {'area':>10}  {'length':>9}  words (path i: anchor i -> i+1)")
     for i, b in enumerate(found, 1):
         words = " | ".join(str(w) or "(empty)" for w in b.words)
-        print(f"{i:>3}  {b.area:>10.1f}  {b.length:>9.2f}  {words}")
+        print(f"{i:>3}  {b.area:>10.1f}  {b.length:>9.2f}  {words}"
+              + ("" if b.connected else f"   ({b.describe_area()})"))
     if not args.complete:
         print(f"not complete: the budget stopped the search after {len(found)} workspaces")
     return 0
