@@ -34,6 +34,9 @@ from cablebot.core.level import Level
 from cablebot.core.search import shortest_in_class, shortest_path
 from cablebot.core.visibility import VisibilityGraph
 
+from .progress import count
+from .scene_edit import SceneEditing
+
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
            "snap_to_boundary"]
 
@@ -249,8 +252,9 @@ class Recomputer:
 
 
 @dataclass
-class Model:
-    """The editable state of one level; see the module docstring."""
+class Model(SceneEditing):
+    """The editable state of one level; see the module docstring (scene edits, undo and redo:
+    :mod:`cablebot.sandbox.scene_edit`)."""
 
     level: Level
     mode: str = "sync"
@@ -396,6 +400,20 @@ class Model:
         self._first = self._first and own is None
         self.selected = min(self.selected, max(0, len(self.workspaces) - 1))
 
+    def status_parts(self) -> list[str]:
+        """The scene's part of a status line (the app's and the notebook's): L, the workspaces,
+        the recompute, and why the cables' own workspace is missing when it is."""
+        parts = [f"L {self.limit:g}", count(len(self.workspaces), "workspace")]
+        if self.seconds is not None:
+            parts.append(f"recomputed in {1000 * self.seconds:.0f} ms")
+        if self.pending:
+            parts.append(self.progress or "pending...")
+        if self.error:
+            parts.append(self.error)
+        elif self.cables and self.own is None and not self.pending:
+            parts.append("the cables' own workspace is not listed (longer than L or invalid)")
+        return parts
+
     def cycle(self, step: int = 1) -> None:
         if self.workspaces:
             self.selected = (self.selected + step) % len(self.workspaces)
@@ -448,17 +466,30 @@ class Model:
 
     def move_obstacle(self, oid: str, dx: float, dy: float) -> bool:
         """Translate obstacle ``oid`` as far as it can go towards ``(dx, dy)``; True if it moved."""
+        self.checkpoint()
         steps = max(1, math.ceil(math.hypot(dx, dy) / STEP))
         moved = False
-        for _ in range(steps):
-            if not self._step(oid, dx / steps, dy / steps):
+        done, x0 = 0.0, self.env.obstacle(oid).rep[0]
+        for k in range(1, steps + 1):
+            f = self._clear_fraction(oid, x0, dx, k, steps)
+            if not self._step(oid, dx * (f - done), dy * (f - done)):
                 break
-            moved = True
+            moved, done = True, f
         if moved:
             self._schedule()
             if self.drag_whatif is not None and self.drag_whatif.oid == oid:
                 self.drag_whatif.moved_to(self.env.obstacle(oid).rep)
         return moved
+
+    def _clear_fraction(self, oid: str, x0: float, dx: float, k: int, steps: int) -> float:
+        """``k / steps``, or half a step less when zeta would stop on another ray's line there
+        (two rays may not share an x, DESIGN §3): the motion passes that line instead of being
+        refused at it.  The last step keeps its end (the drag's target)."""
+        f = k / steps
+        if k < steps and any(u.id != oid and abs(u.rep[0] - (x0 + dx * f)) < 1e-9
+                             for u in self.env.obstacles):
+            return f - 0.5 / steps
+        return f
 
     def _step(self, oid: str, dx: float, dy: float) -> bool:
         env = self.env.moved({oid: (dx, dy)})
@@ -487,6 +518,7 @@ class Model:
     def set_limit(self, limit: float) -> None:
         if not limit > 0:
             raise CablebotError(f"the length limit L must be positive, got {limit:g}")
+        self.checkpoint()
         self.limit = float(limit)
         self._schedule()
 
@@ -495,10 +527,12 @@ class Model:
         pt = (float(p[0]), float(p[1]))
         if not self.env.contains_free(pt):
             raise CablebotError(f"task point ({pt[0]:g}, {pt[1]:g}) is not in free space")
+        self.checkpoint()
         self.tasks.append(pt)
         self.edits += 1
 
     def remove_task(self, i: int) -> None:
+        self.checkpoint()
         del self.tasks[i]
         self.edits += 1
 
@@ -514,6 +548,7 @@ class Model:
         a = snap_to_boundary(p, w, h)
         if a in self.anchors:
             raise CablebotError(f"there is already an anchor at {a}")
+        self.checkpoint()
         i = self._insert_index(perimeter_param(a, w, h))
         self.anchors.insert(i, a)
         if self.robot is not None:
@@ -549,6 +584,7 @@ class Model:
         for a in pts:
             if not (0 <= a[0] <= w and 0 <= a[1] <= h and min(a[0], a[1], w - a[0], h - a[1]) == 0):
                 raise CablebotError(f"anchor ({a[0]:g}, {a[1]:g}) is not on the walls")
+        self.checkpoint()
         self.anchors = pts
         self.cables = self._straight_cables()
         self._schedule(structural=True)
@@ -556,6 +592,7 @@ class Model:
     def remove_anchor(self, i: int) -> None:
         if len(self.anchors) <= 2:
             raise CablebotError("a robot needs at least two anchors")
+        self.checkpoint()
         del self.anchors[i]
         if self.cables:
             del self.cables[i]
@@ -579,6 +616,7 @@ class Model:
             self.anchors = keep
             if j != i and not (i == 0 and j == len(rest)):
                 return False
+        self.checkpoint()
         self.anchors[i] = a
         if self.cables:
             self.cables[i] = self.cables[i] + self._along_boundary(old, a)
