@@ -275,7 +275,9 @@ class App:
         from cablebot.core.tour import plan_tour
 
         m = self.model
-        m.settle()
+        m.settle(partial=True)  # the cables' own workspace is enough to plan in
+        if not m.workspaces:
+            m.settle()
         if m.robot is None:
             raise CablebotError("this level has no robot: nothing to play")
         level = m.to_level()
@@ -292,7 +294,7 @@ class App:
         """Save atomically; an existing file is overwritten only on a second ctrl-s (it says so)."""
         from cablebot.core.level import fitting_level, save_level
 
-        self.model.settle()
+        self.model.settle(partial=True)  # the taut cables come with the first result
         path = self.save_path
         if path.exists() and path not in self._may_overwrite:
             self._may_overwrite.add(path)

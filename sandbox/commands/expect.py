@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
+from cablebot.core.level import Level
+from cablebot.core.reconfigure import Configuration, Expectation, expectations, level_expectations
 from cablebot.sandbox.scenario_play import cable_length_sums
 
 from ..progress import count, wrote
+from ._budget import add_budget_args, enumerate_level
 from ._common import UsageError, add_level_arg, bounded_number, open_level, print_json, rounded
 
 
@@ -30,6 +32,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--gif", metavar="FILE", help="also write the scenario playback of the best "
                    "boundary as an animated GIF (stages announced, words revised, areas, expectation)")
+    add_budget_args(p)
     p.set_defaults(run=run)
 
 
@@ -62,9 +65,10 @@ def _sums_json(e: Expectation) -> dict[str, Any] | None:
             "sum_of_cable_maxima": float(s.sum_of_cable_maxima)}
 
 
-def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
+def _json(ranked: list[Expectation], source: str, complete: bool = True) -> dict[str, Any]:
     return {
         "source": source,
+        "complete": complete,
         "boundaries": [
             {
                 "current": _config_json(e.current),
@@ -106,22 +110,33 @@ def _print_sums(e: Expectation) -> None:
           f"(sum of cable maxima {s.sum_of_cable_maxima:.2f})")
 
 
+def _ranked(level: Level, args: argparse.Namespace) -> tuple[list[Expectation], str, bool]:
+    """As :func:`level_expectations`, with every valid workspace enumerated on the budget."""
+    if not level.scenarios or (level.cables and args.limit is None):
+        ranked, source = level_expectations(level, limit=args.limit)
+        return ranked, source, True
+    run = enumerate_level(level, args.limit, args, "expect")
+    return expectations(level.environment, level.anchors, run.workspaces, level.scenarios), "limit", run.complete
+
+
 def run(args: argparse.Namespace) -> int:
     if args.top < 0:
         raise UsageError(f"--top must be at least 0, got {args.top}")
     if args.gif and not str(args.gif).lower().endswith(".gif"):
         raise UsageError(f"--gif {args.gif}: the output must be a .gif file")
     level = open_level(args)
-    ranked, source = level_expectations(level, limit=args.limit)
+    ranked, source, complete = _ranked(level, args)
     if args.gif and ranked:
         from cablebot.sandbox.render_scenarios import write_scenario_gif
 
         wrote(write_scenario_gif(level, args.gif, words=ranked[0].current.words))
     shown = ranked[: args.top] if args.top else ranked
     if args.json:
-        print_json(_json(shown, source))
+        print_json(_json(shown, source, complete))
         return 0
     what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
+    if not complete:
+        what += " (not complete: the budget stopped the search)"
     print(f"{level.name}: {what} under {count(len(level.scenarios), 'potential configuration')}")
     for k, e in enumerate(shown, 1):
         print(f"\n#{k}  expected area {e.expected_area:.2f}")
