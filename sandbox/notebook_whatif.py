@@ -63,8 +63,9 @@ class WhatIfControls:
     def _build_whatif_controls(self) -> None:
         w, small = self.w, self.w.Layout(width="auto")
         self.scenario_picker = w.Dropdown(description="scenario", layout=w.Layout(width="200px"))
+        labels = ("▶ play / pause scenarios", "◀ stage", "stage ▶", "stop scenarios")
         self.scenario_play_button, self.stage_back_button, self.stage_next_button, self.scenario_stop_button = (
-            w.Button(description=d, layout=small) for d in ("▶ play / pause", "◀ stage", "stage ▶", "stop"))
+            w.Button(description=d, layout=small) for d in labels)
         self.scenario_clock = w.FloatSlider(description="t (s)", min=0, max=1, step=0.05, readout_format=".1f")
         self.design_button = w.Button(description="design winches", layout=small)
         self.objective_button = w.Button(description="objective: area", layout=small)
@@ -79,7 +80,7 @@ class WhatIfControls:
         self.stage_back_button.on_click(lambda _b: g(self.step_stage, -1))
         self.stage_next_button.on_click(lambda _b: g(self.step_stage, 1))
         self.scenario_stop_button.on_click(lambda _b: g(self.stop_scenarios))
-        self.scenario_clock.observe(lambda ch: g(self.scrub, ch["new"]), names="value")
+        self.scenario_clock.observe(lambda ch: g(self._clock_moved, ch["new"]), names="value")
         self.design_button.on_click(lambda _b: g(self.design, False))
         self.objective_button.on_click(lambda _b: g(self.cycle_objective))
         self.design_picker.observe(lambda ch: g(self.choose_design, ch["new"]), names="value")
@@ -126,7 +127,7 @@ class WhatIfControls:
         sp = self.model.scenario
         if sp is None:
             return
-        self.scenario_clock.max, self.scenario_clock.value = sp.duration, sp.t
+        self._show_clock(sp)
         names = [s.name for s in self.level.scenarios]
         chosen = None if which is None else [names[x] if isinstance(x, int) else str(x) for x in which]
         for k, (_, c) in enumerate(scenario_choices(self.level)):
@@ -168,6 +169,12 @@ class WhatIfControls:
         sp.paused = True
         sp.scrub(t)
         self.redraw()
+
+    def _clock_moved(self, t: float) -> None:
+        """The slider moved.  The browser echoes the clock the kernel showed (rounded to the
+        slider's step): that is no scrub, which would pause the playback; a larger jump is."""
+        if abs(t - getattr(self, "_clock_shown", -1.0)) > 1.5 * self.scenario_clock.step:
+            self.scrub(t)
 
     def run_scenarios(self, seconds: float) -> None:
         """Play ``seconds`` of the scenarios at once (scripts; the timer does it live)."""
@@ -293,5 +300,10 @@ class WhatIfControls:
         self.design_picker.value = wi.chosen if options else None
         sp = self.model.scenario
         if sp is not None:
-            self.scenario_clock.max = max(sp.duration, 1e-6)
-            self.scenario_clock.value = sp.t
+            self._show_clock(sp)
+
+    def _show_clock(self, sp: Any) -> None:
+        """The slider at the player's clock, rounded to its step (the browser has nothing to round)."""
+        step = self.scenario_clock.step
+        self.scenario_clock.max = max(sp.duration, step)
+        self._clock_shown = self.scenario_clock.value = round(round(sp.t / step) * step, 6)

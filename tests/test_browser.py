@@ -89,3 +89,32 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words(tmp_path):
         moves, draws = page.timestamps()
         assert len(moves) > 20 and draws, "the browser sent mouse moves and received redraws"
         page.screenshot(screenshot_path(tmp_path))
+
+
+def test_the_scenario_buttons_play_and_step_in_the_page():
+    """paper-fig10's scenarios, played from the page's own buttons: the clock runs (the slider's
+    echo does not pause it), 'stage ▶' pauses on P1's first stage (the player's first stop)."""
+    import re
+    import time
+
+    from cablebot.sandbox.app_model import Model
+
+    with browser.LivePage("paper-fig10") as page:
+        def button(text):
+            return next(b for b in page.driver.find_elements("css selector", "button") if b.text.strip() == text)
+
+        def clock():
+            found = re.search(r"scenarios (\w+) ([0-9.]+)/", page.status())
+            return (found.group(1), float(found.group(2))) if found else (None, 0.0)
+
+        button("▶ play / pause scenarios").click()
+        page.wait(lambda d: clock()[0] == "playing" and clock()[1] > 0, timeout=60)
+        time.sleep(1.0)
+        state, t = clock()
+        assert state == "playing" and t > 0.5, page.status()
+        button("stop scenarios").click()
+        page.wait(lambda d: clock()[0] is None, timeout=60)
+        button("stage ▶").click()  # starts the picked choice (all scenarios) paused on its first stage
+        first = Model(load_level("paper-fig10")).play_scenarios().stops()[0]
+        page.wait(lambda d: clock()[0] == "paused", timeout=60)
+        assert clock()[1] == pytest.approx(first, abs=0.05), page.status()

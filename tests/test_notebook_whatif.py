@@ -55,7 +55,7 @@ def test_scenario_controls_step_through_table_i(make_widget, name) -> None:
         assert sp.paused and _words(w) == [paper(x) for x in table]
         assert sp.state_dict()["stages"][-1] == expected_announcement(mover, along)
         assert w.scene().scenario is not None and w.scene().workspaces[0].words == tuple(sp.frame().boundary.words)
-    assert "scenarios paused" in w.status.value and w.scenario_clock.value == pytest.approx(sp.t)
+    assert "scenarios paused" in w.status.value and w.scenario_clock.value == pytest.approx(sp.t, abs=0.03)
     w.scenario_clock.value = 0.0  # the scrub slider
     assert sp.t == 0 and _words(w) == [paper(x) for x in TABLE_I_CURRENT]
     w.stage_back_button.click()
@@ -163,6 +163,13 @@ def test_in_a_kernel_the_scenarios_play_and_the_strip_fills_in_on_timers(make_wi
         draws = s.draws
         await asyncio.sleep(0.3)
         assert not sp.paused and sp.t > 0 and s.draws > draws + 3
+        s.scenario_clock.value -= s.scenario_clock.step
+        assert not sp.paused  # a late echo from the browser of the clock it was shown
+        s.scenario_clock.value = 0.0
+        assert sp.paused and sp.t == 0  # a person's scrub
+        s.scenario_play_button.click()  # play on from there
+        await asyncio.sleep(0.2)
+        assert not sp.paused and sp.t > 0
         s.scenario_play_button.click()  # pause
         t = sp.t
         await asyncio.sleep(0.1)
