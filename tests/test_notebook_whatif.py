@@ -158,6 +158,15 @@ def test_in_a_kernel_the_scenarios_play_and_the_strip_fills_in_on_timers(make_wi
         await asyncio.sleep(0.1)
         assert w.whatif.strip.complete and w.draws > draws  # the poll timer redrew with the cells
         w.mouse_up()
+        w.whatif.step = 25
+        w.design_button.click()  # returns at once; the sweep's result arrives on the timer
+        assert w.whatif.busy and "evaluated" in w.design_html.value
+        for _ in range(1000):
+            if w.whatif.result is not None:
+                break
+            await asyncio.sleep(0.01)
+        await asyncio.sleep(0.1)
+        assert w.whatif.result.best[0].value == 20000 and "best 5 designs" in w.design_html.value
         s = make_widget("paper-fig10")
         sp = s.play_scenarios(["P1"])
         draws = s.draws
