@@ -23,9 +23,11 @@ import numpy as np
 
 from .environment import Environment
 from .freegroup import Word, reduce_codes
-from .geometry import FloatArray, Point
+from .geometry import FloatArray, IntArray, Point
 
-__all__ = ["segment_codes", "polyline_codes", "homotopy_word", "homology_vector", "segments_codes"]
+__all__ = [
+    "segment_codes", "polyline_codes", "homotopy_word", "homology_vector", "segments_codes", "segments_codes_both",
+]
 
 
 def segment_codes(p: Point, q: Point, reps: FloatArray) -> tuple[int, ...]:
@@ -55,32 +57,66 @@ def segment_codes(p: Point, q: Point, reps: FloatArray) -> tuple[int, ...]:
 
 def segments_codes(P: FloatArray, Q: FloatArray, reps: FloatArray) -> list[tuple[int, ...]]:
     """:func:`segment_codes` for many segments at once (``P``, ``Q`` of shape ``(m, 2)``)."""
+    return segments_codes_both(P, Q, reps)[0]
+
+
+def segments_codes_both(
+    P: FloatArray, Q: FloatArray, reps: FloatArray
+) -> tuple[list[tuple[int, ...]], list[tuple[int, ...]]]:
+    """The codes of many segments ``P[k] -> Q[k]`` and of the same segments walked back.
+
+    A segment can only cross the rays whose x lies in ``(min(px, qx), max(px, qx)]`` (the
+    half-open rule): with the rays sorted by x those are one run, found by binary search, and in
+    that run they come in crossing order (or its reverse), so the work grows with the crossings,
+    not with segments times rays.  The words share one int object per letter: a large graph's
+    millions of crossings then cost a pointer each.
+    """
     m = len(P)
     if m == 0 or len(reps) == 0:
-        return [()] * m
-    zx = reps[:, 0][None, :]
-    p_right = P[:, :1] >= zx
-    q_right = Q[:, :1] >= zx
-    seg, ray = np.nonzero(p_right != q_right)
+        return [()] * m, [()] * m
+    seg, ray = _crossings(P, Q, reps)
     out: list[tuple[int, ...]] = [()] * m
+    back: list[tuple[int, ...]] = [()] * m
     if len(seg) == 0:
-        return out
+        return out, back
+    n = len(reps)
+    letters = np.array(list(range(-n, n + 1)), dtype=object)  # shared ints: index code + n
+    code = np.where(P[seg, 0] >= reps[ray, 0], 1, -1) * (ray + 1)
+    fwd = tuple(letters[code + n].tolist())  # every word in crossing order, one after another
+    inv = tuple(letters[n - code[::-1]].tolist())  # the inverse words, last segment first
+    total = len(seg)
+    bounds = np.flatnonzero(np.diff(seg)) + 1
+    starts = np.concatenate(([0], bounds)).tolist()
+    ends = np.concatenate((bounds, [total])).tolist()
+    for a, b, k in zip(starts, ends, seg[starts].tolist(), strict=True):
+        out[k], back[k] = fwd[a:b], inv[total - b : total - a]
+    return out, back
+
+
+def _crossings(P: FloatArray, Q: FloatArray, reps: FloatArray) -> tuple[IntArray, IntArray]:
+    """Segment and ray of every crossing above its point, grouped by segment, in crossing order."""
+    by_x = np.argsort(reps[:, 0], kind="stable")
+    zx = reps[by_x, 0]
+    lo = np.searchsorted(zx, np.minimum(P[:, 0], Q[:, 0]), side="right")
+    hi = np.searchsorted(zx, np.maximum(P[:, 0], Q[:, 0]), side="right")
+    n = hi - lo
+    seg = np.repeat(np.arange(len(P)), n)
+    ray = by_x[np.repeat(lo - np.cumsum(n) + n, n) + np.arange(len(seg))]
     px, py, qx, qy = P[seg, 0], P[seg, 1], Q[seg, 0], Q[seg, 1]
     t = (reps[ray, 0] - px) / (qx - px)
     keep = py + t * (qy - py) > reps[ray, 1]
     seg, ray, t = seg[keep], ray[keep], t[keep]
-    if len(seg) == 0:
-        return out
-    sign = np.where(p_right[seg, ray], 1, -1)
-    order = np.lexsort((t, seg))
-    seg, codes = seg[order], (sign[order] * (ray[order] + 1)).tolist()
-    bounds = np.flatnonzero(np.diff(seg)) + 1
-    starts = np.concatenate(([0], bounds)).tolist()
-    ends = np.concatenate((bounds, [len(seg)])).tolist()
-    segl = seg.tolist()
-    for a, b in zip(starts, ends, strict=True):
-        out[segl[a]] = tuple(codes[a:b])
-    return out
+    if len(np.unique(zx)) == len(zx):  # runs ascend in x: crossing order, but leftward segments run backwards
+        flip = Q[seg, 0] < P[seg, 0]
+        if flip.any():
+            pos = np.arange(len(seg))
+            first = np.searchsorted(seg, seg, side="left")
+            last = np.searchsorted(seg, seg, side="right") - 1
+            order = np.where(flip, first + last - pos, pos)
+            seg, ray = seg[order], ray[order]
+        return seg, ray
+    order = np.lexsort((ray, t, seg))  # rays sharing an x cross together: ties by ray index
+    return seg[order], ray[order]
 
 
 def polyline_codes(points: Sequence[Point], reps: FloatArray) -> tuple[int, ...]:

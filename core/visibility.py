@@ -24,7 +24,9 @@ they are the usual double-precision ones.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+import functools
+import math
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 
 import numpy as np
@@ -33,16 +35,20 @@ from shapely.geometry.polygon import orient as shapely_orient
 
 from .environment import Environment
 from .errors import NoPathError
-from .freegroup import invert_codes
 from .geometry import BoolArray, FloatArray, IntArray, Point, as_point
-from .homotopy import segments_codes
+from .homotopy import segments_codes_both
 
-__all__ = ["VisibilityGraph", "Edge"]
+__all__ = ["VisibilityGraph", "Edge", "METHODS"]
 
 Edge = tuple[int, float, tuple[int, ...]]
 """``(neighbour, length, codes)``: ``codes`` is the edge's h-signature as signed letter codes."""
 
 _CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
+_PAIRS = 1 << 20  # candidate vertex pairs per block of the build (bounds its memory)
+_WALK = 1 << 17  # segments walked through the edge grid at once
+METHODS = ("grid", "reference")
+"""``grid``: segments walk an edge grid and stop at the first hit (default); ``reference``: every
+segment against every ring whose bounding box its line crosses (the original build)."""
 
 
 def _rings(solid: object) -> list[FloatArray]:
@@ -61,6 +67,102 @@ def _rings(solid: object) -> list[FloatArray]:
     return rings
 
 
+def _supports(dx: FloatArray, dy: FloatArray, eout: FloatArray, ein: FloatArray) -> BoolArray:
+    """Does the line of direction ``(dx, dy)`` leave both corner edges on one side (tangent)?"""
+    ok: BoolArray = (dx * eout[..., 1] - dy * eout[..., 0]) * (dx * ein[..., 1] - dy * ein[..., 0]) >= 0
+    return ok
+
+
+class _EdgeGrid:
+    """Ring edges bucketed by the square cells that their bounding boxes, grown by a hair, overlap.
+
+    A segment is tested cell by cell from its start (the traversal of Amanatides & Woo, 1987)
+    against the edges of each cell it passes, and leaves the walk at its first hit: most candidate
+    segments of a cluttered scene are blocked near an end, so they cost a few cells, not a scan
+    of every obstacle their line crosses.  The grown boxes make the cell sequence's rounding
+    harmless: a segment only misses a cell it touches at a corner, and any edge through that
+    corner is listed in every cell around it.
+    """
+
+    def __init__(
+        self, A: FloatArray, B: FloatArray, ring: IntArray, lo: FloatArray, hi: FloatArray, per_cell: float = 2.0
+    ) -> None:
+        self.ring = ring
+        self.ax, self.ay, self.bx, self.by = A[:, 0].copy(), A[:, 1].copy(), B[:, 0].copy(), B[:, 1].copy()
+        span = np.maximum(hi - lo, 1e-9)
+        side = math.sqrt(float(span[0] * span[1]) * per_cell / max(1, len(A)))
+        self.lo, self.side = lo, side
+        self.shape = np.maximum(np.ceil(span / side).astype(np.int64), 1)
+        grow = 1e-9 * float(span.max())
+        first = self._cell(np.minimum(A, B) - grow)
+        last = self._cell(np.maximum(A, B) + grow)
+        ncell = last - first + 1
+        count = ncell[:, 0] * ncell[:, 1]
+        edge = np.repeat(np.arange(len(A)), count)
+        local = np.arange(len(edge)) - np.repeat(np.cumsum(count) - count, count)
+        cx = first[edge, 0] + local // ncell[edge, 1]
+        cy = first[edge, 1] + local % ncell[edge, 1]
+        cell = cx * self.shape[1] + cy
+        order = np.argsort(cell, kind="stable")
+        self.edges = edge[order]
+        self.start = np.searchsorted(cell[order], np.arange(self.shape[0] * self.shape[1] + 1))
+        self.count = np.diff(self.start)
+
+    def _cell(self, xy: FloatArray) -> IntArray:
+        return np.clip(np.floor((xy - self.lo) / self.side).astype(np.int64), 0, self.shape - 1)
+
+    def blocked(
+        self, P: FloatArray, Q: FloatArray, hits: Callable[[IntArray, IntArray], BoolArray], skip: IntArray
+    ) -> BoolArray:
+        """For each segment ``P[k] -> Q[k]``: does ``hits(segments, edges)`` hold for an edge on its way?
+
+        ``skip[k]`` (shape ``(m, 2)``) names rings whose edges segment ``k`` need not be tested
+        against (``-1``: none): convex rings supported at the segment's end corners.
+        """
+        blocked = np.zeros(len(P), bool)
+        ny = int(self.shape[1])
+        at, end = self._cell(P), self._cell(Q)
+        d = (Q - P) / self.side
+        rem = np.abs(end - at)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = 1 / np.abs(d)
+            border = at + (d > 0)
+            tmax = np.where(rem > 0, np.abs(border - (P - self.lo) / self.side) * inv, np.inf)
+        # one flat array per quantity (cell id, steps left, next border crossing, ...): cheap to compress
+        state = [np.arange(len(P)), at[:, 0] * ny + at[:, 1], rem[:, 0], rem[:, 1], tmax[:, 0], tmax[:, 1],
+                 inv[:, 0], inv[:, 1], np.sign(d[:, 0]).astype(np.int64) * ny, np.sign(d[:, 1]).astype(np.int64),
+                 skip[:, 0], skip[:, 1]]
+        px, py = P[:, 0], P[:, 1]
+        dx, dy = Q[:, 0] - px, Q[:, 1] - py
+        while len(state[0]):
+            seg, cell, rx, ry, tx, ty, ix, iy, sx, sy, s0, s1 = state
+            n = self.count[cell]
+            keep = (rx > 0) | (ry > 0)
+            who = np.repeat(np.arange(len(seg)), n)
+            if len(who):
+                k = self.edges[np.repeat(self.start[cell] - np.cumsum(n) + n, n) + np.arange(len(who))]
+                # an edge with both ends strictly on one side of the segment's line cannot matter
+                w = seg[who]
+                oa = dx[w] * (self.ay[k] - py[w]) - dy[w] * (self.ax[k] - px[w])
+                ob = dx[w] * (self.by[k] - py[w]) - dy[w] * (self.bx[k] - px[w])
+                near = np.flatnonzero(oa * ob <= 0)
+                r, w = self.ring[k[near]], who[near]
+                test = near[(r != s0[w]) & (r != s1[w])]
+                hit = who[test[hits(seg[who[test]], k[test])]]
+                blocked[seg[hit]] = True
+                keep[hit] = False
+            state = [a[keep] for a in state]
+            seg, cell, rx, ry, tx, ty, ix, iy, sx, sy, s0, s1 = state
+            xstep = (rx > 0) & ((ry == 0) | (tx <= ty))
+            ystep = ~xstep
+            cell += np.where(xstep, sx, sy)
+            rx -= xstep
+            ry -= ystep
+            tx += np.where(xstep, ix, 0.0)
+            ty += np.where(ystep, iy, 0.0)
+        return blocked
+
+
 class VisibilityGraph:
     """Reduced visibility graph with cheap insertion of query points (no rebuild).
 
@@ -69,8 +171,13 @@ class VisibilityGraph:
     :data:`Edge` tuples; ``codes`` are the edge's ray crossings (see :mod:`cablebot.core.homotopy`).
     """
 
-    def __init__(self, env: Environment, points: Iterable[Sequence[float]] = ()) -> None:
+    def __init__(
+        self, env: Environment, points: Iterable[Sequence[float]] = (), *, method: str = "grid"
+    ) -> None:
+        if method not in METHODS:
+            raise ValueError(f"unknown visibility method {method!r}: choose one of {', '.join(METHODS)}")
         self.env = env
+        self.method = method
         rings = _rings(env.solid)
         a = np.concatenate(rings) if rings else np.zeros((0, 2))
         nxt, prv, start = [], [], 0
@@ -85,6 +192,7 @@ class VisibilityGraph:
         self._ring_lo = np.array([r.min(axis=0) for r in rings]).reshape(-1, 2)
         self._ring_hi = np.array([r.max(axis=0) for r in rings]).reshape(-1, 2)
         self._A = a
+        self._grid: _EdgeGrid | None = None
         self._next = np.concatenate(nxt) if nxt else np.zeros(0, int)
         self._B = a[self._next] if len(a) else a
         self._P = a[np.concatenate(prv)] if prv else a
@@ -94,6 +202,14 @@ class VisibilityGraph:
             (self._A[:, 0] - self._P[:, 0]) * (self._B[:, 1] - self._A[:, 1])
             - (self._A[:, 1] - self._P[:, 1]) * (self._B[:, 0] - self._A[:, 0])
         ) > 0
+        ring_of = np.repeat(np.arange(len(rings)), self._ring_count)
+        whole = np.logical_and.reduceat(self._convex, self._ring_start) if len(a) else np.zeros(0, bool)
+        self._convex_ring = np.where(whole[ring_of], ring_of, -1) if len(a) else np.zeros(0, np.int64)
+        """For each ring vertex, its ring when that ring is convex (a supporting line misses it), else -1."""
+        if method == "grid" and len(a):
+            lo = np.minimum(a.min(axis=0), 0.0)
+            hi = np.maximum(a.max(axis=0), (env.width, env.height))
+            self._grid = _EdgeGrid(a, self._B, ring_of, lo, hi)
         corner_ids = np.flatnonzero(self._convex)
         self.points: list[Point] = [as_point(p) for p in a[corner_ids]]
         self.ring_vertex: list[int] = [int(k) for k in corner_ids]
@@ -177,10 +293,26 @@ class VisibilityGraph:
     # ------------------------------------------------------------------ construction
     def _connect_all(self, ids: Iterable[int]) -> None:
         ids = np.asarray(list(ids), int)
-        if len(ids) < 2:
+        n = len(ids)
+        if n < 2:
             return
-        i, j = np.triu_indices(len(ids), 1)
-        self._connect(ids[i], ids[j])
+        if self.method == "reference":
+            i, j = np.triu_indices(n, 1)
+            self._connect(ids[i], ids[j])
+            return
+        pts = np.asarray(self.points, float)[ids]
+        rv = np.asarray(self.ring_vertex, int)[ids]
+        eo = np.where(rv[:, None] >= 0, self._eout[rv], 0.0)  # free points: every line supports them
+        ei = np.where(rv[:, None] >= 0, self._ein[rv], 0.0)
+        step = max(1, _PAIRS // n)
+        for r0 in range(0, n - 1, step):  # blocks of rows of the upper triangle: bounded memory
+            rows, cols = np.arange(r0, min(r0 + step, n - 1)), np.arange(r0 + 1, n)
+            dx = pts[None, cols, 0] - pts[rows, None, 0]
+            dy = pts[None, cols, 1] - pts[rows, None, 1]
+            ok = _supports(dx, dy, eo[rows, None], ei[rows, None]) & _supports(dx, dy, eo[cols], ei[cols])
+            ok &= (cols[None, :] > rows[:, None]) & ((dx != 0) | (dy != 0))
+            a, b = np.nonzero(ok)
+            self._link(ids[rows[a]], ids[cols[b]])
 
     def _connect(self, i: IntArray, j: IntArray) -> None:
         """Test candidate pairs ``(i[k], j[k])`` and add the visible bitangent ones."""
@@ -188,15 +320,22 @@ class VisibilityGraph:
         P, Q = pts[i], pts[j]
         keep = ~np.all(P == Q, axis=1)
         keep &= self._tangent(i, Q - P) & self._tangent(j, P - Q)
-        i, j, P, Q = i[keep], j[keep], P[keep], Q[keep]
-        ok = ~self._blocked(P, Q)
+        self._link(i[keep], j[keep])
+
+    def _link(self, i: IntArray, j: IntArray) -> None:
+        """Add the visible ones among bitangent candidate pairs ``(i[k], j[k])``."""
+        pts = np.asarray(self.points, float)
+        P, Q = pts[i], pts[j]
+        rv = np.asarray(self.ring_vertex, int)
+        support = np.where(rv >= 0, self._convex_ring[rv], -1) if len(self._A) else rv
+        ok = ~self._blocked(P, Q, np.stack([support[i], support[j]], axis=1))
         i, j, P, Q = i[ok], j[ok], P[ok], Q[ok]
         lengths = np.hypot(*(Q - P).T).tolist()
-        codes = segments_codes(P, Q, self.env.reps)
+        codes, back = segments_codes_both(P, Q, self.env.reps)
         adj = self.adjacency
-        for a, b, ln, c in zip(i.tolist(), j.tolist(), lengths, codes, strict=True):
+        for a, b, ln, c, r in zip(i.tolist(), j.tolist(), lengths, codes, back, strict=True):
             adj[a].append((b, ln, c))
-            adj[b].append((a, ln, invert_codes(c) if c else c))
+            adj[b].append((a, ln, r))
 
     def _tangent(self, ids: IntArray, d: FloatArray) -> BoolArray:
         """At corner endpoints, does the line with direction ``d`` support the corner?"""
@@ -219,8 +358,10 @@ class VisibilityGraph:
         inside: BoolArray = np.where(self._convex[k], c1 & c2, c1 | c2)
         return inside
 
-    def _blocked(self, P: FloatArray, Q: FloatArray) -> BoolArray:
+    def _blocked(self, P: FloatArray, Q: FloatArray, skip: IntArray | None = None) -> BoolArray:
         """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?
+
+        ``skip``: rings each segment cannot enter (see :meth:`_EdgeGrid.blocked`), or ``None``.
 
         Segment/ring pairs are first pruned with the ring's bounding box (overlap, and the
         segment's line must not pass strictly beside the box); the surviving segment/edge pairs
@@ -229,6 +370,14 @@ class VisibilityGraph:
         m = len(P)
         out = np.zeros(m, bool)
         if len(self._A) == 0 or m == 0:
+            return out
+        grid = self._grid
+        if grid is not None:
+            skip = np.full((m, 2), -1) if skip is None else skip
+            for s in range(0, m, _WALK):
+                p, q = P[s : s + _WALK], Q[s : s + _WALK]
+                hits = functools.partial(self._pair_hits, p, q)
+                out[s : s + _WALK] = grid.blocked(p, q, hits, skip[s : s + _WALK])
             return out
         step = max(1, _CHUNK // max(1, len(self._ring_lo)))
         for s in range(0, m, step):
@@ -267,30 +416,51 @@ class VisibilityGraph:
         seg, k = self._candidate_pairs(P, Q)
         if len(seg) == 0:
             return blocked
-        A, B, e = self._A[k], self._B[k], self._eout[k]
-        p, q = P[seg], Q[seg]
-        d = q - p
+        blocked[seg[self._pair_hits(P, Q, seg, k)]] = True
+        return blocked
+
+    def _pair_hits(self, P: FloatArray, Q: FloatArray, seg: IntArray, k: IntArray) -> BoolArray:
+        """For each pair, does segment ``P[seg] -> Q[seg]`` enter the obstacle across ring edge ``k``?
+
+        A proper crossing of the edge, or a degenerate contact (a ring vertex on the open segment,
+        an endpoint on a vertex or an edge) where the segment leaves into the obstacle's cone.
+        Each needs the edge's ends on both sides of the segment's line or on it: that is tested
+        first, on two of the five inputs.
+        """
+        hit = np.zeros(len(seg), bool)
+        A, B, p = self._A[k], self._B[k], P[seg]
+        d = Q[seg] - p
         oa: FloatArray = d[:, 0] * (A[:, 1] - p[:, 1]) - d[:, 1] * (A[:, 0] - p[:, 0])
         ob = d[:, 0] * (B[:, 1] - p[:, 1]) - d[:, 1] * (B[:, 0] - p[:, 0])
+        near = np.flatnonzero(oa * ob <= 0)
+        if len(near) == 0:
+            return hit
+        k, A, p, d, oa, ob = k[near], A[near], p[near], d[near], oa[near], ob[near]
+        e, q = self._eout[k], Q[seg[near]]
         sp = e[:, 0] * (p[:, 1] - A[:, 1]) - e[:, 1] * (p[:, 0] - A[:, 0])
         sq = e[:, 0] * (q[:, 1] - A[:, 1]) - e[:, 1] * (q[:, 0] - A[:, 0])
-        hit = ((oa * ob) < 0) & ((sp * sq) < 0)
-        # Degenerate contacts: a ring vertex on the open segment, or an endpoint on a vertex/edge.
+        hit[near] = ((oa * ob) < 0) & ((sp * sq) < 0)
+        # Degenerate contacts need a zero orientation: only those pairs are examined further.
+        odd = np.flatnonzero((oa == 0) | (sp == 0) | (sq == 0))
+        if len(odd) == 0:
+            return hit
+        A, e, p, q, d, oa, sp, sq, kk = A[odd], e[odd], p[odd], q[odd], d[odd], oa[odd], sp[odd], sq[odd], k[odd]
+        extra = np.zeros(len(odd), bool)
         dot = (A[:, 0] - p[:, 0]) * d[:, 0] + (A[:, 1] - p[:, 1]) * d[:, 1]
         dd = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
         on = np.flatnonzero((oa == 0) & (dot > 0) & (dot < dd))
         if len(on):
             t = d[on]
-            hit[on] |= self._inside_cone(k[on], t) | self._inside_cone(k[on], -t)
+            extra[on] |= self._inside_cone(kk[on], t) | self._inside_cone(kk[on], -t)
         ee = e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1]
         for end, sign, side in ((p, 1.0, sp), (q, -1.0, sq)):
             at = np.flatnonzero((A[:, 0] == end[:, 0]) & (A[:, 1] == end[:, 1]))
             if len(at):
-                hit[at] |= self._inside_cone(k[at], sign * d[at])
+                extra[at] |= self._inside_cone(kk[at], sign * d[at])
             along = (end[:, 0] - A[:, 0]) * e[:, 0] + (end[:, 1] - A[:, 1]) * e[:, 1]
             mid = np.flatnonzero((side == 0) & (along > 0) & (along < ee))
             if len(mid):
                 t = sign * d[mid]
-                hit[mid] |= e[mid, 0] * t[:, 1] - e[mid, 1] * t[:, 0] > 0
-        blocked[seg[hit]] = True
-        return blocked
+                extra[mid] |= e[mid, 0] * t[:, 1] - e[mid, 1] * t[:, 0] > 0
+        hit[near[odd]] |= extra
+        return hit

@@ -1,6 +1,6 @@
 """h- and H-signatures (DESIGN §3): additivity, reversal, independent shapely oracle."""
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cablebot.core.environment import Environment, Obstacle
@@ -81,3 +81,23 @@ def test_task_points_as_extra_representatives():
     loop = [(1, 1), (19, 1), (19, 19), (1, 19), (1, 1)]  # counter-clockwise
     assert homology_vector(loop, [(6, 6), (30, 6)]).tolist() == [1, 0]
     assert homology_vector(loop[::-1], [(6, 6)]).tolist() == [-1]
+
+
+@settings(deadline=None)
+@given(st.integers(0, 10**6), st.integers(1, 40), st.integers(1, 60), st.booleans())
+def test_segments_codes_equals_one_segment_at_a_time(seed, n_reps, m, shared_x):
+    """The batched ray crossings (sorted rays, binary search) against :func:`segment_codes`, on a grid;
+    the words walked back are the inverses.  ``shared_x``: rays may share a line (ties)."""
+    import numpy as np
+
+    from cablebot.core.freegroup import invert_codes
+    from cablebot.core.homotopy import segment_codes, segments_codes, segments_codes_both
+
+    rng = np.random.default_rng(seed)
+    xs = rng.integers(0, 8, n_reps) if shared_x else rng.permutation(41)[:n_reps] * 0.5
+    reps = np.column_stack([xs, rng.integers(0, 20, n_reps)]).astype(float)
+    P, Q = rng.integers(0, 21, (m, 2)).astype(float), rng.integers(0, 21, (m, 2)).astype(float)
+    one = [segment_codes(tuple(p), tuple(q), reps) for p, q in zip(P, Q, strict=True)]
+    assert segments_codes(P, Q, reps) == one
+    fwd, back = segments_codes_both(P, Q, reps)
+    assert fwd == one and back == [invert_codes(c) for c in one]
