@@ -109,10 +109,11 @@ def _crossings(P: FloatArray, Q: FloatArray, reps: FloatArray) -> tuple[IntArray
     if len(np.unique(zx)) == len(zx):  # runs ascend in x: crossing order, but leftward segments run backwards
         flip = Q[seg, 0] < P[seg, 0]
         if flip.any():
+            cut = np.flatnonzero(np.diff(seg)) + 1
+            size = np.diff(np.concatenate(([0], cut, [len(seg)])))
+            ends = np.repeat(np.concatenate(([0], cut)) + np.concatenate((cut, [len(seg)])) - 1, size)
             pos = np.arange(len(seg))
-            first = np.searchsorted(seg, seg, side="left")
-            last = np.searchsorted(seg, seg, side="right") - 1
-            order = np.where(flip, first + last - pos, pos)
+            order = np.where(flip, ends - pos, pos)  # first + last - pos reverses a run
             seg, ray = seg[order], ray[order]
         return seg, ray
     order = np.lexsort((ray, t, seg))  # rays sharing an x cross together: ties by ray index

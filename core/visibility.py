@@ -143,8 +143,9 @@ class _EdgeGrid:
                 k = self.edges[np.repeat(self.start[cell] - np.cumsum(n) + n, n) + np.arange(len(who))]
                 # an edge with both ends strictly on one side of the segment's line cannot matter
                 w = seg[who]
-                oa = dx[w] * (self.ay[k] - py[w]) - dy[w] * (self.ax[k] - px[w])
-                ob = dx[w] * (self.by[k] - py[w]) - dy[w] * (self.bx[k] - px[w])
+                wx, wy, wdx, wdy = px[w], py[w], dx[w], dy[w]
+                oa = wdx * (self.ay[k] - wy) - wdy * (self.ax[k] - wx)
+                ob = wdx * (self.by[k] - wy) - wdy * (self.bx[k] - wx)
                 near = np.flatnonzero(oa * ob <= 0)
                 r, w = self.ring[k[near]], who[near]
                 test = near[(r != s0[w]) & (r != s1[w])]

@@ -1,27 +1,34 @@
 """Visibility-graph build and shortest-path queries, ours against peers in the same process.
 
-Run: ``python -m tests.benchmarks.bench_visibility`` (needs the ``bench`` extra:
-pyvisgraph, tqdm, extremitypathfinder).  Writes the ``visibility`` and ``pruning`` sections of
-RESULTS.md.  Same seeded environments for everyone (tests/scenes.py); query pairs are free points.
+Run: ``python -m tests.benchmarks.bench_visibility [--sizes ...] [--runs 3]`` with the peers
+importable (the ``bench`` extra: pyvisgraph, tqdm, extremitypathfinder; they pin numpy 1.26, so a
+separate venv with cablebot installed in it does).  Every timing is a fresh process that builds our
+graph, today's original build (``method="reference"``) and the peers in turn, so ratios compare
+builds in one process; peak memory comes from one more fresh process per build.  Writes the
+``visibility``, ``pruning`` and ``untangled`` sections of RESULTS.md.  Same seeded environments
+for everyone (tests/scenes.py); query pairs are free points.
 """
 
 from __future__ import annotations
 
+import argparse
 import itertools
+import json
 import math
 import random
+import statistics
 import sys
 
 import numpy as np
 import shapely
-from shapely.geometry import LineString
 
 from cablebot.core.search import SearchStats, shortest_path, successive_classes
 from cablebot.core.visibility import VisibilityGraph
+from tests.benchmarks._fresh_process import measure_once, run_fresh, summary
 from tests.benchmarks._results import machine, median_time, table, write_section
 from tests.scenes import random_environment
 
-SIZES = (3, 10, 30, 100)
+SIZES = (3, 10, 30, 100, 300, 1000)
 QUERIES = 20
 
 
@@ -65,70 +72,121 @@ def peers(env):
     return {"pyvisgraph": (build_pvg, q_pvg), "extremitypathfinder": (build_epf, q_epf)}
 
 
-def naive_build(env):
-    """Baseline: every pair of obstacle vertices tested with shapely against the obstacle union."""
-    pts = [p for o in env.obstacles for p in o.points]
-    solid = env.solid
-    shapely.prepare(solid)
-    segs = [LineString([a, b]) for a, b in itertools.combinations(pts, 2)]
-    return int((~shapely.relate_pattern(segs, solid, "T********")).sum())
-
-
 def ours_query(g, s, t):
     return shortest_path(g, s, t).length
 
 
-def bench_visibility():
-    rows = []
-    for n in SIZES:
-        env = random_environment(n, seed=n)
-        nv = sum(len(o.points) for o in env.obstacles)
-        rep = 5 if n < 100 else 3
-        ours_g = VisibilityGraph(env)
-        t_ours = median_time(lambda: VisibilityGraph(env), rep)
+def builders(env):
+    """Every build by name: ours (edge grid), today's original (``reference``), the peers."""
+    out = {"ours": lambda: VisibilityGraph(env), "reference": lambda: VisibilityGraph(env, method="reference")}
+    for name, (build, _) in peers(env).items():
+        out[name] = build
+    return out
+
+
+def child_time(n: int, kinds: list[str]) -> dict:
+    """One fresh process: each build of ``kinds`` timed once, in turn, then the queries (n <= 300)."""
+    env = random_environment(n, seed=n)
+    build = builders(env)
+    out: dict = {"vertices": sum(len(o.points) for o in env.obstacles)}
+    graphs = {}
+    for kind in kinds:
+        run = measure_once(build[kind])
+        graphs[kind] = run.pop("result")
+        out[kind] = {"cpu": run["cpu"], "wall": run["wall"]}
+    out["edges"] = graphs["ours"].n_edges if "ours" in graphs else None
+    if n <= 300 and "ours" in graphs:
         qs = list(zip(free_points(env, QUERIES, 1), free_points(env, QUERIES, 2), strict=True))
-        t_q_ours = median_time(lambda: [ours_query(ours_g, s, t) for s, t in qs], 3) / QUERIES
-        ours_len = [ours_query(ours_g, s, t) for s, t in qs]
-        row = {"obstacles": n, "vertices": nv, "ours build s": t_ours, "ours query ms": 1e3 * t_q_ours,
-               "ours edges": ours_g.n_edges}
-        for name, (build, query) in peers(env).items():
-            t_b = median_time(build, 1 if n == 100 else 3)
-            pg = build()
-            t_q = median_time(lambda: [query(pg, s, t) for s, t in qs], 1) / QUERIES
-            lens = [query(pg, s, t) for s, t in qs]
-            diff = max((b - a) / a for a, b in zip(ours_len, lens, strict=True) if a > 0)
-            row[f"{name} build s"] = t_b
-            row[f"{name} query ms"] = 1e3 * t_q
-            row[f"{name} max rel. longer"] = diff
-        if n <= 30:
-            row["naive build s"] = median_time(lambda: naive_build(env), 1)
-        else:
-            row["naive build s"] = "-"
-        rows.append(row)
-        print(row, file=sys.stderr)
-    header = list(rows[-1].keys())
-    body = table(header, [[r.get(h, "-") for h in header] for r in rows])
-    ratio_rows = []
-    for r in rows:
-        best_b = min(r["pyvisgraph build s"], r["extremitypathfinder build s"])
-        best_q = min(r["pyvisgraph query ms"], r["extremitypathfinder query ms"])
-        ratio_rows.append([r["obstacles"], best_b / r["ours build s"], best_q / r["ours query ms"]])
-    ratios = table(["obstacles", "build: best peer / ours", "query: best peer / ours"], ratio_rows)
+        lengths = {}
+        queries = {"ours": ours_query, **{k: q for k, (_, q) in peers(env).items()}}
+        for kind in (k for k in kinds if k in queries):
+            run = measure_once(lambda kind=kind: [queries[kind](graphs[kind], s, t) for s, t in qs])
+            lengths[kind] = run.pop("result")
+            out[kind]["query_cpu"] = run["cpu"] / QUERIES
+        ref = lengths["ours"]
+        for kind, lens in lengths.items():
+            out[kind]["longer"] = max((b - a) / a for a, b in zip(ref, lens, strict=True) if a > 0)
+    return out
+
+
+def child_memory(n: int, kind: str) -> dict:
+    """One fresh process, one build: its peak resident set."""
+    env = random_environment(n, seed=n)
+    run = measure_once(builders(env)[kind])
+    return {"rss_before": run["rss_before"], "rss_peak": run["rss_peak"]}
+
+
+PEERS = ("pyvisgraph", "extremitypathfinder")
+
+
+def kinds_for(n: int, reference_max: int, peers_max: int) -> list[str]:
+    return ["ours", *(["reference"] if n <= reference_max else []), *(PEERS if n <= peers_max else [])]
+
+
+def bench_visibility(sizes, runs, reference_max, peers_max):
+    module = "tests.benchmarks.bench_visibility"
+    rows, ratio_rows, grow = [], [], []
+    for n in sizes:
+        kinds = kinds_for(n, reference_max, peers_max)
+        res = run_fresh(module, ["--child-time", str(n), *kinds], runs, timeout=3600)
+        mem = {k: run_fresh(module, ["--child-memory", str(n), k], 1, timeout=3600)[0] for k in kinds}
+        nv = res[0]["vertices"]
+        for k in kinds:
+            cpu, wall = summary([r[k] for r in res], "cpu"), summary([r[k] for r in res], "wall")
+            q = summary([r[k] for r in res], "query_cpu")[0] * 1e3 if "query_cpu" in res[0][k] else "-"
+            longer = res[0][k].get("longer", "-")
+            rows.append([n, nv, k, cpu[0], f"{cpu[1]:.3g}-{cpu[2]:.3g}", wall[0], mem[k]["rss_peak"],
+                         mem[k]["rss_before"], q, longer])
+            print(rows[-1], file=sys.stderr)
+        ours = statistics.median(r["ours"]["cpu"] for r in res)
+        ratio = [n, nv, len(res)]
+        for k in ("reference", *PEERS):
+            ratio.append(statistics.median(r[k]["cpu"] for r in res) / ours if k in kinds else "-")
+        present = [k for k in PEERS if k in kinds]
+        per_run = [min(r[k]["cpu"] for k in present) / r["ours"]["cpu"] for r in res] if present else []
+        ratio.append(f"{min(per_run):.3g}-{max(per_run):.3g}" if per_run else "-")
+        ratio_rows.append(ratio)
+        grow.append((n, nv, ours, mem["ours"]["rss_peak"]))
+    return rows, ratio_rows, grow
+
+
+def exponents(grow):
+    """Growth exponent of CPU time in the vertex count between consecutive sizes (log-log slope)."""
+    out = []
+    for (n0, v0, t0, _), (n1, v1, t1, m1) in itertools.pairwise(grow):
+        out.append([f"{n0} -> {n1}", f"{v0} -> {v1}", math.log(t1 / t0) / math.log(v1 / v0), m1])
+    return out
+
+
+def write_visibility(rows, ratio_rows, grow, runs):
+    body = table(["obstacles", "vertices", "build", "CPU s (median)", "CPU spread", "wall s", "peak RSS MB",
+                  "RSS before MB", "query CPU ms", "max rel. longer"], rows)
+    ratios = table(["obstacles", "vertices", "runs", "reference / ours", "pyvisgraph / ours",
+                    "extremitypathfinder / ours", "best peer / ours, per run (min-max)"], ratio_rows)
+    growth = table(["obstacles", "vertices", "CPU exponent (t ~ V^k)", "peak RSS MB at the larger"],
+                   exponents(grow))
     write_section("visibility", f"""## Visibility graph build and shortest-path query
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}, 2 cores; medians).
-Seeded environments from `tests/scenes.py` (30 % concave L/U/T shapes). Queries: {QUERIES} random
-free start/goal pairs, our time includes inserting both points into the graph. "max rel. longer":
-how much longer the peer's path was than ours at worst (negative would mean ours is longer).
+Command: `/work/peers-venv/bin/python -m tests.benchmarks.bench_visibility` ({machine()}, numpy
+{np.__version__}, shapely {shapely.__version__}; 2 cores shared with other sessions, so wall time includes
+waiting for a core: CPU time is the figure to compare). Seeded environments from `tests/scenes.py`
+(30 % concave L/U/T shapes). Each timing row: {runs} fresh processes, each building every graph of its
+row once in turn (ours, today's original build kept as `method="reference"`, the peers), so ratios
+compare builds in the same process; medians and the min-max spread of CPU time. Peak RSS: one more
+fresh process per build (the whole process, with Python, numpy and shapely: see "RSS before").
+Queries: {QUERIES} random free start/goal pairs, ours including inserting both points into the graph;
+"max rel. longer": how much longer the build's paths were than ours at worst.
 
 {body}
 
-Speed-up of ours over the best peer (higher is better):
+Build-time ratios (CPU, medians over the runs; higher means ours is faster):
 
 {ratios}
+
+Growth of our build:
+
+{growth}
 """)
-
-
 HEADER = ["obstacles", "k", "expanded (taut)", "expanded (plain)", "transitions (taut)", "transitions (plain)",
           "transitions ratio", "time taut s", "time plain s", "speed-up"]
 
@@ -203,8 +261,28 @@ untangled subset). This is the pruning that makes the workspace enumeration fast
 """)
 
 
-if __name__ == "__main__":
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--child-time", nargs="+", metavar="N KIND")
+    ap.add_argument("--child-memory", nargs=2, metavar=("N", "KIND"))
+    ap.add_argument("--sizes", type=int, nargs="*", default=list(SIZES))
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--reference-max", type=int, default=1000, help="largest obstacle count for the original build")
+    ap.add_argument("--peers-max", type=int, default=300, help="largest obstacle count for the peers")
+    ap.add_argument("--only-build", action="store_true", help="skip the pruning and untangled sections")
+    args = ap.parse_args()
+    if args.child_time:
+        print(json.dumps(child_time(int(args.child_time[0]), args.child_time[1:])))
+        return
+    if args.child_memory:
+        print(json.dumps(child_memory(int(args.child_memory[0]), args.child_memory[1])))
+        return
     np.random.seed(0)
-    bench_untangled()
-    bench_pruning()
-    bench_visibility()
+    if not args.only_build:
+        bench_untangled()
+        bench_pruning()
+    write_visibility(*bench_visibility(args.sizes, args.runs, args.reference_max, args.peers_max), args.runs)
+
+
+if __name__ == "__main__":
+    main()
