@@ -126,7 +126,6 @@ def main() -> None:
         "Goal: 16 tasks <= 0.5 s, 20 tasks <= 5 s and <= 500 MB.\n\n" + grow
     )
     write_section("tour", body)
-    print(body)
 
 
 if __name__ == "__main__":

@@ -1,12 +1,14 @@
 """Visibility-graph build and shortest-path queries, ours against peers in the same process.
 
-Run: ``python -m tests.benchmarks.bench_visibility [--sizes ...] [--runs 3]`` with the peers
-importable (the ``bench`` extra: pyvisgraph, tqdm, extremitypathfinder; they pin numpy 1.26, so a
-separate venv with cablebot installed in it does).  Every timing is a fresh process that builds our
-graph, today's original build (``method="reference"``) and the peers in turn, so ratios compare
-builds in one process; peak memory comes from one more fresh process per build.  Writes the
-``visibility``, ``pruning`` and ``untangled`` sections of RESULTS.md.  Same seeded environments
-for everyone (tests/scenes.py); query pairs are free points.
+Run: ``cablebot bench visibility [--write]``: the peers (``PEERS``; extremitypathfinder pins
+numpy < 2) run in their own virtual environment, which ``cablebot bench`` creates once and reuses,
+so the user's numpy stays as it is (by hand: that environment's python, ``-m
+tests.benchmarks.bench_visibility [--sizes ...] [--runs 3] [--only-build]``).  Every timing is a
+fresh process that builds our graph, today's original build (``method="reference"``) and the peers
+in turn, so ratios compare builds in one process; peak memory comes from one more fresh process per
+build.  The default sizes reach 1,000 obstacles, where the original build alone takes minutes.
+Prints (and with ``--write`` records) the ``untangled``, ``pruning`` and ``visibility`` sections of
+RESULTS.md.  Same seeded environments for everyone (tests/scenes.py); query pairs are free points.
 """
 
 from __future__ import annotations
@@ -25,8 +27,11 @@ import shapely
 from cablebot.core.search import SearchStats, shortest_path, successive_classes
 from cablebot.core.visibility import VisibilityGraph
 from tests.benchmarks._fresh_process import measure_once, run_fresh, summary
-from tests.benchmarks._results import machine, median_time, table, write_section
+from tests.benchmarks._results import machine, median_time, note, table, write_section
 from tests.scenes import random_environment
+
+PEERS = ["pyvisgraph>=0.2", "extremitypathfinder>=2.7"]
+"""What this script needs beyond cablebot: ``cablebot bench`` installs it in the peers' environment."""
 
 SIZES = (3, 10, 30, 100, 300, 1000)
 QUERIES = 20
@@ -40,6 +45,17 @@ def free_points(env, k, seed):
         if env.why_not_free(p) is None and not env.solid.buffer(1e-6).contains(shapely.Point(p)):
             out.append(p)
     return out
+
+
+def require_peers():
+    """Stop at once, with what to run, when the peers are missing (not after minutes of our own timings)."""
+    import importlib.util
+
+    missing = [m for m in ("pyvisgraph", "extremitypathfinder") if importlib.util.find_spec(m) is None]
+    if missing:
+        print(f"bench_visibility: {', '.join(missing)} not installed here; run `cablebot bench visibility`, "
+              "which installs the peers in their own virtual environment", file=sys.stderr)
+        sys.exit(2)
 
 
 def peers(env):
@@ -116,11 +132,11 @@ def child_memory(n: int, kind: str) -> dict:
     return {"rss_before": run["rss_before"], "rss_peak": run["rss_peak"]}
 
 
-PEERS = ("pyvisgraph", "extremitypathfinder")
+PEER_NAMES = ("pyvisgraph", "extremitypathfinder")
 
 
 def kinds_for(n: int, reference_max: int, peers_max: int) -> list[str]:
-    return ["ours", *(["reference"] if n <= reference_max else []), *(PEERS if n <= peers_max else [])]
+    return ["ours", *(["reference"] if n <= reference_max else []), *(PEER_NAMES if n <= peers_max else [])]
 
 
 def bench_visibility(sizes, runs, reference_max, peers_max):
@@ -137,12 +153,12 @@ def bench_visibility(sizes, runs, reference_max, peers_max):
             longer = res[0][k].get("longer", "-")
             rows.append([n, nv, k, cpu[0], f"{cpu[1]:.3g}-{cpu[2]:.3g}", wall[0], mem[k]["rss_peak"],
                          mem[k]["rss_before"], q, longer])
-            print(rows[-1], file=sys.stderr)
+            note(rows[-1])
         ours = statistics.median(r["ours"]["cpu"] for r in res)
         ratio = [n, nv, len(res)]
-        for k in ("reference", *PEERS):
+        for k in ("reference", *PEER_NAMES):
             ratio.append(statistics.median(r[k]["cpu"] for r in res) / ours if k in kinds else "-")
-        present = [k for k in PEERS if k in kinds]
+        present = [k for k in PEER_NAMES if k in kinds]
         per_run = [min(r[k]["cpu"] for k in present) / r["ours"]["cpu"] for r in res] if present else []
         ratio.append(f"{min(per_run):.3g}-{max(per_run):.3g}" if per_run else "-")
         ratio_rows.append(ratio)
@@ -167,9 +183,9 @@ def write_visibility(rows, ratio_rows, grow, runs):
                    exponents(grow))
     write_section("visibility", f"""## Visibility graph build and shortest-path query
 
-Command: `/work/peers-venv/bin/python -m tests.benchmarks.bench_visibility` ({machine()}, numpy
-{np.__version__}, shapely {shapely.__version__}; 2 cores shared with other sessions, so wall time includes
-waiting for a core: CPU time is the figure to compare). Seeded environments from `tests/scenes.py`
+Command: `cablebot bench visibility --write` ({machine()}, shapely {shapely.__version__}; 2 cores
+shared with other sessions, so wall time includes waiting for a core: CPU time is the figure to
+compare). Seeded environments from `tests/scenes.py`
 (30 % concave L/U/T shapes). Each timing row: {runs} fresh processes, each building every graph of its
 row once in turn (ours, today's original build kept as `method="reference"`, the peers), so ratios
 compare builds in the same process; medians and the min-max spread of CPU time. Peak RSS: one more
@@ -211,10 +227,10 @@ def bench_pruning():
         assert res[True][2] == res[False][2], "pruning changed the answer"
         rows.append([n, k, res[True][1], res[False][1], res[True][3], res[False][3],
                      res[False][3] / res[True][3], res[True][0], res[False][0], res[False][0] / res[True][0]])
-        print(rows[-1], file=sys.stderr)
+        note(rows[-1])
     write_section("pruning", f"""## k-class enumeration: tautness pruning on and off
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). The first k homotopy
+Command: `cablebot bench visibility --write` ({machine()}). The first k homotopy
 classes between two free points; both searches return the same lengths (checked).
 
 {table(HEADER, rows)}
@@ -248,10 +264,10 @@ def bench_untangled():
             res[simple] = (len(paths), st.expanded, tm)
         rows.append([limit, res[False][0], res[True][0], res[False][1], res[True][1],
                      res[False][1] / res[True][1], res[False][2], res[True][2], res[False][2] / res[True][2]])
-        print(rows[-1], file=sys.stderr)
+        note(rows[-1])
     write_section("untangled", f"""## Alg. 1 pair search: all classes vs untangled classes only
 
-Command: `python -m tests.benchmarks.bench_visibility` ({machine()}). paper-fig7, pair c1 -> c2, every class
+Command: `cablebot bench visibility --write` ({machine()}). paper-fig7, pair c1 -> c2, every class
 up to the length limit (`successive_classes(..., simple=False)`) against only the classes whose shortest
 path is a simple polyline (`simple=True`, what Alg. 2 can use; tests check that it returns exactly the
 untangled subset). This is the pruning that makes the workspace enumeration fast at large L.
@@ -278,6 +294,7 @@ def main():
         print(json.dumps(child_memory(int(args.child_memory[0]), args.child_memory[1])))
         return
     np.random.seed(0)
+    require_peers()
     if not args.only_build:
         bench_untangled()
         bench_pruning()
