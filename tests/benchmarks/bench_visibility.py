@@ -103,13 +103,18 @@ def builders(env):
 def child_time(n: int, kinds: list[str]) -> dict:
     """One fresh process: each build of ``kinds`` timed once, in turn, then the queries (n <= 300)."""
     env = random_environment(n, seed=n)
+    _ = env.solid, env.reps  # shared by every build (cached): computed before any is timed
+    for make in builders(random_environment(3, seed=3)).values():
+        make()  # first-call costs (imports, caches) outside the timings
     build = builders(env)
     out: dict = {"vertices": sum(len(o.points) for o in env.obstacles)}
     graphs = {}
+    inner = 5 if n <= 100 else 1  # millisecond builds: the median of a few in this process
     for kind in kinds:
-        run = measure_once(build[kind])
-        graphs[kind] = run.pop("result")
-        out[kind] = {"cpu": run["cpu"], "wall": run["wall"]}
+        runs = [measure_once(build[kind]) for _ in range(inner)]
+        graphs[kind] = runs[-1]["result"]
+        out[kind] = {"cpu": statistics.median(r["cpu"] for r in runs),
+                     "wall": statistics.median(r["wall"] for r in runs)}
     out["edges"] = graphs["ours"].n_edges if "ours" in graphs else None
     if n <= 300 and "ours" in graphs:
         qs = list(zip(free_points(env, QUERIES, 1), free_points(env, QUERIES, 2), strict=True))
@@ -186,10 +191,11 @@ def write_visibility(rows, ratio_rows, grow, runs):
 Command: `cablebot bench visibility --write` ({machine()}, shapely {shapely.__version__}; 2 cores
 shared with other sessions, so wall time includes waiting for a core: CPU time is the figure to
 compare). Seeded environments from `tests/scenes.py`
-(30 % concave L/U/T shapes). Each timing row: {runs} fresh processes, each building every graph of its
-row once in turn (ours, today's original build kept as `method="reference"`, the peers), so ratios
-compare builds in the same process; medians and the min-max spread of CPU time. Peak RSS: one more
-fresh process per build (the whole process, with Python, numpy and shapely: see "RSS before").
+(30 % concave L/U/T shapes). Each timing row: {runs} fresh processes, each building every graph of
+its row in turn (the median of 5 builds up to 100 obstacles, one build beyond): ours, today's
+original build kept as `method="reference"`, the peers; so ratios compare builds in the same
+process. Medians over the processes and the min-max spread of CPU time. Peak RSS: one more fresh
+process per build (the whole process, with Python, numpy and shapely: see "RSS before").
 Queries: {QUERIES} random free start/goal pairs, ours including inserting both points into the graph;
 "max rel. longer": how much longer the build's paths were than ours at worst.
 
