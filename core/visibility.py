@@ -11,9 +11,14 @@ neighbouring corners on one side.  Every shortest path, in every homotopy class,
 corners where it is tangent, so the reduced graph is exact for the h-augmented search while
 being several times smaller.
 
-Visibility is decided with orientation predicates over all obstacle edges at once (numpy).
+Visibility is decided with orientation predicates (numpy, many segment/edge pairs at once).
 The predicates are exact for coordinates on a grid (integers or halves); for arbitrary floats
-they are the usual double-precision ones.
+they are the usual double-precision ones.  The build takes the corner pairs a block of rows at a
+time, keeps the bitangent ones, and walks each through a grid of obstacle edges from one end,
+stopping at the first edge it enters: memory stays bounded by the block (about 300 MB at 1,000
+obstacles), and a blocked pair costs the cells up to its first obstacle rather than every
+obstacle its line passes.  ``method="reference"`` keeps the original build (every pair against
+every ring whose box its line crosses) for comparison.
 
 >>> from cablebot.core.environment import Environment, Obstacle
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
