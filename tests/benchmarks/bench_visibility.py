@@ -208,6 +208,15 @@ Build-time ratios (CPU, medians over the runs; higher means ours is faster):
 Growth of our build:
 
 {growth}
+
+How the build stays bounded (issue 12): corner pairs come a block of rows at a time (about a
+million pairs), a dense tangent test keeps the bitangent ones, and each of those walks a grid of
+obstacle edges (about two edges a cell) from one end, stopping at the first edge it enters; the
+edges of a convex ring supported at an end corner are skipped.  The exact segment/edge test is the
+reference's own (tests compare edges, lengths and codes with the reference on random scenes, and
+sample shapely at 300 obstacles).  Ray crossings come from a binary search over the rays sorted by
+x, and every word shares one int object per letter: at 1,000 obstacles the ~11 M crossings were
+most of the memory.
 """)
 HEADER = ["obstacles", "k", "expanded (taut)", "expanded (plain)", "transitions (taut)", "transitions (plain)",
           "transitions ratio", "time taut s", "time plain s", "speed-up"]
