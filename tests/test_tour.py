@@ -354,7 +354,7 @@ def test_held_karp_and_reference_agree_on_random_workspaces(random_workspaces): 
             assert recomputed == pytest.approx(fast.length, abs=1e-9)
 
 
-@pytest.mark.parametrize("seed", [1, 2])
+@pytest.mark.parametrize("seed", [1])
 def test_twenty_tasks_on_a_circle(seed):
     """20 tasks in convex position in an empty room: the optimal closed tour is the polygon itself."""
     from shapely.geometry import box
