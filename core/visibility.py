@@ -49,8 +49,8 @@ Edge = tuple[int, float, tuple[int, ...]]
 """``(neighbour, length, codes)``: ``codes`` is the edge's h-signature as signed letter codes."""
 
 _CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
-_PAIRS = 1 << 20  # candidate vertex pairs per block of the build (bounds its memory)
-_WALK = 1 << 17  # segments walked through the edge grid at once
+_PAIRS = 1 << 18  # candidate vertex pairs per block of the build (bounds its memory)
+_WALK = 1 << 16  # segments walked through the edge grid at once
 METHODS = ("grid", "reference")
 """``grid``: segments walk an edge grid and stop at the first hit (default); ``reference``: every
 segment against every ring whose bounding box its line crosses (the original build)."""

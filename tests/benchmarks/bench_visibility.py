@@ -209,8 +209,8 @@ Growth of our build:
 
 {growth}
 
-How the build stays bounded (issue 12): corner pairs come a block of rows at a time (about a
-million pairs), a dense tangent test keeps the bitangent ones, and each of those walks a grid of
+How the build stays bounded (issue 12): corner pairs come a block of rows at a time (about
+260,000 pairs), a dense tangent test keeps the bitangent ones, and each of those walks a grid of
 obstacle edges (about two edges a cell) from one end, stopping at the first edge it enters; the
 edges of a convex ring supported at an end corner are skipped.  The exact segment/edge test is the
 reference's own (tests compare edges, lengths and codes with the reference on random scenes, and
