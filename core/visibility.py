@@ -35,9 +35,8 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from contextlib import contextmanager
 
 import numpy as np
-from shapely.geometry import MultiPolygon, Polygon
-from shapely.geometry.polygon import orient as shapely_orient
 
+from .contacts import pinch_groups
 from .environment import Environment
 from .errors import NoPathError
 from .geometry import BoolArray, FloatArray, IntArray, Point, as_point
@@ -56,20 +55,30 @@ METHODS = ("grid", "reference")
 segment against every ring whose bounding box its line crosses (the original build)."""
 
 
-def _rings(solid: object) -> list[FloatArray]:
-    """Rings of the obstacle union, each ``(k, 2)``, oriented with the obstacle on the left."""
-    if solid is None or getattr(solid, "is_empty", True):
-        return []
-    polys = list(solid.geoms) if isinstance(solid, MultiPolygon) else [solid]
-    rings = []
-    for poly in polys:
-        if not isinstance(poly, Polygon):
-            continue
-        poly = shapely_orient(poly, sign=1.0)
-        for ring in [poly.exterior, *poly.interiors]:
-            pts = np.asarray(ring.coords, dtype=float)[:-1]
-            rings.append(pts)
-    return rings
+_RUN = 32  # ring vertices per pruning box
+
+
+def _pruning_boxes(rings: Sequence[FloatArray]) -> tuple[IntArray, IntArray, FloatArray, FloatArray]:
+    """Runs of at most ``_RUN`` consecutive ring vertices and the bounding box of their edges.
+
+    The visibility test prunes segment/edge pairs by these boxes.  Short runs keep the pruning
+    sharp on long rings (the walls with the obstacles standing on them form one ring around the
+    room, DESIGN §3).  Returns the runs' first vertex, their sizes, and the boxes' corners.
+    """
+    starts, counts, lo, hi = [], [], [], []
+    offset = 0
+    for r in rings:
+        k = len(r)
+        for s in range(0, k, _RUN):
+            n = min(_RUN, k - s)
+            pts = np.concatenate([r[s : s + n], r[(s + n) % k][None]])  # and the last edge's end
+            starts.append(offset + s)
+            counts.append(n)
+            lo.append(pts.min(axis=0))
+            hi.append(pts.max(axis=0))
+        offset += k
+    return (np.array(starts, int), np.array(counts, int),
+            np.array(lo, float).reshape(-1, 2), np.array(hi, float).reshape(-1, 2))
 
 
 def _supports(dx: FloatArray, dy: FloatArray, eout: FloatArray, ein: FloatArray) -> BoolArray:
@@ -90,9 +99,13 @@ class _EdgeGrid:
     """
 
     def __init__(
-        self, A: FloatArray, B: FloatArray, ring: IntArray, lo: FloatArray, hi: FloatArray, per_cell: float = 2.0
+        self, A: FloatArray, B: FloatArray, ring: IntArray, pinch: IntArray, lo: FloatArray, hi: FloatArray,
+        per_cell: float = 2.0,
     ) -> None:
-        self.ring = ring
+        self.ring, self.pinch = ring, pinch
+        by_group = np.argsort(pinch, kind="stable")
+        self.visits = by_group[pinch[by_group] >= 0]  # ring vertices at each pinch, grouped
+        self.visit_start = np.searchsorted(pinch[self.visits], np.arange(int(pinch.max(initial=-1)) + 2))
         self.ax, self.ay, self.bx, self.by = A[:, 0].copy(), A[:, 1].copy(), B[:, 0].copy(), B[:, 1].copy()
         span = np.maximum(hi - lo, 1e-9)
         side = math.sqrt(float(span[0] * span[1]) * per_cell / max(1, len(A)))
@@ -112,6 +125,24 @@ class _EdgeGrid:
         self.edges = edge[order]
         self.start = np.searchsorted(cell[order], np.arange(self.shape[0] * self.shape[1] + 1))
         self.count = np.diff(self.start)
+
+    def _whole_pinches(self, who: IntArray, k: IntArray) -> tuple[IntArray, IntArray]:
+        """The pairs, with every visit of a pinch that one of them visits (for the same segment).
+
+        A pinch blocks only if all its visits do (DESIGN §3), but a cell near it may list only
+        the visits whose edges reach into that cell.
+        """
+        g = self.pinch[k]
+        m = g >= 0
+        if not m.any():
+            return who, k
+        n_groups = len(self.visit_start) - 1
+        key = np.unique(who[m] * n_groups + g[m])
+        wg, gg = key // n_groups, key % n_groups
+        cnt = self.visit_start[gg + 1] - self.visit_start[gg]
+        first = np.repeat(self.visit_start[gg] - np.cumsum(cnt) + cnt, cnt)
+        visits = self.visits[first + np.arange(int(cnt.sum()))]
+        return np.concatenate([who[~m], np.repeat(wg, cnt)]), np.concatenate([k[~m], visits])
 
     def _cell(self, xy: FloatArray) -> IntArray:
         return np.clip(np.floor((xy - self.lo) / self.side).astype(np.int64), 0, self.shape - 1)
@@ -154,7 +185,8 @@ class _EdgeGrid:
                 near = np.flatnonzero(oa * ob <= 0)
                 r, w = self.ring[k[near]], who[near]
                 test = near[(r != s0[w]) & (r != s1[w])]
-                hit = who[test[hits(seg[who[test]], k[test])]]
+                ws, ks = self._whole_pinches(who[test], k[test])
+                hit = ws[hits(seg[ws], ks)]
                 blocked[seg[hit]] = True
                 keep[hit] = False
             state = [a[keep] for a in state]
@@ -184,8 +216,9 @@ class VisibilityGraph:
             raise ValueError(f"unknown visibility method {method!r}: choose one of {', '.join(METHODS)}")
         self.env = env
         self.method = method
-        rings = _rings(env.solid)
+        rings = env.blocking_rings
         a = np.concatenate(rings) if rings else np.zeros((0, 2))
+        self._pinch, self._n_pinch = pinch_groups(a)
         nxt, prv, start = [], [], 0
         for r in rings:
             k = len(r)
@@ -193,10 +226,7 @@ class VisibilityGraph:
             nxt.append(np.roll(idx, -1))
             prv.append(np.roll(idx, 1))
             start += k
-        self._ring_count = np.array([len(r) for r in rings], int)
-        self._ring_start = np.cumsum(self._ring_count) - self._ring_count
-        self._ring_lo = np.array([r.min(axis=0) for r in rings]).reshape(-1, 2)
-        self._ring_hi = np.array([r.max(axis=0) for r in rings]).reshape(-1, 2)
+        self._ring_start, self._ring_count, self._ring_lo, self._ring_hi = _pruning_boxes(rings)
         self._A = a
         self._grid: _EdgeGrid | None = None
         self._next = np.concatenate(nxt) if nxt else np.zeros(0, int)
@@ -208,14 +238,18 @@ class VisibilityGraph:
             (self._A[:, 0] - self._P[:, 0]) * (self._B[:, 1] - self._A[:, 1])
             - (self._A[:, 1] - self._P[:, 1]) * (self._B[:, 0] - self._A[:, 0])
         ) > 0
-        ring_of = np.repeat(np.arange(len(rings)), self._ring_count)
-        whole = np.logical_and.reduceat(self._convex, self._ring_start) if len(a) else np.zeros(0, bool)
+        sizes = np.array([len(r) for r in rings], int)
+        ring_of = np.repeat(np.arange(len(rings)), sizes)
+        whole = np.zeros(0, bool)
+        if len(a):  # a convex ring is simple: one that pinches is not, whatever its corners
+            firsts = np.cumsum(sizes) - sizes
+            whole = np.logical_and.reduceat(self._convex, firsts) & ~np.logical_or.reduceat(self._pinch >= 0, firsts)
         self._convex_ring = np.where(whole[ring_of], ring_of, -1) if len(a) else np.zeros(0, np.int64)
         """For each ring vertex, its ring when that ring is convex (a supporting line misses it), else -1."""
         if method == "grid" and len(a):
             lo = np.minimum(a.min(axis=0), 0.0)
             hi = np.maximum(a.max(axis=0), (env.width, env.height))
-            self._grid = _EdgeGrid(a, self._B, ring_of, lo, hi)
+            self._grid = _EdgeGrid(a, self._B, ring_of, self._pinch, lo, hi)
         corner_ids = np.flatnonzero(self._convex)
         self.points: list[Point] = [as_point(p) for p in a[corner_ids]]
         self.ring_vertex: list[int] = [int(k) for k in corner_ids]
@@ -364,6 +398,18 @@ class VisibilityGraph:
         inside: BoolArray = np.where(self._convex[k], c1 & c2, c1 | c2)
         return inside
 
+    def _at_pinches(self, seg: IntArray, k: IntArray, blocked: BoolArray) -> BoolArray:
+        """Where ring vertex ``k`` visits a pinch, the segment is blocked only if every visit
+        of that pinch blocks it: a visit's cone is the solid around its own gap (DESIGN §3)."""
+        g = self._pinch[k]
+        m = g >= 0
+        if not m.any():
+            return blocked
+        key = seg[m] * self._n_pinch + g[m]
+        out = blocked.copy()
+        out[m] = ~np.isin(key, key[~blocked[m]])
+        return out
+
     def _blocked(self, P: FloatArray, Q: FloatArray, skip: IntArray | None = None) -> BoolArray:
         """For each segment ``P[k] -> Q[k]``, does its relative interior enter an obstacle?
 
@@ -451,18 +497,20 @@ class VisibilityGraph:
         if len(odd) == 0:
             return hit
         A, e, p, q, d, oa, sp, sq, kk = A[odd], e[odd], p[odd], q[odd], d[odd], oa[odd], sp[odd], sq[odd], k[odd]
+        ss = seg[near[odd]]
         extra = np.zeros(len(odd), bool)
         dot = (A[:, 0] - p[:, 0]) * d[:, 0] + (A[:, 1] - p[:, 1]) * d[:, 1]
         dd = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
         on = np.flatnonzero((oa == 0) & (dot > 0) & (dot < dd))
         if len(on):
             t = d[on]
-            extra[on] |= self._inside_cone(kk[on], t) | self._inside_cone(kk[on], -t)
+            cone = self._inside_cone(kk[on], t) | self._inside_cone(kk[on], -t)
+            extra[on] |= self._at_pinches(ss[on], kk[on], cone)
         ee = e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1]
         for end, sign, side in ((p, 1.0, sp), (q, -1.0, sq)):
             at = np.flatnonzero((A[:, 0] == end[:, 0]) & (A[:, 1] == end[:, 1]))
             if len(at):
-                extra[at] |= self._inside_cone(kk[at], sign * d[at])
+                extra[at] |= self._at_pinches(ss[at], kk[at], self._inside_cone(kk[at], sign * d[at]))
             along = (end[:, 0] - A[:, 0]) * e[:, 0] + (end[:, 1] - A[:, 1]) * e[:, 1]
             mid = np.flatnonzero((side == 0) & (along > 0) & (along < ee))
             if len(mid):

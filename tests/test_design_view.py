@@ -78,6 +78,7 @@ def test_design_panel_finds_and_applies_the_best_design(three: Model) -> None:
     assert w.result is not None and w.result.best[0].value == 20000
     lines = w.panel_lines()
     assert lines[1].startswith(">") and "20000" in lines[1] and lines[-1].startswith("1..9")
+    assert lines[-2].split() == ["now", "15000", "(0,0)", "(0,150)", "(200,50)"]  # the level's own winches
     canvas = RecordingCanvas(make_view(three.env, (600, 600)))
     w.choose(1)
     draw_design_panel(canvas, w)
@@ -151,3 +152,36 @@ def test_docstring_examples_run() -> None:
 
     result = doctest.testmod(module)
     assert result.attempted >= 1 and result.failed == 0
+
+
+def test_objective_cycles_through_what_the_scene_supports() -> None:
+    w = WhatIf(Model(load_level("paper-fig10")), mode="sync", step=50)
+    assert w.objectives() == ["area", "expected-area", "cable-length"]  # no tasks in paper-fig10
+    assert [w.cycle_objective() for _ in range(3)] == ["expected-area", "cable-length", "area"]
+    w.cycle_objective()
+    strip = w.strip_for(1)
+    assert strip.objective == "expected-area" and strip.complete
+    sub, _ = winch_positions(w.problem(), w.model.anchors, 1, 50)
+    t = strip.positions[0]
+    assert strip.values[t].value == evaluate(sub, [t]).value and sub.objective == "expected-area"
+
+
+def test_a_refused_sweep_is_reported_in_the_panel() -> None:
+    model = Model(load_level("one-square"))
+    model.add_anchor((100, 0))  # five winches ...
+    w = WhatIf(model, mode="thread", step=1000)  # ... but a grid of the four corners only
+    w.start_design()
+    w.settle()  # the sweep raised on its thread; the panel says why instead of the app crashing
+    assert w.result is None and "grid points" in w.panel_lines()[0]
+    w.close()
+
+
+def test_applying_a_design_keeps_the_winch_numbering() -> None:
+    model = Model(load_level("paper-fig7"))  # c1 (0, 0), c2 (0, 200), c3 (200, 200), c4 (200, 0)
+    w = WhatIf(model, mode="sync")
+    from cablebot.core.design import DesignResult, Evaluation
+
+    moved = ((200.0, 0.0), (0.0, 20.0), (0.0, 200.0), (200.0, 200.0))  # as design_search lists it
+    w.result = DesignResult(w.problem(), (Evaluation((), moved, 1.0),), (), (), True, 0.0)
+    assert w.apply()
+    assert model.anchors == [(0.0, 20.0), (0.0, 200.0), (200.0, 200.0), (200.0, 0.0)]

@@ -78,3 +78,21 @@ def test_build_at_scale_against_shapely():
             continue
         tried += 1
         assert not segment_free(env, g.points[u], g.points[w]), (u, w)
+
+
+@pytest.mark.parametrize(("seed", "n"), [(7, 7), (14, 5), *((s, 2 + s % 6) for s in range(20, 32))])
+def test_grid_equals_the_reference_among_touching_obstacles(seed, n):
+    """Pinches (solids meeting at a point): same edges, and the same answer on lines through them.
+
+    (7, 7) and (14, 5) put a pinch near a cell border, where a cell lists only some of its visits.
+    """
+    from tests.test_contacts import touching_environment
+
+    env = touching_environment(n, seed)
+    grid, ref = VisibilityGraph(env), VisibilityGraph(env, method="reference")
+    assert edges(grid) == edges(ref)
+    pts = [(x + dx, y + dy) for x, y in sorted(env.pinches)
+           for dx, dy in ((3, 3), (-3, -3), (3, -3), (-3, 3), (4, 0), (-4, 0), (0, 4), (0, -4), (2, -6), (-2, 6))]
+    pts = [p for p in pts if env.why_not_free(p) is None]
+    for a, b in itertools.combinations(pts, 2):
+        assert grid.visible(a, b) == ref.visible(a, b), (a, b)
