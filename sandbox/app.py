@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +27,7 @@ from .app_model import Model
 from .app_play import Playback
 from .canvas import PygameCanvas
 from .design_view import WhatIf, draw_design_panel
+from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer
 from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
@@ -55,6 +55,7 @@ HELP = (
     ("left / right", "scenarios: scrub back / forward 0.5 s"),
     ("1 .. 5", "layers: " + "  ".join(f"{i + 1} {n}" for i, n in enumerate(LAYERS[:5]))),
     ("6 .. 0", "layers: " + "  ".join(f"{(i + 6) % 10} {n}" for i, n in enumerate(LAYERS[5:10]))),
+    *EDIT_KEYS,
     ("ctrl-s", "save the level"),
     ("p", "screenshot (PNG)"),
     ("h", "this help"),
@@ -69,13 +70,6 @@ def has_display() -> bool:
     if os.name == "nt" or os.uname().sysname == "Darwin":
         return True
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
-@dataclass
-class Drag:
-    kind: str  # "obstacle" or "anchor"
-    key: Any  # obstacle id or anchor index
-    last: tuple[float, float]  # anchors: the last mouse point; obstacles: grab offset from rep
 
 
 class App:
@@ -107,7 +101,7 @@ class App:
         self.view = make_view(level.environment, size)
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
-        self.drag: Drag | None = None
+        self.pointer = Pointer(self.model)
         self.playback: Playback | None = None
         self.physics = physics
         self.show_help = False
@@ -150,68 +144,43 @@ class App:
         return (round(pos[0] / self.zoom), round(pos[1] / self.zoom))
 
     def _mouse_down(self, pos: tuple[int, int], button: int) -> None:
-        m = self.model
-        w = self.view.to_world(pos)
-        r = 12 / self.view.scale
-        anchor = m.nearest(m.anchors, w, r)
-        task = m.nearest(m.tasks, w, r)
-        if button == 3:
-            if anchor is not None:
-                m.remove_anchor(anchor)
-                self.message = f"removed anchor c{anchor + 1}"
-            elif task is not None:
-                m.remove_task(task)
-                self.message = f"removed task t{task + 1}"
-            return
-        if button != 1:
-            return
-        oid = m.obstacle_at(w)
-        if anchor is not None:
-            self.drag = Drag("anchor", anchor, w)
-            self.whatif.strip_for(anchor)
-        elif oid is not None and task is None:
-            rep = m.env.obstacle(oid).rep
-            self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
-            m.start_drag_whatif(oid)
-        elif self._near_boundary(w, r):
-            i = m.add_anchor(w)
-            self.message = f"added anchor c{i + 1} at ({m.anchors[i][0]:g}, {m.anchors[i][1]:g})"
-        elif self.view.contains_screen(pos):
-            m.add_task((round(w[0] * 2) / 2, round(w[1] * 2) / 2))
-            self.message = f"added task t{len(m.tasks)}"
-
-    def _near_boundary(self, w: tuple[float, float], r: float) -> bool:
-        env = self.model.env
-        x, y = w
-        inside = -r <= x <= env.width + r and -r <= y <= env.height + r
-        return inside and min(abs(x), abs(y), abs(env.width - x), abs(env.height - y)) <= r
+        msg = self.pointer.press(self.view.to_world(pos), button, radius=PICK_PX / self.view.scale,
+                                 inside=self.view.contains_screen(pos))
+        if msg is not None:
+            self.message = msg
+        drag = self.pointer.drag
+        if drag is not None and drag.kind == "anchor":
+            self.whatif.strip_for(drag.key)
+        elif drag is not None and drag.kind == "obstacle":
+            self.model.start_drag_whatif(drag.key)
 
     def _mouse_move(self, pos: tuple[int, int]) -> None:
-        if self.drag is None:
-            return
-        w = self.view.to_world(pos)
-        d = self.drag
-        if d.kind == "obstacle":
-            rep = self.model.env.obstacle(d.key).rep
-            target = (w[0] - d.last[0], w[1] - d.last[1])  # d.last holds the grab offset
-            self.model.move_obstacle(d.key, target[0] - rep[0], target[1] - rep[1])
-        elif self.model.slide_anchor(d.key, w):
-            d.last = w
+        self.pointer.move(self.view.to_world(pos))
 
     def _mouse_up(self) -> None:
         w = self.model.drag_whatif
         if w is not None and w.events:
             self.message = f"drag of {w.oid}: {len(w.events)} stage(s), last: {w.events[-1].short}"
         self.model.end_drag_whatif()
-        self.drag = None
+        self.pointer.release()
         self.whatif.clear_strip()
+
+    @property
+    def drag(self) -> Drag | None:
+        return self.pointer.drag
 
     def _key(self, key: int, mod: int) -> None:
         pg, m = self.pg, self.model
         name = pg.key.name(key)
         if self.whatif.panel_open and self._panel_key(name):
             return
-        if name == "d" and mod & pg.KMOD_SHIFT:
+        # while scenarios play, , and . step their stages; otherwise they resize an obstacle
+        scenario_key = m.scenario is not None and name in (",", ".")
+        edit = None if scenario_key else self.pointer.key(name, ctrl=bool(mod & pg.KMOD_CTRL),
+                                                           shift=bool(mod & pg.KMOD_SHIFT))
+        if edit is not None:
+            self.message = edit
+        elif name == "d" and mod & pg.KMOD_SHIFT:
             self.message = f"design objective: {self.whatif.cycle_objective()}"
         elif name == "d":
             self.whatif.start_design()
@@ -310,7 +279,9 @@ class App:
         from cablebot.core.tour import plan_tour
 
         m = self.model
-        m.settle()
+        m.settle(partial=True)  # the cables' own workspace is enough to plan in
+        if not m.workspaces:
+            m.settle()
         if m.robot is None:
             raise CablebotError("this level has no robot: nothing to play")
         level = m.to_level()
@@ -327,7 +298,7 @@ class App:
         """Save atomically; an existing file is overwritten only on a second ctrl-s (it says so)."""
         from cablebot.core.level import fitting_level, save_level
 
-        self.model.settle()
+        self.model.settle(partial=True)  # the taut cables come with the first result
         path = self.save_path
         if path.exists() and path not in self._may_overwrite:
             self._may_overwrite.add(path)
@@ -392,8 +363,9 @@ class App:
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
             forces=forces[0], statics=forces[1], status=self.status(),
-            selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
+            selected=self.pointer.dragged_obstacle,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
+            paths=self.pointer.draft_paths(),
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
             drag_panel=m.drag_whatif.lines() if m.drag_whatif is not None else (),
             strip=self.whatif.strip,
@@ -426,35 +398,25 @@ class App:
         return self._statics
 
     def status(self) -> str:
-        m = self.model
-        parts = [f"L {m.limit:g}", count(len(m.workspaces), "workspace")]
-        if m.seconds is not None:
-            parts.append(f"recomputed in {1000 * m.seconds:.0f} ms")
-        if m.pending:
-            parts.append("pending...")
-        if m.error:
-            parts.append(m.error)
-        elif m.cables and m.own is None and not m.pending:
-            parts.append("the cables' own workspace is not listed (longer than L or invalid)")
+        parts = self.model.status_parts()
         fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
         parts.append(f"{fps:.0f} fps")
-        sp = m.scenario
+        sp = self.model.scenario
         if sp is not None:
             state = "done" if sp.finished else "paused" if sp.paused else "playing"
             parts.append(f"scenarios {state} {sp.t:.1f}/{sp.duration:.1f}s")
         pb = self.playback
         if pb is not None:
-            state = "done" if pb.finished else "paused" if pb.paused else "playing"
-            parts.append(f"tour {state} {pb.t:.1f}/{pb.duration:.1f}s x{pb.speed:g}")
+            parts += pb.status_parts()
             if self.plan_seconds is not None:
                 parts.append(f"planned in {1000 * self.plan_seconds:.0f} ms")
-            err = pb.tracking_error()
-            if err is not None:
-                parts.append(f"physics: robot {err:.1f} from the plan (hollow circle)")
         parts.append(self.message)
         return "  |  ".join(parts)
 
     def draw(self) -> None:
+        env = self.model.env
+        if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
+            self.view = self.canvas.view = make_view(env, self.view.size)
         draw_scene(self.canvas, self.scene(), self.layers)
         if self.whatif.panel_open:
             draw_design_panel(self.canvas, self.whatif)
