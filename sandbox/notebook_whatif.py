@@ -81,6 +81,7 @@ class WhatIfControls:
         self.stage_next_button.on_click(lambda _b: g(self.step_stage, 1))
         self.scenario_stop_button.on_click(lambda _b: g(self.stop_scenarios))
         self.scenario_clock.observe(lambda ch: g(self._clock_moved, ch["new"]), names="value")
+        self.scenario_picker.observe(lambda ch: g(self._pick_scenario, ch["new"]), names="value")
         self.design_button.on_click(lambda _b: g(self.design, False))
         self.objective_button.on_click(lambda _b: g(self.cycle_objective))
         self.design_picker.observe(lambda ch: g(self.choose_design, ch["new"]), names="value")
@@ -133,6 +134,11 @@ class WhatIfControls:
         for k, (_, c) in enumerate(scenario_choices(self.level)):
             if c == chosen:
                 self.scenario_picker.value = k
+
+    def _pick_scenario(self, k: int | None) -> None:
+        """Another choice in the picker: it plays at once if scenarios are playing."""
+        if k is not None and self.model.scenario is not None:
+            self.play_scenarios(scenario_choices(self.level)[k][1])
 
     def _player(self) -> Any:
         sp = self.model.scenario
