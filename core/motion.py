@@ -59,7 +59,7 @@ from .visibility import VisibilityGraph
 __all__ = [
     "BoundaryLike", "CableState", "Sample", "RingPosition", "WorkspaceMotion", "OutsideWorkspaceError",
     "CableTracker", "WorkspaceGraph", "workspace_graph", "anchor_positions",
-    "sample_motion", "cable_velocity", "TOLERANCE",
+    "sample_motion", "cable_velocity", "TOLERANCE", "spikes", "workspace_region",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -136,6 +136,42 @@ def anchor_positions(paths: Sequence[HomotopyPath]) -> tuple[int, ...]:
     return tuple(out)
 
 
+def spikes(ring: Sequence[Point]) -> list[tuple[Point, ...]]:
+    """The loop's spikes: runs out to a vertex and straight back along the same segments (§V).
+
+    Where a boundary path ends by running out to its anchor and the next one leaves by the same
+    segments, the loop reverses at the anchor and encloses nothing there.  Each spike is given
+    from its tip (the anchor) to the vertex where the loop parts again; ``loop_region`` leaves it
+    out (it has no area), yet it is where the cables lie.
+
+    >>> spikes([(0, 0), (4, 0), (4, 4), (2, 6), (0, 8), (2, 6), (0, 4)])
+    [((0, 8), (2, 6))]
+    """
+    n = len(ring)
+    out = []
+    for k in range(n):
+        run = [ring[k]]
+        while len(run) < n // 2 + 1 and ring[(k - len(run)) % n] == ring[(k + len(run)) % n]:
+            run.append(ring[(k + len(run)) % n])
+        if len(run) > 1:
+            out.append(tuple(run))
+    return out
+
+
+def workspace_region(ring: Sequence[Point], faces: shapely.Geometry | None = None) -> shapely.Geometry:
+    """The closed workspace the loop ``ring`` bounds: its faces and its spikes (§V-A).
+
+    ``faces`` is the enclosed region (:func:`cablebot.core.boundary.loop_region`, computed when
+    omitted).  A winch is on the boundary, so never outside the workspace, even at the tip of a
+    spike; the segments out to it are where its cable runs, so they belong to the workspace too.
+    A segment joining two faces of a pinched loop is no spike and stays out: the faces stay
+    apart (``Boundary.connected``).
+    """
+    region = loop_region(ring) if faces is None else faces
+    lines = [shapely.LineString(s) for s in spikes(ring)]
+    return shapely.unary_union([region, *lines]) if lines else region
+
+
 def cable_velocity(robot: Point, control: Point, velocity: Point) -> float:
     """The paper's §V-B formula: ``v_c = ((c - r) . v_r) / |c - r|`` (0 when ``c == r``).
 
@@ -187,7 +223,8 @@ def sample_motion(points: Sequence[Point], speed: float, dt: float) -> list[tupl
 class WorkspaceMotion:
     """Paths and cables inside one workspace (§V).
 
-    ``paths[i]`` is the boundary path from anchor ``i`` to anchor ``i + 1`` (a
+    ``polygon`` is the closed workspace, :func:`workspace_region` (the enclosed faces, given as
+    ``polygon`` or computed, and the spikes out to anchors).  ``paths[i]`` is the boundary path from anchor ``i`` to anchor ``i + 1`` (a
     ``core.workspace.Boundary``'s ``paths``).  ``graph`` is the environment's visibility graph
     (built with the anchors when omitted); query points are added to it only temporarily.
     """
@@ -203,7 +240,7 @@ class WorkspaceMotion:
         self.paths = tuple(paths)
         self.anchors: tuple[Point, ...] = tuple(p.points[0] for p in self.paths)
         self.ring, self.anchor_ring = boundary_ring(self.paths), anchor_positions(self.paths)
-        self.polygon = polygon if polygon is not None else loop_region(self.ring)
+        self.polygon = workspace_region(self.ring, polygon)
         self.graph = graph if graph is not None else VisibilityGraph(env, self.anchors)
         self.tolerance = TOLERANCE * max(env.width, env.height)
 

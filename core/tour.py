@@ -36,7 +36,7 @@ import numpy as np
 import numpy.typing as npt
 import shapely
 
-from .boundary import boundary_ring, loop_region
+from .boundary import boundary_ring
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .geometry import Point, as_point
@@ -50,6 +50,7 @@ from .motion import (
     _dijkstra,
     _dijkstra_tree,
     workspace_graph,
+    workspace_region,
 )
 from .visibility import VisibilityGraph
 
@@ -396,7 +397,7 @@ def _cable_trouble(motion: WorkspaceMotion, exc: Exception) -> str:
 
 def _holds(env: Environment, boundary: Any, points: Sequence[Point]) -> bool:
     """Does the workspace hold every point?  (No visibility graph needed.)"""
-    poly = loop_region(boundary_ring(boundary.paths))
+    poly = workspace_region(boundary_ring(boundary.paths))
     tol = TOLERANCE * max(env.width, env.height)
     return all(poly.distance(shapely.Point(p)) <= tol for p in points)
 
