@@ -1,13 +1,15 @@
 """Moving inside a workspace: paths (paper §V-A, Fig. 12) and cables while moving (§V-B, Fig. 13).
 
 A workspace is the region enclosed by a valid boundary: the loop ``c1 -> c2 -> ... -> cn -> c1``
-of shortest paths between neighbouring anchors.  The region is simply connected and holds no
-obstacle, so every path inside it between two points lies in one homotopy class.  §V-A reads
-that class off the boundary: from a point ``p`` go vertically up to the boundary (its
-*alternative point* ``p'``; a vertical segment crosses no ray, DESIGN §3), so the class of a path
-from ``s`` to ``g`` is the word of the boundary walk from ``s'`` to ``g'``.  The whole loop's word is
-empty (Proposition 1), so walking either way round gives the same word.  The shortest path in
-that class, ``P(s, g, h(s' g'))``, is the shortest path inside the workspace.
+of shortest paths between neighbouring anchors, closed: where two paths run out to their anchor
+and straight back (a *spike*, :func:`spikes`) the winch and its segments belong to it too
+(:func:`workspace_region`).  The region is simply connected and holds no obstacle, so every
+path inside it between two points lies in one homotopy class.  §V-A reads that class off the
+boundary: from a point ``p`` go vertically up to the boundary (its *alternative point* ``p'``;
+a vertical segment crosses no ray, DESIGN §3), so the class of a path from ``s`` to ``g`` is the
+word of the boundary walk from ``s'`` to ``g'``.  The whole loop's word is empty (Proposition 1),
+so walking either way round gives the same word.  The shortest path in that class,
+``P(s, g, h(s' g'))``, is the shortest path inside the workspace.
 
 Cables use the same rule with ``s = c_i`` (an anchor, on the boundary) and ``g`` the robot.  Along
 a motion sampled in time, each cable's length and its velocity by the paper's formula, with the
@@ -223,10 +225,11 @@ def sample_motion(points: Sequence[Point], speed: float, dt: float) -> list[tupl
 class WorkspaceMotion:
     """Paths and cables inside one workspace (§V).
 
-    ``polygon`` is the closed workspace, :func:`workspace_region` (the enclosed faces, given as
-    ``polygon`` or computed, and the spikes out to anchors).  ``paths[i]`` is the boundary path from anchor ``i`` to anchor ``i + 1`` (a
+    ``paths[i]`` is the boundary path from anchor ``i`` to anchor ``i + 1`` (a
     ``core.workspace.Boundary``'s ``paths``).  ``graph`` is the environment's visibility graph
     (built with the anchors when omitted); query points are added to it only temporarily.
+    ``self.polygon`` is the closed workspace, :func:`workspace_region`: the enclosed faces (the
+    ``polygon`` argument, computed when omitted) and the spikes out to anchors.
     """
 
     def __init__(

@@ -36,14 +36,15 @@ def test_workspaces_json_says_faces_and_connected(capsys) -> None:
     assert all(sum(w["faces"]) == pytest.approx(w["area"]) for w in listed)
 
 
-def test_tour_refusals_name_the_users_own_things() -> None:
+def test_a_winch_at_a_spike_of_the_boundary_drives_its_cable() -> None:
+    """Workspace #3 of Fig. 7 runs out to winch c2 and back: c2 is on it, not outside (it once was)."""
     level = load_level("paper-fig7")
-    spaces = level_workspaces(level)
-    with pytest.raises(CablebotError) as exc:
-        plan_tour(level, workspace=2, boundaries=spaces, dt=1.0)
-    text = str(exc.value)
-    assert text.startswith("workspace #3 (--workspace 2) cannot drive the cables") and "winch c2 (0, 200)" in text
-    assert "points outside the workspace" not in text
+    plan = plan_tour(level, workspace=2, boundaries=level_workspaces(level), dt=1.0)
+    c2 = plan.samples[0].cables[1]
+    assert c2.points[-2:] == ((55.0, 140.0), (0.0, 200.0))  # along the spike
+
+
+def test_tour_refusals_name_the_users_own_things() -> None:
     fig15 = load_level("paper-fig15")
     with pytest.raises(CablebotError, match=r"tasks? t\d+ \(.*\) (is|are) outside workspace #2 \(--workspace 1\)"):
         plan_tour(fig15, workspace=1, boundaries=level_workspaces(fig15), dt=1.0)
