@@ -43,6 +43,8 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
+    ("d", "sketch mode: drag to draw a path, see its ray crossings and word"),
+    ("t / c", "sketch: pull taut / compare the two sketches (right-click clears)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
@@ -103,6 +105,7 @@ class App:
         self.playback: Playback | None = None
         self.physics = physics
         self.show_help = False
+        self.sketching = False
         self.running = True
         self.message = "h: help"
         self.save_path = Path(save_path) if save_path else Path(f"{level.name}-edited.json")
@@ -142,6 +145,13 @@ class App:
         m = self.model
         w = self.view.to_world(pos)
         r = 12 / self.view.scale
+        if self.sketching:
+            if button == 3:
+                m.sketch.clear()
+            elif button == 1:
+                m.sketch.begin(w, snap=r)
+            self.message = m.sketch.message
+            return
         anchor = m.nearest(m.anchors, w, r)
         task = m.nearest(m.tasks, w, r)
         if button == 3:
@@ -174,6 +184,10 @@ class App:
         return inside and min(abs(x), abs(y), abs(env.width - x), abs(env.height - y)) <= r
 
     def _mouse_move(self, pos: tuple[int, int]) -> None:
+        if self.sketching and self.model.sketch.drawing:
+            self.model.sketch.draw_to(self.view.to_world(pos))
+            self.message = self.model.sketch.message
+            return
         if self.drag is None:
             return
         w = self.view.to_world(pos)
@@ -187,6 +201,9 @@ class App:
 
     def _mouse_up(self) -> None:
         self.drag = None
+        if self.sketching and self.model.sketch.drawing:
+            self.model.sketch.end(snap=12 / self.view.scale)
+            self.message = self.model.sketch.message
 
     def _key(self, key: int, mod: int) -> None:
         pg, m = self.pg, self.model
@@ -206,6 +223,8 @@ class App:
             self.screenshot()
         elif name == "space":
             self._toggle_play()
+        elif name in ("d", "t", "c"):
+            self._sketch_key(name)
         elif name == "n" and self.playback is not None:
             self.playback.paused = True
             self.playback.advance(1 / FPS * 10, force=True)
@@ -225,6 +244,23 @@ class App:
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
 
     # -- actions ------------------------------------------------------------------------
+    def _sketch_key(self, name: str) -> None:
+        """Sketch mode (:mod:`cablebot.sandbox.sketch`): ``d`` on/off, ``t`` pull taut, ``c`` compare."""
+        pad = self.model.sketch
+        if name == "d":
+            self.sketching = not self.sketching
+            self.drag = None
+            # the picture makes room under the title for the sketches' words
+            self.view = make_view(self.model.env, self.view.size, sketch=self.sketching)
+            self.canvas.view = self.view
+            self.message = ("sketch mode: drag to draw a path (t: pull taut, c: compare, d: leave)"
+                            if self.sketching else "sketch mode off")
+            return
+        if name == "t":
+            pad.pull_taut()
+        else:
+            pad.compare()
+        self.message = pad.message
     def _toggle_play(self) -> None:
         if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
             self.playback.paused = not self.playback.paused
@@ -278,6 +314,7 @@ class App:
             self.message = "scene changed: tour stopped (space plans it again)"
         if self.playback is not None:
             self.playback.advance(dt)
+        self.model.sketch.advance(dt)
 
     def scene(self) -> Scene:
         m = self.model
@@ -298,6 +335,7 @@ class App:
             selected=self.drag.key if self.drag and self.drag.kind == "obstacle" else None,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            sketch=m.sketch if self.sketching else None,
         )
 
     def graph(self) -> Any:

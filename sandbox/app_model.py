@@ -34,6 +34,8 @@ from cablebot.core.level import Level
 from cablebot.core.search import shortest_in_class, shortest_path
 from cablebot.core.visibility import VisibilityGraph
 
+from .sketch import Sketchpad
+
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
            "snap_to_boundary"]
 
@@ -267,6 +269,7 @@ class Model:
         self.cables = [list(c) for c in lv.cables] if lv.cables else self._straight_cables()
         self._schedule()  # the first result at once, so the scene starts complete
         self._runner = Recomputer(self.mode)
+        self.sketch = Sketchpad(lambda: self.env)  # sketch mode (§II-C): see sandbox/sketch.py
 
     # -- state ---------------------------------------------------------------------
     @property

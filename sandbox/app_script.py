@@ -66,6 +66,7 @@ def app_state(app: Any) -> dict[str, Any]:
         "frames": app.frames,
         "layers": sorted(app.layers),
         "message": app.message,
+        "sketch": m.sketch.state(),
     }
     if pb is not None:
         robot, _cables, done = pb.state()

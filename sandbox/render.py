@@ -10,7 +10,9 @@ to top, in world coordinates:
 ``obstacles``   polygons with their ids and representative points; ``tour``  the planned
                 multi-task tour (§VI); ``cables``  each cable b_i with its h-signature word;
 ``anchors``     control points c1..cn; ``tasks``  task points; ``robot``; ``statics``  cable
-                tension arrows at the robot (§III-A..C); ``info``  title, workspace line, status.
+                tension arrows at the robot (§III-A..C); ``sketch``  hand-drawn paths with
+                their numbered ray crossings and words (:mod:`cablebot.sandbox.sketch`);
+``info``        title, workspace line, status.
 """
 
 from __future__ import annotations
@@ -31,7 +33,7 @@ __all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "rend
            "save_png", "png_bytes", "parse_layers", "statics_arrows", "level_scene", "EMPTY"]
 
 LAYERS = ("workspaces", "graph", "rays", "obstacles", "tour", "cables", "anchors", "tasks",
-          "statics", "robot", "info")
+          "statics", "robot", "sketch", "info")
 DEFAULT_LAYERS = frozenset(LAYERS) - {"graph"}
 
 BACKGROUND: Color = (250, 250, 246)
@@ -94,6 +96,8 @@ class Scene:
     paths: Sequence[tuple[Sequence[Point], str, Color]] = ()
     pending: bool = False
     cable_words: list[str] | None = field(default=None)
+    sketch: Any = None
+    """A :class:`cablebot.sandbox.sketch.Sketchpad` (sketch mode), drawn by the ``sketch`` layer."""
 
     def words(self) -> list[str]:
         """The cables' h-signature words (§II-C), read from their polylines."""
@@ -122,10 +126,14 @@ def parse_layers(text: str | None) -> frozenset[str]:
     return frozenset(chosen)
 
 
-def make_view(env: Environment, size: tuple[int, int] = (800, 800)) -> View:
-    """The standard view: margins for ray letters and anchor labels, a title and two info lines."""
+def make_view(env: Environment, size: tuple[int, int] = (800, 800), *, sketch: bool = False) -> View:
+    """The standard view: margins for ray letters and anchor labels, a title and two info lines
+    (and, with ``sketch``, room under the title for the sketches' words)."""
+    from .sketch import PANEL
+
     m = max(30, size[0] // 22)
-    return View(env.width, env.height, size, margin=m, top=28, bottom=BOTTOM)
+    return View(env.width, env.height, size, margin=m, top=28 + (PANEL if sketch else 0),
+                bottom=BOTTOM)
 
 
 def _obstacle_color(i: int) -> Color:
@@ -333,11 +341,18 @@ def _draw_info(c: Canvas, s: Scene) -> None:
                screen=True)
 
 
+def _draw_sketch(c: Canvas, s: Scene) -> None:
+    if s.sketch is not None:
+        from .sketch import draw_sketch
+
+        draw_sketch(c, s.sketch)
+
+
 _PAINTERS = {
     "workspaces": _draw_workspaces, "graph": _draw_graph, "rays": _draw_rays,
     "obstacles": _draw_obstacles, "tour": _draw_tour, "cables": _draw_cables,
     "anchors": _draw_anchors, "tasks": _draw_tasks, "robot": _draw_robot,
-    "statics": _draw_statics, "info": _draw_info,
+    "statics": _draw_statics, "sketch": _draw_sketch, "info": _draw_info,
 }
 
 
@@ -360,7 +375,8 @@ def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAY
     import pygame
 
     surface = pygame.Surface(size)
-    draw_scene(PygameCanvas(surface, make_view(scene.environment, size)), scene, layers)
+    view = make_view(scene.environment, size, sketch=scene.sketch is not None)
+    draw_scene(PygameCanvas(surface, view), scene, layers)
     return surface
 
 
