@@ -261,13 +261,14 @@ def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | Non
     if workspace is not None:
         if not 0 <= workspace < len(boundaries):
             n = len(boundaries)
-            raise CablebotError(f"workspace {workspace} does not exist: the level has {n} (0 to {n - 1})")
+            raise CablebotError(f"workspace index {workspace} does not exist: the level has {n} "
+                                f"workspaces (#1 to #{n}, indices 0 to {n - 1})")
         return workspace
     env = level.environment
     for k, b in enumerate(boundaries):
         if _holds(env, b, points):
             return k
-    names = ["the robot", "the goal", *(f"task {i}" for i in range(len(points) - 2))]
+    names = ["the robot", "the goal", *(f"task t{i + 1}" for i in range(len(points) - 2))]
     lost = [f"{n} ({p[0]:g}, {p[1]:g})" for n, p in zip(names, points, strict=False)
             if not any(_holds(env, b, [p]) for b in boundaries)]
     if lost:
@@ -307,8 +308,8 @@ def plan_tour(
     motion.require_inside("goal", end)
     bad = _outside(motion, tasks)
     if bad:
-        listed = ", ".join(f"{i} ({tasks[i][0]:g}, {tasks[i][1]:g})" for i in bad)
-        raise OutsideWorkspaceError(f"task{'s' if len(bad) > 1 else ''} {listed} outside workspace {k}")
+        listed = ", ".join(f"t{i + 1} ({tasks[i][0]:g}, {tasks[i][1]:g})" for i in bad)
+        raise OutsideWorkspaceError(f"task{'s' if len(bad) > 1 else ''} {listed} outside workspace #{k + 1}")
     wg = workspace_graph(env, motion.polygon, [start, end, *tasks])
     tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
     path = _dedupe(tour.points)

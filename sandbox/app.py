@@ -25,7 +25,7 @@ from cablebot.core.errors import CablebotError
 from cablebot.core.level import Level
 
 from .app_model import Model
-from .app_play import Playback
+from .app_play import Playback, robot_first
 from .canvas import PygameCanvas
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
@@ -123,6 +123,7 @@ class App:
     def handle(self, ev: Any) -> None:
         """Dispatch one pygame event; user errors become a status message, never a crash."""
         pg = self.pg
+        touring = self.playback is not None and not self.playback.finished
         try:
             if ev.type == pg.QUIT:
                 self.running = False
@@ -136,6 +137,8 @@ class App:
                 self._key(ev.key, ev.mod)
         except CablebotError as exc:
             self.message = str(exc)
+        if touring and self.playback is None and not self.message.startswith("tour stopped"):
+            self.message = f"tour stopped where the robot was; {self.message}"
 
     def _unzoom(self, pos: tuple[int, int]) -> tuple[int, int]:
         """Window pixels to the scene's pixels."""
@@ -155,6 +158,7 @@ class App:
         anchor = m.nearest(m.anchors, w, r)
         task = m.nearest(m.tasks, w, r)
         if button == 3:
+            self.end_tour()
             if anchor is not None:
                 m.remove_anchor(anchor)
                 self.message = f"removed anchor c{anchor + 1}"
@@ -164,6 +168,7 @@ class App:
             return
         if button != 1:
             return
+        self.end_tour()  # an edit starts from where the tour left the robot
         oid = m.obstacle_at(w)
         if anchor is not None:
             self.drag = Drag("anchor", anchor, w)
@@ -195,9 +200,13 @@ class App:
         if d.kind == "obstacle":
             rep = self.model.env.obstacle(d.key).rep
             target = (w[0] - d.last[0], w[1] - d.last[1])  # d.last holds the grab offset
-            self.model.move_obstacle(d.key, target[0] - rep[0], target[1] - rep[1])
+            if self.model.move_obstacle(d.key, target[0] - rep[0], target[1] - rep[1]):
+                z = self.model.env.obstacle(d.key).rep
+                self.message = f"moved obstacle {d.key} (its point to ({z[0]:.1f}, {z[1]:.1f}))"
         elif self.model.slide_anchor(d.key, w):
             d.last = w
+            a = self.model.anchors[d.key]
+            self.message = f"moved anchor c{d.key + 1} to ({a[0]:g}, {a[1]:g})"
 
     def _mouse_up(self) -> None:
         self.drag = None
@@ -214,9 +223,12 @@ class App:
             self.show_help = not self.show_help
         elif name == "tab":
             m.cycle(-1 if mod & pg.KMOD_SHIFT else 1)
+            own = " (the cables' own)" if m.selected == m.own else ""
+            self.message = f"selected workspace #{m.selected + 1}/{len(m.workspaces)}{own}"
         elif name in ("[", "]"):
+            self.end_tour()
             m.set_limit(round(m.limit * (0.95 if name == "[" else 1.05), 1))
-            self.message = f"L = {m.limit:g}"
+            self.message = f"{'lowered' if name == '[' else 'raised'} the length limit by 5%"
         elif name == "s" and mod & pg.KMOD_CTRL:
             self.save()
         elif name == "p":
@@ -235,8 +247,9 @@ class App:
         elif name == "y":
             self.physics = not self.physics
             self.message = f"physics {'on' if self.physics else 'off'} (next tour)"
-        elif name == "escape":
-            self.playback = None
+        elif name == "escape" and self.playback is not None:
+            self.end_tour()
+            self.message = "tour stopped: the robot and cables stay where it left them"
         elif name.isdigit():
             i = (int(name) - 1) % 10
             if i < len(LAYERS):
@@ -275,6 +288,9 @@ class App:
         m.settle()
         if m.robot is None:
             raise CablebotError("this level has no robot: nothing to play")
+        self.end_tour()
+        m.settle()
+        self._require_own_workspace()
         level = m.to_level()
         t0 = time.perf_counter()
         plan = plan_tour(level, workspace=m.selected, boundaries=m.workspaces)
@@ -284,6 +300,27 @@ class App:
         self.message = self.playback.physics_error or (
             f"tour: {len(plan.order)} tasks, length {plan.length:.1f}")
         return self.playback
+
+    def _require_own_workspace(self) -> None:
+        """A tour moves the robot inside the workspace its cables define (§IV-A): a cable cannot
+        change class without moving, so a tour in another workspace is refused, not faked."""
+        m = self.model
+        if m.own is None:
+            raise CablebotError("no tour: the cables' own workspace is not listed (longer than L "
+                                "or invalid); raise L with ] until it is")
+        if m.selected != m.own:
+            raise CablebotError(
+                f"no tour in workspace #{m.selected + 1}: its sides need other cable classes, and "
+                f"a cable cannot change class without moving; tab to #{m.own + 1}, the cables' own")
+
+    def end_tour(self) -> None:
+        """Stop the tour and keep its state: the robot and cables stay where the tour left them."""
+        pb, self.playback = self.playback, None
+        if pb is None:
+            return
+        s = pb.sample()
+        self.model.place_robot(s.robot, [robot_first(c.points, s.robot) for c in s.cables])
+        self._plan_edits = self.model.edits
 
     def save(self) -> Path:
         from cablebot.core.level import save_level

@@ -264,6 +264,7 @@ class Model:
         self._motions: list[tuple[int, Point, Point]] = []
         self._structural = 0
         self._first = True
+        self._following = True  # the highlight is (or waits to be) the cables' own workspace
         self._words_key: tuple[int, int] | None = None
         self._words: list[Word] = []
         self.cables = [list(c) for c in lv.cables] if lv.cables else self._straight_cables()
@@ -341,17 +342,29 @@ class Model:
         self._reselect(old, res.cable_workspace)
 
     def _reselect(self, old: tuple[Word, ...] | None, own: int | None) -> None:
+        """Keep the highlighted workspace; follow the cables' own whenever it is listed again
+        (or was the one highlighted: a drag across a ray changes its words, not the cables')."""
         words = [tuple(b.words) for b in self.workspaces]
-        if self._first and own is not None:
+        if own is not None and (self._first or self._following):
             self.selected = own
         elif old in words:
             self.selected = words.index(old)
         self._first = self._first and own is None
         self.selected = min(self.selected, max(0, len(self.workspaces) - 1))
+        self._following = own is None or self.selected == own
 
     def cycle(self, step: int = 1) -> None:
         if self.workspaces:
             self.selected = (self.selected + step) % len(self.workspaces)
+            self._following = self.own is None or self.selected == self.own
+
+    def place_robot(self, robot: Point, cables: Sequence[Sequence[Point]]) -> None:
+        """Put the robot and its cables (robot -> anchor i) where a tour left them (§V-B)."""
+        if len(cables) != len(self.anchors):
+            raise CablebotError(f"{len(cables)} cables for {len(self.anchors)} anchors")
+        self.robot = (float(robot[0]), float(robot[1]))
+        self.cables = [[(float(x), float(y)) for x, y in c] for c in cables]
+        self._schedule(structural=True)
 
     def close(self) -> None:
         self._runner.close()

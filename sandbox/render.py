@@ -420,8 +420,9 @@ def level_scene(level: Any, *, workspace: int | None = None,
     m.settle()
     if workspace is not None:
         if not 0 <= workspace < len(m.workspaces):
-            raise CablebotError(f"--workspace {workspace}: the level has {len(m.workspaces)} "
-                                f"valid workspaces (0 .. {len(m.workspaces) - 1})")
+            n = len(m.workspaces)
+            raise CablebotError(f"--workspace {workspace + 1}: the level has {n} valid "
+                                f"workspaces (#1 .. #{n})")
         m.selected = workspace
     elif m.own is None and level.scenarios and m.workspaces:
         m.selected = best_expected(level, m.workspaces)

@@ -142,11 +142,11 @@ def test_plan_tour_goal_and_samples(fig7):  # noqa: F811
 def test_tasks_outside_the_workspace_are_named(fig7):  # noqa: F811
     _, b, _ = fig7
     level = fig7_level([(30.0, 40.0), (170.0, 150.0), (10.0, 100.0)])
-    with pytest.raises(OutsideWorkspaceError, match=r"tasks 1 \(170, 150\), 2 \(10, 100\) outside workspace 0"):
+    with pytest.raises(OutsideWorkspaceError, match=r"tasks t2 \(170, 150\), t3 \(10, 100\) outside workspace #1"):
         plan_tour(level, boundaries=[b], workspace=0)
-    with pytest.raises(OutsideWorkspaceError, match=r"task 1 \(170, 150\), task 2 \(10, 100\) are in no workspace"):
+    with pytest.raises(OutsideWorkspaceError, match=r"task t2 \(170, 150\), task t3 \(10, 100\) are in no workspace"):
         plan_tour(level, boundaries=[b])
-    with pytest.raises(CablebotError, match="workspace 3 does not exist"):
+    with pytest.raises(CablebotError, match="workspace index 3 does not exist"):
         plan_tour(level, boundaries=[b], workspace=3)
     with pytest.raises(CablebotError, match="no robot"):
         plan_tour(replace(level, robot=None), boundaries=[b])
@@ -198,7 +198,9 @@ def test_cli_tour_table_and_errors(capsys):
     text = capsys.readouterr().out
     assert "order" in text and "length" in text
     assert main(["tour", "paper-fig15", "--workspace", "99"]) == 2
-    assert "workspace 99 does not exist" in capsys.readouterr().err
+    assert "--workspace 99: the level has" in capsys.readouterr().err
+    assert main(["tour", "paper-fig15", "--workspace", "0"]) == 2
+    assert "counts from 1" in capsys.readouterr().err
     assert main(["tour", "paper-fig15", "--speed", "-1"]) == 2
     assert "speed" in capsys.readouterr().err
     assert main(["tour", "paper-fig15", "--goal", "100,30"]) == 2  # inside obstacle a

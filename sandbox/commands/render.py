@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
     p.add_argument("--workspace", type=int, metavar="K",
-                   help="highlight workspace K (index in `cablebot workspaces` order)")
+                   help="highlight workspace #K of `cablebot workspaces` (counts from 1)")
     p.add_argument("--size", type=size_arg, default=(800, 800), help="image size WxH [800x800]")
     p.add_argument("--tour", action="store_true", help="also plan the tour and draw it")
     p.set_defaults(run=run)
@@ -41,7 +41,10 @@ def run(args: argparse.Namespace) -> int:
 
     level = open_level(args)
     layers = parse_layers(args.layers)
-    scene = level_scene(level, workspace=args.workspace, layers=layers)
+    if args.workspace is not None and args.workspace < 1:
+        raise UsageError(f"--workspace {args.workspace}: workspaces are numbered from #1")
+    index = None if args.workspace is None else args.workspace - 1
+    scene = level_scene(level, workspace=index, layers=layers)
     if args.tour:
         from cablebot.core.tour import plan_tour
 

@@ -21,8 +21,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_level_arg(p)
     p.add_argument("--workspace", type=int, metavar="K",
-                   help="index into `cablebot workspaces LEVEL --json`'s list "
-                   "(default: the largest holding the robot and all tasks)")
+                   help="workspace #K of `cablebot workspaces LEVEL` (counts from 1; default: "
+                   "the largest holding the robot and all tasks)")
     p.add_argument("--goal", type=point_arg, metavar="X,Y", help="end here instead of returning")
     p.add_argument("--speed", type=float, default=DEFAULT_SPEED, metavar="V",
                    help=f"robot speed in level units per second (default {DEFAULT_SPEED:g})")
@@ -43,7 +43,8 @@ def run(args: argparse.Namespace) -> int:
     from cablebot.core.workspace import level_workspaces
 
     boundaries = level_workspaces(level, args.limit)
-    plan = plan_tour(level, workspace=args.workspace, goal=args.goal, speed=args.speed,
+    index = workspace_index(args.workspace, len(boundaries))
+    plan = plan_tour(level, workspace=index, goal=args.goal, speed=args.speed,
                      dt=args.dt, boundaries=boundaries)
     if args.gif:
         _write_gif(level, plan, args.gif)
@@ -52,6 +53,17 @@ def run(args: argparse.Namespace) -> int:
     else:
         _print_table(plan)
     return 0
+
+
+def workspace_index(k: int | None, n: int) -> int | None:
+    """The 0-based index of ``--workspace K`` (which counts from 1, like the tables)."""
+    if k is None:
+        return None
+    if k < 1:
+        raise UsageError(f"--workspace {k}: workspaces are numbered #1 .. #{n} (counts from 1)")
+    if k > n:
+        raise UsageError(f"--workspace {k}: the level has {n} valid workspaces (#1 .. #{n})")
+    return k - 1
 
 
 def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
@@ -63,7 +75,7 @@ def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
 
 
 def plan_json(plan: TourPlan) -> dict[str, Any]:
-    """The ``--json`` document (issue 5's schema)."""
+    """The ``--json`` document (issue 5's schema); indices in JSON count from 0 (README)."""
     return {
         "workspace": plan.workspace,
         "order": list(plan.order),
@@ -88,15 +100,15 @@ def plan_json(plan: TourPlan) -> dict[str, Any]:
 def _print_table(plan: TourPlan) -> None:
     b = plan.boundary
     area = getattr(b, "area", None)
-    print(f"workspace {plan.workspace}" + (f" (area {area:g})" if area is not None else ""))
-    print(f"order     {' '.join(str(i) for i in plan.order) or '(no tasks)'}")
+    print(f"workspace #{plan.workspace + 1}" + (f" (area {area:g})" if area is not None else ""))
+    print(f"order     {' '.join(f't{i + 1}' for i in plan.order) or '(no tasks)'}")
     print(f"length    {plan.length:.2f}   ({plan.expanded} augmented states expanded)")
     duration = plan.samples[-1].t if plan.samples else 0.0
     print(f"duration  {duration:.2f} s, {len(plan.samples)} samples")
     print("path      " + " ".join(f"({x:g},{y:g})" for x, y in plan.path))
     if plan.samples:
         widths = [max(len(str(c.anchor)), 8) for c in plan.samples[0].cables]
-        head = "  ".join(f"{'L' + str(c.anchor + 1):>{w}}" for c, w in zip(plan.samples[0].cables, widths, strict=True))
+        head = "  ".join(f"{'b' + str(c.anchor + 1):>{w}}" for c, w in zip(plan.samples[0].cables, widths, strict=True))
         print(f"\n{'t':>7}  {'robot':>16}  {head}")
         step = max(1, len(plan.samples) // 10)
         for s in [*plan.samples[:-1:step][:10], plan.samples[-1]]:

@@ -1,0 +1,136 @@
+"""Honest topology in the app (issue 14, item 5) and one numbering from 1 (DESIGN §3).
+
+A cable cannot change class without moving: the app refuses a tour in a workspace other than
+the cables' own instead of re-winding them silently; the highlight follows the cables' own
+workspace whenever it is listed again; a tour leaves the robot where it ends; the status line
+says what the last action did, and names L once.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from cablebot.core.level import load_level, parse_level
+from cablebot.sandbox.app_script import app_state, run_script
+from tests.scenes import SQUARE
+
+pygame = pytest.importorskip("pygame")
+
+
+@pytest.fixture
+def make_app():
+    from cablebot.sandbox.app import App
+
+    apps = []
+
+    def make(level, **kw):
+        kw.setdefault("recompute", "sync")
+        kw.setdefault("physics", False)
+        app = App(level, headless=True, size=(600, 600), **kw)
+        apps.append(app)
+        return app
+
+    yield make
+    for app in apps:
+        app.close()
+
+
+def test_space_in_another_workspace_is_refused_and_the_cables_keep_their_words(make_app):
+    app = make_app(load_level("two-obstacles"))
+    before = app_state(app)
+    assert before["selected"] == app.model.own == 0
+    run_script(app, [{"do": "key", "key": "tab"}, {"do": "key", "key": "space"}])
+    after = app_state(app)
+    assert app.playback is None and "tour" not in after
+    assert after["cable_words"] == before["cable_words"]
+    assert "no tour in workspace #2" in app.message and "tab to #1" in app.message
+    assert "cannot change class without moving" in app.message
+    run_script(app, [{"do": "key", "key": "tab", "mod": "shift"}, {"do": "key", "key": "space"}])
+    assert app.playback is not None and "tour:" in app.message
+
+
+def test_highlight_follows_the_cables_own_workspace_when_it_is_listed_again(make_app):
+    app = make_app(load_level("paper-fig7"))
+    run_script(app, [{"do": "drag", "from": [35, 125], "to": [100, 170], "steps": 20},
+                     {"do": "wait", "until": "idle"}])
+    assert app.model.own is None
+    for _ in range(12):  # raise L until the deformed own boundary fits again
+        run_script(app, [{"do": "key", "key": "]"}, {"do": "wait", "until": "idle"}])
+        if app.model.own is not None:
+            break
+    assert app.model.own is not None
+    assert app.model.selected == app.model.own
+    from cablebot.sandbox.render import _workspace_line
+
+    assert "(the cables' own)" in _workspace_line(app.scene())
+
+
+def test_highlight_follows_the_own_workspace_through_a_drag_across_a_ray(make_app):
+    """Dragging a over b's ray changes the cables' words, so the own workspace is another one."""
+    app = make_app(load_level("paper-fig10"))
+    own0 = app.model.own
+    assert own0 is not None and app.model.selected == own0
+    words0 = app_state(app)["cable_words"]
+    run_script(app, [{"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 4},
+                     {"do": "drag", "from": [35, 150], "to": [145, 150], "steps": 12},
+                     {"do": "wait", "until": "idle"}])
+    assert app_state(app)["cable_words"] != words0
+    if app.model.own is not None:
+        assert app.model.selected == app.model.own
+
+
+def test_after_a_tour_the_state_is_the_tours_end(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "space"}, {"do": "wait", "frames": 40}])
+    pb = app.playback
+    end = pb.sample()
+    words = [str(c.word) for c in end.cables]
+    run_script(app, [{"do": "key", "key": "escape"}])
+    assert app.playback is None and "tour stopped" in app.message
+    assert app.model.robot == pytest.approx(end.robot)
+    assert app.model.robot != pytest.approx(tuple(SQUARE["robot"]))
+    assert app_state(app)["cable_words"] == words
+    # an edit now starts from there, not from before the tour
+    run_script(app, [{"do": "mouse_down", "world": list(app.model.tasks[0]), "button": 3}])
+    assert app.model.robot == pytest.approx(end.robot) and "removed task t1" in app.message
+
+
+def test_an_edit_during_a_tour_keeps_the_robot_where_it_was(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "space"}, {"do": "wait", "frames": 30}])
+    here = app.playback.sample().robot
+    run_script(app, [{"do": "mouse_down", "world": [30, 150]}, {"do": "mouse_up", "world": [30, 150]}])
+    assert app.playback is None and app.model.robot == pytest.approx(here)
+    assert "tour stopped" in app.message and "added task t3" in app.message
+
+
+def test_status_describes_the_last_action_and_names_l_once(make_app):
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "mouse_down", "world": [100, 199]}, {"do": "mouse_up", "world": [100, 199]}])
+    assert app.message.startswith("added anchor")
+    a = app.model.anchors[2]
+    run_script(app, [{"do": "drag", "from": list(a), "to": [a[0] - 30, a[1]], "steps": 5}])
+    assert app.message.startswith("moved anchor c3 to")
+    run_script(app, [{"do": "key", "key": "]"}])
+    status = app.status()
+    assert status.count("L ") == 1 and status.startswith("L 1050")
+    assert app.message == "raised the length limit by 5%"
+    run_script(app, [{"do": "key", "key": "tab"}])
+    assert app.message.startswith("selected workspace #")
+
+
+def test_cli_numbering_counts_from_one(capsys):
+    from cablebot.sandbox.cli import main
+
+    assert main(["tour", "paper-fig15", "--workspace", "1"]) == 0
+    out = capsys.readouterr().out
+    first = out.splitlines()[0]
+    assert first.startswith("workspace #1")
+    order = out.splitlines()[1].split()[1:]
+    assert order and all(t.startswith("t") and int(t[1:]) >= 1 for t in order)
+    assert sorted(int(t[1:]) for t in order) == list(range(1, len(order) + 1))
+    import json
+
+    assert main(["tour", "paper-fig15", "--workspace", "1", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["workspace"] == 0 and sorted(doc["order"]) == list(range(len(order)))
