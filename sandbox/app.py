@@ -98,7 +98,9 @@ class App:
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.model = Model(level, mode=recompute)
-        self.view = make_view(level.environment, size)
+        # three status lines and room for the legend (four rows in a narrow window)
+        self._view_opts = {"status_lines": 3, "legend_rows": 3 if size[0] >= 760 else 4}
+        self.view = make_view(level.environment, size, **self._view_opts)
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
         self.drag: Drag | None = None
@@ -264,7 +266,8 @@ class App:
             self.sketching = not self.sketching
             self.drag = None
             # the picture makes room under the title for the sketches' words
-            self.view = make_view(self.model.env, self.view.size, sketch=self.sketching)
+            self.view = make_view(self.model.env, self.view.size, sketch=self.sketching,
+                                  **self._view_opts)
             self.canvas.view = self.view
             self.message = ("sketch mode: drag to draw a path (t: pull taut, c: compare, d: leave)"
                             if self.sketching else "sketch mode off")

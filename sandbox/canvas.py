@@ -47,6 +47,7 @@ class Canvas:
         self.record = record
         self.calls: list[DrawCall] = []
         self._layer = ""
+        self.labels: Any = None  # the scene's LabelPlacer while it is drawn (sandbox/labels.py)
 
     @contextmanager
     def layer(self, name: str) -> Iterator[None]:
@@ -104,7 +105,8 @@ class Canvas:
         ``midleft``, ``midbottom``, ... (pygame ``Rect`` attribute names).
         """
         p = (float(pos[0]), float(pos[1]))
-        self._log("text", pos=p, text=text, size=size, screen=screen)
+        self._log("text", pos=p, text=text, size=size, screen=screen, anchor=anchor,
+                  background=background)
         self._paint_text(p if screen else self.view.to_screen(p), text, color, size, anchor, background)
 
     def polygons(self, polys: Sequence[Sequence[WorldPoint]], *, fill: Color) -> None:

@@ -27,12 +27,14 @@ from cablebot.core.geometry import Point
 from cablebot.core.homotopy import homotopy_word
 
 from .canvas import Canvas, Color, PygameCanvas
+from .labels import Candidate, LabelPlacer, along, around, text_size
+from .legend import HEAD, LINE, ROW, STATUS_SIZE, LegendItem, draw_legend, info_height, legend_rows, wrap_px
 from .view import View
 
 __all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "render_surface",
            "save_png", "png_bytes", "parse_layers", "statics_arrows", "level_scene", "EMPTY"]
 
-LAYERS = ("workspaces", "graph", "rays", "obstacles", "tour", "cables", "anchors", "tasks",
+LAYERS = ("workspaces", "graph", "rays", "obstacles", "cables", "tour", "anchors", "tasks",
           "statics", "robot", "sketch", "info")
 DEFAULT_LAYERS = frozenset(LAYERS) - {"graph"}
 
@@ -52,18 +54,19 @@ WORKSPACE_EDGE: Color = (120, 160, 210)
 HIGHLIGHT_FILL: Color = (255, 205, 60, 95)
 HIGHLIGHT_EDGE: Color = (200, 130, 0)
 GRAPH: Color = (170, 175, 190)
-TOUR: Color = (120, 40, 160)
+TOUR: Color = (25, 25, 30)
+"""The tour is black (dashed, with arrows): no cable has that colour."""
 ROBOT: Color = (20, 20, 20)
 TASK: Color = (0, 150, 110)
-TASK_DONE: Color = (170, 200, 190)
+TASK_DONE: Color = (150, 150, 155)
 FORCE: Color = (230, 60, 140)
 INFO_BG: Color = (255, 255, 255, 215)
 EMPTY = "(empty)"
 """How the empty word (a path crossing no ray, the group's identity) is shown."""
+CABLE_ARROWS, TOUR_ARROWS = 170, 110
+"""Pixels between the arrowheads that show which way a cable (robot -> anchor) or tour runs."""
 MAX_OUTLINED = 6
 """Non-highlighted workspaces are outlined only when there are at most this many."""
-BOTTOM = 62
-"""Pixels under the drawing: the workspace line and up to two status lines."""
 
 
 @dataclass
@@ -126,14 +129,16 @@ def parse_layers(text: str | None) -> frozenset[str]:
     return frozenset(chosen)
 
 
-def make_view(env: Environment, size: tuple[int, int] = (800, 800), *, sketch: bool = False) -> View:
-    """The standard view: margins for ray letters and anchor labels, a title and two info lines
-    (and, with ``sketch``, room under the title for the sketches' words)."""
+def make_view(env: Environment, size: tuple[int, int] = (800, 800), *, sketch: bool = False,
+              status_lines: int = 2, legend_rows: int = 1) -> View:
+    """The standard view: margins for ray letters and anchor labels, a title, the info panel
+    (workspace line, status lines, legend rows) and, with ``sketch``, room under the title for
+    the sketches' words."""
     from .sketch import PANEL
 
     m = max(30, size[0] // 22)
     return View(env.width, env.height, size, margin=m, top=28 + (PANEL if sketch else 0),
-                bottom=BOTTOM)
+                bottom=info_height(status_lines, legend_rows))
 
 
 def _obstacle_color(i: int) -> Color:
@@ -175,16 +180,24 @@ def _draw_graph(c: Canvas, s: Scene) -> None:
         c.circle(p, 2.5, fill=GRAPH)
 
 
+def _place(c: Canvas, candidates: list[Candidate], text: str, size: int,
+           padded: bool = False, soft: bool = True) -> Candidate:
+    """Where a label goes: the scene's placer when there is one, else the first candidate."""
+    if c.labels is None:
+        return candidates[0]
+    out: Candidate = c.labels.place(candidates, text, size, padded, soft)
+    return out
+
+
 def _draw_rays(c: Canvas, s: Scene) -> None:
     env = s.environment
     for i, o in enumerate(env.obstacles):
         c.polyline([o.rep, (o.rep[0], env.height)], _obstacle_color(i), width=2, dashed=True)
-    placed = -1e9  # letters of rays closer than a letter's width are nudged apart
     for i, o in sorted(enumerate(env.obstacles), key=lambda io: io[1].rep[0]):
         x, y = c.view.to_screen((o.rep[0], env.height))
-        x = max(x, placed + 9 + 6 * len(o.id))
-        placed = x
-        c.text((x, y - 4), o.id, color=_obstacle_color(i), size=24, anchor="midbottom", screen=True)
+        nudges = [0, 10, -10, 20, -20, 30, -30, 40, -40]  # letters of close rays move apart
+        pos, anchor = _place(c, [((x + d, y - 4), "midbottom") for d in nudges], o.id, 24)
+        c.text(pos, o.id, color=_obstacle_color(i), size=24, anchor=anchor, screen=True)
 
 
 def _draw_obstacles(c: Canvas, s: Scene) -> None:
@@ -194,32 +207,45 @@ def _draw_obstacles(c: Canvas, s: Scene) -> None:
         edge = INK if o.id == s.selected else col
         c.polygon(o.points, fill=light, outline=edge, width=4 if o.id == s.selected else 2)
         c.circle(o.rep, 4, fill=col)
-        c.text(o.rep, o.id, color=INK, size=26, anchor="midtop")
+        x, y = c.view.to_screen(o.rep)
+        pos, anchor = _place(c, [((x, y + 6), "midtop"), ((x, y - 6), "midbottom"),
+                                 ((x + 7, y), "midleft"), ((x - 7, y), "midright"),
+                                 *around((x, y), 14)], o.id, 26, soft=False)
+        c.text(pos, o.id, color=INK, size=26, anchor=anchor, screen=True)
+
+
+def _arrows(c: Canvas, points: Sequence[Point], color: Color, spacing_px: float) -> None:
+    """Arrowheads along a polyline: which way it runs."""
+    from .sketch import arrow_marks
+
+    for tail, head in arrow_marks(points, spacing_px / c.view.scale):
+        c.arrow(tail, head, color, width=3)
 
 
 def _draw_tour(c: Canvas, s: Scene) -> None:
     if len(s.tour) >= 2:
         c.polyline(s.tour, TOUR, width=3, dashed=True)
+        _arrows(c, s.tour, TOUR, TOUR_ARROWS)
+        ends = [(s.tour[0], "tour start")] if s.tour[0] != s.tour[-1] else []
+        ends.append((s.tour[-1], "tour end" if ends else "tour start and end"))
+        for p, label in ends:  # a square, unlike every round marker
+            x, y = c.view.to_screen(p)
+            c.polygon([c.view.to_world(q) for q in ((x - 13, y - 13), (x + 13, y - 13),
+                                                   (x + 13, y + 13), (x - 13, y + 13))],
+                      outline=TOUR, width=3)
+            pos, anchor = _place(c, around(c.view.to_screen(p), 16), label, 18, padded=True)
+            c.text(pos, label, color=TOUR, size=18, anchor=anchor,
+                   background=(255, 255, 255, 220), screen=True)
     for points, _label, color in s.paths:  # other planned paths, each with its label
         c.polyline(points, color, width=4)
+        _arrows(c, points, color, TOUR_ARROWS)
     for points, label, color in s.paths:
         c.circle(points[0], 7, fill=INK)
         c.circle(points[-1], 7, fill=INK)
-        c.text(_label_point(points), label, color=color, size=22, background=(255, 255, 255, 220))
-
-
-def _label_point(points: Sequence[Point]) -> Point:
-    """The point half way along a polyline (where its word label goes)."""
-    import math
-
-    seg = [math.dist(p, q) for p, q in zip(points, points[1:])]
-    half, acc = sum(seg) / 2, 0.0
-    for (p, q), d in zip(zip(points, points[1:]), seg):
-        if acc + d >= half and d > 0:
-            t = (half - acc) / d
-            return (p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
-        acc += d
-    return points[0]
+        pos, anchor = _place(c, along([c.view.to_screen(p) for p in points], 18), label, 22,
+                             padded=True)
+        c.text(pos, label, color=color, size=22, anchor=anchor,
+               background=(255, 255, 255, 220), screen=True)
 
 
 def _draw_cables(c: Canvas, s: Scene) -> None:
@@ -230,10 +256,14 @@ def _draw_cables(c: Canvas, s: Scene) -> None:
         if len(cable) <= 12:  # a planned cable: mark its bends (a physical chain has many links)
             for p in cable[1:-1]:
                 c.circle(p, 4, fill=col)
+        _arrows(c, cable, col, CABLE_ARROWS)  # robot -> anchor, the direction its word reads
     for i, cable in enumerate(s.cables):
         col = CABLE_COLORS[i % len(CABLE_COLORS)]
-        c.text(_label_point(cable), f"b{i + 1}: {words[i]}", color=col, size=20,
-               background=(255, 255, 255, 200))
+        text = f"b{i + 1}: {words[i]}"
+        pos, anchor = _place(c, along([c.view.to_screen(p) for p in cable], 16), text, 20,
+                             padded=True)
+        c.text(pos, text, color=col, size=20, anchor=anchor, background=(255, 255, 255, 200),
+               screen=True)
 
 
 def _draw_anchors(c: Canvas, s: Scene) -> None:
@@ -242,20 +272,26 @@ def _draw_anchors(c: Canvas, s: Scene) -> None:
         col = CABLE_COLORS[i % len(CABLE_COLORS)] if s.cables else INK
         c.circle(a, 8, fill=col, outline=INK, width=2)
         sx, sy = c.view.to_screen(a)
-        # push the label outwards, away from the rectangle's centre
+        # outwards first, away from the rectangle's centre
         cx, cy = c.view.to_screen((env.width / 2, env.height / 2))
         dx, dy = sx - cx, sy - cy
         n = max(1e-9, (dx * dx + dy * dy) ** 0.5)
-        c.text((sx + 20 * dx / n, sy + 16 * dy / n), f"c{i + 1}", color=INK, size=22, screen=True)
+        first = ((sx + 20 * dx / n, sy + 16 * dy / n), "center")
+        text = f"c{i + 1}"
+        pos, anchor = _place(c, [first, *around((sx, sy), 12)], text, 22)
+        c.text(pos, text, color=INK, size=22, anchor=anchor, screen=True)
 
 
 def _draw_tasks(c: Canvas, s: Scene) -> None:
     for i, t in enumerate(s.tasks):
-        col = TASK_DONE if i in s.tasks_done else TASK
+        done = i in s.tasks_done
+        col = TASK_DONE if done else TASK
         x, y = c.view.to_screen(t)
         c.polygon([c.view.to_world(q) for q in ((x, y - 9), (x + 9, y), (x, y + 9), (x - 9, y))],
                   fill=col, outline=INK, width=1)
-        c.text((x + 10, y - 8), f"t{i + 1}", color=col, size=18, anchor="bottomleft", screen=True)
+        text = f"t{i + 1}"
+        pos, anchor = _place(c, around((x, y), 11), text, 18)
+        c.text(pos, text, color=MUTED if done else TASK, size=18, anchor=anchor, screen=True)
 
 
 def _draw_robot(c: Canvas, s: Scene) -> None:
@@ -268,10 +304,7 @@ def _draw_robot(c: Canvas, s: Scene) -> None:
 def _draw_statics(c: Canvas, s: Scene) -> None:
     for start, vec in s.forces:
         c.arrow(start, (start[0] + vec[0], start[1] + vec[1]), FORCE, width=3)
-    if s.statics and s.robot is not None:
-        x, y = c.view.to_screen(s.robot)
-        c.text((x + 14, y + 12), s.statics, color=FORCE, size=20, anchor="topleft",
-               background=(255, 255, 255, 200), screen=True)
+    # the static state ("interior", ...) is named in the legend, not beside the robot
 
 
 def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environment,
@@ -311,34 +344,62 @@ def _workspace_line(s: Scene) -> str:
             f"length {b.length:.1f}   words {words}")
 
 
-def wrap(text: str, width: int) -> list[str]:
-    """Greedy word wrap to ``width`` characters."""
-    lines: list[str] = []
-    for word in text.split():
-        if lines and len(lines[-1]) + 1 + len(word) <= width:
-            lines[-1] += " " + word
-        else:
-            lines.append(word)
-    return lines
+STATES = {"interior": "robot interior: tensions balance",
+          "boundary": "boundary state: cannot balance"}
+"""The static states of §III-B in the legend's words."""
 
 
-def _draw_info(c: Canvas, s: Scene) -> None:
-    w, h = c.view.size
-    c.panel((0, 0, w, 28), INFO_BG)
-    c.text((10, 14), s.title, color=INK, size=24, anchor="midleft", screen=True)
-    c.panel((0, h - BOTTOM, w, BOTTOM), INFO_BG)
+def legend(s: Scene, layers: frozenset[str] | set[str]) -> list[LegendItem]:
+    """What each kind of mark in the picture means (only the kinds that are drawn)."""
+    items: list[LegendItem] = []
+    if "workspaces" in layers and s.workspaces:
+        if s.highlight is not None:
+            items.append(("fill", over_white(HIGHLIGHT_FILL), "chosen workspace"))
+        if len(s.workspaces) > 1:
+            items.append(("fill", over_white(WORKSPACE_FILL), "other workspaces"))
+    if "rays" in layers and s.environment.obstacles:
+        items.append(("dashed", MUTED, "ray: crossing it writes a letter"))
+    if "cables" in layers and s.cables:
+        items.append(("arrow", CABLE_COLORS[1], "cable bi: robot to winch ci"))
+    if "statics" in layers and s.statics:
+        items.append(("arrow", FORCE, "tension, " + STATES.get(s.statics, s.statics)))
+    if "tasks" in layers and s.tasks:
+        items.append(("diamond", TASK, "task"))
+        if s.tasks_done:
+            items.append(("diamond", TASK_DONE, "task done"))
+    if "tour" in layers and len(s.tour) >= 2:
+        items.append(("dashed", TOUR, "tour (square: its start and end)"))
+    if "robot" in layers and s.ghost is not None:
+        items.append(("ring", ROBOT, "planned robot"))
+    return items
+
+
+def info_layout(s: Scene, layers: frozenset[str] | set[str],
+                width: int) -> tuple[str, list[str], list[list[LegendItem]]]:
+    """The workspace line, the status wrapped to the width, and the legend's rows."""
     head, status = _workspace_line(s), s.status
-    if len(head) * 6.5 > w - 20 and "   words " in head:  # a small picture: words go below
+    if text_size(head, 20)[0] > width - 20 and "   words " in head:  # narrow: words go below
         head, words = head.split("   words ", 1)
         status = f"words {words}.  {status}"
-    c.text((10, h - BOTTOM + 12), head,
+    return head, wrap_px(status, STATUS_SIZE, width - 20), legend_rows(legend(s, layers), width - 20)
+
+
+def _draw_info(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> None:
+    w, h = c.view.size
+    bottom = c.view.bottom
+    c.panel((0, 0, w, 28), INFO_BG)
+    c.text((10, 14), s.title, color=INK, size=24, anchor="midleft", screen=True)
+    c.panel((0, h - bottom, w, bottom), INFO_BG)
+    head, lines, rows = info_layout(s, layers, w)
+    c.text((10, h - bottom + 12), head,
            color=HIGHLIGHT_EDGE if s.workspaces else MUTED, size=20, anchor="midleft", screen=True)
-    lines = wrap(status, max(20, (w - 20) // 8))
-    if len(lines) > 2:
-        lines = [lines[0], lines[1][: max(0, (w - 20) // 8 - 3)] + "..."]
+    room = max(1, (bottom - HEAD - ROW * len(rows) - 4) // LINE)
+    if len(lines) > room:  # only a window smaller than its text cuts it
+        lines = [*lines[: room - 1], lines[room - 1] + " ..."]
     for i, line in enumerate(lines):
-        c.text((10, h - BOTTOM + 32 + 17 * i), line, color=MUTED, size=18, anchor="midleft",
-               screen=True)
+        c.text((10, h - bottom + HEAD - 2 + LINE * i), line, color=MUTED, size=STATUS_SIZE,
+               anchor="midleft", screen=True)
+    draw_legend(c, rows, h - bottom + HEAD - 8 + LINE * len(lines))
 
 
 def _draw_sketch(c: Canvas, s: Scene) -> None:
@@ -352,7 +413,7 @@ _PAINTERS = {
     "workspaces": _draw_workspaces, "graph": _draw_graph, "rays": _draw_rays,
     "obstacles": _draw_obstacles, "tour": _draw_tour, "cables": _draw_cables,
     "anchors": _draw_anchors, "tasks": _draw_tasks, "robot": _draw_robot,
-    "statics": _draw_statics, "sketch": _draw_sketch, "info": _draw_info,
+    "statics": _draw_statics, "sketch": _draw_sketch,
 }
 
 
@@ -363,10 +424,59 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         env = scene.environment
         canvas.polygon([(0, 0), (env.width, 0), (env.width, env.height), (0, env.height)],
                        fill=(255, 255, 255), outline=BOUNDS, width=2)
-    for name in LAYERS:
-        if name in layers:
-            with canvas.layer(name):
-                _PAINTERS[name](canvas, scene)
+    canvas.labels = _placer(canvas, scene, layers)
+    try:
+        for name in LAYERS:
+            if name in layers:
+                with canvas.layer(name):
+                    if name == "info":
+                        _draw_info(canvas, scene, layers)
+                    else:
+                        _PAINTERS[name](canvas, scene)
+    finally:
+        canvas.labels = None
+
+
+def _placer(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> LabelPlacer:
+    """A label placer for the scene, every marker already blocked (sandbox/labels.py)."""
+    from .sketch import PANEL
+
+    v = c.view
+    w, h = v.size
+    p = LabelPlacer((0, 28 + (PANEL if s.sketch is not None else 0), w, h - v.bottom))
+
+    def dots(points: Sequence[Point], r: float) -> None:
+        for q in points:
+            p.block_circle(v.to_screen(q), r)
+
+    if "anchors" in layers:
+        dots(s.anchors, 9)
+    if "tasks" in layers:
+        dots(s.tasks, 10)
+    if "robot" in layers:
+        dots([q for q in (s.robot, s.ghost) if q is not None], 11)
+    if "obstacles" in layers:
+        dots([o.rep for o in s.environment.obstacles], 5)
+    if "tour" in layers:
+        dots([s.tour[0], s.tour[-1]] if len(s.tour) >= 2 else [], 14)
+        dots([q for path, _l, _c in s.paths for q in (path[0], path[-1])], 8)
+    if "sketch" in layers and s.sketch is not None:
+        for sk in s.sketch.sketches:
+            dots([x.point for x in sk.crossings], 11)
+            dots([sk.start, sk.end], 7)
+    from .sketch import arrow_marks
+
+    lines = [(s.cables if "cables" in layers else [], CABLE_ARROWS),
+             ([s.tour] if "tour" in layers else [], TOUR_ARROWS),
+             ([q for q, _l, _c in s.paths] if "tour" in layers else [], TOUR_ARROWS)]
+    for polylines, spacing in lines:  # arrowheads are marks too
+        for pts in polylines:
+            dots([((t[0] + h_[0]) / 2, (t[1] + h_[1]) / 2)
+                  for t, h_ in arrow_marks(pts, spacing / v.scale)], 8)
+    for o in s.environment.obstacles:
+        xs, ys = zip(*(v.to_screen(q) for q in o.points))
+        p.avoid((min(xs), min(ys), max(xs), max(ys)))
+    return p
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
@@ -375,7 +485,9 @@ def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAY
     import pygame
 
     surface = pygame.Surface(size)
-    view = make_view(scene.environment, size, sketch=scene.sketch is not None)
+    _head, lines, rows = info_layout(scene, layers, size[0])
+    view = make_view(scene.environment, size, sketch=scene.sketch is not None,
+                     status_lines=max(1, len(lines)), legend_rows=len(rows))
     draw_scene(PygameCanvas(surface, view), scene, layers)
     return surface
 

@@ -36,6 +36,8 @@ from cablebot.core.homotopy import homotopy_word, segment_codes
 from cablebot.core.search import shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
 
+from .labels import around
+
 __all__ = ["Crossing", "Sketch", "Comparison", "Sketchpad", "TautFrames", "pull_taut",
            "letter", "format_homology", "EMPTY"]
 
@@ -386,7 +388,9 @@ def draw_sketch(c: Any, pad: Sketchpad) -> None:
             c.text(x.point, str(x.number), color=(255, 255, 255), size=17)
             sx, sy = c.view.to_screen(x.point)
             label = f"({x.letter})" if x.number in gone else x.letter
-            c.text((sx + 13, sy - 4), label, color=fill, size=20, anchor="bottomleft",
+            cands = around((sx, sy), 13)
+            pos, anchor = c.labels.place(cands, label, 20, True) if c.labels else cands[0]
+            c.text(pos, label, color=fill, size=20, anchor=anchor,
                    background=(255, 255, 255, 210), screen=True)
     lines = [(f"sketch {i + 1}: {sk.describe()}", _color(pad, i))
              for i, sk in enumerate(pad.sketches)]

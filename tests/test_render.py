@@ -240,21 +240,27 @@ def test_tour_gif_records_the_tour(tmp_path, square):
 
 
 def test_concept_picture_same_homology_different_words():
+    """The two sketched paths: same ends, same H-signature, other words; crossings numbered."""
     from cablebot.core.homotopy import homology_vector
     from cablebot.sandbox.commands.screenshots import concept_scene
 
     scene = concept_scene()
-    canvas = RecordingCanvas(make_view(scene.environment))
+    canvas = RecordingCanvas(make_view(scene.environment, sketch=True))
     draw_scene(canvas, scene, frozenset(LAYERS))
-    lines = canvas.in_layer("tour", "polyline")
+    lines = [c for c in canvas.in_layer("sketch", "polyline") if c.args["width"] == 3]
     assert len(lines) == 2
     env = scene.environment
-    words = [homotopy_word(c.args["points"], env) for c in lines]
-    homs = [tuple(homology_vector(c.args["points"], env)) for c in lines]
+    pts = [c.args["points"] for c in lines]
+    assert pts[0][0] == pts[1][0] and pts[0][-1] == pts[1][-1]  # same ends
+    words = [homotopy_word(p, env) for p in pts]
+    homs = [tuple(homology_vector(p, env)) for p in pts]
     assert homs[0] == homs[1] == (0, 0) and words[0] != words[1]  # homologous, not homotopic
     assert [str(w) for w in words] == ["", "a b a^-1 b^-1"]
-    labels = [t.args["text"] for t in canvas.in_layer("tour", "text")]
-    assert labels[1] == "h = a b a^-1 b^-1   H = (0, 0)"
+    texts = [t.args["text"] for t in canvas.in_layer("sketch", "text")]
+    assert ["1", "2", "3", "4"] == [t for t in texts if t.isdigit()]  # crossings in order
+    assert ["a", "b", "a^-1", "b^-1"] == [t for t in texts if t in ("a", "b", "a^-1", "b^-1")]
+    assert canvas.in_layer("sketch", "arrow")  # which way each path runs
+    assert "not homotopic" in scene.status and "same H-signature" in scene.status
     assert (SCREENSHOTS / "concept-homotopy.png").exists()
 
 

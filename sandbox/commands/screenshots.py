@@ -21,34 +21,43 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(run=run)
 
 
-CONCEPT_PATHS = (("", (20, 140, 60)), ("a b a^-1 b^-1", (200, 30, 30)))
-"""Words of the concept picture's paths: the same H-signature (0, 0), not the same h-signature."""
+CONCEPT_START, CONCEPT_GOAL = (100.0, 185.0), (185.0, 185.0)
+CONCEPT_PATHS = (
+    # under b, round the right: crosses no ray above its point, the empty word
+    ((100, 185), (100, 30), (185, 30), (185, 185)),
+    # round a (a), round b (b), back over a (a^-1) and over b (b^-1): the commutator
+    ((100, 185), (25, 185), (25, 50), (165, 50), (165, 170), (85, 170), (85, 75), (32, 75),
+     (32, 160), (120, 160), (155, 160), (155, 180), (185, 185)),
+)
+"""The concept picture's two paths, drawn as sketches: same ends, same H-signature (0, 0),
+words ``(empty)`` and ``a b a^-1 b^-1``."""
 
 
 def concept_scene() -> Scene:
-    """Homotopy vs homology (§II-C) in the two-obstacles level: two paths, same ends.
+    """Homotopy vs homology (§II-C) in the two-obstacles level: two sketched paths, same ends.
 
     The empty word and the commutator ``a b a^-1 b^-1`` have the same H-signature (exponent
     sums 0, 0) but different h-signatures: only the reduced word tells them apart, which is
-    why workspaces are built from words (Proposition 1), not from homology.
+    why workspaces are built from words (Proposition 1), not from homology.  The paths are
+    drawn as sketch mode draws them: arrows along them, every ray crossing numbered in order.
     """
-    from cablebot.core.homotopy import homology_vector
     from cablebot.core.level import load_level
-    from cablebot.core.search import shortest_in_class
-    from cablebot.core.visibility import VisibilityGraph
     from cablebot.sandbox.render import Scene
-    level = load_level("two-obstacles")
-    env = level.environment
-    g = VisibilityGraph(env)
-    start, goal = (10.0, 20.0), (190.0, 180.0)
-    paths = []
-    for word, color in CONCEPT_PATHS:
-        p = shortest_in_class(g, start, goal, word)
-        h = tuple(int(v) for v in homology_vector(p.points, env))
-        paths.append((p.points, f"h = {word or '(empty)'}   H = {h}", color))
-    return Scene(env, (), title="Homotopy (h-signature) vs homology (H-signature)", paths=paths,
-                 status="Paths from the bottom-left to the top-right point. Green and red have "
-                        "the same H-signature (0, 0) but different words: they are not homotopic.")
+    from cablebot.sandbox.sketch import Sketchpad
+
+    env = load_level("two-obstacles").environment
+    pad = Sketchpad(lambda: env)
+    for path in CONCEPT_PATHS:
+        pad.begin(path[0])
+        for p in path[1:]:
+            if not pad.draw_to(p) and pad.sketches[-1].end != p:
+                raise RuntimeError(f"concept path blocked at {p}: {pad.message}")
+        pad.end()
+    verdict = pad.compare().explain()
+    return Scene(env, (), title="Homotopy (h-signature) vs homology (H-signature)", sketch=pad,
+                 status=f"Two paths from the left dot to the right circle. Sketch 2 crosses the rays in "
+                        f"the order 1, 2, 3, 4, writing a b a^-1 b^-1; sketch 1 crosses none. "
+                        f"They are {verdict}.")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -69,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
         out = save_png(render_surface(level_scene(level)), args.out / f"{p.stem}.png")
         print(out)
     if not args.only:
-        layers = frozenset({"rays", "obstacles", "tour", "info"})
+        layers = frozenset({"rays", "obstacles", "sketch", "info"})
         print(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
         print(app_tour_shot(args.out / "app-tour.png"))
     return 0

@@ -1,0 +1,155 @@
+"""Label placement: every label where it overlaps no other label and no marker (DESIGN §5).
+
+A picture a student can follow names things without hiding them.  The renderer registers the
+markers first (anchors, tasks, the robot, crossing badges, path ends), then places each label at
+the first of its candidate positions that is free: clear of every marker and every label placed
+before it, inside the drawing, and if possible off the obstacles.  Text sizes are estimated from
+the font size (an upper bound of the default pygame font's, checked in the tests), so a trace
+recorded without a display can be checked for overlaps just as the pixels would be.
+
+>>> p = LabelPlacer((0, 0, 200, 100))
+>>> p.block_circle((50, 50), 8)
+>>> pos, anchor = p.place(around((50, 50), 10), "t1", 18)
+>>> overlap(text_rect(pos, "t1", 18, anchor), circle_rect((50, 50), 8))
+0.0
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+__all__ = ["Rect", "Candidate", "text_size", "text_rect", "circle_rect", "overlap",
+           "LabelPlacer", "around", "along"]
+
+Rect = tuple[float, float, float, float]
+"""``(x0, y0, x1, y1)`` in screen pixels, y down."""
+Candidate = tuple[tuple[float, float], str]
+"""A screen position and the label's point placed there (pygame ``Rect`` names)."""
+
+_WIDTHS = {  # the default pygame font's widest advance per character over sizes 14..29
+    0.25: " [:;,.|/!']", 0.3: "ijlI-()rt", 0.35: 'fT147*"^', 0.4: "ce56?_",
+    0.45: "sFJL+=<>a#YbpEV0389kxdgq", 0.5: "hnouvBDPUZ2&", 0.55: "CyzKOSX", 0.6: "GHNQR",
+    0.65: "wAMW%", 0.7: "m@",
+}
+_WIDTH = {ch: w for w, chars in _WIDTHS.items() for ch in chars}
+PAD = (4.0, 2.0)
+"""Half the padding of a label drawn on a background (the canvas inflates by 8 x 4)."""
+
+
+def text_size(text: str, size: int) -> tuple[float, float]:
+    """An upper bound of the rendered text's width and height at font ``size``."""
+    w = sum(_WIDTH.get(ch, 0.7) for ch in text)
+    return (w * size + 2, 0.75 * size)
+
+
+def text_rect(pos: Sequence[float], text: str, size: int, anchor: str = "center",
+              padded: bool = False) -> Rect:
+    """The box of a label whose ``anchor`` point sits at ``pos``."""
+    w, h = text_size(text, size)
+    if padded:
+        w, h = w + 2 * PAD[0], h + 2 * PAD[1]
+    x, y = float(pos[0]), float(pos[1])
+    fx = 0.0 if "left" in anchor else 1.0 if "right" in anchor else 0.5
+    fy = 0.0 if "top" in anchor else 1.0 if "bottom" in anchor else 0.5
+    x0, y0 = x - fx * w, y - fy * h
+    return (x0, y0, x0 + w, y0 + h)
+
+
+def circle_rect(center: Sequence[float], r: float) -> Rect:
+    return (center[0] - r, center[1] - r, center[0] + r, center[1] + r)
+
+
+def overlap(a: Rect, b: Rect) -> float:
+    """Area shared by two boxes (0 when they only touch)."""
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return w * h if w > 0 and h > 0 else 0.0
+
+
+def _outside(r: Rect, bounds: Rect) -> float:
+    area = (r[2] - r[0]) * (r[3] - r[1])
+    return area - overlap(r, bounds)
+
+
+class LabelPlacer:
+    """Greedy placement over candidate positions; see the module docstring."""
+
+    def __init__(self, bounds: Rect | None = None) -> None:
+        self.bounds = bounds
+        self.taken: list[Rect] = []
+        self.soft: list[Rect] = []
+
+    def block(self, rect: Rect) -> None:
+        """A marker or label nothing else may overlap."""
+        self.taken.append(rect)
+
+    def block_circle(self, center: Sequence[float], r: float) -> None:
+        self.block(circle_rect(center, r))
+
+    def avoid(self, rect: Rect) -> None:
+        """Somewhere a label had better not go (an obstacle), if it has a choice."""
+        self.soft.append(rect)
+
+    def cost(self, r: Rect, soft: bool = True) -> tuple[float, float]:
+        hard = sum(overlap(r, t) for t in self.taken)
+        if self.bounds is not None:
+            hard += _outside(r, self.bounds)
+        return (hard, sum(overlap(r, s) for s in self.soft) if soft else 0.0)
+
+    def place(self, candidates: Sequence[Candidate], text: str, size: int,
+              padded: bool = False, soft: bool = True) -> Candidate:
+        """The first free candidate (the least bad one if none is free), now taken.
+
+        ``soft=False`` ignores the areas to avoid (an obstacle's own name goes inside it)."""
+        if not candidates:
+            raise ValueError("a label needs at least one candidate position")
+        best: tuple[tuple[float, float], int] | None = None
+        for i, (pos, anchor) in enumerate(candidates):
+            c = self.cost(text_rect(pos, text, size, anchor, padded), soft)
+            if c == (0.0, 0.0):
+                best = (c, i)
+                break
+            if best is None or c < best[0]:
+                best = (c, i)
+        assert best is not None
+        pos, anchor = candidates[best[1]]
+        self.block(text_rect(pos, text, size, anchor, padded))
+        return pos, anchor
+
+
+def around(p: Sequence[float], gap: float, rings: int = 4) -> list[Candidate]:
+    """Positions round a marker at ``p``: the four diagonals, then the sides, ring by ring."""
+    x, y = float(p[0]), float(p[1])
+    out: list[Candidate] = []
+    for k in range(1, rings + 1):
+        g = gap * k
+        out += [((x + g, y - g * 0.6), "bottomleft"), ((x - g, y - g * 0.6), "bottomright"),
+                ((x + g, y + g * 0.6), "topleft"), ((x - g, y + g * 0.6), "topright"),
+                ((x + g, y), "midleft"), ((x - g, y), "midright"),
+                ((x, y - g), "midbottom"), ((x, y + g), "midtop")]
+    return out
+
+
+def along(points: Sequence[Sequence[float]], gap: float,
+          fractions: Sequence[float] = (0.5, 0.4, 0.6, 0.3, 0.7, 0.2, 0.8, 0.15, 0.85)) -> list[Candidate]:
+    """Positions along a screen polyline: on it, then beside it, at the given fractions."""
+    seg = [math.dist(p, q) for p, q in zip(points, points[1:])]
+    total = sum(seg)
+    on: list[Candidate] = []
+    beside: list[Candidate] = []
+    if total == 0:
+        return around(points[0], gap) if points else []
+    for f in fractions:
+        s, acc = f * total, 0.0
+        for (p, q), d in zip(zip(points, points[1:]), seg):
+            if d > 0 and acc + d >= s:
+                t = (s - acc) / d
+                x, y = p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])
+                nx, ny = -(q[1] - p[1]) / d, (q[0] - p[0]) / d
+                on.append(((x, y), "center"))
+                beside += [((x + gap * nx, y + gap * ny), "center"),
+                           ((x - gap * nx, y - gap * ny), "center")]
+                break
+            acc += d
+    return on + beside

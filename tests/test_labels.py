@@ -1,0 +1,149 @@
+"""Pictures a student can follow: no label overlaps another label or a marker (issue 14).
+
+Every built-in screenshot's scene is drawn on the recording canvas; each text call becomes a
+box (its position, anchor, size and background, with the text-size estimate of
+``sandbox/labels.py``, itself checked against pygame's real font metrics below), each marker
+(anchors, tasks, the robot, representative points, crossing badges, path and tour ends) a box
+too, and no two may overlap.  The boxes are recomputed from the trace, not taken from the
+placer, so the placer is checked from outside.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+
+from cablebot.core.level import builtin_levels, load_level
+from cablebot.sandbox.canvas import RecordingCanvas
+from cablebot.sandbox.labels import LabelPlacer, around, circle_rect, overlap, text_rect, text_size
+from cablebot.sandbox.render import DEFAULT_LAYERS, draw_scene, info_layout, level_scene, make_view
+
+pygame = pytest.importorskip("pygame")
+
+MARKER_LAYERS = {"anchors", "tasks", "robot", "obstacles", "sketch", "tour"}
+
+
+def _view(scene, layers, size=(800, 800)):
+    _head, lines, rows = info_layout(scene, layers, size[0])
+    return make_view(scene.environment, size, sketch=scene.sketch is not None,
+                     status_lines=max(1, len(lines)), legend_rows=len(rows))
+
+
+def _boxes(canvas):
+    """Label boxes and marker boxes of a recorded drawing (screen pixels)."""
+    v = canvas.view
+    markers, labels, centres = [], [], set()
+    for call in canvas.calls:
+        if call.layer not in MARKER_LAYERS:
+            continue
+        if call.op == "circle" and call.args["fill"] is not None or call.op == "circle" and call.layer == "sketch":
+            c = v.to_screen(call.args["center"])
+            markers.append((circle_rect(c, call.args["radius"]), call))
+            centres.add((round(c[0], 3), round(c[1], 3)))
+        elif call.op == "polygon" and call.layer in ("tasks", "tour"):
+            xs, ys = zip(*(v.to_screen(p) for p in call.args["points"]))
+            markers.append(((min(xs), min(ys), max(xs), max(ys)), call))
+    for call in canvas.calls:
+        if call.op != "text" or call.layer == "info" or not call.args["text"]:
+            continue
+        a = call.args
+        pos = a["pos"] if a["screen"] else v.to_screen(a["pos"])
+        if (round(pos[0], 3), round(pos[1], 3)) in centres and a["anchor"] == "center":
+            continue  # a badge's own number, inside its badge
+        labels.append((text_rect(pos, a["text"], a["size"], a["anchor"], a["background"] is not None), call))
+    return labels, markers
+
+
+def _scenes():
+    out = []
+    for path in builtin_levels():
+        out.append((path.stem, level_scene(load_level(path)), DEFAULT_LAYERS))
+    from cablebot.sandbox.commands.screenshots import concept_scene
+
+    out.append(("concept-homotopy", concept_scene(), frozenset({"rays", "obstacles", "sketch", "info"})))
+    return out
+
+
+def _app_scenes():
+    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app_script import run_script
+    from tests.test_sketch import A_B_AINV, _drag_steps
+
+    app = App(load_level("paper-fig15"), headless=True, recompute="sync", physics=False)
+    try:
+        run_script(app, [{"do": "key", "key": "space"}])
+        app.playback.t = 0.3 * app.playback.duration  # mid-tour: some tasks done
+        tour = app.scene()
+        assert tour.tasks_done and tour.tour
+        tour_view = app.view
+    finally:
+        app.close()
+    app = App(load_level("two-obstacles"), headless=True, recompute="sync", physics=False)
+    try:
+        run_script(app, [{"do": "key", "key": "d"}, *_drag_steps(A_B_AINV)])
+        sketch, sketch_view = app.scene(), app.view
+    finally:
+        app.close()
+    return [("app-tour", tour, tour_view), ("app-sketch", sketch, sketch_view)]
+
+
+@pytest.fixture(scope="module")
+def drawings():
+    out = []
+    for name, scene, layers in _scenes():
+        canvas = RecordingCanvas(_view(scene, layers))
+        draw_scene(canvas, scene, layers)
+        out.append((name, canvas))
+    for name, scene, view in _app_scenes():
+        canvas = RecordingCanvas(view)
+        draw_scene(canvas, scene, DEFAULT_LAYERS)
+        out.append((name, canvas))
+    return out
+
+
+def test_no_label_overlaps_another_label_or_a_marker(drawings):
+    problems = []
+    for name, canvas in drawings:
+        labels, markers = _boxes(canvas)
+        assert labels and markers, name
+        for (r1, c1), (r2, c2) in itertools.combinations(labels, 2):
+            if overlap(r1, r2) > 0:
+                problems.append(f"{name}: label {c1.args['text']!r} overlaps label {c2.args['text']!r}")
+        for (r1, c1), (r2, c2) in itertools.product(labels, markers):
+            if overlap(r1, r2) > 0:
+                problems.append(f"{name}: label {c1.args['text']!r} ({c1.layer}) covers a "
+                                f"{c2.layer} marker at {c2.args.get('center')}")
+    assert not problems, "\n".join(problems)
+
+
+def test_text_size_estimate_bounds_the_real_font(drawings):
+    pygame.font.init()
+    fonts = {}
+    for name, canvas in drawings:
+        for call in canvas.in_layer("", "text") + [c for c in canvas.calls if c.op == "text"]:
+            text, size = call.args["text"], call.args["size"]
+            font = fonts.setdefault(size, pygame.font.Font(None, size))
+            w, h = font.size(text)
+            ew, eh = text_size(text, size)
+            assert w <= ew and h <= eh + 4, (name, text, size, (w, h), (ew, eh))
+
+
+def test_placer_takes_the_first_free_candidate_and_avoids_obstacles():
+    p = LabelPlacer((0, 0, 400, 400))
+    p.block_circle((100, 100), 10)
+    cands = around((100, 100), 12)
+    first = p.place(cands, "t1", 18)
+    assert first == cands[0]
+    second = p.place(cands, "t2", 18)  # the first spot is taken now
+    assert second != first and overlap(text_rect(*second[:1], "t2", 18, second[1]),
+                                       text_rect(*first[:1], "t1", 18, first[1])) == 0
+    p.avoid((100, 80, 200, 100))  # an obstacle up and to the right
+    third = p.place(around((100, 100), 12, rings=2), "t3", 18)
+    assert overlap(text_rect(third[0], "t3", 18, third[1]), (100, 80, 200, 100)) == 0
+
+
+def test_out_of_bounds_candidates_lose():
+    p = LabelPlacer((0, 0, 100, 100))
+    pos, anchor = p.place([((99, 50), "midleft"), ((50, 50), "center")], "long label", 20)
+    assert pos == (50, 50)
