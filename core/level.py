@@ -26,6 +26,7 @@ import shapely
 from .environment import Environment, Obstacle
 from .errors import InvalidLevelError
 from .geometry import Point
+from .lesson import Lesson, parse_lesson
 from .level_checks import (
     boxes_overlap,
     check_keys,
@@ -61,7 +62,8 @@ FORMAT = 1
 """The only level format so far."""
 
 _REQUIRED = ("format", "name", "bounds", "obstacles", "anchors")
-_OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scenarios", "expect")
+_OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scenarios", "expect",
+             "lesson")
 _PROBABILITY_TOLERANCE = 1e-9
 
 
@@ -141,6 +143,8 @@ class Level:
     scenarios: tuple[Scenario, ...] = ()
     expect: Mapping[str, Any] = field(default_factory=dict)
     format: int = FORMAT
+    lesson: Lesson | None = None
+    """Teaching steps (:mod:`cablebot.core.lesson`), when the level is a lesson."""
 
     def to_dict(self) -> dict[str, Any]:
         """The level as JSON-ready data; :func:`parse_level` reads it back to an equal level."""
@@ -173,6 +177,8 @@ class Level:
             ]
         if self.expect:
             d["expect"] = dict(self.expect)
+        if self.lesson is not None:
+            d["lesson"] = self.lesson.to_dict()
         return d
 
 
@@ -232,8 +238,10 @@ def _parse(data: Any) -> Level:
     limit = read_number(obj["limit"], "limit", positive=True) if "limit" in obj else None
     scenarios = _read_scenarios(obj.get("scenarios", []), env)
     expect = dict(read_object(obj.get("expect", {}), "expect"))
+    n_cables = len(cables) or (len(anchors) if robot is not None else 0)
+    lesson = parse_lesson(obj["lesson"], env, n_cables) if "lesson" in obj else None
     return Level(name, title, description, env, anchors, robot, cables, tasks, limit,
-                 scenarios, expect, FORMAT)
+                 scenarios, expect, FORMAT, lesson)
 
 
 def _read_bounds(value: Any) -> tuple[float, float]:

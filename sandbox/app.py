@@ -45,6 +45,7 @@ HELP = (
     ("space", "plan the tour and play / pause"),
     ("d", "sketch mode: drag to draw a path, see its ray crossings and word"),
     ("t / c", "sketch: pull taut / compare the two sketches (right-click clears)"),
+    ("enter", "lesson: type a prediction (enter again when done)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
@@ -99,7 +100,8 @@ class App:
         self.level = level
         self.model = Model(level, mode=recompute)
         # three status lines and room for the legend (four rows in a narrow window)
-        self._view_opts = {"status_lines": 3, "legend_rows": 3 if size[0] >= 760 else 4}
+        self._view_opts = {"status_lines": 3, "legend_rows": 3 if size[0] >= 760 else 4,
+                           "lesson": level.lesson is not None}
         self.view = make_view(level.environment, size, **self._view_opts)
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
@@ -136,7 +138,10 @@ class App:
             elif ev.type == pg.MOUSEBUTTONUP:
                 self._mouse_up()
             elif ev.type == pg.KEYDOWN:
-                self._key(ev.key, ev.mod)
+                if self.model.lesson is not None and self.model.lesson.typing is not None:
+                    self._type(ev)
+                else:
+                    self._key(ev.key, ev.mod)
         except CablebotError as exc:
             self.message = str(exc)
         if touring and self.playback is None and not self.message.startswith("tour stopped"):
@@ -239,6 +244,10 @@ class App:
             self._toggle_play()
         elif name in ("d", "t", "c"):
             self._sketch_key(name)
+        elif name == "return" and m.lesson is not None and m.lesson.step is not None \
+                and m.lesson.step.predict is not None:
+            m.lesson.typing = ""
+            self.message = "type your prediction, then enter (escape: cancel)"
         elif name == "n" and self.playback is not None:
             self.playback.paused = True
             self.playback.advance(1 / FPS * 10, force=True)
@@ -259,6 +268,23 @@ class App:
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
 
     # -- actions ------------------------------------------------------------------------
+    def _type(self, ev: Any) -> None:
+        """A key while a lesson prediction is being typed: letters, ``^``, ``-``, digits, space."""
+        lesson, name = self.model.lesson, self.pg.key.name(ev.key)
+        assert lesson is not None and lesson.typing is not None
+        if name == "return":
+            text, lesson.typing = lesson.typing, None
+            lesson.predict(text)
+            self.message = lesson.feedback
+        elif name == "escape":
+            lesson.typing = None
+            self.message = "prediction cancelled"
+        elif name == "backspace":
+            lesson.typing = lesson.typing[:-1]
+        else:
+            ch = getattr(ev, "unicode", "") or (name if len(name) == 1 else " " if name == "space" else "")
+            lesson.typing += ch
+
     def _sketch_key(self, name: str) -> None:
         """Sketch mode (:mod:`cablebot.sandbox.sketch`): ``d`` on/off, ``t`` pull taut, ``c`` compare."""
         pad = self.model.sketch
@@ -355,6 +381,8 @@ class App:
         if self.playback is not None:
             self.playback.advance(dt)
         self.model.sketch.advance(dt)
+        if self.model.lesson is not None and self.model.lesson.update():
+            self.message = self.model.lesson.feedback
 
     def scene(self) -> Scene:
         m = self.model
@@ -376,6 +404,7 @@ class App:
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
             sketch=m.sketch if self.sketching else None,
+            lesson=m.lesson.lines() if m.lesson is not None else (),
         )
 
     def graph(self) -> Any:

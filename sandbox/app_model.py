@@ -34,6 +34,7 @@ from cablebot.core.level import Level
 from cablebot.core.search import shortest_in_class, shortest_path
 from cablebot.core.visibility import VisibilityGraph
 
+from .lesson_play import LessonPlay
 from .sketch import Sketchpad
 
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
@@ -271,6 +272,7 @@ class Model:
         self._schedule()  # the first result at once, so the scene starts complete
         self._runner = Recomputer(self.mode)
         self.sketch = Sketchpad(lambda: self.env)  # sketch mode (§II-C): see sandbox/sketch.py
+        self.lesson = LessonPlay(self, lv.lesson) if lv.lesson is not None else None
 
     # -- state ---------------------------------------------------------------------
     @property

@@ -67,6 +67,7 @@ def app_state(app: Any) -> dict[str, Any]:
         "layers": sorted(app.layers),
         "message": app.message,
         "sketch": m.sketch.state(),
+        "lesson": m.lesson.state() if m.lesson is not None else None,
     }
     if pb is not None:
         robot, _cables, done = pb.state()

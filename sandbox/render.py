@@ -63,6 +63,10 @@ FORCE: Color = (230, 60, 140)
 INFO_BG: Color = (255, 255, 255, 215)
 EMPTY = "(empty)"
 """How the empty word (a path crossing no ray, the group's identity) is shown."""
+LESSON_LINES = 4
+LESSON_PANEL = 8 + 19 * LESSON_LINES
+"""Pixels under the title for a lesson's step and feedback."""
+LESSON_INK: Color = (150, 80, 0)
 CABLE_ARROWS, TOUR_ARROWS = 170, 110
 """Pixels between the arrowheads that show which way a cable (robot -> anchor) or tour runs."""
 MAX_OUTLINED = 6
@@ -100,6 +104,8 @@ class Scene:
     pending: bool = False
     cable_words: list[str] | None = field(default=None)
     sketch: Any = None
+    lesson: Sequence[str] = ()
+    """The lesson panel's lines (:mod:`cablebot.sandbox.lesson_play`), under the title."""
     """A :class:`cablebot.sandbox.sketch.Sketchpad` (sketch mode), drawn by the ``sketch`` layer."""
 
     def words(self) -> list[str]:
@@ -130,14 +136,15 @@ def parse_layers(text: str | None) -> frozenset[str]:
 
 
 def make_view(env: Environment, size: tuple[int, int] = (800, 800), *, sketch: bool = False,
-              status_lines: int = 2, legend_rows: int = 1) -> View:
+              status_lines: int = 2, legend_rows: int = 1, lesson: bool = False) -> View:
     """The standard view: margins for ray letters and anchor labels, a title, the info panel
     (workspace line, status lines, legend rows) and, with ``sketch``, room under the title for
     the sketches' words."""
     from .sketch import PANEL
 
     m = max(30, size[0] // 22)
-    return View(env.width, env.height, size, margin=m, top=28 + (PANEL if sketch else 0),
+    top = 28 + (PANEL if sketch else 0) + (LESSON_PANEL if lesson else 0)
+    return View(env.width, env.height, size, margin=m, top=top,
                 bottom=info_height(status_lines, legend_rows))
 
 
@@ -400,6 +407,21 @@ def _draw_info(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> None:
         c.text((10, h - bottom + HEAD - 2 + LINE * i), line, color=MUTED, size=STATUS_SIZE,
                anchor="midleft", screen=True)
     draw_legend(c, rows, h - bottom + HEAD - 8 + LINE * len(lines))
+    if s.lesson:
+        _draw_lesson(c, s)
+
+
+def _draw_lesson(c: Canvas, s: Scene) -> None:
+    """The lesson's step, prediction and feedback, wrapped into the panel under the title."""
+    from .sketch import PANEL
+
+    w = c.view.size[0]
+    top = 28 + (PANEL if s.sketch is not None else 0)
+    lines = [part for line in s.lesson for part in wrap_px(line, 19, w - 20)][:LESSON_LINES]
+    c.panel((0, top, w, LESSON_PANEL), (255, 250, 225, 240))
+    for i, line in enumerate(lines):
+        c.text((10, top + 12 + 19 * i), line, color=LESSON_INK if i else INK, size=19,
+               anchor="midleft", screen=True)
 
 
 def _draw_sketch(c: Canvas, s: Scene) -> None:
@@ -439,11 +461,10 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
 
 def _placer(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> LabelPlacer:
     """A label placer for the scene, every marker already blocked (sandbox/labels.py)."""
-    from .sketch import PANEL
 
     v = c.view
     w, h = v.size
-    p = LabelPlacer((0, 28 + (PANEL if s.sketch is not None else 0), w, h - v.bottom))
+    p = LabelPlacer((0, v.top, w, h - v.bottom))
 
     def dots(points: Sequence[Point], r: float) -> None:
         for q in points:
@@ -487,7 +508,7 @@ def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAY
     surface = pygame.Surface(size)
     _head, lines, rows = info_layout(scene, layers, size[0])
     view = make_view(scene.environment, size, sketch=scene.sketch is not None,
-                     status_lines=max(1, len(lines)), legend_rows=len(rows))
+                     status_lines=max(1, len(lines)), legend_rows=len(rows), lesson=bool(scene.lesson))
     draw_scene(PygameCanvas(surface, view), scene, layers)
     return surface
 
@@ -552,4 +573,5 @@ def level_scene(level: Any, *, workspace: int | None = None,
     return Scene(m.env, tuple(m.anchors), title=level.title or level.name, tasks=tuple(m.tasks),
                  robot=m.robot, cables=cables, workspaces=m.workspaces,
                  highlight=m.selected if m.workspaces else None, graph=graph, forces=forces,
-                 statics=label, status=status, own=m.own)
+                 statics=label, status=status, own=m.own,
+                 lesson=m.lesson.lines() if m.lesson is not None else ())
