@@ -391,6 +391,19 @@ def info_layout(s: Scene, layers: frozenset[str] | set[str],
     return head, wrap_px(status, STATUS_SIZE, width - 20), legend_rows(legend(s, layers), width - 20)
 
 
+def info_fit(s: Scene, layers: frozenset[str] | set[str], size: tuple[int, int],
+             share: float = 0.4) -> tuple[int, int]:
+    """Status lines and legend rows for a picture: all of them, unless the panel would take
+    more than ``share`` of the height (a thumbnail), then as many as fit, status first."""
+    _head, lines, rows = info_layout(s, layers, size[0])
+    n_lines, n_rows = max(1, len(lines)), len(rows)
+    budget = int(share * size[1])
+    if info_height(n_lines, n_rows) > budget:
+        n_rows = min(n_rows, max(0, (budget - info_height(min(n_lines, 2), 0)) // ROW))
+        n_lines = max(1, min(n_lines, (budget - info_height(0, n_rows)) // LINE))
+    return n_lines, n_rows
+
+
 def _draw_info(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> None:
     w, h = c.view.size
     bottom = c.view.bottom
@@ -400,6 +413,7 @@ def _draw_info(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> None:
     head, lines, rows = info_layout(s, layers, w)
     c.text((10, h - bottom + 12), head,
            color=HIGHLIGHT_EDGE if s.workspaces else MUTED, size=20, anchor="midleft", screen=True)
+    rows = rows[: max(0, (bottom - HEAD - 4 - LINE * min(len(lines), 2)) // ROW)]
     room = max(1, (bottom - HEAD - ROW * len(rows) - 4) // LINE)
     if len(lines) > room:  # only a window smaller than its text cuts it
         lines = [*lines[: room - 1], lines[room - 1] + " ..."]
@@ -506,9 +520,9 @@ def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAY
     import pygame
 
     surface = pygame.Surface(size)
-    _head, lines, rows = info_layout(scene, layers, size[0])
+    n_lines, n_rows = info_fit(scene, layers, size)
     view = make_view(scene.environment, size, sketch=scene.sketch is not None,
-                     status_lines=max(1, len(lines)), legend_rows=len(rows), lesson=bool(scene.lesson))
+                     status_lines=n_lines, legend_rows=n_rows, lesson=bool(scene.lesson))
     draw_scene(PygameCanvas(surface, view), scene, layers)
     return surface
 

@@ -17,7 +17,7 @@ import pytest
 from cablebot.core.level import builtin_levels, load_level
 from cablebot.sandbox.canvas import RecordingCanvas
 from cablebot.sandbox.labels import LabelPlacer, around, circle_rect, overlap, text_rect, text_size
-from cablebot.sandbox.render import DEFAULT_LAYERS, draw_scene, info_layout, level_scene, make_view
+from cablebot.sandbox.render import DEFAULT_LAYERS, draw_scene, info_fit, level_scene, make_view
 
 pygame = pytest.importorskip("pygame")
 
@@ -25,9 +25,9 @@ MARKER_LAYERS = {"anchors", "tasks", "robot", "obstacles", "sketch", "tour"}
 
 
 def _view(scene, layers, size=(800, 800)):
-    _head, lines, rows = info_layout(scene, layers, size[0])
+    n_lines, n_rows = info_fit(scene, layers, size)
     return make_view(scene.environment, size, sketch=scene.sketch is not None,
-                     status_lines=max(1, len(lines)), legend_rows=len(rows))
+                     status_lines=n_lines, legend_rows=n_rows, lesson=bool(scene.lesson))
 
 
 def _boxes(canvas):
