@@ -35,6 +35,8 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for resu
 __all__ = ["App", "HELP", "has_display"]
 
 FPS = 60
+SKETCH_HIDES = frozenset({"workspaces", "cables", "statics", "tour", "tasks", "robot"})
+"""Layers sketch mode leaves out, so that the sketch, the rays and the obstacles stand out."""
 HELP = (
     ("drag obstacle", "move it (workspaces follow)"),
     ("drag anchor", "slide it along the boundary"),
@@ -456,7 +458,9 @@ class App:
         return "  |  ".join(parts)
 
     def draw(self) -> None:
-        draw_scene(self.canvas, self.scene(), self.layers)
+        # sketch mode shows what words are made of: rays and obstacles, not the workspaces
+        layers = self.layers - SKETCH_HIDES if self.sketching else self.layers
+        draw_scene(self.canvas, self.scene(), layers)
         if self.show_help:
             self._draw_help()
 

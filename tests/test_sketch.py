@@ -157,3 +157,16 @@ def test_incremental_words_match_homotopy_word_and_taut_keeps_them(pts):
     assert set(frames.words) == {sk.word}
     assert all(b <= a + 1e-6 for a, b in zip(frames.lengths, frames.lengths[1:]))
     assert frames.lengths[-1] == pytest.approx(shortest_in_class(g, pts[0], pts[-1], sk.word).length)
+
+
+def test_sketch_mode_leaves_out_workspaces_and_cables(app):
+    from cablebot.sandbox.canvas import RecordingCanvas
+
+    app.canvas = RecordingCanvas(app.view)
+    app.draw()
+    assert app.canvas.in_layer("workspaces") and app.canvas.in_layer("cables")
+    run_script(app, [{"do": "key", "key": "d"}])
+    app.canvas = RecordingCanvas(app.view)
+    app.draw()
+    assert not app.canvas.in_layer("workspaces") and not app.canvas.in_layer("cables")
+    assert app.canvas.in_layer("rays") and app.canvas.in_layer("sketch")

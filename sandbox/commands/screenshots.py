@@ -89,6 +89,7 @@ def run(args: argparse.Namespace) -> int:
         layers = frozenset({"rays", "obstacles", "sketch", "info"})
         wrote(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
         wrote(app_tour_shot(args.out / "app-tour.png"))
+        wrote(app_sketch_shot(args.out / "app-sketch.png"))
     return 0
 
 
@@ -106,6 +107,35 @@ def app_tour_shot(path: Path) -> Path:
         run_script(app, [{"do": "key", "key": "space"}, {"do": "key", "key": "="},
                          {"do": "key", "key": "="}, {"do": "wait", "frames": 240},
                          {"do": "screenshot", "path": str(path)}])
+    finally:
+        app.close()
+    return path
+
+
+SKETCH_PATH = ((100, 160), (30, 160), (30, 50), (170, 50), (170, 160), (100, 160), (100, 50),
+               (20, 50), (20, 170), (100, 170))
+"""A drag crossing a's ray right to left, b's right to left, a's left to right: ``a b a^-1``."""
+
+
+def app_sketch_shot(path: Path) -> Path:
+    """Sketch mode in the two-obstacles level, half way through pulling ``a b a^-1`` taut."""
+    import os
+
+    os.environ["SDL_VIDEODRIVER"] = "dummy"
+    from cablebot.core.level import load_level
+    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app_script import run_script
+
+    app = App(load_level("two-obstacles"), headless=True, recompute="sync", physics=False)
+    steps: list[dict[str, object]] = [{"do": "key", "key": "d"},
+                                      {"do": "mouse_down", "world": list(SKETCH_PATH[0])}]
+    for p, q in zip(SKETCH_PATH, SKETCH_PATH[1:]):
+        steps += [{"do": "mouse_move", "world": [p[0] + (q[0] - p[0]) * k / 20,
+                                                 p[1] + (q[1] - p[1]) * k / 20]} for k in range(1, 21)]
+    steps += [{"do": "mouse_up", "world": list(SKETCH_PATH[-1])}, {"do": "key", "key": "t"},
+              {"do": "wait", "frames": 60}, {"do": "screenshot", "path": str(path)}]
+    try:
+        run_script(app, steps)
     finally:
         app.close()
     return path
