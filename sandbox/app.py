@@ -71,6 +71,13 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+def view_options(level: Level, size: tuple[int, int]) -> dict[str, Any]:
+    """The app's info panel: three status lines, the legend (four rows when narrow), and the
+    lesson panel for a lesson level."""
+    return {"status_lines": 3, "legend_rows": 3 if size[0] >= 760 else 4,
+            "lesson": level.lesson is not None}
+
+
 @dataclass
 class Drag:
     kind: str  # "obstacle" or "anchor"
@@ -102,17 +109,13 @@ class App:
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.model = Model(level, mode=recompute)
-        # three status lines and room for the legend (four rows in a narrow window)
-        self._view_opts = {"status_lines": 3, "legend_rows": 3 if size[0] >= 760 else 4,
-                           "lesson": level.lesson is not None}
-        self.view = make_view(level.environment, size, **self._view_opts)
+        self.view = make_view(level.environment, size, **view_options(level, size))
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
         self.drag: Drag | None = None
         self.playback: Playback | None = None
         self.physics = physics
-        self.show_help = False
-        self.sketching = False
+        self.show_help = self.sketching = False  # the help overlay; sketch mode (key d)
         self.running = True
         self.message = "h: help"
         self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
@@ -225,32 +228,22 @@ class App:
             self.message = self.model.sketch.message
 
     def _key(self, key: int, mod: int) -> None:
-        pg, m = self.pg, self.model
+        pg = self.pg
         name = pg.key.name(key)
         if name == "q":
             self.running = False
         elif name == "h" or key == pg.K_F1:
             self.show_help = not self.show_help
-        elif name == "tab":
-            m.cycle(-1 if mod & pg.KMOD_SHIFT else 1)
-            own = " (the cables' own)" if m.selected == m.own else ""
-            self.message = f"selected workspace #{m.selected + 1}/{len(m.workspaces)}{own}"
-        elif name in ("[", "]"):
-            self.end_tour()
-            m.set_limit(round(m.limit * (0.95 if name == "[" else 1.05), 1))
-            self.message = f"{'lowered' if name == '[' else 'raised'} the length limit by 5%"
+        elif name in ("tab", "[", "]"):
+            self._workspace_key(name, bool(mod & pg.KMOD_SHIFT))
         elif name == "s" and mod & pg.KMOD_CTRL:
             self.save()
         elif name == "p":
             self.screenshot()
         elif name == "space":
             self._toggle_play()
-        elif name in ("d", "t", "c"):
+        elif name in ("d", "t", "c", "return"):
             self._sketch_key(name)
-        elif name == "return" and m.lesson is not None and m.lesson.step is not None \
-                and m.lesson.step.predict is not None:
-            m.lesson.typing = ""
-            self.message = "type your prediction, then enter (escape: cancel)"
         elif name == "n" and self.playback is not None:
             self.playback.paused = True
             self.playback.advance(1 / FPS * 10, force=True)
@@ -269,6 +262,18 @@ class App:
             if i < len(LAYERS):
                 self.layers ^= {LAYERS[i]}
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
+
+    def _workspace_key(self, name: str, shift: bool) -> None:
+        """``tab`` / ``shift-tab``: the next / previous workspace; ``[`` ``]``: L down / up 5%."""
+        m = self.model
+        if name == "tab":
+            m.cycle(-1 if shift else 1)
+            own = " (the cables' own)" if m.selected == m.own else ""
+            self.message = f"selected workspace #{m.selected + 1}/{len(m.workspaces)}{own}"
+            return
+        self.end_tour()
+        m.set_limit(round(m.limit * (0.95 if name == "[" else 1.05), 1))
+        self.message = f"{'lowered' if name == '[' else 'raised'} the length limit by 5%"
 
     # -- actions ------------------------------------------------------------------------
     def _type(self, ev: Any) -> None:
@@ -289,14 +294,20 @@ class App:
             lesson.typing += ch
 
     def _sketch_key(self, name: str) -> None:
-        """Sketch mode (:mod:`cablebot.sandbox.sketch`): ``d`` on/off, ``t`` pull taut, ``c`` compare."""
-        pad = self.model.sketch
+        """Sketch mode (:mod:`cablebot.sandbox.sketch`): ``d`` on/off, ``t`` pull taut, ``c`` compare;
+        ``return`` starts typing a lesson's prediction."""
+        pad, lesson = self.model.sketch, self.model.lesson
+        if name == "return":  # a lesson step that asks for a prediction
+            if lesson is not None and lesson.step is not None and lesson.step.predict is not None:
+                lesson.typing = ""
+                self.message = "type your prediction, then enter (escape: cancel)"
+            return
         if name == "d":
             self.sketching = not self.sketching
             self.drag = None
             # the picture makes room under the title for the sketches' words
             self.view = make_view(self.model.env, self.view.size, sketch=self.sketching,
-                                  **self._view_opts)
+                                  **view_options(self.level, self.view.size))
             self.canvas.view = self.view
             self.message = ("sketch mode: drag to draw a path (t: pull taut, c: compare, d: leave)"
                             if self.sketching else "sketch mode off")

@@ -17,10 +17,11 @@ recorded without a display can be checked for overlaps just as the pixels would 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
+from typing import Any
 
 __all__ = ["Rect", "Candidate", "text_size", "text_rect", "circle_rect", "overlap",
-           "LabelPlacer", "around", "along"]
+           "LabelPlacer", "around", "along", "arrow_marks", "scene_placer"]
 
 Rect = tuple[float, float, float, float]
 """``(x0, y0, x1, y1)`` in screen pixels, y down."""
@@ -153,3 +154,59 @@ def along(points: Sequence[Sequence[float]], gap: float,
                 break
             acc += d
     return on + beside
+
+
+def arrow_marks(points: Sequence[Sequence[float]],
+                spacing: float) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Short ``(tail, head)`` pairs every ``spacing`` along a polyline (direction arrows)."""
+    out: list[tuple[tuple[float, float], tuple[float, float]]] = []
+    if spacing <= 0:
+        return out
+    acc, next_at = 0.0, spacing / 2
+    for p, q in zip(points, points[1:]):
+        d = math.dist(p, q)
+        while d > 0 and acc + d >= next_at:
+            t = (next_at - acc) / d
+            u = min(1.0, t + 0.3 * spacing / d)
+            tail = (p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
+            out.append((tail, (p[0] + u * (q[0] - p[0]), p[1] + u * (q[1] - p[1]))))
+            next_at += spacing
+        acc += d
+    return out
+
+
+def scene_placer(view: Any, s: Any, layers: Collection[str], cable_arrows: float,
+                 tour_arrows: float) -> LabelPlacer:
+    """A placer for a :class:`cablebot.sandbox.render.Scene`, its markers already blocked:
+    anchors, tasks, the robot, representative points, tour and path ends, crossing badges and
+    the arrowheads along cables and tours (``*_arrows`` pixels apart); obstacles to avoid."""
+    w, h = view.size
+    p = LabelPlacer((0, view.top, w, h - view.bottom))
+
+    def dots(points: Sequence[Sequence[float]], r: float) -> None:
+        for q in points:
+            p.block_circle(view.to_screen(q), r)
+
+    shown = {name: name in layers for name in ("anchors", "tasks", "robot", "obstacles", "tour",
+                                               "sketch", "cables")}
+    dots(s.anchors if shown["anchors"] else [], 9)
+    dots(s.tasks if shown["tasks"] else [], 10)
+    dots([q for q in (s.robot, s.ghost) if q is not None] if shown["robot"] else [], 11)
+    dots([o.rep for o in s.environment.obstacles] if shown["obstacles"] else [], 5)
+    if shown["tour"]:
+        dots([s.tour[0], s.tour[-1]] if len(s.tour) >= 2 else [], 14)
+        dots([q for path, _l, _c in s.paths for q in (path[0], path[-1])], 8)
+    if shown["sketch"] and s.sketch is not None:
+        for sk in s.sketch.sketches:
+            dots([x.point for x in sk.crossings], 11)
+            dots([sk.start, sk.end], 7)
+    lines = [(s.cables if shown["cables"] else [], cable_arrows),
+             ([s.tour, *(q for q, _l, _c in s.paths)] if shown["tour"] else [], tour_arrows)]
+    for polylines, spacing in lines:  # arrowheads are marks too
+        for pts in polylines:
+            dots([((t[0] + e[0]) / 2, (t[1] + e[1]) / 2)
+                  for t, e in arrow_marks(pts, spacing / view.scale)], 8)
+    for o in s.environment.obstacles:
+        xs, ys = zip(*(view.to_screen(q) for q in o.points))
+        p.avoid((min(xs), min(ys), max(xs), max(ys)))
+    return p

@@ -27,7 +27,7 @@ from cablebot.core.geometry import Point
 from cablebot.core.homotopy import homotopy_word
 
 from .canvas import Canvas, Color, PygameCanvas
-from .labels import Candidate, LabelPlacer, along, around, text_size
+from .labels import Candidate, along, around, arrow_marks, scene_placer, text_size
 from .legend import HEAD, LINE, ROW, STATUS_SIZE, LegendItem, draw_legend, info_height, legend_rows, wrap_px
 from .view import View
 
@@ -223,8 +223,6 @@ def _draw_obstacles(c: Canvas, s: Scene) -> None:
 
 def _arrows(c: Canvas, points: Sequence[Point], color: Color, spacing_px: float) -> None:
     """Arrowheads along a polyline: which way it runs."""
-    from .sketch import arrow_marks
-
     for tail, head in arrow_marks(points, spacing_px / c.view.scale):
         c.arrow(tail, head, color, width=3)
 
@@ -460,7 +458,7 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         env = scene.environment
         canvas.polygon([(0, 0), (env.width, 0), (env.width, env.height), (0, env.height)],
                        fill=(255, 255, 255), outline=BOUNDS, width=2)
-    canvas.labels = _placer(canvas, scene, layers)
+    canvas.labels = scene_placer(canvas.view, scene, layers, CABLE_ARROWS, TOUR_ARROWS)
     try:
         for name in LAYERS:
             if name in layers:
@@ -471,47 +469,6 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
                         _PAINTERS[name](canvas, scene)
     finally:
         canvas.labels = None
-
-
-def _placer(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> LabelPlacer:
-    """A label placer for the scene, every marker already blocked (sandbox/labels.py)."""
-
-    v = c.view
-    w, h = v.size
-    p = LabelPlacer((0, v.top, w, h - v.bottom))
-
-    def dots(points: Sequence[Point], r: float) -> None:
-        for q in points:
-            p.block_circle(v.to_screen(q), r)
-
-    if "anchors" in layers:
-        dots(s.anchors, 9)
-    if "tasks" in layers:
-        dots(s.tasks, 10)
-    if "robot" in layers:
-        dots([q for q in (s.robot, s.ghost) if q is not None], 11)
-    if "obstacles" in layers:
-        dots([o.rep for o in s.environment.obstacles], 5)
-    if "tour" in layers:
-        dots([s.tour[0], s.tour[-1]] if len(s.tour) >= 2 else [], 14)
-        dots([q for path, _l, _c in s.paths for q in (path[0], path[-1])], 8)
-    if "sketch" in layers and s.sketch is not None:
-        for sk in s.sketch.sketches:
-            dots([x.point for x in sk.crossings], 11)
-            dots([sk.start, sk.end], 7)
-    from .sketch import arrow_marks
-
-    lines = [(s.cables if "cables" in layers else [], CABLE_ARROWS),
-             ([s.tour] if "tour" in layers else [], TOUR_ARROWS),
-             ([q for q, _l, _c in s.paths] if "tour" in layers else [], TOUR_ARROWS)]
-    for polylines, spacing in lines:  # arrowheads are marks too
-        for pts in polylines:
-            dots([((t[0] + h_[0]) / 2, (t[1] + h_[1]) / 2)
-                  for t, h_ in arrow_marks(pts, spacing / v.scale)], 8)
-    for o in s.environment.obstacles:
-        xs, ys = zip(*(v.to_screen(q) for q in o.points))
-        p.avoid((min(xs), min(ys), max(xs), max(ys)))
-    return p
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,

@@ -36,7 +36,7 @@ from cablebot.core.homotopy import homotopy_word, segment_codes
 from cablebot.core.search import shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
 
-from .labels import around
+from .labels import around, arrow_marks
 
 __all__ = ["Crossing", "Sketch", "Comparison", "Sketchpad", "TautFrames", "pull_taut",
            "letter", "format_homology", "EMPTY"]
@@ -346,24 +346,6 @@ class Sketchpad:
 SKETCH_COLORS = ((40, 50, 170), (200, 90, 0))
 CANCELLED = (160, 160, 165)
 INK = (25, 25, 30)
-
-
-def arrow_marks(points: Sequence[Point], spacing: float) -> list[tuple[Point, Point]]:
-    """Short ``(tail, head)`` pairs every ``spacing`` along a polyline (direction arrows)."""
-    out: list[tuple[Point, Point]] = []
-    if spacing <= 0:
-        return out
-    acc, next_at = 0.0, spacing / 2
-    for p, q in zip(points, points[1:]):
-        d = math.dist(p, q)
-        while d > 0 and acc + d >= next_at:
-            t = (next_at - acc) / d
-            u = min(1.0, t + 0.3 * spacing / d)
-            tail = (p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
-            out.append((tail, (p[0] + u * (q[0] - p[0]), p[1] + u * (q[1] - p[1]))))
-            next_at += spacing
-        acc += d
-    return out
 
 
 def draw_sketch(c: Any, pad: Sketchpad) -> None:
