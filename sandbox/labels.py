@@ -167,7 +167,7 @@ def arrow_marks(points: Sequence[Sequence[float]],
         d = math.dist(p, q)
         while d > 0 and acc + d >= next_at:
             t = (next_at - acc) / d
-            u = min(1.0, t + 0.3 * spacing / d)
+            u = min(1.0, t + 0.2 * spacing / d)
             tail = (p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
             out.append((tail, (p[0] + u * (q[0] - p[0]), p[1] + u * (q[1] - p[1]))))
             next_at += spacing
@@ -204,8 +204,8 @@ def scene_placer(view: Any, s: Any, layers: Collection[str], cable_arrows: float
              ([s.tour, *(q for q, _l, _c in s.paths)] if shown["tour"] else [], tour_arrows)]
     for polylines, spacing in lines:  # arrowheads are marks too
         for pts in polylines:
-            dots([((t[0] + e[0]) / 2, (t[1] + e[1]) / 2)
-                  for t, e in arrow_marks(pts, spacing / view.scale)], 8)
+            dots([q for t, e in arrow_marks(pts, spacing / view.scale)
+                  for q in (t, ((t[0] + e[0]) / 2, (t[1] + e[1]) / 2), e)], 8)
     for o in s.environment.obstacles:
         xs, ys = zip(*(view.to_screen(q) for q in o.points))
         p.avoid((min(xs), min(ys), max(xs), max(ys)))

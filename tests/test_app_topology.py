@@ -134,3 +134,16 @@ def test_cli_numbering_counts_from_one(capsys):
     assert main(["tour", "paper-fig15", "--workspace", "1", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["workspace"] == 0 and sorted(doc["order"]) == list(range(len(order)))
+
+
+def test_render_workspace_flag_counts_from_one(tmp_path, capsys):
+    from cablebot.sandbox.cli import main
+
+    assert main(["render", "two-obstacles", "--workspace", "0", "-o", str(tmp_path / "x.png")]) == 2
+    assert "numbered from #1" in capsys.readouterr().err
+    assert main(["render", "two-obstacles", "--workspace", "7", "-o", str(tmp_path / "x.png")]) == 2
+    assert "--workspace 7: the level has 6 valid workspaces (#1 .. #6)" in capsys.readouterr().err
+    from cablebot.sandbox.render import _workspace_line, level_scene
+
+    scene = level_scene(load_level("two-obstacles"), workspace=6 - 1)
+    assert _workspace_line(scene).startswith("workspace #6/6")

@@ -88,8 +88,8 @@ def run(args: argparse.Namespace) -> int:
     if not args.only:
         layers = frozenset({"rays", "obstacles", "sketch", "info"})
         wrote(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
-        wrote(app_tour_shot(args.out / "app-tour.png"))
-        wrote(app_sketch_shot(args.out / "app-sketch.png"))
+        app_tour_shot(args.out / "app-tour.png")  # the script's screenshot step says "wrote"
+        app_sketch_shot(args.out / "app-sketch.png")
     return 0
 
 
