@@ -81,6 +81,16 @@ class Check:
             return p.workspace_area is not None and p.workspace_area > self.area
         return (self.obstacle, self.ray) in p.ray_crossings
 
+    def describe(self, p: Progress) -> str:
+        """What the student did that meets the check, in words."""
+        if self.kind == "sketch_word":
+            n = p.sketch_crossings[-1] if p.sketch_crossings else 0
+            return f"your path crossed {n} ray{'s' if n != 1 else ''} and its word is " \
+                   f"{self.word or '(empty)'}"
+        if self.kind == "workspace_area_above":
+            return f"this workspace's area {p.workspace_area or 0:,.0f} is more than {self.area:,.0f}"
+        return f"{self.obstacle}'s point crossed {self.ray}'s ray"
+
     def to_dict(self) -> dict[str, Any]:
         if self.kind == "sketch_word":
             d: dict[str, Any] = {"sketch_word": str(self.word)}
@@ -107,7 +117,7 @@ class Step:
     def feedback(self, p: Progress) -> str:
         """What to tell the student once the check is met."""
         if self.predict is None:
-            return "well done"
+            return f"{self.check.describe(p)}, well done"
         have = p.cable_words[self.predict - 1] if len(p.cable_words) >= self.predict else None
         shown = (str(have) or "(empty)") if have is not None else "unknown"
         if p.prediction is None:

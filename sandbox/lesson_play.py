@@ -114,6 +114,7 @@ class LessonPlay:
         return out
 
     def state(self) -> dict[str, Any]:
-        return {"step": self.index + 1, "steps": len(self.lesson.steps), "finished": self.finished,
+        n = len(self.lesson.steps)
+        return {"step": min(self.index + 1, n), "steps": n, "finished": self.finished,
                 "feedback": self.feedback, "crossed": [list(c) for c in self._crossed],
                 "prediction": None if self.prediction is None else str(self.prediction)}

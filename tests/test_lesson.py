@@ -55,6 +55,7 @@ def test_lesson_1_each_sketch_step(make_app):
     assert _lesson(app)["step"] == 1
     run_script(app, _drag_steps(A_RIGHT_TO_LEFT))
     assert _lesson(app)["step"] == 2 and "step 1 done" in app.message
+    assert "your path crossed 1 ray and its word is a" in _lesson(app)["feedback"]
     run_script(app, _drag_steps(A_RIGHT_TO_LEFT))  # word a again: not a b^-1
     assert _lesson(app)["step"] == 2
     run_script(app, _drag_steps(A_THEN_B_INVERSE))
@@ -76,7 +77,7 @@ def test_lesson_2_find_a_workspace_larger_than_20000(make_app):
         run_script(app, [{"do": "key", "key": "tab"}])
     assert _lesson(app)["finished"]
     assert m.workspaces[m.selected].area > 20000  # the step ended on the first such one
-    assert "step 1 done" in app.message
+    assert "step 1 done" in app.message and "is more than 20,000" in _lesson(app)["feedback"]
 
 
 def _move_a_over_b(app):
