@@ -20,6 +20,8 @@ import math
 from collections.abc import Collection, Sequence
 from typing import Any
 
+import numpy as np
+
 __all__ = ["Rect", "Candidate", "text_size", "text_rect", "circle_rect", "overlap",
            "LabelPlacer", "around", "along", "arrow_marks", "scene_placer"]
 
@@ -51,8 +53,7 @@ def text_rect(pos: Sequence[float], text: str, size: int, anchor: str = "center"
     if padded:
         w, h = w + 2 * PAD[0], h + 2 * PAD[1]
     x, y = float(pos[0]), float(pos[1])
-    fx = 0.0 if "left" in anchor else 1.0 if "right" in anchor else 0.5
-    fy = 0.0 if "top" in anchor else 1.0 if "bottom" in anchor else 0.5
+    fx, fy = _factors(anchor)
     x0, y0 = x - fx * w, y - fy * h
     return (x0, y0, x0 + w, y0 + h)
 
@@ -68,35 +69,61 @@ def overlap(a: Rect, b: Rect) -> float:
     return w * h if w > 0 and h > 0 else 0.0
 
 
-def _outside(r: Rect, bounds: Rect) -> float:
-    area = (r[2] - r[0]) * (r[3] - r[1])
-    return area - overlap(r, bounds)
+_MEMO: dict[tuple[Any, ...], tuple[int, Rect]] = {}
+"""Placements already worked out: the app draws the same labels frame after frame."""
+
+
+def _factors(anchor: str) -> tuple[float, float]:
+    """Where the anchor point sits in the box, as fractions of its width and height."""
+    fx = 0.0 if "left" in anchor else 1.0 if "right" in anchor else 0.5
+    fy = 0.0 if "top" in anchor else 1.0 if "bottom" in anchor else 0.5
+    return fx, fy
 
 
 class LabelPlacer:
-    """Greedy placement over candidate positions; see the module docstring."""
+    """Greedy placement over candidate positions; see the module docstring.
+
+    Each label weighs all its candidates against every box at once (numpy arrays kept as the
+    boxes come), so placing a frame's labels costs little next to drawing it.
+    """
 
     def __init__(self, bounds: Rect | None = None) -> None:
         self.bounds = bounds
-        self.taken: list[Rect] = []
-        self.soft: list[Rect] = []
+        self._boxes = {"taken": np.empty((64, 4)), "soft": np.empty((16, 4))}
+        self._count = {"taken": 0, "soft": 0}
+
+    def _add(self, kind: str, rect: Rect) -> None:
+        arr, n = self._boxes[kind], self._count[kind]
+        if n == len(arr):
+            arr = self._boxes[kind] = np.concatenate([arr, np.empty_like(arr)])
+        arr[n] = rect
+        self._count[kind] = n + 1
+
+    @property
+    def taken(self) -> list[Rect]:
+        return [tuple(r) for r in self._boxes["taken"][: self._count["taken"]].tolist()]  # type: ignore[misc]
 
     def block(self, rect: Rect) -> None:
         """A marker or label nothing else may overlap."""
-        self.taken.append(rect)
+        self._add("taken", rect)
 
     def block_circle(self, center: Sequence[float], r: float) -> None:
         self.block(circle_rect(center, r))
 
     def avoid(self, rect: Rect) -> None:
         """Somewhere a label had better not go (an obstacle), if it has a choice."""
-        self.soft.append(rect)
+        self._add("soft", rect)
 
-    def cost(self, r: Rect, soft: bool = True) -> tuple[float, float]:
-        hard = sum(overlap(r, t) for t in self.taken)
+    def costs(self, rects: np.ndarray, soft: bool = True) -> tuple[np.ndarray, np.ndarray]:
+        """Per box (rows of ``rects``): the area shared with taken boxes plus the part out of
+        bounds, and the area shared with the boxes to avoid."""
+        hard = _shared(rects, self._boxes["taken"][: self._count["taken"]])
         if self.bounds is not None:
-            hard += _outside(r, self.bounds)
-        return (hard, sum(overlap(r, s) for s in self.soft) if soft else 0.0)
+            b = np.asarray([self.bounds], float)
+            hard += (rects[:, 2] - rects[:, 0]) * (rects[:, 3] - rects[:, 1]) - _shared(rects, b)
+        avoid = _shared(rects, self._boxes["soft"][: self._count["soft"]]) if soft else \
+            np.zeros(len(rects))
+        return hard, avoid
 
     def place(self, candidates: Sequence[Candidate], text: str, size: int,
               padded: bool = False, soft: bool = True) -> Candidate:
@@ -105,18 +132,41 @@ class LabelPlacer:
         ``soft=False`` ignores the areas to avoid (an obstacle's own name goes inside it)."""
         if not candidates:
             raise ValueError("a label needs at least one candidate position")
-        best: tuple[tuple[float, float], int] | None = None
-        for i, (pos, anchor) in enumerate(candidates):
-            c = self.cost(text_rect(pos, text, size, anchor, padded), soft)
-            if c == (0.0, 0.0):
-                best = (c, i)
-                break
-            if best is None or c < best[0]:
-                best = (c, i)
-        assert best is not None
-        pos, anchor = candidates[best[1]]
-        self.block(text_rect(pos, text, size, anchor, padded))
-        return pos, anchor
+        nt, ns = self._count["taken"], self._count["soft"]
+        key = (text, size, padded, soft, tuple(candidates), self.bounds,
+               self._boxes["taken"][:nt].tobytes(), self._boxes["soft"][:ns].tobytes())
+        hit = _MEMO.get(key)
+        if hit is None:  # a frame like the last one places its labels like the last one
+            if len(_MEMO) > 4096:
+                _MEMO.clear()
+            hit = _MEMO[key] = self._choose(candidates, text, size, padded, soft)
+        self.block(hit[1])
+        return candidates[hit[0]]
+
+    def _choose(self, candidates: Sequence[Candidate], text: str, size: int, padded: bool,
+                soft: bool) -> tuple[int, Rect]:
+        w, h = text_size(text, size)
+        if padded:
+            w, h = w + 2 * PAD[0], h + 2 * PAD[1]
+        pos = np.asarray([c[0] for c in candidates], float)
+        f = np.asarray([_factors(c[1]) for c in candidates], float)
+        x0, y0 = pos[:, 0] - f[:, 0] * w, pos[:, 1] - f[:, 1] * h
+        rects = np.stack([x0, y0, x0 + w, y0 + h], axis=1)
+        hard, avoid = self.costs(rects, soft)
+        free = np.flatnonzero((hard <= 1e-9) & (avoid <= 1e-9))
+        best = int(free[0]) if len(free) else int(np.lexsort((avoid, hard))[0])
+        x0_, y0_, x1_, y1_ = rects[best].tolist()
+        return best, (x0_, y0_, x1_, y1_)
+
+
+def _shared(r: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Total overlap area of each row of ``r`` with the rows of ``b``."""
+    if len(b) == 0:
+        return np.zeros(len(r))
+    w = np.minimum(r[:, None, 2], b[None, :, 2]) - np.maximum(r[:, None, 0], b[None, :, 0])
+    h = np.minimum(r[:, None, 3], b[None, :, 3]) - np.maximum(r[:, None, 1], b[None, :, 1])
+    out: np.ndarray = (np.maximum(w, 0) * np.maximum(h, 0)).sum(axis=1)
+    return out
 
 
 def around(p: Sequence[float], gap: float, rings: int = 4) -> list[Candidate]:
