@@ -27,6 +27,7 @@ from cablebot.core.level import Level
 from .app_model import Model
 from .app_play import Playback, robot_first
 from .canvas import PygameCanvas
+from .design_view import WhatIf, draw_design_panel
 from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 
@@ -46,9 +47,10 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
-    ("d", "sketch mode: drag to draw a path, see its ray crossings and word"),
+    ("w", "sketch mode: drag to draw a path, see its ray crossings and word"),
     ("t / c", "sketch: pull taut / compare the two sketches (right-click clears)"),
     ("enter", "lesson: type a prediction (enter again when done)"),
+    ("d", "design: the best winch positions (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
@@ -72,10 +74,19 @@ def has_display() -> bool:
 
 
 def view_options(level: Level, size: tuple[int, int]) -> dict[str, Any]:
-    """The app's info panel: three status lines, the legend (four rows when narrow), and the
-    lesson panel for a lesson level."""
-    return {"status_lines": 3, "legend_rows": 3 if size[0] >= 760 else 4,
-            "lesson": level.lesson is not None}
+    """The app's info panel: three status lines, room for every legend entry the level can
+    show (a tour and done tasks included), and the lesson panel for a lesson level."""
+    from .legend import legend_rows
+    from .render import legend
+
+    robot = level.robot
+    probe = Scene(level.environment, level.anchors, tasks=level.tasks, robot=robot,
+                  tasks_done=frozenset({0}) if level.tasks else frozenset(),
+                  workspaces=[None, None], highlight=0, cables=[()] if robot else [],
+                  statics="interior" if robot else "", ghost=robot,
+                  tour=[robot, robot] if robot else [])
+    rows = legend_rows(legend(probe, DEFAULT_LAYERS), size[0] - 20)
+    return {"status_lines": 3, "legend_rows": len(rows), "lesson": level.lesson is not None}
 
 
 @dataclass
@@ -109,19 +120,19 @@ class App:
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.model = Model(level, mode=recompute)
+        # the what-if heat strip never blocks the frame: a "sync" app still scores it on a thread
+        self.whatif = WhatIf(self.model, mode="thread" if recompute == "sync" else recompute)
         self.view = make_view(level.environment, size, **view_options(level, size))
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
         self.drag: Drag | None = None
         self.playback: Playback | None = None
         self.physics = physics
-        self.show_help = self.sketching = False  # the help overlay; sketch mode (key d)
-        self.running = True
-        self.message = "h: help"
+        self.show_help = self.sketching = False  # the help overlay; sketch mode (key w)
+        self.running, self.message = True, "h: help"
         self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
-        self.shots = 0
+        self.shots = self.frames = 0
         self.frame_seconds = 1 / FPS
-        self.frames = 0
         self.plan_seconds: float | None = None
         self._plan_edits = -1
         self._graph: Any = None
@@ -185,6 +196,7 @@ class App:
         oid = m.obstacle_at(w)
         if anchor is not None:
             self.drag = Drag("anchor", anchor, w)
+            self.whatif.strip_for(anchor)
         elif oid is not None and task is None:
             rep = m.env.obstacle(oid).rep
             self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
@@ -223,6 +235,7 @@ class App:
 
     def _mouse_up(self) -> None:
         self.drag = None
+        self.whatif.clear_strip()
         if self.sketching and self.model.sketch.drawing:
             self.model.sketch.end(snap=12 / self.view.scale)
             self.message = self.model.sketch.message
@@ -230,7 +243,11 @@ class App:
     def _key(self, key: int, mod: int) -> None:
         pg = self.pg
         name = pg.key.name(key)
-        if name == "q":
+        if self.whatif.panel_open and self._panel_key(name):
+            return
+        if name == "d":
+            self.whatif.start_design()
+        elif name == "q":
             self.running = False
         elif name == "h" or key == pg.K_F1:
             self.show_help = not self.show_help
@@ -242,7 +259,7 @@ class App:
             self.screenshot()
         elif name == "space":
             self._toggle_play()
-        elif name in ("d", "t", "c", "return"):
+        elif name in ("w", "t", "c", "return"):
             self._sketch_key(name)
         elif name == "n" and self.playback is not None:
             self.playback.paused = True
@@ -275,6 +292,20 @@ class App:
         m.set_limit(round(m.limit * (0.95 if name == "[" else 1.05), 1))
         self.message = f"{'lowered' if name == '[' else 'raised'} the length limit by 5%"
 
+    def _panel_key(self, name: str) -> bool:
+        """Keys of the open design panel: digits choose, return applies, escape closes."""
+        w = self.whatif
+        if name.isdigit() and name != "0":
+            w.choose(int(name) - 1)
+        elif name == "return":
+            w.apply()
+            self.message = w.message
+        elif name == "escape":
+            w.close_panel()
+        else:
+            return False
+        return True
+
     # -- actions ------------------------------------------------------------------------
     def _type(self, ev: Any) -> None:
         """A key while a lesson prediction is being typed: letters, ``^``, ``-``, digits, space."""
@@ -294,7 +325,7 @@ class App:
             lesson.typing += ch
 
     def _sketch_key(self, name: str) -> None:
-        """Sketch mode (:mod:`cablebot.sandbox.sketch`): ``d`` on/off, ``t`` pull taut, ``c`` compare;
+        """Sketch mode (:mod:`cablebot.sandbox.sketch`): ``w`` on/off, ``t`` pull taut, ``c`` compare;
         ``return`` starts typing a lesson's prediction."""
         pad, lesson = self.model.sketch, self.model.lesson
         if name == "return":  # a lesson step that asks for a prediction
@@ -302,14 +333,14 @@ class App:
                 lesson.typing = ""
                 self.message = "type your prediction, then enter (escape: cancel)"
             return
-        if name == "d":
+        if name == "w":
             self.sketching = not self.sketching
             self.drag = None
             # the picture makes room under the title for the sketches' words
             self.view = make_view(self.model.env, self.view.size, sketch=self.sketching,
                                   **view_options(self.level, self.view.size))
             self.canvas.view = self.view
-            self.message = ("sketch mode: drag to draw a path (t: pull taut, c: compare, d: leave)"
+            self.message = ("sketch mode: drag to draw a path (t: pull taut, c: compare, w: leave)"
                             if self.sketching else "sketch mode off")
             return
         if name == "t":
@@ -317,6 +348,7 @@ class App:
         else:
             pad.compare()
         self.message = pad.message
+
     def _toggle_play(self) -> None:
         if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
             self.playback.paused = not self.playback.paused
@@ -390,6 +422,7 @@ class App:
     # -- frame --------------------------------------------------------------------------
     def update(self, dt: float) -> None:
         self.model.poll()
+        self.whatif.poll()
         if self.playback is not None and self._plan_edits != self.model.edits:
             self.playback = None  # the scene changed under the tour: its plan no longer holds
             self.message = "scene changed: tour stopped (space plans it again)"
@@ -420,6 +453,7 @@ class App:
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else (),
+            strip=self.whatif.strip,
         )
 
     def graph(self) -> Any:
@@ -472,6 +506,8 @@ class App:
         # sketch mode shows what words are made of: rays and obstacles, not the workspaces
         layers = self.layers - SKETCH_HIDES if self.sketching else self.layers
         draw_scene(self.canvas, self.scene(), layers)
+        if self.whatif.panel_open:
+            draw_design_panel(self.canvas, self.whatif)
         if self.show_help:
             self._draw_help()
 
@@ -523,5 +559,6 @@ class App:
         self._deadline = deadline
 
     def close(self) -> None:
+        self.whatif.close()
         self.model.close()
         self.pg.display.quit()

@@ -81,7 +81,7 @@ def _app_scenes():
         app.close()
     app = App(load_level("two-obstacles"), headless=True, recompute="sync", physics=False)
     try:
-        run_script(app, [{"do": "key", "key": "d"}, *_drag_steps(A_B_AINV)])
+        run_script(app, [{"do": "key", "key": "w"}, *_drag_steps(A_B_AINV)])
         sketch, sketch_view = app.scene(), app.view
     finally:
         app.close()

@@ -49,7 +49,7 @@ def _lesson(app):
 
 def test_lesson_1_each_sketch_step(make_app):
     app = make_app("lesson-1-words")
-    run_script(app, [{"do": "key", "key": "d"}])
+    run_script(app, [{"do": "key", "key": "w"}])
     # a path that misses a's ray (below a's point) does not count
     run_script(app, _drag_steps([(100, 80), (30, 80)]))
     assert _lesson(app)["step"] == 1

@@ -53,7 +53,7 @@ def app():
 
 
 def test_drag_shows_three_badges_word_and_pull_taut_ends_on_shortest_path(app, tmp_path):
-    run_script(app, [{"do": "key", "key": "d"}, *_drag_steps(A_B_AINV)])
+    run_script(app, [{"do": "key", "key": "w"}, *_drag_steps(A_B_AINV)])
     sk = app_state(app)["sketch"]["sketches"][-1]
     assert [b["letter"] for b in sk["badges"]] == ["a", "b", "a^-1"]
     assert [b["number"] for b in sk["badges"]] == [1, 2, 3]
@@ -79,7 +79,7 @@ def test_drag_shows_three_badges_word_and_pull_taut_ends_on_shortest_path(app, t
 
 
 def test_there_and_back_shows_the_cancellation(app):
-    run_script(app, [{"do": "key", "key": "d"}, *_drag_steps(THERE_AND_BACK)[:-1]])
+    run_script(app, [{"do": "key", "key": "w"}, *_drag_steps(THERE_AND_BACK)[:-1]])
     sk = app_state(app)["sketch"]["sketches"][-1]
     assert sk["raw"] == "a a^-1" and sk["reduced"] == "(empty)"
     assert sk["cancellations"] == [[1, 2]]
@@ -105,7 +105,7 @@ def test_compare_homologous_but_not_homotopic(app):
     commutator = [start, (30, 170), (30, 50), (170, 50), (170, 165), (100, 165), (100, 50),
                   (20, 50), (20, 175), (175, 175), (175, 40), (100, 40), end]
     straight = [start, end]
-    run_script(app, [{"do": "key", "key": "d"}, *_drag_steps(commutator), *_drag_steps(straight),
+    run_script(app, [{"do": "key", "key": "w"}, *_drag_steps(commutator), *_drag_steps(straight),
                      {"do": "key", "key": "c"}])
     words = [s["reduced"] for s in app_state(app)["sketch"]["sketches"]]
     assert words == ["a b a^-1 b^-1", "(empty)"]
@@ -165,7 +165,7 @@ def test_sketch_mode_leaves_out_workspaces_and_cables(app):
     app.canvas = RecordingCanvas(app.view)
     app.draw()
     assert app.canvas.in_layer("workspaces") and app.canvas.in_layer("cables")
-    run_script(app, [{"do": "key", "key": "d"}])
+    run_script(app, [{"do": "key", "key": "w"}])
     app.canvas = RecordingCanvas(app.view)
     app.draw()
     assert not app.canvas.in_layer("workspaces") and not app.canvas.in_layer("cables")

@@ -90,6 +90,9 @@ def run(args: argparse.Namespace) -> int:
         wrote(save_png(render_surface(concept_scene(), layers), args.out / "concept-homotopy.png"))
         app_tour_shot(args.out / "app-tour.png")  # the script's screenshot step says "wrote"
         app_sketch_shot(args.out / "app-sketch.png")
+        from .design import strip_shot
+
+        strip_shot(args.out / "app-design-strip.png")
     return 0
 
 
@@ -127,7 +130,7 @@ def app_sketch_shot(path: Path) -> Path:
     from cablebot.sandbox.app_script import run_script
 
     app = App(load_level("two-obstacles"), headless=True, recompute="sync", physics=False)
-    steps: list[dict[str, object]] = [{"do": "key", "key": "d"},
+    steps: list[dict[str, object]] = [{"do": "key", "key": "w"},
                                       {"do": "mouse_down", "world": list(SKETCH_PATH[0])}]
     for p, q in zip(SKETCH_PATH, SKETCH_PATH[1:]):
         steps += [{"do": "mouse_move", "world": [p[0] + (q[0] - p[0]) * k / 20,

@@ -103,7 +103,7 @@ def _print_table(plan: TourPlan) -> None:
     area = getattr(b, "area", None)
     print(f"workspace #{plan.workspace + 1}" + (f" (area {area:g})" if area is not None else ""))
     print(f"order     {' '.join(f't{i + 1}' for i in plan.order) or '(no tasks)'}")
-    print(f"length    {plan.length:.2f}   ({plan.expanded} augmented states expanded)")
+    print(f"length    {plan.length:.2f}   ({plan.expanded} search states)")
     duration = plan.samples[-1].t if plan.samples else 0.0
     print(f"duration  {duration:.2f} s, {count(len(plan.samples), 'sample')}")
     print("path      " + " ".join(f"({x:g},{y:g})" for x, y in plan.path))
