@@ -514,13 +514,15 @@ class App:
     def _draw_help(self) -> None:
         c = self.canvas
         w, h = self.view.size
-        c.panel((40, 60, w - 80, 34 + 26 * len(HELP)), (20, 20, 30, 225))
+        row = min(26, (h - 110) // len(HELP))  # every line fits a small window too
+        c.panel((40, 60, w - 80, 44 + row * len(HELP)), (20, 20, 30, 225))
         c.text((60, 72), "cablebot: keys and mouse", color=(255, 230, 120), size=26,
                anchor="topleft", screen=True)
         for i, (k, what) in enumerate(HELP):
-            y = 104 + 26 * i
-            c.text((60, y), k, color=(255, 255, 255), size=21, anchor="topleft", screen=True)
-            c.text((230, y), what, color=(210, 210, 220), size=21, anchor="topleft", screen=True)
+            y = 104 + row * i
+            c.text((60, y), k, color=(255, 255, 255), size=min(21, row - 3), anchor="topleft", screen=True)
+            c.text((230, y), what, color=(210, 210, 220), size=min(21, row - 3), anchor="topleft",
+                   screen=True)
 
     def frame(self, events: list[Any] | None = None, dt: float = 1 / FPS) -> None:
         """One turn of the loop: events, update, draw."""

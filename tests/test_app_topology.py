@@ -147,3 +147,16 @@ def test_render_workspace_flag_counts_from_one(tmp_path, capsys):
 
     scene = level_scene(load_level("two-obstacles"), workspace=6 - 1)
     assert _workspace_line(scene).startswith("workspace #6/6")
+
+
+def test_help_fits_a_small_window(make_app):
+    from cablebot.sandbox.app import HELP
+    from cablebot.sandbox.canvas import RecordingCanvas
+
+    app = make_app(parse_level(SQUARE))
+    run_script(app, [{"do": "key", "key": "h"}])
+    app.canvas = RecordingCanvas(app.view)
+    app.draw()
+    texts = [c for c in app.canvas.calls if c.op == "text" and c.args["screen"] and c.args["pos"][0] == 60]
+    assert len(texts) == len(HELP) + 1
+    assert max(t.args["pos"][1] + t.args["size"] for t in texts) <= 600
