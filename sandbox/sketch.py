@@ -350,30 +350,17 @@ INK = (25, 25, 30)
 
 def draw_sketch(c: Any, pad: Sketchpad) -> None:
     """The sketches, their numbered crossing badges and words, and the pull-taut frame."""
-    px = 1 / c.view.scale
     for i, sk in enumerate(pad.sketches):
         col = _color(pad, i)
-        taut = pad.taut is not None and sk is pad.sketches[-1]
-        c.polyline(sk.points, col, width=1 if taut else 3, dashed=taut)
-        if taut:
-            shown = pad.taut.frames[pad.taut_index]  # type: ignore[union-attr]
+        shown = pad.taut.frames[pad.taut_index] if pad.taut and sk is pad.sketches[-1] else None
+        c.polyline(sk.points, col, width=1 if shown else 3, dashed=shown is not None)
+        if shown is not None:  # the taut frame over the faint sketch it came from
             c.polyline(shown, col, width=4)
-        for tail, head in arrow_marks(pad.taut.frames[pad.taut_index] if taut else sk.points,  # type: ignore[union-attr]
-                                      90 * px):
+        for tail, head in arrow_marks(shown or sk.points, 90 / c.view.scale):
             c.arrow(tail, head, col, width=3)
         c.circle(sk.start, 6, fill=col)
         c.circle(sk.end, 6, fill=(255, 255, 255), outline=col, width=3)
-        gone = sk.cancelled()
-        for x in sk.crossings:
-            fill = CANCELLED if x.number in gone else col
-            c.circle(x.point, 10, fill=fill, outline=(255, 255, 255), width=2)
-            c.text(x.point, str(x.number), color=(255, 255, 255), size=17)
-            sx, sy = c.view.to_screen(x.point)
-            label = f"({x.letter})" if x.number in gone else x.letter
-            cands = around((sx, sy), 13)
-            pos, anchor = c.labels.place(cands, label, 20, True) if c.labels else cands[0]
-            c.text(pos, label, color=fill, size=20, anchor=anchor,
-                   background=(255, 255, 255, 210), screen=True)
+        _badges(c, sk, col)
     lines = [(f"sketch {i + 1}: {sk.describe()}", _color(pad, i))
              for i, sk in enumerate(pad.sketches)]
     if pad.taut is not None:
@@ -386,6 +373,20 @@ def draw_sketch(c: Any, pad: Sketchpad) -> None:
         lines = [("sketch mode: drag to draw a path; every ray crossing writes a letter", INK)]
     for i, (line, col) in enumerate(lines):
         c.text((10, 40 + 19 * i), line, color=col, size=19, anchor="midleft", screen=True)
+
+
+def _badges(c: Any, sk: Sketch, col: tuple[int, int, int]) -> None:
+    """Each crossing: a numbered badge on the ray and its letter beside it (grey once cancelled)."""
+    gone = sk.cancelled()
+    for x in sk.crossings:
+        fill = CANCELLED if x.number in gone else col
+        c.circle(x.point, 10, fill=fill, outline=(255, 255, 255), width=2)
+        c.text(x.point, str(x.number), color=(255, 255, 255), size=17)
+        label = f"({x.letter})" if x.number in gone else x.letter
+        cands = around(c.view.to_screen(x.point), 13)
+        pos, anchor = c.labels.place(cands, label, 20, True) if c.labels else cands[0]
+        c.text(pos, label, color=fill, size=20, anchor=anchor, background=(255, 255, 255, 210),
+               screen=True)
 
 
 def _color(pad: Sketchpad, i: int) -> tuple[int, int, int]:
