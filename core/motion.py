@@ -344,7 +344,7 @@ class WorkspaceMotion:
                     continue
                 vid = g.find(c)
                 if vid is None:
-                    raise NoPathError(f"anchor {i} {c} is not a vertex of the visibility graph")
+                    raise NoPathError(f"anchor c{i + 1} {c} is not a vertex of the visibility graph")
                 out.append(shortest_in_class(g, vid, rv, word))
             return out
         finally:
@@ -412,7 +412,7 @@ class CableTracker:
             total = np.where(seen, dist + gap, math.inf)
             v = int(np.argmin(total))
             if math.isinf(total[v]):
-                raise NoPathError(f"cable {i}: the robot at {r} sees no vertex of the workspace")
+                raise NoPathError(f"cable b{i + 1}: the robot at {r} sees no vertex of the workspace")
             chain = [v]
             while pred[chain[-1]] >= 0:
                 chain.append(pred[chain[-1]])

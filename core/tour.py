@@ -177,7 +177,7 @@ def _prepare(
     to_goal = _dijkstra(adj, goal)
     unreachable = [t for t in range(m) if math.isinf(dist_task[t][start])]
     if unreachable or math.isinf(to_goal[start]):
-        what = f"tasks {unreachable}" if unreachable else "the goal"
+        what = ("tasks " + ", ".join(f"t{t + 1}" for t in unreachable)) if unreachable else "the goal"
         raise NoPathError(f"{what} cannot be reached inside the workspace")
     return bits, dist_task, to_goal
 
@@ -253,7 +253,7 @@ def _key_trees(
     trees = {v: _dijkstra_tree(graph.adjacency, v) for v in (*keys, goal)}
     unreachable = [t for t, v in enumerate(tasks) if math.isinf(trees[v][0][start])]
     if unreachable or math.isinf(trees[goal][0][start]):
-        what = f"tasks {unreachable}" if unreachable else "the goal"
+        what = ("tasks " + ", ".join(f"t{t + 1}" for t in unreachable)) if unreachable else "the goal"
         raise NoPathError(f"{what} cannot be reached inside the workspace")
     return keys, trees
 
