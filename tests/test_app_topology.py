@@ -160,3 +160,17 @@ def test_help_fits_a_small_window(make_app):
     texts = [c for c in app.canvas.calls if c.op == "text" and c.args["screen"] and c.args["pos"][0] == 60]
     assert len(texts) == len(HELP) + 1
     assert max(t.args["pos"][1] + t.args["size"] for t in texts) <= 600
+
+
+@pytest.mark.parametrize("method", ["held-karp", "reference"])
+def test_unreachable_tasks_are_named_from_t1(method):
+    """A workspace graph where task vertex 3 has no edges: the message names t2, not 1."""
+    from cablebot.core.errors import NoPathError
+    from cablebot.core.motion import WorkspaceGraph
+    from cablebot.core.tour import tour_search
+
+    pts = ((0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (5.0, 5.0))
+    adj = (((1, 1.0),), ((0, 1.0), (2, 1.0)), ((1, 1.0),), ())
+    g = WorkspaceGraph(pts, adj, (0, 0, 2, 3))
+    with pytest.raises(NoPathError, match=r"^tasks t2 cannot be reached inside the workspace$"):
+        tour_search(g, 0, 0, [2, 3], method=method)
