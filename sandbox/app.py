@@ -50,7 +50,7 @@ HELP = (
     ("w", "sketch mode: drag to draw a path, see its ray crossings and word"),
     ("t / c", "sketch: pull taut / compare the two sketches (right-click clears)"),
     ("enter", "lesson: type a prediction (enter again when done)"),
-    ("d", "design: the best winch positions (drag a winch: heat strip)"),
+    ("d / shift-d", "design: best winch positions / next objective (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour"),
@@ -246,7 +246,7 @@ class App:
         if self.whatif.panel_open and self._panel_key(name):
             return
         if name == "d":
-            self.whatif.start_design()
+            self._design_key(bool(mod & pg.KMOD_SHIFT))
         elif name == "q":
             self.running = False
         elif name == "h" or key == pg.K_F1:
@@ -279,6 +279,13 @@ class App:
             if i < len(LAYERS):
                 self.layers ^= {LAYERS[i]}
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
+
+    def _design_key(self, shift: bool) -> None:
+        """``d``: the design panel; ``shift-d``: its next objective."""
+        if shift:
+            self.message = f"design objective: {self.whatif.cycle_objective()}"
+        else:
+            self.whatif.start_design()
 
     def _workspace_key(self, name: str, shift: bool) -> None:
         """``tab`` / ``shift-tab``: the next / previous workspace; ``[`` ``]``: L down / up 5%."""
