@@ -26,6 +26,7 @@ from cablebot.core.level import Level
 
 from .app_model import Model
 from .app_play import Playback, robot_first
+from .app_teach import sketch_key, type_key, view_options
 from .canvas import PygameCanvas
 from .design_view import WhatIf, draw_design_panel
 from .progress import count, default_output
@@ -53,8 +54,11 @@ HELP = (
     ("d / shift-d", "design: best winch positions / next objective (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
-    ("y", "physics on / off for the tour"),
-    ("escape", "stop the tour"),
+    ("y", "physics on / off for the tour and the scenarios"),
+    ("escape", "stop the tour or the scenarios"),
+    ("m", "scenarios (§IV-C): all, then each alone, then off; space pauses"),
+    (", / .", "scenarios: previous / next stage (pauses)"),
+    ("left / right", "scenarios: scrub back / forward 0.5 s"),
     ("1 .. 5", "layers: " + "  ".join(f"{i + 1} {n}" for i, n in enumerate(LAYERS[:5]))),
     ("6 .. 0", "layers: " + "  ".join(f"{(i + 6) % 10} {n}" for i, n in enumerate(LAYERS[5:10]))),
     ("ctrl-s", "save the level"),
@@ -71,22 +75,6 @@ def has_display() -> bool:
     if os.name == "nt" or os.uname().sysname == "Darwin":
         return True
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-
-
-def view_options(level: Level, size: tuple[int, int]) -> dict[str, Any]:
-    """The app's info panel: three status lines, room for every legend entry the level can
-    show (a tour and done tasks included), and the lesson panel for a lesson level."""
-    from .legend import legend_rows
-    from .render import legend
-
-    robot = level.robot
-    probe = Scene(level.environment, level.anchors, tasks=level.tasks, robot=robot,
-                  tasks_done=frozenset({0}) if level.tasks else frozenset(),
-                  workspaces=[None, None], highlight=0, cables=[()] if robot else [],
-                  statics="interior" if robot else "", ghost=robot,
-                  tour=[robot, robot] if robot else [])
-    rows = legend_rows(legend(probe, DEFAULT_LAYERS), size[0] - 20)
-    return {"status_lines": 3, "legend_rows": len(rows), "lesson": level.lesson is not None}
 
 
 @dataclass
@@ -156,7 +144,7 @@ class App:
                 self._mouse_up()
             elif ev.type == pg.KEYDOWN:
                 if self.model.lesson is not None and self.model.lesson.typing is not None:
-                    self._type(ev)
+                    type_key(self, ev)
                 else:
                     self._key(ev.key, ev.mod)
         except CablebotError as exc:
@@ -200,6 +188,7 @@ class App:
         elif oid is not None and task is None:
             rep = m.env.obstacle(oid).rep
             self.drag = Drag("obstacle", oid, (w[0] - rep[0], w[1] - rep[1]))
+            m.start_drag_whatif(oid)
         elif self._near_boundary(w, r):
             i = m.add_anchor(w)
             self.message = f"added anchor c{i + 1} at ({m.anchors[i][0]:g}, {m.anchors[i][1]:g})"
@@ -234,6 +223,10 @@ class App:
             self.message = f"moved anchor c{d.key + 1} to ({a[0]:g}, {a[1]:g})"
 
     def _mouse_up(self) -> None:
+        w = self.model.drag_whatif
+        if w is not None and w.events:
+            self.message = f"drag of {w.oid}: {len(w.events)} stage(s), last: {w.events[-1].short}"
+        self.model.end_drag_whatif()
         self.drag = None
         self.whatif.clear_strip()
         if self.sketching and self.model.sketch.drawing:
@@ -241,7 +234,7 @@ class App:
             self.message = self.model.sketch.message
 
     def _key(self, key: int, mod: int) -> None:
-        pg = self.pg
+        pg, m = self.pg, self.model
         name = pg.key.name(key)
         if self.whatif.panel_open and self._panel_key(name):
             return
@@ -257,28 +250,36 @@ class App:
             self.save()
         elif name == "p":
             self.screenshot()
+        elif name in ("m", ",", ".", "left", "right") or (name == "space" and m.scenario):
+            self._scenario_key(name)
         elif name == "space":
             self._toggle_play()
         elif name in ("w", "t", "c", "return"):
-            self._sketch_key(name)
+            sketch_key(self, name)
         elif name == "n" and self.playback is not None:
             self.playback.paused = True
             self.playback.advance(1 / FPS * 10, force=True)
         elif name in ("-", "=") and self.playback is not None and not mod & pg.KMOD_CTRL:
-            pb = self.playback
-            pb.speed = max(0.25, min(16.0, pb.speed * (0.5 if name == "-" else 2.0)))
-            self.message = f"speed {pb.speed:g}x"
+            self.playback.speed = max(0.25, min(16.0, self.playback.speed * (0.5 if name == "-" else 2)))
+            self.message = f"speed {self.playback.speed:g}x"
         elif name == "y":
             self.physics = not self.physics
-            self.message = f"physics {'on' if self.physics else 'off'} (next tour)"
-        elif name == "escape" and self.playback is not None:
-            self.end_tour()
-            self.message = "tour stopped: the robot and cables stay where it left them"
+            self.message = f"physics {'on' if self.physics else 'off'} (next tour or scenarios)"
+        elif name == "escape":
+            self._escape()
         elif name.isdigit():
             i = (int(name) - 1) % 10
             if i < len(LAYERS):
                 self.layers ^= {LAYERS[i]}
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
+
+    def _escape(self) -> None:
+        """``escape``: stop the tour (the robot stays where it is) and the scenario playback."""
+        touring = self.playback is not None
+        self.end_tour()
+        self.model.stop_scenarios()
+        self.message = ("tour stopped: the robot and cables stay where it left them" if touring
+                        else "stopped")
 
     def _design_key(self, shift: bool) -> None:
         """``d``: the design panel; ``shift-d``: its next objective."""
@@ -314,47 +315,38 @@ class App:
         return True
 
     # -- actions ------------------------------------------------------------------------
-    def _type(self, ev: Any) -> None:
-        """A key while a lesson prediction is being typed: letters, ``^``, ``-``, digits, space."""
-        lesson, name = self.model.lesson, self.pg.key.name(ev.key)
-        assert lesson is not None and lesson.typing is not None
-        if name == "return":
-            text, lesson.typing = lesson.typing, None
-            lesson.predict(text)
-            self.message = lesson.feedback
-        elif name == "escape":
-            lesson.typing = None
-            self.message = "prediction cancelled"
-        elif name == "backspace":
-            lesson.typing = lesson.typing[:-1]
-        else:
-            ch = getattr(ev, "unicode", "") or (name if len(name) == 1 else " " if name == "space" else "")
-            lesson.typing += ch
-
-    def _sketch_key(self, name: str) -> None:
-        """Sketch mode (:mod:`cablebot.sandbox.sketch`): ``w`` on/off, ``t`` pull taut, ``c`` compare;
-        ``return`` starts typing a lesson's prediction."""
-        pad, lesson = self.model.sketch, self.model.lesson
-        if name == "return":  # a lesson step that asks for a prediction
-            if lesson is not None and lesson.step is not None and lesson.step.predict is not None:
-                lesson.typing = ""
-                self.message = "type your prediction, then enter (escape: cancel)"
+    def _scenario_key(self, name: str) -> None:
+        """Scenario playback (§IV-C): m cycles all / each / off; space, ',', '.', arrows drive it."""
+        m = self.model
+        if name == "m":
+            names = [s.name for s in self.level.scenarios]
+            choices: list[list[str] | None] = [None, *[[n] for n in names]]
+            k = self._scenario_choice = (getattr(self, "_scenario_choice", -1) + 1) % (len(choices) + 1)
+            if k == len(choices):
+                m.stop_scenarios()
+                self.message = "scenarios off"
+                return
+            self.playback = None
+            physics = self.physics and m.robot is not None and bool(m.cables)
+            m.play_scenarios(choices[k], physics=physics)
+            self._scenario_edits = m.edits
+            pushed = "physics and planner" if physics else "planner (y: physics)"
+            self.message = (f"playing {'all scenarios' if k == 0 else names[k - 1]}, cables pushed "
+                            f"by the {pushed} (m: next choice)")
             return
-        if name == "w":
-            self.sketching = not self.sketching
-            self.drag = None
-            # the picture makes room under the title for the sketches' words
-            self.view = make_view(self.model.env, self.view.size, sketch=self.sketching,
-                                  **view_options(self.level, self.view.size))
-            self.canvas.view = self.view
-            self.message = ("sketch mode: drag to draw a path (t: pull taut, c: compare, w: leave)"
-                            if self.sketching else "sketch mode off")
-            return
-        if name == "t":
-            pad.pull_taut()
+        sp = m.scenario
+        if sp is None:
+            self.message = "m plays the level's scenarios first"
+        elif name == "space" and sp.finished:
+            sp.scrub(0.0)  # from the start again
+            sp.paused = False
+        elif name == "space":
+            sp.toggle()
+        elif name in (",", "."):
+            sp.step(-1 if name == "," else 1)
         else:
-            pad.compare()
-        self.message = pad.message
+            sp.paused = True
+            sp.scrub(sp.t + (-0.5 if name == "left" else 0.5))
 
     def _toggle_play(self) -> None:
         if self.playback is not None and not self.playback.finished and self._plan_edits == self.model.edits:
@@ -438,6 +430,12 @@ class App:
         self.model.sketch.advance(dt)
         if self.model.lesson is not None and self.model.lesson.update():
             self.message = self.model.lesson.feedback
+        if self.model.scenario is not None:
+            if self.model.edits != getattr(self, "_scenario_edits", None):
+                self.model.stop_scenarios()
+                self.message = "scene changed: scenarios stopped (m plays them again)"
+            else:
+                self.model.scenario.advance(dt)
 
     def scene(self) -> Scene:
         m = self.model
@@ -450,7 +448,7 @@ class App:
             tour = self.playback.plan.path
             ghost = self.playback.planned_robot() if self.playback.scene is not None else None
         forces = self.forces(robot, cables)
-        return Scene(
+        scene = Scene(
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
@@ -460,8 +458,14 @@ class App:
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else (),
+            drag_panel=m.drag_whatif.lines() if m.drag_whatif is not None else (),
             strip=self.whatif.strip,
         )
+        if m.scenario is not None:
+            from .render_scenarios import playback_scene
+
+            scene = playback_scene(scene, m.scenario.frame())
+        return scene
 
     def graph(self) -> Any:
         if "graph" not in self.layers:
@@ -497,6 +501,10 @@ class App:
             parts.append("the cables' own workspace is not listed (longer than L or invalid)")
         fps = 1 / self.frame_seconds if self.frame_seconds > 0 else 0
         parts.append(f"{fps:.0f} fps")
+        sp = m.scenario
+        if sp is not None:
+            state = "done" if sp.finished else "paused" if sp.paused else "playing"
+            parts.append(f"scenarios {state} {sp.t:.1f}/{sp.duration:.1f}s")
         pb = self.playback
         if pb is not None:
             state = "done" if pb.finished else "paused" if pb.paused else "playing"

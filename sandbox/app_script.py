@@ -71,6 +71,8 @@ def app_state(app: Any) -> dict[str, Any]:
         "sketch": m.sketch.state(),
         "lesson": m.lesson.state() if m.lesson is not None else None,
     }
+    if m.scenario is not None:
+        state["scenario"] = m.scenario.state_dict()
     if pb is not None:
         robot, _cables, done = pb.state()
         state["tour"] = {"t": pb.t, "duration": pb.duration, "finished": pb.finished,

@@ -107,6 +107,8 @@ class Scene:
     """A :class:`cablebot.sandbox.sketch.Sketchpad` (sketch mode), drawn by the ``sketch`` layer."""
     lesson: Sequence[str] = ()
     """The lesson panel's lines (:mod:`cablebot.sandbox.lesson_play`), under the title."""
+    scenario: Any = None  # a scenario_play.ScenarioFrame: ghosts, motion, stages (§IV-C)
+    drag_panel: Sequence[str] = ()  # the drag's stages so far and the words they produced
     strip: Any = None  # a design_view.HeatStrip: the objective along the walls for a dragged winch
 
     def words(self) -> list[str]:
@@ -350,8 +352,21 @@ def _workspace_line(s: Scene) -> str:
     b = s.workspaces[s.highlight]
     words = " | ".join(str(w) or EMPTY for w in b.words)
     own = "  (the cables' own)" if s.highlight == s.own else ""
-    return (f"workspace #{s.highlight + 1}/{len(s.workspaces)}{own}   area {b.area:.0f}   "
+    name = "boundary" if s.scenario is not None else f"workspace #{s.highlight + 1}/{len(s.workspaces)}"
+    return (f"{name}{own}   area {b.area:.0f}   "
             f"length {b.length:.1f}   words {words}")
+
+
+def wrap(text: str, width: int) -> list[str]:
+    """Greedy word wrap to ``width`` characters (:func:`cablebot.sandbox.legend.wrap_px` wraps
+    to pixels)."""
+    lines: list[str] = []
+    for word in text.split():
+        if lines and len(lines[-1]) + 1 + len(word) <= width:
+            lines[-1] += " " + word
+        else:
+            lines.append(word)
+    return lines
 
 
 STATES = {"interior": "robot interior: tensions balance",
@@ -474,6 +489,11 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
                         _PAINTERS[name](canvas, scene)
     finally:
         canvas.labels = None
+    if scene.scenario is not None or scene.drag_panel:
+        from .render_scenarios import draw_overlays
+
+        with canvas.layer("scenario"):
+            draw_overlays(canvas, scene)
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
