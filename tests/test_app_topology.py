@@ -66,17 +66,20 @@ def test_highlight_follows_the_cables_own_workspace_when_it_is_listed_again(make
 
 
 def test_highlight_follows_the_own_workspace_through_a_drag_across_a_ray(make_app):
-    """Dragging a over b's ray changes the cables' words, so the own workspace is another one."""
+    """Dragging a over b's ray changes the cables' words, so their own workspace is another
+    entry of the list: the highlight goes with it (L raised so that it stays listed)."""
     app = make_app(load_level("paper-fig10"))
+    app.model.set_limit(1400)
+    app.model.settle()
     own0 = app.model.own
     assert own0 is not None and app.model.selected == own0
     words0 = app_state(app)["cable_words"]
     run_script(app, [{"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 4},
-                     {"do": "drag", "from": [35, 150], "to": [145, 150], "steps": 12},
+                     {"do": "drag", "from": [35, 150], "to": [115, 150], "steps": 12},
                      {"do": "wait", "until": "idle"}])
     assert app_state(app)["cable_words"] != words0
-    if app.model.own is not None:
-        assert app.model.selected == app.model.own
+    assert app.model.own is not None and app.model.own != own0
+    assert app.model.selected == app.model.own
 
 
 def test_after_a_tour_the_state_is_the_tours_end(make_app):
