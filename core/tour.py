@@ -59,7 +59,7 @@ IntArray = npt.NDArray[np.int64]
 __all__ = [
     "CableState", "Sample", "TourPlan", "TourResult", "WorkspaceGraph", "workspace_graph",
     "tour_search", "held_karp", "TOUR_METHODS", "plan_tour", "choose_workspace",
-    "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS",
+    "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS", "MAX_SAMPLES",
 ]
 
 DEFAULT_SPEED = 40.0
@@ -68,6 +68,8 @@ DEFAULT_DT = 0.1
 """Time step of the cable samples, in seconds."""
 MAX_TASKS = 20
 """More tasks than this would need ``|V| 2^M`` memory beyond any interactive use."""
+MAX_SAMPLES = 100_000
+"""At most this many samples along a tour (length / (speed * dt)); each holds every cable."""
 _TABLE_LIMIT = 1 << 21  # precompute the heuristic's task bounds when |V| 2^M is at most this
 
 
@@ -364,6 +366,34 @@ def _outside(motion: WorkspaceMotion, points: Sequence[Point]) -> list[int]:
     return [i for i, p in enumerate(points) if not motion.contains(p)]
 
 
+def _check_inside(
+    motion: WorkspaceMotion, boundary: Any, k: int, points: tuple[Point, Point, Sequence[Point]]
+) -> None:
+    """The user's own points in the chosen workspace, in the user's numbering (#K, t1, ...)."""
+    start, end, tasks = points
+    label = f"workspace #{k + 1} (--workspace {k + 1})"
+    pinched = "" if getattr(boundary, "connected", True) else "; it is pinched into separate faces"
+    for what, p in (("the robot", start), ("the goal", end)):
+        if not motion.contains(p):
+            raise OutsideWorkspaceError(f"{what} ({p[0]:g}, {p[1]:g}) is outside {label}{pinched}")
+    bad = _outside(motion, tasks)
+    if bad:
+        listed = ", ".join(f"t{i + 1} ({tasks[i][0]:g}, {tasks[i][1]:g})" for i in bad)
+        raise OutsideWorkspaceError(
+            f"task{'s' if len(bad) > 1 else ''} {listed} {'are' if len(bad) > 1 else 'is'} outside {label}"
+            f"{pinched}; `cablebot workspaces --cover-tasks` lists the workspaces holding every task")
+
+
+def _cable_trouble(motion: WorkspaceMotion, exc: Exception) -> str:
+    """Why the cables cannot follow, in terms of winches and cables rather than graph points."""
+    lost = [i for i, a in enumerate(motion.anchors) if not motion.contains(a)]
+    if lost:
+        names = ", ".join(f"c{i + 1} ({motion.anchors[i][0]:g}, {motion.anchors[i][1]:g})" for i in lost)
+        return (f"winch {names} {'lie' if len(lost) > 1 else 'lies'} outside the region its boundary "
+                "encloses (the boundary runs there twice, enclosing nothing)")
+    return f"a cable cannot reach the robot inside the workspace ({exc})"
+
+
 def _holds(env: Environment, boundary: Any, points: Sequence[Point]) -> bool:
     """Does the workspace hold every point?  (No visibility graph needed.)"""
     poly = loop_region(boundary_ring(boundary.paths))
@@ -418,6 +448,11 @@ def plan_tour(
     """
     if level.robot is None:
         raise CablebotError(f"level {level.name!r} has no robot (start) position")
+    if len(level.tasks) > MAX_TASKS:
+        raise CablebotError(f"{len(level.tasks)} tasks: a tour visits at most {MAX_TASKS} (its search keeps "
+                            "|V| 2^M states); raise cablebot.core.tour.MAX_TASKS to try more")
+    if not (math.isfinite(speed) and speed > 0 and math.isfinite(dt) and dt > 0):
+        raise CablebotError(f"speed and dt must be positive finite numbers, got {speed!r} and {dt!r}")
     if boundaries is None:
         from .workspace import level_workspaces
 
@@ -429,16 +464,20 @@ def plan_tour(
     boundary = boundaries[k]
     env = level.environment
     motion = _motion(env, boundary)
-    motion.require_inside("robot", start)
-    motion.require_inside("goal", end)
-    bad = _outside(motion, tasks)
-    if bad:
-        listed = ", ".join(f"t{i + 1} ({tasks[i][0]:g}, {tasks[i][1]:g})" for i in bad)
-        raise OutsideWorkspaceError(f"task{'s' if len(bad) > 1 else ''} {listed} outside workspace #{k + 1}")
+    _check_inside(motion, boundary, k, (start, end, tasks))
     wg = workspace_graph(env, motion.polygon, [start, end, *tasks])
     tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
     path = _dedupe(tour.points)
-    samples = motion.samples(path, speed, dt)
+    steps = tour.length / (speed * dt)
+    if steps > MAX_SAMPLES:
+        raise CablebotError(
+            f"the tour ({tour.length:g} long) at speed {speed:g} sampled every {dt:g} needs {steps:.3g} samples, "
+            f"more than {MAX_SAMPLES}: raise the speed or dt (or cablebot.core.tour.MAX_SAMPLES)")
+    try:
+        samples = motion.samples(path, speed, dt)
+    except (OutsideWorkspaceError, NoPathError) as exc:
+        raise CablebotError(f"workspace #{k + 1} (--workspace {k + 1}) cannot drive the cables along the tour: "
+                            f"{_cable_trouble(motion, exc)}") from None
     return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded)
 
 

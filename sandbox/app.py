@@ -119,6 +119,9 @@ class App:
         self.show_help = self.sketching = False  # the help overlay; sketch mode (key w)
         self.running, self.message = True, "h: help"
         self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
+        self._default_save = save_path is None  # only the default folder (./cablebot-out/) is created
+        self.save_error: str | None = None  # why the last ctrl-s did not save (scripts exit 2 on it)
+        self._may_overwrite: set[Path] = set()
         self.shots = self.frames = 0
         self.frame_seconds = 1 / FPS
         self.plan_seconds: float | None = None
@@ -397,13 +400,28 @@ class App:
         self._plan_edits = self.model.edits
 
     def save(self) -> Path:
-        from cablebot.core.level import save_level
+        """Save atomically; an existing file is overwritten only on a second ctrl-s (it says so)."""
+        from cablebot.core.level import fitting_level, save_level
 
         self.model.settle()
-        self.save_path.parent.mkdir(parents=True, exist_ok=True)  # the default lives in ./cablebot-out/
-        path = save_level(self.model.to_level(), self.save_path)
-        self.message = f"saved {path}"
-        return Path(path)
+        path = self.save_path
+        if path.exists() and path not in self._may_overwrite:
+            self._may_overwrite.add(path)
+            self.save_error = f"{path} exists: not overwritten (ctrl-s again overwrites it)"
+            self.message = self.save_error
+            return path
+        try:
+            level, notes = fitting_level(self.model.to_level())
+            if self._default_save:
+                path.parent.mkdir(parents=True, exist_ok=True)
+            save_level(level, path)
+        except (CablebotError, OSError) as exc:
+            self.save_error = f"not saved: {exc}"
+            raise CablebotError(self.save_error) from None
+        self._may_overwrite.add(path)
+        self.save_error = None
+        self.message = "; ".join([f"saved {path}", *notes])
+        return path
 
     def screenshot(self, path: str | Path | None = None) -> Path:
         self.draw()

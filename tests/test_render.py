@@ -256,7 +256,7 @@ def test_concept_picture_same_homology_different_words():
     words = [homotopy_word(p, env) for p in pts]
     homs = [tuple(homology_vector(p, env)) for p in pts]
     assert homs[0] == homs[1] == (0, 0) and words[0] != words[1]  # homologous, not homotopic
-    assert [str(w) for w in words] == ["", "a b a^-1 b^-1"]
+    assert [str(w) for w in words] == ["(empty)", "a b a^-1 b^-1"]
     texts = [t.args["text"] for t in canvas.in_layer("sketch", "text")]
     assert ["1", "2", "3", "4"] == [t for t in texts if t.isdigit()]  # crossings in order
     assert ["a", "b", "a^-1", "b^-1"] == [t for t in texts if t in ("a", "b", "a^-1", "b^-1")]

@@ -9,7 +9,7 @@ from cablebot.core.reconfigure import Configuration, Expectation, level_expectat
 from cablebot.sandbox.scenario_play import cable_length_sums
 
 from ..progress import count, wrote
-from ._common import UsageError, add_level_arg, open_level, print_json, rounded
+from ._common import UsageError, add_level_arg, bounded_number, open_level, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -22,7 +22,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "expected area and the boundary with the largest expectation (paper §IV-C).",
     )
     add_level_arg(p)
-    p.add_argument("--limit", type=float, metavar="L",
+    p.add_argument("--limit", type=bounded_number(1e-9, 1e12), metavar="L",
                    help="evaluate every valid workspace up to total length L instead of the cables' one "
                    "(levels without cables use their own limit)")
     p.add_argument("--top", type=int, default=0, metavar="K",
@@ -37,9 +37,11 @@ def _config_json(c: Configuration) -> dict[str, Any]:
     d: dict[str, Any] = {
         "name": c.name,
         "words": [str(w) for w in c.words],
-        "area": round(c.area, 6),
-        "length": round(c.boundary.length, 6),
-        "cable_lengths": [round(x, 6) for x in c.cable_lengths],
+        "area": float(c.area),
+        "faces": list(c.boundary.faces),
+        "connected": c.boundary.connected,
+        "length": float(c.boundary.length),
+        "cable_lengths": [float(x) for x in c.cable_lengths],
         "ring": rounded(c.boundary.ring),
     }
     if c.probability is not None:
@@ -54,10 +56,10 @@ def _sums_json(e: Expectation) -> dict[str, Any] | None:
     if not e.max_cable_lengths:
         return None
     s = cable_length_sums(e)
-    return {"per_configuration": {n: round(v, 6) for n, v in s.per_configuration},
+    return {"per_configuration": {n: float(v) for n, v in s.per_configuration},
             "largest_configuration": s.largest_configuration,
-            "largest_configuration_sum": round(s.largest_configuration_sum, 6),
-            "sum_of_cable_maxima": round(s.sum_of_cable_maxima, 6)}
+            "largest_configuration_sum": float(s.largest_configuration_sum),
+            "sum_of_cable_maxima": float(s.sum_of_cable_maxima)}
 
 
 def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
@@ -67,8 +69,8 @@ def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
             {
                 "current": _config_json(e.current),
                 "scenarios": [_config_json(c) for c in e.scenarios],
-                "expected_area": round(e.expected_area, 6),
-                "max_cable_lengths": [round(x, 6) for x in e.max_cable_lengths],
+                "expected_area": float(e.expected_area),
+                "max_cable_lengths": [float(x) for x in e.max_cable_lengths],
                 "cable_length_sums": _sums_json(e),
             }
             for e in ranked
@@ -78,17 +80,19 @@ def _json(ranked: list[Expectation], source: str) -> dict[str, Any]:
 
 
 def _words(c: Configuration) -> str:
-    return " | ".join(str(w) or "e" for w in c.words)
+    return " | ".join(str(w) for w in c.words)
 
 
 def _print_config(c: Configuration) -> None:
     cables = " ".join(f"{x:.2f}" for x in c.cable_lengths)
     head = "current" if c.probability is None else f"{c.name} (p={c.probability:g})"
     print(f"  {head:<16} area {c.area:>10.2f}   cables {cables}  (sum {sum(c.cable_lengths):.2f})")
+    if not c.boundary.connected:
+        print(f"  {'':<16} pinched: {c.boundary.describe_area()}")
     print(f"  {'':<16} words {_words(c)}")
     if c.probability is not None:
         for s, row in zip(c.stages, c.history, strict=True):
-            print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) or 'e' for w in row)}")
+            print(f"  {'':<16}   {str(s):<28} -> {' | '.join(str(w) for w in row)}")
 
 
 def _print_sums(e: Expectation) -> None:
