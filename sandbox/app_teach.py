@@ -11,25 +11,15 @@ from typing import Any
 
 from cablebot.core.level import Level
 
-from .render import DEFAULT_LAYERS, Scene, make_view
+from .render import make_view
 
 __all__ = ["sketch_key", "type_key", "view_options"]
 
 
 def view_options(level: Level, size: tuple[int, int]) -> dict[str, Any]:
-    """The app's info panel: three status lines, room for every legend entry the level can
-    show (a tour and done tasks included), and the lesson panel for a lesson level."""
-    from .legend import legend_rows
-    from .render import legend
-
-    robot = level.robot
-    probe = Scene(level.environment, level.anchors, tasks=level.tasks, robot=robot,
-                  tasks_done=frozenset({0}) if level.tasks else frozenset(),
-                  workspaces=[None, None], highlight=0, cables=[()] if robot else [],
-                  statics="interior" if robot else "", ghost=robot,
-                  tour=[robot, robot] if robot else [])
-    rows = legend_rows(legend(probe, DEFAULT_LAYERS), size[0] - 20)
-    return {"status_lines": 3, "legend_rows": len(rows), "lesson": level.lesson is not None}
+    """The app's view: the standard one (the notebook draws the same, so the same pixels mean
+    the same world points in both), with the lesson panel for a lesson level."""
+    return {"lesson": level.lesson is not None}
 
 
 def type_key(app: Any, ev: Any) -> None:
@@ -61,7 +51,7 @@ def sketch_key(app: Any, name: str) -> None:
         return
     if name == "w":
         app.sketching = not app.sketching
-        app.drag = None
+        app.pointer.release()  # a drag in progress ends here
         # the picture makes room under the title for the sketches' words
         app.view = make_view(app.model.env, app.view.size, sketch=app.sketching,
                              **view_options(app.level, app.view.size))

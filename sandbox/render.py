@@ -139,7 +139,7 @@ def parse_layers(text: str | None) -> frozenset[str]:
 
 
 def make_view(env: Environment, size: tuple[int, int] = (800, 800), *, sketch: bool = False,
-              status_lines: int = 2, legend_rows: int = 1, lesson: bool = False) -> View:
+              status_lines: int = 3, legend_rows: int = 1, lesson: bool = False) -> View:
     """The standard view: margins for ray letters and anchor labels, a title, the info panel
     (workspace line, status lines, legend rows) and, with ``sketch``, room under the title for
     the sketches' words."""
@@ -205,8 +205,10 @@ def _draw_rays(c: Canvas, s: Scene) -> None:
         c.polyline([o.rep, (o.rep[0], env.height)], _obstacle_color(i), width=2, dashed=True)
     for i, o in sorted(enumerate(env.obstacles), key=lambda io: io[1].rep[0]):
         x, y = c.view.to_screen((o.rep[0], env.height))
-        nudges = [0, 10, -10, 20, -20, 30, -30, 40, -40]  # letters of close rays move apart
-        pos, anchor = _place(c, [((x + d, y - 4), "midbottom") for d in nudges], o.id, 24)
+        nudges = [0, *(d * k for k in range(1, 7) for d in (10, -10))]  # close rays' letters move apart
+        cands = [((x + d, y - 4), "midbottom") for d in nudges]
+        cands += [((x + d, y + 4), "midtop") for d in nudges]  # crowded: a row under the top wall
+        pos, anchor = _place(c, cands, o.id, 24)
         c.text(pos, o.id, color=_obstacle_color(i), size=24, anchor=anchor, screen=True)
 
 

@@ -97,7 +97,8 @@ def test_the_wheel_installs_only_under_cablebot(installed):
     assert not {n.split("/")[0] for n in names} & PURE_TOP_LEVEL
     levels = {n.removeprefix("cablebot/levels/") for n in names if n.startswith("cablebot/levels/")}
     assert {p.name for p in (ROOT / "levels").glob("*.json")} <= levels
-    assert "cablebot/sandbox/examples/cablebot.ipynb" in names
+    shipped = {f"cablebot/sandbox/examples/{p.name}" for p in (ROOT / "sandbox" / "examples").glob("*.ipynb")}
+    assert len(shipped) == 7 and shipped <= set(names)
     assert {p.split("/")[0] for p in installed.files()} == {"cablebot", dist_info, "_cablebot_test_deps.pth"}
 
 
@@ -124,7 +125,7 @@ def test_workspaces_from_another_folder(installed):
 
 def test_notebook_widget_from_the_wheel(installed):
     code = ("from cablebot.sandbox.notebook import CablebotWidget; w = CablebotWidget('paper-fig7', size=200); "
-            "print(bytes(w.image.value)[:8] == b'\\x89PNG\\r\\n\\x1a\\n', len(w.model.workspaces))")
+            "print(w.png()[:8] == b'\\x89PNG\\r\\n\\x1a\\n', len(w.workspaces))")
     assert _run([str(installed.python), "-c", code], installed.elsewhere).stdout.split() == ["True", "5"]
 
 
@@ -143,8 +144,9 @@ def test_files_are_written_here_never_into_site_packages(installed):
     assert r.stderr.splitlines() == ["wrote screenshots/one-square.png"]
     assert (installed.elsewhere / "screenshots" / "one-square.png").stat().st_size > 1000
     r = installed.run("notebook", "--no-open")
-    assert r.stderr.splitlines() == ["wrote cablebot.ipynb"]
-    assert json.loads((installed.elsewhere / "cablebot.ipynb").read_text())["cells"]
+    assert r.stderr.splitlines()[0] == "wrote cablebot-notebooks/00-first-steps.ipynb"
+    assert len(r.stderr.splitlines()) == 7
+    assert json.loads((installed.elsewhere / "cablebot-notebooks" / "00-first-steps.ipynb").read_text())["cells"]
     assert installed.files() == before
 
 
