@@ -1,13 +1,15 @@
 """Moving inside a workspace: paths (paper §V-A, Fig. 12) and cables while moving (§V-B, Fig. 13).
 
 A workspace is the region enclosed by a valid boundary: the loop ``c1 -> c2 -> ... -> cn -> c1``
-of shortest paths between neighbouring anchors.  The region is simply connected and holds no
-obstacle, so every path inside it between two points lies in one homotopy class.  §V-A reads
-that class off the boundary: from a point ``p`` go vertically up to the boundary (its
-*alternative point* ``p'``; a vertical segment crosses no ray, DESIGN §3), so the class of a path
-from ``s`` to ``g`` is the word of the boundary walk from ``s'`` to ``g'``.  The whole loop's word is
-empty (Proposition 1), so walking either way round gives the same word.  The shortest path in
-that class, ``P(s, g, h(s' g'))``, is the shortest path inside the workspace.
+of shortest paths between neighbouring anchors, closed: where two paths run out to their anchor
+and straight back (a *spike*, :func:`spikes`) the winch and its segments belong to it too
+(:func:`workspace_region`).  The region is simply connected and holds no obstacle, so every
+path inside it between two points lies in one homotopy class.  §V-A reads that class off the
+boundary: from a point ``p`` go vertically up to the boundary (its *alternative point* ``p'``;
+a vertical segment crosses no ray, DESIGN §3), so the class of a path from ``s`` to ``g`` is the
+word of the boundary walk from ``s'`` to ``g'``.  The whole loop's word is empty (Proposition 1),
+so walking either way round gives the same word.  The shortest path in that class,
+``P(s, g, h(s' g'))``, is the shortest path inside the workspace.
 
 Cables use the same rule with ``s = c_i`` (an anchor, on the boundary) and ``g`` the robot.  Along
 a motion sampled in time, each cable's length and its velocity by the paper's formula, with the
@@ -59,7 +61,7 @@ from .visibility import VisibilityGraph
 __all__ = [
     "BoundaryLike", "CableState", "Sample", "RingPosition", "WorkspaceMotion", "OutsideWorkspaceError",
     "CableTracker", "WorkspaceGraph", "workspace_graph", "anchor_positions",
-    "sample_motion", "cable_velocity", "TOLERANCE",
+    "sample_motion", "cable_velocity", "TOLERANCE", "spikes", "workspace_region",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -136,6 +138,42 @@ def anchor_positions(paths: Sequence[HomotopyPath]) -> tuple[int, ...]:
     return tuple(out)
 
 
+def spikes(ring: Sequence[Point]) -> list[tuple[Point, ...]]:
+    """The loop's spikes: runs out to a vertex and straight back along the same segments (§V).
+
+    Where a boundary path ends by running out to its anchor and the next one leaves by the same
+    segments, the loop reverses at the anchor and encloses nothing there.  Each spike is given
+    from its tip (the anchor) to the vertex where the loop parts again; ``loop_region`` leaves it
+    out (it has no area), yet it is where the cables lie.
+
+    >>> spikes([(0, 0), (4, 0), (4, 4), (2, 6), (0, 8), (2, 6), (0, 4)])
+    [((0, 8), (2, 6))]
+    """
+    n = len(ring)
+    out = []
+    for k in range(n):
+        run = [ring[k]]
+        while len(run) < n // 2 + 1 and ring[(k - len(run)) % n] == ring[(k + len(run)) % n]:
+            run.append(ring[(k + len(run)) % n])
+        if len(run) > 1:
+            out.append(tuple(run))
+    return out
+
+
+def workspace_region(ring: Sequence[Point], faces: shapely.Geometry | None = None) -> shapely.Geometry:
+    """The closed workspace the loop ``ring`` bounds: its faces and its spikes (§V-A).
+
+    ``faces`` is the enclosed region (:func:`cablebot.core.boundary.loop_region`, computed when
+    omitted).  A winch is on the boundary, so never outside the workspace, even at the tip of a
+    spike; the segments out to it are where its cable runs, so they belong to the workspace too.
+    A segment joining two faces of a pinched loop is no spike and stays out: the faces stay
+    apart (``Boundary.connected``).
+    """
+    region = loop_region(ring) if faces is None else faces
+    lines = [shapely.LineString(s) for s in spikes(ring)]
+    return shapely.unary_union([region, *lines]) if lines else region
+
+
 def cable_velocity(robot: Point, control: Point, velocity: Point) -> float:
     """The paper's §V-B formula: ``v_c = ((c - r) . v_r) / |c - r|`` (0 when ``c == r``).
 
@@ -190,6 +228,8 @@ class WorkspaceMotion:
     ``paths[i]`` is the boundary path from anchor ``i`` to anchor ``i + 1`` (a
     ``core.workspace.Boundary``'s ``paths``).  ``graph`` is the environment's visibility graph
     (built with the anchors when omitted); query points are added to it only temporarily.
+    ``self.polygon`` is the closed workspace, :func:`workspace_region`: the enclosed faces (the
+    ``polygon`` argument, computed when omitted) and the spikes out to anchors.
     """
 
     def __init__(
@@ -203,7 +243,7 @@ class WorkspaceMotion:
         self.paths = tuple(paths)
         self.anchors: tuple[Point, ...] = tuple(p.points[0] for p in self.paths)
         self.ring, self.anchor_ring = boundary_ring(self.paths), anchor_positions(self.paths)
-        self.polygon = polygon if polygon is not None else loop_region(self.ring)
+        self.polygon = workspace_region(self.ring, polygon)
         self.graph = graph if graph is not None else VisibilityGraph(env, self.anchors)
         self.tolerance = TOLERANCE * max(env.width, env.height)
 
