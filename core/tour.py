@@ -180,7 +180,7 @@ def _prepare(
     to_goal = _dijkstra(adj, goal)
     unreachable = [t for t in range(m) if math.isinf(dist_task[t][start])]
     if unreachable or math.isinf(to_goal[start]):
-        what = f"tasks {unreachable}" if unreachable else "the goal"
+        what = ("tasks " + ", ".join(f"t{t + 1}" for t in unreachable)) if unreachable else "the goal"
         raise NoPathError(f"{what} cannot be reached inside the workspace")
     return bits, dist_task, to_goal
 
@@ -256,7 +256,7 @@ def _key_trees(
     trees = {v: _dijkstra_tree(graph.adjacency, v) for v in (*keys, goal)}
     unreachable = [t for t, v in enumerate(tasks) if math.isinf(trees[v][0][start])]
     if unreachable or math.isinf(trees[goal][0][start]):
-        what = f"tasks {unreachable}" if unreachable else "the goal"
+        what = ("tasks " + ", ".join(f"t{t + 1}" for t in unreachable)) if unreachable else "the goal"
         raise NoPathError(f"{what} cannot be reached inside the workspace")
     return keys, trees
 
@@ -372,7 +372,7 @@ def _check_inside(
 ) -> None:
     """The user's own points in the chosen workspace, in the user's numbering (#K, t1, ...)."""
     start, end, tasks = points
-    label = f"workspace #{k + 1} (--workspace {k})"
+    label = f"workspace #{k + 1} (--workspace {k + 1})"
     pinched = "" if getattr(boundary, "connected", True) else "; it is pinched into separate faces"
     for what, p in (("the robot", start), ("the goal", end)):
         if not motion.contains(p):
@@ -417,7 +417,8 @@ def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | Non
     if workspace is not None:
         if not 0 <= workspace < len(boundaries):
             n = len(boundaries)
-            raise CablebotError(f"workspace {workspace} does not exist: the level has {n} (0 to {n - 1})")
+            raise CablebotError(f"workspace index {workspace} does not exist: the level has {n} "
+                                f"workspaces (#1 to #{n}, indices 0 to {n - 1})")
         return workspace
     env = level.environment
     for k, b in enumerate(boundaries):
@@ -476,7 +477,7 @@ def plan_tour(
     try:
         samples = motion.samples(path, speed, dt)
     except (OutsideWorkspaceError, NoPathError) as exc:
-        raise CablebotError(f"workspace #{k + 1} (--workspace {k}) cannot drive the cables along the tour: "
+        raise CablebotError(f"workspace #{k + 1} (--workspace {k + 1}) cannot drive the cables along the tour: "
                             f"{_cable_trouble(motion, exc)}") from None
     return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded)
 

@@ -24,7 +24,8 @@ from cablebot.core.errors import CablebotError
 from cablebot.core.level import Level
 
 from .app_model import Model
-from .app_play import Playback
+from .app_play import Playback, robot_first
+from .app_teach import sketch_key, type_key, view_options
 from .canvas import PygameCanvas
 from .design_view import WhatIf, draw_design_panel
 from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer
@@ -45,6 +46,8 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for resu
 __all__ = ["App", "HELP", "has_display"]
 
 FPS = 60
+SKETCH_HIDES = frozenset({"workspaces", "cables", "statics", "tour", "tasks", "robot"})
+"""Layers sketch mode leaves out, so that the sketch, the rays and the obstacles stand out."""
 HELP = (
     ("drag obstacle", "move it (workspaces follow)"),
     ("drag anchor", "slide it along the boundary"),
@@ -54,6 +57,9 @@ HELP = (
     ("tab / shift-tab", "next / previous workspace"),
     ("[ / ]", "L down / up by 5%"),
     ("space", "plan the tour and play / pause"),
+    ("w", "sketch mode: drag to draw a path, see its ray crossings and word"),
+    ("t / c", "in sketch mode: pull taut / compare the two sketches (right-click clears)"),
+    ("enter", "lesson: type a prediction (enter again when done)"),
     ("d / shift-d", "design: best winch positions / next objective (drag a winch: heat strip)"),
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
@@ -107,22 +113,20 @@ class App:
         self.model = Model(level, mode=recompute)
         # the what-if heat strip never blocks the frame: a "sync" app still scores it on a thread
         self.whatif = WhatIf(self.model, mode="thread" if recompute == "sync" else recompute)
-        self.view = make_view(level.environment, size)
+        self.view = make_view(level.environment, size, **view_options(level, size))
         self.canvas = PygameCanvas(self.screen, self.view)
         self.layers = set(DEFAULT_LAYERS)
         self.pointer = Pointer(self.model)
         self.playback: Playback | None = None
         self.physics = physics
-        self.show_help = False
-        self.running = True
-        self.message = "h: help"
+        self.show_help = self.sketching = False  # the help overlay; sketch mode (key w)
+        self.running, self.message = True, "h: help"
         self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
         self._default_save = save_path is None  # only the default folder (./cablebot-out/) is created
         self.save_error: str | None = None  # why the last ctrl-s did not save (scripts exit 2 on it)
         self._may_overwrite: set[Path] = set()
-        self.shots = 0
+        self.shots = self.frames = 0
         self.frame_seconds = 1 / FPS
-        self.frames = 0
         self.plan_seconds: float | None = None
         self._plan_edits = -1
         self._graph: Any = None
@@ -134,6 +138,7 @@ class App:
     def handle(self, ev: Any) -> None:
         """Dispatch one pygame event; user errors become a status message, never a crash."""
         pg = self.pg
+        touring = self.playback is not None and not self.playback.finished
         try:
             if ev.type == pg.QUIT:
                 self.running = False
@@ -144,27 +149,57 @@ class App:
             elif ev.type == pg.MOUSEBUTTONUP:
                 self._mouse_up()
             elif ev.type == pg.KEYDOWN:
-                self._key(ev.key, ev.mod)
+                if self.model.lesson is not None and self.model.lesson.typing is not None:
+                    type_key(self, ev)
+                else:
+                    self._key(ev.key, ev.mod)
         except CablebotError as exc:
             self.message = str(exc)
+        if touring and self.playback is None and not self.message.startswith("tour stopped"):
+            self.message = f"tour stopped where the robot was; {self.message}"
 
     def _unzoom(self, pos: tuple[int, int]) -> tuple[int, int]:
         """Window pixels to the scene's pixels."""
         return (round(pos[0] / self.zoom), round(pos[1] / self.zoom))
 
     def _mouse_down(self, pos: tuple[int, int], button: int) -> None:
-        msg = self.pointer.press(self.view.to_world(pos), button, radius=PICK_PX / self.view.scale,
+        w = self.view.to_world(pos)
+        if self.sketching:  # sketch mode (:mod:`cablebot.sandbox.sketch`): the mouse draws
+            if button == 3:
+                self.model.sketch.clear()
+            elif button == 1:
+                self.model.sketch.begin(w, snap=PICK_PX / self.view.scale)
+            self.message = self.model.sketch.message
+            return
+        if button in (1, 3):
+            self.end_tour()  # an edit starts from where the tour left the robot
+        msg = self.pointer.press(w, button, radius=PICK_PX / self.view.scale,
                                  inside=self.view.contains_screen(pos))
         if msg is not None:
             self.message = msg
         begin_drag(self.model, self.whatif, self.pointer.drag)
 
     def _mouse_move(self, pos: tuple[int, int]) -> None:
+        if self.sketching and self.model.sketch.drawing:
+            self.model.sketch.draw_to(self.view.to_world(pos))
+            self.message = self.model.sketch.message
+            return
+        d, m = self.pointer.drag, self.model
+        before = (m.env, tuple(m.anchors))
         self.pointer.move(self.view.to_world(pos))
+        if d is not None and d.kind == "obstacle" and m.env is not before[0]:
+            z = m.env.obstacle(d.key).rep
+            self.message = f"moved obstacle {d.key} (its point to ({z[0]:.1f}, {z[1]:.1f}))"
+        elif d is not None and d.kind == "anchor" and tuple(m.anchors) != before[1]:
+            a = m.anchors[d.key]
+            self.message = f"moved anchor c{d.key + 1} to ({a[0]:g}, {a[1]:g})"
 
     def _mouse_up(self) -> None:
         self.message = end_drag(self.model, self.whatif) or self.message
         self.pointer.release()
+        if self.sketching and self.model.sketch.drawing:
+            self.model.sketch.end(snap=12 / self.view.scale)
+            self.message = self.model.sketch.message
 
     @property
     def drag(self) -> Drag | None:
@@ -175,25 +210,23 @@ class App:
         name = pg.key.name(key)
         if self.whatif.panel_open and self._panel_key(name):
             return
+        if name == "w" or (self.sketching and name in ("t", "c")):
+            sketch_key(self, name)  # sketch mode: before the edit keys (t drops a triangle)
+            return
         # while scenarios play, , and . step their stages; otherwise they resize an obstacle
         scenario_key = m.scenario is not None and name in (",", ".")
         edit = None if scenario_key else self.pointer.key(name, ctrl=bool(mod & pg.KMOD_CTRL),
                                                            shift=bool(mod & pg.KMOD_SHIFT))
         if edit is not None:
             self.message = edit
-        elif name == "d" and mod & pg.KMOD_SHIFT:
-            self.message = f"design objective: {self.whatif.cycle_objective()}"
         elif name == "d":
-            self.whatif.start_design()
+            self._design_key(bool(mod & pg.KMOD_SHIFT))
         elif name == "q":
             self.running = False
         elif name == "h" or key == pg.K_F1:
             self.show_help = not self.show_help
-        elif name == "tab":
-            m.cycle(-1 if mod & pg.KMOD_SHIFT else 1)
-        elif name in ("[", "]"):
-            m.set_limit(round(m.limit * (0.95 if name == "[" else 1.05), 1))
-            self.message = f"L = {m.limit:g}"
+        elif name in ("tab", "[", "]"):
+            self._workspace_key(name, bool(mod & pg.KMOD_SHIFT))
         elif name == "s" and mod & pg.KMOD_CTRL:
             self.save()
         elif name == "p":
@@ -202,24 +235,51 @@ class App:
             self._scenario_key(name)
         elif name == "space":
             self._toggle_play()
+        elif name == "return":
+            sketch_key(self, name)  # a lesson's prediction
         elif name == "n" and self.playback is not None:
             self.playback.paused = True
             self.playback.advance(1 / FPS * 10, force=True)
         elif name in ("-", "=") and self.playback is not None and not mod & pg.KMOD_CTRL:
-            pb = self.playback
-            pb.speed = max(0.25, min(16.0, pb.speed * (0.5 if name == "-" else 2.0)))
-            self.message = f"speed {pb.speed:g}x"
+            self.playback.speed = max(0.25, min(16.0, self.playback.speed * (0.5 if name == "-" else 2)))
+            self.message = f"speed {self.playback.speed:g}x"
         elif name == "y":
             self.physics = not self.physics
             self.message = f"physics {'on' if self.physics else 'off'} (next tour or scenarios)"
         elif name == "escape":
-            self.playback = None
-            m.stop_scenarios()
+            self._escape()
         elif name.isdigit():
             i = (int(name) - 1) % 10
             if i < len(LAYERS):
                 self.layers ^= {LAYERS[i]}
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
+
+    def _escape(self) -> None:
+        """``escape``: stop the tour (the robot stays where it is) and the scenario playback."""
+        touring = self.playback is not None
+        self.end_tour()
+        self.model.stop_scenarios()
+        self.message = ("tour stopped: the robot and cables stay where it left them" if touring
+                        else "stopped")
+
+    def _design_key(self, shift: bool) -> None:
+        """``d``: the design panel; ``shift-d``: its next objective."""
+        if shift:
+            self.message = f"design objective: {self.whatif.cycle_objective()}"
+        else:
+            self.whatif.start_design()
+
+    def _workspace_key(self, name: str, shift: bool) -> None:
+        """``tab`` / ``shift-tab``: the next / previous workspace; ``[`` ``]``: L down / up 5%."""
+        m = self.model
+        if name == "tab":
+            m.cycle(-1 if shift else 1)
+            own = " (the cables' own)" if m.selected == m.own else ""
+            self.message = f"selected workspace #{m.selected + 1}/{len(m.workspaces)}{own}"
+            return
+        self.end_tour()
+        m.set_limit(round(m.limit * (0.95 if name == "[" else 1.05), 1))
+        self.message = f"{'lowered' if name == '[' else 'raised'} the length limit by 5%"
 
     def _panel_key(self, name: str) -> bool:
         """Keys of the open design panel: digits choose, return applies, escape closes."""
@@ -280,6 +340,9 @@ class App:
             m.settle()
         if m.robot is None:
             raise CablebotError("this level has no robot: nothing to play")
+        self.end_tour()
+        m.settle()
+        self._require_own_workspace()
         level = m.to_level()
         t0 = time.perf_counter()
         plan = plan_tour(level, workspace=m.selected, boundaries=m.workspaces)
@@ -289,6 +352,27 @@ class App:
         self.message = self.playback.physics_error or (
             f"tour: {count(len(plan.order), 'task')}, length {plan.length:.1f}")
         return self.playback
+
+    def _require_own_workspace(self) -> None:
+        """A tour moves the robot inside the workspace its cables define (§IV-A): a cable cannot
+        change class without moving, so a tour in another workspace is refused, not faked."""
+        m = self.model
+        if m.own is None:
+            raise CablebotError("no tour: the cables' own workspace is not listed (longer than L "
+                                "or invalid); raise L with ] until it is")
+        if m.selected != m.own:
+            raise CablebotError(
+                f"no tour in workspace #{m.selected + 1}: its sides need other cable classes, and "
+                f"a cable cannot change class without moving; tab to #{m.own + 1}, the cables' own")
+
+    def end_tour(self) -> None:
+        """Stop the tour and keep its state: the robot and cables stay where the tour left them."""
+        pb, self.playback = self.playback, None
+        if pb is None:
+            return
+        s = pb.sample()
+        self.model.place_robot(s.robot, [robot_first(c.points, s.robot) for c in s.cables])
+        self._plan_edits = self.model.edits
 
     def save(self) -> Path:
         """Save atomically; an existing file is overwritten only on a second ctrl-s (it says so)."""
@@ -336,6 +420,9 @@ class App:
             self.message = "scene changed: tour stopped (space plans it again)"
         if self.playback is not None:
             self.playback.advance(dt)
+        self.model.sketch.advance(dt)
+        if self.model.lesson is not None and self.model.lesson.update():
+            self.message = self.model.lesson.feedback
         self.message = tick_scenarios(self.model, dt, getattr(self, "_scenario_edits", None)) or self.message
 
     def scene(self) -> Scene:
@@ -358,6 +445,8 @@ class App:
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             paths=self.pointer.draft_paths(),
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            sketch=m.sketch if self.sketching else None,
+            lesson=m.lesson.lines() if m.lesson is not None else (),
         )
         return overlay(scene, m, self.whatif)
 
@@ -400,8 +489,11 @@ class App:
     def draw(self) -> None:
         env = self.model.env
         if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
-            self.view = self.canvas.view = make_view(env, self.view.size)
-        draw_scene(self.canvas, self.scene(), self.layers)
+            self.view = self.canvas.view = make_view(env, self.view.size, sketch=self.sketching,
+                                                     **view_options(self.level, self.view.size))
+        # sketch mode shows what words are made of: rays and obstacles, not the workspaces
+        layers = self.layers - SKETCH_HIDES if self.sketching else self.layers
+        draw_scene(self.canvas, self.scene(), layers)
         if self.whatif.panel_open:
             draw_design_panel(self.canvas, self.whatif)
         if self.show_help:
@@ -410,13 +502,15 @@ class App:
     def _draw_help(self) -> None:
         c = self.canvas
         w, h = self.view.size
-        c.panel((40, 60, w - 80, 34 + 26 * len(HELP)), (20, 20, 30, 225))
+        row = min(26, (h - 110) // len(HELP))  # every line fits a small window too
+        c.panel((40, 60, w - 80, 44 + row * len(HELP)), (20, 20, 30, 225))
         c.text((60, 72), "cablebot: keys and mouse", color=(255, 230, 120), size=26,
                anchor="topleft", screen=True)
         for i, (k, what) in enumerate(HELP):
-            y = 104 + 26 * i
-            c.text((60, y), k, color=(255, 255, 255), size=21, anchor="topleft", screen=True)
-            c.text((230, y), what, color=(210, 210, 220), size=21, anchor="topleft", screen=True)
+            y = 104 + row * i
+            c.text((60, y), k, color=(255, 255, 255), size=min(21, row - 3), anchor="topleft", screen=True)
+            c.text((230, y), what, color=(210, 210, 220), size=min(21, row - 3), anchor="topleft",
+                   screen=True)
 
     def frame(self, events: list[Any] | None = None, dt: float = 1 / FPS) -> None:
         """One turn of the loop: events, update, draw."""

@@ -34,8 +34,10 @@ from cablebot.core.level import Level
 from cablebot.core.search import shortest_in_class, shortest_path
 from cablebot.core.visibility import VisibilityGraph
 
+from .lesson_play import LessonPlay
 from .progress import count
 from .scene_edit import SceneEditing
+from .sketch import Sketchpad
 
 __all__ = ["Model", "Snapshot", "Result", "recompute", "push_polyline", "perimeter_param",
            "snap_to_boundary"]
@@ -289,6 +291,7 @@ class Model(SceneEditing):
         self._motions: list[tuple[int, Point, Point]] = []
         self._structural = 0
         self._first = True
+        self._following = True  # the highlight is (or waits to be) the cables' own workspace
         self._words_key: tuple[int, int] | None = None
         self._words: list[Word] = []
         self.cables = [list(c) for c in lv.cables] if lv.cables else self._straight_cables()
@@ -297,6 +300,8 @@ class Model(SceneEditing):
         else:
             self._schedule()  # the first result at once, so the scene starts complete
             self._runner = Recomputer(self.mode)
+        self.sketch = Sketchpad(lambda: self.env)  # sketch mode (§II-C): see sandbox/sketch.py
+        self.lesson = LessonPlay(self, lv.lesson) if lv.lesson is not None else None
 
     def _start_streaming(self) -> None:
         """First frame at once: the cables' own workspace now, every workspace from the worker."""
@@ -392,13 +397,16 @@ class Model(SceneEditing):
         self._reselect(old, res.cable_workspace)
 
     def _reselect(self, old: tuple[Word, ...] | None, own: int | None) -> None:
+        """Keep the highlighted workspace; follow the cables' own whenever it is listed again
+        (or was the one highlighted: a drag across a ray changes its words, not the cables')."""
         words = [tuple(b.words) for b in self.workspaces]
-        if self._first and own is not None:
+        if own is not None and (self._first or self._following):
             self.selected = own
         elif old in words:
             self.selected = words.index(old)
         self._first = self._first and own is None
         self.selected = min(self.selected, max(0, len(self.workspaces) - 1))
+        self._following = own is None or self.selected == own
 
     def status_parts(self) -> list[str]:
         """The scene's part of a status line (the app's and the notebook's): L, the workspaces,
@@ -417,6 +425,15 @@ class Model(SceneEditing):
     def cycle(self, step: int = 1) -> None:
         if self.workspaces:
             self.selected = (self.selected + step) % len(self.workspaces)
+            self._following = self.own is None or self.selected == self.own
+
+    def place_robot(self, robot: Point, cables: Sequence[Sequence[Point]]) -> None:
+        """Put the robot and its cables (robot -> anchor i) where a tour left them (§V-B)."""
+        if len(cables) != len(self.anchors):
+            raise CablebotError(f"{len(cables)} cables for {len(self.anchors)} anchors")
+        self.robot = (float(robot[0]), float(robot[1]))
+        self.cables = [[(float(x), float(y)) for x, y in c] for c in cables]
+        self._schedule(structural=True)
 
     def close(self) -> None:
         self._runner.close()

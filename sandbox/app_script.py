@@ -74,6 +74,8 @@ def app_state(app: Any) -> dict[str, Any]:
         "frames": app.frames,
         "layers": sorted(app.layers),
         "message": app.message,
+        "sketch": m.sketch.state(),
+        "lesson": m.lesson.state() if m.lesson is not None else None,
     }
     if m.scenario is not None:
         state["scenario"] = m.scenario.state_dict()

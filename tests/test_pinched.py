@@ -46,5 +46,5 @@ def test_a_winch_at_a_spike_of_the_boundary_drives_its_cable() -> None:
 
 def test_tour_refusals_name_the_users_own_things() -> None:
     fig15 = load_level("paper-fig15")
-    with pytest.raises(CablebotError, match=r"tasks? t\d+ \(.*\) (is|are) outside workspace #2 \(--workspace 1\)"):
+    with pytest.raises(CablebotError, match=r"tasks? t\d+ \(.*\) (is|are) outside workspace #2 \(--workspace 2\)"):
         plan_tour(fig15, workspace=1, boundaries=level_workspaces(fig15), dt=1.0)
