@@ -29,8 +29,8 @@ from .geometry import Point, as_point, on_segment, orient, segments_meet
 from .homotopy import polyline_codes
 from .visibility import Edge, VisibilityGraph
 
-__all__ = ["HomotopyPath", "SearchStats", "SearchBudgetError", "successive_classes", "shortest_in_class",
-           "shortest_path", "graph_distances"]
+__all__ = ["HomotopyPath", "SearchStats", "SearchBudgetError", "CLASS_STATES", "successive_classes",
+           "shortest_in_class", "shortest_path", "graph_distances"]
 
 
 State = tuple[int, int, tuple[int, ...]]
@@ -184,11 +184,16 @@ def _untangled(g: VisibilityGraph, path: list[int], edges: list[Edge]) -> list[E
     return out
 
 
+CLASS_STATES = 400_000
+"""Default state budget of :func:`shortest_in_class` (about a second, a few hundred MB)."""
+
+
 class SearchBudgetError(NoPathError):
     """The search kept more states than it was allowed (``max_states``)."""
 
     def __init__(self, max_states: int) -> None:
-        super().__init__(f"gave up after {max_states} search states: the class needs a long, winding path")
+        super().__init__(f"gave up after {max_states} search states: the class needs a long, winding "
+                         "path, or touching solids leave it no path at all")
         self.max_states = max_states
 
 
@@ -278,16 +283,17 @@ def shortest_in_class(
     limit: float = math.inf,
     stats: SearchStats | None = None,
     bound: Sequence[float] | None = None,
-    max_states: int | None = None,
+    max_states: int | None = CLASS_STATES,
 ) -> HomotopyPath:
     """The shortest path from ``start`` to ``goal`` in the class of ``word`` (the paper's P).
 
     A* on the h-augmented graph, with the Euclidean heuristic or, when given, ``bound[v]``: a
     consistent lower bound on the length from vertex ``v`` to the goal (such as
-    :func:`graph_distances`; ``start`` and ``goal`` must then be vertex ids).  Every class of a
-    connected free space is realised, so the search ends (``limit`` bounds it explicitly).  The
-    states grow exponentially with the word's length; ``max_states`` bounds them
-    (:class:`SearchBudgetError`).
+    :func:`graph_distances`; ``start`` and ``goal`` must then be vertex ids).  A class need not
+    be realised: obstacles touching each other or a wall are one solid (DESIGN §3), so a word
+    that passes between them has no path, and the search over ever longer words would never
+    end.  ``max_states`` (default :data:`CLASS_STATES`) bounds it (:class:`SearchBudgetError`);
+    ``None`` lifts the bound.  The states grow exponentially with the word's length.
     """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)

@@ -231,3 +231,34 @@ def test_simple_search_keeps_exactly_the_untangled_classes(seed, n):
     key = lambda p: (round(p.length, 9), str(p.word))  # noqa: E731
     assert sorted(map(key, simple)) == sorted(map(key, every))
     assert all(not self_tangles(p.points) for p in simple)
+
+
+_SEALED_CLASS = """
+from cablebot.core.environment import Environment, Obstacle
+from cablebot.core.search import SearchBudgetError, shortest_in_class
+from cablebot.core.visibility import VisibilityGraph
+obs = [("a", [(20, 115), (55, 115), (55, 140), (20, 140)], (37.5, 127.5)),
+       ("b", [(65, 100), (125, 100), (125, 135), (85, 135), (85, 110), (65, 110)], (105, 122.5)),
+       ("g", [(95, 10), (160, 10), (160, 20), (95, 20)], (127.5, 15)),
+       ("c", [(111.5, 32.5), (126, 32.5), (126, 47), (111.5, 47)], (118.75, 39.75)),
+       ("d", [(55, 140), (73.5, 140), (64.5, 157)], (64.375, 148.5))]
+env = Environment(200, 200, tuple(Obstacle.make(i, p, r) for i, p, r in obs))
+g = VisibilityGraph(env, [(0.0, 200.0)])
+try:
+    shortest_in_class(g, (60.0, 60.0), (0.0, 200.0), "a")
+except SearchBudgetError as exc:
+    print("ERROR", exc)
+"""
+
+
+def test_a_class_sealed_off_by_a_touching_obstacle_ends_with_an_error() -> None:
+    """Regression (found by test_random_drops_...): triangle d touches a's corner (55, 140), so
+    no path from the robot to the top-left anchor crosses only a's ray; the A* over ever longer
+    words ran forever.  The default state budget ends it with a NoPathError."""
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", _SEALED_CLASS], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("ERROR gave up after 400000 search states"), out.stdout
+    assert "touching solids" in out.stdout
