@@ -152,6 +152,22 @@ def checked_scene(env: Environment, anchors: Sequence[Point], robot: Point | Non
         raise EditError(f"cannot {what}: {_readable(exc, env)}") from None
 
 
+def _check_cables_unsealed(env: Environment, cables: Sequence[Sequence[Point]], what: str) -> None:
+    """:class:`EditError` when an edit makes a kept cable run through a contact (DESIGN §3):
+    the cable's class then has no path, so no recompute could pull it taut.  A cable under a
+    new obstacle is fine: it slides off (module docstring)."""
+    for k, cable in enumerate(cables):
+        for p in cable[1:-1]:
+            why = env.why_not_free(p)
+            if why is not None and why.startswith("on the contact"):
+                raise EditError(f"cannot {what}: cable {k + 1} would run through ({p[0]:g}, {p[1]:g}), "
+                                f"{why} (contacts are solid, so its class has no path)")
+        for p, q in zip(cable, cable[1:]):
+            if env.passes_contact(p, q):
+                raise EditError(f"cannot {what}: cable {k + 1} would pass a contact between "
+                                f"({p[0]:g}, {p[1]:g}) and ({q[0]:g}, {q[1]:g}) (contacts are solid)")
+
+
 def _readable(exc: InvalidLevelError, env: Environment) -> str:
     """The level check's reason with ``obstacles[i]`` spelled as the obstacle's id."""
     field, reason = exc.field, exc.reason
@@ -235,6 +251,7 @@ class SceneEditing:
         resized = (env.width, env.height) != (self.env.width, self.env.height)
         keep = () if resized else tuple(s for s in self.level.scenarios if not set(s.moves) & touched)
         checked = checked_scene(env, anchors, self.robot, self.tasks, keep, what=what)
+        _check_cables_unsealed(checked.environment, self.cables, what)
         self.checkpoint()
         # the level's expected results no longer hold for an edited scene
         self.level = dataclasses.replace(self.level, scenarios=checked.scenarios, expect={})

@@ -250,22 +250,28 @@ def test_random_drops_leave_a_loadable_scene_with_clear_cables(drops):
     assert load_level(path) == m.to_level()
 
 
-def test_a_drop_that_seals_a_cables_class_ends_with_an_error() -> None:
-    """Regression (a hypothesis example that hung): the third drop touches obstacle a at the
-    corner the cable wraps, so the cable's class has no path left; the recompute ends with a
-    clear error instead of searching forever (run in a subprocess so a hang cannot stall the
-    suite)."""
+def test_a_drop_that_seals_a_cables_class_is_refused() -> None:
+    """Regression (a hypothesis example that hung in the recompute): the triangle touches
+    obstacle a at the corner (55, 140) the cable to anchor 2 wraps, so the cable's class has no
+    path left.  The drop is refused and nothing changes (a subprocess, so a hang cannot stall
+    the suite)."""
     import subprocess
     import sys
 
     code = """
 from cablebot.core.level import load_level
 from cablebot.sandbox.app_model import Model
+from cablebot.sandbox.scene_edit import EditError
 m = Model(load_level("paper-fig7"))
 m.drop_shape("square", (118.67010924824687, 39.767691863881595), 14.389359456652919)
-m.drop_shape("triangle", (64.27387789950049, 147.68982756902818), 18.874853821533694)
-print(m.error)
+before = m.env
+try:
+    m.drop_shape("triangle", (64.27387789950049, 147.68982756902818), 18.874853821533694)
+except EditError as exc:
+    print(exc, m.env == before, m.error)
 """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert "touching solids leave it no path" in out.stdout, out.stdout
+    assert out.stdout.strip() == ("cannot add obstacle d: cable 2 would run through (55, 140), on the contact "
+                                  "of obstacle a and obstacle d (contacts are solid, so its class has no path)"
+                                  " True None"), out.stdout
