@@ -22,20 +22,27 @@ from __future__ import annotations
 import multiprocessing
 import signal
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
 from typing import Any
 
 from cablebot.core.boundary import Boundary, loop_crosses, make_boundary, self_tangles
 from cablebot.core.enumeration import Budget, stream_workspaces
+from cablebot.core.environment import Environment
 from cablebot.core.errors import CablebotError
 from cablebot.core.freegroup import Word
 from cablebot.core.geometry import Point
 from cablebot.core.search import graph_distances, shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
 
-__all__ = ["Chunk", "own_stage", "stream_snapshot", "StreamingRecomputer"]
+__all__ = ["Chunk", "own_stage", "stream_snapshot", "StreamingRecomputer", "Snapshot", "Result", "recompute",
+           "Recomputer", "MODES"]
+
+MODES = ("sync", "thread", "process")
+"""Where the workspaces are recomputed: in the caller, a worker thread, a worker process."""
+
 
 INTERVAL = 0.15
 """Seconds between partial results of the full list (a status line needs no more)."""
@@ -238,3 +245,125 @@ class StreamingRecomputer:
                 self.proc.join(timeout)
         self.conn.close()
         self.conn, self.proc = None, None
+
+
+# The one-shot recompute (sync, thread or pool process) the Model uses when it does not stream.
+
+@dataclass(frozen=True)
+class Snapshot:
+    """What a recompute needs, frozen at one version of the scene."""
+
+    version: int
+    env: Environment
+    anchors: tuple[Point, ...]
+    limit: float
+    robot: Point | None
+    words: tuple[Word, ...]
+
+
+@dataclass(frozen=True)
+class Result:
+    version: int
+    workspaces: list[Any]
+    cables: tuple[tuple[Point, ...], ...]
+    cable_workspace: int | None
+    seconds: float
+    error: str | None = None
+    complete: bool = True
+    """False while the full list is still streaming in (``workspaces`` is then a part of it)."""
+    progress: str | None = None
+
+
+def recompute(snap: Snapshot) -> Result:
+    """Valid workspaces (Alg. 1 + 2) and taut cables of a snapshot; errors become a message."""
+    from cablebot.core.workspace import valid_boundaries
+
+    t0 = time.perf_counter()
+    try:
+        g = VisibilityGraph(snap.env, snap.anchors)
+        ws = valid_boundaries(snap.env, snap.anchors, snap.limit, graph=g) if len(snap.anchors) >= 2 else []
+        cables: tuple[tuple[Point, ...], ...] = ()
+        if snap.robot is not None:
+            cables = tuple(tuple(shortest_in_class(g, snap.robot, a, w).points)
+                           for a, w in zip(snap.anchors, snap.words))
+        own = cable_workspace(ws, snap.words)
+        return Result(snap.version, ws, cables, own, time.perf_counter() - t0)
+    except CablebotError as exc:
+        return Result(snap.version, [], (), None, time.perf_counter() - t0, str(exc))
+
+
+def cable_workspace(workspaces: Sequence[Any], words: Sequence[Word]) -> int | None:
+    """Index of the workspace the cables define (§IV-A): words h(b_i)^-1 h(b_i+1)."""
+    n = len(words)
+    if n < 2:
+        return None
+    want = tuple(words[i].inverse() * words[(i + 1) % n] for i in range(n))
+    for k, b in enumerate(workspaces):
+        if tuple(b.words) == want:
+            return k
+    return None
+
+
+def streamed_result(acc: Any, chunk: Any) -> Result:
+    """A :class:`Result` from a streaming worker's accumulated list (see :class:`StreamingRecomputer`)."""
+    ws = list(acc.workspaces)
+    return Result(acc.version, ws, acc.cables, cable_workspace(ws, acc.words), chunk.seconds,
+                  chunk.error, chunk.complete, chunk.progress)
+
+
+class Recomputer:
+    """Runs :func:`recompute` now (``mode="sync"``), on a worker thread or in a worker process.
+
+    Latest wins: while one job runs, newer snapshots replace the queued one.  The process mode
+    is what keeps the app's frame rate: the search runs on another core instead of sharing the
+    interpreter lock with the drawing.
+    """
+
+    def __init__(self, mode: str) -> None:
+        if mode not in MODES:
+            raise CablebotError(f"recompute mode {mode!r}: use one of {', '.join(MODES)}")
+        self.mode = mode
+        self.pool: Executor | None = None
+        self.future: Future[Result] | None = None
+        self.queued: Snapshot | None = None
+        self.done: Result | None = None
+
+    def _executor(self) -> Executor:
+        if self.pool is None:
+            if self.mode == "thread":
+                self.pool = ThreadPoolExecutor(1, thread_name_prefix="cablebot-recompute")
+            else:
+                import multiprocessing
+
+                # fork where there is one: spawn would re-run the caller's main module (a
+                # script or a notebook); the forked worker only runs numpy/shapely code
+                methods = multiprocessing.get_all_start_methods()
+                ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+                self.pool = ProcessPoolExecutor(1, mp_context=ctx)
+        return self.pool
+
+    def submit(self, snap: Snapshot) -> None:
+        if self.mode == "sync":
+            self.done = recompute(snap)
+        elif self.future is None:
+            self.future = self._executor().submit(recompute, snap)
+        else:
+            self.queued = snap
+
+    def poll(self) -> Result | None:
+        if self.future is not None and self.future.done():
+            self.done, self.future = self.future.result(), None
+            if self.queued is not None:
+                snap, self.queued = self.queued, None
+                self.submit(snap)
+        out, self.done = self.done, None
+        return out
+
+    @property
+    def busy(self) -> bool:
+        return self.future is not None or self.queued is not None
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+            self.pool = None
