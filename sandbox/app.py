@@ -31,6 +31,7 @@ from .design_view import WhatIf, draw_design_panel
 from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer
 from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
+from .sketch import SKETCH_HIDES
 from .whatif_scene import (
     begin_drag,
     end_drag,
@@ -46,8 +47,6 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for resu
 __all__ = ["App", "HELP", "has_display"]
 
 FPS = 60
-SKETCH_HIDES = frozenset({"workspaces", "cables", "statics", "tour", "tasks", "robot"})
-"""Layers sketch mode leaves out, so that the sketch, the rays and the obstacles stand out."""
 HELP = (
     ("drag obstacle", "move it (workspaces follow)"),
     ("drag anchor", "slide it along the boundary"),

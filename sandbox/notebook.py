@@ -34,10 +34,11 @@ from .app_play import Playback
 from .canvas_html import HtmlCanvas
 from .design_view import draw_design_panel
 from .notebook_edit import EditControls
+from .notebook_sketch import SketchControls
 from .notebook_tour import TICK, TourControls
 from .notebook_whatif import WhatIfControls
 from .pointer import PICK_PX, Pointer
-from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view, png_bytes, render_surface
+from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, png_bytes, render_surface
 from .whatif_scene import begin_drag, end_drag, overlay, scenario_state
 
 __all__ = ["CablebotWidget", "TOOLS", "TICK"]
@@ -60,7 +61,7 @@ def _running_loop() -> asyncio.AbstractEventLoop | None:
         return None
 
 
-class CablebotWidget(EditControls, TourControls, WhatIfControls):
+class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls):
     """A level in a notebook: ``CablebotWidget("paper-fig7")`` displays itself."""
 
     def __init__(self, level: str | Level = "paper-fig7", *, size: int = 640,
@@ -105,6 +106,7 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
         self.layer_picker = w.SelectMultiple(description="layers", options=LAYERS,
                                              value=tuple(n for n in LAYERS if n in self.layers), rows=4)
         self._build_edit_controls()
+        self._build_sketch_controls()
         self._build_whatif_controls()
         self.status = w.HTML()
         self.status.add_class("cablebot-status")
@@ -161,7 +163,8 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
                        self.faster_button, self.stop_button])
         side = w.VBox([self.level_picker, self.limit, self.workspace,
                        w.HBox([self.prev_button, self.next_button]), self.tool, tour,
-                       self.physics_box, self.layer_picker, self._edit_box(), self._whatif_box(), self.table])
+                       self.physics_box, self.layer_picker, self._edit_box(), self._sketch_box(), self._whatif_box(),
+                       self.table])
         return w.VBox([w.HBox([self.canvas, side], layout=w.Layout(align_items="flex-start")),
                        self.words_html, self.status])
 
@@ -184,6 +187,9 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
     # -- the mouse, in canvas pixels (what ipycanvas reports) --------------------------
     def mouse_down(self, x: float, y: float, button: int = 1) -> None:
         """A press at canvas pixel ``(x, y)``: button 1 drags or adds, 3 removes (as in the app)."""
+        if self.sketching:
+            self.sketch_press(x, y, button)
+            return
         view = self.view
         msg = self.pointer.press(view.to_world((x, y)), button, radius=PICK_PX / view.scale,
                                  inside=view.contains_screen((x, y)))
@@ -195,6 +201,9 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
 
     def _on_mouse_move(self, x: float, y: float) -> None:
         # the browser sends every motion; a busy kernel applies only the latest one
+        if self.sketching:
+            self.sketch_move(x, y)
+            return
         if self.pointer.drag is None:
             self.pointer.hover = self.view.to_world((x, y))  # where the editing keys act
             if self.pointer.draft:  # the outline being drawn follows the pointer
@@ -211,7 +220,10 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
             self._guard(self.mouse_move, x, y)
 
     def mouse_move(self, x: float, y: float) -> None:
-        """The pointer moved to canvas pixel ``(x, y)`` (drags follow it)."""
+        """The pointer moved to canvas pixel ``(x, y)`` (drags follow it; in sketch mode it draws)."""
+        if self.sketching:
+            self.sketch_move(x, y)
+            return
         if self.pointer.drag is None:
             return
         self.pointer.move(self.view.to_world((x, y)))
@@ -219,7 +231,9 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
 
     def mouse_up(self, x: float | None = None, y: float | None = None) -> None:
         self._flush_move()
-        if self.pointer.drag is not None:
+        if self.sketching:
+            self.sketch_release()
+        elif self.pointer.drag is not None:
             self.message = end_drag(self.model, self.whatif) or self.message
             self.pointer.release()
             self._edited()
@@ -249,7 +263,8 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
         self.level, self.model = lv, Model(lv, mode=mode)
         self.pointer = Pointer(self.model)
         self.pointer.tool = TOOLS[self.tool.value][0]
-        self.view = make_view(lv.environment, (self.size, self.size))
+        self.sketching = False
+        self.view = self.make_view()
         self.painter = HtmlCanvas(self.canvas, self.view)
         self.playback = None
         self._new_whatif()
@@ -351,6 +366,10 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
         and while scenarios play ``,`` ``.`` step their stages and space pauses them."""
         if self._whatif_key(name.lower(), shift):
             return
+        if name.lower() == "w" or (self.sketching and name.lower() in ("t", "c")):
+            {"w": lambda: self.set_sketching(not self.sketching), "t": self.pull_taut,
+             "c": self.compare}[name.lower()]()  # sketch mode, as the app's keys
+            return
         msg = self.pointer.key(name, ctrl=ctrl, shift=shift)
         if msg is not None:
             self.message = msg
@@ -377,7 +396,7 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
     def _edited(self, selected: str | None = None) -> None:
         env = self.model.env
         if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
-            self.view = self.painter.view = make_view(env, (self.size, self.size))
+            self.view = self.painter.view = self.make_view()
         self._quiet(lambda: self._sync_obstacles(selected))
         if self.playback is not None and self._plan_edits != self.model.edits:
             self.playback = None
@@ -426,7 +445,9 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
             selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None,
             ghost=pb.planned_robot() if pb is not None and pb.scene is not None else None,
             pending=m.pending, paths=self.pointer.draft_paths() + self.paths,
-            cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
+            cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()],
+            sketch=m.sketch if self.sketching else None,
+            lesson=m.lesson.lines() if m.lesson is not None else ())
         return overlay(scene, m, self.whatif)
 
     def status_text(self) -> str:
@@ -484,7 +505,7 @@ class CablebotWidget(EditControls, TourControls, WhatIfControls):
     def redraw(self) -> None:
         """Draw the scene on the canvas and update the controls and text around it."""
         with self.painter.frame():
-            draw_scene(self.painter, self.scene(), self.layers)
+            draw_scene(self.painter, self.scene(), self.sketch_layers(self.layers))
             if self.whatif.panel_open:
                 draw_design_panel(self.painter, self.whatif)
         self.draws += 1

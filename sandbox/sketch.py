@@ -41,6 +41,9 @@ from .labels import around, arrow_marks
 __all__ = ["Crossing", "Sketch", "Comparison", "Sketchpad", "TautFrames", "pull_taut",
            "letter", "format_homology", "EMPTY"]
 
+SKETCH_HIDES = frozenset({"workspaces", "cables", "statics", "tour", "tasks", "robot"})
+"""Layers sketch mode leaves out, so that the sketch, the rays and the obstacles stand out."""
+
 EMPTY = "(empty)"
 MAX_SKETCHES = 2
 """Two sketches are kept: enough to compare, few enough to read."""

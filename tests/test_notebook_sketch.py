@@ -1,0 +1,89 @@
+"""Sketch mode and lessons in the notebook widget (issue 14), driven by simulated canvas mouse
+events and its buttons; words checked against :func:`homotopy_word` / :func:`homology_vector`,
+pull taut against :func:`shortest_in_class`, lesson steps against their checks."""
+
+from __future__ import annotations
+
+import pytest
+
+from cablebot.core.homotopy import homology_vector, homotopy_word
+from cablebot.core.search import shortest_in_class
+from cablebot.core.visibility import VisibilityGraph
+from tests.test_lesson import A_RIGHT_TO_LEFT, A_THEN_B_INVERSE
+from tests.test_sketch import A_B_AINV, THERE_AND_BACK
+
+pytest.importorskip("ipywidgets")
+pytest.importorskip("ipycanvas")
+pytest.importorskip("pygame")
+
+
+@pytest.fixture
+def make_widget():
+    from cablebot.sandbox.notebook import CablebotWidget
+
+    made = []
+
+    def make(level):
+        w = CablebotWidget(level, size=500)
+        made.append(w)
+        return w
+
+    yield make
+    for w in made:
+        w.whatif.close()
+        w.model.close()
+
+
+def _mouse_drag(w, points, step=4.0):
+    """Canvas pixel events along the world polyline, as the browser sends them."""
+    to = w.view.to_screen
+    w.mouse_down(*to(points[0]))
+    for p, q in zip(points, points[1:]):
+        n = max(1, int(((q[0] - p[0]) ** 2 + (q[1] - p[1]) ** 2) ** 0.5 // step))
+        for k in range(1, n + 1):
+            w.mouse_move(*to((p[0] + (q[0] - p[0]) * k / n, p[1] + (q[1] - p[1]) * k / n)))
+    w.mouse_up()
+
+
+def test_canvas_sketch_shows_badges_word_and_pulls_taut(make_widget):
+    w = make_widget("two-obstacles")
+    before = [tuple(map(tuple, o.points)) for o in w.model.env.obstacles]
+    w.sketch_toggle.value = True  # the button, as a person clicks it
+    assert w.sketching
+    _mouse_drag(w, A_B_AINV)
+    sk = w.model.sketch.state()["sketches"][-1]
+    assert [b["letter"] for b in sk["badges"]] == ["a", "b", "a^-1"]
+    drawn = [tuple(p) for p in sk["points"]]
+    assert sk["raw"] == "a b a^-1" == str(homotopy_word(drawn, w.model.env))
+    assert sk["homology"] == homology_vector(drawn, w.model.env).tolist()
+    w.taut_button.click()  # no kernel loop: the animation ends at once
+    taut = w.model.sketch.state()["taut"]
+    best = shortest_in_class(VisibilityGraph(w.model.env), drawn[0], drawn[-1], "a b a^-1")
+    assert set(taut["words"]) == {"a b a^-1"}
+    assert taut["lengths"][-1] == pytest.approx(best.length)
+    # in sketch mode the mouse draws: no obstacle moved under the drag
+    assert [tuple(map(tuple, o.points)) for o in w.model.env.obstacles] == before
+
+
+def test_canvas_there_and_back_cancels_and_compare(make_widget):
+    w = make_widget("two-obstacles")
+    w.key("w")
+    _mouse_drag(w, THERE_AND_BACK)
+    sk = w.model.sketch.state()["sketches"][-1]
+    assert sk["raw"] == "a a^-1" and sk["reduced"] == "(empty)"
+    w.clear_sketches()
+    w.sketch_path([A_B_AINV[0], A_B_AINV[-1]])  # straight: the empty word
+    w.sketch_path(A_B_AINV)
+    assert w.compare() == "different classes ((empty) vs a b a^-1) and different H-signatures"
+    w.key("w")
+    assert not w.sketching
+
+
+def test_lesson_steps_met_from_the_canvas(make_widget):
+    w = make_widget("lesson-1-words")
+    w.set_sketching(True)
+    _mouse_drag(w, A_RIGHT_TO_LEFT)
+    assert "step 1 done" in w.message
+    _mouse_drag(w, A_THEN_B_INVERSE)
+    _mouse_drag(w, THERE_AND_BACK)
+    assert w.model.lesson.finished and "lesson complete" in w.message
