@@ -465,7 +465,7 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
 
         self.model.settle()
         self.whatif.settle()  # the strip and the sweep, as the model: a picture shows results
-        surface = render_surface(self.scene(), self.layers, (self.size, self.size))
+        surface = render_surface(self.scene(), self.sketch_layers(self.layers), (self.size, self.size))
         if self.whatif.panel_open:
             draw_design_panel(PygameCanvas(surface, self.view), self.whatif)
         return png_bytes(surface)
