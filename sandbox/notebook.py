@@ -33,10 +33,12 @@ from .app_model import Model
 from .app_play import Playback
 from .canvas_html import HtmlCanvas
 from .design_view import draw_design_panel
+from .notebook_edit import EditControls
+from .notebook_sketch import SketchControls
 from .notebook_tour import TICK, TourControls
 from .notebook_whatif import WhatIfControls
 from .pointer import PICK_PX, Pointer
-from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view, png_bytes, render_surface
+from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, png_bytes, render_surface
 from .whatif_scene import begin_drag, end_drag, overlay, scenario_state
 
 __all__ = ["CablebotWidget", "TOOLS", "TICK"]
@@ -59,7 +61,7 @@ def _running_loop() -> asyncio.AbstractEventLoop | None:
         return None
 
 
-class CablebotWidget(TourControls, WhatIfControls):
+class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls):
     """A level in a notebook: ``CablebotWidget("paper-fig7")`` displays itself."""
 
     def __init__(self, level: str | Level = "paper-fig7", *, size: int = 640,
@@ -104,30 +106,13 @@ class CablebotWidget(TourControls, WhatIfControls):
         self.layer_picker = w.SelectMultiple(description="layers", options=LAYERS,
                                              value=tuple(n for n in LAYERS if n in self.layers), rows=4)
         self._build_edit_controls()
+        self._build_sketch_controls()
         self._build_whatif_controls()
         self.status = w.HTML()
         self.status.add_class("cablebot-status")
         self.words_html = w.HTML()
         self.words_html.add_class("cablebot-words")
         self.table = w.HTML()
-
-    def _build_edit_controls(self) -> None:
-        from .scene_edit import SHAPES
-
-        w, small = self.w, self.w.Layout(width="auto")
-        self.shape_picker = w.Dropdown(options=list(SHAPES), layout=w.Layout(width="100px"))
-        self.drop_button = w.Button(description="drop", layout=small)
-        self.obstacle_picker = w.Dropdown(description="obstacle", layout=w.Layout(width="160px"))
-        self.grow_button, self.shrink_button, self.remove_obstacle_button = (
-            w.Button(description=d, layout=small) for d in ("grow", "shrink", "delete"))
-        self.close_button = w.Button(description="close the drawn shape", layout=small)
-        narrow = {"description_width": "initial"}
-        self.room_w = w.FloatText(description="room", layout=w.Layout(width="120px"), style=narrow)
-        self.room_h = w.FloatText(description="x", layout=w.Layout(width="90px"), style=narrow)
-        self.room_button = w.Button(description="resize room", layout=small)
-        self.undo_button, self.redo_button = (w.Button(description=d, layout=small) for d in ("undo", "redo"))
-        self.save_path = w.Text(value="my-level.json", layout=w.Layout(width="160px"))
-        self.save_button = w.Button(description="save", layout=small)
 
     def _wire(self) -> None:
         self.canvas.on_mouse_down(lambda x, y: self._guard(self.mouse_down, x, y, self._button()))
@@ -178,17 +163,10 @@ class CablebotWidget(TourControls, WhatIfControls):
                        self.faster_button, self.stop_button])
         side = w.VBox([self.level_picker, self.limit, self.workspace,
                        w.HBox([self.prev_button, self.next_button]), self.tool, tour,
-                       self.physics_box, self.layer_picker, self._edit_box(), self._whatif_box(), self.table])
+                       self.physics_box, self.layer_picker, self._edit_box(), self._sketch_box(), self._whatif_box(),
+                       self.table])
         return w.VBox([w.HBox([self.canvas, side], layout=w.Layout(align_items="flex-start")),
                        self.words_html, self.status])
-
-    def _edit_box(self) -> Any:
-        w = self.w
-        return w.VBox([
-            w.HBox([self.shape_picker, self.drop_button, self.close_button]),
-            w.HBox([self.obstacle_picker, self.grow_button, self.shrink_button, self.remove_obstacle_button]),
-            w.HBox([self.room_w, self.room_h, self.room_button]),
-            w.HBox([self.undo_button, self.redo_button, self.save_path, self.save_button])])
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
         """The live widget, plus the picture as PNG for readers without a kernel (a stored notebook)."""
@@ -209,6 +187,9 @@ class CablebotWidget(TourControls, WhatIfControls):
     # -- the mouse, in canvas pixels (what ipycanvas reports) --------------------------
     def mouse_down(self, x: float, y: float, button: int = 1) -> None:
         """A press at canvas pixel ``(x, y)``: button 1 drags or adds, 3 removes (as in the app)."""
+        if self.sketching:
+            self.sketch_press(x, y, button)
+            return
         view = self.view
         msg = self.pointer.press(view.to_world((x, y)), button, radius=PICK_PX / view.scale,
                                  inside=view.contains_screen((x, y)))
@@ -220,6 +201,9 @@ class CablebotWidget(TourControls, WhatIfControls):
 
     def _on_mouse_move(self, x: float, y: float) -> None:
         # the browser sends every motion; a busy kernel applies only the latest one
+        if self.sketching:
+            self.sketch_move(x, y)
+            return
         if self.pointer.drag is None:
             self.pointer.hover = self.view.to_world((x, y))  # where the editing keys act
             if self.pointer.draft:  # the outline being drawn follows the pointer
@@ -236,7 +220,10 @@ class CablebotWidget(TourControls, WhatIfControls):
             self._guard(self.mouse_move, x, y)
 
     def mouse_move(self, x: float, y: float) -> None:
-        """The pointer moved to canvas pixel ``(x, y)`` (drags follow it)."""
+        """The pointer moved to canvas pixel ``(x, y)`` (drags follow it; in sketch mode it draws)."""
+        if self.sketching:
+            self.sketch_move(x, y)
+            return
         if self.pointer.drag is None:
             return
         self.pointer.move(self.view.to_world((x, y)))
@@ -244,7 +231,9 @@ class CablebotWidget(TourControls, WhatIfControls):
 
     def mouse_up(self, x: float | None = None, y: float | None = None) -> None:
         self._flush_move()
-        if self.pointer.drag is not None:
+        if self.sketching:
+            self.sketch_release()
+        elif self.pointer.drag is not None:
             self.message = end_drag(self.model, self.whatif) or self.message
             self.pointer.release()
             self._edited()
@@ -274,7 +263,8 @@ class CablebotWidget(TourControls, WhatIfControls):
         self.level, self.model = lv, Model(lv, mode=mode)
         self.pointer = Pointer(self.model)
         self.pointer.tool = TOOLS[self.tool.value][0]
-        self.view = make_view(lv.environment, (self.size, self.size))
+        self.sketching = False
+        self.view = self.make_view()
         self.painter = HtmlCanvas(self.canvas, self.view)
         self.playback = None
         self._new_whatif()
@@ -376,74 +366,16 @@ class CablebotWidget(TourControls, WhatIfControls):
         and while scenarios play ``,`` ``.`` step their stages and space pauses them."""
         if self._whatif_key(name.lower(), shift):
             return
+        if name.lower() == "w" or (self.sketching and name.lower() in ("t", "c")):
+            {"w": lambda: self.set_sketching(not self.sketching), "t": self.pull_taut,
+             "c": self.compare}[name.lower()]()  # sketch mode, as the app's keys
+            return
         msg = self.pointer.key(name, ctrl=ctrl, shift=shift)
         if msg is not None:
             self.message = msg
             tool = next(t for t, (kind, button) in TOOLS.items() if kind == self.pointer.tool and button == 1)
             self._quiet(lambda: setattr(self.tool, "value", tool))
             self._edited()
-
-    def drop_shape(self, kind: str, center: Sequence[float] | None = None, size: float | None = None) -> str:
-        """Drop a square, triangle or L (at ``center``, else the first free spot); returns its id."""
-        oid = self.model.drop_shape(kind, center, size)
-        self.message = f"added obstacle {oid} ({kind})"
-        self._edited(selected=oid)
-        return oid
-
-    def add_obstacle(self, points: Sequence[Sequence[float]]) -> str:
-        oid = self.model.add_obstacle(points)
-        self.message = f"added obstacle {oid}"
-        self._edited(selected=oid)
-        return oid
-
-    def finish_shape(self) -> str:
-        """Close the obstacle whose corners were clicked with the *edit shape* tool."""
-        if not self.pointer.draft:
-            raise CablebotError("click the corners of a new obstacle first (tool: edit shape)")
-        self.message = self.pointer.finish()
-        self._edited()
-        return self.model.env.ids[-1]
-
-    def remove_obstacle(self, oid: str | None) -> None:
-        self.model.remove_obstacle(str(oid))
-        self.message = f"removed obstacle {oid}"
-        self._edited()
-
-    def resize_obstacle(self, oid: str | None, factor: float) -> None:
-        self.model.resize_obstacle(str(oid), factor)
-        self._edited(selected=oid)
-
-    def move_vertex(self, oid: str, i: int, p: Sequence[float]) -> None:
-        """Move corner ``i`` (0-based) of obstacle ``oid`` to ``p``; refused with the reason."""
-        self.model.move_vertex(oid, i, p)
-        self._edited()
-
-    def resize_room(self, width: float, height: float) -> None:
-        self.model.resize_room(width, height)
-        self.message = f"room {width:g} x {height:g}"
-        self._edited()
-
-    def undo(self) -> bool:
-        done = self.model.undo()
-        self.message = "undone" if done else "nothing to undo"
-        self._edited()
-        return done
-
-    def redo(self) -> bool:
-        done = self.model.redo()
-        self.message = "redone" if done else "nothing to redo"
-        self._edited()
-        return done
-
-    def save(self, path: str | Any) -> Any:
-        """Save the scene as a level file (:func:`cablebot.core.level.save_level`); returns the path."""
-        from cablebot.core.level import save_level
-
-        self.model.settle()
-        out = save_level(self.model.to_level(), path)
-        self.message = f"saved {out}"
-        self._show_status()
-        return out
 
     # -- timers (only inside a running event loop, i.e. a kernel) -------------------------
     def _later(self, name: str, delay: float, fn: Callable[[], None]) -> bool:
@@ -464,7 +396,7 @@ class CablebotWidget(TourControls, WhatIfControls):
     def _edited(self, selected: str | None = None) -> None:
         env = self.model.env
         if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
-            self.view = self.painter.view = make_view(env, (self.size, self.size))
+            self.view = self.painter.view = self.make_view()
         self._quiet(lambda: self._sync_obstacles(selected))
         if self.playback is not None and self._plan_edits != self.model.edits:
             self.playback = None
@@ -513,7 +445,9 @@ class CablebotWidget(TourControls, WhatIfControls):
             selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None,
             ghost=pb.planned_robot() if pb is not None and pb.scene is not None else None,
             pending=m.pending, paths=self.pointer.draft_paths() + self.paths,
-            cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()])
+            cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()],
+            sketch=m.sketch if self.sketching else None,
+            lesson=m.lesson.lines() if m.lesson is not None else ())
         return overlay(scene, m, self.whatif)
 
     def status_text(self) -> str:
@@ -531,7 +465,7 @@ class CablebotWidget(TourControls, WhatIfControls):
 
         self.model.settle()
         self.whatif.settle()  # the strip and the sweep, as the model: a picture shows results
-        surface = render_surface(self.scene(), self.layers, (self.size, self.size))
+        surface = render_surface(self.scene(), self.sketch_layers(self.layers), (self.size, self.size))
         if self.whatif.panel_open:
             draw_design_panel(PygameCanvas(surface, self.view), self.whatif)
         return png_bytes(surface)
@@ -571,7 +505,7 @@ class CablebotWidget(TourControls, WhatIfControls):
     def redraw(self) -> None:
         """Draw the scene on the canvas and update the controls and text around it."""
         with self.painter.frame():
-            draw_scene(self.painter, self.scene(), self.layers)
+            draw_scene(self.painter, self.scene(), self.sketch_layers(self.layers))
             if self.whatif.panel_open:
                 draw_design_panel(self.painter, self.whatif)
         self.draws += 1
