@@ -1,7 +1,8 @@
-"""Shared test configuration: hypothesis profiles and headless SDL."""
+"""Shared test configuration: hypothesis profiles, headless SDL, the notebook widget fixture."""
 
 import os
 
+import pytest
 from hypothesis import HealthCheck, settings
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
@@ -15,3 +16,21 @@ settings.register_profile("thorough", parent=settings.get_profile("default"), ma
 # CI runs the same examples every time (a failure there is reproducible, never a roll of the dice).
 settings.register_profile("ci", parent=settings.get_profile("default"), derandomize=True, print_blob=True)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "default"))
+
+
+@pytest.fixture
+def make_widget():
+    """Notebook widgets (``make_widget(level, size=400)``), closed after the test."""
+    from cablebot.sandbox.notebook import CablebotWidget
+
+    made = []
+
+    def make(level, **kw):
+        w = CablebotWidget(level, size=kw.pop("size", 400), **kw)
+        made.append(w)
+        return w
+
+    yield make
+    for w in made:
+        w.whatif.close()
+        w.model.close()

@@ -17,23 +17,6 @@ pytest.importorskip("ipycanvas")
 pytest.importorskip("pygame")
 
 
-@pytest.fixture
-def make_widget():
-    from cablebot.sandbox.notebook import CablebotWidget
-
-    made = []
-
-    def make(level):
-        w = CablebotWidget(level, size=500)
-        made.append(w)
-        return w
-
-    yield make
-    for w in made:
-        w.whatif.close()
-        w.model.close()
-
-
 def _mouse_drag(w, points, step=4.0):
     """Canvas pixel events along the world polyline, as the browser sends them."""
     to = w.view.to_screen
@@ -46,7 +29,7 @@ def _mouse_drag(w, points, step=4.0):
 
 
 def test_canvas_sketch_shows_badges_word_and_pulls_taut(make_widget):
-    w = make_widget("two-obstacles")
+    w = make_widget("two-obstacles", size=500)
     before = [tuple(map(tuple, o.points)) for o in w.model.env.obstacles]
     w.sketch_toggle.value = True  # the button, as a person clicks it
     assert w.sketching
@@ -66,7 +49,7 @@ def test_canvas_sketch_shows_badges_word_and_pulls_taut(make_widget):
 
 
 def test_canvas_there_and_back_cancels_and_compare(make_widget):
-    w = make_widget("two-obstacles")
+    w = make_widget("two-obstacles", size=500)
     w.key("w")
     _mouse_drag(w, THERE_AND_BACK)
     sk = w.model.sketch.state()["sketches"][-1]
@@ -80,7 +63,7 @@ def test_canvas_there_and_back_cancels_and_compare(make_widget):
 
 
 def test_lesson_steps_met_from_the_canvas(make_widget):
-    w = make_widget("lesson-1-words")
+    w = make_widget("lesson-1-words", size=500)
     w.set_sketching(True)
     _mouse_drag(w, A_RIGHT_TO_LEFT)
     assert "step 1 done" in w.message

@@ -18,23 +18,6 @@ pytest.importorskip("ipycanvas")
 pytest.importorskip("pygame")
 
 
-@pytest.fixture
-def make_widget():
-    from cablebot.sandbox.notebook import CablebotWidget
-
-    made = []
-
-    def make(level, **kw):
-        w = CablebotWidget(level, size=kw.pop("size", 400), **kw)
-        made.append(w)
-        return w
-
-    yield make
-    for w in made:
-        w.whatif.close()
-        w.model.close()
-
-
 def _words(w):
     return w.model.scenario.state_dict()["words"]
 
