@@ -1,4 +1,4 @@
-"""Shared test configuration: hypothesis profiles, headless SDL, the notebook widget fixture."""
+"""Shared test configuration: hypothesis profiles, headless SDL, the app and notebook-widget fixtures."""
 
 import os
 
@@ -34,3 +34,22 @@ def make_widget():
     for w in made:
         w.whatif.close()
         w.model.close()
+
+
+@pytest.fixture
+def make_app():
+    """Headless apps (``make_app(level, **kw)``: sync recompute, physics off), closed after the test."""
+    from cablebot.sandbox.app import App
+
+    apps = []
+
+    def make(level, **kw):
+        kw.setdefault("recompute", "sync")
+        kw.setdefault("physics", False)
+        app = App(level, headless=True, size=(600, 600), **kw)
+        apps.append(app)
+        return app
+
+    yield make
+    for app in apps:
+        app.close()

@@ -26,24 +26,6 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 
-@pytest.fixture
-def make_app():
-    from cablebot.sandbox.app import App
-
-    apps = []
-
-    def make(level, **kw):
-        kw.setdefault("recompute", "sync")
-        kw.setdefault("physics", False)
-        app = App(level, headless=True, size=(600, 600), **kw)
-        apps.append(app)
-        return app
-
-    yield make
-    for app in apps:
-        app.close()
-
-
 def _words(state):
     return [tuple(w["words"]) for w in state["workspaces"]]
 

@@ -17,24 +17,6 @@ from tests.scenes import SQUARE
 pygame = pytest.importorskip("pygame")
 
 
-@pytest.fixture
-def make_app():
-    from cablebot.sandbox.app import App
-
-    apps = []
-
-    def make(level, **kw):
-        kw.setdefault("recompute", "sync")
-        kw.setdefault("physics", False)
-        app = App(level, headless=True, size=(600, 600), **kw)
-        apps.append(app)
-        return app
-
-    yield make
-    for app in apps:
-        app.close()
-
-
 def test_space_in_another_workspace_is_refused_and_the_cables_keep_their_words(make_app):
     app = make_app(load_level("two-obstacles"))
     before = app_state(app)
