@@ -71,6 +71,8 @@ def overlap(a: Rect, b: Rect) -> float:
 
 _MEMO: dict[tuple[Any, ...], tuple[int, Rect]] = {}
 """Placements already worked out: the app draws the same labels frame after frame."""
+_RECTS: dict[tuple[Any, ...], tuple[np.ndarray, Rect]] = {}
+"""Each label's candidate boxes and their hull, by text, size and candidates."""
 
 
 def _factors(anchor: str) -> tuple[float, float]:
@@ -83,8 +85,9 @@ def _factors(anchor: str) -> tuple[float, float]:
 class LabelPlacer:
     """Greedy placement over candidate positions; see the module docstring.
 
-    Each label weighs all its candidates against every box at once (numpy arrays kept as the
-    boxes come), so placing a frame's labels costs little next to drawing it.
+    Each label weighs all its candidates at once against the boxes that reach them (numpy
+    arrays kept as the boxes come), and a memo keyed by those boxes alone keeps the placements
+    a drag does not touch, so placing a frame's labels costs little next to drawing it.
     """
 
     def __init__(self, bounds: Rect | None = None) -> None:
@@ -114,17 +117,6 @@ class LabelPlacer:
         """Somewhere a label had better not go (an obstacle), if it has a choice."""
         self._add("soft", rect)
 
-    def costs(self, rects: np.ndarray, soft: bool = True) -> tuple[np.ndarray, np.ndarray]:
-        """Per box (rows of ``rects``): the area shared with taken boxes plus the part out of
-        bounds, and the area shared with the boxes to avoid."""
-        hard = _shared(rects, self._boxes["taken"][: self._count["taken"]])
-        if self.bounds is not None:
-            b = np.asarray([self.bounds], float)
-            hard += (rects[:, 2] - rects[:, 0]) * (rects[:, 3] - rects[:, 1]) - _shared(rects, b)
-        avoid = _shared(rects, self._boxes["soft"][: self._count["soft"]]) if soft else \
-            np.zeros(len(rects))
-        return hard, avoid
-
     def place(self, candidates: Sequence[Candidate], text: str, size: int,
               padded: bool = False, soft: bool = True) -> Candidate:
         """The first free candidate (the least bad one if none is free), now taken.
@@ -132,31 +124,59 @@ class LabelPlacer:
         ``soft=False`` ignores the areas to avoid (an obstacle's own name goes inside it)."""
         if not candidates:
             raise ValueError("a label needs at least one candidate position")
-        nt, ns = self._count["taken"], self._count["soft"]
-        key = (text, size, padded, soft, tuple(candidates), self.bounds,
-               self._boxes["taken"][:nt].tobytes(), self._boxes["soft"][:ns].tobytes())
+        ckey = (text, size, padded, tuple(candidates))
+        boxes = _RECTS.get(ckey)
+        if boxes is None:
+            if len(_RECTS) > 4096:
+                _RECTS.clear()
+            boxes = _RECTS[ckey] = _candidate_rects(candidates, text, size, padded)
+        rects, hull = boxes
+        # only boxes that reach the candidates' hull can cost anything: a drag that moves one
+        # marker leaves the labels far from it where they were (their memo still hits)
+        taken = self._near("taken", hull)
+        shun = self._near("soft", hull) if soft else self._boxes["soft"][:0]
+        key = (ckey, soft, self.bounds, taken.tobytes(), shun.tobytes())
         hit = _MEMO.get(key)
-        if hit is None:  # a frame like the last one places its labels like the last one
+        if hit is None:
             if len(_MEMO) > 4096:
                 _MEMO.clear()
-            hit = _MEMO[key] = self._choose(candidates, text, size, padded, soft)
+            hit = _MEMO[key] = self._choose(rects, taken, shun)
         self.block(hit[1])
         return candidates[hit[0]]
 
-    def _choose(self, candidates: Sequence[Candidate], text: str, size: int, padded: bool,
-                soft: bool) -> tuple[int, Rect]:
-        w, h = text_size(text, size)
-        if padded:
-            w, h = w + 2 * PAD[0], h + 2 * PAD[1]
-        pos = np.asarray([c[0] for c in candidates], float)
-        f = np.asarray([_factors(c[1]) for c in candidates], float)
-        x0, y0 = pos[:, 0] - f[:, 0] * w, pos[:, 1] - f[:, 1] * h
-        rects = np.stack([x0, y0, x0 + w, y0 + h], axis=1)
-        hard, avoid = self.costs(rects, soft)
-        free = np.flatnonzero((hard <= 1e-9) & (avoid <= 1e-9))
-        best = int(free[0]) if len(free) else int(np.lexsort((avoid, hard))[0])
+    def _near(self, kind: str, hull: Rect) -> np.ndarray:
+        """The boxes of ``kind`` that overlap ``hull``."""
+        b = self._boxes[kind][: self._count[kind]]
+        near = (b[:, 0] < hull[2]) & (b[:, 2] > hull[0]) & (b[:, 1] < hull[3]) & (b[:, 3] > hull[1])
+        out: np.ndarray = b[near]
+        return out
+
+    def _choose(self, rects: np.ndarray, taken: np.ndarray, shun: np.ndarray) -> tuple[int, Rect]:
+        """Per candidate box: the area shared with taken boxes plus the part out of bounds, then
+        the area shared with the boxes to shun; the first that costs nothing, else the least."""
+        hard = _shared(rects, taken)
+        if self.bounds is not None:
+            b = np.asarray([self.bounds], float)
+            hard += (rects[:, 2] - rects[:, 0]) * (rects[:, 3] - rects[:, 1]) - _shared(rects, b)
+        cost = _shared(rects, shun)
+        free = np.flatnonzero((hard <= 1e-9) & (cost <= 1e-9))
+        best = int(free[0]) if len(free) else int(np.lexsort((cost, hard))[0])
         x0_, y0_, x1_, y1_ = rects[best].tolist()
         return best, (x0_, y0_, x1_, y1_)
+
+
+def _candidate_rects(candidates: Sequence[Candidate], text: str, size: int,
+                     padded: bool) -> tuple[np.ndarray, Rect]:
+    """The label's box at each candidate (rows ``x0, y0, x1, y1``) and the boxes' hull."""
+    w, h = text_size(text, size)
+    if padded:
+        w, h = w + 2 * PAD[0], h + 2 * PAD[1]
+    pos = np.asarray([c[0] for c in candidates], float)
+    f = np.asarray([_factors(c[1]) for c in candidates], float)
+    x0, y0 = pos[:, 0] - f[:, 0] * w, pos[:, 1] - f[:, 1] * h
+    rects = np.stack([x0, y0, x0 + w, y0 + h], axis=1)
+    lo, hi = rects[:, :2].min(axis=0).tolist(), rects[:, 2:].max(axis=0).tolist()
+    return rects, (lo[0], lo[1], hi[0], hi[1])
 
 
 def _shared(r: np.ndarray, b: np.ndarray) -> np.ndarray:

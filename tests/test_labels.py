@@ -147,3 +147,79 @@ def test_out_of_bounds_candidates_lose():
     p = LabelPlacer((0, 0, 100, 100))
     pos, anchor = p.place([((99, 50), "midleft"), ((50, 50), "center")], "long label", 20)
     assert pos == (50, 50)
+
+
+def _first_fit(placed, markers, soft, bounds, labels):
+    """Reference placement: plain Python over every box, no memo (the greedy rule of the
+    module docstring): the first candidate clear of all taken boxes, in bounds and off the
+    boxes to avoid; else the least (hard, soft) overlap, earliest first."""
+    taken = list(markers)
+    for cands, text, size in labels:
+        costs = []
+        for pos, anchor in cands:
+            r = text_rect(pos, text, size, anchor)
+            area = (r[2] - r[0]) * (r[3] - r[1])
+            hard = sum(overlap(r, b) for b in taken) + area - overlap(r, bounds)
+            costs.append((hard, sum(overlap(r, b) for b in soft), r))
+        free = [i for i, (h, s, _r) in enumerate(costs) if h <= 1e-9 and s <= 1e-9]
+        best = free[0] if free else min(range(len(costs)), key=lambda i: costs[i][:2])
+        placed.append((best, costs))
+        taken.append(costs[best][2])
+    return placed
+
+
+def _placed(markers, soft, bounds, labels):
+    p = LabelPlacer(bounds)
+    for m in markers:
+        p.block(m)
+    for s in soft:
+        p.avoid(s)
+    return [p.place(cands, text, size) for cands, text, size in labels]
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_placer_matches_plain_first_fit_before_and_after_a_marker_moves(seed):
+    """The memo looks only at boxes near a label's candidates: its placements must equal a
+    plain first fit over every box, also when one marker moved between two frames (a drag)."""
+    import random
+
+    rnd = random.Random(seed)
+    bounds = (0.0, 0.0, 300.0, 300.0)
+    pts = [(rnd.uniform(0, 300), rnd.uniform(0, 300)) for _ in range(12)]
+    soft = [(x - 20, y - 15, x + 25, y + 10) for x, y in (rnd.choice(pts) for _ in range(4))]
+    labels = [(around(p, 10, rings=2), f"o{i}", rnd.choice((18, 24))) for i, p in enumerate(pts)]
+    for frame in range(4):
+        k = rnd.randrange(len(pts))  # a drag: one marker (and its label's candidates) moves
+        pts[k] = (pts[k][0] + rnd.uniform(-15, 15), pts[k][1] + rnd.uniform(-15, 15))
+        labels[k] = (around(pts[k], 10, rings=2), labels[k][1], labels[k][2])
+        markers = [circle_rect(p, 5) for p in pts]
+        got = _placed(markers, soft, bounds, labels)
+        for (cands, _t, _s), g, (best, costs) in zip(labels, got, _first_fit([], markers, soft, bounds, labels)):
+            i = cands.index(g)
+            assert i == best or costs[i][:2] == pytest.approx(costs[best][:2], abs=1e-6), (frame, i, best)
+
+
+def test_a_moved_marker_re_places_only_the_labels_it_can_reach(monkeypatch):
+    """A drag moves one marker: labels whose candidates cannot reach it keep their placement
+    from the memo; only the moved marker's own label is worked out again."""
+    from cablebot.sandbox import labels as mod
+
+    calls = []
+    choose = mod.LabelPlacer._choose
+    monkeypatch.setattr(mod.LabelPlacer, "_choose", lambda self, *a: calls.append(1) or choose(self, *a))
+    pts = [(50.5, 50.5), (250.5, 50.5), (50.5, 250.5), (250.5, 250.5)]
+
+    def frame():
+        p = LabelPlacer((0, 0, 300, 300))
+        for q in pts:
+            p.block_circle(q, 6)
+        return [p.place(around(q, 11), f"memo-{i}", 18) for i, q in enumerate(pts)]
+
+    frame()
+    pts[3] = (243.25, 257.75)  # the dragged marker
+    calls.clear()
+    frame()
+    assert len(calls) == 1
+    calls.clear()
+    frame()  # the same frame again: nothing to work out
+    assert calls == []
