@@ -107,25 +107,28 @@ def _pair_events(
     ids = env.ids
     out: list[_Event] = []
     n = len(ids)
-    for u in range(n):
-        for lo in range(n):
-            if u == lo:
-                continue
-            f0, f1 = p0[u][0] - p0[lo][0], p1[u][0] - p1[lo][0]
-            right0 = f0 > 0 or (f0 == 0 and u < lo)
-            right1 = f1 > 0 or (f1 == 0 and u < lo)
-            if right0 == right1:
-                continue
-            t = _root(t0, t1, f0, f1)
-            a = (t - t0) / (t1 - t0)
-            yu = p0[u][1] + a * (p1[u][1] - p0[u][1])
-            yl = p0[lo][1] + a * (p1[lo][1] - p0[lo][1])
-            if yu <= yl:
-                continue  # zeta_u passes below zeta_l: that is zeta_l crossing r_u
-            slope = (f1 - f0) / (t1 - t0)
-            along = f"{ids[lo]}^-1" if right1 else ids[lo]
-            key = (t, Frac(0), Frac(u - lo) / slope)
-            out.append((key, Crossing(float(t), ids[u], ids[lo], along)))
+    # two obstacles that both stay put keep their order: only pairs with a mover can cross
+    # (a drag moves one obstacle of twenty: 38 pairs to test instead of 380)
+    moving = [i for i in range(n) if p0[i] != p1[i]]
+    pairs = sorted({(i, j) for i in moving for j in range(n)} | {(j, i) for i in moving for j in range(n)})
+    for u, lo in pairs:
+        if u == lo:
+            continue
+        f0, f1 = p0[u][0] - p0[lo][0], p1[u][0] - p1[lo][0]
+        right0 = f0 > 0 or (f0 == 0 and u < lo)
+        right1 = f1 > 0 or (f1 == 0 and u < lo)
+        if right0 == right1:
+            continue
+        t = _root(t0, t1, f0, f1)
+        a = (t - t0) / (t1 - t0)
+        yu = p0[u][1] + a * (p1[u][1] - p0[u][1])
+        yl = p0[lo][1] + a * (p1[lo][1] - p0[lo][1])
+        if yu <= yl:
+            continue  # zeta_u passes below zeta_l: that is zeta_l crossing r_u
+        slope = (f1 - f0) / (t1 - t0)
+        along = f"{ids[lo]}^-1" if right1 else ids[lo]
+        key = (t, Frac(0), Frac(u - lo) / slope)
+        out.append((key, Crossing(float(t), ids[u], ids[lo], along)))
     return out
 
 
@@ -135,6 +138,8 @@ def _sweep_events(
     """Rays sweeping over the fixed ``points`` within one leg, with their perturbed sort keys."""
     out: list[_Event] = []
     for i, oid in enumerate(env.ids):
+        if p0[i][0] == p1[i][0]:
+            continue  # a ray that stays put sweeps over nothing
         for k, (ex, ey) in enumerate(points):
             f0, f1 = ex - p0[i][0], ex - p1[i][0]
             if (f0 >= 0) == (f1 >= 0):

@@ -21,6 +21,7 @@ import statistics
 import subprocess
 import sys
 import time
+from typing import Any
 
 os.environ["SDL_VIDEODRIVER"] = "dummy"
 
@@ -85,10 +86,31 @@ def _load() -> str:
         return "n/a"
 
 
-def cluttered_child(seconds: float = 4.0) -> None:
-    """One fresh process: open cluttered-20, wait for the full list, then drag ``o19`` to and fro."""
+def _drag(app: App, rep: tuple[float, float], seconds: float, cap: bool) -> dict[str, float]:
+    """Drag from ``rep`` to and fro (12 units, a 2 s period) for ``seconds``: frame rate, frame
+    times and how often a new scene version's result is shown."""
     import math
 
+    shown, versions, times = app.model.shown, 0, []
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        x = rep[0] + 12 * math.sin(2 * math.pi * (time.perf_counter() - t0) / 2.0)
+        t = time.perf_counter()
+        app.frame([_mouse(app, "mouse_move", tuple(round(v) for v in app.view.to_screen((x, rep[1]))))])
+        times.append(time.perf_counter() - t)
+        if app.model.shown != shown:
+            shown, versions = app.model.shown, versions + 1
+        if cap:
+            app.pace()
+    wall = time.perf_counter() - t0
+    times.sort()
+    return {"fps": len(times) / wall, "own_updates": versions / wall,
+            "frame_ms": 1000 * statistics.median(times), "p95_ms": 1000 * times[int(0.95 * (len(times) - 1))]}
+
+
+def cluttered_child(seconds: float = 4.0) -> None:
+    """One fresh process: open cluttered-20, wait for the full list, then drag ``o19`` to and fro,
+    first at the window's 60 FPS cap, then uncapped (as fast as frames go)."""
     c0, w0 = time.process_time(), time.perf_counter()
     app = App(load_level("cluttered-20"), headless=True, recompute="process", physics=False)
     app.frame([])
@@ -99,42 +121,79 @@ def cluttered_child(seconds: float = 4.0) -> None:
     first["complete_wall"] = time.perf_counter() - w0
     rep = app.model.env.obstacle("o19").rep
     app.frame([_mouse(app, "mouse_down", tuple(round(v) for v in app.view.to_screen(rep)))])
-    shown, versions, frames = app.model.shown, 0, 0
-    t0 = time.perf_counter()
-    while time.perf_counter() - t0 < seconds:
-        x = rep[0] + 12 * math.sin(2 * math.pi * (time.perf_counter() - t0) / 2.0)
-        app.frame([_mouse(app, "mouse_move", tuple(round(v) for v in app.view.to_screen((x, rep[1]))))])
-        frames += 1
-        if app.model.shown != shown:
-            shown, versions = app.model.shown, versions + 1
-        app.pace()
-    wall = time.perf_counter() - t0
+    capped = _drag(app, rep, seconds, cap=True)
+    free = {f"free_{k}": v for k, v in _drag(app, rep, seconds, cap=False).items()}
     app.close()
-    print(json.dumps({**first, "fps": frames / wall, "own_updates": versions / wall}), flush=True)
+    print(json.dumps({**first, **capped, **free, "load": os.getloadavg()[0]}), flush=True)
 
 
-def cluttered(runs: int = 3) -> None:
-    results = []
+KEYS = [("first_wall", "first frame s (wall)"), ("first_cpu", "first frame s (CPU)"),
+        ("complete_wall", "full list s (wall)"), ("fps", "FPS while dragging (cap 60)"),
+        ("frame_ms", "median frame ms (cap 60)"), ("p95_ms", "p95 frame ms (cap 60)"),
+        ("own_updates", "cables' workspace updates/s while dragging (cap 60)"),
+        ("free_fps", "FPS while dragging (uncapped)"), ("free_frame_ms", "median frame ms (uncapped)"),
+        ("free_p95_ms", "p95 frame ms (uncapped)"),
+        ("free_own_updates", "cables' workspace updates/s (uncapped)")]
+
+
+def _code_at(rev: str) -> dict[str, str]:
+    """An environment whose ``cablebot`` package is the repository's code at ``rev`` (a git
+    archive in a temporary folder, put first on ``PYTHONPATH``), to measure old against new."""
+    import tempfile
+
+    root = tempfile.mkdtemp(prefix="cablebot-")
+    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    archive = subprocess.run(["git", "-C", repo, "archive", rev], capture_output=True, check=True).stdout
+    subprocess.run(["tar", "-x", "-C", root], input=archive, check=True)
+    pkg = os.path.join(root, "pkg", "cablebot")
+    os.makedirs(pkg)
+    for name in ("core", "sandbox", "levels"):
+        os.symlink(os.path.join(root, name), os.path.join(pkg, name))
+    return {**os.environ, "PYTHONPATH": os.path.join(root, "pkg")}
+
+
+def _child(env: dict[str, str] | None) -> dict[str, float]:
+    out = subprocess.run([sys.executable, "-m", "tests.benchmarks.bench_app", "--cluttered-child"],
+                         capture_output=True, text=True, timeout=300, env=env).stdout
+    result: dict[str, float] = json.loads(out.strip().splitlines()[-1])
+    return result
+
+
+def _cells(results: list[dict[str, float]], key: str) -> list[Any]:
+    vals = [r[key] for r in results]
+    return [round(statistics.median(vals), 3), f"{min(vals):.3g}-{max(vals):.3g}"]
+
+
+def cluttered(runs: int = 3, against: str | None = None) -> None:
+    """``runs`` fresh processes of this code; with ``against``, as many of the code at that git
+    revision, alternating (old, new, old, new, ...) so both see the same load."""
+    old_env = _code_at(against) if against else None
+    results: list[dict[str, float]] = []
+    old: list[dict[str, float]] = []
     for _ in range(runs):
-        out = subprocess.run([sys.executable, "-m", "tests.benchmarks.bench_app", "--cluttered-child"],
-                             capture_output=True, text=True, timeout=300).stdout
-        results.append(json.loads(out.strip().splitlines()[-1]))
-        print(results[-1], flush=True)
-    keys = [("first_wall", "first frame s (wall)"), ("first_cpu", "first frame s (CPU)"),
-            ("complete_wall", "full list s (wall)"), ("fps", "FPS while dragging (cap 60)"),
-            ("own_updates", "cables' workspace updates/s while dragging")]
-    rows = [[label, round(statistics.median(r[k] for r in results), 3),
-             f"{min(r[k] for r in results):.3g}-{max(r[k] for r in results):.3g}"] for k, label in keys]
+        if old_env is not None:
+            old.append(_child(old_env))
+            print(against, old[-1], flush=True)
+        results.append(_child(None))
+        print("this code", results[-1], flush=True)
+    header = ["measure", "median", "spread"]
+    if against:
+        header = ["measure", "this code: median", "spread", f"{against}: median", "spread"]
+    rows = [[label, *_cells(results, k), *(_cells(old, k) if old else [])] for k, label in KEYS]
+    loads = [r["load"] for r in results + old]
     body = (
         "## cluttered-20 in the app (issue 12)\n\n"
-        "Command: `python -m tests.benchmarks.bench_app --cluttered` (" + machine() + ", 2 shared cores). "
+        "Command: `python -m tests.benchmarks.bench_app --cluttered"
+        + (f" --against {against}" if against else "") + "` (" + machine() + ", 2 shared cores). "
         f"Headless app, recompute in the streaming worker process, {runs} fresh processes (medians, "
-        "min-max spread). First frame: from constructing the app (level loaded) to the first drawn frame, "
+        "min-max spread)" + (f", alternating with {runs} of the code at `{against}`" if against else "")
+        + ". First frame: from constructing the app (level loaded) to the first drawn frame, "
         "which holds the cables' own workspace; full list: until all valid workspaces have streamed in. "
-        "Then obstacle o19 is dragged to and fro (one mouse move a frame, 60 FPS cap) for 4 s; an update "
-        "is a new scene version's result shown. Goals: first frame <= 1 s, 60 FPS, >= 10 updates/s. "
-        "Load average while measuring: " + _load() + "\n\n"
-        + table(["measure", "median", "spread"], rows)
+        "Then obstacle o19 is dragged to and fro (one mouse move a frame) for 4 s at the 60 FPS cap, "
+        "then 4 s uncapped; an update is a new scene version's result shown. Goals: first frame <= 1 s, "
+        "60 FPS, >= 10 updates/s. Load average (1 min) at the end of each run: "
+        + f"{min(loads):.1f}-{max(loads):.1f}\n\n"
+        + table(header, rows)
     )
     write_section("app-cluttered", body)
 
@@ -143,12 +202,15 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--cluttered", action="store_true", help="cluttered-20 in fresh processes")
     parser.add_argument("--cluttered-child", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--against", metavar="REV", help="with --cluttered: also measure the code at "
+                        "this git revision, alternating with this code")
+    parser.add_argument("--runs", type=int, default=3, help="fresh processes per code (default 3)")
     args = parser.parse_args()
     if args.cluttered_child:
         cluttered_child()
         return
     if args.cluttered:
-        cluttered()
+        cluttered(args.runs, args.against)
         return
     rows = []
     for mode in ("process", "thread", "sync"):
