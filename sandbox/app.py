@@ -28,7 +28,7 @@ from .app_play import Playback, robot_first
 from .app_teach import sketch_key, type_key, view_options
 from .canvas import PygameCanvas
 from .design_view import WhatIf, draw_design_panel
-from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer
+from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer, coalesce_motions
 from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
 from .sketch import SKETCH_HIDES
@@ -514,7 +514,10 @@ class App:
     def frame(self, events: list[Any] | None = None, dt: float = 1 / FPS) -> None:
         """One turn of the loop: events, update, draw."""
         t0 = time.perf_counter()
-        for ev in self.pg.event.get() if events is None else events:
+        events = self.pg.event.get() if events is None else events
+        if not self.sketching:  # a sketch keeps every point the mouse went through
+            events = coalesce_motions(events, self.pg.MOUSEMOTION)
+        for ev in events:
             self.handle(ev)
         self.update(dt)
         self.draw()

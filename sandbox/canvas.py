@@ -183,6 +183,7 @@ class PygameCanvas(Canvas):
         self._fonts: dict[int, Any] = {}
         self._wash: Any = None
         self._texts: dict[tuple[str, int, tuple[int, ...]], Any] = {}
+        self._panels: dict[tuple[int, int, Color], Any] = {}
 
     def font(self, size: int) -> Any:
         if size not in self._fonts:
@@ -281,8 +282,13 @@ class PygameCanvas(Canvas):
 
     def _paint_panel(self, rect: tuple[int, int, int, int], color: Color) -> None:
         if len(color) == 4 and color[3] < 255:
-            layer = self.pg.Surface((rect[2], rect[3]), self.pg.SRCALPHA)
-            layer.fill(color)
+            key = (rect[2], rect[3], color)
+            layer = self._panels.get(key)
+            if layer is None:  # the same boxes come back every frame (labels, info, what-if)
+                if len(self._panels) > 256:
+                    self._panels.clear()
+                layer = self._panels[key] = self.pg.Surface((rect[2], rect[3]), self.pg.SRCALPHA)
+                layer.fill(color)
             self.surface.blit(layer, rect[:2])
         else:
             self.pg.draw.rect(self.surface, color[:3], rect)

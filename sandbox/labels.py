@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["Rect", "Candidate", "text_size", "text_rect", "circle_rect", "overlap",
+__all__ = ["Rect", "Candidate", "text_size", "text_units", "units_width", "text_rect", "circle_rect", "overlap",
            "LabelPlacer", "around", "along", "arrow_marks", "scene_placer"]
 
 Rect = tuple[float, float, float, float]
@@ -35,15 +35,28 @@ _WIDTHS = {  # the default pygame font's widest advance per character over sizes
     0.45: "sFJL+=<>a#YbpEV0389kxdgq", 0.5: "hnouvBDPUZ2&", 0.55: "CyzKOSX", 0.6: "GHNQR",
     0.65: "wAMW%", 0.7: "m@",
 }
-_WIDTH = {ch: w for w, chars in _WIDTHS.items() for ch in chars}
+_UNITS = {ch: round(20 * w) for w, chars in _WIDTHS.items() for ch in chars}
+"""The advances in twentieths of the font size: integers, so widths add up exactly (a line
+wrapped word by word measures what the whole line measures)."""
+WIDE = 14
+"""Twentieths for a character not listed."""
 PAD = (4.0, 2.0)
 """Half the padding of a label drawn on a background (the canvas inflates by 8 x 4)."""
 
 
+def text_units(text: str) -> int:
+    """The text's advance in twentieths of the font size (see :func:`text_size`)."""
+    return sum(_UNITS.get(ch, WIDE) for ch in text)
+
+
+def units_width(units: int, size: int) -> float:
+    """Pixels of ``units`` twentieths at font ``size``, as :func:`text_size` measures."""
+    return units / 20 * size + 2
+
+
 def text_size(text: str, size: int) -> tuple[float, float]:
     """An upper bound of the rendered text's width and height at font ``size``."""
-    w = sum(_WIDTH.get(ch, 0.7) for ch in text)
-    return (w * size + 2, 0.75 * size)
+    return (units_width(text_units(text), size), 0.75 * size)
 
 
 def text_rect(pos: Sequence[float], text: str, size: int, anchor: str = "center",

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from .labels import text_size
+from .labels import text_size, text_units, units_width
 
 __all__ = ["LegendItem", "wrap_px", "legend_rows", "draw_legend", "info_height", "HEAD", "LINE",
            "ROW", "STATUS_SIZE", "LEGEND_SIZE"]
@@ -29,13 +29,20 @@ SWATCH = 22
 
 
 def wrap_px(text: str, size: int, width: float) -> list[str]:
-    """Greedy word wrap so that no line is wider than ``width`` pixels at font ``size``."""
+    """Greedy word wrap so that no line is wider than ``width`` pixels at font ``size``.
+
+    Each line's width is kept as it grows (integer units add exactly), so a long status line
+    costs one pass, not one measurement of every prefix."""
     lines: list[str] = []
+    used, space = 0, text_units(" ")
     for word in text.split():
-        if lines and text_size(lines[-1] + " " + word, size)[0] <= width:
+        units = text_units(word)
+        if lines and units_width(used + space + units, size) <= width:
             lines[-1] += " " + word
+            used += space + units
         else:
             lines.append(word)
+            used = units
     return lines
 
 

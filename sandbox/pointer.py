@@ -26,7 +26,7 @@ from typing import Any
 
 from .app_model import Model
 
-__all__ = ["Drag", "Pointer", "PICK_PX", "TOOLS", "EDIT_KEYS"]
+__all__ = ["Drag", "Pointer", "PICK_PX", "TOOLS", "EDIT_KEYS", "coalesce_motions"]
 
 TOOLS = ("move", "edit")
 """What button 1 does: move things and add anchors/tasks, or build the scene."""
@@ -224,3 +224,12 @@ class Pointer:
         if self.drag is not None:
             self.model.history.end()
         self.drag = None
+
+
+def coalesce_motions(events: Sequence[Any], motion: int) -> list[Any]:
+    """``events`` with each run of consecutive mouse motions (type ``motion``) cut to its last:
+    a window delivers several motions a frame while the mouse moves, and each one of a drag
+    moves an obstacle, pushes the cables and reads the drag's stages; the frame shows only
+    where the pointer ended.  Presses, releases and keys stay in their order."""
+    return [ev for ev, nxt in zip(events, [*events[1:], None])
+            if not (ev.type == motion and nxt is not None and nxt.type == motion)]

@@ -13,6 +13,8 @@ from __future__ import annotations
 import itertools
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from cablebot.core.level import builtin_levels, load_level
 from cablebot.sandbox.canvas import RecordingCanvas
@@ -223,3 +225,18 @@ def test_a_moved_marker_re_places_only_the_labels_it_can_reach(monkeypatch):
     calls.clear()
     frame()  # the same frame again: nothing to work out
     assert calls == []
+
+
+@given(st.lists(st.text(alphabet="abmwW il.,|:()0123456789^-", min_size=1, max_size=12), max_size=40),
+       st.sampled_from([14, 17, 18, 20]), st.integers(40, 800))
+def test_wrap_px_is_the_greedy_wrap_measured_line_by_line(words, size, width):
+    """Widths kept word by word equal the whole line's measure: every line fits (or is one
+    word), and the next line's first word would not have fitted on it."""
+    from cablebot.sandbox.legend import wrap_px
+
+    lines = wrap_px(" ".join(words), size, width)
+    assert " ".join(lines).split() == " ".join(words).split()
+    for i, line in enumerate(lines):
+        assert text_size(line, size)[0] <= width or " " not in line
+        if i + 1 < len(lines):
+            assert text_size(line + " " + lines[i + 1].split()[0], size)[0] > width
