@@ -28,6 +28,7 @@ from .app_play import Playback, robot_first
 from .app_teach import sketch_key, type_key, view_options
 from .canvas import PygameCanvas
 from .design_view import WhatIf, draw_design_panel
+from .frame_cache import Backdrop
 from .pointer import EDIT_KEYS, PICK_PX, Drag, Pointer, coalesce_motions
 from .progress import count, default_output
 from .render import DEFAULT_LAYERS, EMPTY, LAYERS, Scene, draw_scene, make_view
@@ -114,6 +115,7 @@ class App:
         self.whatif = WhatIf(self.model, mode="thread" if recompute == "sync" else recompute)
         self.view = make_view(level.environment, size, **view_options(level, size))
         self.canvas = PygameCanvas(self.screen, self.view)
+        self.backdrop = Backdrop()  # the room and the workspaces, kept while they do not change
         self.layers = set(DEFAULT_LAYERS)
         self.pointer = Pointer(self.model)
         self.playback: Playback | None = None
@@ -492,7 +494,7 @@ class App:
                                                      **view_options(self.level, self.view.size))
         # sketch mode shows what words are made of: rays and obstacles, not the workspaces
         layers = self.layers - SKETCH_HIDES if self.sketching else self.layers
-        draw_scene(self.canvas, self.scene(), layers)
+        draw_scene(self.canvas, self.scene(), layers, self.backdrop)
         if self.whatif.panel_open:
             draw_design_panel(self.canvas, self.whatif)
         if self.show_help:

@@ -473,16 +473,31 @@ _PAINTERS = {
 }
 
 
-def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS) -> None:
-    """Draw ``scene`` on ``canvas``, the chosen layers in their fixed bottom-to-top order."""
+def _draw_backdrop(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str]) -> None:
+    """The background, the room's rectangle and the workspaces layer."""
     canvas.clear(BACKGROUND)
     with canvas.layer("bounds"):
         env = scene.environment
         canvas.polygon([(0, 0), (env.width, 0), (env.width, env.height), (0, env.height)],
                        fill=(255, 255, 255), outline=BOUNDS, width=2)
+    if "workspaces" in layers:
+        with canvas.layer("workspaces"):
+            _draw_workspaces(canvas, scene)
+
+
+def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
+               backdrop: Any = None) -> None:
+    """Draw ``scene`` on ``canvas``, the chosen layers in their fixed bottom-to-top order.
+
+    ``backdrop`` (a :class:`cablebot.sandbox.frame_cache.Backdrop`, the app's) copies the bottom
+    of the picture from the last frame when it is unchanged."""
+    if backdrop is None:
+        _draw_backdrop(canvas, scene, layers)
+    else:
+        backdrop.draw(canvas, scene, layers, lambda: _draw_backdrop(canvas, scene, layers))
     canvas.labels = scene_placer(canvas.view, scene, layers, CABLE_ARROWS, TOUR_ARROWS)
     try:
-        for name in LAYERS:
+        for name in LAYERS[1:]:  # LAYERS[0], the workspaces, is in the backdrop
             if name in layers:
                 with canvas.layer(name):
                     if name == "info":

@@ -62,3 +62,56 @@ def test_translucent_boxes_are_made_once_not_every_frame(make_app, monkeypatch):
     monkeypatch.setattr(app.canvas.pg, "Surface", lambda *a, **k: made.append(a) or real(*a, **k))
     app.draw()
     assert made == []
+
+
+def _fresh(app):
+    """The app's frame drawn from scratch on a new surface (no backdrop kept)."""
+    from cablebot.sandbox.canvas import PygameCanvas
+    from cablebot.sandbox.render import draw_scene
+    from cablebot.sandbox.sketch import SKETCH_HIDES
+
+    surface = pygame.Surface(app.screen.get_size())
+    layers = app.layers - SKETCH_HIDES if app.sketching else app.layers
+    draw_scene(PygameCanvas(surface, app.view), app.scene(), layers)
+    return pygame.image.tobytes(surface, "RGB")
+
+
+def _drawn(app):
+    app.draw()
+    return pygame.image.tobytes(app.screen, "RGB")
+
+
+def _key(app, name, mod=0):
+    return app.pg.event.Event(app.pg.KEYDOWN, key=app.pg.key.key_code(name), mod=mod)
+
+
+def test_backdrop_is_kept_while_only_the_obstacle_moves_and_redrawn_when_it_changes(make_app, monkeypatch):
+    """The room and the workspaces are copied from the last frame while a drag waits for its
+    result, and drawn again when a result arrives, after an undo, a layer switched, another
+    workspace chosen, or a new view; every frame equals a fresh drawing of its scene."""
+    app = make_app(load_level("paper-fig7"))
+    app.frame([])
+    n = app.backdrop.redraws
+    assert _drawn(app) == _fresh(app) and app.backdrop.redraws == n
+    monkeypatch.setattr(app.model, "poll", lambda: False)  # the worker's result is on its way
+    app.frame([_mouse(app, "mouse_down", _px(app, (35.0, 125.0)))])
+    for k in range(1, 4):
+        app.frame([_mouse(app, "mouse_move", _px(app, (35.0, 125.0 + 4 * k)))])
+        assert app.model.pending and _drawn(app) == _fresh(app)
+    assert app.backdrop.redraws == n + 1  # once: the highlight turned dashed (pending)
+    app.frame([_mouse(app, "mouse_up", _px(app, (35.0, 137.0)))])
+    monkeypatch.undo()
+    steps = [app.model.settle,  # the result arrived
+             lambda: app.handle(_key(app, "z", app.pg.KMOD_CTRL)),  # undo
+             lambda: app.handle(_key(app, "1")),  # the workspaces layer off
+             lambda: app.handle(_key(app, "1")),  # and on again
+             lambda: app.handle(_key(app, "tab")),  # another workspace highlighted
+             lambda: app.handle(_key(app, "1")),  # the workspaces layer off again
+             lambda: app.handle(_key(app, "w"))]  # sketch mode: a new view (room for its panel)
+    for k, step in enumerate(steps):
+        before = app.backdrop.redraws
+        picture = _drawn(app)
+        step()
+        app.model.settle()
+        assert _drawn(app) != picture and app.backdrop.redraws == before + 1, k
+        assert _drawn(app) == _fresh(app) and app.backdrop.redraws == before + 1, k
