@@ -91,21 +91,24 @@ def _drag(app: App, rep: tuple[float, float], seconds: float, cap: bool) -> dict
     times and how often a new scene version's result is shown."""
     import math
 
-    shown, versions, times = app.model.shown, 0, []
+    shown, versions, times, cpu = app.model.shown, 0, [], []
     t0 = time.perf_counter()
     while time.perf_counter() - t0 < seconds:
         x = rep[0] + 12 * math.sin(2 * math.pi * (time.perf_counter() - t0) / 2.0)
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         app.frame([_mouse(app, "mouse_move", tuple(round(v) for v in app.view.to_screen((x, rep[1]))))])
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
         if app.model.shown != shown:
             shown, versions = app.model.shown, versions + 1
         if cap:
             app.pace()
     wall = time.perf_counter() - t0
     times.sort()
+    cpu.sort()
     return {"fps": len(times) / wall, "own_updates": versions / wall,
-            "frame_ms": 1000 * statistics.median(times), "p95_ms": 1000 * times[int(0.95 * (len(times) - 1))]}
+            "frame_ms": 1000 * statistics.median(times), "p95_ms": 1000 * times[int(0.95 * (len(times) - 1))],
+            "cpu_ms": 1000 * statistics.median(cpu), "cpu_p95_ms": 1000 * cpu[int(0.95 * (len(cpu) - 1))]}
 
 
 def cluttered_child(seconds: float = 4.0) -> None:
@@ -130,9 +133,11 @@ def cluttered_child(seconds: float = 4.0) -> None:
 KEYS = [("first_wall", "first frame s (wall)"), ("first_cpu", "first frame s (CPU)"),
         ("complete_wall", "full list s (wall)"), ("fps", "FPS while dragging (cap 60)"),
         ("frame_ms", "median frame ms (cap 60)"), ("p95_ms", "p95 frame ms (cap 60)"),
+        ("cpu_ms", "median frame CPU ms (cap 60)"), ("cpu_p95_ms", "p95 frame CPU ms (cap 60)"),
         ("own_updates", "cables' workspace updates/s while dragging (cap 60)"),
         ("free_fps", "FPS while dragging (uncapped)"), ("free_frame_ms", "median frame ms (uncapped)"),
-        ("free_p95_ms", "p95 frame ms (uncapped)"),
+        ("free_p95_ms", "p95 frame ms (uncapped)"), ("free_cpu_ms", "median frame CPU ms (uncapped)"),
+        ("free_cpu_p95_ms", "p95 frame CPU ms (uncapped)"),
         ("free_own_updates", "cables' workspace updates/s (uncapped)")]
 
 
