@@ -80,7 +80,11 @@ def _breakpoints(scenario: Scenario) -> list[Fraction]:
 def _reps_at(env: Environment, scenario: Scenario, t: Fraction) -> list[_XY]:
     out = []
     for o in env.obstacles:
-        dx, dy = _waypoint_offset(scenario.moves.get(o.id, ()), t)
+        waypoints = scenario.moves.get(o.id, ())
+        if not waypoints:  # an obstacle the scenario leaves alone (all but one in a drag)
+            out.append((Frac(o.rep[0]), Frac(o.rep[1])))
+            continue
+        dx, dy = _waypoint_offset(waypoints, t)
         out.append((Frac(o.rep[0]) + dx, Frac(o.rep[1]) + dy))
     return out
 
@@ -100,6 +104,12 @@ def _root(t0: Fraction, t1: Fraction, f0: Fraction, f1: Fraction) -> Fraction:
     return t0 + (t1 - t0) * f0 / (f0 - f1)
 
 
+def _same_side(d0: float, d1: float, margin: float) -> bool:
+    """Both float differences clear of zero by ``margin`` (far beyond their rounding) and of one
+    sign: the exact ones have that sign too, so the pair does not cross (no Fractions needed)."""
+    return (d0 > margin and d1 > margin) or (d0 < -margin and d1 < -margin)
+
+
 def _pair_events(
     env: Environment, t0: Fraction, t1: Fraction, p0: list[_XY], p1: list[_XY]
 ) -> list[_Event]:
@@ -111,8 +121,10 @@ def _pair_events(
     # (a drag moves one obstacle of twenty: 38 pairs to test instead of 380)
     moving = [i for i in range(n) if p0[i] != p1[i]]
     pairs = sorted({(i, j) for i in moving for j in range(n)} | {(j, i) for i in moving for j in range(n)})
+    x0, x1 = [float(p[0]) for p in p0], [float(p[0]) for p in p1]
+    margin = 1e-9 * (1.0 + max(map(abs, x0 + x1), default=0.0))
     for u, lo in pairs:
-        if u == lo:
+        if u == lo or _same_side(x0[u] - x0[lo], x1[u] - x1[lo], margin):
             continue
         f0, f1 = p0[u][0] - p0[lo][0], p1[u][0] - p1[lo][0]
         right0 = f0 > 0 or (f0 == 0 and u < lo)

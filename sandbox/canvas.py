@@ -10,6 +10,7 @@ labels stay legible whatever the world's units.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from collections.abc import Iterator, Sequence
@@ -169,6 +170,13 @@ def _dashes(a: tuple[float, float], b: tuple[float, float], on: float = 9.0,
         t = u + off
 
 
+@functools.lru_cache(maxsize=1024)
+def _dash_list(a: tuple[float, float], b: tuple[float, float]) -> tuple[
+        tuple[tuple[float, float], tuple[float, float]], ...]:
+    """:func:`_dashes` kept: the rays of the obstacles not dragged are the same every frame."""
+    return tuple(_dashes(a, b))
+
+
 class PygameCanvas(Canvas):
     """Paints onto a pygame surface (window, headless screenshot, GIF frame, notebook PNG)."""
 
@@ -239,7 +247,7 @@ class PygameCanvas(Canvas):
         if dashed:
             seq = pts + [pts[0]] if closed else pts
             for a, b in zip(seq, seq[1:]):
-                for p, q in _dashes(a, b):
+                for p, q in _dash_list(a, b):
                     draw.line(self.surface, color, p, q, width)
             return
         if width <= 1:
