@@ -31,6 +31,7 @@ from cablebot.sandbox.app_script import _mouse  # noqa: E402
 
 from ._results import machine, note, table, write_section  # noqa: E402
 
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PATH = [(35.0, 125.0), (35.0, 170.0), (150.0, 170.0), (35.0, 170.0)]
 SPEED = 90.0  # world units a second: a brisk drag
 
@@ -141,20 +142,34 @@ KEYS = [("first_wall", "first frame s (wall)"), ("first_cpu", "first frame s (CP
         ("free_own_updates", "cables' workspace updates/s (uncapped)")]
 
 
-def _code_at(rev: str) -> dict[str, str]:
-    """An environment whose ``cablebot`` package is the repository's code at ``rev`` (a git
-    archive in a temporary folder, put first on ``PYTHONPATH``), to measure old against new."""
+def _scratch(prefix: str) -> str:
+    """A temporary folder, removed when this process exits."""
+    import atexit
+    import shutil
     import tempfile
 
-    root = tempfile.mkdtemp(prefix="cablebot-")
-    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    archive = subprocess.run(["git", "-C", repo, "archive", rev], capture_output=True, check=True).stdout
-    subprocess.run(["tar", "-x", "-C", root], input=archive, check=True)
-    pkg = os.path.join(root, "pkg", "cablebot")
+    path = tempfile.mkdtemp(prefix=prefix)
+    atexit.register(shutil.rmtree, path, ignore_errors=True)
+    return path
+
+
+def _package_env(root: str) -> dict[str, str]:
+    """An environment whose ``cablebot`` package is the code under ``root`` (a folder of
+    symbolic links put first on ``PYTHONPATH``): both sides of a comparison import alike."""
+    pkg = os.path.join(_scratch("cablebot-pkg-"), "cablebot")
     os.makedirs(pkg)
     for name in ("core", "sandbox", "levels"):
         os.symlink(os.path.join(root, name), os.path.join(pkg, name))
-    return {**os.environ, "PYTHONPATH": os.path.join(root, "pkg")}
+    return {**os.environ, "PYTHONPATH": os.path.dirname(pkg)}
+
+
+def _code_at(rev: str) -> dict[str, str]:
+    """The environment of the repository's code at ``rev`` (a git archive in a temporary
+    folder), to measure old against new."""
+    root = _scratch("cablebot-")
+    archive = subprocess.run(["git", "-C", REPO, "archive", rev], capture_output=True, check=True).stdout
+    subprocess.run(["tar", "-x", "-C", root], input=archive, check=True)
+    return _package_env(root)
 
 
 def _child(env: dict[str, str] | None) -> dict[str, float]:
@@ -173,13 +188,14 @@ def cluttered(runs: int = 3, against: str | None = None) -> None:
     """``runs`` fresh processes of this code; with ``against``, as many of the code at that git
     revision, alternating (old, new, old, new, ...) so both see the same load."""
     old_env = _code_at(against) if against else None
+    new_env = _package_env(REPO) if against else None
     results: list[dict[str, float]] = []
     old: list[dict[str, float]] = []
     for _ in range(runs):
         if old_env is not None:
             old.append(_child(old_env))
             print(against, old[-1], flush=True)
-        results.append(_child(None))
+        results.append(_child(new_env))
         print("this code", results[-1], flush=True)
     header = ["measure", "median", "spread"]
     if against:
