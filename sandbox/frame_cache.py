@@ -40,7 +40,10 @@ class Backdrop:
     def draw(self, canvas: Any, scene: Any, layers: Collection[str], paint: Callable[[], None]) -> None:
         """Blit the kept backdrop onto ``canvas.surface``, or run ``paint`` (which draws it) and
         keep a copy of what it drew."""
-        surface = canvas.surface
+        surface = getattr(canvas, "surface", None)
+        if surface is None or canvas.record:  # a trace holds every call, every frame
+            paint()
+            return
         shown = tuple(scene.workspaces) if "workspaces" in layers else ()
         key = (canvas.view, scene.highlight, scene.pending)  # the view holds the room and the size
         if self._copy is not None and self._same(key, shown):
