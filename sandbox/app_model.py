@@ -403,11 +403,14 @@ class Model(SceneEditing):
             return False
         if any(u.id != oid and abs(u.rep[0] - o.rep[0]) < 1e-9 for u in env.obstacles):
             return False
-        for u in env.obstacles:
-            if u.id != oid and poly.intersection(u.polygon).area > 1e-9:
+        for u in env.obstacles:  # boxes apart first: shapely only for the neighbours
+            b = u.polygon.bounds
+            if (u.id != oid and b[0] < x1 and x0 < b[2] and b[1] < y1 and y0 < b[3]
+                    and poly.intersection(u.polygon).area > 1e-9):
                 return False
         pts = [*self.anchors, *self.tasks, *([self.robot] if self.robot else [])]
-        return not any(poly.contains(ShapelyPoint(*p)) for p in pts)
+        return not any(x0 <= p[0] <= x1 and y0 <= p[1] <= y1 and poly.contains(ShapelyPoint(*p))
+                       for p in pts)
 
     def set_limit(self, limit: float) -> None:
         if not limit > 0:
