@@ -186,17 +186,21 @@ def _cells(results: list[dict[str, float]], key: str) -> list[Any]:
 
 def cluttered(runs: int = 3, against: str | None = None) -> None:
     """``runs`` fresh processes of this code; with ``against``, as many of the code at that git
-    revision, alternating (old, new, old, new, ...) so both see the same load."""
+    revision, alternating (old, new, new, old, ...) so both see the same load."""
     old_env = _code_at(against) if against else None
     new_env = _package_env(REPO) if against else None
     results: list[dict[str, float]] = []
     old: list[dict[str, float]] = []
-    for _ in range(runs):
-        if old_env is not None:
-            old.append(_child(old_env))
-            print(against, old[-1], flush=True)
-        results.append(_child(new_env))
-        print("this code", results[-1], flush=True)
+    for k in range(runs):
+        # ABBA order: neither code always runs right after the other's (its worker exiting)
+        for which in (("old", "new") if k % 2 == 0 else ("new", "old")) if old_env else ("new",):
+            if which == "old":
+                old.append(_child(old_env))
+                print(against, old[-1], flush=True)
+            else:
+                results.append(_child(new_env))
+                print("this code", results[-1], flush=True)
+            time.sleep(1.0)  # let the last run's worker process go
     header = ["measure", "median", "spread"]
     if against:
         header = ["measure", "this code: median", "spread", f"{against}: median", "spread"]
@@ -207,7 +211,7 @@ def cluttered(runs: int = 3, against: str | None = None) -> None:
         "Command: `python -m tests.benchmarks.bench_app --cluttered"
         + (f" --against {against}" if against else "") + "` (" + machine() + ", 2 shared cores). "
         f"Headless app, recompute in the streaming worker process, {runs} fresh processes (medians, "
-        "min-max spread)" + (f", alternating with {runs} of the code at `{against}`" if against else "")
+        "min-max spread)" + (f", alternating (ABBA) with {runs} of the code at `{against}`" if against else "")
         + ". First frame: from constructing the app (level loaded) to the first drawn frame, "
         "which holds the cables' own workspace; full list: until all valid workspaces have streamed in. "
         "Then obstacle o19 is dragged to and fro (one mouse move a frame) for 4 s at the 60 FPS cap, "
