@@ -290,6 +290,9 @@ def scene_placer(view: Any, s: Any, layers: Collection[str], cable_arrows: float
             dots([q for t, e in arrow_marks(pts, spacing / view.scale)
                   for q in (t, ((t[0] + e[0]) / 2, (t[1] + e[1]) / 2), e)], 8)
     for o in s.environment.obstacles:
-        xs, ys = zip(*(view.to_screen(q) for q in o.points))
-        p.avoid((min(xs), min(ys), max(xs), max(ys)))
+        # the view scales and flips, and rounding keeps order: the screen box of the points is
+        # the screen image of their world box (the polygon's bounds, computed once)
+        x0, y0, x1, y1 = o.polygon.bounds
+        (sx0, sy0), (sx1, sy1) = view.to_screen((x0, y1)), view.to_screen((x1, y0))
+        p.avoid((sx0, sy0, sx1, sy1))
     return p

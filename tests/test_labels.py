@@ -240,3 +240,20 @@ def test_wrap_px_is_the_greedy_wrap_measured_line_by_line(words, size, width):
         assert text_size(line, size)[0] <= width or " " not in line
         if i + 1 < len(lines):
             assert text_size(line + " " + lines[i + 1].split()[0], size)[0] > width
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_obstacle_boxes_to_avoid_are_the_boxes_of_their_screen_points(seed):
+    """The placer's boxes to avoid come from each polygon's world bounds: they must be the
+    boxes of the obstacle's corners on screen (the flip of y included)."""
+    from cablebot.sandbox.labels import scene_placer
+    from cablebot.sandbox.render import Scene
+    from tests.scenes import random_environment
+
+    env = random_environment(12, seed)
+    view = make_view(env, (700, 640))
+    p = scene_placer(view, Scene(env, ()), {"obstacles"}, 170, 110)
+    got = p._boxes["soft"][: p._count["soft"]].tolist()
+    for box, o in zip(got, env.obstacles, strict=True):
+        xs, ys = zip(*(view.to_screen(q) for q in o.points))
+        assert box == [min(xs), min(ys), max(xs), max(ys)]
