@@ -14,10 +14,12 @@ being several times smaller.
 Visibility is decided with orientation predicates (numpy, many segment/edge pairs at once).
 The predicates are exact for coordinates on a grid (integers or halves); for arbitrary floats
 they are the usual double-precision ones.  The build takes the corner pairs a block of rows at a
-time, keeps the bitangent ones, and walks each through a grid of obstacle edges from one end,
-stopping at the first edge it enters: memory stays bounded by the block (about 300 MB at 1,000
-obstacles), and a blocked pair costs the cells up to its first obstacle rather than every
-obstacle its line passes.  ``method="reference"`` keeps the original build (every pair against
+time, keeps the bitangent ones, drops those that an occlusion horizon shows blocked (a corner's
+near obstacles hide whole sectors of directions beyond some distance: :mod:`.occlusion`, about
+nine in ten of the candidates at 1,000 obstacles), and walks each remaining pair through a grid
+of obstacle edges from one end, stopping at the first edge it enters: memory stays bounded by
+the block (about 330 MB at 1,000 obstacles), and a blocked pair costs the cells up to its first
+obstacle rather than every obstacle its line passes.  ``method="reference"`` keeps the original build (every pair against
 every ring whose box its line crosses) for comparison.
 
 >>> from cablebot.core.environment import Environment, Obstacle
@@ -41,11 +43,14 @@ from .environment import Environment
 from .errors import NoPathError
 from .geometry import BoolArray, FloatArray, IntArray, Point, as_point
 from .homotopy import segments_codes_both
+from .occlusion import beyond_horizon, convex_pieces, horizons
 
 __all__ = ["VisibilityGraph", "Edge", "METHODS"]
 
 Edge = tuple[int, float, tuple[int, ...]]
 """``(neighbour, length, codes)``: ``codes`` is the edge's h-signature as signed letter codes."""
+Hits = Callable[[IntArray, IntArray, tuple[FloatArray, FloatArray] | None], BoolArray]
+"""``hits(segments, ring edges, their side tests or None)``: does each segment enter across the edge?"""
 
 _CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
 _PAIRS = 1 << 18  # candidate vertex pairs per block of the build (bounds its memory)
@@ -148,8 +153,7 @@ class _EdgeGrid:
         return np.clip(np.floor((xy - self.lo) / self.side).astype(np.int64), 0, self.shape - 1)
 
     def blocked(
-        self, P: FloatArray, Q: FloatArray, hits: Callable[[IntArray, IntArray], BoolArray], skip: IntArray
-    ) -> BoolArray:
+        self, P: FloatArray, Q: FloatArray, hits: Hits, skip: IntArray) -> BoolArray:
         """For each segment ``P[k] -> Q[k]``: does ``hits(segments, edges)`` hold for an edge on its way?
 
         ``skip[k]`` (shape ``(m, 2)``) names rings whose edges segment ``k`` need not be tested
@@ -185,8 +189,11 @@ class _EdgeGrid:
                 near = np.flatnonzero(oa * ob <= 0)
                 r, w = self.ring[k[near]], who[near]
                 test = near[(r != s0[w]) & (r != s1[w])]
-                ws, ks = self._whole_pinches(who[test], k[test])
-                hit = ws[hits(seg[ws], ks)]
+                if (self.pinch[k[test]] >= 0).any():
+                    ws, ks = self._whole_pinches(who[test], k[test])
+                    hit = ws[hits(seg[ws], ks, None)]
+                else:  # the side tests above are the exact test's first step: hand them on
+                    hit = who[test][hits(seg[who[test]], k[test], (oa[test], ob[test]))]
                 blocked[seg[hit]] = True
                 keep[hit] = False
             state = [a[keep] for a in state]
@@ -344,6 +351,7 @@ class VisibilityGraph:
         rv = np.asarray(self.ring_vertex, int)[ids]
         eo = np.where(rv[:, None] >= 0, self._eout[rv], 0.0)  # free points: every line supports them
         ei = np.where(rv[:, None] >= 0, self._ein[rv], 0.0)
+        hz = horizons(pts, convex_pieces([o.polygon for o in self.env.obstacles]))
         step = max(1, _PAIRS // n)
         for r0 in range(0, n - 1, step):  # blocks of rows of the upper triangle: bounded memory
             rows, cols = np.arange(r0, min(r0 + step, n - 1)), np.arange(r0 + 1, n)
@@ -352,7 +360,9 @@ class VisibilityGraph:
             ok = _supports(dx, dy, eo[rows, None], ei[rows, None]) & _supports(dx, dy, eo[cols], ei[cols])
             ok &= (cols[None, :] > rows[:, None]) & ((dx != 0) | (dy != 0))
             a, b = np.nonzero(ok)
-            self._link(ids[rows[a]], ids[cols[b]])
+            a, b = rows[a], cols[b]
+            hidden = beyond_horizon(hz, a, pts[a], pts[b]) | beyond_horizon(hz, b, pts[b], pts[a])
+            self._link(ids[a[~hidden]], ids[b[~hidden]])
 
     def _connect(self, i: IntArray, j: IntArray) -> None:
         """Test candidate pairs ``(i[k], j[k])`` and add the visible bitangent ones."""
@@ -471,7 +481,10 @@ class VisibilityGraph:
         blocked[seg[self._pair_hits(P, Q, seg, k)]] = True
         return blocked
 
-    def _pair_hits(self, P: FloatArray, Q: FloatArray, seg: IntArray, k: IntArray) -> BoolArray:
+    def _pair_hits(
+        self, P: FloatArray, Q: FloatArray, seg: IntArray, k: IntArray,
+        sides: tuple[FloatArray, FloatArray] | None = None,
+    ) -> BoolArray:
         """For each pair, does segment ``P[seg] -> Q[seg]`` enter the obstacle across ring edge ``k``?
 
         A proper crossing of the edge, or a degenerate contact (a ring vertex on the open segment,
@@ -480,14 +493,19 @@ class VisibilityGraph:
         first, on two of the five inputs.
         """
         hit = np.zeros(len(seg), bool)
-        A, B, p = self._A[k], self._B[k], P[seg]
+        A, p = self._A[k], P[seg]
         d = Q[seg] - p
-        oa: FloatArray = d[:, 0] * (A[:, 1] - p[:, 1]) - d[:, 1] * (A[:, 0] - p[:, 0])
-        ob = d[:, 0] * (B[:, 1] - p[:, 1]) - d[:, 1] * (B[:, 0] - p[:, 0])
-        near = np.flatnonzero(oa * ob <= 0)
-        if len(near) == 0:
-            return hit
-        k, A, p, d, oa, ob = k[near], A[near], p[near], d[near], oa[near], ob[near]
+        if sides is None:
+            B = self._B[k]
+            oa: FloatArray = d[:, 0] * (A[:, 1] - p[:, 1]) - d[:, 1] * (A[:, 0] - p[:, 0])
+            ob = d[:, 0] * (B[:, 1] - p[:, 1]) - d[:, 1] * (B[:, 0] - p[:, 0])
+            near = np.flatnonzero(oa * ob <= 0)
+            if len(near) == 0:
+                return hit
+            k, A, p, d, oa, ob = k[near], A[near], p[near], d[near], oa[near], ob[near]
+        else:  # every pair already has the edge's ends on both sides of the line, or on it
+            oa, ob = sides
+            near = np.arange(len(seg))
         e, q = self._eout[k], Q[seg[near]]
         sp = e[:, 0] * (p[:, 1] - A[:, 1]) - e[:, 1] * (p[:, 0] - A[:, 0])
         sq = e[:, 0] * (q[:, 1] - A[:, 1]) - e[:, 1] * (q[:, 0] - A[:, 0])
