@@ -81,7 +81,8 @@ def segments_codes_both(
         return out, back
     n = len(reps)
     letters = np.array(list(range(-n, n + 1)), dtype=object)  # shared ints: index code + n
-    code = np.where(P[seg, 0] >= reps[ray, 0], 1, -1) * (ray + 1)
+    px = np.repeat(P[:, 0], np.bincount(seg, minlength=m))  # seg comes grouped, segment by segment
+    code = np.where(px >= reps[ray, 0], 1, -1) * (ray + 1)
     fwd = tuple(letters[code + n].tolist())  # every word in crossing order, one after another
     inv = tuple(letters[n - code[::-1]].tolist())  # the inverse words, last segment first
     total = len(seg)
@@ -96,16 +97,16 @@ def segments_codes_both(
 def _crossings(P: FloatArray, Q: FloatArray, reps: FloatArray) -> tuple[IntArray, IntArray]:
     """Segment and ray of every crossing above its point, grouped by segment, in crossing order."""
     by_x = np.argsort(reps[:, 0], kind="stable")
-    zx = reps[by_x, 0]
+    zx, zy = reps[by_x, 0], reps[by_x, 1]
     lo = np.searchsorted(zx, np.minimum(P[:, 0], Q[:, 0]), side="right")
     hi = np.searchsorted(zx, np.maximum(P[:, 0], Q[:, 0]), side="right")
     n = hi - lo
-    seg = np.repeat(np.arange(len(P)), n)
-    ray = by_x[np.repeat(lo - np.cumsum(n) + n, n) + np.arange(len(seg))]
-    px, py, qx, qy = P[seg, 0], P[seg, 1], Q[seg, 0], Q[seg, 1]
-    t = (reps[ray, 0] - px) / (qx - px)
-    keep = py + t * (qy - py) > reps[ray, 1]
-    seg, ray, t = seg[keep], ray[keep], t[keep]
+    pos = np.repeat(lo - np.cumsum(n) + n, n) + np.arange(int(n.sum()))  # candidates, run by run
+    # each segment's values repeated over its run (cheaper than gathering them per candidate)
+    px, py = np.repeat(P[:, 0], n), np.repeat(P[:, 1], n)
+    t = (zx[pos] - px) / np.repeat(Q[:, 0] - P[:, 0], n)
+    keep = py + t * np.repeat(Q[:, 1] - P[:, 1], n) > zy[pos]
+    seg, ray, t = np.repeat(np.arange(len(P)), n)[keep], by_x[pos[keep]], t[keep]
     if len(np.unique(zx)) == len(zx):  # runs ascend in x: crossing order, but leftward segments run backwards
         flip = Q[seg, 0] < P[seg, 0]
         if flip.any():

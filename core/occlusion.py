@@ -38,7 +38,7 @@ __all__ = ["convex_pieces", "horizons", "beyond_horizon", "SECTORS", "NEAR"]
 
 SECTORS = 1024
 """Directions around a point, in equal sectors (more: tighter horizons, more updates)."""
-NEAR = 6.0
+NEAR = 4.0
 """Pieces whose own extent is measured: those within this many piece spacings (the side of the
 square each piece would have if they tiled the points' bounding box).  Farther pieces stand for
 their inscribed discs, which are cheaper and cover less."""

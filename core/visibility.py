@@ -19,8 +19,8 @@ near obstacles hide whole sectors of directions beyond some distance: :mod:`.occ
 nine in ten of the candidates at 1,000 obstacles), and walks each remaining pair through a grid
 of obstacle edges from one end, stopping at the first edge it enters: memory stays bounded by
 the block (about 330 MB at 1,000 obstacles), and a blocked pair costs the cells up to its first
-obstacle rather than every obstacle its line passes.  ``method="reference"`` keeps the original build (every pair against
-every ring whose box its line crosses) for comparison.
+obstacle rather than every obstacle its line passes.  ``method="reference"`` keeps the original
+build (every pair against every ring whose box its line crosses) for comparison.
 
 >>> from cablebot.core.environment import Environment, Obstacle
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
