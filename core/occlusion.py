@@ -14,8 +14,9 @@ the disc inscribed in them (entered by the distance of its centre).
 
 The test only ever says "blocked", with margins (angles by ``1e-9`` rad, lengths by a relative
 ``1e-9``): whatever lies near a sector's edge or a horizon goes on to the exact test, which
-alone decides that a segment is visible.  At 1,000 obstacles it leaves about 0.3 M of the
-2.5 M candidates to that test.
+alone decides that a segment is visible.  At 1,000 obstacles it leaves 0.65 M of the 2.5 M
+candidates to that test (0.18 M of them visible).  It costs more than it saves below about
+1,000 corners, and the build uses it from there on.
 
 >>> import numpy as np
 >>> square = np.array([[[4.0, -1.0], [6.0, -1.0], [6.0, 1.0], [4.0, 1.0]]])
@@ -36,7 +37,7 @@ from .geometry import BoolArray, FloatArray, IntArray
 
 __all__ = ["convex_pieces", "horizons", "beyond_horizon", "SECTORS", "NEAR"]
 
-SECTORS = 1024
+SECTORS = 512
 """Directions around a point, in equal sectors (more: tighter horizons, more updates)."""
 NEAR = 4.0
 """Pieces whose own extent is measured: those within this many piece spacings (the side of the

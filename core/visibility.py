@@ -15,8 +15,8 @@ Visibility is decided with orientation predicates (numpy, many segment/edge pair
 The predicates are exact for coordinates on a grid (integers or halves); for arbitrary floats
 they are the usual double-precision ones.  The build takes the corner pairs a block of rows at a
 time, keeps the bitangent ones, drops those that an occlusion horizon shows blocked (a corner's
-near obstacles hide whole sectors of directions beyond some distance: :mod:`.occlusion`, about
-nine in ten of the candidates at 1,000 obstacles), and walks each remaining pair through a grid
+near obstacles hide whole sectors of directions beyond some distance: :mod:`.occlusion`, three
+in four of the candidates at 1,000 obstacles), and walks each remaining pair through a grid
 of obstacle edges from one end, stopping at the first edge it enters: memory stays bounded by
 the block (about 330 MB at 1,000 obstacles), and a blocked pair costs the cells up to its first
 obstacle rather than every obstacle its line passes.  ``method="reference"`` keeps the original
@@ -55,6 +55,7 @@ Hits = Callable[[IntArray, IntArray, tuple[FloatArray, FloatArray] | None], Bool
 _CHUNK = 1 << 21  # matrix entries per block in the vectorised visibility test
 _PAIRS = 1 << 18  # candidate vertex pairs per block of the build (bounds its memory)
 _WALK = 1 << 16  # segments walked through the edge grid at once
+_HORIZONS = 1000  # corners from which occlusion horizons pay for their cost (measured: 800-1,000)
 METHODS = ("grid", "reference")
 """``grid``: segments walk an edge grid and stop at the first hit (default); ``reference``: every
 segment against every ring whose bounding box its line crosses (the original build)."""
@@ -351,7 +352,7 @@ class VisibilityGraph:
         rv = np.asarray(self.ring_vertex, int)[ids]
         eo = np.where(rv[:, None] >= 0, self._eout[rv], 0.0)  # free points: every line supports them
         ei = np.where(rv[:, None] >= 0, self._ein[rv], 0.0)
-        hz = horizons(pts, convex_pieces([o.polygon for o in self.env.obstacles]))
+        hz = horizons(pts, convex_pieces([o.polygon for o in self.env.obstacles])) if n >= _HORIZONS else None
         step = max(1, _PAIRS // n)
         for r0 in range(0, n - 1, step):  # blocks of rows of the upper triangle: bounded memory
             rows, cols = np.arange(r0, min(r0 + step, n - 1)), np.arange(r0 + 1, n)
@@ -361,8 +362,10 @@ class VisibilityGraph:
             ok &= (cols[None, :] > rows[:, None]) & ((dx != 0) | (dy != 0))
             a, b = np.nonzero(ok)
             a, b = rows[a], cols[b]
-            hidden = beyond_horizon(hz, a, pts[a], pts[b]) | beyond_horizon(hz, b, pts[b], pts[a])
-            self._link(ids[a[~hidden]], ids[b[~hidden]])
+            if hz is not None:
+                seen = ~(beyond_horizon(hz, a, pts[a], pts[b]) | beyond_horizon(hz, b, pts[b], pts[a]))
+                a, b = a[seen], b[seen]
+            self._link(ids[a], ids[b])
 
     def _connect(self, i: IntArray, j: IntArray) -> None:
         """Test candidate pairs ``(i[k], j[k])`` and add the visible bitangent ones."""

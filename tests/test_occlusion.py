@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cablebot.core import visibility
 from cablebot.core.environment import Environment
 from cablebot.core.occlusion import beyond_horizon, convex_pieces, horizons
 from cablebot.core.visibility import VisibilityGraph
 from tests.scenes import random_environment, touching_environment
+from tests.test_visibility import edges
 
 
 def hidden_pairs(env: Environment, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -75,9 +78,23 @@ def test_convex_pieces_tile_each_obstacle():
     assert len(convex_pieces([o.polygon for o in env.obstacles])) > len(env.obstacles)
 
 
-def test_pruned_build_equals_the_reference_in_clutter():
+@pytest.fixture
+def horizons_always(monkeypatch):
+    """The build uses horizons from 1,000 corners on; these tests want them at every size."""
+    monkeypatch.setattr(visibility, "_HORIZONS", 0)
+
+
+def test_pruned_build_equals_the_reference_in_clutter(horizons_always):
     """150 obstacles, where the horizons hide most candidates: the same edges, lengths and codes."""
     env = random_environment(150, seed=11)
     grid, ref = VisibilityGraph(env), VisibilityGraph(env, method="reference")
-    assert sorted((u, w, ln, c) for u, a in enumerate(grid.adjacency) for w, ln, c in a) == sorted(
-        (u, w, ln, c) for u, a in enumerate(ref.adjacency) for w, ln, c in a)
+    assert edges(grid) == edges(ref)
+
+
+@settings(deadline=None, max_examples=30)
+@given(st.integers(2, 30), st.integers(0, 10**6), st.floats(0, 1), st.booleans())
+def test_pruned_build_equals_the_reference_on_random_scenes(n, seed, concave, touching):
+    env = random_environment(n, seed, size=40 + 12 * n, concave=concave, gap=0 if touching else 2)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(visibility, "_HORIZONS", 0)
+        assert edges(VisibilityGraph(env)) == edges(VisibilityGraph(env, method="reference"))
