@@ -9,31 +9,20 @@ budget stopped always says so on stderr (``stopped at budget: N found, not compl
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 
 from cablebot.core.enumeration import Budget, Enumeration, Progress, enumerate_workspaces
 from cablebot.core.level import Level
 
 from .. import progress as bars
-from ._common import UsageError
-
-
-def _positive(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
-    return value
+from ._common import UsageError, positive_number
 
 
 def add_budget_args(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--budget", type=_positive, metavar="SECONDS",
+    parser.add_argument("--budget", type=positive_number(), metavar="SECONDS",
                         help="stop the enumeration after this long and report what was found "
                         "(the list is then marked incomplete; default: no limit)")
-    parser.add_argument("--memory", type=_positive, metavar="MB",
+    parser.add_argument("--memory", type=positive_number(), metavar="MB",
                         help="stop when the enumeration has grown the process's peak memory by this much")
 
 

@@ -41,6 +41,19 @@ def bounded_number(lo: float, hi: float, *, integer: bool = False) -> Callable[[
     return parse
 
 
+def positive_number(what: str = "a number") -> Callable[[str], float]:
+    """argparse type: a finite number above zero (``what`` names it in the error)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected {what}, got {_shown(text)!r}") from None
+        if not (value > 0 and math.isfinite(value)):
+            raise argparse.ArgumentTypeError(f"must be a positive number, got {_shown(text)!r}")
+        return value
+    return parse
+
+
 def output_file(text: str) -> str:
     """argparse type for a file to write: its folder must exist (commands never create folders)."""
     folder = os.path.dirname(text) or "."

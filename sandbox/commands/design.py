@@ -7,7 +7,6 @@ process pool by default, a Dask cluster's executor with ``--scheduler`` (the sam
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import sys
 from concurrent.futures import Executor, ProcessPoolExecutor
@@ -29,20 +28,22 @@ from cablebot.core.geometry import Point
 from cablebot.core.level import Level
 
 from ..progress import bars_shown
-from ._common import UsageError, add_level_arg, open_level, print_json, rounded
+from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
 
 CHUNK = 4
 """Candidates per executor task."""
 
 
-def _positive(text: str) -> float:
+def _seconds(text: str) -> float:
+    """A duration: seconds, or with a unit (``30s``, ``2m``)."""
+    scale = 60 if text.endswith("m") else 1
     try:
-        value = float(text[:-1]) * 60 if text.endswith("m") else float(text.removesuffix("s"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
-    return value
+        return positive_number()(text[:-1] if text.endswith(("m", "s")) else text) * scale
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"expected a positive duration (30, 30s, 2m), got {text!r}") from None
+
+
+_length = positive_number("a length")
 
 
 def _count(text: str) -> int:
@@ -83,13 +84,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--objective", choices=list(OBJECTIVES), default="area", help="what is optimised [area]")
     p.add_argument("--walls", type=_walls, default=WALLS, metavar="W,W",
                    help=f"walls the free winches may use [{','.join(WALLS)}]")
-    p.add_argument("--step", type=_positive, metavar="S", help="finest grid step along a wall (default: room/20)")
-    p.add_argument("--coarse", type=_positive, metavar="C",
+    p.add_argument("--step", type=_length, metavar="S", help="finest grid step along a wall (default: room/20)")
+    p.add_argument("--coarse", type=_length, metavar="C",
                    help="first grid step (default: the finest step*2^k with at most 400 placements)")
-    p.add_argument("--limit", type=_positive, metavar="L", help="boundary length limit (default: the level's)")
+    p.add_argument("--limit", type=_length, metavar="L", help="boundary length limit (default: the level's)")
     p.add_argument("--min-area", type=float, default=0.0, metavar="A",
                    help="cable-length: ignore designs whose largest workspace is smaller than A")
-    p.add_argument("--budget", type=_positive, metavar="SECONDS",
+    p.add_argument("--budget", type=_seconds, metavar="SECONDS",
                    help="stop after this long (e.g. 30, 30s, 2m) and report the best so far")
     p.add_argument("--top", type=_count, default=3, metavar="K", help="how many designs to report [3]")
     p.add_argument("--workers", type=_count, metavar="N",

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 from typing import Any
 
 from cablebot.core.boundary import Boundary
@@ -11,17 +10,7 @@ from cablebot.core.level import Level
 from cablebot.core.workspace import boundary_from_cables, check_anchors, covering
 
 from ._budget import add_budget_args, enumerate_level
-from ._common import UsageError, add_level_arg, open_level, print_json, rounded
-
-
-def _limit(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a length, got {text!r}") from None
-    if not (value > 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"the limit must be a positive number, got {text!r}")
-    return value
+from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -33,7 +22,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "i+1; its word is its h-signature.",
     )
     add_level_arg(p)
-    p.add_argument("--limit", type=_limit, metavar="L",
+    p.add_argument("--limit", type=positive_number("a length"), metavar="L",
                    help="boundary length limit (default: the level's \"limit\")")
     p.add_argument("--from-cables", action="store_true",
                    help="only the workspace of the level's initial cables (section IV-A)")
