@@ -45,6 +45,16 @@ def _concave(rng: random.Random, cx: int, cy: int, r: int) -> list[tuple[int, in
     return out
 
 
+def _place(obstacles: list[Obstacle], placed: list[Polygon], poly: Polygon, pts: list[tuple[int, int]]) -> None:
+    """Add ``poly`` as the next obstacle; its representative point's x is kept apart from the others'."""
+    rep = poly.representative_point()
+    rx, ry = rep.x, rep.y
+    while any(abs(rx - o.rep[0]) < 1e-9 for o in obstacles):
+        rx += 0.001
+    placed.append(poly)
+    obstacles.append(Obstacle.make(f"o{len(obstacles)}", pts, (rx, ry)))
+
+
 def _clash(p: Polygon, q: Polygon, gap: float) -> bool:
     """Too close (``gap > 0``), or overlapping (``gap == 0``: touching is allowed)."""
     if gap > 0:
@@ -72,13 +82,7 @@ def random_environment(
             continue
         if any(_clash(poly, q, gap) for q in placed):
             continue
-        rep = poly.representative_point()
-        rx, ry = rep.x, rep.y
-        # keep representative x's distinct from each other
-        while any(abs(rx - o.rep[0]) < 1e-9 for o in obstacles):
-            rx += 0.001
-        placed.append(poly)
-        obstacles.append(Obstacle.make(f"o{len(obstacles)}", pts, (rx, ry)))
+        _place(obstacles, placed, poly, pts)
     return Environment(float(size), float(size), tuple(obstacles))
 
 
@@ -137,10 +141,5 @@ def touching_environment(n: int, seed: int, *, size: int = 100, concave: float =
             continue
         if any(poly.intersection(q).area > 0 for q in placed):
             continue
-        rep = poly.representative_point()
-        rx, ry = rep.x, rep.y
-        while any(abs(rx - o.rep[0]) < 1e-9 for o in obstacles):
-            rx += 0.001
-        placed.append(poly)
-        obstacles.append(Obstacle.make(f"o{len(obstacles)}", pts, (rx, ry)))
+        _place(obstacles, placed, poly, pts)
     return Environment(float(size), float(size), tuple(obstacles))
