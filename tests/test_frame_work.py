@@ -115,3 +115,44 @@ def test_backdrop_is_kept_while_only_the_obstacle_moves_and_redrawn_when_it_chan
         app.model.settle()
         assert _drawn(app) != picture and app.backdrop.redraws == before + 1, k
         assert _drawn(app) == _fresh(app) and app.backdrop.redraws == before + 1, k
+
+
+def test_dashed_segments_from_sprites_set_the_pixels_drawing_them_sets(monkeypatch):
+    """A dashed segment (a ray) is blitted from a sprite drawn once: the pixels must be those
+    its dashes give drawn directly, for any position, width and colour (translucent ones and
+    segments at the top left edge are drawn directly)."""
+    import random
+
+    from cablebot.sandbox.canvas import PygameCanvas
+    from cablebot.sandbox.view import View
+
+    rnd = random.Random(5)
+    view = View(200, 200, (300, 300), margin=20)
+    sprite, direct = (PygameCanvas(pygame.Surface((300, 300)), view) for _ in range(2))
+    monkeypatch.setattr(direct, "_blit_dashes", lambda *a: False)
+    for _ in range(60):
+        a = (rnd.uniform(-5, 205), rnd.uniform(-5, 205))
+        b = (a[0], rnd.uniform(-5, 205)) if rnd.random() < 0.6 else (rnd.uniform(-5, 205), rnd.uniform(-5, 205))
+        color = rnd.choice([(200, 30, 30), (30, 90, 200, 255), (20, 140, 60, 120)])
+        width = rnd.choice([1, 2, 3])
+        for c in (sprite, direct):
+            c.polyline([a, b], color, width=width, dashed=True)
+    assert pygame.image.tobytes(sprite.surface, "RGB") == pygame.image.tobytes(direct.surface, "RGB")
+    assert len(sprite._sprites) > 30  # most were blitted
+
+
+def test_rays_are_not_redrawn_dash_by_dash_while_dragging(make_app, monkeypatch):
+    """Once a frame has drawn them, the rays of the obstacles not dragged cost a blit each:
+    only the dragged obstacle's ray is drawn dash by dash on the next frame."""
+    app = make_app(load_level("paper-fig7"))
+    monkeypatch.setattr(app.model, "poll", lambda: False)  # no result: the backdrop is kept
+    app.frame([_mouse(app, "mouse_down", _px(app, (35.0, 125.0)))])
+    app.frame([_mouse(app, "mouse_move", _px(app, (35.0, 128.0)))])
+    from cablebot.sandbox import canvas
+
+    dashed = []
+    real = canvas._dash_list
+    monkeypatch.setattr(canvas, "_dash_list", lambda a, b: dashed.append((a, b)) or real(a, b))
+    app.frame([_mouse(app, "mouse_move", _px(app, (35.0, 131.0)))])
+    x = app.view.to_screen(app.model.env.obstacle("a").rep)[0]
+    assert dashed == [((x, dashed[0][0][1]), (x, dashed[0][1][1]))]  # the dragged ray alone
