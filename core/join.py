@@ -6,11 +6,13 @@ the left half's product equals the inverse of the right half's.  Both halves are
 numpy arrays over length-sorted class lists (a choice is never built when the lengths already
 exceed the limit), and matched by sorting.
 
-Words are compared through a group homomorphism into ``SL(2, Z_p)``: every obstacle letter maps
-to a fixed random matrix, a word to the product of its letters' matrices.  Equal words have
-equal matrices, so no match is ever missed; the (rare) unequal words whose matrices collide are
-removed by multiplying the candidates' words exactly (:func:`~cablebot.core.freegroup.multiply_codes`).
-The length test is the reference's, ``(l_1 + l_2) + (l_3 + l_4) <= L``, in the same order.
+Words are compared through a group homomorphism into ``SL(2, Z / 2^64)``: every obstacle letter
+maps to a fixed random matrix of determinant 1, a word to the product of its letters' matrices.
+Unsigned 64-bit numpy arithmetic wraps modulo ``2^64``, so a product is eight multiplications
+and four additions, with no reduction step.  Equal words have equal matrices, so no match is
+ever missed; the (rare) unequal words whose matrices or keys collide are removed by multiplying
+the candidates' words exactly (:func:`~cablebot.core.freegroup.multiply_codes`).  The length
+test is the reference's, ``(l_1 + l_2) + (l_3 + l_4) <= L``, in the same order.
 
 >>> codes = [[(1,), ()], [(-1,), ()]]
 >>> lengths = [[1.0, 2.0], [1.0, 2.0]]
@@ -33,10 +35,12 @@ from .geometry import FloatArray
 
 __all__ = ["word_matrices", "matches", "JoinTooLarge", "MAX_ROWS"]
 
-_P = 2_147_483_647  # the prime 2^31 - 1: products of two residues stay below 2^62
+_MOD = 1 << 64
 _SEED = 20240613
-_CHUNK = 1 << 20  # half-product rows built at once
-IntMatrix = np.ndarray  # (..., 4) int64 rows: the entries a, b, c, d of [[a, b], [c, d]] mod p
+_CHUNK = 1 << 20  # right-half rows matched at once
+_BLOCK = 1 << 15  # rows multiplied at once: the temporaries stay in the cache
+Matrices = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+"""The entries ``a, b, c, d`` of ``[[a, b], [c, d]]`` (one uint64 array each, one row per matrix)."""
 
 
 MAX_ROWS = 10_000_000
@@ -53,57 +57,76 @@ class JoinTooLarge(CablebotError):
 
 
 @functools.lru_cache(maxsize=8)
-def _letters(n: int) -> tuple[IntMatrix, IntMatrix]:
-    """Random matrices of determinant 1 for letters 1..n (row k), and their inverses."""
+def _letters(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Random matrices of determinant 1 (mod 2^64) for letters 1..n (row k), and their inverses."""
     rng = random.Random(_SEED)  # fixed: the same words always get the same matrices
     rows, inverses = [], []
     for _ in range(n + 1):
-        a, b, c = rng.randrange(1, _P), rng.randrange(_P), rng.randrange(_P)
-        d = (1 + b * c) * pow(a, _P - 2, _P) % _P
+        a, b, c = rng.randrange(_MOD) | 1, rng.randrange(_MOD), rng.randrange(_MOD)  # a odd: a unit
+        d = (1 + b * c) * pow(a, -1, _MOD) % _MOD
         rows.append((a, b, c, d))
-        inverses.append((d, -b % _P, -c % _P, a))
-    return np.array(rows, dtype=np.int64), np.array(inverses, dtype=np.int64)
+        inverses.append((d, -b % _MOD, -c % _MOD, a))
+    return np.array(rows, dtype=np.uint64), np.array(inverses, dtype=np.uint64)
 
 
-def _mul(x: IntMatrix, y: IntMatrix) -> IntMatrix:
-    """Row-wise 2x2 products modulo p."""
-    a = (x[:, 0] * y[:, 0] % _P + x[:, 1] * y[:, 2] % _P) % _P
-    b = (x[:, 0] * y[:, 1] % _P + x[:, 1] * y[:, 3] % _P) % _P
-    c = (x[:, 2] * y[:, 0] % _P + x[:, 3] * y[:, 2] % _P) % _P
-    d = (x[:, 2] * y[:, 1] % _P + x[:, 3] * y[:, 3] % _P) % _P
-    return np.stack([a, b, c, d], axis=1)
+def _mul(x: Matrices, y: Matrices) -> Matrices:
+    """Row-wise 2x2 products (wrapping modulo 2^64)."""
+    xa, xb, xc, xd = x
+    ya, yb, yc, yd = y
+    return xa * ya + xb * yc, xa * yb + xb * yd, xc * ya + xd * yc, xc * yb + xd * yd
 
 
-def word_matrices(words: Sequence[Sequence[int]], letters: int) -> IntMatrix:
+def _take(m: Matrices, rows: np.ndarray) -> Matrices:
+    return m[0][rows], m[1][rows], m[2][rows], m[3][rows]
+
+
+def _products(x: Matrices, xrows: np.ndarray, y: Matrices, yrows: np.ndarray) -> Matrices:
+    """``x[xrows] @ y[yrows]`` row by row, in blocks of :data:`_BLOCK` rows."""
+    out = tuple(np.empty(len(xrows), dtype=np.uint64) for _ in range(4))
+    for s in range(0, len(xrows), _BLOCK):
+        got = _mul(_take(x, xrows[s:s + _BLOCK]), _take(y, yrows[s:s + _BLOCK]))
+        for o, v in zip(out, got, strict=True):
+            o[s:s + _BLOCK] = v
+    return out  # type: ignore[return-value]
+
+
+def word_matrices(words: Sequence[Sequence[int]], letters: int) -> Matrices:
     """The homomorphic image of each code word (letters ``1..letters``), one row per word."""
     fwd, inv = _letters(letters)
-    out = np.tile(np.array([1, 0, 0, 1], dtype=np.int64), (len(words), 1))
-    sizes = np.fromiter((len(w) for w in words), dtype=np.intp, count=len(words))
+    count = len(words)
+    out: Matrices = (np.ones(count, np.uint64), np.zeros(count, np.uint64),
+                     np.zeros(count, np.uint64), np.ones(count, np.uint64))
+    sizes = np.fromiter((len(w) for w in words), dtype=np.intp, count=count)
     flat = np.fromiter(itertools.chain.from_iterable(words), dtype=np.int64, count=int(sizes.sum()))
     starts = np.cumsum(sizes) - sizes
     for j in range(int(sizes.max(initial=0))):
         rows = np.flatnonzero(sizes > j)
         code = flat[starts[rows] + j]
-        mats = np.where((code > 0)[:, None], fwd[np.abs(code)], inv[np.abs(code)])
-        out[rows] = _mul(out[rows], mats)
+        table = np.where((code > 0)[:, None], fwd[np.abs(code)], inv[np.abs(code)])
+        got = _mul(_take(out, rows), (table[:, 0], table[:, 1], table[:, 2], table[:, 3]))
+        for o, v in zip(out, got, strict=True):
+            o[rows] = v
     return out
 
 
-def _inverse(m: IntMatrix) -> IntMatrix:
-    return np.stack([m[:, 3], (_P - m[:, 1]) % _P, (_P - m[:, 2]) % _P, m[:, 0]], axis=1)
+def _inverse(m: Matrices) -> Matrices:
+    """Inverses of determinant-1 matrices: ``[[d, -b], [-c, a]]``."""
+    zero = np.uint64(0)
+    return m[3], zero - m[1], zero - m[2], m[0]
 
 
-def _key(m: IntMatrix) -> np.ndarray:
+def _key(m: Matrices) -> np.ndarray:
     """A 64-bit key per matrix (wrapping arithmetic; a collision only costs an exact check)."""
-    u = m.astype(np.uint64)
-    k: np.ndarray = (u[:, 0] * np.uint64(0x9E3779B97F4A7C15) + u[:, 1] * np.uint64(0xC2B2AE3D27D4EB4F)
-                     + u[:, 2] * np.uint64(0x165667B19E3779F9) + u[:, 3] * np.uint64(0x27D4EB2F165667C5))
+    k: np.ndarray = m[0] * np.uint64(0x9E3779B97F4A7C15)
+    k += m[1] * np.uint64(0xC2B2AE3D27D4EB4F)
+    k += m[2] * np.uint64(0x165667B19E3779F9)
+    k += m[3] * np.uint64(0x27D4EB2F165667C5)
     return k
 
 
 def _half(
-    lengths: Sequence[FloatArray], mats: Sequence[IntMatrix], budget: float
-) -> tuple[FloatArray, IntMatrix, np.ndarray]:
+    lengths: Sequence[FloatArray], mats: Sequence[Matrices], budget: float
+) -> tuple[FloatArray, Matrices, np.ndarray]:
     """Every choice over the given pairs with total length within ``budget`` (sorted lists).
 
     Returns the lengths (summed left to right), the product matrices and the choices (one
@@ -113,7 +136,7 @@ def _half(
     rest = [float(sum(ln[0] for ln in lengths[j + 1:])) for j in range(len(lengths))]
     keep = lengths[0] + rest[0] <= budget
     length = lengths[0][keep].copy()
-    mat = mats[0][keep]
+    mat = _take(mats[0], np.flatnonzero(keep))
     choice = np.flatnonzero(keep)[:, None]
     for j in range(1, len(lengths)):
         nl = lengths[j]
@@ -127,7 +150,7 @@ def _half(
         ok = total + rest[j] <= budget
         row, col = row[ok], col[ok]
         length = total[ok]
-        mat = _mul(mat[row], mats[j][col])
+        mat = _products(mat, row, mats[j], col)
         choice = np.concatenate([choice[row], col[:, None]], axis=1)
     return length, mat, choice
 
@@ -144,7 +167,8 @@ def matches(
 
     ``lengths[i]`` must be sorted increasingly; ``codes[i][k]`` is class ``k``'s code word.
     ``tick`` is called between chunks of work (it may raise to stop the run).  Each choice is
-    yielded once, in increasing right-half length.
+    yielded once, in increasing right-half length (ties by the right half's, then the left
+    half's enumeration order).
     """
     n = len(lengths)
     if n < 2:
@@ -159,35 +183,48 @@ def matches(
     left_l, left_m, left_c = _half(lens[:m], mats[:m], limit - sum(mins[m:]))
     if len(left_l) == 0:
         return
-    order = np.argsort(_key(left_m), kind="stable")
+    lkeys = _key(left_m)
+    del left_m
+    order = np.argsort(lkeys)  # ties in any order: the candidates are put back in order below
+    lkeys = lkeys[order]
     right_l, right_m, right_c = _half(lens[m:], mats[m:], limit - sum(mins[:m]))
-    lkeys = _key(left_m)[order]
     by_len = np.argsort(right_l, kind="stable")
     for s in range(0, len(by_len), _CHUNK):
         part = by_len[s:s + _CHUNK]
-        for lidx, ridx in _candidates(lkeys, order, part, _key(_inverse(right_m[part])), tick):
+        for lidx, rpos in _candidates(lkeys, order, _key(_inverse(_take(right_m, part))), tick):
+            ridx = part[rpos]
             ok = left_l[lidx] + right_l[ridx] <= limit
-            for li, ri in zip(lidx[ok].tolist(), ridx[ok].tolist(), strict=True):
+            lidx, rpos = lidx[ok], rpos[ok]
+            first = np.lexsort((lidx, rpos))
+            for li, ri in zip(lidx[first].tolist(), part[rpos[first]].tolist(), strict=True):
                 choice = (*left_c[li].tolist(), *right_c[ri].tolist())
                 if _empty(codes, choice):
                     yield choice
 
 
 def _candidates(
-    lkeys: np.ndarray, order: np.ndarray, part: np.ndarray, want: np.ndarray, tick: Callable[[], None] | None
+    lkeys: np.ndarray, order: np.ndarray, want: np.ndarray, tick: Callable[[], None] | None
 ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """``(left, right)`` index arrays of equal keys, in slices of at most about :data:`MAX_ROWS`."""
-    lo = np.searchsorted(lkeys, want, side="left")
-    cnt = np.searchsorted(lkeys, want, side="right") - lo
+    """``(left index, query position)`` arrays of equal keys, in slices of at most about :data:`MAX_ROWS`.
+
+    ``lkeys`` are the left keys sorted (``order`` maps them back to left indices); the slices
+    follow the queries' order.  The queries are looked up sorted (far fewer cache misses).
+    """
+    by_key = np.argsort(want)
+    lo = np.empty(len(want), dtype=np.intp)
+    hi = np.empty(len(want), dtype=np.intp)
+    lo[by_key] = np.searchsorted(lkeys, want[by_key], side="left")
+    hi[by_key] = np.searchsorted(lkeys, want[by_key], side="right")
+    cnt = hi - lo
     ends = np.cumsum(cnt)
     cuts = np.searchsorted(ends, np.arange(MAX_ROWS, int(ends[-1]) if len(ends) else 0, MAX_ROWS), side="right")
-    for a, b in itertools.pairwise([0, *sorted(set(cuts.tolist())), len(part)]):
+    for a, b in itertools.pairwise([0, *sorted(set(cuts.tolist())), len(want)]):
         if tick is not None:
             tick()
         c = cnt[a:b]
-        ridx = np.repeat(part[a:b], c)
-        lpos = np.arange(len(ridx)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(lo[a:b], c)
-        yield order[lpos], ridx
+        rpos = np.repeat(np.arange(a, b), c)
+        lpos = np.arange(len(rpos)) - np.repeat(np.cumsum(c) - c, c) + np.repeat(lo[a:b], c)
+        yield order[lpos], rpos
 
 
 def _empty(codes: Sequence[Sequence[Sequence[int]]], choice: tuple[int, ...]) -> bool:

@@ -17,6 +17,9 @@ the same enumeration faster, with the same answers:
   one precomputed bit set per edge, so the test is one ``&`` instead of a scan of the path.
 * **No path rebuild per state.**  The path is a shared linked list (``(vertex, parent)``) that
   is unwound only for the classes returned.
+* **Successors sorted by their bound.**  For each arriving edge the taut continuations are
+  listed once per goal, without those that cannot reach it, in increasing ``|vw| + d(v->w)``;
+  the scan of a state stops at the first continuation over the cap (the rest are longer).
 * **No de-duplication.**  A taut path is a local geodesic, and in a polygonal domain a homotopy
   class holds only one (the universal cover is CAT(0)), so two states never share a last edge
   and a word -- except through vertices that coincide, which trace the same polyline and so the
@@ -228,6 +231,18 @@ def unwind(trail: Trail | None) -> list[int]:
     return out[::-1]
 
 
+Ranked = tuple[float, int, int, float, tuple[int, ...], int]
+"""``(length + remaining bound, directed edge, head, length, codes, undirected edge)``."""
+
+
+def _ranked(t: UntangledTables, r: list[float], edges: list[Successor]) -> list[Ranked]:
+    """The continuations that can reach the goal, in increasing ``length + r`` (stable)."""
+    out = [(length + r[nde], nde, w, length, codes, k) for nde, w, length, codes, k in edges
+           if r[nde] < math.inf]
+    out.sort(key=lambda e: e[0])
+    return out
+
+
 def untangled_classes(
     g: VisibilityGraph,
     s: int,
@@ -255,6 +270,10 @@ def untangled_classes(
         return
     canon, undirected, meets_cache = t.canon, t.undirected, t._meets
     taut = t.all_taut()
+    ranked: list[list[Ranked] | None] = [None] * len(t.head)  # per arriving edge, on first use
+    # f is summed as (cost + length) + r, as the reference does, so rounding prunes alike; the
+    # scan stops once f passes the cap by more than rounding can reorder sorted sums
+    stop = bound + 1e-9 * max(1.0, abs(bound))
     counter = itertools.count()
     push, pop = heapq.heappush, heapq.heappop
     # (f, tie, cost, arriving directed edge, codes, visited vertex bits, segment bits but the last, trail)
@@ -273,17 +292,23 @@ def untangled_classes(
                 yield cost, codes, trail
             continue
         if de < 0:
-            edges, tangled, nbits = t.out[trail[0]], 0, 0
+            edges, tangled, nbits = _ranked(t, r, t.out[trail[0]]), 0, 0
         else:
-            edges, tangled, nbits = taut[de], sbits, sbits | 1 << undirected[de]
+            got = ranked[de]
+            if got is None:
+                got = ranked[de] = _ranked(t, r, taut[de])
+            edges, tangled, nbits = got, sbits, sbits | 1 << undirected[de]
         if stats is not None:
             stats.expanded += 1
-            stats.scanned += len(edges)
-        for nde, w, length, ecodes, k in edges:
+        for _, nde, w, length, ecodes, k in edges:
             ncost = cost + length
             f = ncost + r[nde]
             if f > bound:
+                if f > stop:
+                    break
                 continue
+            if stats is not None:
+                stats.scanned += 1
             cw = 1 << canon[w]
             if vbits & cw:
                 continue

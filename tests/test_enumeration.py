@@ -109,6 +109,17 @@ def test_remaining_lengths_are_consistent_and_exact_at_the_start(seed: int) -> N
     assert math.isclose(shortest_length(g, s, rest), shortest_path(g, anchors[0], anchors[2]).length)
 
 
+def _brute_matches(codes: list[list[tuple[int, ...]]], lengths: list[list[float]], limit: float) -> set:
+    out = set()
+    for choice in itertools.product(*(range(len(ws)) for ws in codes)):
+        q: tuple[int, ...] = ()
+        for i, k in enumerate(choice):
+            q = multiply_codes(q, codes[i][k])
+        if not q and sum(lengths[i][k] for i, k in enumerate(choice)) <= limit:
+            out.add(choice)
+    return out
+
+
 @given(st.lists(st.lists(st.lists(st.sampled_from([1, -1, 2, -2, 3]), max_size=3), min_size=1, max_size=5),
                 min_size=2, max_size=4),
        st.integers(0, 1000))
@@ -117,15 +128,25 @@ def test_join_matches_brute_force(words: list[list[list[int]]], seed: int) -> No
     codes = [[reduce_codes(w) for w in ws] for ws in words]
     lengths = [sorted(rng.uniform(1, 3, len(ws)).tolist()) for ws in words]
     limit = float(rng.uniform(2, 3.0 * len(words)))
-    brute = set()
-    for choice in itertools.product(*(range(len(ws)) for ws in codes)):
-        q: tuple[int, ...] = ()
-        for i, k in enumerate(choice):
-            q = multiply_codes(q, codes[i][k])
-        if not q and sum(lengths[i][k] for i, k in enumerate(choice)) <= limit:
-            brute.add(choice)
     got = list(matches(lengths, codes, limit))
-    assert len(got) == len(set(got)) and set(got) == brute
+    assert len(got) == len(set(got)) and set(got) == _brute_matches(codes, lengths, limit)
+    half = len(codes) // 2  # the documented order: increasing right-half length
+    rights = [sum((lengths[i][k] for i, k in enumerate(c) if i >= half), 0.0) for c in got]
+    assert rights == sorted(rights)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_join_is_exact_when_every_key_collides(monkeypatch: pytest.MonkeyPatch, seed: int) -> None:
+    """The matrix keys only shortlist: with all keys equal the exact word check must decide."""
+    import cablebot.core.join as join
+
+    rng = np.random.default_rng(seed)
+    codes = [[reduce_codes(rng.choice([1, -1, 2, -2], int(rng.integers(0, 4))).tolist()) for _ in range(5)]
+             for _ in range(4)]
+    lengths = [sorted(rng.uniform(1, 3, 5).tolist()) for _ in range(4)]
+    monkeypatch.setattr(join, "_key", lambda m: np.zeros(len(m[0]), dtype=np.uint64))
+    got = list(matches(lengths, codes, 10.0))
+    assert len(got) == len(set(got)) and set(got) == _brute_matches(codes, lengths, 10.0)
 
 
 # ------------------------------------------------------------------ anytime: stream, budget, cancel
