@@ -38,7 +38,7 @@ from .errors import InvalidLevelError
 from .freegroup import Word
 from .join import JoinTooLarge, matches
 from .search import HomotopyPath
-from .untangled import Trail, remaining_lengths, shortest_length, untangled_classes, unwind
+from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
 from .workspace import WorkspaceError, _anchor_ids, _graph, check_anchors
 
@@ -178,32 +178,20 @@ def _peak_megabytes() -> float:
 class _Pair:
     """The resumable class search of one anchor pair, in increasing length."""
 
-    search: Iterator[tuple[float, tuple[int, ...], Trail]]
+    search: ClassSearch
     lengths: list[float] = field(default_factory=list)
     codes: list[tuple[int, ...]] = field(default_factory=list)
     trails: list[Trail] = field(default_factory=list)
-    ahead: tuple[float, tuple[int, ...], Trail] | None = None
-    exhausted: bool = False
     _paths: dict[int, HomotopyPath] = field(default_factory=dict)
 
     def pull(self, cap: float, guard: _Guard) -> None:
-        """Take every class no longer than ``cap`` (the first longer one is kept for later)."""
-        while not self.exhausted:
-            if self.ahead is None:
-                nxt = next(self.search, None)
-                if nxt is None:
-                    if guard.stopped:
-                        raise _Stop(guard.stopped)
-                    self.exhausted = True
-                    return
-                self.ahead = nxt
-            cost, codes, trail = self.ahead
-            if cost > cap:
-                return
-            self.ahead = None
+        """Take every class no longer than ``cap`` (the longer ones stay in the search)."""
+        for cost, codes, trail in self.search.upto(cap):
             self.lengths.append(cost)
             self.codes.append(codes)
             self.trails.append(trail)
+        if self.search.stopped:
+            raise _Stop(guard.stopped or "cancelled")
 
     def path(self, g: VisibilityGraph, ids: tuple[str, ...], k: int) -> HomotopyPath:
         """Class ``k`` as a :class:`HomotopyPath` (built when a boundary first uses it)."""
@@ -249,8 +237,8 @@ def _pair_searches(g: VisibilityGraph, ids: list[int], limit: float, guard: _Gua
         rests.append(remaining_lengths(g, ids[(i + 1) % n]))
     firsts = [shortest_length(g, ids[i], rests[i]) for i in range(n)]
     others = [sum(firsts) - f for f in firsts]
-    pairs = [_Pair(untangled_classes(g, ids[i], ids[(i + 1) % n], limit + _TOL - others[i], rest=rests[i],
-                                     cancelled=guard)) for i in range(n)]
+    pairs = [_Pair(ClassSearch(g, ids[i], ids[(i + 1) % n], limit + _TOL - others[i], rest=rests[i],
+                               cancelled=guard)) for i in range(n)]
     return pairs, firsts
 
 

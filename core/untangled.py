@@ -8,9 +8,13 @@ the same enumeration faster, with the same answers:
 * **Goal direction (A*).**  A state at vertex ``v`` with cost ``g`` is pruned when
   ``g + d(v) > cap``, where ``d`` is the plain shortest distance from ``v`` to the goal in the
   visibility graph (one Dijkstra from the goal).  ``d`` ignores words, tautness and tangles, so
-  it is an admissible and consistent bound: goal states still pop in increasing cost and the
-  first pop of each class is its shortest path.  The distance of the start is the pair's
-  shortest path, which Alg. 1's early stop (lines 4-7) needs before any search runs.
+  it is an admissible and consistent bound: the states that survive it are exactly those of
+  a best-first (A*) search to the cap, each class's goal state being its shortest path.  The
+  distance of the start is the pair's shortest path, which Alg. 1's early stop (lines 4-7)
+  needs before any search runs.
+* **Bands instead of a heap.**  :class:`ClassSearch` expands those states depth first, one
+  length band at a time (a list's append and pop instead of a priority queue's), and sorts
+  each band's classes: Alg. 1's deepening asks for classes by band, never one at a time.
 * **Incremental untangling.**  A path is simple when its new segment meets none of its earlier
   segments but the one it continues.  Each state carries its visited vertices and its
   segments as bit sets over the graph's vertices and edges; the segments each edge meets are
@@ -34,7 +38,6 @@ anchors) are used: a boundary path never passes through a query point.
 from __future__ import annotations
 
 import heapq
-import itertools
 import math
 import weakref
 from collections.abc import Callable, Iterator
@@ -47,7 +50,7 @@ from .geometry import FloatArray
 from .search import SearchStats, _taut
 from .visibility import VisibilityGraph
 
-__all__ = ["UntangledTables", "tables", "remaining_lengths", "shortest_length", "untangled_classes"]
+__all__ = ["UntangledTables", "ClassSearch", "tables", "remaining_lengths", "shortest_length", "untangled_classes"]
 
 Successor = tuple[int, int, float, tuple[int, ...], int]
 """``(directed edge, head vertex, length, codes, undirected edge)`` of a taut continuation."""
@@ -231,16 +234,124 @@ def unwind(trail: Trail | None) -> list[int]:
     return out[::-1]
 
 
-Ranked = tuple[float, int, int, float, tuple[int, ...], int]
-"""``(length + remaining bound, directed edge, head, length, codes, undirected edge)``."""
+Ranked = tuple[float, int, int, float, tuple[int, ...], int, int]
+"""``(length + remaining bound, directed edge, head, length, codes, undirected edge, letter)``;
+``letter`` is the edge's one code when it has exactly one (the common case), else 0."""
+State = tuple[float, float, int, tuple[int, ...], int, int, Trail]
+"""``(f, cost, arriving directed edge, codes, visited vertex bits, segment bits but the last, trail)``."""
+Found = tuple[float, tuple[int, ...], Trail]
+"""``(length, codes, trail)`` of one class's shortest path."""
 
 
-def _ranked(t: UntangledTables, r: list[float], edges: list[Successor]) -> list[Ranked]:
+def _ranked(r: list[float], edges: list[Successor]) -> list[Ranked]:
     """The continuations that can reach the goal, in increasing ``length + r`` (stable)."""
-    out = [(length + r[nde], nde, w, length, codes, k) for nde, w, length, codes, k in edges
-           if r[nde] < math.inf]
+    out = [(length + r[nde], nde, w, length, codes, k, codes[0] if len(codes) == 1 else 0)
+           for nde, w, length, codes, k in edges if r[nde] < math.inf]
     out.sort(key=lambda e: e[0])
     return out
+
+
+class ClassSearch:
+    """The untangled classes from ``s`` to ``goal`` up to ``cap``, delivered in length bands.
+
+    :meth:`upto` returns the classes no longer than its argument that no earlier call returned,
+    sorted by length.  Each band is a depth-first pass over the states whose bound
+    ``f = cost + d`` fits the band; the states beyond it wait for a later band, and those
+    beyond ``cap`` are dropped.  Every state is expanded once, whatever the bands, so the
+    classes are those of one best-first (A*) search to ``cap`` -- without its heap: a
+    list's append and pop instead of a priority queue's, and no tie counter.
+    """
+
+    def __init__(self, g: VisibilityGraph, s: int, goal: int, cap: float, *, rest: list[float] | None = None,
+                 cancelled: Callable[[], bool] | None = None) -> None:
+        self.t = tables(g)
+        self.r = remaining_lengths(g, goal) if rest is None else rest
+        self.goal, self.cancelled = goal, cancelled
+        self.bound = cap + _SLACK * max(1.0, abs(cap))
+        self.first = shortest_length(g, s, self.r)
+        self.ranked: list[list[Ranked] | None] = [None] * len(self.t.head)  # per arriving edge, on first use
+        self.start = _ranked(self.r, self.t.out[s])
+        self.later: list[State] = []
+        if self.first <= self.bound:
+            self.later.append((self.first, 0.0, -1, (), 1 << self.t.canon[s], 0, (s, None)))
+        self.found: set[tuple[int, ...]] = set()
+        self.expanded = self.pushed = 0
+        self.stopped = False
+        """The ``cancelled`` callable returned True: the search is unusable from then on."""
+
+    @property
+    def exhausted(self) -> bool:
+        """No state is left: every class up to ``cap`` has been returned."""
+        return not self.later
+
+    def upto(self, band: float) -> list[Found]:
+        """The classes no longer than ``band`` not returned before, by length (ties in any order)."""
+        # f is summed as (cost + length) + r; along a path it may fall by rounding, so a band
+        # expands states a little past its edge and keeps only the goals within it
+        reach = band + 1e-9 * max(1.0, abs(band))
+        ready = [st for st in self.later if st[0] <= reach]
+        self.later = [st for st in self.later if st[0] > reach]
+        goals = self._explore(ready, band, reach)
+        goals.sort(key=lambda c: c[0])
+        out = []
+        for c in goals:
+            if c[1] not in self.found:  # a coinciding vertex traces the same polyline: keep one
+                self.found.add(c[1])
+                out.append(c)
+        return out
+
+    def _explore(self, stack: list[State], band: float, reach: float) -> list[Found]:
+        """Depth first from ``stack``: goals within ``band``; states past ``reach`` wait in ``later``."""
+        t, r, goal, bound, later, ranked = self.t, self.r, self.goal, self.bound, self.later, self.ranked
+        canon, undirected, meets_cache, taut = t.canon, t.undirected, t._meets, t.all_taut()
+        stop = bound + 1e-9 * max(1.0, abs(bound))  # past it, sorted continuations are all over the cap
+        goals: list[Found] = []
+        pop, push, defer = stack.pop, stack.append, later.append
+        expanded = pushed = 0
+        while stack:
+            st = pop()
+            f, cost, de, codes, vbits, sbits, trail = st
+            if trail[0] == goal:
+                if cost <= band:
+                    goals.append((cost, codes, trail))
+                else:
+                    defer(st)
+                continue
+            expanded += 1
+            if expanded % 512 == 0 and self.cancelled is not None and self.cancelled():
+                self.stopped = True
+                break
+            if de < 0:
+                edges, tangled, nbits = self.start, 0, 0
+            else:
+                got = ranked[de]
+                if got is None:
+                    got = ranked[de] = _ranked(r, taut[de])
+                edges, tangled, nbits = got, sbits, sbits | 1 << undirected[de]
+            for _, nde, w, length, ecodes, k, one in edges:
+                ncost = cost + length
+                nf = ncost + r[nde]
+                if nf > bound:
+                    if nf > stop:
+                        break
+                    continue
+                cw = 1 << canon[w]
+                if vbits & cw:
+                    continue
+                m = meets_cache.get(k)
+                if m is None:
+                    m = t.meets(k)
+                if m & tangled:
+                    continue
+                if one:
+                    nc = codes[:-1] if codes and codes[-1] == -one else codes + ecodes
+                else:
+                    nc = multiply_codes(codes, ecodes) if ecodes else codes
+                pushed += 1
+                (push if nf <= reach else defer)((nf, ncost, nde, nc, vbits | cw, nbits, (w, trail)))
+        self.expanded += expanded
+        self.pushed += pushed
+        return goals
 
 
 def untangled_classes(
@@ -252,7 +363,7 @@ def untangled_classes(
     rest: list[float] | None = None,
     stats: SearchStats | None = None,
     cancelled: Callable[[], bool] | None = None,
-) -> Iterator[tuple[float, tuple[int, ...], Trail]]:
+) -> Iterator[Found]:
     """``(length, codes, trail)`` of the shortest path of every untangled class, by length.
 
     ``s`` and ``goal`` are fixed vertices (anchors); every class whose shortest path is simple
@@ -260,64 +371,12 @@ def untangled_classes(
     as ``successive_classes(g, s, goal, limit=cap, simple=True)`` does; :func:`unwind` turns a
     trail into the path's vertices.  ``rest`` are the :func:`remaining_lengths` to ``goal``
     when the caller has them.  ``cancelled`` is polled now and then; when it returns True the
-    generator stops.  States are not de-duplicated (see the module docstring).
+    generator stops.  One :class:`ClassSearch` band up to ``cap`` (for bands, use the class).
     """
-    t = tables(g)
-    r = remaining_lengths(g, goal) if rest is None else rest
-    bound = cap + _SLACK * max(1.0, abs(cap))
-    first = shortest_length(g, s, r)
-    if first > bound:
-        return
-    canon, undirected, meets_cache = t.canon, t.undirected, t._meets
-    taut = t.all_taut()
-    ranked: list[list[Ranked] | None] = [None] * len(t.head)  # per arriving edge, on first use
-    # f is summed as (cost + length) + r, as the reference does, so rounding prunes alike; the
-    # scan stops once f passes the cap by more than rounding can reorder sorted sums
-    stop = bound + 1e-9 * max(1.0, abs(bound))
-    counter = itertools.count()
-    push, pop = heapq.heappush, heapq.heappop
-    # (f, tie, cost, arriving directed edge, codes, visited vertex bits, segment bits but the last, trail)
-    heap: list[tuple[float, int, float, int, tuple[int, ...], int, int, Trail]] = [
-        (first, next(counter), 0.0, -1, (), 1 << canon[s], 0, (s, None))]
-    found: set[tuple[int, ...]] = set()
-    polls = 0
-    while heap:
-        _, _, cost, de, codes, vbits, sbits, trail = pop(heap)
-        polls += 1
-        if cancelled is not None and polls % 512 == 0 and cancelled():
-            return
-        if trail[0] == goal:
-            if codes not in found:
-                found.add(codes)
-                yield cost, codes, trail
-            continue
-        if de < 0:
-            edges, tangled, nbits = _ranked(t, r, t.out[trail[0]]), 0, 0
-        else:
-            got = ranked[de]
-            if got is None:
-                got = ranked[de] = _ranked(t, r, taut[de])
-            edges, tangled, nbits = got, sbits, sbits | 1 << undirected[de]
-        if stats is not None:
-            stats.expanded += 1
-        for _, nde, w, length, ecodes, k in edges:
-            ncost = cost + length
-            f = ncost + r[nde]
-            if f > bound:
-                if f > stop:
-                    break
-                continue
-            if stats is not None:
-                stats.scanned += 1
-            cw = 1 << canon[w]
-            if vbits & cw:
-                continue
-            m = meets_cache.get(k)
-            if m is None:
-                m = t.meets(k)
-            if m & tangled:
-                continue
-            nc = multiply_codes(codes, ecodes) if ecodes else codes
-            push(heap, (f, next(counter), ncost, nde, nc, vbits | cw, nbits, (w, trail)))
-            if stats is not None:
-                stats.pushed += 1
+    search = ClassSearch(g, s, goal, cap, rest=rest, cancelled=cancelled)
+    found = search.upto(cap)
+    if stats is not None:
+        stats.expanded += search.expanded
+        stats.pushed += search.pushed
+    if not search.stopped:
+        yield from found

@@ -16,7 +16,14 @@ from cablebot.core.freegroup import multiply_codes, reduce_codes
 from cablebot.core.geometry import segments_meet
 from cablebot.core.join import matches
 from cablebot.core.search import successive_classes
-from cablebot.core.untangled import remaining_lengths, shortest_length, tables, untangled_classes
+from cablebot.core.untangled import (
+    ClassSearch,
+    remaining_lengths,
+    shortest_length,
+    tables,
+    untangled_classes,
+    unwind,
+)
 from cablebot.core.visibility import VisibilityGraph
 from cablebot.core.workspace import WorkspaceError, valid_boundaries
 from tests.scenes import random_environment
@@ -72,6 +79,22 @@ def test_fast_equals_reference_on_cluttered_scenes(n: int, seed: int, factor: fl
     limit = factor * 4 * env.width
     fast = valid_boundaries(env, anchors, limit, graph=g)
     assert _key(fast) == _key(valid_boundaries(env, anchors, limit, graph=g, method="reference"))
+
+
+@given(cluttered(), st.lists(st.floats(0.0, 1.0), min_size=1, max_size=4))
+@settings(max_examples=25)
+def test_class_search_in_bands_equals_the_reference_search(scene: tuple, cuts: list[float]) -> None:
+    """Bands deliver each class once, in length order, and all of them: as Dijkstra does in one go."""
+    env, anchors, limit = scene
+    g = VisibilityGraph(env, anchors)
+    s, t = g.n_corners, g.n_corners + 1
+    cap = limit / 3
+    search = ClassSearch(g, s, t, cap)
+    got = [c for band in sorted(cuts) + [1.0] for c in search.upto(search.first + band * (cap - search.first))]
+    assert [c for c, _, _ in got] == sorted(c for c, _, _ in got) and search.exhausted
+    ref = sorted((round(p.length, 9), p.word.codes(env.index), p.points)
+                 for p in successive_classes(g, s, t, limit=cap, simple=True))
+    assert sorted((round(c, 9), codes, tuple(g.points[v] for v in unwind(tr))) for c, codes, tr in got) == ref
 
 
 def test_classes_come_in_increasing_length() -> None:
