@@ -235,8 +235,8 @@ def unwind(trail: Trail | None) -> list[int]:
 
 
 Ranked = tuple[float, int, int, float, tuple[int, ...], int, int]
-"""``(length + remaining bound, directed edge, head, length, codes, undirected edge, letter)``;
-``letter`` is the edge's one code when it has exactly one (the common case), else 0."""
+"""``(length + remaining bound, directed edge, head, length, codes, undirected edge, -codes[0])``
+(the last is 0 for an edge that crosses no ray)."""
 State = tuple[float, float, int, tuple[int, ...], int, int, Trail]
 """``(f, cost, arriving directed edge, codes, visited vertex bits, segment bits but the last, trail)``."""
 Found = tuple[float, tuple[int, ...], Trail]
@@ -245,7 +245,7 @@ Found = tuple[float, tuple[int, ...], Trail]
 
 def _ranked(r: list[float], edges: list[Successor]) -> list[Ranked]:
     """The continuations that can reach the goal, in increasing ``length + r`` (stable)."""
-    out = [(length + r[nde], nde, w, length, codes, k, codes[0] if len(codes) == 1 else 0)
+    out = [(length + r[nde], nde, w, length, codes, k, -codes[0] if codes else 0)
            for nde, w, length, codes, k in edges if r[nde] < math.inf]
     out.sort(key=lambda e: e[0])
     return out
@@ -328,7 +328,7 @@ class ClassSearch:
                 if got is None:
                     got = ranked[de] = _ranked(r, taut[de])
                 edges, tangled, nbits = got, sbits, sbits | 1 << undirected[de]
-            for _, nde, w, length, ecodes, k, one in edges:
+            for _, nde, w, length, ecodes, k, neg in edges:
                 ncost = cost + length
                 nf = ncost + r[nde]
                 if nf > bound:
@@ -343,10 +343,12 @@ class ClassSearch:
                     m = t.meets(k)
                 if m & tangled:
                     continue
-                if one:
-                    nc = codes[:-1] if codes and codes[-1] == -one else codes + ecodes
+                if not neg:
+                    nc = codes
+                elif codes and codes[-1] == neg:  # the words cancel at the junction
+                    nc = codes[:-1] if len(ecodes) == 1 else multiply_codes(codes, ecodes)
                 else:
-                    nc = multiply_codes(codes, ecodes) if ecodes else codes
+                    nc = codes + ecodes
                 pushed += 1
                 (push if nf <= reach else defer)((nf, ncost, nde, nc, vbits | cw, nbits, (w, trail)))
         self.expanded += expanded
