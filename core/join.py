@@ -93,20 +93,23 @@ def _products(x: Matrices, xrows: np.ndarray, y: Matrices, yrows: np.ndarray) ->
 def word_matrices(words: Sequence[Sequence[int]], letters: int) -> Matrices:
     """The homomorphic image of each code word (letters ``1..letters``), one row per word."""
     fwd, inv = _letters(letters)
+    table = np.concatenate([inv[:0:-1], fwd])  # row letters + c is the matrix of code c
     count = len(words)
-    out: Matrices = (np.ones(count, np.uint64), np.zeros(count, np.uint64),
-                     np.zeros(count, np.uint64), np.ones(count, np.uint64))
     sizes = np.fromiter((len(w) for w in words), dtype=np.intp, count=count)
     flat = np.fromiter(itertools.chain.from_iterable(words), dtype=np.int64, count=int(sizes.sum()))
-    starts = np.cumsum(sizes) - sizes
-    for j in range(int(sizes.max(initial=0))):
-        rows = np.flatnonzero(sizes > j)
-        code = flat[starts[rows] + j]
-        table = np.where((code > 0)[:, None], fwd[np.abs(code)], inv[np.abs(code)])
-        got = _mul(_take(out, rows), (table[:, 0], table[:, 1], table[:, 2], table[:, 3]))
+    order = np.argsort(-sizes, kind="stable")  # longest first: the words still growing are a prefix
+    starts = (np.cumsum(sizes) - sizes)[order]
+    longer = np.searchsorted(-sizes[order], -np.arange(int(sizes.max(initial=0))), side="left")
+    out: Matrices = (np.ones(count, np.uint64), np.zeros(count, np.uint64),
+                     np.zeros(count, np.uint64), np.ones(count, np.uint64))
+    for j, stop in enumerate(longer.tolist()):
+        m = table[flat[starts[:stop] + j] + letters]
+        got = _mul((out[0][:stop], out[1][:stop], out[2][:stop], out[3][:stop]), (m[:, 0], m[:, 1], m[:, 2], m[:, 3]))
         for o, v in zip(out, got, strict=True):
-            o[rows] = v
-    return out
+            o[:stop] = v
+    back = np.empty(count, dtype=np.intp)
+    back[order] = np.arange(count)
+    return _take(out, back)
 
 
 def _inverse(m: Matrices) -> Matrices:

@@ -158,6 +158,27 @@ def test_join_matches_brute_force(words: list[list[list[int]]], seed: int) -> No
     assert rights == sorted(rights)
 
 
+@given(st.lists(st.lists(st.sampled_from([1, -1, 2, -2, 5, -5]), max_size=12), min_size=1, max_size=30))
+@settings(max_examples=50)
+def test_word_matrices_are_products_of_the_letter_matrices(words: list[list[int]]) -> None:
+    """Each word's image is the product of its letters' matrices, in Python integers mod 2^64."""
+    from cablebot.core.join import _letters, word_matrices
+
+    fwd, inv = _letters(5)
+
+    def product(word: tuple[int, ...]) -> tuple[int, ...]:
+        a, b, c, d = 1, 0, 0, 1
+        for x in word:
+            e, f, g, h = (int(v) for v in (fwd[x] if x > 0 else inv[-x]))
+            a, b, c, d = a * e + b * g, a * f + b * h, c * e + d * g, c * f + d * h
+        return tuple(v % 2**64 for v in (a, b, c, d))
+
+    codes = [reduce_codes(w) for w in words]
+    got = word_matrices(codes, 5)
+    assert [tuple(int(x[i]) for x in got) for i in range(len(codes))] == [product(w) for w in codes]
+    assert all(product((k, -k)) == (1, 0, 0, 1) for k in range(1, 6))  # inverses are inverses
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_join_is_exact_when_every_key_collides(monkeypatch: pytest.MonkeyPatch, seed: int) -> None:
     """The matrix keys only shortlist: with all keys equal the exact word check must decide."""
