@@ -235,17 +235,17 @@ def unwind(trail: Trail | None) -> list[int]:
 
 
 Ranked = tuple[float, int, int, float, tuple[int, ...], int, int]
-"""``(length + remaining bound, directed edge, head, length, codes, undirected edge, -codes[0])``
-(the last is 0 for an edge that crosses no ray)."""
+"""``(length + remaining bound, directed edge, head's vertex bit, length, codes, undirected edge,
+-codes[0])`` (the last is 0 for an edge that crosses no ray)."""
 State = tuple[float, float, int, tuple[int, ...], int, int, Trail]
 """``(f, cost, arriving directed edge, codes, visited vertex bits, segment bits but the last, trail)``."""
 Found = tuple[float, tuple[int, ...], Trail]
 """``(length, codes, trail)`` of one class's shortest path."""
 
 
-def _ranked(r: list[float], edges: list[Successor]) -> list[Ranked]:
+def _ranked(r: list[float], canon: list[int], edges: list[Successor]) -> list[Ranked]:
     """The continuations that can reach the goal, in increasing ``length + r`` (stable)."""
-    out = [(length + r[nde], nde, w, length, codes, k, -codes[0] if codes else 0)
+    out = [(length + r[nde], nde, 1 << canon[w], length, codes, k, -codes[0] if codes else 0)
            for nde, w, length, codes, k in edges if r[nde] < math.inf]
     out.sort(key=lambda e: e[0])
     return out
@@ -270,7 +270,7 @@ class ClassSearch:
         self.bound = cap + _SLACK * max(1.0, abs(cap))
         self.first = shortest_length(g, s, self.r)
         self.ranked: list[list[Ranked] | None] = [None] * len(self.t.head)  # per arriving edge, on first use
-        self.start = _ranked(self.r, self.t.out[s])
+        self.start = _ranked(self.r, self.t.canon, self.t.out[s])
         self.later: list[State] = []
         if self.first <= self.bound:
             self.later.append((self.first, 0.0, -1, (), 1 << self.t.canon[s], 0, (s, None)))
@@ -303,7 +303,7 @@ class ClassSearch:
     def _explore(self, stack: list[State], band: float, reach: float) -> list[Found]:
         """Depth first from ``stack``: goals within ``band``; states past ``reach`` wait in ``later``."""
         t, r, goal, bound, later, ranked = self.t, self.r, self.goal, self.bound, self.later, self.ranked
-        canon, undirected, meets_cache, taut = t.canon, t.undirected, t._meets, t.all_taut()
+        canon, head, undirected, meets_cache, taut = t.canon, t.head, t.undirected, t._meets, t.all_taut()
         stop = bound + 1e-9 * max(1.0, abs(bound))  # past it, sorted continuations are all over the cap
         goals: list[Found] = []
         pop, push, defer = stack.pop, stack.append, later.append
@@ -326,16 +326,15 @@ class ClassSearch:
             else:
                 got = ranked[de]
                 if got is None:
-                    got = ranked[de] = _ranked(r, taut[de])
+                    got = ranked[de] = _ranked(r, canon, taut[de])
                 edges, tangled, nbits = got, sbits, sbits | 1 << undirected[de]
-            for _, nde, w, length, ecodes, k, neg in edges:
+            for _, nde, cw, length, ecodes, k, neg in edges:
                 ncost = cost + length
                 nf = ncost + r[nde]
                 if nf > bound:
                     if nf > stop:
                         break
                     continue
-                cw = 1 << canon[w]
                 if vbits & cw:
                     continue
                 m = meets_cache.get(k)
@@ -350,7 +349,7 @@ class ClassSearch:
                 else:
                     nc = codes + ecodes
                 pushed += 1
-                (push if nf <= reach else defer)((nf, ncost, nde, nc, vbits | cw, nbits, (w, trail)))
+                (push if nf <= reach else defer)((nf, ncost, nde, nc, vbits | cw, nbits, (head[nde], trail)))
         self.expanded += expanded
         self.pushed += pushed
         return goals
