@@ -372,7 +372,8 @@ def untangled_classes(
     as ``successive_classes(g, s, goal, limit=cap, simple=True)`` does; :func:`unwind` turns a
     trail into the path's vertices.  ``rest`` are the :func:`remaining_lengths` to ``goal``
     when the caller has them.  ``cancelled`` is polled now and then; when it returns True the
-    generator stops.  One :class:`ClassSearch` band up to ``cap`` (for bands, use the class).
+    generator stops.  One :class:`ClassSearch` band up to ``cap`` (for bands, use the class);
+    ``stats`` gets its states expanded and pushed.
     """
     search = ClassSearch(g, s, goal, cap, rest=rest, cancelled=cancelled)
     found = search.upto(cap)
