@@ -186,12 +186,13 @@ class _Pair:
 
     def pull(self, cap: float, guard: _Guard) -> None:
         """Take every class no longer than ``cap`` (the longer ones stay in the search)."""
-        for cost, codes, trail in self.search.upto(cap):
+        found = self.search.upto(cap)
+        if self.search.stopped:
+            raise _Stop(guard.stopped or "cancelled")
+        for cost, codes, trail in found:
             self.lengths.append(cost)
             self.codes.append(codes)
             self.trails.append(trail)
-        if self.search.stopped:
-            raise _Stop(guard.stopped or "cancelled")
 
     def path(self, g: VisibilityGraph, ids: tuple[str, ...], k: int) -> HomotopyPath:
         """Class ``k`` as a :class:`HomotopyPath` (built when a boundary first uses it)."""

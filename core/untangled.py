@@ -285,13 +285,20 @@ class ClassSearch:
         return not self.later
 
     def upto(self, band: float) -> list[Found]:
-        """The classes no longer than ``band`` not returned before, by length (ties in any order)."""
+        """The classes no longer than ``band`` not returned before, by length (ties in any order).
+
+        Nothing once the search was cancelled (``stopped``): a cut band would miss classes.
+        """
+        if self.stopped:
+            return []
         # f is summed as (cost + length) + r; along a path it may fall by rounding, so a band
         # expands states a little past its edge and keeps only the goals within it
         reach = band + 1e-9 * max(1.0, abs(band))
         ready = [st for st in self.later if st[0] <= reach]
         self.later = [st for st in self.later if st[0] > reach]
         goals = self._explore(ready, band, reach)
+        if self.stopped:
+            return []  # the band is incomplete: its classes would not all be there
         goals.sort(key=lambda c: c[0])
         out = []
         for c in goals:

@@ -97,6 +97,15 @@ def test_class_search_in_bands_equals_the_reference_search(scene: tuple, cuts: l
     assert sorted((round(c, 9), codes, tuple(g.points[v] for v in unwind(tr))) for c, codes, tr in got) == ref
 
 
+def test_a_cancelled_class_search_returns_no_cut_band() -> None:
+    env = random_environment(8, 5)
+    g = VisibilityGraph(env, _corners(env))
+    cap = 1.2 * 2 * env.width
+    assert len(ClassSearch(g, g.n_corners, g.n_corners + 1, cap).upto(cap)) > 100
+    search = ClassSearch(g, g.n_corners, g.n_corners + 1, cap, cancelled=lambda: True)
+    assert search.upto(cap) == [] and search.stopped and search.upto(cap) == []
+
+
 def test_classes_come_in_increasing_length() -> None:
     env = random_environment(8, 5)
     g = VisibilityGraph(env, _corners(env))
