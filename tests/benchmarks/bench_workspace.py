@@ -19,6 +19,7 @@ import subprocess
 import sys
 import time
 
+from cablebot.core.boundary import Boundary
 from cablebot.core.level import builtin_levels, load_level
 from cablebot.core.visibility import VisibilityGraph
 from cablebot.core.workspace import _finish, _join_mitm, pair_classes, valid_boundaries
@@ -103,7 +104,7 @@ def cell(n: int, slack: float, seed: int, reference: bool) -> None:
     run = enumerate_workspaces(env, anchors, limit, budget=Budget(seconds=FAST_BUDGET))
     fast = {"method": "fast", "cpu": time.process_time() - c, "wall": time.perf_counter() - w,
             "valid": len(run.workspaces), "complete": run.complete,
-            "classes": "/".join(map(str, run.progress.classes))}
+            "classes": "/".join(map(str, run.progress.classes)), "digest": _digest(run.workspaces)}
     print(json.dumps(fast), flush=True)
     if reference:
         import resource
@@ -116,6 +117,14 @@ def cell(n: int, slack: float, seed: int, reference: bool) -> None:
         same = [(b.words, round(b.area, 6)) for b in ref] == [(b.words, round(b.area, 6)) for b in run.workspaces]
         print(json.dumps({"method": "reference", "cpu": time.process_time() - c, "wall": time.perf_counter() - w,
                           "valid": len(ref), "same": same}), flush=True)
+
+
+def _digest(workspaces: list[Boundary]) -> str:
+    """A short hash of a list (words, areas, lengths, path points): equal lists, equal digests."""
+    import hashlib
+
+    key = [(b.words, round(b.area, 6), round(b.length, 6), tuple(p.points for p in b.paths)) for b in workspaces]
+    return hashlib.sha1(repr(key).encode()).hexdigest()[:12]
 
 
 def _child(n: int, slack: float, seed: int, reference: bool) -> list[dict[str, object]]:
