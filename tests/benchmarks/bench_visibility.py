@@ -210,9 +210,11 @@ Growth of our build:
 {growth}
 
 How the build stays bounded (issue 12): corner pairs come a block of rows at a time (about
-260,000 pairs), a dense tangent test keeps the bitangent ones, and each of those walks a grid of
-obstacle edges (about two edges a cell) from one end, stopping at the first edge it enters; the
-edges of a convex ring supported at an end corner are skipped.  The exact segment/edge test is the
+260,000 pairs), a dense tangent test keeps the bitangent ones, from 1,000 corners on occlusion
+horizons drop those a near obstacle surely blocks (`core/occlusion.py`: three in four at 1,000
+obstacles), and each remaining pair walks a grid of obstacle edges (about two edges a cell) from
+one end, stopping at the first edge it enters; the edges of a convex ring supported at an end
+corner are skipped.  The exact segment/edge test is the
 reference's own (tests compare edges, lengths and codes with the reference on random scenes, and
 sample shapely at 300 obstacles).  Ray crossings come from a binary search over the rays sorted by
 x, and every word shares one int object per letter: at 1,000 obstacles the ~11 M crossings were
