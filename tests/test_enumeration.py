@@ -16,7 +16,14 @@ from cablebot.core.freegroup import multiply_codes, reduce_codes
 from cablebot.core.geometry import segments_meet
 from cablebot.core.join import matches
 from cablebot.core.search import successive_classes
-from cablebot.core.untangled import remaining_lengths, shortest_length, tables, untangled_classes
+from cablebot.core.untangled import (
+    ClassSearch,
+    remaining_lengths,
+    shortest_length,
+    tables,
+    untangled_classes,
+    unwind,
+)
 from cablebot.core.visibility import VisibilityGraph
 from cablebot.core.workspace import WorkspaceError, valid_boundaries
 from tests.scenes import random_environment
@@ -74,6 +81,31 @@ def test_fast_equals_reference_on_cluttered_scenes(n: int, seed: int, factor: fl
     assert _key(fast) == _key(valid_boundaries(env, anchors, limit, graph=g, method="reference"))
 
 
+@given(cluttered(), st.lists(st.floats(0.0, 1.0), min_size=1, max_size=4))
+@settings(max_examples=25)
+def test_class_search_in_bands_equals_the_reference_search(scene: tuple, cuts: list[float]) -> None:
+    """Bands deliver each class once, in length order, and all of them: as Dijkstra does in one go."""
+    env, anchors, limit = scene
+    g = VisibilityGraph(env, anchors)
+    s, t = g.n_corners, g.n_corners + 1
+    cap = limit / 3
+    search = ClassSearch(g, s, t, cap)
+    got = [c for band in sorted(cuts) + [1.0] for c in search.upto(search.first + band * (cap - search.first))]
+    assert [c for c, _, _ in got] == sorted(c for c, _, _ in got) and search.exhausted
+    ref = sorted((round(p.length, 9), p.word.codes(env.index), p.points)
+                 for p in successive_classes(g, s, t, limit=cap, simple=True))
+    assert sorted((round(c, 9), codes, tuple(g.points[v] for v in unwind(tr))) for c, codes, tr in got) == ref
+
+
+def test_a_cancelled_class_search_returns_no_cut_band() -> None:
+    env = random_environment(8, 5)
+    g = VisibilityGraph(env, _corners(env))
+    cap = 1.2 * 2 * env.width
+    assert len(ClassSearch(g, g.n_corners, g.n_corners + 1, cap).upto(cap)) > 100
+    search = ClassSearch(g, g.n_corners, g.n_corners + 1, cap, cancelled=lambda: True)
+    assert search.upto(cap) == [] and search.stopped and search.upto(cap) == []
+
+
 def test_classes_come_in_increasing_length() -> None:
     env = random_environment(8, 5)
     g = VisibilityGraph(env, _corners(env))
@@ -109,6 +141,17 @@ def test_remaining_lengths_are_consistent_and_exact_at_the_start(seed: int) -> N
     assert math.isclose(shortest_length(g, s, rest), shortest_path(g, anchors[0], anchors[2]).length)
 
 
+def _brute_matches(codes: list[list[tuple[int, ...]]], lengths: list[list[float]], limit: float) -> set:
+    out = set()
+    for choice in itertools.product(*(range(len(ws)) for ws in codes)):
+        q: tuple[int, ...] = ()
+        for i, k in enumerate(choice):
+            q = multiply_codes(q, codes[i][k])
+        if not q and sum(lengths[i][k] for i, k in enumerate(choice)) <= limit:
+            out.add(choice)
+    return out
+
+
 @given(st.lists(st.lists(st.lists(st.sampled_from([1, -1, 2, -2, 3]), max_size=3), min_size=1, max_size=5),
                 min_size=2, max_size=4),
        st.integers(0, 1000))
@@ -117,15 +160,46 @@ def test_join_matches_brute_force(words: list[list[list[int]]], seed: int) -> No
     codes = [[reduce_codes(w) for w in ws] for ws in words]
     lengths = [sorted(rng.uniform(1, 3, len(ws)).tolist()) for ws in words]
     limit = float(rng.uniform(2, 3.0 * len(words)))
-    brute = set()
-    for choice in itertools.product(*(range(len(ws)) for ws in codes)):
-        q: tuple[int, ...] = ()
-        for i, k in enumerate(choice):
-            q = multiply_codes(q, codes[i][k])
-        if not q and sum(lengths[i][k] for i, k in enumerate(choice)) <= limit:
-            brute.add(choice)
     got = list(matches(lengths, codes, limit))
-    assert len(got) == len(set(got)) and set(got) == brute
+    assert len(got) == len(set(got)) and set(got) == _brute_matches(codes, lengths, limit)
+    half = len(codes) // 2  # the documented order: increasing right-half length
+    rights = [sum((lengths[i][k] for i, k in enumerate(c) if i >= half), 0.0) for c in got]
+    assert rights == sorted(rights)
+
+
+@given(st.lists(st.lists(st.sampled_from([1, -1, 2, -2, 5, -5]), max_size=12), min_size=1, max_size=30))
+@settings(max_examples=50)
+def test_word_matrices_are_products_of_the_letter_matrices(words: list[list[int]]) -> None:
+    """Each word's image is the product of its letters' matrices, in Python integers mod 2^64."""
+    from cablebot.core.join import _letters, word_matrices
+
+    fwd, inv = _letters(5)
+
+    def product(word: tuple[int, ...]) -> tuple[int, ...]:
+        a, b, c, d = 1, 0, 0, 1
+        for x in word:
+            e, f, g, h = (int(v) for v in (fwd[x] if x > 0 else inv[-x]))
+            a, b, c, d = a * e + b * g, a * f + b * h, c * e + d * g, c * f + d * h
+        return tuple(v % 2**64 for v in (a, b, c, d))
+
+    codes = [reduce_codes(w) for w in words]
+    got = word_matrices(codes, 5)
+    assert [tuple(int(x[i]) for x in got) for i in range(len(codes))] == [product(w) for w in codes]
+    assert all(product((k, -k)) == (1, 0, 0, 1) for k in range(1, 6))  # inverses are inverses
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_join_is_exact_when_every_key_collides(monkeypatch: pytest.MonkeyPatch, seed: int) -> None:
+    """The matrix keys only shortlist: with all keys equal the exact word check must decide."""
+    import cablebot.core.join as join
+
+    rng = np.random.default_rng(seed)
+    codes = [[reduce_codes(rng.choice([1, -1, 2, -2], int(rng.integers(0, 4))).tolist()) for _ in range(5)]
+             for _ in range(4)]
+    lengths = [sorted(rng.uniform(1, 3, 5).tolist()) for _ in range(4)]
+    monkeypatch.setattr(join, "_key", lambda m: np.zeros(len(m[0]), dtype=np.uint64))
+    got = list(matches(lengths, codes, 10.0))
+    assert len(got) == len(set(got)) and set(got) == _brute_matches(codes, lengths, 10.0)
 
 
 # ------------------------------------------------------------------ anytime: stream, budget, cancel
