@@ -275,3 +275,16 @@ except EditError as exc:
     assert out.stdout.strip() == ("cannot add obstacle d: cable 2 would run through (55, 140), on the contact "
                                   "of obstacle a and obstacle d (contacts are solid, so its class has no path)"
                                   " True None"), out.stdout
+
+
+def test_a_drop_whose_solid_seals_a_cables_gap_is_refused() -> None:
+    """Regression (hypothesis, ``drops=[('L', 149.79, 30, 20)]``): the L stands on obstacle g's
+    top edge, right under cable 4, which ran above g and below where the L's point now is; g and
+    the L are one solid, so the cable's class has no path.  Refused, and nothing changes."""
+    m = Model(load_level("paper-fig7"))
+    before = (m.env, [list(c) for c in m.cables])
+    with pytest.raises(EditError, match=r"^cannot add obstacle c: cable 4 \(word g\^-1\) finds no path"):
+        m.drop_shape("L", (149.78998, 30.0), 20.0)
+    assert (m.env, m.cables) == before
+    m.drop_shape("L", (149.78998, 60.0), 20.0)  # clear of g: the same L is welcome higher up
+    _cables_clear(m)
