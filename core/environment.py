@@ -88,6 +88,15 @@ class Environment:
         return blocking_rings(self.width, self.height, [o.polygon for o in self.obstacles], self.sealed)
 
     @cached_property
+    def joined(self) -> bool:
+        """Do some obstacles touch each other or a wall?  Only then can a word name no path
+        (:mod:`cablebot.core.realizability`)."""
+        if any(o.polygon.bounds[0] <= 0 or o.polygon.bounds[1] <= 0 or o.polygon.bounds[2] >= self.width
+               or o.polygon.bounds[3] >= self.height for o in self.obstacles):
+            return True
+        return len(shapely.get_parts(self.solid)) < len(self.obstacles) or bool(self.pinches)
+
+    @cached_property
     def pinches(self) -> frozenset[Point]:
         """Points where solids touch at a single point (contacts no path passes through)."""
         return frozenset(as_point(p) for p in pinch_points(self.blocking_rings).tolist())

@@ -27,10 +27,11 @@ from .errors import NoPathError
 from .freegroup import Word, multiply_codes
 from .geometry import Point, as_point, on_segment, orient, segments_meet
 from .homotopy import polyline_codes
+from .realizability import FoldedGraph
 from .visibility import Edge, VisibilityGraph
 
-__all__ = ["HomotopyPath", "SearchStats", "SearchBudgetError", "CLASS_STATES", "successive_classes",
-           "shortest_in_class", "shortest_path", "graph_distances"]
+__all__ = ["HomotopyPath", "SearchStats", "SearchBudgetError", "ClassNotRealizedError", "CLASS_STATES",
+           "successive_classes", "shortest_in_class", "shortest_path", "graph_distances"]
 
 
 State = tuple[int, int, tuple[int, ...]]
@@ -192,9 +193,12 @@ class SearchBudgetError(NoPathError):
     """The search kept more states than it was allowed (``max_states``)."""
 
     def __init__(self, max_states: int) -> None:
-        super().__init__(f"gave up after {max_states} search states: the class needs a long, winding "
-                         "path, or touching solids leave it no path at all")
+        super().__init__(f"gave up after {max_states} search states: the class needs a long, winding path")
         self.max_states = max_states
+
+
+class ClassNotRealizedError(NoPathError):
+    """No path has the word: it passes between solids that touch (:mod:`.realizability`)."""
 
 
 def _unwind(parent: dict[State, State | None], key: State) -> list[int]:
@@ -291,15 +295,21 @@ def shortest_in_class(
     consistent lower bound on the length from vertex ``v`` to the goal (such as
     :func:`graph_distances`; ``start`` and ``goal`` must then be vertex ids).  A class need not
     be realised: obstacles touching each other or a wall are one solid (DESIGN §3), so a word
-    that passes between them has no path, and the search over ever longer words would never
-    end.  ``max_states`` (default :data:`CLASS_STATES`) bounds it (:class:`SearchBudgetError`);
-    ``None`` lifts the bound.  The states grow exponentially with the word's length.
+    that passes between them has no path; in such scenes the folded graph decides it first
+    (:mod:`.realizability`) and a class with no path raises :class:`ClassNotRealizedError` at
+    once.  ``max_states`` (default :data:`CLASS_STATES`) bounds the search for a class that has
+    paths (:class:`SearchBudgetError`); ``None`` lifts the bound.  The states grow
+    exponentially with the word's length.
     """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)
     if bound is not None and not (isinstance(start, int) and isinstance(goal, int)):
         raise ValueError("a bound table needs start and goal as vertex ids")
     with _endpoints(g, start, goal) as (s, t):
+        if g.env.joined and not FoldedGraph(g).realizable(s, t, w):
+            raise ClassNotRealizedError(
+                f"no path has the word {w or '(empty)'}: it passes between obstacles that touch each other "
+                "or a wall, which are one solid (DESIGN §3)")
         for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats,
                                        bound=bound, max_states=max_states):
             return _path(g, cost, codes, vs)

@@ -168,46 +168,26 @@ def _check_cables_unsealed(env: Environment, cables: Sequence[Sequence[Point]], 
                                 f"({p[0]:g}, {p[1]:g}) and ({q[0]:g}, {q[1]:g}) (contacts are solid)")
 
 
-SEAL_STATES = 20_000
-"""Search states a kept cable's class may take to find a path after an edit that joins solids."""
-
-
 def _check_classes_have_paths(env: Environment, anchors: Sequence[Point], robot: Point | None,
-                              cables: Sequence[Sequence[Point]], touched: set[str], what: str) -> None:
-    """:class:`EditError` when an edit joins solids (a touched obstacle now touches another or a
-    wall) and a kept cable's class, read with the new rays, finds no path: the joined solids seal
-    the gap it ran through (DESIGN §3), which no recompute could pull it out of.
-
-    Only joined solids can seal a class (a free obstacle adds a hole, and every old class
-    survives it), so other edits pay nothing.  The search is bounded (:data:`SEAL_STATES`): a
-    class whose shortest path takes longer to find is refused too, and the message says so.
-    """
+                              cables: Sequence[Sequence[Point]], what: str) -> None:
+    """:class:`EditError` when a kept cable's class, read with the new rays, has no path: the
+    edit joined solids across the gap it ran through (DESIGN §3), and no recompute could pull
+    it out.  Exact (:mod:`cablebot.core.realizability`); only scenes whose obstacles touch each
+    other or a wall can lose a class, so other edits pay nothing."""
     from cablebot.core.homotopy import homotopy_word
-    from cablebot.core.search import SearchBudgetError, graph_distances, shortest_in_class
+    from cablebot.core.realizability import FoldedGraph
     from cablebot.core.visibility import VisibilityGraph
 
-    if robot is None or not any(_joins(env, oid) for oid in touched if oid in env.index):
+    if robot is None or not env.joined:
         return
     g = VisibilityGraph(env, anchors)
     with g.temporary_points([robot]) as (r,):
+        folded = FoldedGraph(g)
         for k, cable in enumerate(cables[: len(anchors)]):
             word = homotopy_word(cable, env)
-            goal = g.n_corners + k
-            try:
-                shortest_in_class(g, r, goal, word, bound=graph_distances(g, goal), max_states=SEAL_STATES)
-            except SearchBudgetError:
-                raise EditError(f"cannot {what}: cable {k + 1} (word {word}) finds no path around the solids it "
-                                f"joins (none within {SEAL_STATES:,} search states): they seal the gap it "
-                                "ran through") from None
-
-
-def _joins(env: Environment, oid: str) -> bool:
-    """Does obstacle ``oid`` touch another obstacle or a wall of the room?"""
-    poly = env.obstacle(oid).polygon
-    x0, y0, x1, y1 = poly.bounds
-    if x0 <= 0 or y0 <= 0 or x1 >= env.width or y1 >= env.height:
-        return True
-    return any(o.id != oid and poly.intersects(o.polygon) for o in env.obstacles)
+            if not folded.realizable(r, g.n_corners + k, word):
+                raise EditError(f"cannot {what}: cable {k + 1} (word {word}) would have no path: the solids "
+                                "this edit joins seal the gap it runs through")
 
 
 def _readable(exc: InvalidLevelError, env: Environment) -> str:
@@ -294,7 +274,7 @@ class SceneEditing:
         keep = () if resized else tuple(s for s in self.level.scenarios if not set(s.moves) & touched)
         checked = checked_scene(env, anchors, self.robot, self.tasks, keep, what=what)
         _check_cables_unsealed(checked.environment, self.cables, what)
-        _check_classes_have_paths(checked.environment, anchors, self.robot, self.cables, touched, what)
+        _check_classes_have_paths(checked.environment, anchors, self.robot, self.cables, what)
         self.checkpoint()
         # the level's expected results no longer hold for an edited scene
         self.level = dataclasses.replace(self.level, scenarios=checked.scenarios, expect={})

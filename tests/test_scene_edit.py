@@ -283,7 +283,7 @@ def test_a_drop_whose_solid_seals_a_cables_gap_is_refused() -> None:
     the L are one solid, so the cable's class has no path.  Refused, and nothing changes."""
     m = Model(load_level("paper-fig7"))
     before = (m.env, [list(c) for c in m.cables])
-    with pytest.raises(EditError, match=r"^cannot add obstacle c: cable 4 \(word g\^-1\) finds no path"):
+    with pytest.raises(EditError, match=r"^cannot add obstacle c: cable 4 \(word g\^-1\) would have no path"):
         m.drop_shape("L", (149.78998, 30.0), 20.0)
     assert (m.env, m.cables) == before
     m.drop_shape("L", (149.78998, 60.0), 20.0)  # clear of g: the same L is welcome higher up

@@ -235,7 +235,7 @@ def test_simple_search_keeps_exactly_the_untangled_classes(seed, n):
 
 _SEALED_CLASS = """
 from cablebot.core.environment import Environment, Obstacle
-from cablebot.core.search import SearchBudgetError, shortest_in_class
+from cablebot.core.search import ClassNotRealizedError, shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
 obs = [("a", [(20, 115), (55, 115), (55, 140), (20, 140)], (37.5, 127.5)),
        ("b", [(65, 100), (125, 100), (125, 135), (85, 135), (85, 110), (65, 110)], (105, 122.5)),
@@ -246,7 +246,7 @@ env = Environment(200, 200, tuple(Obstacle.make(i, p, r) for i, p, r in obs))
 g = VisibilityGraph(env, [(0.0, 200.0)])
 try:
     shortest_in_class(g, (60.0, 60.0), (0.0, 200.0), "a")
-except SearchBudgetError as exc:
+except ClassNotRealizedError as exc:
     print("ERROR", exc)
 """
 
@@ -254,11 +254,10 @@ except SearchBudgetError as exc:
 def test_a_class_sealed_off_by_a_touching_obstacle_ends_with_an_error() -> None:
     """Regression (found by test_random_drops_...): triangle d touches a's corner (55, 140), so
     no path from the robot to the top-left anchor crosses only a's ray; the A* over ever longer
-    words ran forever.  The default state budget ends it with a NoPathError."""
+    words ran forever.  Now the folded graph says at once that the class has no path."""
     import subprocess
     import sys
 
     out = subprocess.run([sys.executable, "-c", _SEALED_CLASS], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.startswith("ERROR gave up after 400000 search states"), out.stdout
-    assert "touching solids" in out.stdout
+    assert out.stdout.startswith("ERROR no path has the word a: it passes between obstacles that touch"), out.stdout
