@@ -94,3 +94,17 @@ def test_missing_level_and_bad_point(capsys, tmp_path):
         main(["path", str(tmp_path / "x.json"), "--start", "0;0", "--goal", "1,1"])
     assert exc.value.code == 2
     assert "expected X,Y" in capsys.readouterr().err
+
+
+def test_a_word_that_names_no_path_is_told_at_once(capsys, tmp_path):
+    """A square standing on the floor: no path passes under it, so `(empty)` names no class
+    from one side to the other (decided by the folded graph, not a search that gives up)."""
+    level = tmp_path / "floor.json"
+    level.write_text(json.dumps({"format": 1, "name": "floor", "bounds": [100, 100],
+                                 "obstacles": [{"id": "a", "points": [[40, 0], [60, 0], [60, 20], [40, 20]]}],
+                                 "anchors": [[0, 0], [100, 0], [100, 100], [0, 100]]}))
+    args = ["path", str(level), "--start", "10,5", "--goal", "90,5", "--word"]
+    assert main([*args, "(empty)"]) == 2
+    assert "no path has the word (empty): it passes between obstacles that touch" in capsys.readouterr().err
+    assert main([*args, "a^-1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["paths"][0]["word"] == "a^-1"
