@@ -100,7 +100,8 @@ class Progress:
         if self.stopped is not None:
             return f"stopped at {self.stopped}: {self.found} found, not complete"
         upto = f", all up to length {self.length:.0f}" if self.length > 0 else ""
-        return f"listing... {self.found} found{upto} (pairs {self.pairs_done}/{len(self.classes)})"
+        counts = "/".join(map(str, self.classes))
+        return f"listing... {self.found} found{upto} (pairs {self.pairs_done}/{len(self.classes)}, classes {counts})"
 
 
 @dataclass(frozen=True)

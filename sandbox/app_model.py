@@ -35,7 +35,7 @@ from cablebot.core.visibility import VisibilityGraph
 
 from .lesson_play import LessonPlay
 from .progress import count
-from .recompute import Recomputer, Result, Snapshot, cable_workspace, recompute, streamed_result
+from .recompute import STREAMING, Recomputer, Result, Snapshot, cable_workspace, recompute, streamed_result
 from .scene_edit import SceneEditing
 from .sketch import Sketchpad
 
@@ -156,6 +156,8 @@ class Model(SceneEditing):
     """While the workspace list streams in: how far the search is (for the status line)."""
     shown: int = -1
     """Version of the scene the shown workspaces belong to (complete or still streaming)."""
+    listed: bool = False
+    """The shown list streamed in and is complete (the status line says so)."""
     scenario: Any = None  # a scenario_play.ScenarioPlayer while scenarios are played (§IV-C)
     drag_whatif: Any = None  # a scenario_play.DragWhatIf while an obstacle is dragged
 
@@ -172,7 +174,7 @@ class Model(SceneEditing):
         self._words_key: tuple[int, int] | None = None
         self._words: list[Word] = []
         self.cables = [list(c) for c in lv.cables] if lv.cables else self._straight_cables()
-        if self.mode == "process":
+        if self.mode in STREAMING:
             self._start_streaming()
         else:
             self._schedule()  # the first result at once, so the scene starts complete
@@ -194,7 +196,7 @@ class Model(SceneEditing):
                                chunk.seconds, complete=False, progress=chunk.progress))
         except CablebotError as exc:
             self._apply(Result(snap.version, [], (), None, 0.0, str(exc)))
-        self._runner = StreamingRecomputer(streamed_result)  # type: ignore[assignment]
+        self._runner = StreamingRecomputer(streamed_result, STREAMING[self.mode])  # type: ignore[assignment]
         self._runner.submit(snap)
 
     # -- state ---------------------------------------------------------------------
@@ -261,6 +263,7 @@ class Model(SceneEditing):
         self.updates += 1
         self.shown = res.version
         self.progress = None if res.complete else res.progress
+        self.listed = res.complete and res.progress is not None and res.error is None
         if res.complete:
             self.computed = max(self.computed, res.version)
         if res.cables and res.version >= self._structural and len(res.cables) == len(self.anchors):
@@ -293,6 +296,8 @@ class Model(SceneEditing):
             parts.append(f"recomputed in {1000 * self.seconds:.0f} ms")
         if self.pending:
             parts.append(self.progress or "pending...")
+        elif self.listed:
+            parts.append("list complete")
         if self.error:
             parts.append(self.error)
         elif self.cables and self.own is None and not self.pending:

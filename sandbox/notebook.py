@@ -15,8 +15,12 @@ renderer as the pygame window (:mod:`cablebot.sandbox.canvas_html`), and edits t
 Every control is also a method (:meth:`~CablebotWidget.drag`, :meth:`~CablebotWidget.plan`,
 :meth:`~CablebotWidget.run`, ...), so a notebook can script what a person does, and
 :meth:`~CablebotWidget.show` returns the current picture as a PNG for outputs that must read
-without a kernel.  Inside a running kernel, recomputes happen on a worker thread and tours play
-on a timer; elsewhere (tests, scripts) everything happens at once, in order.
+without a kernel.  Inside a running kernel the recompute streams as in the app
+(:mod:`cablebot.sandbox.recompute`): the cables' own workspace first, then the full list from a
+worker process with its progress on the status line, a newer scene cancelling the stale search;
+tours play on a timer.  Elsewhere (tests, scripts) everything happens at once, in order.  Cells
+that read results (:meth:`~CablebotWidget.settle`, ``workspaces``, ``words``) wait for the
+complete list; the canvas never waits.
 """
 
 from __future__ import annotations
@@ -46,6 +50,10 @@ __all__ = ["CablebotWidget", "TOOLS", "TICK"]
 TOOLS = {"drag / add": ("move", 1), "remove": ("move", 3), "edit shape": ("edit", 1),
          "remove shape": ("edit", 3)}
 """The mouse tools: the pointer's tool and the app's mouse button each stands for (3 = right-click)."""
+KERNEL_MODE = "forkserver"
+"""Where a widget in a kernel recomputes (:data:`~cablebot.sandbox.recompute.STREAMING`): the
+cables' own workspace first, then the full list streamed in by a worker process that a newer
+scene cancels; forked from a clean server, since a kernel has threads a fork would copy."""
 POLL = 0.03
 """Seconds between looks for a finished background recompute."""
 COALESCE = 0.01
@@ -257,7 +265,7 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         lv = level if isinstance(level, Level) else load_level(level)
         mode = self.recompute
         if mode == "auto":
-            mode = "thread" if _running_loop() is not None else "sync"
+            mode = KERNEL_MODE if _running_loop() is not None else "sync"
         if hasattr(self, "model"):
             self.model.close()
         self.level, self.model = lv, Model(lv, mode=mode)
@@ -271,6 +279,8 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         self._quiet(self._sync_limit)
         self._quiet(lambda: self._sync_obstacles(None))
         self.redraw()
+        if self.model.pending:  # the cables' own workspace is shown; the full list streams in
+            self._later("poll", POLL, self._poll)
 
     def _quiet(self, fn: Callable[[], None]) -> None:
         """Set controls without their observers acting on it."""

@@ -15,12 +15,18 @@ from a pipe.  A newer snapshot waiting in the pipe *is* the cancellation: the st
 pipe and stops, and the worker goes on with the newest snapshot.  No signal is involved (SDL
 turns SIGTERM into a quit event, so a forked worker would ignore ``terminate()``); closing sends
 a sentinel and, if the worker does not answer in time, kills it.
+
+Where the worker runs is :data:`STREAMING`'s choice.  The app forks it (its process has no other
+threads).  A Jupyter kernel has threads (ZMQ, heartbeat, control): forking it copies locks other
+threads may hold, so the notebook starts its worker from a *forkserver*, a clean single-threaded
+process that has imported this module once, and forks each widget's worker from it.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import signal
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, ThreadPoolExecutor
@@ -38,10 +44,14 @@ from cablebot.core.search import graph_distances, shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
 
 __all__ = ["Chunk", "own_stage", "stream_snapshot", "StreamingRecomputer", "Snapshot", "Result", "recompute",
-           "Recomputer", "MODES"]
+           "Recomputer", "MODES", "STREAMING"]
 
 MODES = ("sync", "thread", "process")
 """Where the workspaces are recomputed: in the caller, a worker thread, a worker process."""
+
+STREAMING = {"process": None, "forkserver": "forkserver", "spawn": "spawn", "stream-thread": "thread"}
+"""The streaming modes (:class:`StreamingRecomputer`) and where each starts its worker: a
+multiprocessing start method (None: fork where there is one), or ``"thread"``."""
 
 
 INTERVAL = 0.15
@@ -117,10 +127,12 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
         yield Chunk(snap.version, (), (), True, "", time.perf_counter() - t0, str(exc))
 
 
-def _worker(conn: Connection) -> None:
-    """The worker process: recompute the newest snapshot, stream its chunks back, repeat."""
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a forked child inherits SDL's handler
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the app's to handle
+def _worker(conn: Connection, process: bool = True) -> None:
+    """The worker (a process, or a thread with ``process=False``): recompute the newest
+    snapshot, stream its chunks back, repeat until the sentinel None."""
+    if process:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)  # a forked child inherits SDL's handler
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the app's to handle
     try:
         snap = conn.recv()
         while snap is not None:
@@ -131,6 +143,8 @@ def _worker(conn: Connection) -> None:
                 snap = conn.recv()
     except (EOFError, OSError):
         pass  # the app is gone (its end of the pipe closed): so is the worker's work
+    finally:
+        conn.close()
 
 
 @dataclass
@@ -154,6 +168,18 @@ class _Accumulated:
             self.cables = chunk.cables
 
 
+def _context(start: str | None) -> Any:
+    """The multiprocessing context a worker process starts from."""
+    if start is None:
+        # fork where there is one: spawn would re-run the caller's main module (a script);
+        # the forked worker only runs numpy/shapely code
+        start = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    ctx = multiprocessing.get_context(start)
+    if start == "forkserver":
+        ctx.set_forkserver_preload([__name__])  # each worker forks with the planner imported
+    return ctx
+
+
 class StreamingRecomputer:
     """The ``process`` recompute mode: one worker process, latest snapshot wins, results stream in.
 
@@ -161,10 +187,16 @@ class StreamingRecomputer:
     :class:`~cablebot.sandbox.app_model.Model` builds its ``Result``).
     """
 
-    def __init__(self, make_result: Callable[[_Accumulated, Chunk], Any]) -> None:
+    def __init__(self, make_result: Callable[[_Accumulated, Chunk], Any], start: str | None = None) -> None:
+        if start not in STREAMING.values():
+            raise CablebotError(f"worker start {start!r}: use one of "
+                                f"{', '.join(str(v) for v in STREAMING.values())}")
         self.make_result = make_result
+        self.start = start
+        """Where the worker runs: a multiprocessing start method (None: fork where there is
+        one), or ``"thread"``."""
         self.conn: Connection | None = None
-        self.proc: multiprocessing.process.BaseProcess | None = None
+        self.proc: multiprocessing.process.BaseProcess | threading.Thread | None = None
         self.latest = -1
         self.finished = -1
         self.acc: _Accumulated | None = None
@@ -178,14 +210,17 @@ class StreamingRecomputer:
 
     def _start(self) -> Connection:
         if self.conn is None:
-            # fork where there is one: spawn would re-run the caller's main module (a script
-            # or a notebook); the forked worker only runs numpy/shapely code
-            methods = multiprocessing.get_all_start_methods()
-            ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-            ours, theirs = ctx.Pipe()
-            self.proc = ctx.Process(target=_worker, args=(theirs,), daemon=True, name="cablebot-recompute")
-            self.proc.start()
-            theirs.close()
+            if self.start == "thread":
+                ours, theirs = multiprocessing.Pipe()
+                self.proc = threading.Thread(target=_worker, args=(theirs, False), daemon=True,
+                                             name="cablebot-recompute")
+                self.proc.start()
+            else:
+                ctx = _context(self.start)
+                ours, theirs = ctx.Pipe()
+                self.proc = ctx.Process(target=_worker, args=(theirs,), daemon=True, name="cablebot-recompute")
+                self.proc.start()
+                theirs.close()
             self.conn = ours
         return self.conn
 
@@ -213,19 +248,38 @@ class StreamingRecomputer:
             self._send()
             return None
         last: Chunk | None = None
-        while conn.poll():
-            last = conn.recv()
-            if self.acc is None or self.acc.version != last.version:
-                self.acc = _Accumulated(last.version, words=self.words.pop(last.version, ()))
-                self.words = {v: w for v, w in self.words.items() if v > last.version}
-            self.acc.add(last)
-            self.started = max(self.started, last.version)
-            if last.complete:
-                self.finished = max(self.finished, last.version)
+        try:
+            while conn.poll():
+                last = conn.recv()
+                self._take(last)
+        except (EOFError, OSError):
+            last = self._lost()
         self._send()
         if last is None or self.acc is None:
             return None
         return self.make_result(self.acc, last)
+
+    def _take(self, chunk: Chunk) -> None:
+        if self.acc is None or self.acc.version != chunk.version:
+            self.acc = _Accumulated(chunk.version, words=self.words.pop(chunk.version, ()))
+            self.words = {v: w for v, w in self.words.items() if v > chunk.version}
+        self.acc.add(chunk)
+        self.started = max(self.started, chunk.version)
+        if chunk.complete:
+            self.finished = max(self.finished, chunk.version)
+
+    def _lost(self) -> Chunk:
+        """The worker died (killed for its memory, say): a last chunk that says so, where
+        errors are shown; the next snapshot starts a new worker."""
+        proc = self.proc
+        self.close(timeout=0.5)
+        code = getattr(proc, "exitcode", None)
+        self.sent = self.started = self.latest
+        self.waiting = None
+        chunk = Chunk(self.latest, (), (), True, "", 0.0,
+                      f"the recompute worker stopped (exit code {code}); the next edit starts a new one")
+        self._take(chunk)
+        return chunk
 
     @property
     def busy(self) -> bool:
@@ -238,11 +292,12 @@ class StreamingRecomputer:
             self.conn.send(None)
         except (BrokenPipeError, OSError):
             pass
-        if self.proc is not None:
-            self.proc.join(timeout)
-            if self.proc.is_alive():
-                self.proc.kill()  # SIGKILL: no handler can turn it into a quit event
-                self.proc.join(timeout)
+        proc = self.proc
+        if proc is not None:
+            proc.join(timeout)  # a thread ends at its stream's next look at the pipe
+            if proc.is_alive() and not isinstance(proc, threading.Thread):
+                proc.kill()  # SIGKILL: no handler can turn it into a quit event
+                proc.join(timeout)
         self.conn.close()
         self.conn, self.proc = None, None
 
@@ -321,7 +376,8 @@ class Recomputer:
 
     def __init__(self, mode: str) -> None:
         if mode not in MODES:
-            raise CablebotError(f"recompute mode {mode!r}: use one of {', '.join(MODES)}")
+            known = dict.fromkeys([*MODES, *STREAMING])
+            raise CablebotError(f"recompute mode {mode!r}: use one of {', '.join(known)}")
         self.mode = mode
         self.pool: Executor | None = None
         self.future: Future[Result] | None = None

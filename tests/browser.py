@@ -169,6 +169,11 @@ class LivePage:
     def status(self) -> str:
         return self._text(".cablebot-status")
 
+    def settled(self) -> bool:
+        """The status line shows a complete recompute (neither pending nor still listing)."""
+        status = self.status()
+        return "pending" not in status and "listing" not in status
+
     def painted(self) -> float:
         """The fraction of the canvas's pixels drawn (not transparent) in the page."""
         js = ("const c = arguments[0]; const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;"

@@ -80,7 +80,7 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words(tmp_path):
         want = [before[0], str(revise(revise(before[1], "a", "b^-1"), "a", "g^-1")), *before[2:]]
         assert want[1] == "b^-1 g^-1 a g b"
         page.wait(lambda d: page.words() == want, timeout=60)
-        page.wait(lambda d: "pending" not in page.status(), timeout=60)
+        page.wait(lambda d: page.settled(), timeout=60)
 
         shot1 = page.pixels()
         changed = sum(a != b for a, b in zip(shot0.tobytes(), shot1.tobytes())) / len(shot0.tobytes())

@@ -241,11 +241,12 @@ def test_errors_go_to_the_status_line(make_widget):
 
 def test_in_a_kernel_moves_coalesce_and_tours_play_on_a_timer(make_widget):
     """Inside an event loop (a kernel): a burst of motions is applied once, the tour advances by
-    itself, and the workspaces are recomputed on a worker thread."""
+    itself, and the workspaces are recomputed by a streaming worker (tests/test_notebook_stream.py)."""
+    from cablebot.sandbox.notebook import KERNEL_MODE
 
     async def main():
         w = make_widget()
-        assert w.model.mode == "thread"
+        assert w.model.mode == KERNEL_MODE == "forkserver"
         to = w.view.to_screen
         w.mouse_down(*to((35, 125)))
         draws, applied = w.draws, []

@@ -151,3 +151,48 @@ def test_a_burst_of_edits_never_blocks_and_ends_with_the_newest_scene() -> None:
         assert m._runner.sent == 1199 and m._runner.waiting is None
     finally:
         m.close()
+
+
+@pytest.mark.parametrize("start", ["forkserver", "thread"])
+def test_a_newer_snapshot_cancels_the_stale_recompute_wherever_the_worker_runs(start: str) -> None:
+    """The notebook's workers (a process forked from a clean server, or a thread) stream and
+    cancel through the same pipe as the app's forked one."""
+    seen: list[tuple[int, bool]] = []
+    r = StreamingRecomputer(lambda acc, chunk: seen.append((chunk.version, chunk.complete)) or acc, start)
+    try:
+        heavy = _heavy()
+        r.submit(heavy)
+        _wait(lambda: r.poll() is not None)
+        r.submit(dataclasses.replace(heavy, version=2, limit=850.0))
+        _wait(lambda: (r.poll(), r.finished == 2)[1])
+        assert (2, True) in seen and (1, True) not in seen and not r.busy
+        assert r.acc is not None and r.acc.version == 2 and r.acc.workspaces == []
+    finally:
+        r.close(timeout=10)
+    assert r.proc is None
+
+
+def test_a_worker_that_dies_is_reported_and_the_next_snapshot_starts_another() -> None:
+    results: list[tuple[int, bool, str | None]] = []
+    r = StreamingRecomputer(lambda acc, chunk: results.append((chunk.version, chunk.complete, chunk.error)))
+    try:
+        heavy = _heavy()
+        r.submit(heavy)
+        _wait(lambda: (r.poll(), bool(results))[1])
+        assert r.proc is not None and not isinstance(r.proc, __import__("threading").Thread)
+        r.proc.kill()  # as the kernel's out-of-memory killer would
+        _wait(lambda: (r.poll(), results[-1][1])[1])
+        version, _, error = results[-1]
+        assert version == 1 and error is not None and "recompute worker stopped" in error and not r.busy
+        r.submit(dataclasses.replace(heavy, version=2, limit=850.0))
+        _wait(lambda: (r.poll(), r.finished == 2)[1])
+        assert results[-1] == (2, True, None)
+    finally:
+        r.close()
+
+
+def test_an_unknown_worker_start_is_refused_by_name() -> None:
+    from cablebot.core.errors import CablebotError
+
+    with pytest.raises(CablebotError, match="worker start 'fork-bomb'"):
+        StreamingRecomputer(lambda acc, chunk: chunk, "fork-bomb")

@@ -11,11 +11,10 @@ events (one move every 16 ms, 90 units/s) in a loop up over ``b``, right across 
 - **server CPU**: CPU seconds of Voila and its kernel per second of drag (1.0 = one core).
 
 Each row is the median of ``RUNS`` fresh runs (new server, kernel and browser), with the spread
-(min .. max) of the updates/s; the workspaces recompute on a worker thread (the notebook's
-default in a kernel) or synchronously inside each mouse event (the peer).  Goal: >= 20 updates
-a second on paper-fig7.
+(min .. max) of the updates/s, the modes of :data:`MODES` alternated run by run (the load
+changes on a shared machine).  Goal: >= 20 updates a second on paper-fig7.
 
-Run: ``python -m tests.benchmarks.bench_notebook``
+Run: ``python -m tests.benchmarks.bench_notebook [MODE ...]``
 """
 
 from __future__ import annotations
@@ -67,7 +66,7 @@ def run(recompute: str, seconds: float = 5.0) -> dict[str, float]:
         page.drag(pixels, pause_ms=MOVE_MS)
         wall = time.perf_counter() - t0
         cpu = page.server_cpu() - cpu0
-        page.wait(lambda d: "pending" not in page.status(), timeout=60)
+        page.wait(lambda d: page.settled(), timeout=60)
         moves, draws = page.timestamps()
         during = [d for d in draws if moves[0] <= d <= moves[-1]]
         lat = _latencies(moves, draws)
@@ -98,18 +97,33 @@ def _isolated(page: browser.LivePage, n: int = 8) -> list[float]:
     return out
 
 
-def main() -> None:
+MODES = ("thread", "forkserver", "stream-thread", "sync")
+"""The widget's recompute modes measured: the one-shot worker thread (the notebook's default
+before streaming), the streaming worker process from a forkserver (the default now), the same
+stream on a worker thread, and everything inside each mouse event (the peer)."""
+
+
+def main(argv: list[str] | None = None) -> None:
+    import sys
+
+    modes = (argv if argv is not None else sys.argv[1:]) or list(MODES)
+    runs: dict[str, list[dict[str, float]]] = {m: [] for m in modes}
+    loads = []
+    for _ in range(RUNS):  # alternated: one run of each mode back to back, then again
+        for recompute in modes:
+            runs[recompute].append(run(recompute))
+            print(recompute, {k: v for k, v in runs[recompute][-1].items() if k != "words"},
+                  "load", load_average(), flush=True)
+        loads.append(load_average())
     rows = []
-    for recompute in ("thread", "sync"):
-        runs = [run(recompute) for _ in range(RUNS)]
-        ups = [r["updates"] for r in runs]
+    for recompute in modes:
+        ups = [r["updates"] for r in runs[recompute]]
 
         def med(key: str) -> float:
-            return statistics.median(r[key] for r in runs)
+            return statistics.median(r[key] for r in runs[recompute])
 
         rows.append([recompute, med("updates"), f"{min(ups):.1f} .. {max(ups):.1f}", med("moves"), med("lat"),
                      med("p95"), med("isolated"), med("cpu")])
-        print(rows[-1], runs[-1]["words"])
     base = rows[0][1]
     for r in rows:
         r.insert(2, r[1] / base)
@@ -118,8 +132,9 @@ def main() -> None:
         "Voila, headless Chromium)\n\n"
         "The notebook widget on paper-fig7 in a real browser: obstacle `a` dragged with real mouse "
         f"events in a loop across the rays of `b` and `g` (a move every {MOVE_MS} ms, 90 units/s, ~5 s). "
-        f"Medians of {RUNS} fresh runs (server, kernel, browser). Goal: >= 20 canvas updates a second. "
-        "Load average while measuring: " + load_average() + ". chromedriver delivers the moves more slowly than "
+        f"Medians of {RUNS} fresh runs (server, kernel, browser), the modes alternated run by run. "
+        "Goal: >= 20 canvas updates a second. Load average after each round: " + "; ".join(loads) +
+        ". chromedriver delivers the moves more slowly than "
         "asked (the mouse moves/s column), so the updates are bounded by it as much as by the kernel.\n\n"
         + table(["recompute", "updates/s", "ratio", "spread updates/s", "mouse moves/s", "median latency ms",
                  "p95 latency ms", "isolated move latency ms", "server CPU (cores)"], rows)
