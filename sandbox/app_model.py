@@ -245,13 +245,17 @@ class Model(SceneEditing):
         self._apply(res)
         return True
 
-    def settle(self, partial: bool = False) -> None:
+    def settle(self, partial: bool = False, timeout: float | None = None) -> None:
         """Wait until the workspaces and cables match the current scene.
 
         With ``partial`` wait only for the first result of the current scene (the cables' own
-        workspace, while the full list may still be streaming in).
+        workspace, while the full list may still be streaming in); with ``timeout`` at most
+        that many seconds (``pending`` then says whether the list is complete).
         """
+        end = None if timeout is None else time.monotonic() + timeout
         while self.pending and not (partial and self.shown == self.version):
+            if end is not None and time.monotonic() > end:
+                return
             if not self._runner.busy:
                 self._runner.submit(self.snapshot())
             if not self.poll():

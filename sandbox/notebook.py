@@ -54,6 +54,9 @@ KERNEL_MODE = "forkserver"
 """Where a widget in a kernel recomputes (:data:`~cablebot.sandbox.recompute.STREAMING`): the
 cables' own workspace first, then the full list streamed in by a worker process that a newer
 scene cancels; forked from a clean server, since a kernel has threads a fork would copy."""
+PICTURE_WAIT = 3.0
+"""Seconds the picture stored with a displayed widget waits for the complete list: a level
+whose full listing takes minutes still displays at once (with the cables' own workspace)."""
 POLL = 0.03
 """Seconds between looks for a finished background recompute."""
 COALESCE = 0.01
@@ -181,7 +184,8 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         import base64
 
         bundle = dict(self.box._repr_mimebundle_(**kwargs))
-        bundle["image/png"] = base64.b64encode(self.png()).decode("ascii")
+        # the live canvas shows at once; the stored picture waits a little for the full list
+        bundle["image/png"] = base64.b64encode(self.png(wait=PICTURE_WAIT)).decode("ascii")
         return bundle
 
     def _button(self) -> int:
@@ -469,11 +473,13 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         parts.append(self.message)
         return "  |  ".join(parts)
 
-    def png(self) -> bytes:
-        """The current picture as PNG bytes (the same renderer, on a pygame surface)."""
+    def png(self, wait: float | None = None) -> bytes:
+        """The current picture as PNG bytes (the same renderer, on a pygame surface), once the
+        recompute is complete (or ``wait`` seconds have passed: the status line in the picture
+        then says how far the listing is)."""
         from .canvas import PygameCanvas
 
-        self.model.settle()
+        self.model.settle(timeout=wait)
         self.whatif.settle()  # the strip and the sweep, as the model: a picture shows results
         surface = render_surface(self.scene(), self.sketch_layers(self.layers), (self.size, self.size))
         if self.whatif.panel_open:
@@ -540,7 +546,8 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         m = self.model
         words = "  ".join(f"b{i + 1}: {w}" for i, w in enumerate(str(x) or EMPTY for x in m.words()))
         self.words_html.value = (f"<span class='words'>{html.escape(words or '-', quote=False)}</span>"
-                                 f" <span class='draws' style='color:#999'>draws {self.draws}</span>")
+                                 f" <span class='draws' style='color:#999'>draws {self.draws}"
+                                 f" results {m.updates}</span>")  # counts a benchmark reads
         color = "#b00" if error else "#555"
         self.status.value = f"<span style='color:{color}'>{html.escape(self.status_text(), quote=False)}</span>"
         self.table.value = f"<pre>{html.escape(self._table())}</pre>"

@@ -36,9 +36,14 @@ const c = document.querySelector('canvas.cablebot-canvas');
 c.addEventListener('mousemove', () => window.__moves.push(performance.now()));
 new MutationObserver(() => window.__draws.push(performance.now())).observe(
     document.querySelector('.cablebot-words'), {subtree: true, childList: true, characterData: true});
+window.__status = [];
+const s = document.querySelector('.cablebot-status');
+new MutationObserver(() => window.__status.push([performance.now(), s.textContent])).observe(
+    s, {subtree: true, childList: true, characterData: true});
 """
 """Browser-side timestamps of every mouse move on the canvas and every redraw the kernel sends
-(the words line under the canvas is rewritten with each frame, right after the canvas batch)."""
+(the words line under the canvas is rewritten with each frame, right after the canvas batch),
+and the status line's texts (which recompute result each frame shows)."""
 
 
 def chromium() -> tuple[str | None, str | None]:
@@ -212,6 +217,10 @@ class LivePage:
         """Browser times (ms) of the mouse moves and redraws since the page was instrumented."""
         moves, draws = self.driver.execute_script("return [window.__moves, window.__draws]")
         return list(moves), list(draws)
+
+    def statuses(self) -> list[tuple[float, str]]:
+        """Browser times (ms) and texts of the status line each time it was rewritten."""
+        return [(float(t), str(x)) for t, x in self.driver.execute_script("return window.__status")]
 
     def screenshot(self, path: Path) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)

@@ -98,3 +98,26 @@ def test_outside_a_kernel_the_widget_computes_at_once(make_widget: Any) -> None:
     w = make_widget("paper-fig7")
     assert w.model.mode == "sync" and not w.model.pending and w.model._runner.mode == "sync"
     assert "5 workspaces" in w.status.value and "list complete" not in w.status.value
+
+
+def test_displaying_a_widget_does_not_wait_for_a_listing_that_takes_minutes(
+        make_widget: Any, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A cell ending in ``w`` shows the live canvas and a stored picture; on a scene whose full
+    list takes minutes the picture holds the cables' own workspace and says the list is coming
+    (before, the picture waited for the whole list: the cell did not end)."""
+    import dataclasses
+
+    import cablebot.sandbox.notebook as nb
+
+    monkeypatch.setattr(nb, "PICTURE_WAIT", 0.2)
+    level = dataclasses.replace(load_level("cluttered-20"), limit=1280.0)
+
+    async def main() -> None:
+        w = make_widget(level)
+        bundle = w._repr_mimebundle_()
+        assert "image/png" in bundle and "application/vnd.jupyter.widget-view+json" in bundle
+        status = w.status_text()
+        assert w.model.pending and (PROGRESS.search(status) or "listing every workspace" in status)
+        assert w.model.own is not None  # the cables' own workspace is in the picture
+
+    asyncio.run(main())
