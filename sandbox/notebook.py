@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import asyncio
 import html
+import multiprocessing
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -50,10 +51,12 @@ __all__ = ["CablebotWidget", "TOOLS", "TICK"]
 TOOLS = {"drag / add": ("move", 1), "remove": ("move", 3), "edit shape": ("edit", 1),
          "remove shape": ("edit", 3)}
 """The mouse tools: the pointer's tool and the app's mouse button each stands for (3 = right-click)."""
-KERNEL_MODE = "forkserver"
+KERNEL_MODE = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
 """Where a widget in a kernel recomputes (:data:`~cablebot.sandbox.recompute.STREAMING`): the
 cables' own workspace first, then the full list streamed in by a worker process that a newer
-scene cancels; forked from a clean server, since a kernel has threads a fork would copy."""
+scene cancels; forked from a clean server (spawned where there is none, Windows), since a kernel
+has threads a fork would copy.  On a thread the same stream shares the interpreter lock with the
+drawing: fewer canvas updates while dragging (tests/benchmarks/RESULTS.md, notebook-cluttered-20)."""
 PICTURE_WAIT = 3.0
 """Seconds the picture stored with a displayed widget waits for the complete list: a level
 whose full listing takes minutes still displays at once (with the cables' own workspace)."""

@@ -81,6 +81,8 @@ def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words(tmp_path):
         assert want[1] == "b^-1 g^-1 a g b"
         page.wait(lambda d: page.words() == want, timeout=60)
         page.wait(lambda d: page.settled(), timeout=60)
+        # the kernel may still be applying the last motions (the page is settled in between)
+        page.wait(lambda d: _share(page.pixels(), view, new, fill_a) > 0.3 and page.settled(), timeout=60)
 
         shot1 = page.pixels()
         changed = sum(a != b for a, b in zip(shot0.tobytes(), shot1.tobytes())) / len(shot0.tobytes())

@@ -82,7 +82,8 @@ def test_bad_walls_are_an_argparse_error(capsys: pytest.CaptureFixture[str]) -> 
     (["--limit", "-3"], "--limit: must be a positive number, got '-3'"),
     (["--budget", "xs"], "--budget: expected a positive duration (30, 30s, 2m), got 'xs'"),
 ])
-def test_lengths_and_durations_are_told_apart(args: list[str], message: str, capsys: pytest.CaptureFixture[str]) -> None:
+def test_lengths_and_durations_are_told_apart(args: list[str], message: str,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:
         main(["design", "one-square", *args])
     assert exc.value.code == 2 and message in capsys.readouterr().err
