@@ -181,7 +181,8 @@ def _context(start: str | None) -> Any:
 
 
 class StreamingRecomputer:
-    """The ``process`` recompute mode: one worker process, latest snapshot wins, results stream in.
+    """The streaming recompute modes (:data:`STREAMING`): one worker (a process, forked or from a
+    forkserver, or a thread) that a newer snapshot cancels, latest snapshot wins, results stream in.
 
     ``make_result(acc, chunk)`` turns the accumulated list into whatever the caller shows (the
     :class:`~cablebot.sandbox.app_model.Model` builds its ``Result``).
