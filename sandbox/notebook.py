@@ -15,14 +15,19 @@ renderer as the pygame window (:mod:`cablebot.sandbox.canvas_html`), and edits t
 Every control is also a method (:meth:`~CablebotWidget.drag`, :meth:`~CablebotWidget.plan`,
 :meth:`~CablebotWidget.run`, ...), so a notebook can script what a person does, and
 :meth:`~CablebotWidget.show` returns the current picture as a PNG for outputs that must read
-without a kernel.  Inside a running kernel, recomputes happen on a worker thread and tours play
-on a timer; elsewhere (tests, scripts) everything happens at once, in order.
+without a kernel.  Inside a running kernel the recompute streams as in the app
+(:mod:`cablebot.sandbox.recompute`): the cables' own workspace first, then the full list from a
+worker process with its progress on the status line, a newer scene cancelling the stale search;
+tours play on a timer.  Elsewhere (tests, scripts) everything happens at once, in order.  Cells
+that read results (:meth:`~CablebotWidget.settle`, ``workspaces``, ``words``) wait for the
+complete list; the canvas never waits.
 """
 
 from __future__ import annotations
 
 import asyncio
 import html
+import multiprocessing
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -46,6 +51,15 @@ __all__ = ["CablebotWidget", "TOOLS", "TICK"]
 TOOLS = {"drag / add": ("move", 1), "remove": ("move", 3), "edit shape": ("edit", 1),
          "remove shape": ("edit", 3)}
 """The mouse tools: the pointer's tool and the app's mouse button each stands for (3 = right-click)."""
+KERNEL_MODE = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+"""Where a widget in a kernel recomputes (:data:`~cablebot.sandbox.recompute.STREAMING`): the
+cables' own workspace first, then the full list streamed in by a worker process that a newer
+scene cancels; forked from a clean server (spawned where there is none, Windows), since a kernel
+has threads a fork would copy.  On a thread the same stream shares the interpreter lock with the
+drawing: fewer canvas updates while dragging (tests/benchmarks/RESULTS.md, notebook-cluttered-20)."""
+PICTURE_WAIT = 3.0
+"""Seconds the picture stored with a displayed widget waits for the complete list: a level
+whose full listing takes minutes still displays at once (with the cables' own workspace)."""
 POLL = 0.03
 """Seconds between looks for a finished background recompute."""
 COALESCE = 0.01
@@ -173,7 +187,8 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         import base64
 
         bundle = dict(self.box._repr_mimebundle_(**kwargs))
-        bundle["image/png"] = base64.b64encode(self.png()).decode("ascii")
+        # the live canvas shows at once; the stored picture waits a little for the full list
+        bundle["image/png"] = base64.b64encode(self.png(wait=PICTURE_WAIT)).decode("ascii")
         return bundle
 
     def _button(self) -> int:
@@ -257,7 +272,7 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         lv = level if isinstance(level, Level) else load_level(level)
         mode = self.recompute
         if mode == "auto":
-            mode = "thread" if _running_loop() is not None else "sync"
+            mode = KERNEL_MODE if _running_loop() is not None else "sync"
         if hasattr(self, "model"):
             self.model.close()
         self.level, self.model = lv, Model(lv, mode=mode)
@@ -271,6 +286,8 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         self._quiet(self._sync_limit)
         self._quiet(lambda: self._sync_obstacles(None))
         self.redraw()
+        if self.model.pending:  # the cables' own workspace is shown; the full list streams in
+            self._later("poll", POLL, self._poll)
 
     def _quiet(self, fn: Callable[[], None]) -> None:
         """Set controls without their observers acting on it."""
@@ -459,11 +476,13 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         parts.append(self.message)
         return "  |  ".join(parts)
 
-    def png(self) -> bytes:
-        """The current picture as PNG bytes (the same renderer, on a pygame surface)."""
+    def png(self, wait: float | None = None) -> bytes:
+        """The current picture as PNG bytes (the same renderer, on a pygame surface), once the
+        recompute is complete (or ``wait`` seconds have passed: the status line in the picture
+        then says how far the listing is)."""
         from .canvas import PygameCanvas
 
-        self.model.settle()
+        self.model.settle(timeout=wait)
         self.whatif.settle()  # the strip and the sweep, as the model: a picture shows results
         surface = render_surface(self.scene(), self.sketch_layers(self.layers), (self.size, self.size))
         if self.whatif.panel_open:
@@ -530,7 +549,8 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
         m = self.model
         words = "  ".join(f"b{i + 1}: {w}" for i, w in enumerate(str(x) or EMPTY for x in m.words()))
         self.words_html.value = (f"<span class='words'>{html.escape(words or '-', quote=False)}</span>"
-                                 f" <span class='draws' style='color:#999'>draws {self.draws}</span>")
+                                 f" <span class='draws' style='color:#999'>draws {self.draws}"
+                                 f" results {m.updates}</span>")  # counts a benchmark reads
         color = "#b00" if error else "#555"
         self.status.value = f"<span style='color:{color}'>{html.escape(self.status_text(), quote=False)}</span>"
         self.table.value = f"<pre>{html.escape(self._table())}</pre>"
