@@ -486,6 +486,10 @@ def expectation_lines(e: Expectation) -> list[str]:
     return out
 
 
+PANEL_STAGES = 3
+"""Stages the drag's what-if panel lists, the latest ones."""
+
+
 class DragWhatIf:
     """What a drag has done so far (§IV-C-2 for a person's motion): stages and revised words.
 
@@ -530,10 +534,13 @@ class DragWhatIf:
         return self.events[-1].cable_words if self.events else self.cable_words
 
     def lines(self) -> list[str]:
-        """The what-if panel: each stage and the cable words it produced."""
+        """The what-if panel: the latest :data:`PANEL_STAGES` stages and the cable words each
+        produced (a small box: it lies over the picture while the person drags)."""
         head = f"dragging {self.oid}: {len(self.events)} stage(s)"
         out = [head]
-        for e in self.events[-8:]:
+        if len(self.events) > PANEL_STAGES:
+            out.append(f"    stages 1-{len(self.events) - PANEL_STAGES} not shown (the latest count)")
+        for e in self.events[-PANEL_STAGES:]:
             out.append(f"{e.number}. {e.text}")
             if e.cable_words:
                 out.append(f"    cables b1..b{len(e.cable_words)}: " + " | ".join(_w(w) for w in e.cable_words))

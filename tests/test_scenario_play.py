@@ -215,6 +215,20 @@ def test_whatif_back_and_forth_cancels() -> None:
     assert len(w.events) == 2 and list(w.words) == before == model.words()
 
 
+def test_whatif_panel_stays_small_on_a_long_drag() -> None:
+    """Six times across b's ray: six stages; the panel shows the latest three (each with its
+    words) and says how many it leaves out, so it covers a strip of the picture, not a third."""
+    model = Model(load_level("paper-fig10"))
+    w = model.start_drag_whatif("a")
+    for x in (*(60, 110) * 3, 60):
+        rep = model.env.obstacle("a").rep
+        model.move_obstacle("a", x - rep[0], 150 - rep[1])
+    lines = w.lines()
+    assert len(w.events) == 6 and lines[0] == "dragging a: 6 stage(s)"
+    assert lines[1] == "    stages 1-3 not shown (the latest count)"
+    assert [line.split(".")[0] for line in lines[2::2]] == ["4", "5", "6"] and len(lines) == 8
+
+
 def test_whatif_without_moves_says_so() -> None:
     level = load_level("paper-fig10")
     w = DragWhatIf(level.environment, "a", level.anchors, level.robot, [Word.parse("a")])
