@@ -13,22 +13,18 @@ from typing import Any
 
 from cablebot.core.errors import CablebotError
 
+from .notebook_host import WidgetHost
+
 __all__ = ["EditControls"]
 
 
-class EditControls:
+class EditControls(WidgetHost):
     """Scene-editing controls for the widget; it provides the model, the pointer and the redraw."""
 
     model: Any
     pointer: Any
     w: Any
     message: str
-
-    def _edited(self, selected: str | None = None) -> None:
-        raise NotImplementedError
-
-    def _show_status(self, error: bool = False) -> None:
-        raise NotImplementedError
 
     def _build_edit_controls(self) -> None:
         from .scene_edit import SHAPES

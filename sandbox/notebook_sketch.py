@@ -11,9 +11,10 @@ With sketch mode on, the mouse on the canvas draws instead of dragging.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
+from .notebook_host import WidgetHost
 from .pointer import PICK_PX
 from .render import make_view
 from .sketch import SKETCH_HIDES
@@ -21,7 +22,7 @@ from .sketch import SKETCH_HIDES
 __all__ = ["SketchControls"]
 
 
-class SketchControls:
+class SketchControls(WidgetHost):
     """Sketch mode and lesson feedback for the widget; it provides the model, view and redraw."""
 
     model: Any
@@ -33,12 +34,6 @@ class SketchControls:
     w: Any
     message: str
     sketching: bool = False
-
-    def redraw(self) -> None:
-        raise NotImplementedError
-
-    def _later(self, name: str, delay: float, fn: Callable[[], None]) -> bool:
-        raise NotImplementedError
 
     def _build_sketch_controls(self) -> None:
         w, small = self.w, self.w.Layout(width="auto")

@@ -11,12 +11,12 @@ plays it at once (scripts, stored notebooks).
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 from typing import Any
 
 from cablebot.core.errors import CablebotError
 
 from .app_play import Playback
+from .notebook_host import WidgetHost
 
 __all__ = ["TourControls", "TICK"]
 
@@ -24,7 +24,7 @@ TICK = 1 / 30
 """Seconds between tour frames while playing (and the step of :meth:`TourControls.run`)."""
 
 
-class TourControls:
+class TourControls(WidgetHost):
     """Tour playback for the widget; it provides the model, the controls and the redraw."""
 
     model: Any
@@ -34,15 +34,6 @@ class TourControls:
     message: str
     _plan_edits: int
     _last_tick: float
-
-    def redraw(self) -> None:
-        raise NotImplementedError
-
-    def _quiet(self, fn: Callable[[], None]) -> None:
-        raise NotImplementedError
-
-    def _later(self, name: str, delay: float, fn: Callable[[], None]) -> bool:
-        raise NotImplementedError
 
     def plan(self) -> Any:
         """Plan the tour in the highlighted workspace (§VI), ready to play from its start."""

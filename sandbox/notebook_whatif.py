@@ -21,12 +21,13 @@ from __future__ import annotations
 
 import html
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 from cablebot.core.errors import CablebotError
 
 from .design_view import WhatIf
+from .notebook_host import WidgetHost
 from .notebook_tour import TICK
 from .whatif_scene import scenario_choices, start_scenarios, tick_scenarios
 
@@ -36,7 +37,7 @@ POLL = 0.05
 """Seconds between looks for finished strip cells and sweep results."""
 
 
-class WhatIfControls:
+class WhatIfControls(WidgetHost):
     """Scenario and design controls for the widget; it provides the model, the redraw and timers."""
 
     w: Any
@@ -46,18 +47,6 @@ class WhatIfControls:
     physics_box: Any
     message: str
     whatif: WhatIf
-
-    def redraw(self) -> None:
-        raise NotImplementedError
-
-    def _quiet(self, fn: Callable[[], None]) -> None:
-        raise NotImplementedError
-
-    def _later(self, name: str, delay: float, fn: Callable[[], None]) -> bool:
-        raise NotImplementedError
-
-    def _guard(self, fn: Callable[..., Any], *args: Any) -> None:
-        raise NotImplementedError
 
     # -- widgets ----------------------------------------------------------------------
     def _build_whatif_controls(self) -> None:
@@ -277,9 +266,6 @@ class WhatIfControls:
         else:
             return False
         return True
-
-    def _edited(self, selected: str | None = None) -> None:
-        raise NotImplementedError
 
     def _wait_whatif(self, wait: bool) -> None:
         from .notebook import _running_loop
