@@ -21,10 +21,7 @@ __all__ = ["EditControls"]
 class EditControls(WidgetHost):
     """Scene-editing controls for the widget; it provides the model, the pointer and the redraw."""
 
-    model: Any
     pointer: Any
-    w: Any
-    message: str
 
     def _build_edit_controls(self) -> None:
         from .scene_edit import SHAPES

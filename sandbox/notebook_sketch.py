@@ -25,14 +25,10 @@ __all__ = ["SketchControls"]
 class SketchControls(WidgetHost):
     """Sketch mode and lesson feedback for the widget; it provides the model, view and redraw."""
 
-    model: Any
-    level: Any
     view: Any
     painter: Any
     pointer: Any
     size: int
-    w: Any
-    message: str
     sketching: bool = False
 
     def _build_sketch_controls(self) -> None:

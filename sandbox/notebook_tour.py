@@ -27,11 +27,8 @@ TICK = 1 / 30
 class TourControls(WidgetHost):
     """Tour playback for the widget; it provides the model, the controls and the redraw."""
 
-    model: Any
-    level: Any
     playback: Playback | None
     physics_box: Any
-    message: str
     _plan_edits: int
     _last_tick: float
 

@@ -40,12 +40,8 @@ POLL = 0.05
 class WhatIfControls(WidgetHost):
     """Scenario and design controls for the widget; it provides the model, the redraw and timers."""
 
-    w: Any
-    model: Any
-    level: Any
     playback: Any
     physics_box: Any
-    message: str
     whatif: WhatIf
 
     # -- widgets ----------------------------------------------------------------------
