@@ -169,14 +169,16 @@ class _EdgeGrid:
             inv = 1 / np.abs(d)
             border = at + (d > 0)
             tmax = np.where(rem > 0, np.abs(border - (P - self.lo) / self.side) * inv, np.inf)
-        # one flat array per quantity (cell id, steps left, next border crossing, ...): cheap to compress
-        state = [np.arange(len(P)), at[:, 0] * ny + at[:, 1], rem[:, 0], rem[:, 1], tmax[:, 0], tmax[:, 1],
-                 inv[:, 0], inv[:, 1], np.sign(d[:, 0]).astype(np.int64) * ny, np.sign(d[:, 1]).astype(np.int64),
-                 skip[:, 0], skip[:, 1]]
+        # one flat array per quantity, cheap to compress; integers (segment, cell id, steps left, cell
+        # steps, skipped rings) apart from floats (next border crossing, its increment) so each keeps its dtype
+        ints: list[IntArray] = [np.arange(len(P)), at[:, 0] * ny + at[:, 1], rem[:, 0], rem[:, 1],
+                                np.sign(d[:, 0]).astype(np.intp) * ny, np.sign(d[:, 1]).astype(np.intp),
+                                skip[:, 0], skip[:, 1]]
+        floats: list[FloatArray] = [tmax[:, 0], tmax[:, 1], inv[:, 0], inv[:, 1]]
         px, py = P[:, 0], P[:, 1]
         dx, dy = Q[:, 0] - px, Q[:, 1] - py
-        while len(state[0]):
-            seg, cell, rx, ry, tx, ty, ix, iy, sx, sy, s0, s1 = state
+        while len(ints[0]):
+            seg, cell, rx, ry, sx, sy, s0, s1 = ints
             n = self.count[cell]
             keep = (rx > 0) | (ry > 0)
             who = np.repeat(np.arange(len(seg)), n)
@@ -197,8 +199,10 @@ class _EdgeGrid:
                     hit = who[test][hits(seg[who[test]], k[test], (oa[test], ob[test]))]
                 blocked[seg[hit]] = True
                 keep[hit] = False
-            state = [a[keep] for a in state]
-            seg, cell, rx, ry, tx, ty, ix, iy, sx, sy, s0, s1 = state
+            ints = [a[keep] for a in ints]
+            floats = [a[keep] for a in floats]
+            seg, cell, rx, ry, sx, sy, s0, s1 = ints
+            tx, ty, ix, iy = floats
             xstep = (rx > 0) & ((ry == 0) | (tx <= ty))
             ystep = ~xstep
             cell += np.where(xstep, sx, sy)
