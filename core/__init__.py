@@ -46,6 +46,39 @@ from .workspace import (
     valid_boundaries,
 )
 
+# isort: split
+# The names the sandbox uses (docs/design.md §2: the sandbox imports the planner only from here).
+from .boundary import loop_crosses, loop_region, make_boundary, self_tangles
+from .design import (
+    OBJECTIVES,
+    WALLS,
+    DesignProblem,
+    DesignResult,
+    Evaluation,
+    design_search,
+    evaluate,
+    evaluate_many,
+    wall_parameter,
+    wall_point,
+    winch_positions,
+)
+from .enumeration import Budget, Enumeration, enumerate_workspaces, stream_workspaces
+from .enumeration import Progress as EnumerationProgress
+from .freegroup import EMPTY
+from .geometry import polyline_length
+from .homotopy import segment_codes
+from .lesson import Lesson, Step, lesson_progress
+from .lesson import Progress as LessonProgress
+from .level import fitting_level
+from .motion import sample_motion
+from .perimeter import nearest_perimeter_parameter, perimeter_parameter, perimeter_point, snap_to_boundary
+from .realizability import FoldedGraph
+from .reconfigure import Configuration
+from .revision import Crossing, Stage
+from .rig import anchor_ids, check_anchors, rig_graph
+from .search import SearchBudgetError, graph_distances
+from .tour import DEFAULT_DT, DEFAULT_SPEED
+
 __all__ = [
     "Boundary", "CableState", "CableTracker", "CablebotError", "Environment", "Expectation",
     "HomotopyPath", "InvalidLevelError", "InvalidWordError", "Level", "NoPathError", "Obstacle",
@@ -57,4 +90,15 @@ __all__ = [
     "plan_tour", "revise", "revise_literal", "save_level", "shortest_in_class", "shortest_path",
     "successive_classes", "sweep_endpoint", "tension_distribution", "tour_search",
     "valid_boundaries",
+]
+__all__ += [  # the sandbox's names
+    "loop_crosses", "loop_region", "make_boundary", "self_tangles", "OBJECTIVES", "WALLS",
+    "DesignProblem", "DesignResult", "Evaluation", "design_search", "evaluate", "evaluate_many",
+    "wall_parameter", "wall_point", "winch_positions", "Budget", "Enumeration",
+    "enumerate_workspaces", "stream_workspaces", "EnumerationProgress", "EMPTY", "polyline_length",
+    "segment_codes", "Lesson", "Step", "lesson_progress", "LessonProgress", "fitting_level",
+    "sample_motion", "FoldedGraph", "Configuration", "Crossing", "Stage", "anchor_ids",
+    "check_anchors", "rig_graph", "SearchBudgetError", "graph_distances", "DEFAULT_DT",
+    "DEFAULT_SPEED", "nearest_perimeter_parameter", "perimeter_parameter", "perimeter_point",
+    "snap_to_boundary",
 ]

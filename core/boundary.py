@@ -2,7 +2,7 @@
 
 A :class:`Boundary` holds one shortest path per neighbouring anchor pair; ``paths[i]`` runs
 from anchor ``i`` to anchor ``i + 1`` (mod n).  This module also decides the geometric half of
-validity (DESIGN §4.3): a path *self-tangles* when its polyline is not simple (it crosses or
+validity (docs/design.md §4.3): a path *self-tangles* when its polyline is not simple (it crosses or
 revisits itself, as a path winding twice round an obstacle does), and the loop must have no
 *proper crossing* -- paths may touch or share segments, but never pass through each other.
 
@@ -156,7 +156,7 @@ def self_tangles(points: Sequence[Point]) -> bool:
 
 
 def loop_crosses(ring: Sequence[Point]) -> bool:
-    """Does the closed loop through ``ring`` cross itself (§III-E, DESIGN §4.3)?
+    """Does the closed loop through ``ring`` cross itself (§III-E, docs/design.md §4.3)?
 
     Touching itself and running along a shared segment are allowed; passing through is not.
     Cheap tests settle most loops: two segments crossing at a point interior to both, a vertex

@@ -1,4 +1,4 @@
-"""Contacts are solid (DESIGN §3): the blocking geometry of an environment.
+"""Contacts are solid (docs/design.md §3): the blocking geometry of an environment.
 
 Obstacles that touch each other (along an edge, part of one, or at a single point) or touch a
 wall form one solid: no path, cable or workspace side passes between them, since a cable cannot

@@ -10,7 +10,7 @@ exactly with the planner:
 * ``"cable-length"``: the shortest cables (sum of the §IV-C-4 maximum cable lengths) the
   largest workspace needs, among placements whose largest workspace has at least ``min_area``.
 
-A placement lists its anchors in order along the boundary (DESIGN §6), in the level's own
+A placement lists its anchors in order along the boundary (docs/design.md §6), in the level's own
 direction; some anchors may be held fixed.  Candidates sit on a grid of perimeter positions on
 the chosen walls: :func:`design_search` evaluates every placement on a coarse grid, then refines
 the best ones locally (each free anchor moved one grid step either way, the step halved down to
@@ -45,7 +45,8 @@ from .environment import Environment
 from .errors import CablebotError, InvalidLevelError
 from .geometry import Point, as_point
 from .level import Level, Scenario
-from .level_checks import perimeter_parameter
+from .perimeter import perimeter_parameter
+from .perimeter import perimeter_point as wall_point
 from .reconfigure import expectations, max_cable_lengths
 from .workspace import covering, valid_boundaries
 
@@ -82,24 +83,8 @@ def wall_parameter(p: Sequence[float], width: float, height: float) -> float:
     return float(t)
 
 
-def wall_point(t: float, width: float, height: float) -> Point:
-    """The boundary point at perimeter parameter ``t`` (inverse of :func:`wall_parameter`).
-
-    >>> wall_point(250, 200, 100), wall_point(600, 200, 100)
-    ((200.0, 50.0), (0.0, 0.0))
-    """
-    t = float(t) % (2 * (width + height))
-    if t <= width:
-        return (t, 0.0)
-    if t <= width + height:
-        return (float(width), t - width)
-    if t <= 2 * width + height:
-        return (2 * width + height - t, float(height))
-    return (0.0, 2 * (width + height) - t)
-
-
 def is_clockwise(anchors: Sequence[Sequence[float]], width: float, height: float) -> bool:
-    """Are the anchors listed clockwise along the boundary (the paper's numbering, DESIGN §6)?
+    """Are the anchors listed clockwise along the boundary (the paper's numbering, docs/design.md §6)?
 
     With fewer than three anchors the direction is not defined and the paper's (clockwise) is used.
     """

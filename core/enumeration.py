@@ -37,10 +37,10 @@ from .environment import Environment
 from .errors import InvalidLevelError
 from .freegroup import Word
 from .join import JoinTooLarge, matches
+from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
 from .search import HomotopyPath
 from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
-from .workspace import WorkspaceError, _anchor_ids, _graph, check_anchors
 
 __all__ = ["Budget", "Progress", "Enumeration", "stream_workspaces", "enumerate_workspaces"]
 
@@ -267,10 +267,10 @@ def stream_workspaces(
     if levels < 1:
         raise WorkspaceError(f"levels must be at least 1, got {levels}")
     guard = _Guard(budget, cancelled)
-    g = _graph(env, pts, graph)
+    g = rig_graph(env, pts, graph)
     state = _Run(guard, limit, len(pts), interval)
     try:
-        pairs, firsts = _pair_searches(g, _anchor_ids(g, pts), limit, guard)
+        pairs, firsts = _pair_searches(g, anchor_ids(g, pts), limit, guard)
     except _Stop as stop:
         yield state.report(stopped=stop.why)
         return

@@ -1,7 +1,7 @@
 """The planar environment: a rectangle ``[0, W] x [0, H]`` with polygonal obstacles (paper §II).
 
 Each obstacle has a stable id (a letter of the h-signature words) and a representative point
-``rep`` strictly inside it, from which a ray goes vertically upward to the top (DESIGN §3).
+``rep`` strictly inside it, from which a ray goes vertically upward to the top (docs/design.md §3).
 """
 
 from __future__ import annotations
@@ -76,7 +76,7 @@ class Environment:
 
     @cached_property
     def sealed(self) -> shapely.Geometry:
-        """The solid that blocks motion: obstacles, and the walls they touch (DESIGN §3)."""
+        """The solid that blocks motion: obstacles, and the walls they touch (docs/design.md §3)."""
         return sealed_solid(self.width, self.height, [o.polygon for o in self.obstacles], self.solid)
 
     @cached_property
@@ -102,7 +102,7 @@ class Environment:
         return frozenset(as_point(p) for p in pinch_points(self.blocking_rings).tolist())
 
     def passes_contact(self, p: Point, q: Point) -> bool:
-        """Does the segment ``pq`` pass through a pinch between two solids (DESIGN §3)?"""
+        """Does the segment ``pq`` pass through a pinch between two solids (docs/design.md §3)?"""
         t = (q[0] - p[0], q[1] - p[1])
         for x in self.pinches:
             on_line = t[0] * (x[1] - p[1]) - t[1] * (x[0] - p[0]) == 0
@@ -128,7 +128,7 @@ class Environment:
 
     def why_not_free(self, p: Point) -> str | None:
         """``None`` for a free point, else why not ("outside the rectangle", "inside obstacle a",
-        "on the contact of obstacle a and the wall": contacts are solid, DESIGN §3)."""
+        "on the contact of obstacle a and the wall": contacts are solid, docs/design.md §3)."""
         x, y = p
         if not (0 <= x <= self.width and 0 <= y <= self.height):
             return f"outside the rectangle [0, {self.width:g}] x [0, {self.height:g}]"

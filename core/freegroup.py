@@ -11,7 +11,7 @@ True
 >>> Word.parse("a a^-1 b")
 Word.parse('b')
 
-The empty word is written ``(empty)`` (DESIGN §3), and that is the only spelling: obstacle ids
+The empty word is written ``(empty)`` (docs/design.md §3), and that is the only spelling: obstacle ids
 are identifiers, so none can collide with it, and ``e`` or ``1`` are ordinary letters or errors.
 
 >>> str(Word()), Word.parse("(empty)") == Word.parse("") == Word()
@@ -162,7 +162,7 @@ class Word:
         return f"Word.parse({str(self)!r})"
 
     def exponent_sums(self, ids: Sequence[str]) -> list[int]:
-        """Abelianisation: the exponent sum of each id (the H-signature, DESIGN §3)."""
+        """Abelianisation: the exponent sum of each id (the H-signature, docs/design.md §3)."""
         sums = dict.fromkeys(ids, 0)
         for n, e in self._letters:
             if n in sums:

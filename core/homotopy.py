@@ -1,4 +1,4 @@
-"""h-signatures and H-signatures of polylines (paper §II-C, DESIGN §3).
+"""h-signatures and H-signatures of polylines (paper §II-C, docs/design.md §3).
 
 Each representative point ``zeta_i`` sends a ray vertically upward to the top of the
 environment.  Walking along a path, crossing ray ``r_i`` from right to left appends ``i^+1``,

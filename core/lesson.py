@@ -1,4 +1,4 @@
-"""Lessons: steps with a text and a check, part of the level format (DESIGN §5, §6).
+"""Lessons: steps with a text and a check, part of the level format (docs/design.md §5, §6).
 
 A level may carry ``"lesson": {"steps": [...]}``.  Each step has a ``text`` for the student and
 one ``check``, a predicate over what the student has done so far (:class:`Progress`, filled in

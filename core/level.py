@@ -1,4 +1,4 @@
-"""Levels: one JSON scene a file (DESIGN §6), validated on load, never half-loaded.
+"""Levels: one JSON scene a file (docs/design.md §6), validated on load, never half-loaded.
 
 A level holds the environment of paper §II (rectangle and polygonal obstacles with their
 representative points), the control points (anchors) of §III, an optional robot with its cables
@@ -76,7 +76,7 @@ _OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scena
 
 @dataclass(frozen=True)
 class Level:
-    """A validated scene (DESIGN §6).  Build it with :func:`parse_level` or :func:`load_level`."""
+    """A validated scene (docs/design.md §6).  Build it with :func:`parse_level` or :func:`load_level`."""
 
     name: str
     title: str
@@ -132,7 +132,7 @@ class Level:
 def parse_level(data: Any, *, source: str = "level") -> Level:
     """Build a :class:`Level` from decoded JSON, or raise :class:`InvalidLevelError`.
 
-    Rules (DESIGN §6): required keys ``format`` (= 1), ``name``, ``bounds`` ``[W, H]``,
+    Rules (docs/design.md §6): required keys ``format`` (= 1), ``name``, ``bounds`` ``[W, H]``,
     ``obstacles`` and ``anchors``; no unknown keys anywhere.  Obstacle ids are unique
     identifiers; polygons are simple with >= 3 distinct corners and non-zero area, inside the
     bounds, and pairwise disjoint except for touching.  A given ``rep`` lies strictly inside its
@@ -214,7 +214,7 @@ _RawObstacle = tuple[str, tuple[Point, ...], "Point | None"]
 
 
 def _read_obstacles(value: Any, width: float, height: float) -> tuple[Obstacle, ...]:
-    """Ids, polygons and reps; then pairwise overlaps; then default reps (§II, DESIGN §3)."""
+    """Ids, polygons and reps; then pairwise overlaps; then default reps (§II, docs/design.md §3)."""
     items = read_list(value, "obstacles", what="obstacle")
     raw: list[_RawObstacle] = []
     first_seen: dict[str, int] = {}
@@ -297,7 +297,7 @@ def _with_reps(raw: Sequence[_RawObstacle], width: float, height: float) -> tupl
 
 
 def _read_anchors(value: Any, env: Environment) -> tuple[Point, ...]:
-    """Control points on the rectangle's boundary, listed cyclically (§III, DESIGN §6).
+    """Control points on the rectangle's boundary, listed cyclically (§III, docs/design.md §6).
 
     An anchor cannot lie strictly inside an obstacle: obstacle interiors are in the open rectangle.
     """
@@ -321,7 +321,7 @@ def _read_anchors(value: Any, env: Environment) -> tuple[Point, ...]:
 
 
 def _check_contacts(anchors: Sequence[Point], env: Environment) -> None:
-    """Contacts are solid (DESIGN §3): no anchor on one, all anchors in one part of free space."""
+    """Contacts are solid (docs/design.md §3): no anchor on one, all anchors in one part of free space."""
     for i, p in enumerate(anchors):
         why = env.why_not_free(p)
         if why is not None:
@@ -340,7 +340,7 @@ def _sealers(env: Environment, region: int | None) -> str:
 
 
 def _check_reachable(p: Point, field: str, env: Environment, home: Point) -> None:
-    """A free point must lie in the part of free space where the winches are (DESIGN §3)."""
+    """A free point must lie in the part of free space where the winches are (docs/design.md §3)."""
     if len(env.free_regions) < 2:
         return
     region = env.region_of(p)

@@ -1,4 +1,4 @@
-"""Validation helpers for level files (DESIGN §6): typed readers and geometric rules.
+"""Validation helpers for level files (docs/design.md §6): typed readers and geometric rules.
 
 Every reader takes the decoded JSON value and the *field path* it came from
 (``obstacles[1] (b).points``) and either returns a clean Python value or raises one
@@ -27,6 +27,7 @@ from shapely.validation import explain_validity
 
 from .errors import InvalidLevelError
 from .geometry import Point
+from .perimeter import perimeter_parameter
 
 __all__ = [
     "AREA_TOLERANCE", "HugeInteger", "parse_int", "describe", "fmt_num", "fmt_point", "read_object", "check_keys",
@@ -216,22 +217,6 @@ def interiors_overlap(a: shapely.Geometry, b: shapely.Geometry, *, area_scale: f
     return bool(a.intersection(b).area > AREA_TOLERANCE * area_scale)
 
 
-def perimeter_parameter(p: Point, width: float, height: float) -> float | None:
-    """Arc length from ``(0, 0)`` going anticlockwise to ``p`` on the rectangle, or None if off it."""
-    x, y = p
-    if not (0 <= x <= width and 0 <= y <= height):
-        return None
-    if y == 0:
-        return x
-    if x == width:
-        return width + y
-    if y == height:
-        return width + height + (width - x)
-    if x == 0:
-        return 2 * width + height + (height - y)
-    return None
-
-
 def cyclic_order_problem(params: Sequence[float]) -> str | None:
     """Why distinct perimeter parameters are not cyclically monotone (None when they are)."""
     n = len(params)
@@ -249,7 +234,7 @@ def cyclic_order_problem(params: Sequence[float]) -> str | None:
 def default_rep(poly: Polygon, taken: Collection[float], *, min_gap: float) -> Point | None:
     """A deterministic point strictly inside ``poly`` whose x keeps ``min_gap`` from ``taken``.
 
-    Starts from shapely's representative point; if its x clashes (DESIGN §3: no two rays on one
+    Starts from shapely's representative point; if its x clashes (docs/design.md §3: no two rays on one
     vertical line) it tries vertical lines stepping outwards from it and takes the middle of the
     longest piece of the line inside the polygon.
     """

@@ -6,7 +6,7 @@ and straight back (a *spike*, :func:`spikes`) the winch and its segments belong 
 (:func:`workspace_region`).  The region is simply connected and holds no obstacle, so every
 path inside it between two points lies in one homotopy class.  §V-A reads that class off the
 boundary: from a point ``p`` go vertically up to the boundary (its *alternative point* ``p'``;
-a vertical segment crosses no ray, DESIGN §3), so the class of a path from ``s`` to ``g`` is the
+a vertical segment crosses no ray, docs/design.md §3), so the class of a path from ``s`` to ``g`` is the
 word of the boundary walk from ``s'`` to ``g'``.  The whole loop's word is empty (Proposition 1),
 so walking either way round gives the same word.  The shortest path in that class,
 ``P(s, g, h(s' g'))``, is the shortest path inside the workspace.
@@ -86,7 +86,7 @@ class CableState:
     """One cable at one instant (§V-B).
 
     ``points`` run from the robot to the anchor, and so does ``word`` (its h-signature,
-    DESIGN §3: every word reads in the direction of its points); ``control_point`` is ``points[1]``, the bend
+    docs/design.md §3: every word reads in the direction of its points); ``control_point`` is ``points[1]``, the bend
     nearest the robot (the anchor itself when the cable is straight).  ``velocity`` is the
     paper's ``v_c``: the projection of the robot's velocity on the direction from the robot to
     the control point, positive when the cable is reeled in, so ``d length / dt = -velocity``.

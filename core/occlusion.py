@@ -1,6 +1,6 @@
 """Occlusion horizons: a cheap, conservative test that a corner-to-corner segment is blocked.
 
-Building the visibility graph (paper §II-A, DESIGN §4.1) tests every bitangent corner pair,
+Building the visibility graph (paper §II-A, docs/design.md §4.1) tests every bitangent corner pair,
 and in a cluttered room almost all of them are long and blocked: at 1,000 obstacles 2.5 M
 candidates give 180 k edges, and a walk through the edge grid meets its first obstacle after
 about ten cells.  Seen from a corner ``u``, the obstacles around it hide whole angular sectors.

@@ -2,7 +2,7 @@
 
 Among disjoint obstacles every reduced word is the h-signature of some path between two free
 points (the free space's fundamental group is free on the obstacles).  Obstacles that touch each
-other or a wall are one solid (DESIGN §3): a word that passes between them names no path, and a
+other or a wall are one solid (docs/design.md §3): a word that passes between them names no path, and a
 search for the shortest path in its class (§II-D) can only give up.  This module decides it
 exactly.
 

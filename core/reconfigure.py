@@ -12,7 +12,7 @@ expected area ``E(omega_m) = sum_j A(P_j(omega_m)) p_j`` (§IV-C-3).
 Exactness and ties.  Within a leg every coordinate is linear in ``t``, so crossing times are
 rational; they are computed with :class:`fractions.Fraction` from the (binary-exact) float
 inputs.  The representative point ``zeta_u`` is right of ``r_l`` when ``x_u > x_l``; a fixed
-point is right of a ray when ``x >= x_ray`` (DESIGN §3's half-open rule).  Equal ``x`` between
+point is right of a ray when ``x >= x_ray`` (docs/design.md §3's half-open rule).  Equal ``x`` between
 two representative points is broken by index (the earlier obstacle counts as right), which is
 the same as shifting every ray left by ``eps + eps^2 * index``.  Events at the same instant are
 ordered by that same shift: the order is the one of a genuine generic motion arbitrarily close

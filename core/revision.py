@@ -1,4 +1,4 @@
-"""Revision of h-signatures when obstacles move (paper §IV-C-2, DESIGN §4.6).
+"""Revision of h-signatures when obstacles move (paper §IV-C-2, docs/design.md §4.6).
 
 A path between fixed points keeps its homotopy class while the obstacles move, but its word is
 read with rays that move with the representative points, so the word changes at two kinds of

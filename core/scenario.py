@@ -2,7 +2,7 @@
 
 A scenario names a configuration, its probability and the waypoints each moving obstacle
 follows; reading one checks that the motion keeps the obstacles inside the bounds and disjoint
-at every instant, not only at the end (DESIGN §6).
+at every instant, not only at the end (docs/design.md §6).
 """
 
 from __future__ import annotations

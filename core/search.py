@@ -1,4 +1,4 @@
-"""The h-augmented graph search (paper §II-D, DESIGN §4.2).
+"""The h-augmented graph search (paper §II-D, docs/design.md §4.2).
 
 States are ``(vertex, word)`` pairs generated lazily from the visibility graph; the word is the
 h-signature of the path so far.  Dijkstra from ``(start, empty word)`` pops goal states in
@@ -294,7 +294,7 @@ def shortest_in_class(
     A* on the h-augmented graph, with the Euclidean heuristic or, when given, ``bound[v]``: a
     consistent lower bound on the length from vertex ``v`` to the goal (such as
     :func:`graph_distances`; ``start`` and ``goal`` must then be vertex ids).  A class need not
-    be realised: obstacles touching each other or a wall are one solid (DESIGN §3), so a word
+    be realised: obstacles touching each other or a wall are one solid (docs/design.md §3), so a word
     that passes between them has no path; in such scenes the folded graph decides it first
     (:mod:`.realizability`) and a class with no path raises :class:`ClassNotRealizedError` at
     once.  ``max_states`` (default :data:`CLASS_STATES`) bounds the search for a class that has
@@ -309,7 +309,7 @@ def shortest_in_class(
         if g.env.joined and not FoldedGraph(g).realizable(s, t, w):
             raise ClassNotRealizedError(
                 f"no path has the word {w or '(empty)'}: it passes between obstacles that touch each other "
-                "or a wall, which are one solid (DESIGN §3)")
+                "or a wall, which are one solid (docs/design.md §3)")
         for cost, codes, vs in _search(g, s, t, target=target, limit=limit, taut=taut, stats=stats,
                                        bound=bound, max_states=max_states):
             return _path(g, cost, codes, vs)

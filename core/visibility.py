@@ -1,4 +1,4 @@
-"""The reduced visibility graph of the free space (paper §II-A, DESIGN §4.1).
+"""The reduced visibility graph of the free space (paper §II-A, docs/design.md §4.1).
 
 Vertices are the convex corners of the obstacles (reflex corners never lie on a shortest path),
 plus fixed points (anchors) and query points (robot, start, goal, tasks).  Two vertices are
@@ -69,7 +69,7 @@ def _pruning_boxes(rings: Sequence[FloatArray]) -> tuple[IntArray, IntArray, Flo
 
     The visibility test prunes segment/edge pairs by these boxes.  Short runs keep the pruning
     sharp on long rings (the walls with the obstacles standing on them form one ring around the
-    room, DESIGN §3).  Returns the runs' first vertex, their sizes, and the boxes' corners.
+    room, docs/design.md §3).  Returns the runs' first vertex, their sizes, and the boxes' corners.
     """
     starts, counts, lo, hi = [], [], [], []
     offset = 0
@@ -135,7 +135,7 @@ class _EdgeGrid:
     def _whole_pinches(self, who: IntArray, k: IntArray) -> tuple[IntArray, IntArray]:
         """The pairs, with every visit of a pinch that one of them visits (for the same segment).
 
-        A pinch blocks only if all its visits do (DESIGN §3), but a cell near it may list only
+        A pinch blocks only if all its visits do (docs/design.md §3), but a cell near it may list only
         the visits whose edges reach into that cell.
         """
         g = self.pinch[k]
@@ -417,7 +417,7 @@ class VisibilityGraph:
 
     def _at_pinches(self, seg: IntArray, k: IntArray, blocked: BoolArray) -> BoolArray:
         """Where ring vertex ``k`` visits a pinch, the segment is blocked only if every visit
-        of that pinch blocks it: a visit's cone is the solid around its own gap (DESIGN §3)."""
+        of that pinch blocks it: a visit's cone is the solid around its own gap (docs/design.md §3)."""
         g = self._pinch[k]
         m = g >= 0
         if not m.any():

@@ -38,12 +38,14 @@ from typing import Literal
 import numpy as np
 
 from .boundary import Boundary, loop_crosses, make_boundary, self_tangles
+from .enumeration import enumerate_workspaces
 from .environment import Environment
-from .errors import CablebotError, InvalidLevelError, NoPathError
+from .errors import InvalidLevelError
 from .freegroup import invert_codes, multiply_codes
 from .geometry import Point, as_point
 from .homotopy import homology_vector, homotopy_word
 from .level import Level
+from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
 from .search import HomotopyPath, shortest_in_class, successive_classes
 from .visibility import VisibilityGraph
 
@@ -53,42 +55,6 @@ __all__ = [
 ]
 
 Progress = Callable[[str], None]
-
-
-class WorkspaceError(CablebotError):
-    """A workspace request that cannot be served (bad anchors, cables or limit)."""
-
-
-def check_anchors(anchors: Sequence[Sequence[float]]) -> list[Point]:
-    """The anchors as points, or :class:`InvalidLevelError` when there are fewer than two."""
-    pts = [as_point(a) for a in anchors]
-    if not pts:
-        raise InvalidLevelError("anchors", "the level has no anchors; a workspace needs at least two")
-    if len(pts) < 2:
-        raise InvalidLevelError("anchors", f"a workspace needs at least two anchors, got {len(pts)}")
-    for i, p in enumerate(pts):
-        if p == pts[(i + 1) % len(pts)]:
-            raise InvalidLevelError("anchors", f"anchors {i} and {(i + 1) % len(pts)} coincide at {p}")
-    return pts
-
-
-def _anchor_ids(g: VisibilityGraph, anchors: Sequence[Point]) -> list[int]:
-    ids = []
-    for a in anchors:
-        v = g.find(a)
-        if v is None or g.bisector[v] is not None:
-            raise WorkspaceError(f"anchor {a} is not a free vertex of the graph; build it with the anchors")
-        ids.append(v)
-    return ids
-
-
-def _graph(env: Environment, anchors: Sequence[Point], graph: VisibilityGraph | None) -> VisibilityGraph:
-    if graph is not None:
-        return graph
-    try:
-        return VisibilityGraph(env, anchors)
-    except NoPathError as exc:
-        raise InvalidLevelError("anchors", f"an anchor is outside the free space: {exc}") from None
 
 
 def _search_limits(anchors: Sequence[Point], limit: float) -> list[float]:
@@ -134,7 +100,7 @@ def pair_classes(
     """
     pts = check_anchors(anchors)
     n = len(pts)
-    ids = _anchor_ids(g, pts)
+    ids = anchor_ids(g, pts)
     caps = _search_limits(pts, limit)
     if parallel:
         with concurrent.futures.ProcessPoolExecutor(max_workers=min(n, 4)) as pool:
@@ -177,13 +143,11 @@ def valid_boundaries(
         raise InvalidLevelError("limit", f"the length limit must be positive, got {limit!r}")
     if method not in ("fast", "reference", "nested"):
         raise WorkspaceError(f"unknown method {method!r}: use 'fast', 'reference' or 'nested'")
-    g = _graph(env, pts, graph)
+    g = rig_graph(env, pts, graph)
     if method == "fast":
         if parallel:
             raise WorkspaceError("parallel pair searches are for method='reference' or 'nested'; "
                                  "the fast search does not need them")
-        from .enumeration import enumerate_workspaces
-
         report = None if progress is None else (lambda p: progress(str(p)))
         return enumerate_workspaces(env, pts, limit, graph=g, progress=report).workspaces
     if progress:
@@ -295,11 +259,11 @@ def boundary_from_cables(
     """
     pts = check_anchors(anchors)
     r = as_point(robot)
-    g = _graph(env, pts, graph)
+    g = rig_graph(env, pts, graph)
     words = [homotopy_word(_check_cable(g, r, pts, i, c), env) for i, c in enumerate(cables)]
     if len(words) != len(pts):
         raise InvalidLevelError("cables", f"need one cable per anchor: {len(pts)} anchors, {len(words)} cables")
-    ids = _anchor_ids(g, pts)
+    ids = anchor_ids(g, pts)
     n = len(pts)
     paths = [
         shortest_in_class(g, ids[i], ids[(i + 1) % n], words[i].inverse() * words[(i + 1) % n])

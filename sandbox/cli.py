@@ -14,7 +14,7 @@ import pkgutil
 import sys
 from collections.abc import Sequence
 
-from cablebot.core.errors import CablebotError
+from cablebot.core import CablebotError
 
 from . import commands, progress
 from .commands._common import OneLineParser, negative_values

@@ -21,7 +21,7 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.ge
 @pytest.fixture
 def make_widget():
     """Notebook widgets (``make_widget(level, size=400)``), closed after the test."""
-    from cablebot.sandbox.notebook import CablebotWidget
+    from cablebot.sandbox.notebook.widget import CablebotWidget
 
     made = []
 
@@ -39,7 +39,7 @@ def make_widget():
 @pytest.fixture
 def make_app():
     """Headless apps (``make_app(level, **kw)``: sync recompute, physics off), closed after the test."""
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     apps = []
 

@@ -21,7 +21,7 @@ def walled_solid(env: Environment):
 
 def segment_free(env: Environment, a, b, *, r: float = 1e-4) -> bool:
     """Shapely: the open segment misses the interior of the obstacles and walls, and passes no
-    contact between two solids (DESIGN §3: contacts are solid).
+    contact between two solids (docs/design.md §3: contacts are solid).
 
     At every obstacle corner on the open segment, a small disc is cut in two by the segment's
     line: when both halves hold some solid, the segment runs between two touching solids.
@@ -108,7 +108,7 @@ def naive_shortest_length(env: Environment, s, t) -> float:
 def crossing_word(env: Environment, points) -> list[tuple[str, int]]:
     """h-signature by shapely: intersect each segment with each ray as a closed vertical segment.
 
-    Follows DESIGN §3 independently of core.homotopy: only crossings above the representative
+    Follows docs/design.md §3 independently of core.homotopy: only crossings above the representative
     point; a point with x == ray x counts as right of the ray (half-open rule).
     """
     letters: list[tuple[float, str, int]] = []

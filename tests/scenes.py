@@ -122,7 +122,7 @@ def touching_environment(n: int, seed: int, *, size: int = 100, concave: float =
     """``n`` obstacles that stand on walls and touch each other (edges, parts of edges, corners).
 
     Obstacles are snapped to a wall or to a corner of an earlier one; overlaps are rejected, so
-    every contact is a touch.  Contacts are solid (DESIGN §3), so pockets may be sealed off.
+    every contact is a touch.  Contacts are solid (docs/design.md §3), so pockets may be sealed off.
     """
     rng = random.Random(seed)
     placed: list[Polygon] = []

@@ -1,4 +1,4 @@
-"""The app driven headless by scripted input events, like a person would (DESIGN §5)."""
+"""The app driven headless by scripted input events, like a person would (docs/design.md §5)."""
 
 from __future__ import annotations
 
@@ -16,8 +16,8 @@ from shapely.geometry import LineString
 from cablebot.core.homotopy import homotopy_word
 from cablebot.core.level import load_level, parse_level
 from cablebot.core.revision import revise
-from cablebot.sandbox.app_model import Model, push_polyline
-from cablebot.sandbox.app_script import ScriptError, app_state, run_script
+from cablebot.sandbox.app.script import ScriptError, app_state, run_script
+from cablebot.sandbox.model.model import Model, push_polyline
 from tests.scenes import SQUARE
 
 pygame = pytest.importorskip("pygame")
@@ -307,11 +307,11 @@ def test_model_edit_errors_are_clear():
     ((33.3, 199), (33.5, 200.0)),
 ])
 def test_snap_to_boundary(p, expected):
-    from cablebot.sandbox.app_model import perimeter_param, point_at_param, snap_to_boundary
+    from cablebot.core.perimeter import nearest_perimeter_parameter, perimeter_point, snap_to_boundary
 
     s = snap_to_boundary(p, 200, 200)
     assert s == expected
-    assert point_at_param(perimeter_param(s, 200, 200), 200, 200) == pytest.approx(s)
+    assert perimeter_point(nearest_perimeter_parameter(s, 200, 200), 200, 200) == pytest.approx(s)
 
 
 def test_status_says_when_the_cables_workspace_drops_out_of_the_list(make_app):

@@ -1,4 +1,4 @@
-"""Honest topology in the app (issue 14, item 5) and one numbering from 1 (DESIGN §3).
+"""Honest topology in the app (issue 14, item 5) and one numbering from 1 (docs/design.md §3).
 
 A cable cannot change class without moving: the app refuses a tour in a workspace other than
 the cables' own instead of re-winding them silently; the highlight follows the cables' own
@@ -11,7 +11,7 @@ from __future__ import annotations
 import pytest
 
 from cablebot.core.level import load_level, parse_level
-from cablebot.sandbox.app_script import app_state, run_script
+from cablebot.sandbox.app.script import app_state, run_script
 from tests.scenes import SQUARE
 
 pygame = pytest.importorskip("pygame")
@@ -42,7 +42,7 @@ def test_highlight_follows_the_cables_own_workspace_when_it_is_listed_again(make
             break
     assert app.model.own is not None
     assert app.model.selected == app.model.own
-    from cablebot.sandbox.render import _workspace_line
+    from cablebot.sandbox.render.scene import _workspace_line
 
     assert "(the cables' own)" in _workspace_line(app.scene())
 
@@ -128,15 +128,16 @@ def test_render_workspace_flag_counts_from_one(tmp_path, capsys):
     assert "numbered from #1" in capsys.readouterr().err
     assert main(["render", "two-obstacles", "--workspace", "7", "-o", str(tmp_path / "x.png")]) == 2
     assert "--workspace 7: the level has 6 valid workspaces (#1 .. #6)" in capsys.readouterr().err
-    from cablebot.sandbox.render import _workspace_line, level_scene
+    from cablebot.sandbox.controller.scene import level_scene
+    from cablebot.sandbox.render.scene import _workspace_line
 
     scene = level_scene(load_level("two-obstacles"), workspace=6 - 1)
     assert _workspace_line(scene).startswith("workspace #6/6")
 
 
 def test_help_fits_a_small_window(make_app):
-    from cablebot.sandbox.app import HELP
-    from cablebot.sandbox.canvas import RecordingCanvas
+    from cablebot.sandbox.app.window import HELP
+    from cablebot.sandbox.render.canvas import RecordingCanvas
 
     app = make_app(parse_level(SQUARE))
     run_script(app, [{"do": "key", "key": "h"}])

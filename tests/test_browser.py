@@ -64,7 +64,8 @@ def test_the_screenshot_is_rewritten_only_when_asked(tmp_path, monkeypatch):
 
 
 def test_dragging_an_obstacle_on_the_canvas_revises_the_cable_words(tmp_path):
-    from cablebot.sandbox.render import OBSTACLE_COLORS, make_view, over_white
+    from cablebot.sandbox.render.palette import OBSTACLE_COLORS, over_white
+    from cablebot.sandbox.render.scene import make_view
 
     level = load_level("paper-fig7")
     view = make_view(level.environment, (browser.SIZE, browser.SIZE))
@@ -99,7 +100,7 @@ def test_the_scenario_buttons_play_and_step_in_the_page():
     import re
     import time
 
-    from cablebot.sandbox.app_model import Model
+    from cablebot.sandbox.model.model import Model
 
     with browser.LivePage("paper-fig10") as page:
         def button(text):

@@ -10,7 +10,7 @@ import pytest
 from cablebot.core.level import load_level
 from cablebot.core.reconfigure import Configuration, Expectation, level_expectations
 from cablebot.sandbox.cli import main
-from cablebot.sandbox.scenario_play import cable_length_sums
+from cablebot.sandbox.model.scenarios import cable_length_sums
 
 # The paper's sub-captions give each configuration's "max cable length sum"; the figure caption
 # gives one "max cable length sum" for the whole figure (transcribed from the paper's text).

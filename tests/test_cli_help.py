@@ -1,4 +1,4 @@
-"""Every sub-command answers ``--help`` (DESIGN §5), and the top level lists them all."""
+"""Every sub-command answers ``--help`` (docs/design.md §5), and the top level lists them all."""
 
 import pytest
 

@@ -1,4 +1,4 @@
-"""Contacts are solid (DESIGN §3): no path, cable or workspace side passes between touching solids.
+"""Contacts are solid (docs/design.md §3): no path, cable or workspace side passes between touching solids.
 
 Checked against the peers' own test environments (extremitypathfinder's grid, polygon and
 "separated" environments, ported as data below) and against a shapely oracle that knows nothing
@@ -115,7 +115,7 @@ GRID_CASES = [  # ((start, goal), length): each is also checked reversed, as the
     (((16.5, 9.5), (18.5, 9.5)), 6.0990195135927845),
 ]
 # The peers let a path through the corner (7, 6) where cells (6, 6) and (7, 5) touch ("paths
-# through these vertices are theoretically possible"); DESIGN §3 closes that contact, so these
+# through these vertices are theoretically possible"); docs/design.md §3 closes that contact, so these
 # three of their cases get the way around instead (checked against the grown-obstacle oracle).
 GRID_CORNER_CASES = [((6.5, 5.5), (7.5, 6.5)), ((6.9, 4), (7, 9)), ((6.5, 4), (7, 9))]
 GRID_INVALID = [(-1, 5.0), (20, 5.0), (1, -5.0), (1, 11.0), (17.5, 5.0), (1, 1.5), (6.5, 6.5)]

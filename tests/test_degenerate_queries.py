@@ -1,4 +1,4 @@
-"""Degenerate queries and unambiguous words (issue 11, items 2 and 3; DESIGN §3)."""
+"""Degenerate queries and unambiguous words (issue 11, items 2 and 3; docs/design.md §3)."""
 
 from __future__ import annotations
 
@@ -74,7 +74,7 @@ def test_expect_prints_the_empty_word_like_everything_else(capsys) -> None:
 
 
 def test_tour_json_cable_words_read_in_the_direction_of_their_points(capsys) -> None:
-    """DESIGN §3: a cable runs robot -> anchor, and so does its word (paper-fig8 cable 2 was
+    """docs/design.md §3: a cable runs robot -> anchor, and so does its word (paper-fig8 cable 2 was
     ``a^-1`` in the JSON beside points running the other way)."""
     from cablebot.core.homotopy import homotopy_word
 

@@ -1,4 +1,4 @@
-"""The design what-if (sandbox/design_view.py): the heat strip of a dragged winch, the design panel,
+"""The design what-if (sandbox/model/design.py): the heat strip of a dragged winch, the design panel,
 and their wiring into the app -- checked against the planner's own evaluation of each position."""
 
 from __future__ import annotations
@@ -7,10 +7,11 @@ import pytest
 
 from cablebot.core.design import DesignProblem, evaluate, wall_point, winch_positions
 from cablebot.core.level import load_level
-from cablebot.sandbox.app_model import Model
-from cablebot.sandbox.canvas import RecordingCanvas
-from cablebot.sandbox.design_view import PENDING, WhatIf, draw_design_panel, heat_color
-from cablebot.sandbox.render import Scene, draw_scene, make_view
+from cablebot.sandbox.model.design import WhatIf
+from cablebot.sandbox.model.model import Model
+from cablebot.sandbox.render.canvas import RecordingCanvas
+from cablebot.sandbox.render.design import PENDING, draw_design_panel, heat_color, strip_cells
+from cablebot.sandbox.render.scene import Scene, draw_scene, make_view
 
 
 @pytest.fixture
@@ -44,7 +45,7 @@ def test_strip_values_are_the_planners_and_the_best_is_marked(three: Model) -> N
 def test_strip_streams_in_the_background_and_is_dropped_when_the_scene_changes(three: Model) -> None:
     w = WhatIf(three, mode="thread", step=10)
     strip = w.strip_for(1)
-    cells = strip.cells()
+    cells = strip_cells(strip)
     assert any(color == PENDING for _, _, color in cells) or strip.complete
     w.settle()
     assert strip.complete and w.strip is strip
@@ -114,8 +115,8 @@ def test_set_anchors_refuses_points_off_the_walls(three: Model) -> None:
 
 
 def test_app_drag_shows_the_strip_and_d_applies_a_design(tmp_path) -> None:  # type: ignore[no-untyped-def]
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import app_state, run_script
+    from cablebot.sandbox.app.script import app_state, run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("three-winches"), headless=True, size=(600, 600), recompute="sync")
     try:
@@ -148,7 +149,7 @@ def test_app_drag_shows_the_strip_and_d_applies_a_design(tmp_path) -> None:  # t
 def test_docstring_examples_run() -> None:
     import doctest
 
-    import cablebot.sandbox.design_view as module
+    import cablebot.sandbox.render.design as module
 
     result = doctest.testmod(module)
     assert result.attempted >= 1 and result.failed == 0

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from cablebot.core.level import load_level
-from cablebot.sandbox.app_script import _mouse
+from cablebot.sandbox.app.script import _mouse
 
 pygame = pytest.importorskip("pygame")
 
@@ -22,7 +22,7 @@ def _px(app, p):
 def test_a_frames_motions_move_the_dragged_obstacle_once(make_app, monkeypatch):
     """A window delivers several motions a frame: only the last moves the obstacle, and it
     ends where one motion to that point puts it."""
-    from cablebot.sandbox.app_model import Model
+    from cablebot.sandbox.model.model import Model
 
     apps = [make_app(load_level("paper-fig7")) for _ in range(2)]
     moves = []
@@ -66,9 +66,9 @@ def test_translucent_boxes_are_made_once_not_every_frame(make_app, monkeypatch):
 
 def _fresh(app):
     """The app's frame drawn from scratch on a new surface (no backdrop kept)."""
-    from cablebot.sandbox.canvas import PygameCanvas
-    from cablebot.sandbox.render import draw_scene
-    from cablebot.sandbox.sketch import SKETCH_HIDES
+    from cablebot.sandbox.model.sketch import SKETCH_HIDES
+    from cablebot.sandbox.render.canvas import PygameCanvas
+    from cablebot.sandbox.render.scene import draw_scene
 
     surface = pygame.Surface(app.screen.get_size())
     layers = app.layers - SKETCH_HIDES if app.sketching else app.layers
@@ -123,8 +123,8 @@ def test_dashed_segments_from_sprites_set_the_pixels_drawing_them_sets(monkeypat
     segments at the top left edge are drawn directly)."""
     import random
 
-    from cablebot.sandbox.canvas import PygameCanvas
-    from cablebot.sandbox.view import View
+    from cablebot.sandbox.render.canvas import PygameCanvas
+    from cablebot.sandbox.render.view import View
 
     rnd = random.Random(5)
     view = View(200, 200, (300, 300), margin=20)
@@ -148,7 +148,7 @@ def test_rays_are_not_redrawn_dash_by_dash_while_dragging(make_app, monkeypatch)
     monkeypatch.setattr(app.model, "poll", lambda: False)  # no result: the backdrop is kept
     app.frame([_mouse(app, "mouse_down", _px(app, (35.0, 125.0)))])
     app.frame([_mouse(app, "mouse_move", _px(app, (35.0, 128.0)))])
-    from cablebot.sandbox import canvas
+    from cablebot.sandbox.render import canvas
 
     dashed = []
     real = canvas._dash_list

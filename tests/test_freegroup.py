@@ -1,4 +1,4 @@
-"""Group laws of reduced words (DESIGN §3) and their text forms."""
+"""Group laws of reduced words (docs/design.md §3) and their text forms."""
 
 import pytest
 from hypothesis import given

@@ -1,4 +1,4 @@
-"""h- and H-signatures (DESIGN §3): additivity, reversal, independent shapely oracle."""
+"""h- and H-signatures (docs/design.md §3): additivity, reversal, independent shapely oracle."""
 
 from hypothesis import given, settings
 from hypothesis import strategies as st

@@ -2,7 +2,7 @@
 
 Every built-in screenshot's scene is drawn on the recording canvas; each text call becomes a
 box (its position, anchor, size and background, with the text-size estimate of
-``sandbox/labels.py``, itself checked against pygame's real font metrics below), each marker
+``sandbox/render/labels.py``, itself checked against pygame's real font metrics below), each marker
 (anchors, tasks, the robot, representative points, crossing badges, path and tour ends) a box
 too, and no two may overlap.  The boxes are recomputed from the trace, not taken from the
 placer, so the placer is checked from outside.
@@ -17,9 +17,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from cablebot.core.level import builtin_levels, load_level
-from cablebot.sandbox.canvas import RecordingCanvas
-from cablebot.sandbox.labels import LabelPlacer, around, circle_rect, overlap, text_rect, text_size
-from cablebot.sandbox.render import DEFAULT_LAYERS, draw_scene, info_fit, level_scene, make_view
+from cablebot.sandbox.controller.scene import level_scene
+from cablebot.sandbox.render.canvas import RecordingCanvas
+from cablebot.sandbox.render.labels import LabelPlacer, around, circle_rect, overlap, text_rect, text_size
+from cablebot.sandbox.render.scene import DEFAULT_LAYERS, draw_scene, info_fit, make_view
 
 pygame = pytest.importorskip("pygame")
 
@@ -68,8 +69,8 @@ def _scenes():
 
 
 def _app_scenes():
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
     from tests.test_sketch import A_B_AINV, _drag_steps
 
     app = App(load_level("paper-fig15"), headless=True, recompute="sync", physics=False)
@@ -204,7 +205,7 @@ def test_placer_matches_plain_first_fit_before_and_after_a_marker_moves(seed):
 def test_a_moved_marker_re_places_only_the_labels_it_can_reach(monkeypatch):
     """A drag moves one marker: labels whose candidates cannot reach it keep their placement
     from the memo; only the moved marker's own label is worked out again."""
-    from cablebot.sandbox import labels as mod
+    from cablebot.sandbox.render import labels as mod
 
     calls = []
     choose = mod.LabelPlacer._choose
@@ -232,7 +233,7 @@ def test_a_moved_marker_re_places_only_the_labels_it_can_reach(monkeypatch):
 def test_wrap_px_is_the_greedy_wrap_measured_line_by_line(words, size, width):
     """Widths kept word by word equal the whole line's measure: every line fits (or is one
     word), and the next line's first word would not have fitted on it."""
-    from cablebot.sandbox.legend import wrap_px
+    from cablebot.sandbox.render.legend import wrap_px
 
     lines = wrap_px(" ".join(words), size, width)
     assert " ".join(lines).split() == " ".join(words).split()
@@ -246,8 +247,8 @@ def test_wrap_px_is_the_greedy_wrap_measured_line_by_line(words, size, width):
 def test_obstacle_boxes_to_avoid_are_the_boxes_of_their_screen_points(seed):
     """The placer's boxes to avoid come from each polygon's world bounds: they must be the
     boxes of the obstacle's corners on screen (the flip of y included)."""
-    from cablebot.sandbox.labels import scene_placer
-    from cablebot.sandbox.render import Scene
+    from cablebot.sandbox.render.labels import scene_placer
+    from cablebot.sandbox.render.scene import Scene
     from tests.scenes import random_environment
 
     env = random_environment(12, seed)

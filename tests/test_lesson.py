@@ -18,7 +18,7 @@ from cablebot.core.freegroup import Word
 from cablebot.core.lesson import Progress, parse_lesson
 from cablebot.core.level import LEVELS_DIR, load_level, parse_level
 from cablebot.core.revision import revise
-from cablebot.sandbox.app_script import app_state, run_script
+from cablebot.sandbox.app.script import app_state, run_script
 from tests.test_sketch import THERE_AND_BACK, _drag_steps
 
 pygame = pytest.importorskip("pygame")
@@ -29,7 +29,7 @@ A_THEN_B_INVERSE = [(100, 160), (30, 160), (30, 80), (100, 80), (100, 160), (170
 
 @pytest.fixture
 def make_app():
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     apps = []
 

@@ -1,4 +1,4 @@
-"""Level loading and validation (DESIGN §6, paper §IV-C scenarios): one test per rule, round trips,
+"""Level loading and validation (docs/design.md §6, paper §IV-C scenarios): one test per rule, round trips,
 reps, and the motion check against a time-sampling oracle."""
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ Data = dict[str, Any]
 
 
 def base() -> Data:
-    """DESIGN §6's example with a second obstacle ``b`` (top right)."""
+    """docs/design.md §6's example with a second obstacle ``b`` (top right)."""
     return {
         "format": 1,
         "name": "two-squares",

@@ -1,4 +1,4 @@
-"""Every level's ``expect`` block is a regression test (DESIGN §6).
+"""Every level's ``expect`` block is a regression test (docs/design.md §6).
 
 Each key of ``expect`` is dispatched to a checker in :data:`CHECKERS`; a key with no checker
 fails, so a typo never passes silently.  To add a key, add a function ``check(level, value)``

@@ -19,7 +19,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 
 @pytest.fixture
 def make_widget():
-    from cablebot.sandbox.notebook import CablebotWidget
+    from cablebot.sandbox.notebook.widget import CablebotWidget
 
     made = []
 
@@ -49,9 +49,10 @@ class Recorder:
 
 def test_html_canvas_paints_what_the_renderer_records():
     """Every recorded polygon, circle and label reaches the HTML canvas at its screen point."""
-    from cablebot.sandbox.canvas import RecordingCanvas
-    from cablebot.sandbox.canvas_html import HtmlCanvas
-    from cablebot.sandbox.render import draw_scene, level_scene, make_view
+    from cablebot.sandbox.controller.scene import level_scene
+    from cablebot.sandbox.render.canvas import RecordingCanvas
+    from cablebot.sandbox.render.html import HtmlCanvas
+    from cablebot.sandbox.render.scene import draw_scene, make_view
 
     level = load_level("paper-fig7")
     scene = level_scene(level)
@@ -78,8 +79,9 @@ def test_every_html_frame_names_its_canvas_and_sets_its_styles():
     import ipycanvas
     from ipycanvas.canvas import _CANVAS_MANAGER, COMMANDS
 
-    from cablebot.sandbox.canvas_html import HtmlCanvas
-    from cablebot.sandbox.render import draw_scene, level_scene, make_view
+    from cablebot.sandbox.controller.scene import level_scene
+    from cablebot.sandbox.render.html import HtmlCanvas
+    from cablebot.sandbox.render.scene import draw_scene, make_view
 
     level = load_level("one-square")
     view = make_view(level.environment, (200, 200))
@@ -140,7 +142,7 @@ def test_notebook_move_passes_another_ray_line(make_widget):
 
 def test_widget_and_app_push_cables_alike(make_widget):
     """The same pixels into the app and the widget: the same obstacles, cables and workspaces."""
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     level = load_level("paper-fig7")
     app = App(level, headless=True, size=(480, 480), recompute="sync", physics=False)
@@ -242,7 +244,7 @@ def test_errors_go_to_the_status_line(make_widget):
 def test_in_a_kernel_moves_coalesce_and_tours_play_on_a_timer(make_widget):
     """Inside an event loop (a kernel): a burst of motions is applied once, the tour advances by
     itself, and the workspaces are recomputed by a streaming worker (tests/test_notebook_stream.py)."""
-    from cablebot.sandbox.notebook import KERNEL_MODE
+    from cablebot.sandbox.notebook.widget import KERNEL_MODE
 
     async def main():
         w = make_widget()

@@ -107,7 +107,7 @@ def test_displaying_a_widget_does_not_wait_for_a_listing_that_takes_minutes(
     (before, the picture waited for the whole list: the cell did not end)."""
     import dataclasses
 
-    import cablebot.sandbox.notebook as nb
+    import cablebot.sandbox.notebook.widget as nb
 
     monkeypatch.setattr(nb, "PICTURE_WAIT", 0.2)
     level = dataclasses.replace(load_level("cluttered-20"), limit=1280.0)

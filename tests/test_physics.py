@@ -1,4 +1,4 @@
-"""The physics scene (DESIGN §5): chains that wrap the polygons, winches that drive the robot.
+"""The physics scene (docs/design.md §5): chains that wrap the polygons, winches that drive the robot.
 
 Oracles: shapely (convex pieces, penetration), the planner's shortest path in each cable's
 class around obstacles grown by the cable radius (settled lengths), ``core.revision`` (words
@@ -31,7 +31,7 @@ from cablebot.core.search import shortest_in_class
 from cablebot.core.tour import plan_tour
 from cablebot.core.visibility import VisibilityGraph
 from cablebot.sandbox.cli import main
-from cablebot.sandbox.physics import (
+from cablebot.sandbox.physics.scene import (
     PhysicsConfig,
     Player,
     Scene,
@@ -42,7 +42,7 @@ from cablebot.sandbox.physics import (
     run_scenario,
     settle,
 )
-from cablebot.sandbox.winch import Drive, drive_from_plan, rope_length, straight_drive, walk_joints
+from cablebot.sandbox.physics.winch import Drive, drive_from_plan, rope_length, straight_drive, walk_joints
 
 CFG = PhysicsConfig()
 L_SHAPE = [(65, 100), (125, 100), (125, 135), (85, 135), (85, 110), (65, 110)]
@@ -158,7 +158,7 @@ def test_settled_cable_has_the_planner_word_and_length(name):
     assert scene.contact_penetration() == pytest.approx(scene.geometric_penetration(), abs=0.01)
 
 
-@pytest.mark.parametrize("module", ["cablebot.sandbox.physics", "cablebot.sandbox.winch"])
+@pytest.mark.parametrize("module", ["cablebot.sandbox.physics.scene", "cablebot.sandbox.physics.winch"])
 def test_docstring_examples(module):
     result = doctest.testmod(importlib.import_module(module))
     assert result.failed == 0 and result.attempted > 0

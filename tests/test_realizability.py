@@ -1,4 +1,4 @@
-"""Which classes exist (§II-C, DESIGN §3): the folded visibility graph against the search itself."""
+"""Which classes exist (§II-C, docs/design.md §3): the folded visibility graph against the search itself."""
 
 from __future__ import annotations
 

@@ -11,8 +11,8 @@ import pytest
 from cablebot.core.homotopy import homotopy_word
 from cablebot.core.level import load_level
 from cablebot.core.workspace import boundary_from_cables, valid_boundaries
-from cablebot.sandbox.app_model import Model, Snapshot
-from cablebot.sandbox.recompute import StreamingRecomputer, stream_snapshot
+from cablebot.sandbox.model.model import Model, Snapshot
+from cablebot.sandbox.model.recompute import StreamingRecomputer, stream_snapshot
 
 
 def _wait(pred, seconds: float = 60.0) -> None:  # type: ignore[no-untyped-def]
@@ -106,7 +106,7 @@ def test_streaming_and_sync_models_agree(name: str) -> None:
 
 def test_app_opens_cluttered_20_at_once_and_plays_its_tour() -> None:
     pytest.importorskip("pygame")
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     level = load_level("cluttered-20")
     app = App(level, headless=True, recompute="process", physics=False, size=(600, 600))

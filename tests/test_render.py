@@ -11,20 +11,12 @@ from hypothesis import strategies as st
 
 from cablebot.core.homotopy import homotopy_word
 from cablebot.core.level import builtin_levels, load_level, parse_level
-from cablebot.sandbox.canvas import RecordingCanvas
 from cablebot.sandbox.cli import main
-from cablebot.sandbox.render import (
-    DEFAULT_LAYERS,
-    HIGHLIGHT_FILL,
-    LAYERS,
-    draw_scene,
-    level_scene,
-    make_view,
-    over_white,
-    parse_layers,
-    render_surface,
-)
-from cablebot.sandbox.view import View
+from cablebot.sandbox.controller.scene import level_scene
+from cablebot.sandbox.render.canvas import RecordingCanvas
+from cablebot.sandbox.render.palette import HIGHLIGHT_FILL, over_white
+from cablebot.sandbox.render.scene import DEFAULT_LAYERS, LAYERS, draw_scene, make_view, parse_layers, render_surface
+from cablebot.sandbox.render.view import View
 from tests.scenes import SQUARE
 
 pygame = pytest.importorskip("pygame")
@@ -225,7 +217,7 @@ def test_tour_gif_records_the_tour(tmp_path, square):
     from PIL import Image
 
     from cablebot.core.tour import plan_tour
-    from cablebot.sandbox.gif import write_tour_gif
+    from cablebot.sandbox.render.gif import write_tour_gif
 
     plan = plan_tour(square)
     path = write_tour_gif(square, plan, tmp_path / "tour.gif", frames=12, size=(240, 240))
@@ -285,9 +277,9 @@ def test_render_command_draws_the_tour(tmp_path, square, capsys):
 def test_view_doctest():
     import doctest
 
-    import cablebot.sandbox.view
+    import cablebot.sandbox.render.view
 
-    assert doctest.testmod(cablebot.sandbox.view).failed == 0
+    assert doctest.testmod(cablebot.sandbox.render.view).failed == 0
 
 
 def test_pending_recompute_dashes_the_highlight(square):
@@ -301,7 +293,7 @@ def test_pending_recompute_dashes_the_highlight(square):
 def test_scenario_level_without_cables_highlights_the_best_expected_workspace():
     from cablebot.core.level import load_level
     from cablebot.core.reconfigure import expectations
-    from cablebot.sandbox.render import level_scene
+    from cablebot.sandbox.controller.scene import level_scene
 
     level = load_level("paper-fig11")
     scene = level_scene(level)

@@ -13,17 +13,12 @@ import pygame  # noqa: E402
 
 from cablebot.core.level import load_level  # noqa: E402
 from cablebot.core.reconfigure import level_expectations  # noqa: E402
-from cablebot.sandbox.canvas import RecordingCanvas  # noqa: E402
 from cablebot.sandbox.cli import main  # noqa: E402
-from cablebot.sandbox.render import Scene, draw_scene, make_view  # noqa: E402
-from cablebot.sandbox.render_scenarios import (  # noqa: E402
-    _current_scene,
-    _potential_scene,
-    level_picture,
-    playback_scene,
-    sheet_player,
-)
-from cablebot.sandbox.scenario_play import cable_length_sums  # noqa: E402
+from cablebot.sandbox.controller.scene import level_picture
+from cablebot.sandbox.model.scenarios import cable_length_sums  # noqa: E402
+from cablebot.sandbox.render.canvas import RecordingCanvas  # noqa: E402
+from cablebot.sandbox.render.scenarios import _current_scene, _potential_scene, playback_scene, sheet_player
+from cablebot.sandbox.render.scene import Scene, draw_scene, make_view  # noqa: E402
 
 SCREENSHOTS = Path(__file__).resolve().parents[1] / "screenshots"
 
@@ -97,7 +92,7 @@ def test_render_command_draws_the_scenario_set_or_the_single_level(tmp_path) -> 
 def test_expect_gif_plays_the_scenarios(tmp_path, capsys) -> None:
     from PIL import Image
 
-    from cablebot.sandbox.render_scenarios import write_scenario_gif
+    from cablebot.sandbox.render.scenarios import write_scenario_gif
 
     path = write_scenario_gif(load_level("paper-fig10"), tmp_path / "s.gif", fps=1, size=(220, 220))
     with Image.open(path) as im:

@@ -1,4 +1,4 @@
-"""Revision of h-signatures under moving obstacles (paper §IV-C-2, Table I, DESIGN §4.6).
+"""Revision of h-signatures under moving obstacles (paper §IV-C-2, Table I, docs/design.md §4.6).
 
 The oracle is geometric and shares no code with :mod:`cablebot.core.revision`: a polyline is deformed
 by an explicit point-push (wherever it crosses the moving representative point's straight

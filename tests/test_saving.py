@@ -13,14 +13,14 @@ import pytest
 
 from cablebot.core.errors import InvalidLevelError
 from cablebot.core.level import fitting_level, load_level, parse_level, save_level
-from cablebot.sandbox.app_script import run_script
+from cablebot.sandbox.app.script import run_script
 from tests.fuzzing import run_cli
 from tests.scenes import SQUARE
 
 
 @pytest.fixture
 def make_app():
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     apps = []
 

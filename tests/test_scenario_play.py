@@ -10,8 +10,8 @@ from cablebot.core.errors import CablebotError
 from cablebot.core.freegroup import Word
 from cablebot.core.homotopy import homotopy_word
 from cablebot.core.level import load_level
-from cablebot.sandbox.app_model import Model, push_polyline
-from cablebot.sandbox.scenario_play import DragWhatIf, ScenarioPlayer, announce
+from cablebot.sandbox.model.model import Model, push_polyline
+from cablebot.sandbox.model.scenarios import DragWhatIf, ScenarioPlayer, announce
 
 GREEK = {"α": "a", "β": "b", "γ": "g"}
 
@@ -80,8 +80,8 @@ def test_app_scripted_playback_of_paper_fig10_reads_table_i(tmp_path) -> None:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("paper-fig10"), headless=True, recompute="sync")
     try:
@@ -239,10 +239,10 @@ def test_app_drag_shows_the_whatif_panel_while_dragging() -> None:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
-    from cablebot.sandbox.canvas import RecordingCanvas
-    from cablebot.sandbox.render import draw_scene
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
+    from cablebot.sandbox.render.canvas import RecordingCanvas
+    from cablebot.sandbox.render.scene import draw_scene
 
     app = App(load_level("paper-fig10"), headless=True, recompute="sync")
     try:
@@ -298,7 +298,7 @@ def test_no_workspace_and_no_cables_is_named() -> None:
 def test_whatif_leg_by_leg_equals_the_whole_track_as_one_scenario() -> None:
     """The incremental reading of a drag equals motion_stages over the whole track at once."""
     from cablebot.core.level import Scenario
-    from cablebot.sandbox.scenario_play import scenario_events
+    from cablebot.sandbox.model.scenarios import scenario_events
 
     level = load_level("paper-fig10")
     env = level.environment
@@ -395,7 +395,7 @@ def test_random_scenes_playback_matches_the_polyline_push() -> None:
 def test_docstring_examples_run() -> None:
     import doctest
 
-    import cablebot.sandbox.scenario_play as module
+    import cablebot.sandbox.model.scenarios as module
 
     result = doctest.testmod(module)
     assert result.attempted >= 2 and result.failed == 0
@@ -405,8 +405,8 @@ def test_app_space_pauses_and_restarts_a_finished_playback() -> None:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=False)
     try:

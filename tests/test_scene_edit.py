@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon
 
 from cablebot.core.level import load_level, parse_level, save_level
-from cablebot.sandbox.app_model import Model
-from cablebot.sandbox.scene_edit import SHAPES, EditError, shape_points
+from cablebot.sandbox.model.editing import SHAPES, EditError, shape_points
+from cablebot.sandbox.model.model import Model
 
 
 def _loadable(m: Model) -> None:
@@ -58,7 +58,7 @@ def test_a_cable_under_a_new_obstacle_slides_off_and_wraps_it(model):
 
 
 def test_corners_clicked_one_by_one_make_an_obstacle():
-    from cablebot.sandbox.pointer import Pointer
+    from cablebot.sandbox.model.pointer import Pointer
 
     m = Model(load_level("paper-fig7"))
     p = Pointer(m)
@@ -149,7 +149,7 @@ def test_undo_and_redo_every_kind_of_edit(model):
 
 
 def test_a_drag_is_one_undo_step(model):
-    from cablebot.sandbox.pointer import Pointer
+    from cablebot.sandbox.model.pointer import Pointer
 
     p = Pointer(model)
     start = model.env.obstacle("a")
@@ -163,8 +163,8 @@ def test_a_drag_is_one_undo_step(model):
 
 def test_app_keys_edit_undo_redo_and_save(tmp_path):
     pytest.importorskip("pygame")
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("paper-fig7"), headless=True, size=(500, 500), recompute="sync", physics=False,
               save_path=tmp_path / "edited.json")
@@ -197,7 +197,7 @@ def test_app_keys_edit_undo_redo_and_save(tmp_path):
 
 def test_widget_edits_with_controls_and_mouse(tmp_path):
     pytest.importorskip("ipycanvas")
-    from cablebot.sandbox.notebook import CablebotWidget
+    from cablebot.sandbox.notebook.widget import CablebotWidget
 
     w = CablebotWidget("paper-fig7", size=480)
     w.shape_picker.value = "triangle"
@@ -260,8 +260,8 @@ def test_a_drop_that_seals_a_cables_class_is_refused() -> None:
 
     code = """
 from cablebot.core.level import load_level
-from cablebot.sandbox.app_model import Model
-from cablebot.sandbox.scene_edit import EditError
+from cablebot.sandbox.model.model import Model
+from cablebot.sandbox.model.editing import EditError
 m = Model(load_level("paper-fig7"))
 m.drop_shape("square", (118.67010924824687, 39.767691863881595), 14.389359456652919)
 before = m.env

@@ -1,4 +1,4 @@
-"""Sketch mode (sandbox/sketch.py): ray crossings as they happen, cancellation, pull taut, compare.
+"""Sketch mode (sandbox/model/sketch.py): ray crossings as they happen, cancellation, pull taut, compare.
 
 The words are checked against :func:`cablebot.core.homotopy.homotopy_word` of the drawn
 polyline and the taut end against :func:`cablebot.core.search.shortest_in_class`, both
@@ -18,8 +18,8 @@ from cablebot.core.homotopy import homology_vector, homotopy_word
 from cablebot.core.level import load_level
 from cablebot.core.search import shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
-from cablebot.sandbox.app_script import app_state, run_script
-from cablebot.sandbox.sketch import Sketch, Sketchpad, pull_taut
+from cablebot.sandbox.app.script import app_state, run_script
+from cablebot.sandbox.model.sketch import Sketch, Sketchpad, pull_taut
 
 pygame = pytest.importorskip("pygame")
 
@@ -44,7 +44,7 @@ def _drag_steps(points, step=4.0):
 
 @pytest.fixture
 def app():
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     a = App(load_level("two-obstacles"), headless=True, size=(600, 600), recompute="sync",
             physics=False)
@@ -91,8 +91,8 @@ def test_there_and_back_shows_the_cancellation(app):
 
 
 def _recorded(app):
-    from cablebot.sandbox.canvas import RecordingCanvas
-    from cablebot.sandbox.render import draw_scene
+    from cablebot.sandbox.render.canvas import RecordingCanvas
+    from cablebot.sandbox.render.scene import draw_scene
 
     canvas = RecordingCanvas(app.view)
     draw_scene(canvas, app.scene(), app.layers)
@@ -124,7 +124,7 @@ def test_step_into_an_obstacle_is_refused():
 
 def test_the_scene_changing_clears_sketches():
     level = load_level("two-obstacles")
-    from cablebot.sandbox.app_model import Model
+    from cablebot.sandbox.model.model import Model
 
     m = Model(level)
     m.sketch.begin((100, 160))
@@ -160,7 +160,7 @@ def test_incremental_words_match_homotopy_word_and_taut_keeps_them(pts):
 
 
 def test_sketch_mode_leaves_out_workspaces_and_cables(app):
-    from cablebot.sandbox.canvas import RecordingCanvas
+    from cablebot.sandbox.render.canvas import RecordingCanvas
 
     app.canvas = RecordingCanvas(app.view)
     app.draw()

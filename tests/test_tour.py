@@ -252,14 +252,14 @@ def test_cli_gif_option_calls_the_gif_writer(monkeypatch, tmp_path, capsys):
     import types
 
     calls = []
-    fake = types.ModuleType("cablebot.sandbox.gif")
+    fake = types.ModuleType("cablebot.sandbox.render.gif")
     fake.write_tour_gif = lambda level, plan, path: calls.append((level.name, plan.length, path)) or Path(path)
-    monkeypatch.setitem(sys.modules, "cablebot.sandbox.gif", fake)
+    monkeypatch.setitem(sys.modules, "cablebot.sandbox.render.gif", fake)
     out = tmp_path / "tour.gif"
     assert main(["tour", "paper-fig15", "--gif", str(out), "--dt", "1"]) == 0
     assert calls == [("paper-fig15", pytest.approx(770.565, abs=1e-3), str(out))]
     assert f"wrote {out}" in capsys.readouterr().err.splitlines()  # says where the GIF went
-    monkeypatch.setitem(sys.modules, "cablebot.sandbox.gif", None)  # as if the module were missing
+    monkeypatch.setitem(sys.modules, "cablebot.sandbox.render.gif", None)  # as if the module were missing
     assert main(["tour", "paper-fig15", "--gif", str(out), "--dt", "1"]) == 2
     assert "GIF export is unavailable" in capsys.readouterr().err
 

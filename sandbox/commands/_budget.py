@@ -11,8 +11,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from cablebot.core.enumeration import Budget, Enumeration, Progress, enumerate_workspaces
-from cablebot.core.level import Level
+from cablebot.core import Budget, Enumeration, Level, enumerate_workspaces
+from cablebot.core import EnumerationProgress as Progress
 
 from .. import progress as bars
 from ._common import UsageError, positive_number

@@ -12,8 +12,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from cablebot.core.errors import CablebotError
-from cablebot.core.level import Level, load_level
+from cablebot.core import CablebotError, Level, load_level
 
 
 def point_arg(text: str) -> tuple[float, float]:

@@ -14,18 +14,18 @@ from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
 
-from cablebot.core.design import (
+from cablebot.core import (
     OBJECTIVES,
     WALLS,
     DesignProblem,
     DesignResult,
     Evaluation,
+    Level,
+    Point,
     design_search,
     evaluate,
     wall_parameter,
 )
-from cablebot.core.geometry import Point
-from cablebot.core.level import Level
 
 from ..progress import bars_shown
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
@@ -294,9 +294,9 @@ def strip_shot(path: Path) -> Path:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from cablebot.core.level import load_level
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.core import load_level
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("three-winches"), headless=True, recompute="sync")
     try:

@@ -5,9 +5,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core.level import Level
-from cablebot.core.reconfigure import Configuration, Expectation, expectations, level_expectations
-from cablebot.sandbox.scenario_play import cable_length_sums
+from cablebot.core import Configuration, Expectation, Level, expectations, level_expectations
+from cablebot.sandbox.model.scenarios import cable_length_sums
 
 from ..progress import count, wrote
 from ._budget import add_budget_args, enumerate_level
@@ -127,7 +126,7 @@ def run(args: argparse.Namespace) -> int:
     level = open_level(args)
     ranked, source, complete = _ranked(level, args)
     if args.gif and ranked:
-        from cablebot.sandbox.render_scenarios import write_scenario_gif
+        from cablebot.sandbox.render.scenarios import write_scenario_gif
 
         wrote(write_scenario_gif(level, args.gif, words=ranked[0].current.words))
     shown = ranked[: args.top] if args.top else ranked

@@ -5,9 +5,7 @@ from __future__ import annotations
 import argparse
 import itertools
 
-from cablebot.core.freegroup import Word
-from cablebot.core.search import SearchBudgetError, shortest_in_class, successive_classes
-from cablebot.core.visibility import VisibilityGraph
+from cablebot.core import SearchBudgetError, VisibilityGraph, Word, shortest_in_class, successive_classes
 
 from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
 

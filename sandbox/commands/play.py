@@ -3,7 +3,7 @@
 With a display: a window (drag obstacles, anchors, tasks, tours; h for help).  With no
 display (or --headless) and no script: render the level with its valid workspaces to
 cablebot-out/LEVEL.png (or -o), print the workspace table and exit.  With --script FILE: play the
-scripted input events headless (see sandbox/app_script.py), writing the screenshots the script
+scripted input events headless (see sandbox/app/script.py), writing the screenshots the script
 asks for.
 """
 
@@ -53,7 +53,7 @@ def workspace_table(workspaces: Sequence[Any], selected: int | None = None) -> s
 
 
 def run(args: argparse.Namespace) -> int:
-    from cablebot.sandbox.app import has_display
+    from cablebot.sandbox.app.window import has_display
 
     level = open_level(args)
     headless = args.headless or not has_display()
@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         return _picture(args, level)
     import pygame
 
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     try:
         app = App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
@@ -82,8 +82,9 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _picture(args: argparse.Namespace, level: Any) -> int:
-    from cablebot.sandbox.app_model import Model
-    from cablebot.sandbox.render import level_scene, render_surface, save_png
+    from cablebot.sandbox.controller.scene import level_scene
+    from cablebot.sandbox.model.model import Model
+    from cablebot.sandbox.render.scene import render_surface, save_png
 
     model = Model(level)
     scene = level_scene(level, model=model)
@@ -100,8 +101,8 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
 
 
 def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import app_state, load_script, run_script
+    from cablebot.sandbox.app.script import app_state, load_script, run_script
+    from cablebot.sandbox.app.window import App
 
     steps = load_script(args.script)
     app = App(level, size=args.size, headless=headless, save_path=args.save,

@@ -27,7 +27,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                        description="Render a level with its valid workspaces, cables and words to a PNG.")
     add_level_arg(p)
     p.add_argument("-o", "--output", type=output_file, help="PNG file to write [cablebot-out/LEVEL.png]")
-    from cablebot.sandbox.render import LAYERS
+    from cablebot.sandbox.render.scene import LAYERS
 
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
     p.add_argument("--workspace", type=int, metavar="K",
@@ -42,14 +42,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from cablebot.sandbox.render import level_scene, parse_layers, render_surface, save_png
+    from cablebot.sandbox.controller.scene import level_scene
+    from cablebot.sandbox.render.scene import parse_layers, render_surface, save_png
 
     level = open_level(args)
     out = args.output or default_output(f"{level.name}.png")
     if not str(out).lower().endswith(".png"):
         raise UsageError(f"-o {out}: the output must be a .png file")
     if level.scenarios and not (args.single or args.tour or args.workspace is not None):
-        from cablebot.sandbox.render_scenarios import scenario_sheet
+        from cablebot.sandbox.render.scenarios import scenario_sheet
 
         wrote(save_png(scenario_sheet(level, panel=args.size or (600, 600)), out))
         return 0
@@ -59,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     index = None if args.workspace is None else args.workspace - 1
     scene = level_scene(level, workspace=index, layers=layers)
     if args.tour:
-        from cablebot.core.tour import plan_tour
+        from cablebot.core import plan_tour
 
         if level.robot is None:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from cablebot.sandbox.render import Scene
+    from cablebot.sandbox.render.scene import Scene
 
 from ..progress import progress, wrote
 from ._common import source_checkout
@@ -50,9 +50,9 @@ def concept_scene() -> Scene:
     why workspaces are built from words (Proposition 1), not from homology.  The paths are
     drawn as sketch mode draws them: arrows along them, every ray crossing numbered in order.
     """
-    from cablebot.core.level import load_level
-    from cablebot.sandbox.render import Scene
-    from cablebot.sandbox.sketch import Sketchpad
+    from cablebot.core import load_level
+    from cablebot.sandbox.model.sketch import Sketchpad
+    from cablebot.sandbox.render.scene import Scene
 
     env = load_level("two-obstacles").environment
     pad = Sketchpad(lambda: env)
@@ -70,9 +70,9 @@ def concept_scene() -> Scene:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cablebot.core.level import builtin_levels, load_level
-    from cablebot.sandbox.render import render_surface, save_png
-    from cablebot.sandbox.render_scenarios import level_picture
+    from cablebot.core import builtin_levels, load_level
+    from cablebot.sandbox.controller.scene import level_picture
+    from cablebot.sandbox.render.scene import render_surface, save_png
 
     from ._common import UsageError
 
@@ -102,9 +102,9 @@ def app_tour_shot(path: Path) -> Path:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from cablebot.core.level import load_level
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.core import load_level
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("paper-fig15"), headless=True, recompute="sync")
     try:
@@ -126,9 +126,9 @@ def app_sketch_shot(path: Path) -> Path:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from cablebot.core.level import load_level
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.core import load_level
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("two-obstacles"), headless=True, recompute="sync", physics=False)
     steps: list[dict[str, object]] = [{"do": "key", "key": "w"},

@@ -1,4 +1,4 @@
-"""``cablebot simulate``: run the physics scene headless and print the final snapshot (DESIGN §5).
+"""``cablebot simulate``: run the physics scene headless and print the final snapshot (docs/design.md §5).
 
 Without options the robot is held at the level's position and the winches pull the cables
 taut for --seconds; --scenario NAME moves the obstacles along that scenario (§IV-C)
@@ -12,7 +12,7 @@ import argparse
 import math
 from typing import Any
 
-from cablebot.core.errors import CablebotError
+from cablebot.core import CablebotError
 
 from ..progress import count
 from ._common import UsageError, add_level_arg, open_level, print_json, rounded
@@ -64,8 +64,7 @@ def _seconds(args: argparse.Namespace) -> float:
 
 
 def run(args: argparse.Namespace) -> int:
-    from cablebot.sandbox import physics
-
+    from cablebot.sandbox.physics import scene as physics
     level = open_level(args)
     if args.tour and args.seconds is not None:
         raise UsageError("--seconds does not apply to --tour (the tour's timing is planned)")
@@ -73,8 +72,8 @@ def run(args: argparse.Namespace) -> int:
     config = physics.PhysicsConfig()
     errors: tuple[float, ...] = ()
     if args.tour:
-        from cablebot.core.tour import plan_tour
-        from cablebot.sandbox.winch import drive_from_plan
+        from cablebot.core import plan_tour
+        from cablebot.sandbox.physics.winch import drive_from_plan
 
         if level.robot is None:
             raise CablebotError(f"level {level.name!r} has no robot position")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
+from cablebot.core import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
 from ..progress import count, wrote
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json, rounded
@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.dt > 0:
         raise UsageError(f"--dt must be positive, got {args.dt:g}")
     level = open_level(args)
-    from cablebot.core.workspace import level_workspaces
+    from cablebot.core import level_workspaces
 
     boundaries = level_workspaces(level, args.limit)
     index = workspace_index(args.workspace, len(boundaries))
@@ -70,7 +70,7 @@ def workspace_index(k: int | None, n: int) -> int | None:
 
 def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
     try:
-        from cablebot.sandbox.gif import write_tour_gif
+        from cablebot.sandbox.render.gif import write_tour_gif
     except ImportError as exc:
         raise UsageError(f"GIF export is unavailable ({exc})") from None
     wrote(write_tour_gif(level, plan, path))

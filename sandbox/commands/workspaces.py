@@ -5,9 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core.boundary import Boundary
-from cablebot.core.level import Level
-from cablebot.core.workspace import boundary_from_cables, check_anchors, covering
+from cablebot.core import Boundary, Level, boundary_from_cables, check_anchors, covering
 
 from ._budget import add_budget_args, enumerate_level
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded

@@ -1,4 +1,4 @@
-"""Frame rate of the headless app while an obstacle is dragged in paper-fig7 (DESIGN §5).
+"""Frame rate of the headless app while an obstacle is dragged in paper-fig7 (docs/design.md §5).
 
 Obstacle ``a`` is dragged in a loop up over ``b``, right across the rays of ``b`` and ``g`` and
 back, one mouse move per frame, through the app's own event handling.  Measured: frames per
@@ -26,8 +26,8 @@ from typing import Any
 os.environ["SDL_VIDEODRIVER"] = "dummy"
 
 from cablebot.core.level import load_level  # noqa: E402
-from cablebot.sandbox.app import App  # noqa: E402
-from cablebot.sandbox.app_script import _mouse  # noqa: E402
+from cablebot.sandbox.app.script import _mouse  # noqa: E402
+from cablebot.sandbox.app.window import App  # noqa: E402
 
 from ._results import machine, note, table, write_section  # noqa: E402
 

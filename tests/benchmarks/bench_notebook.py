@@ -26,7 +26,7 @@ import statistics
 import time
 
 from cablebot.core.level import load_level
-from cablebot.sandbox.render import make_view
+from cablebot.sandbox.render.scene import make_view
 from tests import browser
 
 from ._results import load_average, machine, table, write_section

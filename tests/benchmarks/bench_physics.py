@@ -13,8 +13,8 @@ import statistics
 import time
 
 from cablebot.core.level import load_level
-from cablebot.sandbox.physics import PhysicsConfig, Player, Scene
-from cablebot.sandbox.winch import straight_drive
+from cablebot.sandbox.physics.scene import PhysicsConfig, Player, Scene
+from cablebot.sandbox.physics.winch import straight_drive
 
 from ._results import machine, note, table, write_section
 

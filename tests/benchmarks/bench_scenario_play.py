@@ -39,8 +39,8 @@ def _frames(app, events_for_frame, frames: int) -> tuple[list[float], list[float
 
 def _playback(physics: bool) -> dict[str, float]:
     from cablebot.core.level import load_level
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import _key
+    from cablebot.sandbox.app.script import _key
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=physics)
     app.frame([_key(app, {"key": "m"})])
@@ -52,8 +52,8 @@ def _playback(physics: bool) -> dict[str, float]:
 
 def _drag(whatif: bool) -> dict[str, float]:
     from cablebot.core.level import load_level
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import _mouse
+    from cablebot.sandbox.app.script import _mouse
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=False)
     if not whatif:
