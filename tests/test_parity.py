@@ -5,7 +5,8 @@ widget only translate their events.  Hypothesis draws random action sequences (o
 drags, clicks that add or remove anchors and tasks, workspace steps, tour requests, L, undo, lesson
 predictions) on a few levels; each action goes to the window as scripted pygame events (frames of
 zero length, so no tour advances behind the widget's back) and to the widget as it would arrive
-from a person: canvas events for the mouse, its buttons and controls for the rest.  After every
+from a person: canvas events for the mouse and the keys it shares with the window ([ ], ctrl-z),
+its buttons and controls for the rest.  After every
 action both must agree on the obstacles, anchors, tasks, L, cable words, workspaces, the
 highlighted workspace, the tour, the lesson's progress and the status message.
 
@@ -34,8 +35,6 @@ SIZE = 600
 LEVELS = ("one-square", "paper-fig7", "lesson-2-workspaces", "lesson-3-moving")
 EXAMPLES = 100 if os.environ.get("HYPOTHESIS_PROFILE") == "thorough" else 5
 
-BEFORE_THE_CONTROLLER = pytest.mark.xfail(strict=True, reason="issue 21: the window and the widget each hold "
-                               "their own rules (tours, lessons, messages); the controller fixes it")
 PREDICTIONS = ("a", "b^-1 a b", "a b", "(empty)")
 
 
@@ -94,6 +93,8 @@ class Window:
 
     def predict(self, text: str) -> None:
         self.key("return")
+        if not self.app.controller.typing:  # refused (no step asks): a person reads why and stops
+            return
         for ch in text:  # what is typed is the event's text; the key code only names space
             self.key("space" if ch == " " else "a", char=ch)
         self.key("return")
@@ -139,12 +140,15 @@ class Widget:
     def stop(self) -> None:
         self.w.stop_button.click()
 
+    def _key(self, key: str, *, ctrl: bool = False) -> None:
+        self.w.canvas._handle_frontend_event(
+            None, {"event": "key_down", "key": key, "shift_key": False, "ctrl_key": ctrl, "meta_key": False}, [])
+
     def limit(self, up: bool) -> None:
-        self.w.limit.value = round(self.w.model.limit * (1.05 if up else 0.95), 1)
+        self._key("]" if up else "[")
 
     def undo(self) -> None:
-        self.w.canvas._handle_frontend_event(
-            None, {"event": "key_down", "key": "z", "shift_key": False, "ctrl_key": True, "meta_key": False}, [])
+        self._key("z", ctrl=True)
 
     def predict(self, text: str) -> None:
         self.w.prediction.value = text
@@ -249,14 +253,12 @@ def _run(level: str, actions: list[tuple[Any, ...]], keys: tuple[str, ...] | Non
         wid.close()
 
 
-@BEFORE_THE_CONTROLLER
 @settings(max_examples=EXAMPLES)
 @given(level=st.sampled_from(LEVELS), actions=st.lists(ACTIONS, min_size=1, max_size=4))
 def test_window_and_widget_agree_on_every_action(level: str, actions: list[tuple[Any, ...]]) -> None:
     _run(level, actions)
 
 
-@BEFORE_THE_CONTROLLER
 def test_a_tour_outside_the_cables_own_workspace_is_refused_by_both() -> None:
     """one-square with one task, above the square, and workspace #3 highlighted (it holds the task,
     the cables' own #1 does not): both refuse, since a cable cannot change class without moving."""
@@ -265,14 +267,12 @@ def test_a_tour_outside_the_cables_own_workspace_is_refused_by_both() -> None:
          keys=("tasks", "highlighted", "tour"))
 
 
-@BEFORE_THE_CONTROLLER
 def test_lesson_2_is_checked_after_a_workspace_step() -> None:
     """Lesson 2 is met by stepping to a workspace larger than 20,000: the widget must check the
     lesson after that action, as the window does."""
     _run("lesson-2-workspaces", [("workspace_step", 1)] * 4, keys=("highlighted", "lesson"))
 
 
-@BEFORE_THE_CONTROLLER
 def test_lesson_3_is_checked_after_a_drag() -> None:
     """Lesson 3 is met by a prediction and a drag of a over b's ray: checked after the drag."""
     _run("lesson-3-moving", [("predict", "b^-1 a b"), ("drag obstacle", 0, 0, 25), ("drag obstacle", 0, 80, 0)],

@@ -1,17 +1,18 @@
-"""The notebook widget's scene editing: drop, draw, reshape and delete obstacles, resize the room,
-undo, redo, save.
+"""The notebook widget's scene-building panel: drop, draw, reshape and delete obstacles, resize the
+room, undo, redo, save.
 
-A mixin of :class:`~cablebot.sandbox.notebook.widget.CablebotWidget`; each method is the widget's side of
-the front-end-neutral edit in :mod:`cablebot.sandbox.model.editing` (every edit is checked by the
+A mixin of :class:`~cablebot.sandbox.notebook.widget.CablebotWidget`; each control is one action
+of the controller (:class:`~cablebot.sandbox.controller.edit.EditActions`), itself the
+front-end-neutral edit of :mod:`cablebot.sandbox.model.editing` (every edit is checked by the
 level parser, so a refusal names its reason and the scene always saves as a loadable level).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
-from cablebot.core import CablebotError, save_level
 from cablebot.sandbox.model.editing import SHAPES
 
 from .host import WidgetHost
@@ -20,12 +21,9 @@ __all__ = ["EditControls"]
 
 
 class EditControls(WidgetHost):
-    """Scene-editing controls for the widget; it provides the model, the pointer and the redraw."""
-
-    pointer: Any
+    """Scene-editing controls for the widget."""
 
     def _build_edit_controls(self) -> None:
-
         w, small = self.w, self.w.Layout(width="auto")
         self.shape_picker = w.Dropdown(options=list(SHAPES), layout=w.Layout(width="100px"))
         self.drop_button = w.Button(description="drop", layout=small)
@@ -41,6 +39,20 @@ class EditControls(WidgetHost):
         self.save_path = w.Text(value="my-level.json", layout=w.Layout(width="160px"))
         self.save_button = w.Button(description="save", layout=small)
 
+    def _wire_edit(self) -> None:
+        g = self._guard
+        clicks: list[tuple[Any, Any]] = [
+            (self.drop_button, lambda: self.drop_shape(self.shape_picker.value)),
+            (self.grow_button, lambda: self.resize_obstacle(self.obstacle_picker.value, 1.1)),
+            (self.shrink_button, lambda: self.resize_obstacle(self.obstacle_picker.value, 1 / 1.1)),
+            (self.remove_obstacle_button, lambda: self.remove_obstacle(self.obstacle_picker.value)),
+            (self.close_button, self.finish_shape),
+            (self.room_button, lambda: self.resize_room(self.room_w.value, self.room_h.value)),
+            (self.undo_button, self.undo), (self.redo_button, self.redo),
+            (self.save_button, lambda: self.save(self.save_path.value))]
+        for button, act in clicks:
+            button.on_click(lambda _b, act=act: g(act))
+
     def _edit_box(self) -> Any:
         w = self.w
         return w.VBox([
@@ -51,61 +63,39 @@ class EditControls(WidgetHost):
 
     def drop_shape(self, kind: str, center: Sequence[float] | None = None, size: float | None = None) -> str:
         """Drop a square, triangle or L (at ``center``, else the first free spot); returns its id."""
-        oid = self.model.drop_shape(kind, center, size)
-        self.message = f"added obstacle {oid} ({kind})"
-        self._edited(selected=oid)
+        oid = str(self._do(self.controller.drop_shape, kind, center, size))
+        self._quiet(lambda: self._sync_obstacles(oid))  # the picker selects the new obstacle
         return oid
 
     def add_obstacle(self, points: Sequence[Sequence[float]]) -> str:
-        oid = self.model.add_obstacle(points)
-        self.message = f"added obstacle {oid}"
-        self._edited(selected=oid)
+        oid = str(self._do(self.controller.add_obstacle, points))
+        self._quiet(lambda: self._sync_obstacles(oid))
         return oid
 
     def finish_shape(self) -> str:
         """Close the obstacle whose corners were clicked with the *edit shape* tool."""
-        if not self.pointer.draft:
-            raise CablebotError("click the corners of a new obstacle first (tool: edit shape)")
-        self.message = self.pointer.finish()
-        self._edited()
-        return self.model.env.ids[-1]
+        return str(self._do(self.controller.finish_shape))
 
     def remove_obstacle(self, oid: str | None) -> None:
-        self.model.remove_obstacle(str(oid))
-        self.message = f"removed obstacle {oid}"
-        self._edited()
+        self._do(self.controller.remove_obstacle, str(oid))
 
     def resize_obstacle(self, oid: str | None, factor: float) -> None:
-        self.model.resize_obstacle(str(oid), factor)
-        self._edited(selected=oid)
+        self._do(self.controller.resize_obstacle, str(oid), factor, selected=oid)
 
     def move_vertex(self, oid: str, i: int, p: Sequence[float]) -> None:
         """Move corner ``i`` (0-based) of obstacle ``oid`` to ``p``; refused with the reason."""
-        self.model.move_vertex(oid, i, p)
-        self._edited()
+        self._do(self.controller.move_vertex, oid, i, p)
 
     def resize_room(self, width: float, height: float) -> None:
-        self.model.resize_room(width, height)
-        self.message = f"room {width:g} x {height:g}"
-        self._edited()
+        self._do(self.controller.resize_room, width, height)
 
     def undo(self) -> bool:
-        done = self.model.undo()
-        self.message = "undone" if done else "nothing to undo"
-        self._edited()
-        return done
+        return bool(self._do(self.controller.undo))
 
     def redo(self) -> bool:
-        done = self.model.redo()
-        self.message = "redone" if done else "nothing to redo"
-        self._edited()
-        return done
+        return bool(self._do(self.controller.redo))
 
-    def save(self, path: str | Any) -> Any:
-        """Save the scene as a level file (:func:`cablebot.core.level.save_level`); returns the path."""
-
-        self.model.settle()
-        out = save_level(self.model.to_level(), path)
-        self.message = f"saved {out}"
-        self._show_status()
-        return out
+    def save(self, path: str | Path) -> Path:
+        """Save the scene as a level file (:func:`cablebot.core.level.save_level`); returns the path
+        (an existing file is overwritten when asked twice, as in the window)."""
+        return Path(self._do(self.controller.save, path))

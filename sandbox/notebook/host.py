@@ -1,26 +1,31 @@
-"""What the notebook widget's control mixins ask of the widget that hosts them.
+"""What the notebook widget's control panels ask of the widget that hosts them.
 
-:class:`~cablebot.sandbox.notebook.widget.CablebotWidget` mixes in the sketch, scene-editing, tour and
-what-if controls; each reads the widget's model and level and calls back for a redraw, a quiet
-update of its controls and a timer.  This base class names those calls once (the widget
-defines them), so a mixin is type-checked on its own.
+:class:`~cablebot.sandbox.notebook.widget.CablebotWidget` mixes in the tour, scene-editing,
+sketch and what-if panels; each builds its ipywidgets, wires them to the controller's actions
+through :meth:`WidgetHost._do` (the action, then the widget's refresh) and shows the controller's
+state in them.  This base class names what they share once (the widget defines it), so a panel is
+type-checked on its own.
 """
 
 from __future__ import annotations
 
 import asyncio
 from collections.abc import Callable
-from typing import Any
+from typing import Any, TypeVar
 
-__all__ = ["WidgetHost", "running_loop"]
+__all__ = ["WidgetHost", "running_loop", "TICK"]
+
+TICK = 1 / 30
+"""Seconds between frames while something plays in a kernel (and the step of the scripted runs)."""
+
+R = TypeVar("R")
 
 
 class WidgetHost:
-    """The widget's side of its mixins: state they read and calls they make."""
+    """The widget's side of its panels: state they read and calls they make."""
 
-    model: Any
+    controller: Any
     level: Any
-    message: str
     w: Any  # ipywidgets, imported by the widget
 
     def redraw(self) -> None:
@@ -30,19 +35,28 @@ class WidgetHost:
         """Run ``fn`` (which sets controls) without the controls' own callbacks firing."""
         raise NotImplementedError
 
-    def _later(self, name: str, delay: float, fn: Callable[[], None]) -> bool:
-        """Call ``fn`` once after ``delay`` seconds on the kernel's loop; False outside a kernel."""
-        raise NotImplementedError
-
     def _guard(self, fn: Callable[..., Any], *args: Any) -> None:
         """Call ``fn``, showing a :class:`~cablebot.core.errors.CablebotError` as the message."""
         raise NotImplementedError
 
-    def _edited(self, selected: str | None = None) -> None:
-        """After a scene edit: refresh the pickers (``selected`` the obstacle to select) and redraw."""
+    def _do(self, fn: Callable[..., R], *args: Any, selected: str | None = None, **kwargs: Any) -> R:
+        """Call a controller action, then refresh the controls and the canvas."""
         raise NotImplementedError
 
     def _show_status(self, error: bool = False) -> None:
+        raise NotImplementedError
+
+    def _sync_obstacles(self, selected: str | None) -> None:
+        """The obstacle picker lists the scene's obstacles, ``selected`` chosen."""
+        raise NotImplementedError
+
+    def mouse_down(self, x: float, y: float, button: int = 1) -> None:
+        raise NotImplementedError
+
+    def mouse_move(self, x: float, y: float) -> None:
+        raise NotImplementedError
+
+    def mouse_up(self, x: float | None = None, y: float | None = None) -> None:
         raise NotImplementedError
 
 

@@ -1,12 +1,11 @@
-"""The notebook widget's teaching tools (docs/design.md §5, Teaching): sketch mode and lessons.
+"""The notebook widget's teaching panel (docs/design.md §5, Teaching): sketch mode and lessons.
 
-A mixin of :class:`~cablebot.sandbox.notebook.widget.CablebotWidget` over the same Model-level APIs the
-app's keys use (:mod:`cablebot.sandbox.app.teach`): ``model.sketch``
-(:class:`~cablebot.sandbox.model.sketch.Sketchpad`: draw a path, see its ray crossings numbered as
-they happen and its word grow, §II-C; pull it taut to the shortest path of its class, §II-D;
-compare two sketches, homotopy versus homology) and ``model.lesson``
-(:class:`~cablebot.sandbox.model.lesson.LessonPlay`: the step, its check and the feedback).
-With sketch mode on, the mouse on the canvas draws instead of dragging.
+A mixin of :class:`~cablebot.sandbox.notebook.widget.CablebotWidget` over the controller's
+teaching actions (:class:`~cablebot.sandbox.controller.teach.TeachActions`, the window's ``w``,
+``t``, ``c`` and enter): draw a path and see its ray crossings numbered as they happen and its
+word grow (§II-C); pull it taut to the shortest path of its class (§II-D); compare two sketches
+(homotopy versus homology); type a lesson step's prediction.  With sketch mode on, the mouse on
+the canvas draws instead of dragging.
 """
 
 from __future__ import annotations
@@ -14,23 +13,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from cablebot.sandbox.model.pointer import PICK_PX
-from cablebot.sandbox.model.sketch import SKETCH_HIDES
-from cablebot.sandbox.render.scene import make_view
+from cablebot.core import Word
 
-from .host import WidgetHost
+from .host import WidgetHost, running_loop
 
 __all__ = ["SketchControls"]
 
 
 class SketchControls(WidgetHost):
-    """Sketch mode and lesson feedback for the widget; it provides the model, view and redraw."""
+    """Sketch mode and lesson predictions for the widget."""
 
     view: Any
-    painter: Any
-    pointer: Any
-    size: int
-    sketching: bool = False
 
     def _build_sketch_controls(self) -> None:
         w, small = self.w, self.w.Layout(width="auto")
@@ -39,107 +32,48 @@ class SketchControls(WidgetHost):
             w.Button(description=d, layout=small) for d in ("pull taut", "compare", "clear sketches"))
         self.prediction = w.Text(placeholder="your predicted word, e.g. b^-1 a b", layout=w.Layout(width="220px"))
         self.predict_button = w.Button(description="predict", layout=small)
-        self.sketch_toggle.observe(lambda ch: self.set_sketching(bool(ch["new"])), names="value")
-        self.taut_button.on_click(lambda _: self.pull_taut())
-        self.compare_button.on_click(lambda _: self.compare())
-        self.clear_sketch_button.on_click(lambda _: self.clear_sketches())
-        self.predict_button.on_click(lambda _: self.predict(self.prediction.value))
+        g = self._guard
+        self.sketch_toggle.observe(lambda ch: g(self.set_sketching, bool(ch["new"])), names="value")
+        self.taut_button.on_click(lambda _: g(self.pull_taut))
+        self.compare_button.on_click(lambda _: g(self.compare))
+        self.clear_sketch_button.on_click(lambda _: g(self.clear_sketches))
+        self.predict_button.on_click(lambda _: g(self.predict, self.prediction.value))
 
     def _sketch_box(self) -> Any:
         return self.w.VBox([
             self.w.HBox([self.sketch_toggle, self.taut_button, self.compare_button, self.clear_sketch_button]),
             self.w.HBox([self.prediction, self.predict_button])])  # a lesson step's prediction
 
-    def make_view(self) -> Any:
-        """The standard view (the app's too), with room for the sketches' words and the lesson."""
-        return make_view(self.model.env, (self.size, self.size), sketch=self.sketching,
-                         lesson=self.model.lesson is not None)
+    def _sync_sketch_controls(self) -> None:
+        self.sketch_toggle.value = self.controller.sketching
 
     def set_sketching(self, on: bool = True) -> None:
         """Sketch mode on or off (the app's ``w``): the mouse draws paths instead of dragging."""
-        self.sketching = on
-        self.pointer.release()
-        self.view = self.painter.view = self.make_view()
-        self.message = ("sketch mode: drag to draw a path (pull taut, compare)" if on else "sketch mode off")
-        if self.sketch_toggle.value != on:
-            self.sketch_toggle.value = on
-        self.redraw()
-
-    def sketch_layers(self, layers: set[str]) -> set[str]:
-        """Sketch mode shows what words are made of: rays and obstacles, not the workspaces."""
-        return layers - SKETCH_HIDES if self.sketching else layers
-
-    # -- the mouse in sketch mode ----------------------------------------------------------
-    def sketch_press(self, x: float, y: float, button: int) -> None:
-        pad = self.model.sketch
-        if button == 3:
-            pad.clear()
-        else:
-            pad.begin(self.view.to_world((x, y)), snap=PICK_PX / self.view.scale)
-        self._sketched()
-
-    def sketch_move(self, x: float, y: float) -> None:
-        if self.model.sketch.drawing:
-            self.model.sketch.draw_to(self.view.to_world((x, y)))
-            self._sketched()
-
-    def sketch_release(self) -> None:
-        if self.model.sketch.drawing:
-            self.model.sketch.end(snap=12 / self.view.scale)
-            self._sketched()
+        self._do(self.controller.set_sketching, on)
 
     def sketch_path(self, points: Sequence[Sequence[float]]) -> str:
         """Draw a path through world ``points`` as a mouse would; returns what the sketch says."""
-        if not self.sketching:
+        if not self.controller.sketching:
             self.set_sketching(True)
         to = self.view.to_screen
-        self.sketch_press(*to(points[0]), 1)
+        self.mouse_down(*to(points[0]), 1)
         for p in points[1:]:
-            self.sketch_move(*to(p))
-        self.sketch_release()
-        return self.model.sketch.message
+            self.mouse_move(*to(p))
+        self.mouse_up()
+        return str(self.controller.model.sketch.message)
 
-    # -- buttons and methods ---------------------------------------------------------------
     def pull_taut(self, frames: int = 40) -> None:
         """Shrink the last sketch to the shortest path of its class (word fixed, length falling);
         animated on the kernel's timer, or at once in a script."""
-        pad = self.model.sketch
-        pad.pull_taut(frames)
-        if not self._later("taut", 1 / 30, self._taut_tick):
-            pad.finish_taut()
-        self._sketched()
-
-    def _taut_tick(self) -> None:
-        pad = self.model.sketch
-        pad.advance(1 / 30)
-        self._sketched()
-        if pad.taut is not None and pad.taut_t < 1.0:
-            self._later("taut", 1 / 30, self._taut_tick)
+        self._do(self.controller.pull_taut, frames, animate=running_loop() is not None)
 
     def compare(self) -> str:
         """Compare the last two sketches (same class? same H-signature?)."""
-        text = self.model.sketch.compare().explain()
-        self._sketched()
-        return str(text)
+        return str(self._do(self.controller.compare))
 
     def clear_sketches(self) -> None:
-        self.model.sketch.clear()
-        self._sketched()
+        self._do(self.controller.clear_sketches)
 
-    def predict(self, text: str) -> str:
-        """Record a prediction for the lesson step that asks for one; returns the feedback."""
-        lesson = self.model.lesson
-        if lesson is None:
-            self.message = "this level has no lesson"
-            return self.message
-        lesson.predict(text)
-        self.message = lesson.feedback
-        self.redraw()
-        return str(lesson.feedback)
-
-    def _sketched(self) -> None:
-        lesson = self.model.lesson
-        self.message = self.model.sketch.message
-        if lesson is not None and lesson.update():
-            self.message = lesson.feedback
-        self.redraw()
+    def predict(self, text: str) -> Word:
+        """Record a prediction for the lesson step that asks for one (the feedback is the message)."""
+        return self._do(self.controller.predict, text)  # type: ignore[no-any-return]

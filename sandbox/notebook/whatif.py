@@ -1,48 +1,39 @@
-"""The notebook widget's what-if controls: scenario playback (§IV-C) and the rig design what-if.
+"""The notebook widget's what-if panel: scenario playback (§IV-C) and the rig design what-if (§VII).
 
-A mixin of :class:`~cablebot.sandbox.notebook.widget.CablebotWidget`, with the app's behaviour
-(:mod:`cablebot.sandbox.controller.whatif` is the code both share):
+A mixin of :class:`~cablebot.sandbox.notebook.widget.CablebotWidget` over the controller's
+actions (:class:`~cablebot.sandbox.controller.scenarios.ScenarioActions`,
+:class:`~cablebot.sandbox.controller.design.DesignActions`), the window's ``m``, space, ``,``
+``.``, arrows and ``d``:
 
-- **scenarios** (the app's ``m``, space, ``,`` ``.``, arrows): pick one of the level's potential
-  configurations (or all in turn), play / pause, step from stage to stage (a point crossing a
-  ray, Table I's rows), scrub the clock with a slider, stop; :meth:`WhatIfControls.play_scenarios`,
-  :meth:`~WhatIfControls.step_stage`, :meth:`~WhatIfControls.scrub`, :meth:`~WhatIfControls.run_scenarios`;
+- **scenarios**: pick one of the level's potential configurations (or all in turn), play /
+  pause, step from stage to stage (a point crossing a ray, Table I's rows), scrub the clock with
+  a slider, stop; :meth:`WhatIfControls.play_scenarios`, :meth:`~WhatIfControls.step_stage`,
+  :meth:`~WhatIfControls.scrub`, :meth:`~WhatIfControls.run_scenarios`;
 - **drag what-if**: dragging an obstacle lists its stages and words on the canvas; dragging a
   winch shows the heat strip of its positions along the walls (:meth:`~WhatIfControls.show_strip`
   keeps one on screen for a script);
-- **design** (the app's ``d`` / shift-``d``): search the best winch positions in the
-  background, choose one, apply it (:meth:`~WhatIfControls.design`, :meth:`~WhatIfControls.apply_design`).
+- **design**: search the best winch positions in the background, choose one, apply it
+  (:meth:`~WhatIfControls.design`, :meth:`~WhatIfControls.apply_design`).
 
-In a kernel the scenarios play on a timer and the strip and sweep fill in as they arrive;
-elsewhere the methods wait for their results, so a script reads them at once.
+In a kernel the scenarios play on the widget's timer and the strip and sweep fill in as they
+arrive; elsewhere the methods wait for their results, so a script reads them at once.
 """
 
 from __future__ import annotations
 
 import html
-import time
 from collections.abc import Sequence
 from typing import Any
 
-from cablebot.core import CablebotError
-from cablebot.sandbox.controller.whatif import scenario_choices, start_scenarios, tick_scenarios
-from cablebot.sandbox.model.design import WhatIf
+from cablebot.sandbox.controller.whatif import scenario_choices
 
-from .host import WidgetHost, running_loop
-from .tour import TICK
+from .host import TICK, WidgetHost, running_loop
 
 __all__ = ["WhatIfControls"]
 
-POLL = 0.05
-"""Seconds between looks for finished strip cells and sweep results."""
-
 
 class WhatIfControls(WidgetHost):
-    """Scenario and design controls for the widget; it provides the model, the redraw and timers."""
-
-    playback: Any
-    physics_box: Any
-    whatif: WhatIf
+    """Scenario and design controls for the widget."""
 
     # -- widgets ----------------------------------------------------------------------
     def _build_whatif_controls(self) -> None:
@@ -58,6 +49,7 @@ class WhatIfControls(WidgetHost):
         self.apply_button, self.close_design_button = (
             w.Button(description=d, layout=small) for d in ("apply", "close"))
         self.design_html = w.HTML()
+        self._clock_shown = -1.0
 
     def _wire_whatif(self) -> None:
         g = self._guard
@@ -84,36 +76,23 @@ class WhatIfControls(WidgetHost):
             self.design_html])
 
     def _new_whatif(self) -> None:
-        """A what-if for the freshly loaded model (its strip is scored on a worker thread)."""
-        if hasattr(self, "whatif"):
-            self.whatif.close()
-        self.whatif = WhatIf(self.model, mode="thread")
+        """The scenario picker for the freshly loaded level."""
         options = [(label, k) for k, (label, _) in enumerate(scenario_choices(self.level))]
-        self._quiet(lambda: setattr(self.scenario_picker, "options", options if self.level.scenarios else []))
+        self.scenario_picker.options = options if self.level.scenarios else []
+
+    def _picked(self) -> list[str] | None:
+        return scenario_choices(self.level)[self.scenario_picker.value or 0][1]
 
     # -- scenarios (§IV-C) ----------------------------------------------------------------
     def play_scenarios(self, which: Sequence[str | int] | None = None, *, physics: bool | None = None) -> Any:
         """Play the level's scenarios (all, or ``which`` by name or 0-based index) on the
         highlighted workspace; returns the player (:class:`~cablebot.sandbox.model.scenarios.ScenarioPlayer`)."""
-        if not self.level.scenarios:
-            raise CablebotError(f"level {self.level.name!r} has no scenarios (potential configurations)")
-        self.playback = None  # a tour and the scenarios do not play at once, as in the app
-        on = self.physics_box.value if physics is None else physics
-        self.message = start_scenarios(self.model, None if which is None else list(which), on)
-        self._scenario_edits = self.model.edits
-        sp = self.model.scenario
-        self._quiet(lambda: self._sync_clock(which))
-        self._last_scenario_tick = time.perf_counter()
-        self._later("scenario", TICK, self._scenario_timer)
-        self.redraw()
+        sp = self._do(self.controller.play_scenarios, which, physics=physics)
+        self._quiet(lambda: self._pick(which))
         return sp
 
-    def _sync_clock(self, which: Sequence[str | int] | None = None) -> None:
-        """The slider's range and the picker's choice for the player just started."""
-        sp = self.model.scenario
-        if sp is None:
-            return
-        self._show_clock(sp)
+    def _pick(self, which: Sequence[str | int] | None) -> None:
+        """The picker shows the choice just started."""
         names = [s.name for s in self.level.scenarios]
         chosen = None if which is None else [names[x] if isinstance(x, int) else str(x) for x in which]
         for k, (_, c) in enumerate(scenario_choices(self.level)):
@@ -122,169 +101,89 @@ class WhatIfControls(WidgetHost):
 
     def _pick_scenario(self, k: int | None) -> None:
         """Another choice in the picker: it plays at once if scenarios are playing."""
-        if k is not None and self.model.scenario is not None:
+        if k is not None and self.controller.model.scenario is not None:
             self.play_scenarios(scenario_choices(self.level)[k][1])
-
-    def _player(self) -> Any:
-        sp = self.model.scenario
-        if sp is None:
-            choice = self.scenario_picker.value
-            sp = self.play_scenarios(scenario_choices(self.level)[choice or 0][1])
-            sp.paused = True
-        return sp
 
     def toggle_scenarios(self) -> None:
         """Play / pause the scenarios (the picked one, started if none plays; from the start once done)."""
-        sp = self.model.scenario
-        if sp is None:
-            self.play_scenarios(scenario_choices(self.level)[self.scenario_picker.value or 0][1])
-            return
-        if sp.finished:
-            sp.scrub(0.0)
-            sp.paused = False
+        if self.controller.model.scenario is None:
+            self.play_scenarios(self._picked())
         else:
-            sp.toggle()
-        self._last_scenario_tick = time.perf_counter()
-        self._later("scenario", TICK, self._scenario_timer)
-        self.redraw()
+            self._do(self.controller.toggle_scenarios)
 
     def step_stage(self, direction: int = 1) -> float:
         """Pause and jump to the next (``-1``: previous) stage or result; returns the clock."""
-        t = self._player().step(direction)
-        self.redraw()
-        return float(t)
+        self.controller.ensure_scenarios(self._picked())
+        return float(self._do(self.controller.step_stage, direction))
 
     def scrub(self, t: float) -> None:
         """Set the scenarios' clock to ``t`` seconds (paused)."""
-        sp = self._player()
-        sp.paused = True
-        sp.scrub(t)
-        self.redraw()
+        self.controller.ensure_scenarios(self._picked())
+        self._do(self.controller.scrub, t)
 
     def _clock_moved(self, t: float) -> None:
         """The slider moved.  The browser echoes the clock the kernel showed (rounded to the
         slider's step): that is no scrub, which would pause the playback; a larger jump is."""
-        if abs(t - getattr(self, "_clock_shown", -1.0)) > 1.5 * self.scenario_clock.step:
+        if abs(t - self._clock_shown) > 1.5 * self.scenario_clock.step:
             self.scrub(t)
 
     def run_scenarios(self, seconds: float) -> None:
         """Play ``seconds`` of the scenarios at once (scripts; the timer does it live)."""
-        sp = self._player()
-        sp.paused = False
-        for _ in range(max(1, round(seconds / TICK))):
-            sp.advance(TICK)
-        self.redraw()
+        self.controller.ensure_scenarios(self._picked())
+        self._do(self.controller.run_scenarios, seconds, TICK)
 
     def stop_scenarios(self) -> None:
-        self.model.stop_scenarios()
-        self.redraw()
-
-    def _tick_scenarios(self, dt: float) -> None:
-        msg = tick_scenarios(self.model, dt, getattr(self, "_scenario_edits", None))
-        if msg is not None:
-            self.message = msg
-
-    def _scenario_timer(self) -> None:
-        sp = self.model.scenario
-        if sp is None or sp.paused or sp.finished:
-            return
-        now = time.perf_counter()
-        self._tick_scenarios(min(0.2, now - self._last_scenario_tick))
-        self._last_scenario_tick = now
-        self.redraw()
-        self._later("scenario", TICK, self._scenario_timer)
+        self._do(self.controller.stop_scenarios)
 
     # -- the rig design what-if ----------------------------------------------------------
     def show_strip(self, i: int) -> Any:
         """The heat strip of winch ``i`` (0-based, c{i+1}), as a drag of it shows it, kept on
         screen until the next drag or :meth:`clear_strip`; it waits for all cells (a drag does not)."""
-        if not 0 <= i < len(self.model.anchors):
-            raise CablebotError(f"no winch c{i + 1}; the scene has {len(self.model.anchors)}")
-        strip = self.whatif.strip_for(i)
+        strip = self._do(self.controller.show_strip, i)
         self._wait_whatif(True)
         return strip
 
     def clear_strip(self) -> None:
-        self.whatif.clear_strip()
-        self.redraw()
+        self._do(self.controller.clear_strip)
 
     def design(self, wait: bool = True) -> list[str]:
         """Search the best winch positions for the scene and open the panel; returns its lines.
         ``wait=False`` (the button) lets a kernel fill the panel in as the sweep goes."""
-        self.whatif.start_design()
+        self._do(self.controller.design)
         self._wait_whatif(wait)
-        return self.whatif.panel_lines()
+        return list(self.controller.whatif.panel_lines())
 
     def cycle_objective(self) -> str:
         """Score designs and strips by the next objective the scene supports."""
-        name = self.whatif.cycle_objective()
-        self.message = f"design objective: {name}"
-        self.redraw()
-        return name
+        return str(self._do(self.controller.cycle_objective))
 
     def choose_design(self, k: int | None) -> None:
         if k is not None:
-            self.whatif.choose(int(k))
-            self.redraw()
+            self._do(self.controller.choose_design, int(k))
 
     def apply_design(self) -> bool:
         """Put the chosen design's winches into the scene (one undo step); True if they moved."""
-        if self.whatif.result is None:
-            raise CablebotError("run the design search first (design winches)")
-        changed = self.whatif.apply()
-        self.message = self.whatif.message
-        self._edited()
-        return changed
+        return bool(self._do(self.controller.apply_design))
 
     def close_design(self) -> None:
-        self.whatif.close_panel()
-        self.redraw()
-
-    def _whatif_key(self, name: str, shift: bool) -> bool:
-        """The app's scenario and design keys; True if ``name`` was one."""
-        wi = self.whatif
-        if wi.panel_open and (name in ("enter", "return", "escape") or name in "123456789" and len(name) == 1):
-            if name in ("enter", "return"):
-                self.apply_design()
-            elif name == "escape":
-                self.close_design()
-            else:
-                self.choose_design(int(name) - 1)
-        elif self.model.scenario is not None and name in (",", ".", " ", "space"):
-            if name in (",", "."):
-                self.step_stage(-1 if name == "," else 1)
-            else:
-                self.toggle_scenarios()
-        elif name == "d":
-            self.message = f"design objective: {self.cycle_objective()}" if shift else self.message
-            if not shift:
-                self.design(wait=False)
-        else:
-            return False
-        return True
+        self._do(self.controller.close_design)
 
     def _wait_whatif(self, wait: bool) -> None:
+        """Outside a kernel (or when asked) the strip and the sweep are waited for."""
         if wait or running_loop() is None:
-            self.whatif.settle()
-        self.redraw()
-        self._poll_whatif()
-
-    def _poll_whatif(self) -> None:
-        if self.whatif.poll():
+            self.controller.whatif.settle()
             self.redraw()
-        if self.whatif.busy:
-            self._later("whatif", POLL, self._poll_whatif)
 
     def _show_whatif(self) -> None:
         """The design panel's text and choices, and the scenario clock, beside the canvas."""
-        wi = self.whatif
+        wi = self.controller.whatif
         self.design_html.value = f"<pre>{html.escape(chr(10).join(wi.panel_lines()))}</pre>" if wi.panel_open else ""
         self.objective_button.description = f"objective: {wi.objective}"
         options = [(f"{k + 1}", k) for k in range(len(wi.result.best))] if wi.result is not None else []
         if list(self.design_picker.options) != options:
             self.design_picker.options = options
         self.design_picker.value = wi.chosen if options else None
-        sp = self.model.scenario
+        sp = self.controller.model.scenario
         if sp is not None:
             self._show_clock(sp)
 
