@@ -1,4 +1,4 @@
-"""House style is enforced, not hoped for: ruff over the tree, ``mypy --strict`` over core."""
+"""House style is enforced, not hoped for: ruff over the tree, ``mypy --strict`` over core and the sandbox."""
 
 import subprocess
 import sys
@@ -16,6 +16,6 @@ def test_ruff_is_clean():
     assert result.returncode == 0, result.stdout + result.stderr
 
 
-def test_core_passes_mypy_strict():
+def test_core_and_sandbox_pass_mypy_strict():
     result = run("mypy")  # files and strictness from pyproject.toml
     assert result.returncode == 0, result.stdout + result.stderr

@@ -24,11 +24,10 @@ from typing import Any
 
 from cablebot.core import CablebotError, Level
 from cablebot.sandbox.controller.controller import Controller
+from cablebot.sandbox.controller.front import FrontEnd
 from cablebot.sandbox.controller.keys import HELP_KEYS
-from cablebot.sandbox.model.design import WhatIf
-from cablebot.sandbox.model.model import Model
 from cablebot.sandbox.model.playback import Playback
-from cablebot.sandbox.model.pointer import EDIT_KEYS, Drag, Pointer, coalesce_motions
+from cablebot.sandbox.model.pointer import EDIT_KEYS, Drag, coalesce_motions
 from cablebot.sandbox.progress import default_output
 from cablebot.sandbox.render.backdrop import Backdrop
 from cablebot.sandbox.render.canvas import PygameCanvas
@@ -64,7 +63,7 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-class App:
+class App(FrontEnd):
     """One level in a pygame window (or an off-screen surface when headless)."""
 
     def __init__(self, level: Level, *, size: tuple[int, int] = (800, 800), headless: bool = False,
@@ -100,46 +99,10 @@ class App:
         self.shots = self.frames = 0
         self.frame_seconds = 1 / FPS
 
-    # -- the controller's state, as the window shows it --------------------------------------
-    @property
-    def model(self) -> Model:
-        return self.controller.model
-
-    @property
-    def whatif(self) -> WhatIf:
-        return self.controller.whatif
-
-    @property
-    def pointer(self) -> Pointer:
-        return self.controller.pointer
-
-    @property
-    def playback(self) -> Playback | None:
-        return self.controller.playback
-
     @property
     def drag(self) -> Drag | None:
+        """The drag in progress (the window's mouse), if any."""
         return self.controller.pointer.drag
-
-    @property
-    def layers(self) -> set[str]:
-        return self.controller.layers
-
-    @property
-    def sketching(self) -> bool:
-        return self.controller.sketching
-
-    @property
-    def message(self) -> str:
-        return self.controller.message
-
-    @message.setter
-    def message(self, text: str) -> None:
-        self.controller.message = text
-
-    @property
-    def save_error(self) -> str | None:
-        return self.controller.save_error
 
     # -- events -------------------------------------------------------------------------
     def handle(self, ev: Any) -> None:
@@ -293,7 +256,7 @@ class App:
         self.pg.display.quit()
 
 
-WINDOW_KEYS: dict[str, Callable[[App], None]] = {
+WINDOW_KEYS: dict[str, Callable[[App], object]] = {
     "q": App.quit, "h": App.toggle_help, "f1": App.toggle_help, "p": lambda app: app.screenshot(),
 }
 """The window's own keys (the controller's are :data:`cablebot.sandbox.controller.keys.KEYS`)."""

@@ -140,7 +140,7 @@ def executor_for(args: argparse.Namespace, stack: ExitStack) -> tuple[Executor |
         except ImportError:
             raise UsageError("--scheduler needs dask.distributed: pip install 'dask[distributed]'") from None
         try:
-            client = stack.enter_context(Client(args.scheduler, timeout="10s"))
+            client = stack.enter_context(Client(args.scheduler, timeout="10s"))  # type: ignore[no-untyped-call]
         except (OSError, TimeoutError) as exc:
             raise UsageError(f"cannot reach the Dask scheduler {args.scheduler}: {exc}") from None
         workers = len(client.scheduler_info().get("workers", {}))

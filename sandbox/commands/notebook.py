@@ -66,7 +66,7 @@ def execute(path: Path, timeout: int = 600) -> Any:
     import nbformat
     from nbclient import NotebookClient
 
-    nb = nbformat.read(path, as_version=4)
+    nb = nbformat.read(path, as_version=4)  # type: ignore[no-untyped-call]
     NotebookClient(nb, kernel_name="python3", timeout=timeout, store_widget_state=False,
                    resources={"metadata": {"path": str(path.parent)}}).execute()
     for cell in nb.cells:
@@ -87,7 +87,7 @@ def _execute_all() -> int:
     if not (folder.parents[1] / "pyproject.toml").exists():
         raise UsageError("--execute rewrites the checkout's sandbox/examples: run it from an editable install")
     for p in sorted(folder.glob("*.ipynb")):
-        nbformat.write(execute(p), p)
+        nbformat.write(execute(p), p)  # type: ignore[no-untyped-call]
         wrote(p)
     return 0
 

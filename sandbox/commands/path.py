@@ -19,7 +19,7 @@ def _count(k: int) -> str:
     return str(k) if k < 10**12 else f"with {len(str(k))} digits"
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "path",
         help="shortest paths in successive homotopy classes, or in one given class",

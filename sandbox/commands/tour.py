@@ -11,7 +11,7 @@ from ..progress import count, wrote
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json, rounded
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "tour",
         help="shortest tour through the level's tasks inside a workspace, with cable lengths",

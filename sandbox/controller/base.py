@@ -50,8 +50,7 @@ def action(fn: Callable[Concatenate[C, P], R]) -> Callable[Concatenate[C, P], R]
     status message and is raised on; afterwards the shared rules run (:meth:`ControllerBase._after`).
     An action called by another runs its rules once, at the end of the outer one."""
 
-    @functools.wraps(fn)
-    def run(self: C, *args: P.args, **kwargs: P.kwargs) -> R:
+    def run(self: C, /, *args: P.args, **kwargs: P.kwargs) -> R:
         if self._acting:
             return fn(self, *args, **kwargs)
         self._acting = True
@@ -65,6 +64,7 @@ def action(fn: Callable[Concatenate[C, P], R]) -> Callable[Concatenate[C, P], R]
             self._acting = False
             self._after(touring)
 
+    functools.update_wrapper(run, fn)
     return run
 
 

@@ -33,11 +33,22 @@ class DisplayPanel(WidgetHost):
     painter: Any
     draws: int
     canvas: Any
+    # the ipywidgets controls this panel sets (built by the widget and its other panels)
+    limit: Any
+    layer_picker: Any
+    tool: Any
+    obstacle_picker: Any
+    room_w: Any
+    room_h: Any
+    workspace: Any
+    words_html: Any
+    status: Any
+    table: Any
 
     def words(self) -> list[str]:
         """The cables' h-signatures b1..bn (§II-C), robot -> anchor, once the scene is settled."""
         self.settle()
-        return [str(x) for x in self.model.words()]
+        return [str(x) for x in self.controller.model.words()]
 
     def scene(self) -> Scene:
         return self.controller.scene()
@@ -49,11 +60,11 @@ class DisplayPanel(WidgetHost):
         """The current picture as PNG bytes (the same renderer, on a pygame surface), once the
         recompute is complete (or ``wait`` seconds have passed: the status line in the picture
         then says how far the listing is)."""
-        self.model.settle(timeout=wait)
-        self.whatif.settle()  # the strip and the sweep, as the model: a picture shows results
+        self.controller.model.settle(timeout=wait)
+        self.controller.whatif.settle()  # the strip and the sweep, as the model: a picture shows results
         surface = render_surface(self.scene(), self.controller.shown_layers(), (self.size, self.size))
-        if self.whatif.panel_open:
-            draw_design_panel(PygameCanvas(surface, self.view), self.whatif)
+        if self.controller.whatif.panel_open:
+            draw_design_panel(PygameCanvas(surface, self.view), self.controller.whatif)
         return png_bytes(surface)
 
     def show(self) -> Any:
@@ -64,15 +75,15 @@ class DisplayPanel(WidgetHost):
 
     def settle(self) -> None:
         """Wait for the background recompute (cells that read results call it; the canvas does not wait)."""
-        if self.model.pending:
-            self.model.settle()
+        if self.controller.model.pending:
+            self.controller.model.settle()
             self.redraw()
 
     @property
     def workspaces(self) -> list[Any]:
         """The valid workspaces (§III-H) of the current scene, largest first."""
         self.settle()
-        return list(self.model.workspaces)
+        return list(self.controller.model.workspaces)
 
     def table_text(self) -> str:
         """The valid workspaces (§III-H): ``>`` marks the highlighted one, ``*`` the cables' own (§IV-A)."""
@@ -83,8 +94,8 @@ class DisplayPanel(WidgetHost):
         """Draw the scene on the canvas and update the controls and text around it."""
         with self.painter.frame():
             draw_scene(self.painter, self.scene(), self.controller.shown_layers())
-            if self.whatif.panel_open:
-                draw_design_panel(self.painter, self.whatif)
+            if self.controller.whatif.panel_open:
+                draw_design_panel(self.painter, self.controller.whatif)
         self.draws += 1
         self._quiet(self._sync_workspaces)
         self._quiet(self._show_whatif)
@@ -104,20 +115,20 @@ class DisplayPanel(WidgetHost):
         self._sync_obstacles(selected)
 
     def _sync_obstacles(self, selected: str | None) -> None:
-        env, keep = self.model.env, self.obstacle_picker.value
+        env, keep = self.controller.model.env, self.obstacle_picker.value
         self.obstacle_picker.options = list(env.ids)
         pick = selected if selected in env.index else keep if keep in env.index else None
         self.obstacle_picker.value = pick if pick is not None else (env.ids[-1] if env.ids else None)
         self.room_w.value, self.room_h.value = env.width, env.height
 
     def _sync_workspaces(self) -> None:
-        m = self.model
+        m = self.controller.model
         self.workspace.options = [(f"#{k + 1}: area {b.area:.0f}" + (" (cables' own)" if k == m.own else ""), k)
                                   for k, b in enumerate(m.workspaces)]
         self.workspace.value = m.selected if m.workspaces else None
 
     def _show_status(self, error: bool = False) -> None:
-        m = self.model
+        m = self.controller.model
         words = "  ".join(f"b{i + 1}: {w}" for i, w in enumerate(str(x) for x in m.words()))
         self.words_html.value = (f"<span class='words'>{html.escape(words or '-', quote=False)}</span>"
                                  f" <span class='draws' style='color:#999'>draws {self.draws}"

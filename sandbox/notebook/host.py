@@ -13,6 +13,8 @@ import asyncio
 from collections.abc import Callable
 from typing import Any, TypeVar
 
+from cablebot.sandbox.controller.controller import Controller
+
 __all__ = ["WidgetHost", "running_loop", "TICK"]
 
 TICK = 1 / 30
@@ -24,9 +26,9 @@ R = TypeVar("R")
 class WidgetHost:
     """The widget's side of its panels: state they read and calls they make."""
 
-    controller: Any
+    controller: Controller
     level: Any
-    w: Any  # ipywidgets, imported by the widget
+    w: Any  # ipywidgets, imported by the widget (untyped: its controls are Any)
 
     def redraw(self) -> None:
         raise NotImplementedError
@@ -44,6 +46,15 @@ class WidgetHost:
         raise NotImplementedError
 
     def _show_status(self, error: bool = False) -> None:
+        raise NotImplementedError
+
+    def _show_whatif(self) -> None:
+        raise NotImplementedError
+
+    def _sync_tour_controls(self) -> None:
+        raise NotImplementedError
+
+    def _sync_sketch_controls(self) -> None:
         raise NotImplementedError
 
     def _sync_obstacles(self, selected: str | None) -> None:

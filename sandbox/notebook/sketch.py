@@ -56,7 +56,8 @@ class SketchControls(WidgetHost):
         if not self.controller.sketching:
             self.set_sketching(True)
         to = self.view.to_screen
-        self.mouse_down(*to(points[0]), 1)
+        x, y = to(points[0])
+        self.mouse_down(x, y, 1)
         for p in points[1:]:
             self.mouse_move(*to(p))
         self.mouse_up()
@@ -76,4 +77,4 @@ class SketchControls(WidgetHost):
 
     def predict(self, text: str) -> Word:
         """Record a prediction for the lesson step that asks for one (the feedback is the message)."""
-        return self._do(self.controller.predict, text)  # type: ignore[no-any-return]
+        return self._do(self.controller.predict, text)

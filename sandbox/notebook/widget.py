@@ -36,11 +36,8 @@ from typing import Any, TypeVar
 
 from cablebot.core import CablebotError, Level, builtin_levels, load_level
 from cablebot.sandbox.controller.controller import Controller
+from cablebot.sandbox.controller.front import FrontEnd
 from cablebot.sandbox.controller.keys import browser_key
-from cablebot.sandbox.model.design import WhatIf
-from cablebot.sandbox.model.model import Model
-from cablebot.sandbox.model.playback import Playback
-from cablebot.sandbox.model.pointer import Pointer
 from cablebot.sandbox.render.html import HtmlCanvas
 from cablebot.sandbox.render.scene import LAYERS, make_view
 
@@ -70,7 +67,7 @@ first (cheaply) and only the latest is applied.  With no wait the kernel would a
 motion the browser sends and fall behind the pointer on a slow machine."""
 
 
-class CablebotWidget(DisplayPanel, SketchControls, EditControls, TourControls, WhatIfControls):
+class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourControls, WhatIfControls):
     """A level in a notebook: ``CablebotWidget("paper-fig7")`` displays itself."""
 
     def __init__(self, level: str | Level = "paper-fig7", *, size: int = 640,
@@ -92,43 +89,6 @@ class CablebotWidget(DisplayPanel, SketchControls, EditControls, TourControls, W
         self._build_controls(physics)
         self._wire()
         self.load(level)
-
-    # -- the controller's state, as the widget shows it ------------------------------------
-    @property
-    def model(self) -> Model:
-        return self.controller.model
-
-    @property
-    def whatif(self) -> WhatIf:
-        return self.controller.whatif
-
-    @property
-    def pointer(self) -> Pointer:
-        return self.controller.pointer
-
-    @property
-    def playback(self) -> Playback | None:
-        return self.controller.playback
-
-    @property
-    def layers(self) -> set[str]:
-        return self.controller.layers
-
-    @property
-    def sketching(self) -> bool:
-        return self.controller.sketching
-
-    @property
-    def paths(self) -> list[Any]:
-        return self.controller.paths
-
-    @property
-    def message(self) -> str:
-        return self.controller.message
-
-    @message.setter
-    def message(self, text: str) -> None:
-        self.controller.message = text
 
     # -- layout and events ------------------------------------------------------------
     def _build_controls(self, physics: bool) -> None:

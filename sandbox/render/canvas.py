@@ -129,31 +129,6 @@ class Canvas:
                        outline: Color | None, width: int) -> None: ...
     def _paint_polyline(self, pts: list[tuple[float, float]], color: Color, width: int,
                         closed: bool, dashed: bool) -> None: ...
-    def _blit_dashes(self, a: tuple[float, float], b: tuple[float, float], color: Color,
-                     width: int) -> bool:
-        """Blit the dashed segment ``a -> b`` from a sprite drawn once (a ray of an obstacle not
-        dragged is the same every frame: one blit instead of its thirty dashes).
-
-        Exact: opaque lines drawn at coordinates shifted by a whole number of pixels, no greater
-        than the coordinates (so the subtraction rounds nothing), set the same pixels shifted.
-        False (draw it directly) for a translucent colour or a segment near the top left edge."""
-        key = (a, b, color, width)
-        hit = self._sprites.get(key)
-        if hit is None:
-            pad = width + 2
-            ox, oy = math.floor(min(a[0], b[0])) - pad, math.floor(min(a[1], b[1])) - pad
-            if (len(color) == 4 and color[3] < 255) or ox < 0 or oy < 0:
-                return False
-            size = (math.floor(max(a[0], b[0])) - ox + pad + 1, math.floor(max(a[1], b[1])) - oy + pad + 1)
-            sprite = self.pg.Surface(size, self.pg.SRCALPHA)
-            for p, q in _dash_list(a, b):
-                self.pg.draw.line(sprite, color, (p[0] - ox, p[1] - oy), (q[0] - ox, q[1] - oy), width)
-            if len(self._sprites) > 256:
-                self._sprites.clear()
-            hit = self._sprites[key] = (sprite, (ox, oy))
-        self.surface.blit(*hit)
-        return True
-
     def _paint_circle(self, c: tuple[float, float], r: float, fill: Color | None,
                       outline: Color | None, width: int) -> None: ...
     def _paint_arrow(self, s: tuple[float, float], e: tuple[float, float], color: Color,
@@ -266,6 +241,31 @@ class PygameCanvas(Canvas):
                 self.pg.draw.polygon(self.surface, fill[:3], pts)
         if outline is not None:
             self._paint_polyline(pts, outline, width, True, False)
+
+    def _blit_dashes(self, a: tuple[float, float], b: tuple[float, float], color: Color,
+                     width: int) -> bool:
+        """Blit the dashed segment ``a -> b`` from a sprite drawn once (a ray of an obstacle not
+        dragged is the same every frame: one blit instead of its thirty dashes).
+
+        Exact: opaque lines drawn at coordinates shifted by a whole number of pixels, no greater
+        than the coordinates (so the subtraction rounds nothing), set the same pixels shifted.
+        False (draw it directly) for a translucent colour or a segment near the top left edge."""
+        key = (a, b, color, width)
+        hit = self._sprites.get(key)
+        if hit is None:
+            pad = width + 2
+            ox, oy = math.floor(min(a[0], b[0])) - pad, math.floor(min(a[1], b[1])) - pad
+            if (len(color) == 4 and color[3] < 255) or ox < 0 or oy < 0:
+                return False
+            size = (math.floor(max(a[0], b[0])) - ox + pad + 1, math.floor(max(a[1], b[1])) - oy + pad + 1)
+            sprite = self.pg.Surface(size, self.pg.SRCALPHA)
+            for p, q in _dash_list(a, b):
+                self.pg.draw.line(sprite, color, (p[0] - ox, p[1] - oy), (q[0] - ox, q[1] - oy), width)
+            if len(self._sprites) > 256:
+                self._sprites.clear()
+            hit = self._sprites[key] = (sprite, (ox, oy))
+        self.surface.blit(*hit)
+        return True
 
     def _paint_polyline(self, pts: list[tuple[float, float]], color: Color, width: int,
                         closed: bool, dashed: bool) -> None:

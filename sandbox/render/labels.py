@@ -117,7 +117,7 @@ class LabelPlacer:
 
     @property
     def taken(self) -> list[Rect]:
-        return [tuple(r) for r in self._boxes["taken"][: self._count["taken"]].tolist()]  # type: ignore[misc]
+        return [tuple(r) for r in self._boxes["taken"][: self._count["taken"]].tolist()]
 
     def block(self, rect: Rect) -> None:
         """A marker or label nothing else may overlap."""

@@ -12,7 +12,7 @@ from typing import Any
 from cablebot.core import Environment, Point, Scenario, loop_region
 from cablebot.sandbox.model.scenarios import ScenarioFrame
 
-from .canvas import Canvas
+from .canvas import Canvas, Color
 from .legend import wrap
 from .palette import INK, MUTED, obstacle_color
 
@@ -24,7 +24,7 @@ PANEL_BG = (255, 255, 255, 185)
 HEAD = (150, 70, 0)
 
 
-def _color(env: Environment, oid: str) -> tuple[int, int, int]:
+def _color(env: Environment, oid: str) -> Color:
     i = env.ids.index(oid)
     return obstacle_color(i)
 
