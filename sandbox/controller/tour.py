@@ -46,7 +46,7 @@ def check_tour(model: Any) -> None:
     outside = [i for i, t in enumerate(m.tasks) if not m.workspaces[m.own].contains(t)]
     if outside:
         listed = ", ".join(f"t{i + 1} ({m.tasks[i][0]:g}, {m.tasks[i][1]:g})" for i in outside)
-        raise CablebotError(f"{listed} outside the cables' own workspace #{m.own + 1}: move or remove "
+        raise CablebotError(f"{listed} outside workspace #{m.own + 1} (the cables' own): move or remove "
                             f"{'it' if len(outside) == 1 else 'them'}")
 
 
@@ -138,9 +138,15 @@ class TourActions(ControllerBase):
 
     @action
     def set_physics(self, on: bool) -> None:
-        """Physics for the next tour and scenarios: pymunk cables pull the robot (§V-B)."""
+        """Physics for the tour and the scenarios: pymunk cables pull the robot (§V-B).  A tour
+        already planned is planned again with it, paused at its start."""
         self.physics = bool(on)
-        self.message = f"physics {'on' if self.physics else 'off'} (next tour or scenarios)"
+        state = "on" if self.physics else "off"
+        if self.playback is not None:
+            self.plan()
+            self.message = f"physics {state}: the tour is planned again (space plays it)"
+        else:
+            self.message = f"physics {state} (next tour or scenarios)"
 
     @action
     def run_tour(self, seconds: float, tick: float) -> None:
