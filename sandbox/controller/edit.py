@@ -21,7 +21,7 @@ __all__ = ["EditActions", "RELEASE_SNAP_PX"]
 
 RELEASE_SNAP_PX = 12
 """How near (pixels) a sketch's end must come to a vertex to snap to it."""
-EDITING_KEYS = frozenset({"o", "t", "l", "delete", "backspace", ",", ".", "return"})
+EDITING_KEYS = frozenset({"o", "t", "l", "delete", "backspace", ",", "."})
 """Keys that change the scene (with ctrl: undo, redo, the room's size): the tour stops first."""
 
 
