@@ -52,13 +52,15 @@ from .scenario import Scenario, read_scenarios
 
 __all__ = [
     "Scenario", "Level", "parse_level", "load_level", "save_level", "fitting_level", "level_path",
-    "builtin_levels", "LEVELS_DIR", "FORMAT",
+    "builtin_levels", "LEVELS_DIR", "FORMAT", "SCHEMA_PATH",
 ]
 
 # In a wheel the levels are package data of ``cablebot.levels``; in a checkout (editable install)
 # the same lookup finds the working tree's ``levels/``.
 LEVELS_DIR = Path(str(resources.files("cablebot.levels")))
 FORMAT = 1
+SCHEMA_PATH = LEVELS_DIR / "level.schema.json"
+"""The JSON Schema of level files (shipped beside the built-in levels, which name it in ``$schema``)."""
 MAX_LEVEL_BYTES = 16 * 2**20
 """Level files larger than this are refused before they are read."""
 MAX_LEVEL_TASKS = 1000
@@ -71,7 +73,7 @@ MIN_EXTENT, MAX_EXTENT = 1e-6, 1e9
 
 _REQUIRED = ("format", "name", "bounds", "obstacles", "anchors")
 _OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scenarios", "expect",
-             "lesson")
+             "lesson", "$schema")
 
 
 @dataclass(frozen=True)
@@ -171,6 +173,8 @@ def _parse(data: Any) -> Level:
     if isinstance(fmt, bool) or fmt != FORMAT:
         raise InvalidLevelError("format", f"must be {FORMAT} (the only level format), got {describe(fmt)}")
     name = read_string(obj["name"], "name", nonempty=True)
+    if "$schema" in obj:  # where editors find level.schema.json; nothing to keep
+        read_string(obj["$schema"], "$schema")
     title = read_string(obj.get("title", ""), "title")
     description = read_string(obj.get("description", ""), "description")
     width, height = _read_bounds(obj["bounds"])
@@ -414,8 +418,8 @@ def level_path(name_or_path: str | Path) -> Path:
 
 
 def builtin_levels() -> list[Path]:
-    """Paths of the built-in levels, sorted by name."""
-    return sorted(LEVELS_DIR.glob("*.json"))
+    """Paths of the built-in levels, sorted by name (the schema beside them is not one)."""
+    return sorted(p for p in LEVELS_DIR.glob("*.json") if p != SCHEMA_PATH)
 
 
 def _no_duplicate_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:

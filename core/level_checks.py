@@ -166,7 +166,7 @@ def read_points(value: Any, field: str, *, min_len: int = 0) -> tuple[Point, ...
 def read_identifier(value: Any, field: str) -> str:
     """An obstacle id: a letter, then letters, digits or ``_`` (the letters of words)."""
     text = read_string(value, field)
-    if not _IDENTIFIER.match(text):
+    if not _IDENTIFIER.fullmatch(text):  # match() would let 'a\n' through ($ before a newline)
         raise InvalidLevelError(
             field,
             f"{text!r} is not a valid obstacle id: use a letter followed by letters, digits or _ "

@@ -129,7 +129,7 @@ def _structure(rng: random.Random, base: dict) -> bytes:
     if kind == 1:
         return text[: rng.randrange(len(text))].encode()
     if kind == 2:
-        return text.replace('{"format": 1', '{"format": 1, "format": 1', 1).encode()
+        return text.replace('"format": 1', '"format": 1, "format": 1', 1).encode()
     if kind == 3:
         return b""
     if kind == 4:
