@@ -1,31 +1,42 @@
-"""The README's promises about the command line and the import line stay true."""
+"""The README stays a newcomer's one screen, and what it promises stays true (issue 26).
+
+Its reference material lives in ``docs/`` now: the command table became the generated CLI
+reference (``tests/test_docs.py`` checks every command and option is there), the import lines
+live in ``docs/development.md``.
+"""
 
 import re
 from pathlib import Path
 
-import pytest
-
-from cablebot.sandbox.cli import build_parser
-
-README = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
-SUBCOMMANDS = build_parser()._subparsers._group_actions[0].choices  # type: ignore[union-attr]
-ROWS = {m.group(1): m.group(0) for m in re.finditer(r"^\| `cablebot (\w+)(?:[^|\\\n]|\\.)*\|", README, re.M)}
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text(encoding="utf-8")
+TWO_COMMANDS = ("python3 -m pip install -e . && cablebot play paper-fig7\n"
+                "python3 -m pip install -e '.[test]' && python3 -m pytest\n")
 
 
-@pytest.mark.parametrize("name", sorted(SUBCOMMANDS))
-def test_command_table_lists_every_option(name):
-    assert name in ROWS, f"README's command table has no row for `cablebot {name}`"
-    row = ROWS[name]
-    missing = []
-    for action in SUBCOMMANDS[name]._actions:
-        if not action.option_strings or action.dest in ("help", "quiet"):
-            continue
-        if not any(re.search(rf"(?<![\w-]){re.escape(o)}(?![\w-])", row) for o in action.option_strings):
-            missing.append("/".join(action.option_strings))
-    assert not missing, f"README's row for `cablebot {name}` omits {', '.join(missing)}"
+def test_the_two_commands_come_first() -> None:
+    title, rest = README.split("\n", 1)
+    assert title == "# cablebot"
+    first_block = re.match(r"\s*```bash\n(.*?)```", rest, re.S)
+    assert first_block and first_block.group(1) == TWO_COMMANDS
 
 
-def test_import_lines_work():
-    block = re.search(r"```python\n(.*?)```", README[README.index("## Install and import"):], re.S)
+def test_one_screen_one_picture() -> None:
+    assert len(README.splitlines()) <= 60
+    assert len(re.findall(r"!\[", README)) == 1
+
+
+def test_every_link_leads_somewhere() -> None:
+    links = re.findall(r"\]\(([^)#\s]+)\)", README)
+    assert len(links) >= 10
+    missing = [link for link in links if not (ROOT / link).exists()]
+    assert not missing, missing
+    for section in ("tutorials", "howto", "explanation", "reference"):
+        assert f"docs/{section}/" in README, section
+
+
+def test_import_lines_work() -> None:
+    page = (ROOT / "docs" / "development.md").read_text(encoding="utf-8")
+    block = re.search(r"```python\n(.*?)```", page[page.index("## Install and import"):], re.S)
     assert block and "from cablebot.core import" in block.group(1)
-    exec(compile(block.group(1), "README.md", "exec"), {})
+    exec(compile(block.group(1), "docs/development.md", "exec"), {})
