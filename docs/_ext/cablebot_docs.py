@@ -293,7 +293,8 @@ def _api_page(module: str) -> str:
     summary = _plain(_first_line(mod)).rstrip(".") or module
     return (f"# `{module.removeprefix('cablebot.core.')}`: {summary}\n\n"
             "<!-- written by docs/_ext/cablebot_docs.py at each build; edit the module's docstrings -->\n\n"
-            f"```{{eval-rst}}\n.. automodule:: {module}\n   :members:\n   :show-inheritance:\n```\n")
+            f"```{{eval-rst}}\n.. automodule:: {module}\n"
+            "   :members:\n   :ignore-module-all:\n   :show-inheritance:\n```\n")
 
 
 class CoreExportsDirective(SphinxDirective):
@@ -311,7 +312,9 @@ class CoreExportsDirective(SphinxDirective):
                               "cablebot.core")
             # a type alias (Point) has no entry of its own: link it, but do not insist
             documented = inspect.isclass(obj) or inspect.isfunction(obj)
-            xref = self._xref(f"{module}.{name}", name, warn=documented)
+            # an alias (EnumerationProgress is enumeration.Progress) links to the real name
+            real = getattr(obj, "__qualname__", name) if documented else name
+            xref = self._xref(f"{module}.{real}", name, warn=documented)
             rows.append([xref, _literal(module.removeprefix("cablebot.core.")), _first_line(obj)])
         return [_table(["name", "module", "what it is"], rows, [22, 14, 64])]
 
