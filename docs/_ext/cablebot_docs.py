@@ -7,7 +7,8 @@
   sub-command, its usage, arguments and options), so the reference follows the code.
 * ``{level-schema} POINTER`` renders one object of ``levels/level.schema.json`` as a table; the
   build warns (an error under ``-W``) when an object of the schema is rendered nowhere.
-* ``{core-exports}`` lists what ``from cablebot.core import ...`` offers, linked to its module.
+* ``{core-exports}`` lists what ``from cablebot.core import ...`` offers, linked to its module;
+  ``{core-modules}`` the modules with their first docstring lines.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from docutils import nodes
+from sphinx.addnodes import pending_xref
 from sphinx.application import Sphinx
 from sphinx.util import logging
 from sphinx.util.docutils import SphinxDirective
@@ -283,18 +285,30 @@ def _first_line(obj: Any) -> str:
     return " ".join(doc.split("\n\n", 1)[0].split())
 
 
-def _plain(text: str) -> str:
-    """RST roles (``:class:`~x.Y```) as inline code for a Markdown title."""
-    return re.sub(r":[\w:]+:`~?([^`]+)`", lambda m: f"`{m.group(1).rsplit('.', 1)[-1]}`", text)
-
-
 def _api_page(module: str) -> str:
-    mod = importlib.import_module(module)
-    summary = _plain(_first_line(mod)).rstrip(".") or module
-    return (f"# `{module.removeprefix('cablebot.core.')}`: {summary}\n\n"
+    return (f"# `{module}`\n\n"
             "<!-- written by docs/_ext/cablebot_docs.py at each build; edit the module's docstrings -->\n\n"
             f"```{{eval-rst}}\n.. automodule:: {module}\n"
             "   :members:\n   :ignore-module-all:\n   :show-inheritance:\n```\n")
+
+
+class CoreModulesDirective(SphinxDirective):
+    """The modules of ``cablebot.core``, each linked to its page, with its docstring's first line."""
+
+    def run(self) -> list[nodes.Node]:
+        rows = []
+        for module in core_modules():
+            short = module.removeprefix("cablebot.core.")
+            ref = pending_xref("", refdomain="std", reftype="doc", reftarget=f"/reference/api/{short}",
+                               refexplicit=True, refwarn=True)
+            ref += _literal(short)
+            rows.append([ref, _plain_text(_first_line(importlib.import_module(module)))])
+        return [_table(["module", "what it holds"], rows, [18, 82])]
+
+
+def _plain_text(text: str) -> str:
+    """RST roles (``:class:`~x.Y```) as their bare names, for a table cell."""
+    return re.sub(r":[\w:]+:`~?([^`]+)`", lambda m: m.group(1).rsplit(".", 1)[-1], text)
 
 
 class CoreExportsDirective(SphinxDirective):
@@ -319,8 +333,6 @@ class CoreExportsDirective(SphinxDirective):
         return [_table(["name", "module", "what it is"], rows, [22, 14, 64])]
 
     def _xref(self, target: str, text: str, *, warn: bool) -> nodes.Node:
-        from sphinx.addnodes import pending_xref
-
         ref = pending_xref("", refdomain="py", reftype="obj", reftarget=target, refexplicit=True,
                            refwarn=warn)
         ref += _literal(text)
@@ -373,4 +385,5 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.add_directive("cablebot-cli", CliDirective)
     app.add_directive("level-schema", LevelSchemaDirective)
     app.add_directive("core-exports", CoreExportsDirective)
+    app.add_directive("core-modules", CoreModulesDirective)
     return {"version": "1", "parallel_read_safe": False, "parallel_write_safe": True}
