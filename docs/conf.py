@@ -38,6 +38,7 @@ myst_enable_extensions = ["colon_fence", "dollarmath", "deflist"]
 myst_heading_anchors = 3
 source_suffix = {".md": "myst-nb", ".ipynb": "myst-nb"}
 exclude_patterns = ["_build", "**.ipynb_checkpoints", "README.md"]
+smartquotes = False  # "--tour" in a help text stays two hyphens, not an en dash
 suppress_warnings = ["myst.header"]  # the notebooks start at level-2 headings in places
 
 napoleon_google_docstring = False

@@ -31,7 +31,6 @@ from sphinx.util import logging
 from sphinx.util.docutils import SphinxDirective
 
 LOG = logging.getLogger(__name__)
-Cell = "str | nodes.Node | list[nodes.Node]"
 
 
 # ---------------------------------------------------------------- small docutils helpers
@@ -108,6 +107,12 @@ def _actions_table(parser: argparse.ArgumentParser) -> nodes.table | None:
     return _table(["argument", "what it does"], rows, [30, 70]) if rows else None
 
 
+def _usage(text: str) -> nodes.literal_block:
+    block = nodes.literal_block(text, text)
+    block["language"] = "text"
+    return block
+
+
 def subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
     """The sub-command parsers of ``parser``, by name (empty when it has none)."""
     for action in parser._actions:
@@ -123,14 +128,14 @@ class CliDirective(SphinxDirective):
         from cablebot.sandbox.cli import build_parser
 
         parser = build_parser()
-        out: list[nodes.Node] = [nodes.literal_block(text=parser.format_usage().strip()),
+        out: list[nodes.Node] = [_usage(parser.format_usage().strip()),
                                  _para(parser.description or "")]
         table = _actions_table(parser)
         if table is not None:
             out.append(table)
         for name, sub in sorted(subcommands(parser).items()):
             section = _section(self.state.document, f"cablebot {name}", f"cli-{name}")
-            section += nodes.literal_block(text=sub.format_usage().strip().removeprefix("usage: "))
+            section += _usage(sub.format_usage().strip().removeprefix("usage: "))
             if sub.description:
                 for chunk in sub.description.split("\n\n"):
                     section += _para(" ".join(chunk.split()))
@@ -146,7 +151,7 @@ class CliDirective(SphinxDirective):
 # ---------------------------------------------------------------- the level schema
 
 
-def _schema(app: Sphinx) -> dict[str, Any]:
+def _schema(app: Sphinx | None = None) -> dict[str, Any]:
     from cablebot.core.level import SCHEMA_PATH
 
     return json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
@@ -164,7 +169,7 @@ def _defs_anchor(ref: str) -> str:
     return f"level-{ref.rsplit('/', 1)[-1]}"
 
 
-def _type_cell(builder_env: Any, fromdoc: str, prop: dict[str, Any]) -> list[nodes.Node]:
+def _type_cell(prop: dict[str, Any]) -> list[nodes.Node]:
     """A short type, with links to the objects of ``$defs`` it refers to."""
     parts: list[nodes.Node] = []
     if "$ref" in prop:
@@ -177,7 +182,7 @@ def _type_cell(builder_env: Any, fromdoc: str, prop: dict[str, Any]) -> list[nod
     elif prop.get("type") == "array":
         items = prop.get("items", {})
         parts.append(nodes.Text("list of "))
-        parts.extend(_type_cell(builder_env, fromdoc, items) if items else [nodes.Text("anything")])
+        parts.extend(_type_cell(items) if items else [nodes.Text("anything")])
     elif "type" in prop:
         parts.append(nodes.Text(str(prop["type"])))
     elif "oneOf" in prop:
@@ -252,7 +257,7 @@ class LevelSchemaDirective(SphinxDirective):
             target = prop
             if "$ref" in prop and "description" not in prop:
                 target = _resolve(_schema(self.env.app), prop["$ref"])
-            rows.append([_literal(key), _type_cell(self.env, self.env.docname, prop),
+            rows.append([_literal(key), _type_cell(prop),
                          "yes" if key in required else "", _limits(prop),
                          target.get("description", "")])
         return _table(["key", "type", "required", "limits", "meaning"], rows, [14, 16, 8, 16, 46])
@@ -302,13 +307,21 @@ class CoreModulesDirective(SphinxDirective):
             ref = pending_xref("", refdomain="std", reftype="doc", reftarget=f"/reference/api/{short}",
                                refexplicit=True, refwarn=True)
             ref += _literal(short)
-            rows.append([ref, _plain_text(_first_line(importlib.import_module(module)))])
+            rows.append([ref, _inline(_first_line(importlib.import_module(module)))])
         return [_table(["module", "what it holds"], rows, [18, 82])]
 
 
-def _plain_text(text: str) -> str:
-    """RST roles (``:class:`~x.Y```) as their bare names, for a table cell."""
-    return re.sub(r":[\w:]+:`~?([^`]+)`", lambda m: m.group(1).rsplit(".", 1)[-1], text)
+def _inline(text: str) -> list[nodes.Node]:
+    """A docstring's first line as nodes: ``code`` and roles (``:class:`~x.Y```) as inline code."""
+    out: list[nodes.Node] = []
+    pattern = re.compile(r":[\w:]+:`~?([^`]+)`|``([^`]+)``")
+    at = 0
+    for m in pattern.finditer(text):
+        out.append(nodes.Text(text[at:m.start()]))
+        out.append(_literal(m.group(1).rsplit(".", 1)[-1] if m.group(1) else m.group(2)))
+        at = m.end()
+    out.append(nodes.Text(text[at:]))
+    return out
 
 
 class CoreExportsDirective(SphinxDirective):
@@ -329,7 +342,7 @@ class CoreExportsDirective(SphinxDirective):
             # an alias (EnumerationProgress is enumeration.Progress) links to the real name
             real = getattr(obj, "__qualname__", name) if documented else name
             xref = self._xref(f"{module}.{real}", name, warn=documented)
-            rows.append([xref, _literal(module.removeprefix("cablebot.core.")), _first_line(obj)])
+            rows.append([xref, _literal(module.removeprefix("cablebot.core.")), _inline(_first_line(obj))])
         return [_table(["name", "module", "what it is"], rows, [22, 14, 64])]
 
     def _xref(self, target: str, text: str, *, warn: bool) -> nodes.Node:
