@@ -72,7 +72,6 @@ def test_the_level_format_page_has_every_key_of_the_schema(site: Path) -> None:
     schema = json.loads(SCHEMA_PATH.read_text(encoding="utf-8"))
     objects = [schema, *schema["$defs"].values()]
     keys = {k for o in objects for k in o.get("properties", {})}
-    keys |= {k for d in schema["$defs"]["check"]["oneOf"] for k in d["properties"]}
     assert keys and not [k for k in keys if k not in page]
     assert "is rendered on no page" not in page
 

@@ -58,6 +58,19 @@ def test_the_schema_is_a_valid_draft_2020_12_schema() -> None:
     assert SCHEMA_PATH.parent == LEVELS_DIR and SCHEMA_PATH not in builtin_levels()
 
 
+def test_the_schema_names_the_keys_the_loader_reads() -> None:
+    # a key added to the loader (core/level.py, core/scenario.py, core/lesson.py) belongs in the schema too
+    from cablebot.core import level as loader
+    from cablebot.core.lesson import CHECKS
+
+    assert set(SCHEMA["properties"]) == {*loader._REQUIRED, *loader._OPTIONAL}
+    assert set(SCHEMA["required"]) == set(loader._REQUIRED)
+    assert set(SCHEMA["$defs"]["obstacle"]["properties"]) == {"id", "points", "rep"}
+    assert set(SCHEMA["$defs"]["scenario"]["properties"]) == {"name", "probability", "moves"}
+    undocumented = set(CHECKS) - set(SCHEMA["$defs"]["check"]["properties"])
+    assert not undocumented, f"describe the lesson checks {sorted(undocumented)} in levels/level.schema.json"
+
+
 @pytest.mark.parametrize("path", builtin_levels(), ids=lambda p: p.stem)
 def test_every_builtin_level_validates_and_names_the_schema(path) -> None:
     assert schema_errors(path.read_bytes()) == []

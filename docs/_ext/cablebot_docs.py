@@ -185,8 +185,6 @@ def _type_cell(prop: dict[str, Any]) -> list[nodes.Node]:
         parts.extend(_type_cell(items) if items else [nodes.Text("anything")])
     elif "type" in prop:
         parts.append(nodes.Text(str(prop["type"])))
-    elif "oneOf" in prop:
-        parts.append(nodes.Text("one of " + ", ".join(o.get("title", "?") for o in prop["oneOf"])))
     else:
         parts.append(nodes.Text("any JSON value"))
     return parts
@@ -235,19 +233,12 @@ class LevelSchemaDirective(SphinxDirective):
         out: list[nodes.Node] = []
         if obj.get("description") and pointer != "#":
             out.append(_para(obj["description"]))
-        if "oneOf" in obj:
-            for option in obj["oneOf"]:
-                out.append(_para(_literal(option["title"]), ": an object with the keys below."))
-                out.append(self._keys(option))
-            return out
         out.append(self._keys(obj))
         if obj.get("dependentRequired"):
             deps = "; ".join(f"{k} needs {', '.join(v)}" for k, v in obj["dependentRequired"].items())
             out.append(_para(f"Together: {deps}."))
         if obj.get("additionalProperties") is False:
             out.append(_para("No other keys: a typo is an error that names the closest known key."))
-        elif obj.get("additionalProperties") is True:
-            out.append(_para("Other keys are allowed and kept as they are."))
         return out
 
     def _keys(self, obj: dict[str, Any]) -> nodes.table:
@@ -269,7 +260,7 @@ def _check_schema_coverage(app: Sphinx, env: Any) -> None:
         return
     schema = _schema(app)
     wanted = {"#", *(f"#/$defs/{name}" for name, d in schema.get("$defs", {}).items()
-                     if "properties" in d or "oneOf" in d)}
+                     if "properties" in d)}
     for pointer in sorted(wanted - rendered):
         LOG.warning("levels/level.schema.json: %s is rendered on no page (add a {level-schema} directive)", pointer)
 
