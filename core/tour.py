@@ -34,14 +34,11 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import shapely
 
-from .boundary import boundary_ring
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .geometry import Point, as_point
 from .motion import (
-    TOLERANCE,
     CableState,
     OutsideWorkspaceError,
     Sample,
@@ -50,8 +47,8 @@ from .motion import (
     _dijkstra,
     _dijkstra_tree,
     workspace_graph,
-    workspace_region,
 )
+from .rig import Rerig, cable_words, holds, own_workspace, rerig
 from .visibility import VisibilityGraph
 
 Array = npt.NDArray[np.float64]
@@ -60,7 +57,7 @@ IntArray = npt.NDArray[np.int64]
 __all__ = [
     "CableState", "Sample", "TourPlan", "TourResult", "WorkspaceGraph", "workspace_graph",
     "tour_search", "held_karp", "TOUR_METHODS", "plan_tour", "choose_workspace",
-    "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS", "MAX_SAMPLES",
+    "DEFAULT_SPEED", "DEFAULT_DT", "MAX_TASKS", "MAX_SAMPLES", "Rerig",
 ]
 
 DEFAULT_SPEED = 40.0
@@ -87,15 +84,22 @@ class TourResult:
 
 @dataclass(frozen=True)
 class TourPlan:
-    """A tour in workspace ``workspace`` (the index in ``level_workspaces`` order) with cable samples."""
+    """A tour with its cable samples (§V-B, §VI).
 
-    workspace: int
+    ``workspace`` is the index of ``boundary`` in the list the tour chose from (``level_workspaces``
+    order, 0-based; ``None`` when the cables' own workspace is not in that list).  ``rerig`` lists
+    the cables whose class at the tour's start differs from the level's cables (empty in the
+    cables' own workspace, and for a level without cables).
+    """
+
+    workspace: int | None
     boundary: Any
     order: tuple[int, ...]
     length: float
     path: tuple[Point, ...]
     samples: tuple[Sample, ...]
     expanded: int
+    rerig: tuple[Rerig, ...] = ()
 
 
 def _mst(nodes: Sequence[int], dist: Sequence[Sequence[float]]) -> float:
@@ -368,11 +372,11 @@ def _outside(motion: WorkspaceMotion, points: Sequence[Point]) -> list[int]:
 
 
 def _check_inside(
-    motion: WorkspaceMotion, boundary: Any, k: int, points: tuple[Point, Point, Sequence[Point]]
+    motion: WorkspaceMotion, boundary: Any, k: int | None, points: tuple[Point, Point, Sequence[Point]]
 ) -> None:
     """The user's own points in the chosen workspace, in the user's numbering (#K, t1, ...)."""
     start, end, tasks = points
-    label = f"workspace #{k + 1} (--workspace {k + 1})"
+    label = _label(k)
     pinched = "" if getattr(boundary, "connected", True) else "; it is pinched into separate faces"
     for what, p in (("the robot", start), ("the goal", end)):
         if not motion.contains(p):
@@ -395,13 +399,6 @@ def _cable_trouble(motion: WorkspaceMotion, exc: Exception) -> str:
     return f"a cable cannot reach the robot inside the workspace ({exc})"
 
 
-def _holds(env: Environment, boundary: Any, points: Sequence[Point]) -> bool:
-    """Does the workspace hold every point?  (No visibility graph needed.)"""
-    poly = workspace_region(boundary_ring(boundary.paths))
-    tol = TOLERANCE * max(env.width, env.height)
-    return all(poly.distance(shapely.Point(p)) <= tol for p in points)
-
-
 def _motion(env: Environment, boundary: Any, graph: VisibilityGraph | None = None) -> WorkspaceMotion:
     return WorkspaceMotion.of(env, boundary, graph)
 
@@ -409,8 +406,30 @@ def _motion(env: Environment, boundary: Any, graph: VisibilityGraph | None = Non
 def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | None, points: Sequence[Point]) -> int:
     """Index of the workspace to use: ``workspace``, or the largest holding all ``points``.
 
-    ``points`` are the robot, the goal, then the tasks; ``boundaries`` are sorted by area,
-    largest first (``level_workspaces`` order).
+    Parameters
+    ----------
+    level : Level
+        The level (its name and environment).
+    boundaries : sequence of Boundary
+        Sorted by area, largest first (``level_workspaces`` order).
+    workspace : int or None
+        A 0-based index into ``boundaries``, or ``None`` to choose.
+    points : sequence of Point
+        The robot, the goal, then the tasks.
+
+    Returns
+    -------
+    int
+        A 0-based index into ``boundaries``.
+
+    Raises
+    ------
+    NoPathError
+        The level has no valid workspace.
+    CablebotError
+        ``workspace`` is out of range.
+    OutsideWorkspaceError
+        No workspace holds every point; the message names the points (tasks from 1).
     """
     if not boundaries:
         raise NoPathError(f"level {level.name!r} has no valid workspace")
@@ -422,14 +441,51 @@ def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | Non
         return workspace
     env = level.environment
     for k, b in enumerate(boundaries):
-        if _holds(env, b, points):
+        if holds(env, b, points):
             return k
     names = ["the robot", "the goal", *(f"task t{i + 1}" for i in range(len(points) - 2))]
-    lost = [f"{n} ({p[0]:g}, {p[1]:g})" for n, p in zip(names, points, strict=False)
-            if not any(_holds(env, b, [p]) for b in boundaries)]
+    shown = [f"{n} ({p[0]:g}, {p[1]:g})" for n, p in zip(names, points, strict=False)]
+    lost = [s for s, p in zip(shown, points, strict=True) if not any(holds(env, b, [p]) for b in boundaries)]
     if lost:
         raise OutsideWorkspaceError(f"{', '.join(lost)} {'is' if len(lost) == 1 else 'are'} in no workspace")
-    raise OutsideWorkspaceError("no workspace holds the robot, the goal and all tasks together")
+    return _split_tasks(env, boundaries, points, shown)
+
+
+def _split_tasks(env: Environment, boundaries: Sequence[Any], points: Sequence[Point], shown: Sequence[str]) -> int:
+    """Raise the error for tasks split between workspaces, naming what the best candidate leaves out."""
+    ends = [k for k, b in enumerate(boundaries) if holds(env, b, points[:2])]
+    if not ends:
+        raise OutsideWorkspaceError(f"no workspace holds both {shown[0]} and {shown[1]}")
+    outside = {k: [i for i in range(2, len(points)) if not holds(env, boundaries[k], [points[i]])] for k in ends}
+    best = min(ends, key=lambda k: (len(outside[k]), k))
+    left = outside[best]
+    raise OutsideWorkspaceError(
+        f"no workspace holds the robot, the goal and all tasks together: the best, #{best + 1}, leaves out "
+        f"{', '.join(shown[i] for i in left)}; `cablebot workspaces --cover-tasks` lists those holding every task")
+
+
+def _tour_workspace(
+    level: Any, workspace: int | None, boundaries: Sequence[Any] | None, points: Sequence[Point]
+) -> tuple[int | None, Any]:
+    """The rule of :func:`plan_tour`: the cables' own workspace unless ``workspace`` is given."""
+    if workspace is None and level.cables:
+        return own_workspace(level, boundaries, points)
+    if boundaries is None:
+        from .workspace import level_workspaces
+
+        boundaries = level_workspaces(level)
+    k = choose_workspace(level, boundaries, workspace, points)
+    return k, boundaries[k]
+
+
+def _check_request(level: Any, speed: float, dt: float) -> None:
+    if level.robot is None:
+        raise CablebotError(f"level {level.name!r} has no robot (start) position")
+    if len(level.tasks) > MAX_TASKS:
+        raise CablebotError(f"{len(level.tasks)} tasks: a tour visits at most {MAX_TASKS} (its search keeps "
+                            "|V| 2^M states); raise cablebot.core.tour.MAX_TASKS to try more")
+    if not (math.isfinite(speed) and speed > 0 and math.isfinite(dt) and dt > 0):
+        raise CablebotError(f"speed and dt must be positive finite numbers, got {speed!r} and {dt!r}")
 
 
 def plan_tour(
@@ -441,28 +497,57 @@ def plan_tour(
     dt: float = DEFAULT_DT,
     boundaries: Sequence[Any] | None = None,
 ) -> TourPlan:
-    """Plan the level's tour: from ``level.robot`` through every task to ``goal`` (default: back).
+    """Plan the level's tour: from ``level.robot`` through every task to ``goal`` (§V-B, §VI).
 
-    ``workspace`` indexes ``boundaries`` (default ``level_workspaces(level)``, largest first);
-    without it the largest workspace holding the robot, the goal and all tasks is used.  The
-    robot then follows the tour at ``speed`` and the cables are sampled every ``dt`` (§V-B).
+    The tour keeps the cables' classes: a level with cables tours in the workspace its cables
+    define (§IV-A) unless ``workspace`` names another one; then :attr:`TourPlan.rerig` lists the
+    cables that start the tour in another class.  A level without cables has no class to keep:
+    the largest workspace holding the robot, the goal and every task is used.
+
+    Parameters
+    ----------
+    level : Level
+        The scene, with its robot, tasks and (optionally) cables.
+    workspace : int, optional
+        A 0-based index into ``boundaries`` (``--workspace K`` is index ``K - 1``): tour there,
+        re-rigging the cables if its classes differ from theirs.
+    goal : (float, float), optional
+        Where the tour ends (default: back at the robot's start).
+    speed : float
+        Robot speed in level units per second (default :data:`DEFAULT_SPEED`).
+    dt : float
+        Seconds between the cable samples (default :data:`DEFAULT_DT`).
+    boundaries : sequence of Boundary, optional
+        The workspaces to choose from (default ``level_workspaces(level)``, largest first);
+        the cables' own workspace need not be among them.
+
+    Returns
+    -------
+    TourPlan
+        The order of the tasks, the path, the cable samples and the re-rig (if any).
+
+    Raises
+    ------
+    TasksOutsideError
+        The cables' own workspace does not hold every task (or the goal); the message names
+        them (``t3 (40, 150)``) and that workspace.
+    OutsideWorkspaceError
+        The chosen workspace does not hold the robot, the goal or some task.
+    CablebotError
+        No robot, too many tasks, bad ``speed`` / ``dt``, or a tour needing too many samples.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> plan = plan_tour(load_level("one-square"), dt=1.0)
+    >>> plan.workspace is None, plan.rerig, [t + 1 for t in plan.order]
+    (True, (), [1, 2])
     """
-    if level.robot is None:
-        raise CablebotError(f"level {level.name!r} has no robot (start) position")
-    if len(level.tasks) > MAX_TASKS:
-        raise CablebotError(f"{len(level.tasks)} tasks: a tour visits at most {MAX_TASKS} (its search keeps "
-                            "|V| 2^M states); raise cablebot.core.tour.MAX_TASKS to try more")
-    if not (math.isfinite(speed) and speed > 0 and math.isfinite(dt) and dt > 0):
-        raise CablebotError(f"speed and dt must be positive finite numbers, got {speed!r} and {dt!r}")
-    if boundaries is None:
-        from .workspace import level_workspaces
-
-        boundaries = level_workspaces(level)
+    _check_request(level, speed, dt)
     start = as_point(level.robot)
     end = as_point(goal) if goal is not None else start
     tasks = [as_point(t) for t in level.tasks]
-    k = choose_workspace(level, boundaries, workspace, [start, end, *tasks])
-    boundary = boundaries[k]
+    k, boundary = _tour_workspace(level, workspace, boundaries, [start, end, *tasks])
     env = level.environment
     motion = _motion(env, boundary)
     _check_inside(motion, boundary, k, (start, end, tasks))
@@ -470,6 +555,7 @@ def plan_tour(
     tour = tour_search(wg, wg.query[0], wg.query[1], wg.query[2:])
     path = _dedupe(tour.points)
     steps = tour.length / (speed * dt)
+    label = _label(k)
     if steps > MAX_SAMPLES:
         raise CablebotError(
             f"the tour ({tour.length:g} long) at speed {speed:g} sampled every {dt:g} needs {steps:.3g} samples, "
@@ -477,9 +563,16 @@ def plan_tour(
     try:
         samples = motion.samples(path, speed, dt)
     except (OutsideWorkspaceError, NoPathError) as exc:
-        raise CablebotError(f"workspace #{k + 1} (--workspace {k + 1}) cannot drive the cables along the tour: "
+        raise CablebotError(f"{label} cannot drive the cables along the tour: "
                             f"{_cable_trouble(motion, exc)}") from None
-    return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded)
+    first = [c.word for c in samples[0].cables] if samples else motion.cable_words(start)
+    return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded,
+                    rerig(cable_words(level), first))
+
+
+def _label(k: int | None) -> str:
+    """How a person names the tour's workspace (from 1)."""
+    return "the cables' own workspace" if k is None else f"workspace #{k + 1} (--workspace {k + 1})"
 
 
 def _dedupe(points: Sequence[Point]) -> tuple[Point, ...]:

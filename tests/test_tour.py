@@ -10,6 +10,7 @@ import itertools
 import json
 import math
 import random
+import re
 from dataclasses import replace
 from pathlib import Path
 
@@ -299,9 +300,12 @@ def test_tasks_split_between_workspaces_are_reported():
              and not ws[1 - k].polygon.buffer(1e-3).contains(shapely.Point(p))] for k in (0, 1)]
     both = [p for p in grid if all(w.polygon.contains(shapely.Point(p)) for w in ws)]
     assert only[0] and only[1] and both
-    split = replace(level, robot=both[0], tasks=(only[0][0], only[1][0]))
-    with pytest.raises(OutsideWorkspaceError, match="no workspace holds the robot, the goal and all tasks together"):
+    split = replace(level, robot=both[0], cables=(), tasks=(only[0][0], only[1][0]))  # no cables: no class to keep
+    t1, t2 = (f"task t{i + 1} ({p[0]:g}, {p[1]:g})" for i, p in enumerate(split.tasks))
+    with pytest.raises(OutsideWorkspaceError, match="no workspace holds the robot, the goal and all tasks together: "
+                       rf"the best, #1, leaves out {re.escape(t2)}"):
         plan_tour(split, boundaries=ws)
+    assert t1
 
 
 # ---------------------------------------------------------------------------- Held-Karp at scale

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from cablebot.core.rig import describe_rerig
 from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
 from ..progress import count, wrote
@@ -18,12 +19,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="The robot starts at the level's robot position, visits every task point and "
         "returns (or goes to --goal), staying inside one workspace (task-indicator augmented "
         "graph, §VI).  Along the tour each cable's shortest path, length and velocity are "
-        "sampled in time (§V-B).",
+        "sampled in time (§V-B).  The tour keeps the cables' classes: it runs in the workspace "
+        "the level's cables define (a level without cables: the largest holding the robot and "
+        "every task); --workspace K tours elsewhere and lists the cables that must be re-rigged.",
     )
     add_level_arg(p)
     p.add_argument("--workspace", type=int, metavar="K",
-                   help="workspace #K of `cablebot workspaces LEVEL` (counts from 1; default: "
-                   "the largest holding the robot and all tasks)")
+                   help="tour in workspace #K of `cablebot workspaces LEVEL` (counts from 1) and "
+                   "list the cables that change class (default: the cables' own workspace)")
     p.add_argument("--goal", type=point_arg, metavar="X,Y", help="end here instead of returning")
     p.add_argument("--speed", type=float, default=DEFAULT_SPEED, metavar="V",
                    help=f"robot speed in level units per second (default {DEFAULT_SPEED:g})")
@@ -77,9 +80,14 @@ def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
 
 
 def plan_json(plan: TourPlan) -> dict[str, Any]:
-    """The ``--json`` document (issue 5's schema); indices in JSON count from 0 (README)."""
+    """The ``--json`` document (issue 5's schema); indices in JSON count from 0 (README).
+
+    ``workspace`` is null when the cables' own workspace is not in the list within the limit;
+    ``rerig`` lists ``{"cable": i, "from": word, "to": word}`` with ``i`` indexing ``cables``.
+    """
     return {
         "workspace": plan.workspace,
+        "rerig": [r.to_json() for r in plan.rerig],
         "order": list(plan.order),
         "length": float(plan.length),
         "expanded": plan.expanded,
@@ -102,7 +110,9 @@ def plan_json(plan: TourPlan) -> dict[str, Any]:
 def _print_table(plan: TourPlan) -> None:
     b = plan.boundary
     area = getattr(b, "area", None)
-    print(f"workspace #{plan.workspace + 1}" + (f" (area {area:g})" if area is not None else ""))
+    name = "the cables' own (not listed within L)" if plan.workspace is None else f"#{plan.workspace + 1}"
+    print(f"workspace {name}" + (f" (area {area:g})" if area is not None else ""))
+    print(f"re-rig    {describe_rerig(plan.rerig)}")
     print(f"order     {' '.join(f't{i + 1}' for i in plan.order) or '(no tasks)'}")
     print(f"length    {plan.length:.2f}   ({plan.expanded} search states)")
     duration = plan.samples[-1].t if plan.samples else 0.0

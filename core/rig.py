@@ -1,0 +1,145 @@
+"""The rig: the cables' homotopy classes, which a tour keeps unless it is told to re-rig (§IV-A, §V-B, §VI).
+
+A cable cannot change class without moving (its winch would have to carry it round an
+obstacle), so the workspace the robot may tour in is the one its cables define (§IV-A): side
+``i`` in class ``h(b_i)^-1 h(b_i+1)``.  :func:`cablebot.core.tour.plan_tour` plans there unless
+it is given another workspace; in another workspace the cables start the tour in other classes,
+and :func:`rerig` lists which (a *re-rig*: the cables must be re-wound before the tour can run).
+
+Numbering (docs/design.md, "One numbering"): :attr:`Rerig.cable` is a Python index, so
+``"cable": 1`` in JSON is the cable people read as ``b2``; :meth:`Rerig.describe` prints ``b2``.
+
+>>> from cablebot.core.freegroup import Word
+>>> changes = rerig([Word.parse("(empty)"), Word.parse("a")], [Word.parse("a"), Word.parse("a")])
+>>> [c.to_json() for c in changes], changes[0].describe()
+([{'cable': 0, 'from': '(empty)', 'to': 'a'}], 'b1: (empty) -> a')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import shapely
+
+from .boundary import boundary_ring
+from .environment import Environment
+from .freegroup import Word
+from .geometry import Point
+from .motion import TOLERANCE, OutsideWorkspaceError, workspace_region
+
+__all__ = ["Rerig", "TasksOutsideError", "rerig", "cable_words", "describe_rerig", "own_workspace", "holds"]
+
+
+@dataclass(frozen=True)
+class Rerig:
+    """Cable ``cable`` (a 0-based index; people read ``b{cable + 1}``) goes from class ``before`` to ``after``."""
+
+    cable: int
+    before: Word
+    after: Word
+
+    def to_json(self) -> dict[str, Any]:
+        """``{"cable": i, "from": "...", "to": "..."}``: ``cable`` indexes the ``cables`` arrays (0-based)."""
+        return {"cable": self.cable, "from": str(self.before), "to": str(self.after)}
+
+    def describe(self) -> str:
+        """``b2: d a -> a`` (the numbering people read, from 1)."""
+        return f"b{self.cable + 1}: {self.before} -> {self.after}"
+
+
+class TasksOutsideError(OutsideWorkspaceError):
+    """The workspace the cables define does not hold every point of the tour.
+
+    ``tasks`` are the 0-based indices of the tasks outside it (the message names them from 1,
+    ``t3 (40, 150)``); ``workspace`` is the cables' workspace's index in the list the tour was
+    given (``None`` when it is not in that list, e.g. longer than the limit).
+    """
+
+    def __init__(self, message: str, tasks: Sequence[int], workspace: int | None) -> None:
+        super().__init__(message)
+        self.tasks = tuple(tasks)
+        self.workspace = workspace
+
+
+def cable_words(level: Any) -> tuple[Word, ...]:
+    """The words of the level's cables, robot -> anchor (``()`` for a level without cables).
+
+    Parameters
+    ----------
+    level : Level
+        A loaded level (:func:`cablebot.core.level.load_level`).
+
+    Returns
+    -------
+    tuple of Word
+        ``h(b_i)`` for each cable ``i``, read in the direction of its points.
+    """
+    from .homotopy import homotopy_word
+
+    return tuple(homotopy_word(c, level.environment) for c in level.cables)
+
+
+def rerig(before: Sequence[Word], after: Sequence[Word]) -> tuple[Rerig, ...]:
+    """The cables whose class differs between ``before`` (the rig) and ``after`` (the tour's start).
+
+    Parameters
+    ----------
+    before : sequence of Word
+        The cables' words now (the level's cables); empty when the level has no cables, which
+        then have no class to keep.
+    after : sequence of Word
+        The words the tour starts with, one per cable.
+
+    Returns
+    -------
+    tuple of Rerig
+        One entry per cable that changes class, in cable order; empty when none does.
+    """
+    if not before:
+        return ()
+    return tuple(Rerig(i, b, a) for i, (b, a) in enumerate(zip(before, after, strict=True)) if b != a)
+
+
+def describe_rerig(changes: Sequence[Rerig]) -> str:
+    """One line for a person: ``b1: (empty) -> a; b2: d a -> a``, or ``none`` when the cables keep their classes."""
+    return "; ".join(c.describe() for c in changes) if changes else "none (every cable keeps its class)"
+
+
+def holds(env: Environment, boundary: Any, points: Sequence[Point]) -> bool:
+    """Does the (closed) workspace hold every point?  No visibility graph needed."""
+    poly = workspace_region(boundary_ring(boundary.paths))
+    tol = TOLERANCE * max(env.width, env.height)
+    return all(poly.distance(shapely.Point(p)) <= tol for p in points)
+
+
+def own_workspace(
+    level: Any, boundaries: Sequence[Any] | None, points: Sequence[Point]
+) -> tuple[int | None, Any]:
+    """The workspace the level's cables define (§IV-A), and its index in ``boundaries``.
+
+    ``points`` are the robot, the goal, then the tasks.  Raises :class:`TasksOutsideError`
+    naming the points that workspace does not hold (tasks from 1, ``t3 (40, 150)``), and
+    :class:`cablebot.core.workspace.WorkspaceError` when the cables are tangled.
+    """
+    from .workspace import boundary_from_cables
+
+    env = level.environment
+    own = boundary_from_cables(env, level.anchors, level.robot, level.cables)
+    k = next((i for i, b in enumerate(boundaries or ()) if tuple(b.words) == tuple(own.words)), None)
+    if k is not None and boundaries is not None:
+        own = boundaries[k]
+    names = ["the robot", "the goal", *(f"t{i + 1}" for i in range(len(points) - 2))]
+    lost = [i for i, p in enumerate(points) if not holds(env, own, [p])]
+    if lost:
+        listed = ", ".join(f"{names[i]} ({points[i][0]:g}, {points[i][1]:g})" for i in lost)
+        where = f"#{k + 1}" if k is not None else "not listed within the limit"
+        words = " | ".join(str(w) for w in own.words)
+        raise TasksOutsideError(
+            f"{listed} {'is' if len(lost) == 1 else 'are'} outside the workspace the cables define "
+            f"({where}: {words}); a cable cannot change class without moving: plan in another workspace "
+            "with --workspace K (workspace=K), which re-rigs the cables, or move the tasks "
+            "(`cablebot workspaces --cover-tasks` lists the workspaces holding every task)",
+            [i - 2 for i in lost if i >= 2], k)
+    return k, own
