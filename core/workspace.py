@@ -344,9 +344,52 @@ def covering(boundaries: Iterable[Boundary], tasks: Sequence[Sequence[float]]) -
     return sorted(out, key=Boundary.sort_key)
 
 
-def level_workspaces(level: Level, limit: float | None = None, **kwargs: object) -> list[Boundary]:
-    """:func:`valid_boundaries` for a level, with the level's own limit unless one is given."""
-    lim = level.limit if limit is None else limit
-    if lim is None:
-        raise InvalidLevelError("limit", f"level {level.name!r} sets no length limit: give one (--limit L)")
-    return valid_boundaries(level.environment, level.anchors, lim, **kwargs)  # type: ignore[arg-type]
+def level_workspaces(
+    level: Level,
+    limit: float | None = None,
+    *,
+    method: Literal["fast", "reference", "nested"] = "fast",
+    graph: VisibilityGraph | None = None,
+    parallel: bool = False,
+    progress: Progress | None = None,
+) -> list[Boundary]:
+    """Every valid workspace of a level up to length ``limit`` (§III-F to H), largest first.
+
+    Parameters
+    ----------
+    level : Level
+        The scene: its environment and anchors.
+    limit : float, optional
+        The length limit L; default the level's ``"limit"``.  A level without one needs it
+        (:func:`cablebot.core.limits.require_limit`).
+    method : {"fast", "reference", "nested"}
+        Which enumeration of :func:`valid_boundaries` runs (all give the same list).
+    graph : VisibilityGraph, optional
+        A visibility graph of the level's environment and anchors to reuse.
+    parallel : bool
+        Pair searches in worker processes (``method="reference"`` or ``"nested"`` only).
+    progress : callable, optional
+        Receives short status messages.
+
+    Returns
+    -------
+    list of Boundary
+        Sorted by area, largest first (ties: shorter first, then by words).
+
+    Raises
+    ------
+    InvalidLevelError
+        No limit given and none in the level (the message says how long the shortest valid
+        workspace is), or the anchors are unusable.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> [round(b.area) for b in level_workspaces(load_level("one-square"))]
+    [25600, 25600, 25600, 25600]
+    """
+    from .limits import require_limit
+
+    lim = require_limit(level, limit)
+    return valid_boundaries(level.environment, level.anchors, lim, method=method, graph=graph,
+                            parallel=parallel, progress=progress)

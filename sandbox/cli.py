@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from cablebot.core.errors import CablebotError
 
 from . import commands, progress
-from .commands._common import OneLineParser, negative_values
+from .commands._common import OneLineParser, negative_values, plain_text
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -33,8 +33,19 @@ def build_parser() -> argparse.ArgumentParser:
         if not info.name.startswith("_"):
             importlib.import_module(f"{commands.__name__}.{info.name}").register(sub)
     for command in sub.choices.values():  # `cablebot render --quiet ...` works as well as `cablebot --quiet render`
+        command.description = plain_text(command.description)  # help is plain text, never raw reST
+        for action in command._actions:
+            action.help = plain_text(action.help)
         command.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS,
                              help="no progress bars and no 'wrote PATH' lines")
+    return parser
+
+
+def _command_parser(parser: argparse.ArgumentParser, command: str) -> argparse.ArgumentParser:
+    """The sub-command's own parser (its ``prog`` is ``cablebot COMMAND``)."""
+    for action in parser._subparsers._group_actions if parser._subparsers else ():
+        if isinstance(action, argparse._SubParsersAction):
+            return action.choices[command]  # type: ignore[no-any-return]
     return parser
 
 
@@ -48,7 +59,9 @@ def version() -> str:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
+    args, extra = parser.parse_known_args(negative_values(sys.argv[1:] if argv is None else argv))
+    if extra:  # argparse would name the top parser (`cablebot: error:`); the command is the one at fault
+        _command_parser(parser, args.command).error(f"unrecognized arguments: {' '.join(extra)}")
     progress.set_quiet(args.quiet)
     try:
         return int(args.run(args) or 0)

@@ -7,7 +7,6 @@ corpus.
 
 from __future__ import annotations
 
-import itertools
 import json
 import random
 
@@ -41,7 +40,7 @@ CASES: list[tuple[tuple[str, ...], str]] = [
     (("tour", L, "--limit", "inf"), "outside"),
     (("tour", L, "--goal", "-5,-5"), "in no workspace"),
     (("render", L, "-o", "missing/x.png"), "does not exist"),
-    (("render", L, "-o", "x.txt"), "must be a .png"),
+    (("render", L, "-o", "x.txt"), "must end in .png"),
     (("render", L, "--size", "0x0"), "out of range"),
     (("play", L, "--headless", "--zoom", "0"), "outside"),
     (("play", L, "--headless", "--zoom", "nan"), "outside"),
@@ -51,7 +50,7 @@ CASES: list[tuple[tuple[str, ...], str]] = [
     (("play", L, "--headless", "--script", "nan.json"), "finite numbers"),
     (("play", L, "--headless", "--script", "wait.json"), "'frames' must be an integer"),
     (("play", L, "--headless", "--script", "drag.json"), "'steps' must be an integer"),
-    (("play", L, "--headless", "--script", "dump.json"), "existing folder"),
+    (("play", L, "--headless", "--script", "dump.json"), "does not exist"),
     (("play", L, "--headless", "--script", "deep.json"), "cannot read script"),
     (("play", L, "--headless", "--script", "."), "cannot read script"),
     (("simulate", L, "--seconds", "3600"), "--seconds must be in"),
@@ -109,25 +108,64 @@ def test_hostile_command_lines_all(case, workdir) -> None:
 
 HOSTILE_TEXT = ["nan", "inf", "-inf", "1e-300", "1e300", "0", "-1", "9" * 5000, "", "x", "1,2,3", "-5,10",
                 "\udcff", "1e999,1", "10^30"]
-OPTIONS = [("path", ("--start", "--goal", "--classes", "--word"), PQ), ("tour", ("--speed", "--dt", "--goal",
-           "--workspace", "--limit"), ()), ("render", ("--size", "--workspace"), ()),
-           ("simulate", ("--seconds",), ()), ("expect", ("--limit", "--top"), ())]
+HOSTILE_FILES = ["/proc/x.{ext}", "/sys/x.{ext}", "/proc", "/", ".", "missing/x.{ext}", "x" * 5000 + ".{ext}",
+                 "/dev/null", "ro/x.{ext}", "afolder", "afile.txt/x.{ext}", "", "x.txt", "\udcff.{ext}"]
+"""Outputs that cannot be written (``ro/`` is read-only, which only a non-root user feels;
+``afolder`` is a folder, ``afile.txt`` a file): each must be refused before any work."""
+HOSTILE_FOLDERS = ["/proc/d", "/sys/d", "missing/deeper/d", "afile.txt", "", "x" * 5000]
+
+KINDS: dict[str, list[str]] = {"text": HOSTILE_TEXT, "folder": HOSTILE_FOLDERS}
+for _ext in ("png", "gif", "json", "csv"):
+    KINDS[f"file.{_ext}"] = [v.format(ext=_ext) for v in HOSTILE_FILES]
+
+# (command, option, kind of value, other arguments): one line per flag; a new flag is one more line
+FLAGS: list[tuple[str, str, str, tuple[str, ...]]] = [
+    ("path", "--start", "text", PQ), ("path", "--goal", "text", PQ),
+    ("path", "--classes", "text", PQ), ("path", "--word", "text", PQ),
+    ("tour", "--speed", "text", ()), ("tour", "--dt", "text", ()), ("tour", "--goal", "text", ()),
+    ("tour", "--workspace", "text", ()), ("tour", "--limit", "text", ()), ("tour", "--gif", "file.gif", ()),
+    ("render", "--size", "text", ()), ("render", "--workspace", "text", ()), ("render", "-o", "file.png", ()),
+    ("render", "--limit", "text", ()),
+    ("simulate", "--seconds", "text", ()),
+    ("expect", "--limit", "text", ()), ("expect", "--top", "text", ()), ("expect", "--gif", "file.gif", ()),
+    ("expect", "--budget", "text", ()), ("expect", "--memory", "text", ()),
+    ("workspaces", "--limit", "text", ()), ("workspaces", "--budget", "text", ()),
+    ("workspaces", "--memory", "text", ()),
+    ("design", "--budget", "text", ("three-winches",)),
+    ("play", "-o", "file.png", ("--headless",)), ("play", "--save", "file.json", ("--headless",)),
+    ("screenshots", "--out", "folder", ("--only", "one-square")), ("notebook", "-o", "folder", ("--no-open",)),
+]
 
 
 def generated_cases() -> list[tuple[str, ...]]:
+    """Every flag of :data:`FLAGS` with every hostile value of its kind (the level is ``L``
+    unless the other arguments name one; commands without a level take none)."""
     out = []
-    for (cmd, options, base), value in itertools.product(OPTIONS, HOSTILE_TEXT):
-        for opt in options:
-            extra = tuple(a for a in base if a != opt) if opt in base else base
-            if opt in base:
-                i = base.index(opt)
-                extra = base[:i] + base[i + 2:]
-            out.append((cmd, L, *extra, opt, value))
+    for cmd, opt, kind, base in FLAGS:
+        level = () if cmd in ("screenshots", "notebook") or (base and not base[0].startswith("-")) else (L,)
+        if opt in base:
+            i = base.index(opt)
+            base = base[:i] + base[i + 2:]
+        out.extend((cmd, *level, *base, opt, value) for value in KINDS[kind])
     return out
+
+
+@pytest.fixture
+def hostile_dir(workdir):
+    """The fixture folder plus what :data:`HOSTILE_FILES` points into."""
+    (workdir / "ro").mkdir()
+    (workdir / "ro").chmod(0o555)
+    (workdir / "afolder").mkdir()
+    (workdir / "afile.txt").write_text("not a folder")
+    yield workdir
+    (workdir / "ro").chmod(0o755)
 
 
 @pytest.mark.fuzz
 @pytest.mark.parametrize("args", generated_cases(), ids=lambda a: " ".join(a[-2:])[:30])
-def test_generated_command_lines(args, workdir) -> None:
-    outcome = run_cli(args, workdir)
+def test_generated_command_lines(args, hostile_dir) -> None:
+    outcome = run_cli(args, hostile_dir)
     assert outcome.kind == "clean", (args, outcome.code, outcome.err[-600:])
+    for name in ("ro", "afolder"):
+        assert not list((hostile_dir / name).iterdir()), (args, name)
+    assert (hostile_dir / "afile.txt").read_text() == "not a folder"

@@ -206,14 +206,22 @@ def test_render_command_writes_png(tmp_path, square):
 @pytest.mark.parametrize("args, fragment", [
     (["--workspace", "99"], "--workspace 99: the level has"),
     (["--layers", "nope"], "unknown layer 'nope'"),
-    (["-o", "x.jpg"], "must be a .png"),
+    (["-o", "x.jpg"], "must end in .png"),
+    (["-o", "/proc/x.png"], "cannot write '/proc/x.png'"),
+    (["-o", "."], "is a folder"),
+    (["--bogus"], "cablebot render: error: unrecognized arguments: --bogus"),
 ])
 def test_render_command_errors(tmp_path, square, capsys, args, fragment):
     from cablebot.core.level import save_level
 
     path = save_level(square, tmp_path / "sq.json")
-    assert main(["render", str(path), *args]) == 2
-    assert fragment in capsys.readouterr().err
+    try:
+        code = main(["render", str(path), *args])
+    except SystemExit as exc:  # usage errors exit from argparse, before any work
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert fragment in err and len(err.strip().splitlines()) == 1 and err.startswith("cablebot render: error: ")
 
 
 def test_render_command_unknown_level(capsys):

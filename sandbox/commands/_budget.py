@@ -13,9 +13,10 @@ import sys
 
 from cablebot.core.enumeration import Budget, Enumeration, Progress, enumerate_workspaces
 from cablebot.core.level import Level
+from cablebot.core.limits import require_limit
 
 from .. import progress as bars
-from ._common import UsageError, positive_number
+from ._common import positive_number
 
 
 def add_budget_args(parser: argparse.ArgumentParser) -> None:
@@ -28,9 +29,7 @@ def add_budget_args(parser: argparse.ArgumentParser) -> None:
 
 def enumerate_level(level: Level, limit: float | None, args: argparse.Namespace, command: str) -> Enumeration:
     """Every valid workspace of ``level`` up to ``limit`` (the level's own by default), on the budget."""
-    lim = level.limit if limit is None else limit
-    if lim is None:
-        raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
+    lim = require_limit(level, limit)
     seconds, megabytes = getattr(args, "budget", None), getattr(args, "memory", None)
     budget = Budget(seconds, megabytes) if seconds is not None or megabytes is not None else None
     status = _Status(command)

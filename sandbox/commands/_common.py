@@ -8,6 +8,7 @@ import math
 import os
 import re
 import sys
+import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
@@ -54,12 +55,119 @@ def positive_number(what: str = "a number") -> Callable[[str], float]:
     return parse
 
 
+def unwritable(path: str | os.PathLike[str], *, folder: bool = False) -> str | None:
+    """Why ``path`` cannot be written (``None`` when it can), found before any work is done.
+
+    ``folder=False``: ``path`` names a file; its folder must exist (commands never create
+    folders you name), ``path`` must not be a folder or a special file, and the folder must
+    take a new file.  ``folder=True``: ``path`` is a folder to write into, existing or to be
+    made in an existing parent.  Whether a folder takes a file is tried for real (a probe file
+    made and removed at once): permission bits say nothing for root, nor for ``/proc`` or a
+    read-only mount.
+    """
+    text = os.fspath(path)
+    if not text:
+        return "an empty name"
+    if len(text) > 4000 or any(len(part) > 255 for part in text.split(os.sep)):
+        return "the name is too long (at most 255 characters a folder or file, 4000 in all)"
+    if folder:
+        if os.path.isdir(text):
+            return _probe(text)
+        if os.path.exists(text):
+            return f"{_shown(text)!r} is a file, not a folder"
+        parent = os.path.dirname(os.path.normpath(text)) or "."
+        if not os.path.isdir(parent):
+            return f"folder {_shown(parent)!r} does not exist (create it first)"
+        return _probe(parent)
+    if os.path.isdir(text):
+        return f"{_shown(text)!r} is a folder: name a file in it"
+    where = os.path.dirname(text) or "."
+    if not os.path.isdir(where):
+        return (f"{_shown(where)!r} is not a folder" if os.path.exists(where)
+                else f"folder {_shown(where)!r} does not exist (create it first)")
+    if os.path.exists(text) and not os.path.isfile(text):
+        return f"{_shown(text)!r} is not a regular file"
+    if os.path.isfile(text) and not os.access(text, os.W_OK):
+        return f"no permission to overwrite {_shown(text)!r}"
+    return _probe(where)
+
+
+def _probe(folder: str) -> str | None:
+    try:
+        fd, name = tempfile.mkstemp(dir=folder, prefix=".cablebot-probe-")
+    except OSError as exc:
+        return f"folder {_shown(folder)!r} takes no new file ({exc.strerror or type(exc).__name__})"
+    os.close(fd)
+    os.unlink(name)
+    return None
+
+
 def output_file(text: str) -> str:
-    """argparse type for a file to write: its folder must exist (commands never create folders)."""
-    folder = os.path.dirname(text) or "."
-    if not os.path.isdir(folder):
-        raise argparse.ArgumentTypeError(f"folder {_shown(folder)!r} does not exist (create it first)")
+    """argparse type for a file to write (``-o``, ``--gif``, ``--save``, ``--csv``): refused at
+    once, in one line, when it cannot be written (see :func:`unwritable`)."""
+    why = unwritable(text)
+    if why is not None:
+        raise argparse.ArgumentTypeError(f"cannot write {_shown(text)!r}: {why}")
     return text
+
+
+def output_with(*suffixes: str) -> Callable[[str], str]:
+    """:func:`output_file` that also wants one of ``suffixes`` (``output_with(".gif")``)."""
+    def parse(text: str) -> str:
+        output_file(text)
+        if not text.lower().endswith(suffixes):
+            raise argparse.ArgumentTypeError(f"{_shown(text)!r}: the file must end in {' or '.join(suffixes)}")
+        return text
+    return parse
+
+
+def output_folder(text: str) -> Path:
+    """argparse type for a folder to write into (``screenshots --out``, ``notebook -o``)."""
+    why = unwritable(text, folder=True)
+    if why is not None:
+        raise argparse.ArgumentTypeError(f"cannot write into {_shown(text)!r}: {why}")
+    return Path(text)
+
+
+def note(text: str) -> None:
+    """Something a person must know about the result (on stderr, unless ``--quiet``)."""
+    from ..progress import is_quiet
+
+    if not is_quiet():
+        print(f"note: {text}", file=sys.stderr, flush=True)
+
+
+def checked_default(filename: str) -> Path:
+    """``cablebot-out/FILENAME`` (made when needed), refused at once when that folder cannot be written."""
+    from ..progress import default_output
+
+    out = default_output(filename)
+    why = unwritable(out.parent, folder=True)
+    if why is not None:
+        raise UsageError(f"cannot write the default output {str(out)!r}: {why}; name another with -o")
+    return out
+
+
+def check_output(path: str | os.PathLike[str], what: str) -> None:
+    """:func:`unwritable` for a path read from a file (a script's screenshot, say): raises :class:`UsageError`."""
+    why = unwritable(path)
+    if why is not None:
+        raise UsageError(f"{what}: cannot write {_shown(os.fspath(path))!r}: {why}")
+
+
+_ROLE = re.compile(r":[a-z]+:`~?([^`]+)`")
+_LITERAL = re.compile(r"``([^`]+)``")
+
+
+def plain_text(text: str | None) -> str | None:
+    """A docstring as ``--help`` shows it: reST roles and literals as plain words.
+
+    >>> plain_text("``cablebot notebook`` copies :mod:`cablebot.sandbox` notebooks")
+    'cablebot notebook copies cablebot.sandbox notebooks'
+    """
+    if text is None:
+        return None
+    return _LITERAL.sub(r"\1", _ROLE.sub(r"\1", text)).replace("::\n", ":\n")
 
 
 def negative_values(argv: Sequence[str]) -> list[str]:
@@ -94,6 +202,23 @@ def add_level_arg(parser: argparse.ArgumentParser, *, optional: bool = False) ->
 
 def open_level(args: argparse.Namespace) -> Level:
     return load_level(args.level)
+
+
+def add_limit_arg(parser: argparse.ArgumentParser) -> None:
+    """``--limit L`` for every command that lists or draws workspaces (the rule: ``core/limits.py``)."""
+    parser.add_argument("--limit", type=bounded_number(1e-9, 1e12), metavar="L",
+                        help="workspace length limit (default: the level's \"limit\"; a level without "
+                        "one needs it)")
+
+
+def limited_level(args: argparse.Namespace) -> Level:
+    """The level with the limit to use (``--limit``, else its own); a level with neither is refused."""
+    from dataclasses import replace
+
+    from cablebot.core.limits import require_limit
+
+    level = open_level(args)
+    return replace(level, limit=require_limit(level, args.limit))
 
 
 def print_json(obj: Any) -> None:

@@ -26,6 +26,7 @@ from cablebot.core.design import (
 )
 from cablebot.core.geometry import Point
 from cablebot.core.level import Level
+from cablebot.core.limits import require_limit
 
 from ..progress import bars_shown
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
@@ -126,8 +127,8 @@ def problem_of(level: Level, args: argparse.Namespace) -> DesignProblem:
         kwargs["n_anchors"] = args.anchors
     if args.limit is not None:
         kwargs["limit"] = args.limit
-    elif level.limit is None:
-        raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
+    else:
+        kwargs["limit"] = require_limit(level)
     return DesignProblem.from_level(level, **kwargs)
 
 

@@ -11,7 +11,7 @@ from cablebot.sandbox.scenario_play import cable_length_sums
 
 from ..progress import count, wrote
 from ._budget import add_budget_args, enumerate_level
-from ._common import UsageError, add_level_arg, bounded_number, open_level, print_json, rounded
+from ._common import UsageError, add_level_arg, bounded_number, open_level, output_with, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -30,8 +30,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--top", type=int, default=0, metavar="K",
                    help="show only the K boundaries with the largest expectation (default: all)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
-    p.add_argument("--gif", metavar="FILE", help="also write the scenario playback of the best "
-                   "boundary as an animated GIF (stages announced, words revised, areas, expectation)")
+    p.add_argument("--gif", metavar="FILE", type=output_with(".gif"),
+                   help="also write the scenario playback of the best boundary as an animated GIF "
+                   "(stages announced, words revised, areas, expectation)")
     add_budget_args(p)
     p.set_defaults(run=run)
 
@@ -122,8 +123,6 @@ def _ranked(level: Level, args: argparse.Namespace) -> tuple[list[Expectation], 
 def run(args: argparse.Namespace) -> int:
     if args.top < 0:
         raise UsageError(f"--top must be at least 0, got {args.top}")
-    if args.gif and not str(args.gif).lower().endswith(".gif"):
-        raise UsageError(f"--gif {args.gif}: the output must be a .gif file")
     level = open_level(args)
     ranked, source, complete = _ranked(level, args)
     if args.gif and ranked:

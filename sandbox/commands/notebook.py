@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from ..progress import wrote
-from ._common import UsageError
+from ._common import UsageError, output_folder
 
 EXAMPLES = "examples"
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
@@ -31,7 +31,7 @@ WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("notebook", help="copy the teaching notebooks here and open them in Jupyter",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("-o", "--output", type=Path, default=Path("cablebot-notebooks"), metavar="DIR",
+    p.add_argument("-o", "--output", type=output_folder, default=Path("cablebot-notebooks"), metavar="DIR",
                    help="folder to copy the notebooks to [./cablebot-notebooks]; existing files are kept")
     p.add_argument("--force", action="store_true", help="replace existing copies with the shipped notebooks")
     p.add_argument("--no-open", action="store_true", help="only copy the notebooks, do not start Jupyter")

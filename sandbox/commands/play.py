@@ -15,8 +15,18 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from ..progress import count, default_output, wrote
-from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file
+from ..progress import count, wrote
+from ._common import (
+    UsageError,
+    add_level_arg,
+    add_limit_arg,
+    bounded_number,
+    check_output,
+    checked_default,
+    limited_level,
+    output_file,
+    output_with,
+)
 from .render import size_arg
 
 
@@ -26,7 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_level_arg(p, optional=True)
     p.add_argument("--headless", action="store_true", help="no window even if a display exists")
     p.add_argument("--script", metavar="FILE", help="JSON list of input events to play (headless)")
-    p.add_argument("-o", "--output", metavar="FILE.png", type=output_file,
+    add_limit_arg(p)
+    p.add_argument("-o", "--output", metavar="FILE.png", type=output_with(".png"),
                    help="headless: the picture to write [cablebot-out/LEVEL.png]")
     p.add_argument("--size", type=size_arg, default=(800, 800), help="scene size WxH [800x800]")
     p.add_argument("--zoom", type=bounded_number(0.25, 4), default=1.0,
@@ -55,7 +66,7 @@ def workspace_table(workspaces: Sequence[Any], selected: int | None = None) -> s
 def run(args: argparse.Namespace) -> int:
     from cablebot.sandbox.app import has_display
 
-    level = open_level(args)
+    level = limited_level(args)
     headless = args.headless or not has_display()
     if headless:
         os.environ["SDL_VIDEODRIVER"] = "dummy"
@@ -85,14 +96,18 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
     from cablebot.sandbox.app_model import Model
     from cablebot.sandbox.render import level_scene, render_surface, save_png
 
+    out = args.output or checked_default(f"{level.name}.png")
     model = Model(level)
     scene = level_scene(level, model=model)
-    out = save_png(render_surface(scene, size=args.size), args.output or default_output(f"{level.name}.png"))
+    out = save_png(render_surface(scene, size=args.size), out)
     print(f"{level.title or level.name}: {count(len(model.workspaces), 'valid workspace')} with L = {model.limit:g}"
           + (f" ({model.error})" if model.error else ""))
     if model.workspaces:
         print(workspace_table(model.workspaces, model.selected))
-        own = ": the workspace the level's cables define" if model.own == model.selected else ""
+        own = ""
+        if model.own == model.selected:
+            own = (": the workspace the level's cables define" if level.cables else
+                   ": the workspace of straight cables (the level has no cables)")
         print(f"* highlighted in the picture{own}")
     print("no display: run with a display for the interactive window", file=sys.stderr)
     wrote(out)
@@ -104,6 +119,9 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
     from cablebot.sandbox.app_script import app_state, load_script, run_script
 
     steps = load_script(args.script)
+    for i, step in enumerate(steps, 1):  # every file the script writes, refused before it runs
+        if step.get("do") in ("screenshot", "dump") and isinstance(step.get("path"), str):
+            check_output(step["path"], f"script step {i} ({step['do']})")
     app = App(level, size=args.size, headless=headless, save_path=args.save,
               physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom)
     try:

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from ..progress import default_output, wrote
-from ._common import UsageError, add_level_arg, open_level, output_file
+from cablebot.core.rig import describe_rerig
+
+from ..progress import wrote
+from ._common import UsageError, add_level_arg, add_limit_arg, checked_default, limited_level, note, output_with
 
 LAYER_HELP = ("comma-separated layers: 'all', 'default', an explicit list, or changes to the "
               "default such as '+graph,-rays'")
@@ -26,7 +28,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("render", help="render a level to a PNG (no window)",
                        description="Render a level with its valid workspaces, cables and words to a PNG.")
     add_level_arg(p)
-    p.add_argument("-o", "--output", type=output_file, help="PNG file to write [cablebot-out/LEVEL.png]")
+    p.add_argument("-o", "--output", type=output_with(".png"), help="PNG file to write [cablebot-out/LEVEL.png]")
+    add_limit_arg(p)
     from cablebot.sandbox.render import LAYERS
 
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
@@ -44,10 +47,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 def run(args: argparse.Namespace) -> int:
     from cablebot.sandbox.render import level_scene, parse_layers, render_surface, save_png
 
-    level = open_level(args)
-    out = args.output or default_output(f"{level.name}.png")
-    if not str(out).lower().endswith(".png"):
-        raise UsageError(f"-o {out}: the output must be a .png file")
+    level = limited_level(args)
+    out = args.output or checked_default(f"{level.name}.png")
     if level.scenarios and not (args.single or args.tour or args.workspace is not None):
         from cablebot.sandbox.render_scenarios import scenario_sheet
 
@@ -63,7 +64,11 @@ def run(args: argparse.Namespace) -> int:
 
         if level.robot is None:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")
-        plan = plan_tour(level, workspace=scene.highlight, boundaries=scene.workspaces)
+        plan = plan_tour(level, workspace=index, boundaries=scene.workspaces)
         scene.tour = plan.path
+        if plan.workspace is not None:
+            scene.highlight = plan.workspace
+        if plan.rerig:
+            note(f"the tour in workspace #{index + 1} re-rigs the cables: {describe_rerig(plan.rerig)}")
     wrote(save_png(render_surface(scene, layers, args.size or (800, 800)), out))
     return 0

@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from cablebot.sandbox.render import Scene
 
 from ..progress import progress, wrote
-from ._common import source_checkout
+from ._common import output_folder, source_checkout
 
 _ROOT = source_checkout()
 SCREENSHOTS = (_ROOT / "screenshots") if _ROOT else Path("screenshots")
@@ -25,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser("screenshots", help="regenerate screenshots/<level>.png for every level",
                        description="Render every built-in level headless into screenshots/<level>.png, the golden "
                        "images of the render tests (--out: another folder).")
-    p.add_argument("--out", type=Path, default=SCREENSHOTS, help=f"folder [{SCREENSHOTS}]")
+    p.add_argument("--out", type=output_folder, default=SCREENSHOTS, help=f"folder [{SCREENSHOTS}]")
     p.add_argument("--only", nargs="*", metavar="LEVEL", help="just these level names")
     p.set_defaults(run=run)
 

@@ -5,11 +5,12 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from cablebot.core.limits import limit_hint, require_limit
 from cablebot.core.rig import describe_rerig
 from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
 from ..progress import count, wrote
-from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json, rounded
+from ._common import UsageError, add_level_arg, bounded_number, open_level, output_with, point_arg, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,7 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--limit", type=bounded_number(1e-9, 1e12), metavar="L",
                    help="workspace length limit (default: the level's)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
-    p.add_argument("--gif", metavar="FILE", type=output_file, help="also write the tour as an animated GIF")
+    p.add_argument("--gif", metavar="FILE", type=output_with(".gif"), help="also write the tour as an animated GIF")
     p.set_defaults(run=run)
 
 
@@ -48,6 +49,9 @@ def run(args: argparse.Namespace) -> int:
     from cablebot.core.workspace import level_workspaces
 
     boundaries = level_workspaces(level, args.limit)
+    if not boundaries and (args.workspace is not None or not level.cables):
+        lim = require_limit(level, args.limit)
+        raise UsageError(f"no valid workspace within L = {lim:g}: {limit_hint(level.environment, level.anchors)}")
     index = workspace_index(args.workspace, len(boundaries))
     plan = plan_tour(level, workspace=index, goal=args.goal, speed=args.speed,
                      dt=args.dt, boundaries=boundaries)

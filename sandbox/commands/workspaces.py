@@ -7,6 +7,7 @@ from typing import Any
 
 from cablebot.core.boundary import Boundary
 from cablebot.core.level import Level
+from cablebot.core.limits import limit_hint, require_limit
 from cablebot.core.workspace import boundary_from_cables, check_anchors, covering
 
 from ._budget import add_budget_args, enumerate_level
@@ -45,8 +46,6 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
             raise UsageError(f"level {level.name!r} has no cables: --from-cables needs a robot and a cable per anchor")
         found = [boundary_from_cables(level.environment, level.anchors, level.robot, level.cables)]
     else:
-        if args.limit is None and level.limit is None:
-            raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
         run = enumerate_level(level, args.limit, args, "workspaces")
         found, args.complete = run.workspaces, run.complete
     if args.cover_tasks:
@@ -73,6 +72,18 @@ def as_json(boundaries: list[Boundary], complete: bool = True) -> dict[str, Any]
     ]}
 
 
+def _none_found(level: Level, args: argparse.Namespace) -> str:
+    """Why the list is empty, with the length that would admit a workspace when the limit is the reason."""
+    if not args.complete:
+        return "no valid workspace found before the budget ran out (not complete)"
+    if args.cover_tasks:
+        return "no valid workspace covers every task"
+    if args.from_cables:
+        return "no valid workspace"
+    lim = require_limit(level, args.limit)
+    return f"no valid workspace within L = {lim:g}: {limit_hint(level.environment, level.anchors)}"
+
+
 def run(args: argparse.Namespace) -> int:
     level = open_level(args)
     found = find(level, args)
@@ -80,8 +91,7 @@ def run(args: argparse.Namespace) -> int:
         print_json(as_json(found, args.complete))
         return 0
     if not found:
-        print("no valid workspace" + (" covers every task" if args.cover_tasks else " within the limit")
-              + ("" if args.complete else " found before the budget ran out (not complete)"))
+        print(_none_found(level, args))
         return 0
     print(f"{'#':>3}  {'area':>10}  {'length':>9}  words (path i: anchor i -> i+1)")
     for i, b in enumerate(found, 1):
