@@ -22,6 +22,7 @@ from .freegroup import Word
 from .geometry import Point
 from .homotopy import homology_vector, homotopy_word
 from .level import Level, Scenario, builtin_levels, load_level, parse_level, save_level
+from .limits import require_limit, shortest_valid_length
 from .motion import CableState, CableTracker, OutsideWorkspaceError, Sample, WorkspaceMotion
 from .reconfigure import (
     Expectation,
@@ -32,7 +33,8 @@ from .reconfigure import (
     max_cable_lengths,
     motion_stages,
 )
-from .revision import apply_stages, revise, revise_literal, sweep_endpoint
+from .revision import revise, revise_literal, revised_word, stage_history, sweep_endpoint
+from .rig import Rerig, TasksOutsideError
 from .search import HomotopyPath, SearchStats, shortest_in_class, shortest_path, successive_classes
 from .statics import Statics, classify, tension_distribution
 from .tour import TourPlan, plan_tour, tour_search
@@ -47,14 +49,13 @@ from .workspace import (
 )
 
 __all__ = [
-    "Boundary", "CableState", "CableTracker", "CablebotError", "Environment", "Expectation",
-    "HomotopyPath", "InvalidLevelError", "InvalidWordError", "Level", "NoPathError", "Obstacle",
-    "OutsideWorkspaceError", "Point", "Sample", "Scenario", "SearchStats", "Statics", "TourPlan",
-    "VisibilityGraph", "Word", "WorkspaceError", "WorkspaceMotion", "apply_stages",
-    "best_expectation", "boundary_from_cables", "builtin_levels", "classify", "covering", "deform",
-    "expectations", "homology_vector", "homotopy_word", "level_expectations", "level_workspaces",
-    "load_level", "max_cable_lengths", "motion_stages", "pair_classes", "parse_level",
-    "plan_tour", "revise", "revise_literal", "save_level", "shortest_in_class", "shortest_path",
-    "successive_classes", "sweep_endpoint", "tension_distribution", "tour_search",
-    "valid_boundaries",
+    "Boundary", "CableState", "CableTracker", "CablebotError", "Environment", "Expectation", "HomotopyPath",
+    "InvalidLevelError", "InvalidWordError", "Level", "NoPathError", "Obstacle", "OutsideWorkspaceError",
+    "Point", "Rerig", "Sample", "Scenario", "SearchStats", "Statics", "TasksOutsideError", "TourPlan",
+    "VisibilityGraph", "Word", "WorkspaceError", "WorkspaceMotion", "best_expectation", "boundary_from_cables",
+    "builtin_levels", "classify", "covering", "deform", "expectations", "homology_vector", "homotopy_word",
+    "level_expectations", "level_workspaces", "load_level", "max_cable_lengths", "motion_stages",
+    "pair_classes", "parse_level", "plan_tour", "require_limit", "revise", "revise_literal", "revised_word",
+    "save_level", "shortest_in_class", "shortest_path", "shortest_valid_length", "stage_history",
+    "successive_classes", "sweep_endpoint", "tension_distribution", "tour_search", "valid_boundaries",
 ]

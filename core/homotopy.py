@@ -130,7 +130,27 @@ def polyline_codes(points: Sequence[Point], reps: FloatArray) -> tuple[int, ...]
 
 
 def homotopy_word(points: Sequence[Sequence[float]], env: Environment) -> Word:
-    """The h-signature of a polyline: the reduced word of ray crossings (paper §II-C)."""
+    """The h-signature of a polyline: the reduced word of ray crossings (paper §II-C).
+
+    Parameters
+    ----------
+    points : sequence of (float, float)
+        The polyline, in the direction the word reads.
+    env : Environment
+        Its obstacles' representative points and ids.
+
+    Returns
+    -------
+    Word
+        The reduced word.
+
+    Examples
+    --------
+    >>> from cablebot.core.environment import Environment, Obstacle
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> str(homotopy_word([(8, 8), (2, 8)], env)), str(homotopy_word([(5, 8), (2, 8)], env))
+    ('a', 'a')
+    """
     pts = [(float(x), float(y)) for x, y in points]
     return Word.from_codes(polyline_codes(pts, env.reps), env.ids)
 
@@ -144,6 +164,18 @@ def homology_vector(
     points, say), each with its own upward ray.  Our sign counts right-to-left crossings as
     ``+1`` -- the opposite of the paper's ``#_i``; for a closed loop a non-zero entry means the
     point is enclosed (counter-clockwise loops give ``+1``).
+
+    Parameters
+    ----------
+    points : sequence of (float, float)
+        The polyline (closed for an enclosure test).
+    where : Environment or sequence of (float, float)
+        Whose rays count.
+
+    Returns
+    -------
+    numpy.ndarray
+        One signed crossing count per representative point.
     """
     reps = where.reps if isinstance(where, Environment) else np.asarray(where, float).reshape(-1, 2)
     pts = [(float(x), float(y)) for x, y in points]

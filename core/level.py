@@ -144,6 +144,25 @@ def parse_level(data: Any, *, source: str = "level") -> Level:
     in [0, 1] summing to 1, moves of existing obstacles, and a motion that keeps obstacles inside
     the bounds and disjoint at every instant.  ``source`` names the file in messages.
 
+    Parameters
+    ----------
+    data : object
+        Decoded JSON (a dict for a valid level).
+    source : str
+        How messages name the file.
+
+    Returns
+    -------
+    Level
+        The validated level.
+
+    Raises
+    ------
+    InvalidLevelError
+        The first problem found; ``field`` names where, ``reason`` says why.
+
+    Examples
+    --------
     >>> level = parse_level({"format": 1, "name": "demo", "bounds": [10, 10],
     ...     "obstacles": [{"id": "a", "points": [[4, 4], [6, 4], [6, 6], [4, 6]]}],
     ...     "anchors": [[0, 0], [10, 0], [10, 10]]})
@@ -414,7 +433,13 @@ def level_path(name_or_path: str | Path) -> Path:
 
 
 def builtin_levels() -> list[Path]:
-    """Paths of the built-in levels, sorted by name."""
+    """Paths of the built-in levels, sorted by name.
+
+    Returns
+    -------
+    list of pathlib.Path
+        One file per built-in level.
+    """
     return sorted(LEVELS_DIR.glob("*.json"))
 
 
@@ -432,6 +457,21 @@ def load_level(name_or_path: str | Path) -> Level:
 
     Every problem (missing file, unreadable bytes, bad JSON with its line and column, duplicate
     keys, invalid content) raises :class:`InvalidLevelError`; an example is in :func:`save_level`.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        A level file, or the name of a built-in level (``"paper-fig7"``).
+
+    Returns
+    -------
+    Level
+        The validated level.
+
+    Raises
+    ------
+    InvalidLevelError
+        The file is missing, unreadable, not JSON, or not a valid level.
     """
     path = level_path(name_or_path)
     try:
@@ -474,6 +514,25 @@ def _shown(text: str) -> str:
 def save_level(level: Level, path: str | Path) -> Path:
     """Write ``level`` as indented JSON; :func:`load_level` reads it back to an equal level.
 
+    Parameters
+    ----------
+    level : Level
+        The level to write.
+    path : str or pathlib.Path
+        The file; written beside and renamed, so a failed write leaves the old file.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    InvalidLevelError
+        The level would not load again (the message names the field).
+
+    Examples
+    --------
     >>> import pathlib, tempfile
     >>> level = parse_level({"format": 1, "name": "demo", "bounds": [10, 10], "obstacles": [],
     ...     "anchors": [[0, 0], [10, 10]]})

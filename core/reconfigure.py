@@ -39,7 +39,7 @@ from .errors import InvalidLevelError, NoPathError
 from .freegroup import Word
 from .geometry import Point, as_point
 from .level import Level, Scenario
-from .revision import Crossing, Stage, Sweep, apply_stages
+from .revision import Crossing, Stage, Sweep, stage_history
 from .search import HomotopyPath, shortest_in_class
 from .visibility import VisibilityGraph
 
@@ -173,6 +173,20 @@ def motion_stages(
 
     ``points`` are fixed points whose sweeps matter (the anchors); a :class:`Sweep` names its
     point by index in ``points``.  See the module docstring for ties.
+
+    Parameters
+    ----------
+    env : Environment
+        The obstacles before the motion.
+    scenario : Scenario
+        The motion (offsets along waypoints over t in [0, 1]).
+    points : iterable of (float, float)
+        Fixed points whose sweeps count (the anchors, the robot).
+
+    Returns
+    -------
+    list of Crossing or Sweep
+        The stages in time order.
     """
     _check_scenario(env, scenario)
     fixed = [(Frac(float(p[0])), Frac(float(p[1]))) for p in points]
@@ -258,6 +272,22 @@ def max_cable_lengths(
     ``c_i -> c_j`` in the class ``h(tau_i) h(tau_i+1) ... h(tau_j-1)`` (indices mod n) of the
     boundary words.  For a null-homotopic boundary the class is the same both ways round.
 
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+    words : sequence of Word or str
+        The boundary's words, ``words[i]`` for the side ``c_i -> c_i+1``.
+
+    Returns
+    -------
+    tuple of float
+        Each cable's maximum length, in anchor order.
+
+    Examples
+    --------
     >>> from cablebot.core.environment import Environment
     >>> corners = [(0, 0), (0, 10), (10, 10), (10, 0)]
     >>> [round(x, 3) for x in max_cable_lengths(Environment(10, 10), corners, ["", "", "", ""])]
@@ -291,7 +321,7 @@ def _configuration(
 def _revised(words: Sequence[Word], stages: Sequence[Stage]) -> list[tuple[Word, ...]]:
     """Table I: each path's word after every stage (path ``k`` runs from anchor k to k+1)."""
     n = len(words)
-    per_path = [apply_stages(words[k], stages, start=k, end=(k + 1) % n) for k in range(n)]
+    per_path = [stage_history(words[k], stages, start=k, end=(k + 1) % n) for k in range(n)]
     return [tuple(per_path[k][s] for k in range(n)) for s in range(len(stages))]
 
 
@@ -311,6 +341,28 @@ def deform(
     ``cables`` the maximum cable lengths (§IV-C-4) are computed too.  (``search`` is an
     internal cache of the moved environment's graph, shared by :func:`expectations`.)
 
+    Parameters
+    ----------
+    env : Environment
+        The obstacles before the motion.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+    words : sequence of Word or str
+        The boundary's words.
+    scenario : Scenario
+        The motion.
+    cables : bool
+        Also compute the maximum cable lengths.
+    search : optional
+        Internal: a cache of the moved environment's graph.
+
+    Returns
+    -------
+    Configuration
+        The stages, revised words, deformed paths and area.
+
+    Examples
+    --------
     >>> from cablebot.core.environment import Environment, Obstacle
     >>> env = Environment(200, 200, (Obstacle.make("a", [(40, 120), (60, 120), (60, 140), (40, 140)], (50, 130)),
     ...                              Obstacle.make("b", [(120, 40), (140, 40), (140, 60), (120, 60)], (130, 50))))
@@ -375,6 +427,33 @@ def expectations(
     ``boundaries`` are :class:`Boundary` objects or word lists.  One visibility graph is built
     per configuration and shortest paths are shared between boundaries.
 
+    Parameters
+    ----------
+    env : Environment
+        The obstacles before the motion.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+    boundaries : iterable of Boundary or of word lists
+        The boundaries to evaluate.
+    scenarios : sequence of Scenario
+        The potential motions, with probabilities summing to 1.
+    cables : bool
+        Also compute the maximum cable lengths.
+
+    Returns
+    -------
+    list of Expectation
+        Largest expectation first.
+
+    Raises
+    ------
+    InvalidLevelError
+        No scenario given.
+    CablebotError
+        A revised class has no path in a moved configuration.
+
+    Examples
+    --------
     >>> from cablebot.core.environment import Environment, Obstacle
     >>> env = Environment(200, 200, (Obstacle.make("a", [(40, 120), (60, 120), (60, 140), (40, 140)], (50, 130)),
     ...                              Obstacle.make("b", [(120, 40), (140, 40), (140, 60), (120, 60)], (130, 50))))
@@ -407,7 +486,23 @@ def best_expectation(
     boundaries: Iterable[Sequence[Word | str] | Boundary],
     scenarios: Sequence[Scenario],
 ) -> Expectation:
-    """The boundary with the largest expected area (§IV-C-3), with its cable lengths."""
+    """The boundary with the largest expected area (§IV-C-3), with its cable lengths.
+
+    Parameters
+    ----------
+    env, anchors, boundaries, scenarios
+        As in :func:`expectations`.
+
+    Returns
+    -------
+    Expectation
+        The largest expectation, with the maximum cable lengths.
+
+    Raises
+    ------
+    NoPathError
+        No boundary to choose from.
+    """
     ranked = expectations(env, anchors, boundaries, scenarios, cables=False)
     if not ranked:
         raise NoPathError("no boundary to choose from")
@@ -422,6 +517,25 @@ def level_expectations(
 
     With cables the level's current boundary (§IV-A) is evaluated (``"cables"``); otherwise
     every valid boundary up to the length limit (``"limit"``), largest expectation first.
+
+    Parameters
+    ----------
+    level : Level
+        A level with scenarios.
+    limit : float, optional
+        Evaluate every valid boundary up to this length, even when the level has cables.
+    cables : bool
+        Also compute the maximum cable lengths.
+
+    Returns
+    -------
+    tuple of (list of Expectation, str)
+        The expectations, largest first, and ``"cables"`` or ``"limit"``.
+
+    Raises
+    ------
+    InvalidLevelError
+        The level has no scenarios, has cables but no robot, or needs a limit it does not set.
     """
     from .workspace import boundary_from_cables, level_workspaces
 

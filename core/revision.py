@@ -36,8 +36,8 @@ from .errors import InvalidWordError
 from .freegroup import Letter, Word
 
 __all__ = [
-    "Crossing", "Sweep", "Stage", "revise", "revise_literal", "sweep_endpoint", "apply_stages",
-    "along_letter",
+    "Crossing", "Sweep", "Stage", "revise", "revise_literal", "sweep_endpoint", "stage_history",
+    "revised_word", "apply_stages", "along_letter",
 ]
 
 End = Literal["start", "end"]
@@ -97,10 +97,40 @@ def _check_mover(mover: str, ray: str) -> None:
 def revise(word: Word | str, mover: str, along: Word | str) -> Word:
     """The exact revision of one crossing stage: the point-push automorphism (§IV-C-2).
 
-    ``zeta_mover`` crosses ``r_b`` where ``along`` is ``b^-1`` (left to right) or ``b`` (right to
-    left).  With ``along = b^e`` each letter ``mover`` becomes ``b^e mover b^-e``; ``mover^-1``
-    becomes the inverse; other letters are unchanged; the result is reduced.
+    Obstacle ``mover``'s representative point crosses the ray of obstacle ``b``; ``along`` is the
+    word that crossing writes for the mover's own trajectory (the paper's "``zeta_a`` going
+    along ``b^-1``"), so it reads like any path's word:
 
+    ==========  ==========================================  ========================
+    ``along``   ``zeta_mover`` crosses ``r_b``              letter ``mover`` becomes
+    ==========  ==========================================  ========================
+    ``"b^-1"``  left to right (moving towards +x)           ``b^-1 mover b``
+    ``"b"``     right to left (moving towards -x)           ``b mover b^-1``
+    ==========  ==========================================  ========================
+
+    ``mover^-1`` becomes the inverse, other letters are unchanged, and the result is reduced.
+
+    Parameters
+    ----------
+    word : Word or str
+        The path's word before the stage (``"a b^-1"`` or a :class:`Word`).
+    mover : str
+        The id of the obstacle whose representative point moves.
+    along : Word or str
+        One letter, ``b`` or ``b^-1``: the ray crossed and the way across (table above).
+
+    Returns
+    -------
+    Word
+        The word after the stage, reduced.
+
+    Raises
+    ------
+    InvalidWordError
+        ``along`` is not one letter, a word cannot be parsed, or ``mover`` is ``along``'s obstacle.
+
+    Examples
+    --------
     >>> str(revise("g b g^-1", "b", "g^-1")), str(revise("g b g^-1", "b", "a"))
     ('b', 'g a b a^-1 g^-1')
     """
@@ -121,6 +151,29 @@ def sweep_endpoint(word: Word | str, ray: str, *, at: End, direction: Direction)
     A ray moving right past the end point appends ``ray``; moving left appends ``ray^-1``.  At
     the start point the same sweep prepends the inverse letter.
 
+    Parameters
+    ----------
+    word : Word or str
+        The path's word before the sweep.
+    ray : str
+        The id of the obstacle whose ray moves.
+    at : {"start", "end"}
+        Which end point of the path the ray sweeps over.
+    direction : {"right", "left"}
+        Which way the ray moves.
+
+    Returns
+    -------
+    Word
+        The corrected word, reduced.
+
+    Raises
+    ------
+    ValueError
+        ``at`` or ``direction`` is not one of the values above.
+
+    Examples
+    --------
     >>> str(sweep_endpoint("a b", "b", at="end", direction="left"))
     'a'
     >>> str(sweep_endpoint("a", "a", at="start", direction="right"))
@@ -146,6 +199,27 @@ def revise_literal(word: Word | str, mover: str, along: Word | str) -> Word:
     its left and ``b^-e`` on its right (``along = b^e``); otherwise leave it; finally *simplify*
     (free reduction).  Not always right: see the module docstring.
 
+    Parameters
+    ----------
+    word : Word or str
+        The path's word before the stage.
+    mover : str
+        The id of the obstacle whose representative point moves.
+    along : Word or str
+        One letter, as in :func:`revise` (``"b^-1"``: left to right across ``r_b``).
+
+    Returns
+    -------
+    Word
+        The word the literal rules give, reduced.
+
+    Raises
+    ------
+    InvalidWordError
+        As :func:`revise`.
+
+    Examples
+    --------
     >>> str(revise_literal("a^-1 b^-1 g^-1", "a", "b^-1")), str(revise_literal("g b g^-1", "b", "g^-1"))
     ('b^-1 a^-1 g^-1', 'b')
     """
@@ -176,7 +250,7 @@ def revise_literal(word: Word | str, mover: str, along: Word | str) -> Word:
     return Word(out)
 
 
-def apply_stages(
+def stage_history(
     word: Word | str,
     stages: Iterable[Stage],
     *,
@@ -184,14 +258,30 @@ def apply_stages(
     end: int | None = None,
     exact: bool = True,
 ) -> list[Word]:
-    """Revise a path's word through ``stages`` in order; returns the word after each stage.
+    """A path's word after each stage in turn (§IV-C-2, Table I's rows); see :func:`revised_word` for the last.
 
-    ``start`` and ``end`` are the indices of the path's end points among the fixed points the
-    sweeps refer to; sweeps of other points leave the word as it is.  With
-    ``exact=False`` crossings use :func:`revise_literal` instead of :func:`revise`.
+    Parameters
+    ----------
+    word : Word or str
+        The path's word before the first stage.
+    stages : iterable of Crossing or Sweep
+        The stages in time order (:func:`cablebot.core.reconfigure.motion_stages`).
+    start, end : int, optional
+        The indices of the path's end points among the fixed points the sweeps refer to; a
+        sweep of another point leaves the word as it is.
+    exact : bool
+        Crossings by the point-push :func:`revise` (default) or by the paper's literal rules
+        (:func:`revise_literal`).
 
+    Returns
+    -------
+    list of Word
+        One word per stage: ``[k]`` is the word after stage ``k``; empty when there are no stages.
+
+    Examples
+    --------
     >>> stages = [Crossing(0.3, "a", "b", "b^-1"), Crossing(0.7, "a", "g", "g^-1")]
-    >>> [str(w) for w in apply_stages("a", stages)]
+    >>> [str(w) for w in stage_history("a", stages)]
     ['b^-1 a b', 'b^-1 g^-1 a g b']
     """
     step = revise if exact else revise_literal
@@ -208,3 +298,35 @@ def apply_stages(
         out.append(w)
     return out
 
+
+def revised_word(
+    word: Word | str,
+    stages: Iterable[Stage],
+    *,
+    start: int | None = None,
+    end: int | None = None,
+    exact: bool = True,
+) -> Word:
+    """A path's word after all ``stages`` (the word itself when there are none).
+
+    Parameters
+    ----------
+    word, stages, start, end, exact
+        As in :func:`stage_history`.
+
+    Returns
+    -------
+    Word
+        The word after the last stage.
+
+    Examples
+    --------
+    >>> str(revised_word("a", [Crossing(0.3, "a", "b", "b^-1")])), str(revised_word("a", []))
+    ('b^-1 a b', 'a')
+    """
+    history = stage_history(word, stages, start=start, end=end, exact=exact)
+    return history[-1] if history else _word(word)
+
+
+apply_stages = stage_history
+"""The former name of :func:`stage_history` (it returns every stage's word, not only the last)."""

@@ -271,6 +271,26 @@ def successive_classes(
     shortest path is its unique taut path, every prefix of which is itself taut, and a path
     with a tangled prefix is tangled.  It turns the exponential growth of winding classes into
     the far smaller growth of untangled ones.
+
+    Parameters
+    ----------
+    g : VisibilityGraph
+        The visibility graph to search.
+    start, goal : (float, float) or int
+        Points (added to the graph while the generator runs) or vertex ids.
+    limit : float
+        Stop after the classes whose shortest path is at most this long (default: never).
+    taut : bool
+        Prune non-taut transitions (exact, much faster; ``False`` for the plain search).
+    stats : SearchStats, optional
+        Filled with the search's counts as it runs.
+    simple : bool
+        Only classes whose shortest path is a simple polyline.
+
+    Yields
+    ------
+    HomotopyPath
+        The shortest path of each class, in increasing length.
     """
     with _endpoints(g, start, goal) as (s, t):
         for cost, codes, vs in _search(g, s, t, target=None, limit=limit, taut=taut, stats=stats, simple=simple):
@@ -300,6 +320,41 @@ def shortest_in_class(
     once.  ``max_states`` (default :data:`CLASS_STATES`) bounds the search for a class that has
     paths (:class:`SearchBudgetError`); ``None`` lifts the bound.  The states grow
     exponentially with the word's length.
+
+    Parameters
+    ----------
+    g : VisibilityGraph
+        The visibility graph to search.
+    start, goal : (float, float) or int
+        Points (added to the graph for the search) or vertex ids.
+    word : Word or str
+        The homotopy class, read start -> goal (``"a b^-1"``, ``"(empty)"``).
+    taut : bool
+        Prune non-taut transitions (exact).
+    limit : float
+        Give up on paths longer than this.
+    stats : SearchStats, optional
+        Filled with the search's counts.
+    bound : sequence of float, optional
+        A consistent lower bound on the distance from each vertex to the goal.
+    max_states : int or None
+        Search states before giving up (``None``: no bound).
+
+    Returns
+    -------
+    HomotopyPath
+        The shortest path in the class, with its length.
+
+    Raises
+    ------
+    ClassNotRealizedError
+        No path has this word (it passes between touching solids).
+    SearchBudgetError
+        ``max_states`` states were searched without reaching the goal.
+    NoPathError
+        No path within ``limit``, or an end point inside an obstacle.
+    InvalidWordError
+        ``word`` cannot be read or names an unknown obstacle.
     """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)
@@ -317,7 +372,20 @@ def shortest_in_class(
 
 
 def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequence[float] | int) -> HomotopyPath:
-    """The plain shortest path, whatever its class: A* on the visibility graph, no words."""
+    """The plain shortest path, whatever its class: A* on the visibility graph, no words.
+
+    Parameters
+    ----------
+    g : VisibilityGraph
+        The visibility graph to search.
+    start, goal : (float, float) or int
+        Points (added to the graph for the search) or vertex ids.
+
+    Returns
+    -------
+    HomotopyPath
+        The path with its word (start -> goal) and length.
+    """
     with _endpoints(g, start, goal) as (s, t):
         vs, cost = _astar(g, s, t)
         vs = vs if len(vs) > 1 else vs * 2

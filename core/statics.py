@@ -128,6 +128,20 @@ def tension_distribution(
     """Tensions ``F >= 0`` with ``sum F_i e_i + load = 0`` (summing to 1 when ``load`` is zero).
 
     ``None`` when no such tensions exist (the residual exceeds ``tol``).
+
+    Parameters
+    ----------
+    directions : numpy.ndarray
+        Unit vectors from the robot along each taut cable, shape ``(n, 2)``.
+    load : (float, float)
+        An external force on the robot (default none).
+    tol : float
+        Largest residual force accepted.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The tensions, one per cable, or ``None`` when no non-negative tensions balance the load.
     """
     e = np.asarray(directions, float).reshape(-1, 2)
     if len(e) == 0:
@@ -154,6 +168,22 @@ def classify(
 
     ``targets`` are the cables' temporary control points.  With ``env`` given, a robot on an
     obstacle's edge or corner is in the touching state, whatever the directions.
+
+    Parameters
+    ----------
+    robot : (float, float)
+        The robot's position.
+    targets : sequence of (float, float)
+        Each cable's control point.
+    env : Environment, optional
+        The obstacles, to detect the touching state.
+    tol : float
+        Tolerance of the spanning test.
+
+    Returns
+    -------
+    Statics
+        The state (interior, boundary or touching) and the tensions.
     """
     r = as_point(robot)
     e = unit_directions(r, targets)

@@ -206,6 +206,31 @@ def tour_search(
     §VI (plain Dijkstra with ``heuristic=False``); ``expanded`` counts the states popped.  Both
     are exact and return the same length.  Raises :class:`NoPathError` when some task or the
     goal cannot be reached.
+
+    Parameters
+    ----------
+    graph : WorkspaceGraph
+        The workspace's graph (:func:`workspace_graph`).
+    start, goal : int
+        Vertex ids of the tour's start and end.
+    tasks : sequence of int
+        Vertex ids of the tasks (at most :data:`MAX_TASKS`).
+    heuristic : bool
+        ``method="reference"`` only: A* (default) or plain Dijkstra.
+    method : {"held-karp", "reference"}
+        Which exact search runs.
+
+    Returns
+    -------
+    TourResult
+        The task order (indices into ``tasks``), the length, and the walk's vertices and points.
+
+    Raises
+    ------
+    NoPathError
+        Some task or the goal cannot be reached inside the workspace.
+    CablebotError
+        Too many tasks, or an unknown ``method``.
     """
     if method == "held-karp":
         return _held_karp_search(graph, start, goal, tasks)
@@ -541,7 +566,7 @@ def plan_tour(
     >>> from cablebot.core import load_level
     >>> plan = plan_tour(load_level("one-square"), dt=1.0)
     >>> plan.workspace is None, plan.rerig, [t + 1 for t in plan.order]
-    (True, (), [1, 2])
+    (True, (), [2, 1])
     """
     _check_request(level, speed, dt)
     start = as_point(level.robot)

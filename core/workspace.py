@@ -126,6 +126,27 @@ def pair_classes(
     building ``VisibilityGraph(env, anchors)`` (whose vertex ids the paths then refer to); it
     only pays when the searches take seconds (see tests/benchmarks/RESULTS.md).
 
+    Parameters
+    ----------
+    g : VisibilityGraph
+        A visibility graph holding ``anchors`` as its fixed points.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+    limit : float
+        The length limit L on a whole boundary.
+    parallel : bool
+        One worker process per pair.
+    progress : callable, optional
+        Receives short status messages.
+
+    Returns
+    -------
+    list of list of HomotopyPath
+        ``result[i]``: the classes of pair ``c_i -> c_i+1`` Alg. 1 keeps, in increasing length
+        (all lists empty when some pair has no path within the limit).
+
+    Examples
+    --------
     >>> from cablebot.core.environment import Environment
     >>> env = Environment(100, 50)
     >>> g = VisibilityGraph(env, [(0, 0), (100, 0)])
@@ -171,6 +192,35 @@ def valid_boundaries(
     (:func:`pair_classes`) with the meet-in-the-middle join below, and ``"nested"`` the same
     searches with the paper's nested loops.  All three return the same list.  ``parallel``
     runs the reference pair searches in worker processes.
+
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls (at least two).
+    limit : float
+        The length limit L on the whole boundary (positive).
+    method : {"fast", "reference", "nested"}
+        Which enumeration runs (all three give the same list).
+    graph : VisibilityGraph, optional
+        A visibility graph of ``env`` with ``anchors`` to reuse.
+    parallel : bool
+        Pair searches in worker processes (``"reference"`` and ``"nested"`` only).
+    progress : callable, optional
+        Receives short status messages.
+
+    Returns
+    -------
+    list of Boundary
+        Sorted by area, largest first.
+
+    Raises
+    ------
+    InvalidLevelError
+        Fewer than two anchors, an anchor off the walls, or a limit that is not positive.
+    WorkspaceError
+        An unknown ``method``, or ``parallel`` with ``method="fast"``.
     """
     pts = check_anchors(anchors)
     if not limit > 0:
@@ -285,6 +335,33 @@ def boundary_from_cables(
     the shortest path from ``c_i`` to ``c_i+1`` in class ``h(b_i)^-1 h(b_i+1)``.  The robot
     must lie inside the result (else :class:`WorkspaceError`: the cables were tangled).
 
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+    robot : (float, float)
+        The robot's position, where every cable starts.
+    cables : sequence of polylines
+        Cable ``i`` from the robot to anchor ``i``.
+    graph : VisibilityGraph, optional
+        A visibility graph of ``env`` with ``anchors`` to reuse.
+
+    Returns
+    -------
+    Boundary
+        The workspace the cables define.
+
+    Raises
+    ------
+    InvalidLevelError
+        A cable does not run from the robot to its anchor, or passes through an obstacle.
+    WorkspaceError
+        The robot is outside the result (the cables are tangled).
+
+    Examples
+    --------
     >>> from cablebot.core.environment import Environment, Obstacle
     >>> square = Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100))
     >>> env = Environment(200, 200, (square,))
@@ -333,6 +410,18 @@ def covering(boundaries: Iterable[Boundary], tasks: Sequence[Sequence[float]]) -
     A task point is enclosed when the loop's H-signature component for it (its own upward
     ray) is non-zero; a task on the boundary loop counts as covered, as in :meth:`Boundary.contains`
     and the tour (the closed workspace); with no tasks every boundary qualifies.
+
+    Parameters
+    ----------
+    boundaries : iterable of Boundary
+        Candidate workspaces.
+    tasks : sequence of (float, float)
+        The task points.
+
+    Returns
+    -------
+    list of Boundary
+        Those holding every task, largest first.
     """
     t = [as_point(p) for p in tasks]
 

@@ -26,7 +26,7 @@ from cablebot.core.environment import Environment
 from cablebot.core.homotopy import homotopy_word
 from cablebot.core.level import load_level, parse_level
 from cablebot.core.reconfigure import motion_stages
-from cablebot.core.revision import apply_stages
+from cablebot.core.revision import revised_word
 from cablebot.core.search import shortest_in_class
 from cablebot.core.tour import plan_tour
 from cablebot.core.visibility import VisibilityGraph
@@ -229,7 +229,7 @@ def test_moving_obstacles_deform_cables_into_the_revised_words(name):
     scenario = next(s for s in level.scenarios if s.name == name)
     stages = motion_stages(env, scenario, [level.robot, *level.anchors])
     expected = [
-        str(apply_stages(homotopy_word(c, env), stages, start=0, end=i + 1)[-1] if stages else homotopy_word(c, env))
+        str(revised_word(homotopy_word(c, env), stages, start=0, end=i + 1))
         for i, c in enumerate(level.cables)
     ]
     assert expected != [str(homotopy_word(c, env)) for c in level.cables]  # the motion matters

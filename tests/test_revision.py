@@ -29,7 +29,7 @@ from cablebot.core.freegroup import Word
 from cablebot.core.homotopy import polyline_codes
 from cablebot.core.level import Scenario, load_level
 from cablebot.core.reconfigure import motion_stages
-from cablebot.core.revision import Crossing, Sweep, apply_stages, revise, revise_literal, sweep_endpoint
+from cablebot.core.revision import Crossing, Sweep, revise, revise_literal, stage_history, sweep_endpoint
 
 IDS = ("a", "b", "c", "d")
 
@@ -218,7 +218,7 @@ def env_of(reps: np.ndarray, ids=IDS, size: float = 1000.0) -> Environment:
 
 def exact_word(word: Word, reps: np.ndarray, scenario: Scenario, s, t, ids=IDS) -> Word:
     stages = motion_stages(env_of(reps, ids), scenario, [s, t])
-    hist = apply_stages(word, stages, start=0, end=1)
+    hist = stage_history(word, stages, start=0, end=1)
     return hist[-1] if hist else word
 
 
@@ -244,7 +244,7 @@ def test_table_one_from_the_level_motion() -> None:
             (m, a) for m, a, _ in TABLE_I[sc.name]
         ]
         assert not any(isinstance(s, Sweep) for s in stages)
-        rows = [apply_stages(words[k], stages, start=k, end=(k + 1) % 4) for k in range(4)]
+        rows = [stage_history(words[k], stages, start=k, end=(k + 1) % 4) for k in range(4)]
         for j, (_, _, expected) in enumerate(TABLE_I[sc.name]):
             assert [str(rows[k][j]) for k in range(4)] == expected
 
