@@ -129,8 +129,19 @@ def polyline_codes(points: Sequence[Point], reps: FloatArray) -> tuple[int, ...]
     return reduce_codes(codes)
 
 
-def homotopy_word(points: Sequence[Sequence[float]], env: Environment) -> Word:
+def homotopy_word(
+    points: Sequence[Sequence[float]], env: Environment, *, base: Sequence[float] | None = None
+) -> Word:
     """The h-signature of a polyline: the reduced word of ray crossings (paper §II-C).
+
+    A point exactly on a ray's line (``x == zeta.x``) counts as right of it (the half-open
+    rule of docs/design.md), here and in every other reading of a word, so a polyline's word
+    is the product of its pieces' words wherever it is cut.  A word is therefore a property of
+    the polyline's end points, not only of its shape: a robot a hair left of a ray has other
+    cable words than one on it.  ``base`` reads the word from another start point, as if the
+    polyline began with the straight segment ``base -> points[0]``: a physical chain whose
+    robot end has drifted a little from where the planner put the robot reads, from the
+    planner's point, the planner's word whenever the two are homotopic.
 
     Parameters
     ----------
@@ -138,6 +149,8 @@ def homotopy_word(points: Sequence[Sequence[float]], env: Environment) -> Word:
         The polyline, in the direction the word reads.
     env : Environment
         Its obstacles' representative points and ids.
+    base : (float, float), optional
+        Read the word from this point instead of ``points[0]``.
 
     Returns
     -------
@@ -150,8 +163,12 @@ def homotopy_word(points: Sequence[Sequence[float]], env: Environment) -> Word:
     >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
     >>> str(homotopy_word([(8, 8), (2, 8)], env)), str(homotopy_word([(5, 8), (2, 8)], env))
     ('a', 'a')
+    >>> str(homotopy_word([(4.999, 8), (2, 8)], env)), str(homotopy_word([(4.999, 8), (2, 8)], env, base=(5, 8)))
+    ('(empty)', 'a')
     """
     pts = [(float(x), float(y)) for x, y in points]
+    if base is not None:
+        pts.insert(0, (float(base[0]), float(base[1])))
     return Word.from_codes(polyline_codes(pts, env.reps), env.ids)
 
 

@@ -590,7 +590,7 @@ def plan_tour(
     except (OutsideWorkspaceError, NoPathError) as exc:
         raise CablebotError(f"{label} cannot drive the cables along the tour: "
                             f"{_cable_trouble(motion, exc)}") from None
-    first = [c.word for c in samples[0].cables] if samples else motion.cable_words(start)
+    first = [c.word for c in (samples[0].cables if samples else motion.cables_at(start))]  # robot -> anchor
     return TourPlan(k, boundary, tour.order, tour.length, path, samples, tour.expanded,
                     rerig(cable_words(level), first))
 
