@@ -134,6 +134,7 @@ FLAGS: list[tuple[str, str, str, tuple[str, ...]]] = [
     ("design", "--budget", "text", ("three-winches",)),
     ("play", "-o", "file.png", ("--headless",)), ("play", "--save", "file.json", ("--headless",)),
     ("screenshots", "--out", "folder", ("--only", "one-square")), ("notebook", "-o", "folder", ("--no-open",)),
+    ("bench", "--peers-env", "folder", ("--list",)),
 ]
 
 
@@ -142,7 +143,7 @@ def generated_cases() -> list[tuple[str, ...]]:
     unless the other arguments name one; commands without a level take none)."""
     out = []
     for cmd, opt, kind, base in FLAGS:
-        level = () if cmd in ("screenshots", "notebook") or (base and not base[0].startswith("-")) else (L,)
+        level = () if cmd in ("screenshots", "notebook", "bench") or (base and not base[0].startswith("-")) else (L,)
         if opt in base:
             i = base.index(opt)
             base = base[:i] + base[i + 2:]

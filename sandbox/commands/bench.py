@@ -21,7 +21,7 @@ import venv
 from pathlib import Path
 
 from ..progress import wrote
-from ._common import UsageError, source_checkout
+from ._common import UsageError, output_folder, source_checkout
 
 STAMP = "cablebot-bench.json"
 WRITE_ENV = "CABLEBOT_BENCH_WRITE"  # read by tests/benchmarks/_results.py
@@ -33,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("names", nargs="*", metavar="NAME", help="benchmarks to run (default: all); --list shows them")
     p.add_argument("--list", action="store_true", help="list the benchmarks and the peers each one needs")
     p.add_argument("--write", action="store_true", help="also record the tables in tests/benchmarks/RESULTS.md")
-    p.add_argument("--peers-env", type=Path, metavar="DIR",
+    p.add_argument("--peers-env", type=output_folder, metavar="DIR",
                    help=f"the peers' virtual environment [{default_peers_env()}]")
     p.set_defaults(run=run)
 
