@@ -25,11 +25,15 @@ import shapely
 
 from .boundary import boundary_ring
 from .environment import Environment
+from .errors import CablebotError, NoPathError
 from .freegroup import Word
 from .geometry import Point
 from .motion import TOLERANCE, OutsideWorkspaceError, workspace_region
 
-__all__ = ["Rerig", "TasksOutsideError", "rerig", "cable_words", "describe_rerig", "own_workspace", "holds"]
+__all__ = [
+    "Rerig", "TasksOutsideError", "rerig", "cable_words", "describe_rerig", "own_workspace", "holds",
+    "choose_workspace", "tour_workspace",
+]
 
 
 @dataclass(frozen=True)
@@ -143,3 +147,83 @@ def own_workspace(
             "(`cablebot workspaces --cover-tasks` lists the workspaces holding every task)",
             [i - 2 for i in lost if i >= 2], k)
     return k, own
+
+
+def choose_workspace(level: Any, boundaries: Sequence[Any], workspace: int | None, points: Sequence[Point]) -> int:
+    """Index of the workspace to use: ``workspace``, or the largest holding all ``points``.
+
+    Parameters
+    ----------
+    level : Level
+        The level (its name and environment).
+    boundaries : sequence of Boundary
+        Sorted by area, largest first (``level_workspaces`` order).
+    workspace : int or None
+        A 0-based index into ``boundaries``, or ``None`` to choose.
+    points : sequence of Point
+        The robot, the goal, then the tasks.
+
+    Returns
+    -------
+    int
+        A 0-based index into ``boundaries``.
+
+    Raises
+    ------
+    NoPathError
+        The level has no valid workspace.
+    CablebotError
+        ``workspace`` is out of range.
+    OutsideWorkspaceError
+        No workspace holds every point; the message names the points (tasks from 1).
+    """
+    if not boundaries:
+        raise NoPathError(f"level {level.name!r} has no valid workspace")
+    if workspace is not None:
+        if not 0 <= workspace < len(boundaries):
+            n = len(boundaries)
+            raise CablebotError(f"workspace index {workspace} does not exist: the level has {n} "
+                                f"workspaces (#1 to #{n}, indices 0 to {n - 1})")
+        return workspace
+    env = level.environment
+    for k, b in enumerate(boundaries):
+        if holds(env, b, points):
+            return k
+    names = ["the robot", "the goal", *(f"task t{i + 1}" for i in range(len(points) - 2))]
+    shown = [f"{n} ({p[0]:g}, {p[1]:g})" for n, p in zip(names, points, strict=False)]
+    lost = [s for s, p in zip(shown, points, strict=True) if not any(holds(env, b, [p]) for b in boundaries)]
+    if lost:
+        raise OutsideWorkspaceError(f"{', '.join(lost)} {'is' if len(lost) == 1 else 'are'} in no workspace")
+    return _split_tasks(env, boundaries, points, shown)
+
+
+def _split_tasks(env: Environment, boundaries: Sequence[Any], points: Sequence[Point], shown: Sequence[str]) -> int:
+    """Raise the error for tasks split between workspaces, naming what the best candidate leaves out."""
+    ends = [k for k, b in enumerate(boundaries) if holds(env, b, points[:2])]
+    if not ends:
+        raise OutsideWorkspaceError(f"no workspace holds both {shown[0]} and {shown[1]}")
+    outside = {k: [i for i in range(2, len(points)) if not holds(env, boundaries[k], [points[i]])] for k in ends}
+    best = min(ends, key=lambda k: (len(outside[k]), k))
+    left = outside[best]
+    raise OutsideWorkspaceError(
+        f"no workspace holds the robot, the goal and all tasks together: the best, #{best + 1}, leaves out "
+        f"{', '.join(shown[i] for i in left)}; `cablebot workspaces --cover-tasks` lists those holding every task")
+
+
+def tour_workspace(
+    level: Any, workspace: int | None, boundaries: Sequence[Any] | None, points: Sequence[Point]
+) -> tuple[int | None, Any]:
+    """The workspace a tour uses (the rule of :func:`cablebot.core.tour.plan_tour`) and its index.
+
+    The cables' own workspace (:func:`own_workspace`) unless ``workspace`` is given; a level
+    without cables has no class to keep and takes :func:`choose_workspace`'s.  ``points`` are
+    the robot, the goal, then the tasks.
+    """
+    if workspace is None and level.cables:
+        return own_workspace(level, boundaries, points)
+    if boundaries is None:
+        from .workspace import level_workspaces
+
+        boundaries = level_workspaces(level)
+    k = choose_workspace(level, boundaries, workspace, points)
+    return k, boundaries[k]
