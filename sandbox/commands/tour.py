@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(plan_json(plan))
     else:
-        _print_table(plan)
+        _print_table(plan, bool(level.cables))
     return 0
 
 
@@ -111,13 +111,14 @@ def plan_json(plan: TourPlan) -> dict[str, Any]:
     }
 
 
-def _print_table(plan: TourPlan) -> None:
+def _print_table(plan: TourPlan, cables: bool) -> None:
     b = plan.boundary
     area = getattr(b, "area", None)
     name = "the cables' own (not listed within L)" if plan.workspace is None else f"#{plan.workspace + 1}"
     print(f"workspace {name}" + (f" (area {area:g})" if area is not None else ""))
-    print(f"re-rig    {describe_rerig(plan.rerig)}")
     print(f"order     {' '.join(f't{i + 1}' for i in plan.order) or '(no tasks)'}")
+    if cables:
+        print(f"re-rig    {describe_rerig(plan.rerig)}")
     print(f"length    {plan.length:.2f}   ({plan.expanded} search states)")
     duration = plan.samples[-1].t if plan.samples else 0.0
     print(f"duration  {duration:.2f} s, {count(len(plan.samples), 'sample')}")
