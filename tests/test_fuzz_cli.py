@@ -8,6 +8,7 @@ corpus.
 from __future__ import annotations
 
 import json
+import os
 import random
 
 import pytest
@@ -65,6 +66,11 @@ CASES: list[tuple[tuple[str, ...], str]] = [
     (("design", "three-winches", "--coarse", "1e-300"), "more than 4000"),
     (("design", "three-winches", "--workers", "100000"), "4 per CPU"),
     (("design", "three-winches", "--anchors", "99999999999999999999"), "grid points"),
+    (("design", "three-winches", "--budget", "1e300"), "leave --budget out"),
+    (("tour", L, "--gif", "/proc/x.gif"), "takes no new file"),
+    (("expect", L, "--gif", "/proc/x.gif"), "takes no new file"),
+    (("render", L, "-o", "/proc/x.png"), "takes no new file"),
+    (("render", L, "--nonsense"), "cablebot render: error: unrecognized arguments"),
 ]
 
 SCRIPTS = {
@@ -167,6 +173,6 @@ def hostile_dir(workdir):
 def test_generated_command_lines(args, hostile_dir) -> None:
     outcome = run_cli(args, hostile_dir)
     assert outcome.kind == "clean", (args, outcome.code, outcome.err[-600:])
-    for name in ("ro", "afolder"):
+    for name in ("ro", "afolder") if os.geteuid() else ("afolder",):  # root may write into ro/
         assert not list((hostile_dir / name).iterdir()), (args, name)
     assert (hostile_dir / "afile.txt").read_text() == "not a folder"

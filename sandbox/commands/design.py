@@ -35,13 +35,21 @@ CHUNK = 4
 """Candidates per executor task."""
 
 
+MAX_BUDGET = 1e7
+"""Seconds (about 116 days): a longer budget overflows the clock's timeouts; leave --budget out instead."""
+
+
 def _seconds(text: str) -> float:
-    """A duration: seconds, or with a unit (``30s``, ``2m``)."""
+    """A duration: seconds, or with a unit (``30s``, ``2m``), at most :data:`MAX_BUDGET`."""
     scale = 60 if text.endswith("m") else 1
     try:
-        return positive_number()(text[:-1] if text.endswith(("m", "s")) else text) * scale
+        value = positive_number()(text[:-1] if text.endswith(("m", "s")) else text) * scale
     except argparse.ArgumentTypeError:
         raise argparse.ArgumentTypeError(f"expected a positive duration (30, 30s, 2m), got {text!r}") from None
+    if value > MAX_BUDGET:
+        raise argparse.ArgumentTypeError(f"a budget of {value:g} s is more than {MAX_BUDGET:g} s: leave "
+                                         "--budget out for no time limit")
+    return value
 
 
 _length = positive_number("a length")
