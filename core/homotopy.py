@@ -1,4 +1,4 @@
-"""h-signatures and H-signatures of polylines (paper §II-C, DESIGN §3).
+"""h-signatures and H-signatures of polylines (paper §II-C, docs/design.md §3).
 
 Each representative point ``zeta_i`` sends a ray vertically upward to the top of the
 environment.  Walking along a path, crossing ray ``r_i`` from right to left appends ``i^+1``,
@@ -135,7 +135,7 @@ def homotopy_word(
     """The h-signature of a polyline: the reduced word of ray crossings (paper §II-C).
 
     A point exactly on a ray's line (``x == zeta.x``) counts as right of it (the half-open
-    rule of docs/design.md), here and in every other reading of a word, so a polyline's word
+    rule of docs/design.md §3, §7.1), here and in every other reading of a word, so a polyline's word
     is the product of its pieces' words wherever it is cut.  A word is therefore a property of
     the polyline's end points, not only of its shape: a robot a hair left of a ray has other
     cable words than one on it.  ``base`` reads the word from another start point, as if the

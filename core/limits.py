@@ -21,9 +21,9 @@ from typing import Any
 from .enumeration import Budget, enumerate_workspaces
 from .environment import Environment
 from .errors import InvalidLevelError
+from .rig import check_anchors
 from .search import shortest_path
 from .visibility import VisibilityGraph
-from .workspace import check_anchors
 
 __all__ = ["require_limit", "shortest_valid_length", "limit_hint", "GROWTH", "SEARCH_SECONDS"]
 

@@ -48,7 +48,7 @@ from .motion import (
     _dijkstra_tree,
     workspace_graph,
 )
-from .rig import Rerig, cable_words, choose_workspace, rerig, tour_workspace
+from .rerig import Rerig, cable_words, choose_workspace, rerig, tour_workspace
 from .visibility import VisibilityGraph
 
 Array = npt.NDArray[np.float64]

@@ -1,4 +1,4 @@
-"""One rule for points exactly on a ray's line (issue 23, item 2; docs/design.md "Points on a ray").
+"""One rule for points exactly on a ray's line (issue 23, item 2; docs/design.md §7.1).
 
 A point with ``x == zeta.x`` counts as right of the ray.  A level whose robot, tasks and anchors
 sit on ray lines is accepted, and every reading of a cable's word agrees there: the level's

@@ -21,7 +21,7 @@ from cablebot.core.environment import Environment
 from cablebot.core.homotopy import homotopy_word
 from cablebot.core.level import Level, load_level
 from cablebot.core.motion import OutsideWorkspaceError, WorkspaceMotion
-from cablebot.core.rig import TasksOutsideError, holds
+from cablebot.core.rerig import TasksOutsideError, holds
 from cablebot.core.tour import plan_tour
 from cablebot.core.workspace import level_workspaces, valid_boundaries
 from cablebot.sandbox.cli import main

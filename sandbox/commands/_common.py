@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
@@ -13,8 +14,9 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from cablebot.core.errors import CablebotError
-from cablebot.core.level import Level, load_level
+from cablebot.core import CablebotError, Level, load_level, require_limit
+
+from ..progress import default_output, is_quiet
 
 
 def point_arg(text: str) -> tuple[float, float]:
@@ -131,16 +133,12 @@ def output_folder(text: str) -> Path:
 
 def note(text: str) -> None:
     """Something a person must know about the result (on stderr, unless ``--quiet``)."""
-    from ..progress import is_quiet
-
     if not is_quiet():
         print(f"note: {text}", file=sys.stderr, flush=True)
 
 
 def checked_default(filename: str) -> Path:
     """``cablebot-out/FILENAME`` (made when needed), refused at once when that folder cannot be written."""
-    from ..progress import default_output
-
     out = default_output(filename)
     why = unwritable(out.parent, folder=True)
     if why is not None:
@@ -213,12 +211,8 @@ def add_limit_arg(parser: argparse.ArgumentParser) -> None:
 
 def limited_level(args: argparse.Namespace) -> Level:
     """The level with the limit to use (``--limit``, else its own); a level with neither is refused."""
-    from dataclasses import replace
-
-    from cablebot.core.limits import require_limit
-
     level = open_level(args)
-    return replace(level, limit=require_limit(level, args.limit))
+    return dataclasses.replace(level, limit=require_limit(level, args.limit))
 
 
 def print_json(obj: Any) -> None:

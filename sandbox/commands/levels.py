@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from cablebot.core.level import builtin_levels, load_level
+from cablebot.core import builtin_levels, load_level
 
 from ._common import print_json
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from cablebot.core.rig import describe_rerig
+from cablebot.core import describe_rerig
 
 from ..progress import wrote
 from ._common import UsageError, add_level_arg, add_limit_arg, checked_default, limited_level, note, output_with
@@ -30,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     add_level_arg(p)
     p.add_argument("-o", "--output", type=output_with(".png"), help="PNG file to write [cablebot-out/LEVEL.png]")
     add_limit_arg(p)
-    from cablebot.sandbox.render import LAYERS
+    from cablebot.sandbox.render.scene import LAYERS
 
     p.add_argument("--layers", help=LAYER_HELP + "; layers: " + ", ".join(LAYERS))
     p.add_argument("--workspace", type=int, metavar="K",
@@ -45,12 +45,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    from cablebot.sandbox.render import level_scene, parse_layers, render_surface, save_png
+    from cablebot.sandbox.controller.scene import level_scene
+    from cablebot.sandbox.render.scene import parse_layers, render_surface, save_png
 
     level = limited_level(args)
     out = args.output or checked_default(f"{level.name}.png")
     if level.scenarios and not (args.single or args.tour or args.workspace is not None):
-        from cablebot.sandbox.render_scenarios import scenario_sheet
+        from cablebot.sandbox.render.scenarios import scenario_sheet
 
         wrote(save_png(scenario_sheet(level, panel=args.size or (600, 600)), out))
         return 0
@@ -60,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     index = None if args.workspace is None else args.workspace - 1
     scene = level_scene(level, workspace=index, layers=layers)
     if args.tour:
-        from cablebot.core.tour import plan_tour
+        from cablebot.core import plan_tour
 
         if level.robot is None:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")
