@@ -112,6 +112,16 @@ def loop_region(ring: Sequence[Point]) -> shapely.Geometry:
     A loop that touches itself (a lasso round a moved obstacle, say) is not a valid shapely
     ring; its region is the union of the faces of the noded loop that it encloses (odd
     crossing number), which ``make_valid`` would get wrong by filling the lasso's hole.
+
+    Parameters
+    ----------
+    ring : sequence of (float, float)
+        The loop's vertices.
+
+    Returns
+    -------
+    shapely.Geometry
+        The enclosed region (a polygon or a union of faces).
     """
     poly = Polygon(ring) if len(ring) >= 3 else Polygon()
     if poly.is_valid:
@@ -135,7 +145,18 @@ def boundary_ring(paths: Sequence[HomotopyPath]) -> tuple[Point, ...]:
 
 
 def make_boundary(paths: Sequence[HomotopyPath]) -> Boundary:
-    """Assemble a :class:`Boundary` (no validity check; see :mod:`cablebot.core.workspace`)."""
+    """Assemble a :class:`Boundary` (no validity check; see :mod:`cablebot.core.workspace`).
+
+    Parameters
+    ----------
+    paths : sequence of HomotopyPath
+        ``paths[i]`` from anchor ``i`` to anchor ``i + 1``.
+
+    Returns
+    -------
+    Boundary
+        The boundary (words, length, area, ring).
+    """
     ring = boundary_ring(paths)
     return Boundary(tuple(paths), float(sum(p.length for p in paths)), ring, abs(signed_area(ring)))
 
@@ -144,6 +165,16 @@ def self_tangles(points: Sequence[Point]) -> bool:
     """Is the polyline not simple: does it revisit a vertex or touch/cross one of its segments?
 
     Consecutive segments share their joint; anything more is a tangle (Alg. 2, line 7).
+
+    Parameters
+    ----------
+    points : sequence of (float, float)
+        The polyline.
+
+    Returns
+    -------
+    bool
+        True when the polyline is not simple.
     """
     if len(set(points)) != len(points):
         return True
@@ -165,6 +196,16 @@ def loop_crosses(ring: Sequence[Point]) -> bool:
     those is settled exactly by its faces: it is weakly simple exactly when every bounded face
     of the noded loop is enclosed once, with one orientation, i.e. when their areas add up to
     the shoelace area (a crossing makes a neighbouring face's winding 0, 2 or opposite).
+
+    Parameters
+    ----------
+    ring : sequence of (float, float)
+        The loop's vertices (not repeating the first).
+
+    Returns
+    -------
+    bool
+        True when the loop passes through itself.
     """
     if len(ring) < 4:
         return False

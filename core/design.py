@@ -73,6 +73,25 @@ class DesignError(CablebotError):
 def wall_parameter(p: Sequence[float], width: float, height: float) -> float:
     """Arc length from ``(0, 0)`` anticlockwise to the boundary point ``p``.
 
+    Parameters
+    ----------
+    p : (float, float)
+        A wall point.
+    width, height : float
+        The room's size.
+
+    Returns
+    -------
+    float
+        The perimeter parameter.
+
+    Raises
+    ------
+    DesignError
+        ``p`` is not on the walls.
+
+    Examples
+    --------
     >>> wall_parameter((200, 50), 200, 100), wall_parameter((0, 0), 200, 100)
     (250.0, 0.0)
     """
@@ -252,6 +271,20 @@ def evaluate(problem: DesignProblem, free: Sequence[float]) -> Evaluation:
     An anchor the planner refuses (outside the free space, swept over by a scenario) makes the
     candidate infeasible with the planner's message; nothing else is caught.
 
+    Parameters
+    ----------
+    problem : DesignProblem
+        The design problem.
+    free : sequence of float
+        Perimeter parameters of the free anchors.
+
+    Returns
+    -------
+    Evaluation
+        The anchors, the objective's value (or why the candidate is infeasible).
+
+    Examples
+    --------
     >>> from cablebot.core.environment import Environment
     >>> e = evaluate(DesignProblem(Environment(10, 10), 4, 100.0), [0, 10, 20, 30])
     >>> e.anchors, e.value
@@ -267,7 +300,20 @@ def evaluate(problem: DesignProblem, free: Sequence[float]) -> Evaluation:
 
 
 def evaluate_many(problem: DesignProblem, candidates: Sequence[Sequence[float]]) -> list[Evaluation]:
-    """:func:`evaluate` over a chunk of candidates: one task for an executor, less overhead."""
+    """:func:`evaluate` over a chunk of candidates: one task for an executor, less overhead.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The design problem.
+    candidates : sequence of sequence of float
+        Free-anchor parameters, one candidate each.
+
+    Returns
+    -------
+    list of Evaluation
+        One per candidate, in order.
+    """
     return [evaluate(problem, c) for c in candidates]
 
 
@@ -447,6 +493,37 @@ def design_search(
     whenever the coarse grid reaches its basin.  ``budget`` (seconds) stops the search: the
     result is the best found so far with ``complete=False``.  ``in_flight`` and ``chunk`` tune
     the executor's load (see :func:`evaluate_all`); they never change the answer.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The room, the fixed and free anchors, the objective.
+    step : float
+        The finest grid step (perimeter units).
+    coarse : float, optional
+        The first grid's step.
+    top : int
+        How many designs to refine and return.
+    executor : concurrent.futures.Executor, optional
+        Where candidates run (default: here).
+    budget : float, optional
+        Seconds before the search stops with the best so far.
+    progress : callable, optional
+        Receives status messages.
+    max_grid : int
+        Placements the coarse grid may hold.
+    in_flight, chunk : int
+        Executor load (never the answer).
+
+    Returns
+    -------
+    DesignResult
+        The best designs, the landscape, and whether the search completed.
+
+    Raises
+    ------
+    DesignError
+        A step that is not positive, ``top`` below 1, or too few grid points for the free anchors.
     """
     if not step > 0:
         raise DesignError(f"the grid step must be positive, got {step!r}")
@@ -478,6 +555,27 @@ def winch_positions(
 
     The problem holds the other anchors fixed; the positions are perimeter parameters on its
     walls, ``step`` apart, strictly between the neighbours -- the heat strip of a dragged winch.
+
+    Parameters
+    ----------
+    problem : DesignProblem
+        The design problem.
+    anchors : sequence of (float, float)
+        All the anchors now.
+    i : int
+        The 0-based index of the dragged anchor.
+    step : float
+        Spacing of the positions (perimeter units).
+
+    Returns
+    -------
+    tuple of (DesignProblem, list of float)
+        The one-anchor problem and the positions to score.
+
+    Raises
+    ------
+    DesignError
+        There is no anchor ``i``.
     """
     w, h = problem.env.width, problem.env.height
     pts = [as_point(a) for a in anchors]

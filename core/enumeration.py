@@ -260,6 +260,39 @@ def stream_workspaces(
     Yields a :class:`Progress` at least every ``interval`` seconds while the run works and
     whenever workspaces were found (in ``new``), then a last one that is ``complete`` or says
     why it ``stopped``.  Results equal :func:`cablebot.core.workspace.valid_boundaries`'s.
+
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+    limit : float
+        The length limit L.
+    graph : VisibilityGraph, optional
+        A graph of ``env`` with ``anchors`` to reuse.
+    budget : Budget, optional
+        Time and memory limits.
+    cancelled : callable, optional
+        Polled; returning true stops the run.
+    levels : int
+        Deepening steps of the limit.
+    interval : float
+        Seconds between progress reports.
+
+    Yields
+    ------
+    Progress
+        What is known so far and the workspaces new since the last report.
+
+    Raises
+    ------
+    InvalidLevelError
+        A limit that is not positive, or unusable anchors.
+    WorkspaceError
+        ``levels`` below 1.
+    MemoryError
+        Memory ran out without a budget to stop the run.
     """
     pts = check_anchors(anchors)
     if not limit > 0:
@@ -363,6 +396,30 @@ def enumerate_workspaces(
 
     Without a budget or a cancel flag the limit is not deepened (``levels=1``): the answer is
     the same, one join is cheaper than several.
+
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+    limit : float
+        The length limit L.
+    graph : VisibilityGraph, optional
+        A graph of ``env`` with ``anchors`` to reuse.
+    budget : Budget, optional
+        Time and memory limits; the result then says whether it is complete.
+    cancelled : callable, optional
+        Polled; returning true stops the run.
+    levels : int, optional
+        Deepening steps of the limit.
+    progress : callable, optional
+        Receives each :class:`Progress`.
+
+    Returns
+    -------
+    Enumeration
+        The workspaces found, largest first, and whether the list is complete.
     """
     if levels is None:
         levels = 1 if budget is None and cancelled is None else 4

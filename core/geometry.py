@@ -66,5 +66,16 @@ def signed_area(points: Sequence[Point]) -> float:
 
 
 def polyline_length(points: Sequence[Point]) -> float:
-    """Euclidean length of a polyline."""
+    """Euclidean length of a polyline.
+
+    Parameters
+    ----------
+    points : sequence of (float, float)
+        The polyline.
+
+    Returns
+    -------
+    float
+        The sum of its segments' lengths.
+    """
     return sum(math.dist(points[i], points[i + 1]) for i in range(len(points) - 1))

@@ -31,7 +31,20 @@ __all__ = [
 
 
 def segment_codes(p: Point, q: Point, reps: FloatArray) -> tuple[int, ...]:
-    """Signed 1-based codes of the rays that segment ``p -> q`` crosses, in crossing order."""
+    """Signed 1-based codes of the rays that segment ``p -> q`` crosses, in crossing order.
+
+    Parameters
+    ----------
+    p, q : (float, float)
+        The segment's ends.
+    reps : numpy.ndarray
+        Representative points, shape ``(n, 2)``.
+
+    Returns
+    -------
+    tuple of int
+        ``+k`` for a right-to-left crossing of ray ``k`` (from 1), ``-k`` left to right.
+    """
     if len(reps) == 0:
         return ()
     zx, zy = reps[:, 0], reps[:, 1]

@@ -217,6 +217,25 @@ def _count(value: Any, where: str) -> int:
 def lesson_progress(sketches: Sequence[tuple[Word, int]], area: float | None,
                     ray_crossings: Sequence[tuple[str, str]], cable_words: Sequence[Word],
                     prediction: Word | None) -> Progress:
-    """A :class:`Progress` from plain values (the front ends' one way to build it)."""
+    """A :class:`Progress` from plain values (the front ends' one way to build it).
+
+    Parameters
+    ----------
+    sketches : sequence of (Word, int)
+        Each sketch's word and ray crossings.
+    area : float or None
+        The selected workspace's area.
+    ray_crossings : sequence of (str, str)
+        ``(obstacle, ray)`` pairs crossed so far.
+    cable_words : sequence of Word
+        The cables' words now.
+    prediction : Word or None
+        The student's prediction.
+
+    Returns
+    -------
+    Progress
+        What the lesson's checks read.
+    """
     return Progress(tuple(w for w, _n in sketches), tuple(n for _w, n in sketches), area,
                     tuple(ray_crossings), tuple(cable_words), prediction)

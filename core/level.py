@@ -570,6 +570,16 @@ def fitting_level(level: Level) -> tuple[Level, list[str]]:
     Dragging obstacles can make a scenario's motion (§IV-C) leave the bounds or collide; such
     scenarios are left out, the others' probabilities rescaled to sum to 1, and each note says
     which scenario and why.  Raises :class:`InvalidLevelError` if the rest still does not load.
+
+    Parameters
+    ----------
+    level : Level
+        The edited level.
+
+    Returns
+    -------
+    tuple of (Level, list of str)
+        The level to save and the notes on scenarios left out.
     """
     data = level.to_dict()
     try:

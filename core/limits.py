@@ -87,7 +87,20 @@ def shortest_valid_length(
 
 
 def limit_hint(env: Environment, anchors: Sequence[Sequence[float]]) -> str:
-    """``the shortest valid workspace is 812.43 long (--limit 813)``, or what is known when none is found."""
+    """``the shortest valid workspace is 812.43 long (--limit 813)``, or what is known when none is found.
+
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    anchors : sequence of (float, float)
+        The winches.
+
+    Returns
+    -------
+    str
+        The hint, with ``--limit`` rounded up.
+    """
     best = shortest_valid_length(env, anchors)
     if best is None:
         return f"no valid workspace was found within {SEARCH_SECONDS:g} s of searching"

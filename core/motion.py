@@ -191,6 +191,27 @@ def sample_motion(points: Sequence[Point], speed: float, dt: float) -> list[tupl
     The robot moves at constant ``speed`` along the polyline and stops at its end (velocity 0
     there).  At a bend the velocity is that of the segment being entered.
 
+    Parameters
+    ----------
+    points : sequence of (float, float)
+        The polyline to follow.
+    speed : float
+        Units per second.
+    dt : float
+        Seconds between samples.
+
+    Returns
+    -------
+    list of (float, Point, Point)
+        Time, position and velocity of each sample.
+
+    Raises
+    ------
+    CablebotError
+        ``speed`` or ``dt`` is not positive.
+
+    Examples
+    --------
     >>> [(t, p) for t, p, _ in sample_motion([(0, 0), (2, 0)], 1.0, 0.75)]
     [(0.0, (0.0, 0.0)), (0.75, (0.75, 0.0)), (1.5, (1.5, 0.0)), (2.0, (2.0, 0.0))]
     """

@@ -18,6 +18,20 @@ __all__ = ["nearest_perimeter_parameter", "perimeter_parameter", "perimeter_poin
 def perimeter_parameter(p: Point, width: float, height: float) -> float | None:
     """Arc length from ``(0, 0)`` going anticlockwise to ``p`` on the rectangle, or None if off it.
 
+    Parameters
+    ----------
+    p : (float, float)
+        A point.
+    width, height : float
+        The room's size.
+
+    Returns
+    -------
+    float or None
+        The parameter, or None when ``p`` is off the walls.
+
+    Examples
+    --------
     >>> perimeter_parameter((200, 50), 200, 100), perimeter_parameter((10, 10), 200, 100)
     (250, None)
     """
@@ -39,6 +53,20 @@ def perimeter_point(t: float, width: float, height: float) -> Point:
     """The boundary point at perimeter parameter ``t`` (inverse of :func:`perimeter_parameter`; ``t``
     taken modulo the perimeter).
 
+    Parameters
+    ----------
+    t : float
+        A perimeter parameter.
+    width, height : float
+        The room's size.
+
+    Returns
+    -------
+    Point
+        The wall point.
+
+    Examples
+    --------
     >>> perimeter_point(250, 200, 100), perimeter_point(600, 200, 100)
     ((200.0, 50.0), (0.0, 0.0))
     """
@@ -56,6 +84,20 @@ def nearest_perimeter_parameter(p: Sequence[float], w: float, h: float) -> float
     """The perimeter parameter of the wall point nearest ``p`` (``p`` near the boundary, as a
     dragged winch is): the nearest side, the coordinate along it clamped to the side.
 
+    Parameters
+    ----------
+    p : (float, float)
+        A point near the walls.
+    w, h : float
+        The room's width and height.
+
+    Returns
+    -------
+    float
+        The perimeter parameter.
+
+    Examples
+    --------
     >>> nearest_perimeter_parameter((199.6, 50), 200, 100), nearest_perimeter_parameter((10, -0.2), 200, 100)
     (250.0, 10.0)
     """
@@ -74,6 +116,20 @@ def nearest_perimeter_parameter(p: Sequence[float], w: float, h: float) -> float
 def snap_to_boundary(p: Sequence[float], w: float, h: float) -> Point:
     """The nearest point of the rectangle's boundary, rounded to a 0.5 grid (exact predicates).
 
+    Parameters
+    ----------
+    p : (float, float)
+        A point.
+    w, h : float
+        The room's width and height.
+
+    Returns
+    -------
+    Point
+        The snapped wall point.
+
+    Examples
+    --------
     >>> snap_to_boundary((57.3, 3.1), 200, 100)
     (57.5, 0.0)
     """

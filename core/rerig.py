@@ -107,7 +107,18 @@ def rerig(before: Sequence[Word], after: Sequence[Word]) -> tuple[Rerig, ...]:
 
 
 def describe_rerig(changes: Sequence[Rerig]) -> str:
-    """One line for a person: ``b1: (empty) -> a; b2: d a -> a``, or ``none`` when the cables keep their classes."""
+    """One line for a person: ``b1: (empty) -> a; b2: d a -> a``, or ``none`` when the cables keep their classes.
+
+    Parameters
+    ----------
+    changes : sequence of Rerig
+        A tour's re-rig (:attr:`cablebot.core.tour.TourPlan.rerig`).
+
+    Returns
+    -------
+    str
+        The line a table or status shows.
+    """
     return "; ".join(c.describe() for c in changes) if changes else "none (every cable keeps its class)"
 
 

@@ -37,7 +37,7 @@ from .freegroup import Letter, Word
 
 __all__ = [
     "Crossing", "Sweep", "Stage", "revise", "revise_literal", "sweep_endpoint", "stage_history",
-    "revised_word", "apply_stages", "along_letter",
+    "revised_word", "along_letter",
 ]
 
 End = Literal["start", "end"]
@@ -326,7 +326,3 @@ def revised_word(
     """
     history = stage_history(word, stages, start=start, end=end, exact=exact)
     return history[-1] if history else _word(word)
-
-
-apply_stages = stage_history
-"""The former name of :func:`stage_history` (it returns every stage's word, not only the last)."""

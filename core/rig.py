@@ -29,7 +29,23 @@ class WorkspaceError(CablebotError):
 
 
 def check_anchors(anchors: Sequence[Sequence[float]]) -> list[Point]:
-    """The anchors as points, or :class:`InvalidLevelError` when there are fewer than two."""
+    """The anchors as points, or :class:`InvalidLevelError` when there are fewer than two.
+
+    Parameters
+    ----------
+    anchors : sequence of (float, float)
+        The winches, in order along the walls.
+
+    Returns
+    -------
+    list of Point
+        The anchors as float pairs.
+
+    Raises
+    ------
+    InvalidLevelError
+        Fewer than two anchors, or two neighbours at the same point.
+    """
     pts = [as_point(a) for a in anchors]
     if not pts:
         raise InvalidLevelError("anchors", "the level has no anchors; a workspace needs at least two")
@@ -42,7 +58,25 @@ def check_anchors(anchors: Sequence[Sequence[float]]) -> list[Point]:
 
 
 def anchor_ids(g: VisibilityGraph, anchors: Sequence[Point]) -> list[int]:
-    """The graph vertices of the anchors (each must be a free vertex the graph was built with)."""
+    """The graph vertices of the anchors (each must be a free vertex the graph was built with).
+
+    Parameters
+    ----------
+    g : VisibilityGraph
+        A graph built with ``anchors`` as free vertices.
+    anchors : sequence of (float, float)
+        The winches.
+
+    Returns
+    -------
+    list of int
+        The vertex id of each anchor, in order.
+
+    Raises
+    ------
+    WorkspaceError
+        An anchor is not a free vertex of ``g``.
+    """
     ids = []
     for a in anchors:
         v = g.find(a)
@@ -53,7 +87,27 @@ def anchor_ids(g: VisibilityGraph, anchors: Sequence[Point]) -> list[int]:
 
 
 def rig_graph(env: Environment, anchors: Sequence[Point], graph: VisibilityGraph | None = None) -> VisibilityGraph:
-    """``graph``, or the visibility graph of ``env`` with the anchors as free vertices (§II-A)."""
+    """``graph``, or the visibility graph of ``env`` with the anchors as free vertices (§II-A).
+
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    anchors : sequence of (float, float)
+        The winches.
+    graph : VisibilityGraph, optional
+        Returned as it is when given.
+
+    Returns
+    -------
+    VisibilityGraph
+        The graph with the anchors.
+
+    Raises
+    ------
+    InvalidLevelError
+        An anchor lies outside the free space.
+    """
     if graph is not None:
         return graph
     try:

@@ -400,6 +400,20 @@ def graph_distances(g: VisibilityGraph, goal: int) -> list[float]:
     Dijkstra from the goal; paths pass through corners only (free points are ends, never way
     points).  Ignoring words, it is a consistent lower bound for :func:`shortest_in_class`.
 
+    Parameters
+    ----------
+    g : VisibilityGraph
+        The graph.
+    goal : int
+        The goal's vertex id.
+
+    Returns
+    -------
+    list of float
+        The distance from each vertex to ``goal``.
+
+    Examples
+    --------
     >>> from cablebot.core.environment import Environment, Obstacle
     >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
     >>> g = VisibilityGraph(env, [(0, 5), (10, 5)])

@@ -87,7 +87,7 @@ def test_no_permission_is_refused(tmp_path, capsys, no_work):
 
 
 def test_a_scripts_outputs_are_checked_before_it_runs(tmp_path, capsys, monkeypatch):
-    import cablebot.sandbox.app as app
+    import cablebot.sandbox.app.window as app
 
     monkeypatch.setattr(app, "App", lambda *a, **k: pytest.fail("the app started"))
     script = tmp_path / "s.json"

@@ -68,7 +68,7 @@ def test_a_closed_tour_through_points_on_rays_ends_with_the_words_it_began_with(
 
 
 def test_the_picture_reads_the_level_words():
-    from cablebot.sandbox.render import level_scene
+    from cablebot.sandbox.controller.scene import level_scene
 
     level = on_rays_level()
     assert level_scene(level).words() == [str(homotopy_word(c, level.environment)) for c in level.cables]
@@ -84,7 +84,7 @@ def test_a_word_read_from_the_planners_point_ignores_the_drift_across_a_ray():
 
 @pytest.mark.parametrize("robot", [(100.0, 100.0), (100.0, 60.0)])
 def test_settled_physics_chains_read_from_the_robot_point_give_the_planners_words(robot):
-    physics = pytest.importorskip("cablebot.sandbox.physics")
+    physics = pytest.importorskip("cablebot.sandbox.physics.scene")
     from dataclasses import replace
 
     level = load_level("paper-fig15")

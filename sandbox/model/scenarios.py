@@ -4,7 +4,7 @@ A :class:`ScenarioPlayer` plays a level's potential obstacle configurations one 
 (or one chosen) on a clock: the obstacles move along their waypoints (the motion model of
 :class:`cablebot.core.level.Scenario`), each *stage* of :func:`cablebot.core.reconfigure.motion_stages`
 is announced when and where it happens ("a crosses b's ray left to right: a -> b^-1 a b"), and the
-boundary's words and the cables' words are revised on the spot (:func:`cablebot.core.revision.apply_stages`).
+boundary's words and the cables' words are revised on the spot (:func:`cablebot.core.revision.stage_history`).
 Between stages the boundary and the cables are the planner's shortest paths in the revised
 classes in the environment *as it is at that instant* (Eq. (1) of §IV-C-1 at every time), so they
 are pushed by the obstacles as the app's drag pushes them.  After a scenario's motion its
@@ -40,7 +40,6 @@ from cablebot.core import (
     Stage,
     VisibilityGraph,
     Word,
-    apply_stages,
     boundary_from_cables,
     expectations,
     homotopy_word,
@@ -48,6 +47,7 @@ from cablebot.core import (
     motion_stages,
     revise,
     shortest_in_class,
+    stage_history,
 )
 
 __all__ = ["StageEvent", "ScenarioFrame", "ScenarioPlayer", "DragWhatIf", "announce",
@@ -129,8 +129,8 @@ def scenario_events(env: Environment, anchors: Sequence[Point], words: Sequence[
     points = [*anchors, *([robot] if robot is not None else [])]
     names = [f"c{i + 1}" for i in range(n)] + ["the robot"] * (robot is not None)
     stages = motion_stages(env, scenario, points)
-    per_path = [apply_stages(words[k], stages, start=k, end=(k + 1) % n) for k in range(n)]
-    per_cable = [apply_stages(w, stages, start=n, end=i) for i, w in enumerate(cable_words)]
+    per_path = [stage_history(words[k], stages, start=k, end=(k + 1) % n) for k in range(n)]
+    per_cable = [stage_history(w, stages, start=n, end=i) for i, w in enumerate(cable_words)]
     return [StageEvent(k + 1, s.time, s, _where(env, scenario, s, points), announce(s, names),
                        tuple(p[k] for p in per_path), tuple(c[k] for c in per_cable))
             for k, s in enumerate(stages)]
