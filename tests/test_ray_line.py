@@ -97,3 +97,32 @@ def test_settled_physics_chains_read_from_the_robot_point_give_the_planners_word
     physics.settle(scene, 0.5)
     got = [str(homotopy_word(scene.cable_points(i), env, base=robot)) for i in range(len(level.anchors))]
     assert got == [str(c.word) for c in plan.samples[0].cables]
+
+
+def test_paper_fig15_closed_tour_with_physics_ends_with_the_words_it_began_with():
+    """The issue's case, shortened to one task on ``a``'s ray: the physical robot ends a hair
+    from (100, 100) across the ray's line; the picture and the summary still read the start's words."""
+    pytest.importorskip("pymunk")
+    from dataclasses import replace
+
+    from cablebot.sandbox.app.script import app_state
+    from cablebot.sandbox.app.window import App
+
+    level = replace(load_level("paper-fig15"), tasks=((100.0, 140.0),))
+    app = App(level, headless=True, recompute="sync", physics=True)
+    try:
+        begin = [str(w) for w in app.model.words()]
+        assert app.scene().words() == begin == ["a", "a b", "d^-1", "(empty)"]
+        pb = app.play()
+        assert pb.scene is not None, pb.physics_error
+        while not pb.finished:
+            pb.advance(1 / 60)
+        robot, chains, _ = pb.state()
+        assert robot != (100.0, 100.0)  # the physics drifted: reading from its end would differ
+        assert app.scene().words() == begin
+        state = app_state(app)
+        assert state["tour"]["cable_words"] == begin == state["cable_words"]
+        app.end_tour()
+        assert [str(w) for w in app.model.words()] == begin
+    finally:
+        app.close()

@@ -82,7 +82,8 @@ def app_state(app: Any) -> dict[str, Any]:
         robot, _cables, done = pb.state()
         state["tour"] = {"t": pb.t, "duration": pb.duration, "finished": pb.finished,
                          "robot": list(robot), "tasks_done": sorted(done),
-                         "order": list(pb.plan.order), "length": pb.plan.length}
+                         "order": list(pb.plan.order), "length": pb.plan.length,
+                         "cable_words": pb.words(), "rerig": [r.to_json() for r in pb.plan.rerig]}
     return state
 
 

@@ -444,7 +444,7 @@ class App:
             selected=self.pointer.dragged_obstacle,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             paths=self.pointer.draft_paths(),
-            cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
+            cable_words=self.playback.words() if self.playback is not None else [str(w) or EMPTY for w in m.words()],
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else (),
         )

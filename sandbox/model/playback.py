@@ -14,7 +14,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from cablebot.core import Level, Point
+from cablebot.core import EMPTY, Level, Point, homotopy_word
 from cablebot.sandbox.physics.polyline import robot_first
 
 __all__ = ["Playback"]
@@ -25,6 +25,7 @@ class Playback:
 
     def __init__(self, level: Level, plan: Any, *, physics: bool = False) -> None:
         self.plan = plan
+        self.env = level.environment
         self.samples = plan.samples
         self.times = [s.t for s in self.samples]
         self.t = 0.0
@@ -123,6 +124,20 @@ class Playback:
             return snap.robot, [robot_first(c.points, snap.robot) for c in snap.cables], done
         s = self.sample()
         return s.robot, [robot_first(c.points, s.robot) for c in s.cables], done
+
+    def words(self) -> list[str]:
+        """The cables' words now, each read from where the plan has the robot (docs/design.md §7.1).
+
+        A physical chain's robot end drifts from the planned point, and across a ray's line
+        that drift alone would change every word by a letter (paper-fig15's closed tour ends
+        0.12 left of ``a``'s ray); read from the planned point, a chain homotopic to its planned
+        cable reads the planner's word, so the picture, the status and the plan agree.
+        """
+        if self.player is None:
+            return [str(c.word) or EMPTY for c in self.sample().cables]
+        base = self.planned_robot()
+        _, cables, _ = self.state()
+        return [str(homotopy_word(c, self.env, base=base)) or EMPTY for c in cables]
 
     def _visits(self, tasks: Sequence[Point]) -> list[tuple[float, int]]:
         """``(plan time, task index)`` of each task's first visit along the planned samples."""

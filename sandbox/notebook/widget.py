@@ -461,7 +461,7 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
             selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None,
             ghost=pb.planned_robot() if pb is not None and pb.scene is not None else None,
             pending=m.pending, paths=self.pointer.draft_paths() + self.paths,
-            cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()],
+            cable_words=pb.words() if pb is not None else [str(x) or EMPTY for x in m.words()],
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else ())
         return overlay(scene, m, self.whatif)
