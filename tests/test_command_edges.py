@@ -184,3 +184,12 @@ def test_levels_lists_every_builtin_level_with_its_title(capsys):
         name, title = row.split(None, 1)
         assert want[name] == title.strip()
     assert {"lesson-1-words", "lesson-2-workspaces", "lesson-3-moving"} <= set(want)
+
+
+def test_the_window_says_which_limit_it_chose_for_a_level_without_one(no_limit):
+    from cablebot.sandbox.model.model import Model
+
+    m = Model(load_level(no_limit), mode="sync")
+    assert m.status_parts()[0] == "L 2000 (the level sets none: 5 (W + H); [ ] change it)"
+    m.set_limit(930)
+    assert m.status_parts()[0] == "L 930"

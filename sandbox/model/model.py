@@ -124,6 +124,8 @@ class Model(SceneEditing):
     robot: Point | None = field(init=False)
     cables: list[list[Point]] = field(init=False)
     limit: float = field(init=False)
+    limit_given: bool = field(init=False)
+    """False while L is the start the model chose for a level without one (the status says so)."""
     workspaces: list[Any] = field(init=False, default_factory=list)
     selected: int = 0
     version: int = 0
@@ -146,7 +148,9 @@ class Model(SceneEditing):
         lv = self.level
         self.env, self.anchors, self.tasks = lv.environment, list(lv.anchors), list(lv.tasks)
         self.robot = lv.robot
+        # the interactive start for a level without a limit (docs/design.md §7.2), said in the status
         self.limit = float(lv.limit) if lv.limit else 5.0 * (lv.environment.width + lv.environment.height)
+        self.limit_given = lv.limit is not None
         self._runner = Recomputer("sync")
         self._motions: list[tuple[int, Point, Point]] = []
         self._structural = 0
@@ -274,7 +278,8 @@ class Model(SceneEditing):
     def status_parts(self) -> list[str]:
         """The scene's part of a status line (the app's and the notebook's): L, the workspaces,
         the recompute, and why the cables' own workspace is missing when it is."""
-        parts = [f"L {self.limit:g}", count(len(self.workspaces), "workspace")]
+        chosen = "" if self.limit_given else " (the level sets none: 5 (W + H); [ ] change it)"
+        parts = [f"L {self.limit:g}{chosen}", count(len(self.workspaces), "workspace")]
         if self.seconds is not None:
             parts.append(f"recomputed in {1000 * self.seconds:.0f} ms")
         if self.pending:
@@ -401,6 +406,7 @@ class Model(SceneEditing):
             raise CablebotError(f"the length limit L must be positive, got {limit:g}")
         self.checkpoint()
         self.limit = float(limit)
+        self.limit_given = True
         self._schedule()
 
     def add_task(self, p: Sequence[float]) -> None:
