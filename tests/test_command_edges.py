@@ -193,3 +193,34 @@ def test_the_window_says_which_limit_it_chose_for_a_level_without_one(no_limit):
     assert m.status_parts()[0] == "L 2000 (the level sets none: 5 (W + H); [ ] change it)"
     m.set_limit(930)
     assert m.status_parts()[0] == "L 930"
+
+
+def test_the_windows_saves_and_screenshots_refuse_unwritable_files(tmp_path):
+    from cablebot.core import CablebotError
+    from cablebot.sandbox.app.window import App
+
+    app = App(load_level("one-square"), headless=True, recompute="sync", physics=False,
+              save_path="/proc/one-square.json")
+    try:
+        for path in ("/proc/x.png", str(tmp_path), str(tmp_path / "missing" / "x.png")):
+            with pytest.raises(CablebotError, match="no screenshot: cannot write"):
+                app.screenshot(path)
+        assert "no screenshot" in app.message
+        with pytest.raises(CablebotError, match="not saved: cannot write '/proc/one-square.json'"):
+            app.save()
+        assert app.save_error.startswith("not saved")
+        assert app.screenshot(tmp_path / "ok.png").is_file()
+    finally:
+        app.close()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ok.png"]
+
+
+def test_the_notebooks_save_refuses_unwritable_files(tmp_path):
+    from cablebot.core import CablebotError
+    from cablebot.sandbox.notebook.widget import CablebotWidget
+
+    w = CablebotWidget("one-square", recompute="sync")
+    for path in ("/proc/x.json", str(tmp_path), str(tmp_path / "missing" / "x.json")):
+        with pytest.raises(CablebotError, match="not saved: cannot write"):
+            w.save(path)
+    assert not list(tmp_path.iterdir())

@@ -36,7 +36,7 @@ from cablebot.sandbox.model.playback import Playback
 from cablebot.sandbox.model.pointer import EDIT_KEYS, PICK_PX, Drag, Pointer, coalesce_motions
 from cablebot.sandbox.model.sketch import SKETCH_HIDES
 from cablebot.sandbox.physics.polyline import robot_first
-from cablebot.sandbox.progress import count, default_output
+from cablebot.sandbox.progress import count, default_output, unwritable
 from cablebot.sandbox.render.backdrop import Backdrop
 from cablebot.sandbox.render.canvas import PygameCanvas
 from cablebot.sandbox.render.design import draw_design_panel
@@ -385,6 +385,10 @@ class App:
             self.save_error = f"{path} exists: not overwritten (ctrl-s again overwrites it)"
             self.message = self.save_error
             return path
+        why = unwritable(path.parent, folder=True) if self._default_save else unwritable(path)
+        if why is not None:
+            self.save_error = f"not saved: cannot write {str(path)!r}: {why}"
+            raise CablebotError(self.save_error)
         try:
             level, notes = fitting_level(self.model.to_level())
             if self._default_save:
@@ -399,12 +403,17 @@ class App:
         return path
 
     def screenshot(self, path: str | Path | None = None) -> Path:
-        self.draw()
+        named = path is not None
         if path is None:
             self.shots += 1
             path = default_output(f"{self.level.name}-{self.shots:03d}.png")
         path = Path(path)
+        why = unwritable(path) if named else unwritable(path.parent, folder=True)  # before drawing into it
+        if why is not None:
+            self.message = f"no screenshot: cannot write {str(path)!r}: {why}"
+            raise CablebotError(self.message)
         path.parent.mkdir(parents=True, exist_ok=True)
+        self.draw()
         if self.window is not self.screen:
             self.pg.transform.smoothscale(self.screen, self.window.get_size(), self.window)
         self.pg.image.save(self.window, str(path))

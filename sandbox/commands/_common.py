@@ -9,14 +9,13 @@ import math
 import os
 import re
 import sys
-import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
 from cablebot.core import CablebotError, Level, load_level, require_limit
 
-from ..progress import default_output, is_quiet
+from ..progress import default_output, is_quiet, unwritable
 
 
 def point_arg(text: str) -> tuple[float, float]:
@@ -55,53 +54,6 @@ def positive_number(what: str = "a number") -> Callable[[str], float]:
             raise argparse.ArgumentTypeError(f"must be a positive number, got {_shown(text)!r}")
         return value
     return parse
-
-
-def unwritable(path: str | os.PathLike[str], *, folder: bool = False) -> str | None:
-    """Why ``path`` cannot be written (``None`` when it can), found before any work is done.
-
-    ``folder=False``: ``path`` names a file; its folder must exist (commands never create
-    folders you name), ``path`` must not be a folder or a special file, and the folder must
-    take a new file.  ``folder=True``: ``path`` is a folder to write into, existing or to be
-    made in an existing parent.  Whether a folder takes a file is tried for real (a probe file
-    made and removed at once): permission bits say nothing for root, nor for ``/proc`` or a
-    read-only mount.
-    """
-    text = os.fspath(path)
-    if not text:
-        return "an empty name"
-    if len(text) > 4000 or any(len(part) > 255 for part in text.split(os.sep)):
-        return "the name is too long (at most 255 characters a folder or file, 4000 in all)"
-    if folder:
-        if os.path.isdir(text):
-            return _probe(text)
-        if os.path.exists(text):
-            return f"{_shown(text)!r} is a file, not a folder"
-        parent = os.path.dirname(os.path.normpath(text)) or "."
-        if not os.path.isdir(parent):
-            return f"folder {_shown(parent)!r} does not exist (create it first)"
-        return _probe(parent)
-    if os.path.isdir(text):
-        return f"{_shown(text)!r} is a folder: name a file in it"
-    where = os.path.dirname(text) or "."
-    if not os.path.isdir(where):
-        return (f"{_shown(where)!r} is not a folder" if os.path.exists(where)
-                else f"folder {_shown(where)!r} does not exist (create it first)")
-    if os.path.exists(text) and not os.path.isfile(text):
-        return f"{_shown(text)!r} is not a regular file"
-    if os.path.isfile(text) and not os.access(text, os.W_OK):
-        return f"no permission to overwrite {_shown(text)!r}"
-    return _probe(where)
-
-
-def _probe(folder: str) -> str | None:
-    try:
-        fd, name = tempfile.mkstemp(dir=folder, prefix=".cablebot-probe-")
-    except OSError as exc:
-        return f"folder {_shown(folder)!r} takes no new file ({exc.strerror or type(exc).__name__})"
-    os.close(fd)
-    os.unlink(name)
-    return None
 
 
 def output_file(text: str) -> str:

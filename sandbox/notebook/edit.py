@@ -13,6 +13,7 @@ from typing import Any
 
 from cablebot.core import CablebotError, save_level
 from cablebot.sandbox.model.editing import SHAPES
+from cablebot.sandbox.progress import unwritable
 
 from .host import WidgetHost
 
@@ -104,6 +105,9 @@ class EditControls(WidgetHost):
     def save(self, path: str | Any) -> Any:
         """Save the scene as a level file (:func:`cablebot.core.level.save_level`); returns the path."""
 
+        why = unwritable(path)
+        if why is not None:
+            raise CablebotError(f"not saved: cannot write {str(path)!r}: {why}")
         self.model.settle()
         out = save_level(self.model.to_level(), path)
         self.message = f"saved {out}"
