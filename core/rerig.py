@@ -151,11 +151,12 @@ def own_workspace(
         listed = ", ".join(f"{names[i]} ({points[i][0]:g}, {points[i][1]:g})" for i in lost)
         where = f"#{k + 1}" if k is not None else "not listed within the limit"
         words = " | ".join(str(w) for w in own.words)
+        other = next((j for j, b in enumerate(boundaries or ()) if holds(env, b, points)), None)
+        hint = (f"workspace #{other + 1} holds them all: --workspace {other + 1} tours there and re-rigs "
+                "the cables" if other is not None else "no listed workspace holds them all")
         raise TasksOutsideError(
             f"{listed} {'is' if len(lost) == 1 else 'are'} outside the workspace the cables define "
-            f"({where}: {words}); a cable cannot change class without moving: plan in another workspace "
-            "with --workspace K (workspace=K), which re-rigs the cables, or move the tasks "
-            "(`cablebot workspaces --cover-tasks` lists the workspaces holding every task)",
+            f"({where}: {words}), and a cable cannot change class without moving; {hint}",
             [i - 2 for i in lost if i >= 2], k)
     return k, own
 

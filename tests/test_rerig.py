@@ -80,6 +80,7 @@ def test_cli_tour_reports_the_rerig(capsys, tmp_path):
     assert main(["tour", str(path), "--json", "--dt", "1"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("cablebot tour: error: t2 (150, 110) is outside the workspace the cables define (#5")
+    assert err.rstrip().endswith("workspace #2 holds them all: --workspace 2 tours there and re-rigs the cables")
     assert main(["tour", str(path), "--json", "--dt", "1", "--workspace", "2"]) == 0
     out = json.loads(capsys.readouterr().out)
     words = [c["word"] for c in out["samples"][0]["cables"]]
