@@ -77,7 +77,7 @@ from .motion import sample_motion
 from .perimeter import nearest_perimeter_parameter, perimeter_parameter, perimeter_point, snap_to_boundary
 from .realizability import FoldedGraph
 from .reconfigure import Configuration
-from .rerig import describe_rerig
+from .rerig import describe_rerig, workspace_rerig
 from .revision import Crossing, Stage
 from .rig import anchor_ids, check_anchors, rig_graph
 from .search import SearchBudgetError, graph_distances
@@ -103,5 +103,5 @@ __all__ += [  # the sandbox's names
     "sample_motion", "FoldedGraph", "Configuration", "Crossing", "Stage", "anchor_ids",
     "check_anchors", "rig_graph", "SearchBudgetError", "graph_distances", "DEFAULT_DT",
     "DEFAULT_SPEED", "nearest_perimeter_parameter", "perimeter_parameter", "perimeter_point",
-    "snap_to_boundary", "describe_rerig", "limit_hint",
+    "snap_to_boundary", "describe_rerig", "limit_hint", "workspace_rerig",
 ]

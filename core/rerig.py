@@ -32,7 +32,7 @@ from .motion import TOLERANCE, OutsideWorkspaceError, workspace_region
 
 __all__ = [
     "Rerig", "TasksOutsideError", "rerig", "cable_words", "describe_rerig", "own_workspace", "holds",
-    "choose_workspace", "tour_workspace",
+    "choose_workspace", "tour_workspace", "workspace_rerig",
 ]
 
 
@@ -106,6 +106,38 @@ def rerig(before: Sequence[Word], after: Sequence[Word]) -> tuple[Rerig, ...]:
     return tuple(Rerig(i, b, a) for i, (b, a) in enumerate(zip(before, after, strict=True)) if b != a)
 
 
+def workspace_rerig(level: Any, boundary: Any) -> tuple[Rerig, ...]:
+    """The cables that would change class for the robot to tour in ``boundary`` (§IV-A, §V-B).
+
+    Inside a workspace each cable's class at the robot follows from the boundary walk (§V-B);
+    the cables that class differs from are the re-rig a tour there needs.  Cheaper than
+    planning the tour: one walk round the boundary.
+
+    Parameters
+    ----------
+    level : Level
+        The scene, with its robot and cables.
+    boundary : Boundary
+        A workspace holding the robot.
+
+    Returns
+    -------
+    tuple of Rerig
+        The cables that change class; empty for the cables' own workspace or a level without cables.
+
+    Raises
+    ------
+    OutsideWorkspaceError
+        The robot is outside ``boundary``.
+    """
+    if not level.cables or level.robot is None:
+        return ()
+    from .motion import WorkspaceMotion
+
+    motion = WorkspaceMotion.of(level.environment, boundary)
+    return rerig(cable_words(level), [w.inverse() for w in motion.cable_words(level.robot)])  # robot -> anchor
+
+
 def describe_rerig(changes: Sequence[Rerig]) -> str:
     """One line for a person: ``b1: (empty) -> a; b2: d a -> a``, or ``none`` when the cables keep their classes.
 
@@ -152,8 +184,9 @@ def own_workspace(
         where = f"#{k + 1}" if k is not None else "not listed within the limit"
         words = " | ".join(str(w) for w in own.words)
         other = next((j for j, b in enumerate(boundaries or ()) if holds(env, b, points)), None)
-        hint = (f"workspace #{other + 1} holds them all: --workspace {other + 1} tours there and re-rigs "
-                "the cables" if other is not None else "no listed workspace holds them all")
+        hint = (f"workspace #{other + 1} holds them all; a tour there re-rigs the cables "
+                f"(`cablebot tour --workspace {other + 1}`)" if other is not None
+                else "no listed workspace holds them all")
         raise TasksOutsideError(
             f"{listed} {'is' if len(lost) == 1 else 'are'} outside the workspace the cables define "
             f"({where}: {words}), and a cable cannot change class without moving; {hint}",

@@ -21,7 +21,7 @@ from cablebot.core.environment import Environment
 from cablebot.core.homotopy import homotopy_word
 from cablebot.core.level import Level, load_level
 from cablebot.core.motion import OutsideWorkspaceError, WorkspaceMotion
-from cablebot.core.rerig import TasksOutsideError, holds
+from cablebot.core.rerig import TasksOutsideError, holds, workspace_rerig
 from cablebot.core.tour import plan_tour
 from cablebot.core.workspace import level_workspaces, valid_boundaries
 from cablebot.sandbox.cli import main
@@ -67,6 +67,7 @@ def test_another_workspace_only_when_asked_and_it_says_which_cables_rerig(fig7):
     assert plan.workspace == 1 and plan.rerig
     before, after = level_words(level), first_words(plan)
     assert {r.cable for r in plan.rerig} == {i for i in range(4) if before[i] != after[i]}
+    assert workspace_rerig(level, ws[1]) == plan.rerig and workspace_rerig(level, ws[4]) == ()
     for r in plan.rerig:
         assert (str(r.before), str(r.after)) == (before[r.cable], after[r.cable])
         assert r.to_json() == {"cable": r.cable, "from": before[r.cable], "to": after[r.cable]}
@@ -80,7 +81,8 @@ def test_cli_tour_reports_the_rerig(capsys, tmp_path):
     assert main(["tour", str(path), "--json", "--dt", "1"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("cablebot tour: error: t2 (150, 110) is outside the workspace the cables define (#5")
-    assert err.rstrip().endswith("workspace #2 holds them all: --workspace 2 tours there and re-rigs the cables")
+    assert err.rstrip().endswith("workspace #2 holds them all; a tour there re-rigs the cables "
+                                 "(`cablebot tour --workspace 2`)")
     assert main(["tour", str(path), "--json", "--dt", "1", "--workspace", "2"]) == 0
     out = json.loads(capsys.readouterr().out)
     words = [c["word"] for c in out["samples"][0]["cables"]]
