@@ -147,3 +147,33 @@ def test_random_scenes_first_sample_keeps_the_cables_words_unless_a_rerig_is_rep
         assert after == before
     assert [r.cable for r in plan.rerig] == [i for i in range(len(before)) if before[i] != after[i]]
     assert all(str(x.after) == after[x.cable] for x in plan.rerig)
+
+
+# ---------------------------------------------------------------------------- the front ends
+
+
+def test_the_window_refuses_another_workspace_naming_the_rerig(make_app, fig7):
+    from cablebot.core import describe_rerig
+    from cablebot.sandbox.app.script import run_script
+
+    level, ws = fig7
+    level = replace(level, tasks=((30.0, 30.0),))  # in #2 and in #5
+    app = make_app(level)
+    run_script(app, [{"do": "key", "key": "tab"}, {"do": "key", "key": "tab"}, {"do": "key", "key": "space"}])
+    assert app.model.selected == 1 and app.playback is None  # #2 holds the robot, #5 is the cables' own
+    expected = describe_rerig(workspace_rerig(level, ws[1]))
+    assert expected == "b2: a -> (empty); b3: b^-1 g^-1 -> g^-1"
+    assert f"no tour in workspace #2: it re-rigs the cables ({expected})" in app.message
+    assert "tab to #5, the cables' own" in app.message
+
+
+def test_the_window_names_tasks_outside_the_cables_workspace_as_the_planner_does(make_app, fig7):
+    level, ws = fig7
+    app = make_app(replace(level, tasks=((30.0, 30.0), (150.0, 110.0))))
+    app.model.settle()
+    assert app.model.selected == app.model.own == 4
+    from cablebot.sandbox.app.script import run_script
+
+    run_script(app, [{"do": "key", "key": "space"}])
+    assert app.playback is None
+    assert "t2 (150, 110) is outside the workspace the cables define (#5" in app.message
