@@ -28,7 +28,7 @@ from cablebot.sandbox.controller.front import FrontEnd
 from cablebot.sandbox.controller.keys import HELP_KEYS
 from cablebot.sandbox.model.playback import Playback
 from cablebot.sandbox.model.pointer import EDIT_KEYS, Drag, coalesce_motions
-from cablebot.sandbox.progress import default_output
+from cablebot.sandbox.progress import default_output, unwritable
 from cablebot.sandbox.render.backdrop import Backdrop
 from cablebot.sandbox.render.canvas import PygameCanvas
 from cablebot.sandbox.render.design import draw_design_panel
@@ -149,12 +149,17 @@ class App(FrontEnd):
         return self.controller.save()
 
     def screenshot(self, path: str | Path | None = None) -> Path:
-        self.draw()
+        named = path is not None
         if path is None:
             self.shots += 1
             path = default_output(f"{self.level.name}-{self.shots:03d}.png")
         path = Path(path)
+        why = unwritable(path) if named else unwritable(path.parent, folder=True)  # before drawing into it
+        if why is not None:
+            self.message = f"no screenshot: cannot write {str(path)!r}: {why}"
+            raise CablebotError(self.message)
         path.parent.mkdir(parents=True, exist_ok=True)
+        self.draw()
         if self.window is not self.screen:
             self.pg.transform.smoothscale(self.screen, self.window.get_size(), self.window)
         self.pg.image.save(self.window, str(path))

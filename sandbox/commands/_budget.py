@@ -11,11 +11,11 @@ from __future__ import annotations
 import argparse
 import sys
 
-from cablebot.core import Budget, Enumeration, Level, enumerate_workspaces
+from cablebot.core import Budget, Enumeration, Level, enumerate_workspaces, require_limit
 from cablebot.core import EnumerationProgress as Progress
 
 from .. import progress as bars
-from ._common import UsageError, positive_number
+from ._common import positive_number
 
 
 def add_budget_args(parser: argparse.ArgumentParser) -> None:
@@ -28,9 +28,7 @@ def add_budget_args(parser: argparse.ArgumentParser) -> None:
 
 def enumerate_level(level: Level, limit: float | None, args: argparse.Namespace, command: str) -> Enumeration:
     """Every valid workspace of ``level`` up to ``limit`` (the level's own by default), on the budget."""
-    lim = level.limit if limit is None else limit
-    if lim is None:
-        raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
+    lim = require_limit(level, limit)
     seconds, megabytes = getattr(args, "budget", None), getattr(args, "memory", None)
     budget = Budget(seconds, megabytes) if seconds is not None or megabytes is not None else None
     status = _Status(command)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import os
@@ -12,7 +13,9 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from cablebot.core import CablebotError, Level, load_level
+from cablebot.core import CablebotError, Level, load_level, require_limit
+
+from ..progress import default_output, is_quiet, unwritable
 
 
 def point_arg(text: str) -> tuple[float, float]:
@@ -54,11 +57,67 @@ def positive_number(what: str = "a number") -> Callable[[str], float]:
 
 
 def output_file(text: str) -> str:
-    """argparse type for a file to write: its folder must exist (commands never create folders)."""
-    folder = os.path.dirname(text) or "."
-    if not os.path.isdir(folder):
-        raise argparse.ArgumentTypeError(f"folder {_shown(folder)!r} does not exist (create it first)")
+    """argparse type for a file to write (``-o``, ``--gif``, ``--save``, ``--csv``): refused at
+    once, in one line, when it cannot be written (see :func:`unwritable`)."""
+    why = unwritable(text)
+    if why is not None:
+        raise argparse.ArgumentTypeError(f"cannot write {_shown(text)!r}: {why}")
     return text
+
+
+def output_with(*suffixes: str) -> Callable[[str], str]:
+    """:func:`output_file` that also wants one of ``suffixes`` (``output_with(".gif")``)."""
+    def parse(text: str) -> str:
+        output_file(text)
+        if not text.lower().endswith(suffixes):
+            raise argparse.ArgumentTypeError(f"{_shown(text)!r}: the file must end in {' or '.join(suffixes)}")
+        return text
+    return parse
+
+
+def output_folder(text: str) -> Path:
+    """argparse type for a folder to write into (``screenshots --out``, ``notebook -o``)."""
+    why = unwritable(text, folder=True)
+    if why is not None:
+        raise argparse.ArgumentTypeError(f"cannot write into {_shown(text)!r}: {why}")
+    return Path(text)
+
+
+def note(text: str) -> None:
+    """Something a person must know about the result (on stderr, unless ``--quiet``)."""
+    if not is_quiet():
+        print(f"note: {text}", file=sys.stderr, flush=True)
+
+
+def checked_default(filename: str) -> Path:
+    """``cablebot-out/FILENAME`` (made when needed), refused at once when that folder cannot be written."""
+    out = default_output(filename)
+    why = unwritable(out.parent, folder=True)
+    if why is not None:
+        raise UsageError(f"cannot write the default output {str(out)!r}: {why}; name another with -o")
+    return out
+
+
+def check_output(path: str | os.PathLike[str], what: str) -> None:
+    """:func:`unwritable` for a path read from a file (a script's screenshot, say): raises :class:`UsageError`."""
+    why = unwritable(path)
+    if why is not None:
+        raise UsageError(f"{what}: cannot write {_shown(os.fspath(path))!r}: {why}")
+
+
+_ROLE = re.compile(r":[a-z]+:`~?([^`]+)`")
+_LITERAL = re.compile(r"``([^`]+)``")
+
+
+def plain_text(text: str | None) -> str | None:
+    """A docstring as ``--help`` shows it: reST roles and literals as plain words.
+
+    >>> plain_text("``cablebot notebook`` copies :mod:`cablebot.sandbox` notebooks")
+    'cablebot notebook copies cablebot.sandbox notebooks'
+    """
+    if text is None:
+        return None
+    return _LITERAL.sub(r"\1", _ROLE.sub(r"\1", text)).replace("::\n", ":\n")
 
 
 def negative_values(argv: Sequence[str]) -> list[str]:
@@ -93,6 +152,19 @@ def add_level_arg(parser: argparse.ArgumentParser, *, optional: bool = False) ->
 
 def open_level(args: argparse.Namespace) -> Level:
     return load_level(args.level)
+
+
+def add_limit_arg(parser: argparse.ArgumentParser) -> None:
+    """``--limit L`` for every command that lists or draws workspaces (the rule: ``core/limits.py``)."""
+    parser.add_argument("--limit", type=bounded_number(1e-9, 1e12), metavar="L",
+                        help="workspace length limit (default: the level's \"limit\"; a level without "
+                        "one needs it)")
+
+
+def limited_level(args: argparse.Namespace) -> Level:
+    """The level with the limit to use (``--limit``, else its own); a level with neither is refused."""
+    level = open_level(args)
+    return dataclasses.replace(level, limit=require_limit(level, args.limit))
 
 
 def print_json(obj: Any) -> None:

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
+from cablebot.core import DEFAULT_DT, DEFAULT_SPEED, TourPlan, describe_rerig, limit_hint, plan_tour, require_limit
 
 from ..progress import count, wrote
-from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json, rounded
+from ._common import UsageError, add_level_arg, bounded_number, open_level, output_with, point_arg, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -18,12 +18,14 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         description="The robot starts at the level's robot position, visits every task point and "
         "returns (or goes to --goal), staying inside one workspace (task-indicator augmented "
         "graph, §VI).  Along the tour each cable's shortest path, length and velocity are "
-        "sampled in time (§V-B).",
+        "sampled in time (§V-B).  The tour keeps the cables' classes: it runs in the workspace "
+        "the level's cables define (a level without cables: the largest holding the robot and "
+        "every task); --workspace K tours elsewhere and lists the cables that must be re-rigged.",
     )
     add_level_arg(p)
     p.add_argument("--workspace", type=int, metavar="K",
-                   help="workspace #K of `cablebot workspaces LEVEL` (counts from 1; default: "
-                   "the largest holding the robot and all tasks)")
+                   help="tour in workspace #K of `cablebot workspaces LEVEL` (counts from 1) and "
+                   "list the cables that change class (default: the cables' own workspace)")
     p.add_argument("--goal", type=point_arg, metavar="X,Y", help="end here instead of returning")
     p.add_argument("--speed", type=float, default=DEFAULT_SPEED, metavar="V",
                    help=f"robot speed in level units per second (default {DEFAULT_SPEED:g})")
@@ -32,7 +34,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--limit", type=bounded_number(1e-9, 1e12), metavar="L",
                    help="workspace length limit (default: the level's)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
-    p.add_argument("--gif", metavar="FILE", type=output_file, help="also write the tour as an animated GIF")
+    p.add_argument("--gif", metavar="FILE", type=output_with(".gif"), help="also write the tour as an animated GIF")
     p.set_defaults(run=run)
 
 
@@ -45,6 +47,9 @@ def run(args: argparse.Namespace) -> int:
     from cablebot.core import level_workspaces
 
     boundaries = level_workspaces(level, args.limit)
+    if not boundaries and (args.workspace is not None or not level.cables):
+        lim = require_limit(level, args.limit)
+        raise UsageError(f"no valid workspace within L = {lim:g}: {limit_hint(level.environment, level.anchors)}")
     index = workspace_index(args.workspace, len(boundaries))
     plan = plan_tour(level, workspace=index, goal=args.goal, speed=args.speed,
                      dt=args.dt, boundaries=boundaries)
@@ -53,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print_json(plan_json(plan))
     else:
-        _print_table(plan)
+        _print_table(plan, bool(level.cables))
     return 0
 
 
@@ -77,9 +82,14 @@ def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
 
 
 def plan_json(plan: TourPlan) -> dict[str, Any]:
-    """The ``--json`` document (issue 5's schema); indices in JSON count from 0 (README)."""
+    """The ``--json`` document (issue 5's schema); indices in JSON count from 0 (README).
+
+    ``workspace`` is null when the cables' own workspace is not in the list within the limit;
+    ``rerig`` lists ``{"cable": i, "from": word, "to": word}`` with ``i`` indexing ``cables``.
+    """
     return {
         "workspace": plan.workspace,
+        "rerig": [r.to_json() for r in plan.rerig],
         "order": list(plan.order),
         "length": float(plan.length),
         "expanded": plan.expanded,
@@ -99,11 +109,14 @@ def plan_json(plan: TourPlan) -> dict[str, Any]:
     }
 
 
-def _print_table(plan: TourPlan) -> None:
+def _print_table(plan: TourPlan, cables: bool) -> None:
     b = plan.boundary
     area = getattr(b, "area", None)
-    print(f"workspace #{plan.workspace + 1}" + (f" (area {area:g})" if area is not None else ""))
+    name = "the cables' own (not listed within L)" if plan.workspace is None else f"#{plan.workspace + 1}"
+    print(f"workspace {name}" + (f" (area {area:g})" if area is not None else ""))
     print(f"order     {' '.join(f't{i + 1}' for i in plan.order) or '(no tasks)'}")
+    if cables:
+        print(f"re-rig    {describe_rerig(plan.rerig)}")
     print(f"length    {plan.length:.2f}   ({plan.expanded} search states)")
     duration = plan.samples[-1].t if plan.samples else 0.0
     print(f"duration  {duration:.2f} s, {count(len(plan.samples), 'sample')}")

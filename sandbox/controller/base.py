@@ -185,7 +185,7 @@ class ControllerBase:
             forces=forces, statics=label, status=self.status(extra),
             selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None, ghost=ghost,
             pending=m.pending, paths=self.pointer.draft_paths() + self.paths,
-            cable_words=None if pb is not None else [str(w) for w in m.words()],
+            cable_words=pb.words() if pb is not None else [str(w) for w in m.words()],
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else (),
         )

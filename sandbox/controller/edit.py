@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from cablebot.core import CablebotError, fitting_level, save_level
+from cablebot.sandbox.progress import unwritable
 from cablebot.sandbox.render.scene import LAYERS
 
 from .base import ControllerBase, action
@@ -267,12 +268,16 @@ class EditActions(ControllerBase):
     def save(self, path: str | Path | None = None) -> Path:
         """Save the scene as a level file, atomically; an existing file is overwritten only when
         asked twice (the message says so)."""
-        self.model.settle(partial=True)  # the taut cables come with the first result
         if path is not None:
             self.save_path = Path(path)
         if self.save_path is None:
             raise CablebotError("save where? give a file name")
         target = self.save_path
+        why = unwritable(target.parent, folder=True) if self.default_save else unwritable(target)
+        if why is not None:  # before any work (docs/design.md §7.4)
+            self.save_error = f"not saved: cannot write {str(target)!r}: {why}"
+            raise CablebotError(self.save_error)
+        self.model.settle(partial=True)  # the taut cables come with the first result
         if target.exists() and target not in self._may_overwrite:
             self._may_overwrite.add(target)
             self.save_error = f"{target} exists: not overwritten (save again to overwrite it)"

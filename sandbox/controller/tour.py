@@ -1,8 +1,10 @@
 """The controller's tour actions: plan, play / pause, step, speed, stop, physics (paper §VI, §V-B).
 
-The one rule of tours is :func:`check_tour`: a tour moves the robot inside the workspace its
-cables define (§IV-A).  A cable cannot change class without moving, so a tour in another
-workspace is refused, not faked; the window and the notebook both ask here.
+The rule of tours is the planner's (:func:`cablebot.core.plan_tour`, docs/design.md §7.3): a tour
+moves the robot inside the workspace its cables define (§IV-A), and it refuses, naming them, the
+tasks outside it.  The sandbox's cables are physical and cannot be re-wound by a tour, so
+:func:`check_tour` refuses a tour in another highlighted workspace, naming the re-rig the planner
+finds it would need (:func:`cablebot.core.workspace_rerig`); the window and the notebook both ask here.
 """
 
 from __future__ import annotations
@@ -10,7 +12,15 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from cablebot.core import CablebotError, TourPlan, plan_tour
+from cablebot.core import (
+    CablebotError,
+    Level,
+    OutsideWorkspaceError,
+    TourPlan,
+    describe_rerig,
+    plan_tour,
+    workspace_rerig,
+)
 from cablebot.sandbox.model.playback import Playback
 from cablebot.sandbox.progress import count
 
@@ -24,13 +34,14 @@ SPEEDS = (0.25, 16.0)
 """The slowest and fastest playback speed."""
 
 
-def check_tour(model: Any) -> None:
+def check_tour(model: Any, level: Level) -> None:
     """Why no tour can be planned in the model's highlighted workspace, as a
-    :class:`~cablebot.core.errors.CablebotError` (nothing when one can).
+    :class:`~cablebot.core.errors.CablebotError` (nothing when one can); ``level`` is the model's.
 
-    A tour needs a robot and tasks, and it runs in the cables' own workspace (§IV-A): its sides
-    are the classes the cables are in, and a cable cannot change class without moving.  Every
-    task must lie in that workspace."""
+    A tour needs a robot and tasks, and the cables' own workspace listed (the picture
+    highlights where the tour runs).  Another highlighted workspace needs other cable classes:
+    the refusal names the cables that would change (the planner's re-rig).  Whether every task
+    lies in the cables' own workspace is the planner's to say (:func:`cablebot.core.plan_tour`)."""
     m = model
     if m.robot is None:
         raise CablebotError("this level has no robot: nothing to play")
@@ -40,14 +51,13 @@ def check_tour(model: Any) -> None:
         raise CablebotError("no tour: the cables' own workspace is not listed (longer than L "
                             "or invalid); raise L with ] until it is")
     if m.selected != m.own:
+        try:
+            why = f"it re-rigs the cables ({describe_rerig(workspace_rerig(level, m.workspaces[m.selected]))})"
+        except OutsideWorkspaceError:
+            why = "it does not hold the robot"
         raise CablebotError(
-            f"no tour in workspace #{m.selected + 1}: its sides need other cable classes, and "
-            f"a cable cannot change class without moving; tab to #{m.own + 1}, the cables' own")
-    outside = [i for i, t in enumerate(m.tasks) if not m.workspaces[m.own].contains(t)]
-    if outside:
-        listed = ", ".join(f"t{i + 1} ({m.tasks[i][0]:g}, {m.tasks[i][1]:g})" for i in outside)
-        raise CablebotError(f"{listed} outside workspace #{m.own + 1} (the cables' own): move or remove "
-                            f"{'it' if len(outside) == 1 else 'them'}")
+            f"no tour in workspace #{m.selected + 1}: {why}, and a cable cannot change class without moving; "
+            f"tab to #{m.own + 1}, the cables' own")
 
 
 class TourActions(ControllerBase):
@@ -62,10 +72,10 @@ class TourActions(ControllerBase):
             m.settle()
         self.end_tour()
         m.settle()
-        check_tour(m)
         level = m.to_level()
+        check_tour(m, level)
         t0 = time.perf_counter()
-        plan = plan_tour(level, workspace=m.selected, boundaries=m.workspaces)
+        plan = plan_tour(level, boundaries=m.workspaces)  # the planner's rule: the cables' own workspace
         self.plan_seconds = time.perf_counter() - t0
         m.stop_scenarios()  # a tour and the scenarios do not play at once
         self.playback = Playback(level, plan, physics=self.physics)
