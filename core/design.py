@@ -239,7 +239,15 @@ class Evaluation:
 
 
 def _largest(problem: DesignProblem, anchors: Sequence[Point]) -> list[Boundary]:
-    return valid_boundaries(problem.env, anchors, problem.limit)
+    """Every valid workspace for the expected area; otherwise only the best (:mod:`.best`, proven)."""
+    if problem.objective == "expected-area":
+        return valid_boundaries(problem.env, anchors, problem.limit)
+    from .best import best_workspaces_in
+
+    cover = problem.objective == "cover-tasks" and bool(problem.tasks)
+    run = best_workspaces_in(problem.env, anchors, problem.limit, 1, objective="cover-tasks" if cover else "area",
+                             tasks=problem.tasks if cover else ())
+    return [r.boundary for r in run.best]
 
 
 def _objective(problem: DesignProblem, anchors: tuple[Point, ...]) -> tuple[float | None, Boundary | None, str]:

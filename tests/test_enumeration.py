@@ -265,10 +265,10 @@ def test_cli_json_says_complete_and_the_budget_marks_a_partial_list(capsys: pyte
     out = capsys.readouterr()
     partial = json.loads(out.out)
     assert partial["complete"] is False
-    assert "stopped at budget:" in out.err and "not complete" in out.err
+    assert "stopped at the time budget:" in out.err and "not complete" in out.err and "--budget / --memory" in out.err
     assert main(["expect", "paper-fig11", "--limit", "1300", "--budget", "1e-6", "--json"]) == 0
     out = capsys.readouterr()
-    assert json.loads(out.out)["complete"] is False and "cablebot expect: stopped at budget" in out.err
+    assert json.loads(out.out)["complete"] is False and "cablebot expect: stopped at the time budget" in out.err
     assert main(["expect", "paper-fig11", "--limit", "1300", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["complete"] is True
 
@@ -278,7 +278,7 @@ def test_cli_rejects_a_bad_budget(capsys: pytest.CaptureFixture[str]) -> None:
 
     with pytest.raises(SystemExit) as exc:
         main(["workspaces", "paper-fig7", "--budget", "-1"])
-    assert exc.value.code == 2 and "--budget: must be a positive number" in capsys.readouterr().err
+    assert exc.value.code == 2 and "--budget: must be 0 (no limit) or a positive number" in capsys.readouterr().err
 
 
 def test_join_in_slices_and_too_large_a_join(monkeypatch: pytest.MonkeyPatch) -> None:

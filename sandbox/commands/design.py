@@ -28,14 +28,17 @@ from cablebot.core.geometry import Point
 from cablebot.core.level import Level
 
 from ..progress import bars_shown
+from ._budget import DEFAULT_SECONDS
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
 
 CHUNK = 4
 """Candidates per executor task."""
 
 
-def _seconds(text: str) -> float:
-    """A duration: seconds, or with a unit (``30s``, ``2m``)."""
+def _seconds(text: str) -> float | None:
+    """A duration: seconds, or with a unit (``30s``, ``2m``); ``0``: no limit (None)."""
+    if text.strip() in ("0", "0s", "0m"):
+        return None
     scale = 60 if text.endswith("m") else 1
     try:
         return positive_number()(text[:-1] if text.endswith(("m", "s")) else text) * scale
@@ -90,8 +93,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--limit", type=_length, metavar="L", help="boundary length limit (default: the level's)")
     p.add_argument("--min-area", type=float, default=0.0, metavar="A",
                    help="cable-length: ignore designs whose largest workspace is smaller than A")
-    p.add_argument("--budget", type=_seconds, metavar="SECONDS",
-                   help="stop after this long (e.g. 30, 30s, 2m) and report the best so far")
+    p.add_argument("--budget", type=_seconds, default=DEFAULT_SECONDS, metavar="SECONDS",
+                   help="stop after this long (e.g. 30, 30s, 2m) and report the best so far "
+                   f"(default {DEFAULT_SECONDS:g}; 0: no limit)")
     p.add_argument("--top", type=_count, default=3, metavar="K", help="how many designs to report [3]")
     p.add_argument("--workers", type=_count, metavar="N",
                    help="local worker processes (default: one per core; 1 evaluates in this process)")

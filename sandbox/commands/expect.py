@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 from typing import Any
 
 from cablebot.core.level import Level
@@ -10,7 +11,7 @@ from cablebot.core.reconfigure import Configuration, Expectation, expectations, 
 from cablebot.sandbox.scenario_play import cable_length_sums
 
 from ..progress import count, wrote
-from ._budget import add_budget_args, enumerate_level
+from ._budget import add_budget_args, best_of_level, enumerate_level
 from ._common import UsageError, add_level_arg, bounded_number, open_level, print_json, rounded
 
 
@@ -32,7 +33,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--gif", metavar="FILE", help="also write the scenario playback of the best "
                    "boundary as an animated GIF (stages announced, words revised, areas, expectation)")
-    add_budget_args(p)
+    add_budget_args(p, best=True)
     p.set_defaults(run=run)
 
 
@@ -112,10 +113,21 @@ def _print_sums(e: Expectation) -> None:
 
 def _ranked(level: Level, args: argparse.Namespace) -> tuple[list[Expectation], str, bool]:
     """As :func:`level_expectations`, with every valid workspace enumerated on the budget."""
+    if args.best is not None:
+        if not level.scenarios:
+            raise UsageError(f"level {level.name!r} has no scenarios: --best ranks by expected area under them")
+        line = (lambda r: [{"rank": 1 + next(i for i, y in enumerate(r.best) if y is x), "expected_area": float(x.value),
+                            "words": [str(w) for w in x.boundary.words]} for x in r.new]) if args.stream else None
+        best = best_of_level(level, args.limit, args, "expect", "expected-area", line)
+        args.report = best.report
+        words = [x.boundary.words for x in best.best]
+        return expectations(level.environment, level.anchors, words, level.scenarios), "limit", best.complete
     if not level.scenarios or (level.cables and args.limit is None):
         ranked, source = level_expectations(level, limit=args.limit)
         return ranked, source, True
-    run = enumerate_level(level, args.limit, args, "expect")
+    on_new = (lambda bs: [print(json.dumps({"words": [str(w) for w in b.words], "area": float(b.area)}),
+                                flush=True) for b in bs]) if args.stream else None
+    run = enumerate_level(level, args.limit, args, "expect", on_new)
     return expectations(level.environment, level.anchors, run.workspaces, level.scenarios), "limit", run.complete
 
 
@@ -125,16 +137,28 @@ def run(args: argparse.Namespace) -> int:
     if args.gif and not str(args.gif).lower().endswith(".gif"):
         raise UsageError(f"--gif {args.gif}: the output must be a .gif file")
     level = open_level(args)
+    args.report = None
     ranked, source, complete = _ranked(level, args)
     if args.gif and ranked:
         from cablebot.sandbox.render_scenarios import write_scenario_gif
 
         wrote(write_scenario_gif(level, args.gif, words=ranked[0].current.words))
     shown = ranked[: args.top] if args.top else ranked
+    if args.stream:
+        last = {"complete": complete, "best": [float(e.expected_area) for e in shown]}
+        if args.report is not None:
+            last.update(bound=float(args.report.bound), gap=float(args.report.gap), stopped=args.report.stopped)
+        print(json.dumps(last), flush=True)
+        return 0
     if args.json:
-        print_json(_json(shown, source, complete))
+        doc = _json(shown, source, complete)
+        if args.report is not None:
+            doc.update(bound=float(args.report.bound), gap=float(args.report.gap), stopped=args.report.stopped)
+        print_json(doc)
         return 0
     what = "the cables' workspace" if source == "cables" else f"{len(ranked)} valid workspaces"
+    if args.report is not None:
+        what = f"the best {len(ranked)} valid workspaces by expected area ({'proven' if complete else 'so far'})"
     if not complete:
         what += " (not complete: the budget stopped the search)"
     print(f"{level.name}: {what} under {count(len(level.scenarios), 'potential configuration')}")

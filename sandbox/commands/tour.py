@@ -8,6 +8,7 @@ from typing import Any
 from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
 from ..progress import count, wrote
+from ._budget import add_budget_args, enumerate_level
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json, rounded
 
 
@@ -33,6 +34,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="workspace length limit (default: the level's)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--gif", metavar="FILE", type=output_file, help="also write the tour as an animated GIF")
+    add_budget_args(p)
     p.set_defaults(run=run)
 
 
@@ -42,9 +44,9 @@ def run(args: argparse.Namespace) -> int:
     if not args.dt > 0:
         raise UsageError(f"--dt must be positive, got {args.dt:g}")
     level = open_level(args)
-    from cablebot.core.workspace import level_workspaces
-
-    boundaries = level_workspaces(level, args.limit)
+    # the workspaces on the budget (a partial list when it stops, said on stderr); the tour
+    # search itself is bounded by cablebot.core.tour.MAX_TASKS
+    boundaries = enumerate_level(level, args.limit, args, "tour").workspaces
     index = workspace_index(args.workspace, len(boundaries))
     plan = plan_tour(level, workspace=index, goal=args.goal, speed=args.speed,
                      dt=args.dt, boundaries=boundaries)

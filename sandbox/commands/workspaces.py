@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import json
 from typing import Any
 
+from cablebot.core.best import BestReport, Ranked
 from cablebot.core.boundary import Boundary
 from cablebot.core.level import Level
 from cablebot.core.workspace import boundary_from_cables, check_anchors, covering
 
-from ._budget import add_budget_args, enumerate_level
+from ._budget import add_budget_args, best_of_level, enumerate_level
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
 
 
@@ -29,7 +31,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--cover-tasks", action="store_true",
                    help="only the workspaces enclosing every task point (section IV-B)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
-    add_budget_args(p)
+    add_budget_args(p, best=True)
     p.set_defaults(run=run)
 
 
@@ -40,6 +42,16 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
     """
     args.complete = True
     check_anchors(level.anchors)
+    if args.best is not None and args.from_cables:
+        raise UsageError("--best and --from-cables ask for different things: the cables' workspace is one")
+    if args.cover_tasks and not level.tasks:
+        raise UsageError(f"level {level.name!r} has no task points: --cover-tasks needs them")
+    if args.best is not None:
+        objective = "cover-tasks" if args.cover_tasks else "area"
+        line = (lambda r: [{"rank": _rank(r, x), **entry_json(x.boundary)} for x in r.new]) if args.stream else None
+        run = best_of_level(level, args.limit, args, "workspaces", objective, line)
+        args.complete, args.report = run.complete, run.report
+        return [x.boundary for x in run.best]
     if args.from_cables:
         if not level.cables or level.robot is None:
             raise UsageError(f"level {level.name!r} has no cables: --from-cables needs a robot and a cable per anchor")
@@ -47,37 +59,63 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
     else:
         if args.limit is None and level.limit is None:
             raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
-        run = enumerate_level(level, args.limit, args, "workspaces")
+        tasks = level.tasks if args.cover_tasks else ()
+        on_new = (lambda bs: [print(json.dumps(entry_json(b)), flush=True) for b in covering(bs, tasks)]) \
+            if args.stream else None
+        run = enumerate_level(level, args.limit, args, "workspaces", on_new)
         found, args.complete = run.workspaces, run.complete
     if args.cover_tasks:
-        if not level.tasks:
-            raise UsageError(f"level {level.name!r} has no task points: --cover-tasks needs them")
         found = covering(found, level.tasks)
     return found
 
 
-def as_json(boundaries: list[Boundary], complete: bool = True) -> dict[str, Any]:
+def _rank(r: BestReport, x: Ranked) -> int:
+    """1-based place of ``x`` among the best so far of report ``r``."""
+    return 1 + next(i for i, y in enumerate(r.best) if y is x)
+
+
+def entry_json(b: Boundary) -> dict[str, Any]:
+    """One workspace in the JSON schema of the issue: words, length, area, paths, boundary."""
+    return {
+        "words": [str(w) for w in b.words],
+        "length": float(b.length),
+        "area": float(b.area),
+        "faces": list(b.faces),
+        "connected": b.connected,
+        "paths": [rounded(p.points) for p in b.paths],
+        "boundary": rounded(b.ring),
+    }
+
+
+def as_json(boundaries: list[Boundary], complete: bool = True, report: BestReport | None = None) -> dict[str, Any]:
     """The JSON schema of the issue: words, length, area, paths, boundary; ``complete`` is False
-    when a budget stopped the enumeration (the list is then a part of the valid workspaces)."""
-    return {"complete": complete, "workspaces": [
-        {
-            "words": [str(w) for w in b.words],
-            "length": float(b.length),
-            "area": float(b.area),
-            "faces": list(b.faces),
-            "connected": b.connected,
-            "paths": [rounded(p.points) for p in b.paths],
-            "boundary": rounded(b.ring),
-        }
-        for b in boundaries
-    ]}
+    when a budget stopped the enumeration (the list is then a part of the valid workspaces).
+    With ``--best`` also the ``bound`` no other workspace exceeds and the ``gap`` to it."""
+    out: dict[str, Any] = {"complete": complete}
+    if report is not None:
+        out.update(best_json(report))
+    out["workspaces"] = [entry_json(b) for b in boundaries]
+    return out
+
+
+def best_json(r: BestReport) -> dict[str, Any]:
+    """The search's standing: incumbent value, admissible bound, relative gap, why it stopped."""
+    return {"incumbent": r.best[0].value if r.best else None, "bound": float(r.bound), "gap": float(r.gap),
+            "stopped": r.stopped, "considered_up_to_length": float(r.length)}
 
 
 def run(args: argparse.Namespace) -> int:
     level = open_level(args)
+    args.report = None
     found = find(level, args)
+    if args.stream:
+        if args.report is not None:
+            print(json.dumps({"complete": args.complete, **best_json(args.report)}), flush=True)
+        else:
+            print(json.dumps({"complete": args.complete, "found": len(found)}), flush=True)
+        return 0
     if args.json:
-        print_json(as_json(found, args.complete))
+        print_json(as_json(found, args.complete, args.report))
         return 0
     if not found:
         print("no valid workspace" + (" covers every task" if args.cover_tasks else " within the limit")
@@ -88,6 +126,8 @@ def run(args: argparse.Namespace) -> int:
         words = " | ".join(str(w) or "(empty)" for w in b.words)
         print(f"{i:>3}  {b.area:>10.1f}  {b.length:>9.2f}  {words}"
               + ("" if b.connected else f"   ({b.describe_area()})"))
-    if not args.complete:
+    if args.report is not None:
+        print(f"{'proven best' if args.complete else 'not complete'}: {args.report}")
+    elif not args.complete:
         print(f"not complete: the budget stopped the search after {len(found)} workspaces")
     return 0

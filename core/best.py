@@ -1,0 +1,498 @@
+"""The best workspaces without listing them all: best first, proven when complete (§III-F..H, §IV).
+
+The paper's applications ask for the best workspace -- the largest (§III-H), the largest that
+covers the tasks (§IV-B), the largest expected area under moving obstacles (§IV-C).  Listing
+every valid workspace first grows exponentially with the slack of ``L``; this module keeps only
+the best ``k`` and skips the geometry of every choice that cannot enter them:
+
+* **Lazy classes.**  Each anchor pair's untangled classes come from the resumable class search
+  of :mod:`cablebot.core.untangled`, pulled in length bands (Alg. 1, deepened as in
+  :mod:`cablebot.core.enumeration`): after the band ending at ``L_k`` every valid workspace no
+  longer than ``L_k`` has been considered, so a run stopped early holds the best of those.
+* **Areas without geometry.**  The shoelace area is a sum of per-side terms (one per class,
+  computed once, :func:`cablebot.core.bounds.side_term`), so each choice the meet-in-the-middle
+  join returns (Alg. 2, Proposition 1) gets its exact area from ``n`` additions.  Choices are
+  then checked for crossings (§III-E), the costly part, in decreasing area, and only while they
+  can still enter the best ``k``.
+* **Admissible bounds.**  Whatever has not been considered is bounded by the relaxations of
+  :mod:`cablebot.core.bounds`: the free area, the per-side maxima (exact over the classes found,
+  Dido's bound for a pair's classes not yet found), and the exclusion bound on the loop's length
+  (no valid workspace at all when it exceeds ``L``).  A run is ``complete`` -- proven -- when
+  every band is done or when the ``k``-th best beats the bound.
+
+Ties are broken as :meth:`Boundary.sort_key` does (area, then length, then words), so the result
+equals the head of the full enumeration's list.  Budgets (:class:`SearchBudget`) bound the wall
+time and the process's resident memory; a stopped run still reports the best so far, the bound
+and the gap.
+
+>>> from cablebot.core.environment import Environment, Obstacle
+>>> square = Obstacle.make("a", [(80, 80), (120, 80), (120, 120), (80, 120)], (100, 100))
+>>> env = Environment(200, 200, (square,))
+>>> run = best_workspaces_in(env, [(0, 0), (0, 200), (200, 200), (200, 0)], 1000, 2)
+>>> run.complete, [r.value for r in run.best], [" | ".join(map(str, r.boundary.words)) for r in run.best]
+(True, [25600.0, 25600.0], ['(empty) | (empty) | (empty) | (empty)', '(empty) | a^-1 | (empty) | a'])
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from .boundary import Boundary, loop_crosses, make_boundary
+from .bounds import chord_term, dido, exclusion_length, free_area
+from .enumeration import _kept, _Pair, _pair_searches, _steps, _Stop, _TOL
+from .environment import Environment
+from .errors import InvalidLevelError
+from .geometry import Point
+from .homotopy import homology_vector
+from .join import JoinTooLarge, matches
+from .level import Level, Scenario
+from .untangled import Trail
+from .visibility import VisibilityGraph
+from .workspace import WorkspaceError, _anchor_ids, _graph, check_anchors
+
+__all__ = ["Objective", "OBJECTIVES", "SearchBudget", "Ranked", "BestReport", "resident_megabytes",
+           "stream_best", "best_workspaces", "best_workspaces_in"]
+
+Objective = Literal["area", "cover-tasks", "expected-area"]
+OBJECTIVES: tuple[str, ...] = ("area", "cover-tasks", "expected-area")
+_FLUSH = 4096  # candidate choices gathered before their crossings are checked, largest first
+_POLL = 256
+
+
+def resident_megabytes() -> float:
+    """The process's resident set size now (``/proc/self/statm``; the peak where that is missing)."""
+    try:
+        with open("/proc/self/statm") as f:
+            pages = int(f.read().split()[1])
+        return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except (OSError, ValueError, IndexError, AttributeError):  # pragma: no cover - not Linux
+        import resource
+
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        return float(peak) / (2**20 if os.uname().sysname == "Darwin" else 1024)
+
+
+@dataclass(frozen=True)
+class SearchBudget:
+    """Limits of one run: wall-clock ``seconds``, and ``megabytes`` of resident memory for the
+    whole process (``None``: no limit)."""
+
+    seconds: float | None = None
+    megabytes: float | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("seconds", "megabytes"):
+            v = getattr(self, name)
+            if v is not None and not v > 0:
+                raise WorkspaceError(f"the budget's {name} must be positive, got {v!r}")
+
+
+@dataclass
+class _Guard:
+    """The budget's clock, memory and cancel flag (``stopped`` names the one that ran out)."""
+
+    budget: SearchBudget | None
+    cancelled: Callable[[], bool] | None
+    start: float = field(default_factory=time.monotonic)
+    stopped: str | None = None
+    ticks: int = 0
+
+    def __call__(self) -> bool:
+        if self.stopped is not None:
+            return True
+        b = self.budget
+        if self.cancelled is not None and self.cancelled():
+            self.stopped = "cancelled"
+        elif b is not None and b.seconds is not None and time.monotonic() - self.start > b.seconds:
+            self.stopped = "the time budget"
+        elif b is not None and b.megabytes is not None and resident_megabytes() > b.megabytes:
+            self.stopped = "the memory budget"
+        return self.stopped is not None
+
+    def check(self) -> None:
+        if self():
+            raise _Stop(self.stopped or "cancelled")
+
+    def tick(self) -> None:
+        self.ticks += 1
+        if self.ticks % _POLL == 0:
+            self.check()
+
+    @property
+    def seconds(self) -> float:
+        return time.monotonic() - self.start
+
+
+@dataclass(frozen=True)
+class Ranked:
+    """One of the best workspaces: its boundary and its objective ``value`` (area or expected area)."""
+
+    boundary: Boundary
+    value: float
+    expectation: object | None = None
+    """The :class:`~cablebot.core.reconfigure.Expectation` for ``"expected-area"``."""
+
+    def sort_key(self) -> tuple[float, float, tuple[str, ...]]:
+        return (-round(self.value, 6), *self.boundary.sort_key()[1:])
+
+
+@dataclass(frozen=True)
+class BestReport:
+    """What a run knows: the best ``k`` so far, and a bound no other workspace can exceed."""
+
+    best: tuple[Ranked, ...]
+    bound: float
+    """No valid workspace outside ``best`` has a larger objective value (admissible)."""
+    complete: bool
+    """Proven: ``best`` is the head of the full list (every workspace considered, or bounded)."""
+    stopped: str | None
+    checked: int
+    """Choices whose geometry was checked (crossings, tasks)."""
+    length: float
+    """Every valid workspace no longer than this has been considered."""
+    limit: float
+    seconds: float
+    classes: tuple[int, ...]
+    new: tuple[Ranked, ...] = ()
+    """Workspaces that entered the best ``k`` since the previous report."""
+
+    @property
+    def incumbent(self) -> Ranked | None:
+        return self.best[0] if self.best else None
+
+    @property
+    def gap(self) -> float:
+        """``(bound - best) / bound``: how far the best so far may be from the best (0 when proven)."""
+        if self.complete:
+            return 0.0
+        top = self.best[0].value if self.best else 0.0
+        return (self.bound - top) / self.bound if self.bound > 0 else 0.0
+
+    def __str__(self) -> str:
+        n = len(self.best)
+        if self.complete:
+            return f"done: the best {n}, proven" if n else "done: no valid workspace (proven)"
+        top = f"best so far {self.best[0].value:.1f}, within {100 * self.gap:.1f} % of the bound {self.bound:.1f}" \
+            if self.best else f"none found yet (bound {self.bound:.1f})"
+        upto = f", all up to length {self.length:.6g} of {self.limit:.6g}" if self.length > 0 else ""
+        if self.stopped is not None:
+            return f"stopped at {self.stopped}: {n} found, not complete; {top}{upto}"
+        return f"searching: {top}{upto} (classes per pair {'/'.join(map(str, self.classes))})"
+
+
+# ------------------------------------------------------------------------------- objectives
+class _Judge:
+    """The objective: which valid workspaces count and what each is worth (§III-H, §IV-B, §IV-C)."""
+
+    def __init__(self, env: Environment, anchors: list[Point], objective: str,
+                 tasks: Sequence[Sequence[float]], scenarios: Sequence[Scenario]) -> None:
+        if objective not in OBJECTIVES:
+            raise WorkspaceError(f"unknown objective {objective!r}: use {', '.join(OBJECTIVES)}")
+        self.objective = objective
+        self.tasks = [(float(t[0]), float(t[1])) for t in tasks]
+        if objective == "cover-tasks" and not self.tasks:
+            raise InvalidLevelError("tasks", "the cover-tasks objective needs task points")
+        self.by_area = objective != "expected-area"
+        self.cap = free_area(env)
+        if not self.by_area:
+            from .reconfigure import _check_scenario, _Searcher
+
+            if not scenarios:
+                raise InvalidLevelError("scenarios", "the expected-area objective needs scenarios")
+            for s in scenarios:
+                _check_scenario(env, s)
+            self.env, self.anchors, self.scenarios = env, anchors, tuple(scenarios)
+            self.moved = [_Searcher(env.moved(s.final_offsets()), anchors) for s in scenarios]
+            self.here = _Searcher(env, anchors)
+            # a deformed loop stays null-homotopic in its moved room: at most that room's free area
+            self.cap = sum(s.probability * free_area(env.moved(s.final_offsets())) for s in scenarios)
+
+    def rank(self, b: Boundary) -> Ranked | None:
+        """The workspace's entry, or None when it does not count (a task outside)."""
+        if self.objective == "cover-tasks":
+            inner = [p for p in self.tasks if not b.on_ring(p)]
+            if inner and not bool(np.all(homology_vector(b.closed(), inner) != 0)):
+                return None
+        if self.by_area:
+            return Ranked(b, b.area)
+        from .reconfigure import Expectation, _configuration, deform
+
+        words = list(b.words)
+        cur = _configuration("current", None, self.here, (), (), words, False)
+        dep = tuple(deform(self.env, self.anchors, words, s, cables=False, search=m)
+                    for s, m in zip(self.scenarios, self.moved, strict=True))
+        e = Expectation(cur, dep)
+        return Ranked(b, e.expected_area, e)
+
+
+# ------------------------------------------------------------------------------- the search
+@dataclass
+class _Top:
+    """The best ``k`` entries so far, best first, with the choices they came from."""
+
+    k: int
+    entries: list[tuple[tuple[int, ...], Ranked]] = field(default_factory=list)
+
+    @property
+    def full(self) -> bool:
+        return len(self.entries) >= self.k
+
+    def floor(self) -> float:
+        """Value below which nothing can enter (rounded as the sort keys round)."""
+        return round(self.entries[-1][1].value, 6) if self.full else -math.inf
+
+    def holds(self, choice: tuple[int, ...]) -> bool:
+        return any(c == choice for c, _ in self.entries)
+
+    def add(self, choice: tuple[int, ...], r: Ranked) -> bool:
+        """Insert; True when the entry is among the best ``k``."""
+        self.entries.append((choice, r))
+        self.entries.sort(key=lambda e: e[1].sort_key())
+        del self.entries[self.k:]
+        return any(c == choice for c, _ in self.entries)
+
+    def ranked(self) -> tuple[Ranked, ...]:
+        return tuple(r for _, r in self.entries)
+
+
+@dataclass
+class _Best:
+    """Book-keeping of one :func:`stream_best` run."""
+
+    g: VisibilityGraph
+    pts: list[Point]
+    pairs: list[_Pair]
+    firsts: list[float]
+    limit: float
+    judge: _Judge
+    guard: _Guard
+    top: _Top
+    interval: float
+    terms: list[list[float]] = field(default_factory=list)
+    checked: int = 0
+    length: float = 0.0
+    fresh: list[Ranked] = field(default_factory=list)
+    seen: set[tuple[int, ...]] = field(default_factory=set)
+    last: float = field(default_factory=time.monotonic)
+
+    def report(self, *, complete: bool = False, stopped: str | None = None) -> BestReport:
+        self.last = time.monotonic()
+        best = self.top.ranked()
+        bound = best[0].value if complete and best else (0.0 if complete else self.bound())
+        new = tuple(x for x in self.fresh if any(x is y for y in best))  # not those pushed out since
+        self.fresh = []
+        return BestReport(best, bound, complete, stopped, self.checked, self.limit if complete else self.length,
+                          self.limit, self.guard.seconds, tuple(len(p.lengths) for p in self.pairs), new)
+
+    def bound(self) -> float:
+        """An upper bound on every valid workspace's value (the best so far, or one not considered)."""
+        top = self.top.entries[0][1].value if self.top.entries else 0.0
+        return max(top, self.unseen())
+
+    def unseen(self) -> float:
+        """An upper bound on the workspaces not considered yet (see the module docstring)."""
+        cap = self.judge.cap
+        if not self.judge.by_area:
+            return cap
+        n = len(self.pts)
+        shortest = sum(self.firsts)
+        sides = []
+        for sign in (1.0, -1.0):
+            total = 0.0
+            for i, p in enumerate(self.pairs):
+                a, b = self.pts[i], self.pts[(i + 1) % n]
+                seen = [sign * t for t in self._terms(i)]
+                reach = self.limit - (shortest - self.firsts[i])  # the pair's longest class
+                best = max(seen, default=-math.inf)
+                if not p.search.exhausted:
+                    best = max(best, sign * chord_term(a, b) + dido(reach, math.dist(a, b)))
+                total += best
+            sides.append(total)
+        return min(cap, max(sides))
+
+    def _terms(self, i: int) -> list[float]:
+        """The shoelace term of every class of pair ``i`` found so far (computed once each)."""
+        while len(self.terms) <= i:
+            self.terms.append([])
+        got, p, pts = self.terms[i], self.pairs[i], self.g.points
+        for k in range(len(got), len(p.lengths)):
+            got.append(_trail_term(p.trails[k], pts))
+        return got
+
+    def step(self, step: float) -> Iterator[BestReport]:
+        """Pull every pair's classes up to ``step``, then consider the choices they close."""
+        shortest = sum(self.firsts)
+        for i, p in enumerate(self.pairs):
+            p.pull(step + _TOL - (shortest - self.firsts[i]), self.guard)
+            if time.monotonic() - self.last > self.interval:
+                yield self.report()
+        counts = _kept(self.pairs, step)
+        if counts is None or not all(counts):
+            self.length = step
+            return
+        lengths = [p.lengths[:c] for p, c in zip(self.pairs, counts, strict=True)]
+        codes = [p.codes[:c] for p, c in zip(self.pairs, counts, strict=True)]
+        terms = [self._terms(i) for i in range(len(self.pairs))]
+        buffer: list[tuple[float, float, tuple[int, ...]]] = []
+        for choice in matches(lengths, codes, step + _TOL, letters=len(self.g.env.obstacles), tick=self.guard.check):
+            self.guard.tick()
+            area = abs(math.fsum(terms[i][k] for i, k in enumerate(choice)))
+            if self.judge.by_area and round(area, 6) < self.top.floor():
+                continue
+            buffer.append((area, sum(lengths[i][k] for i, k in enumerate(choice)), choice))
+            if len(buffer) >= _FLUSH:
+                yield from self._flush(buffer)
+                buffer = []
+        yield from self._flush(buffer)
+        self.length = step
+
+    def _flush(self, buffer: list[tuple[float, float, tuple[int, ...]]]) -> Iterator[BestReport]:
+        """Check the gathered choices, largest area first, while they can still enter the best ``k``."""
+        buffer.sort(key=lambda c: (-round(c[0], 6), round(c[1], 6)))
+        ids = self.g.env.ids
+        for area, _, choice in buffer:
+            if self.judge.by_area and round(area, 6) < self.top.floor():
+                break  # the rest are smaller still
+            if self.top.holds(choice) or (not self.judge.by_area and choice in self.seen):
+                continue
+            self.guard.tick()
+            if not self.judge.by_area:
+                self.seen.add(choice)
+            b = make_boundary([self.pairs[i].path(self.g, ids, k) for i, k in enumerate(choice)])
+            self.checked += 1
+            if loop_crosses(b.ring):
+                continue
+            r = self.judge.rank(b)
+            if r is not None and self.top.add(choice, r):
+                self.fresh.append(r)
+            if time.monotonic() - self.last > self.interval or (self.fresh and self.interval == 0):
+                yield self.report()
+
+    def proven(self) -> bool:
+        """The ``k``-th best beats everything not considered yet."""
+        return self.top.full and self.top.entries[-1][1].value > self.unseen() + 1e-9
+
+
+def _trail_term(trail: Trail, pts: Sequence[Point]) -> float:
+    """:func:`~cablebot.core.bounds.side_term` of a class's path, read backwards from its trail."""
+    x1, y1 = pts[trail[0]]
+    total = 0.0
+    t = trail[1]
+    while t is not None:
+        x0, y0 = pts[t[0]]
+        total += x0 * y1 - x1 * y0
+        x1, y1 = x0, y0
+        t = t[1]
+    return 0.5 * total
+
+
+def stream_best(
+    env: Environment,
+    anchors: Sequence[Sequence[float]],
+    limit: float,
+    k: int = 1,
+    *,
+    objective: str = "area",
+    tasks: Sequence[Sequence[float]] = (),
+    scenarios: Sequence[Scenario] = (),
+    graph: VisibilityGraph | None = None,
+    budget: SearchBudget | None = None,
+    cancelled: Callable[[], bool] | None = None,
+    levels: int = 4,
+    interval: float = 0.1,
+) -> Iterator[BestReport]:
+    """The best ``k`` valid workspaces of length at most ``limit``, anytime (see the module docstring).
+
+    Yields a :class:`BestReport` at least every ``interval`` seconds while working and whenever
+    workspaces enter the best ``k`` (in ``new``), then a last one that is ``complete`` or says
+    why it ``stopped``.
+    """
+    pts = check_anchors(anchors)
+    if not limit > 0:
+        raise InvalidLevelError("limit", f"the length limit must be positive, got {limit!r}")
+    if k < 1:
+        raise WorkspaceError(f"k must be at least 1, got {k}")
+    judge = _Judge(env, pts, objective, tasks, scenarios)
+    guard = _Guard(budget, cancelled)
+    g = _graph(env, pts, graph)
+    try:
+        pairs, firsts = _pair_searches(g, _anchor_ids(g, pts), limit, guard)
+    except _Stop as stop:
+        yield BestReport((), judge.cap, False, stop.why, 0, 0.0, limit, guard.seconds, (0,) * len(pts))
+        return
+    run = _Best(g, pts, pairs, firsts, limit, judge, guard, _Top(k), interval)
+    shortest = max(sum(firsts), exclusion_length(env, pts, firsts))
+    if not shortest <= limit + _TOL * max(1.0, limit) + 1e-6:
+        yield run.report(complete=True)  # no loop short enough can be valid
+        return
+    try:
+        for step in sorted(set(_steps(shortest, limit, levels))):
+            yield from run.step(step)
+            if step < limit and run.proven():
+                break
+    except (_Stop, JoinTooLarge) as stop:
+        yield run.report(stopped=stop.why if isinstance(stop, _Stop) else "the join's row limit")
+        return
+    yield run.report(complete=True)
+
+
+@dataclass(frozen=True)
+class BestResult:
+    """The outcome of a run: the best workspaces, whether that is proven, and the last report."""
+
+    best: list[Ranked]
+    complete: bool
+    report: BestReport
+
+    @property
+    def incumbent(self) -> Ranked | None:
+        return self.best[0] if self.best else None
+
+    @property
+    def bound(self) -> float:
+        return self.report.bound
+
+    @property
+    def gap(self) -> float:
+        return self.report.gap
+
+
+def best_workspaces_in(
+    env: Environment, anchors: Sequence[Sequence[float]], limit: float, k: int = 1,
+    *, progress: Callable[[BestReport], None] | None = None, **kwargs: object,
+) -> BestResult:
+    """Run :func:`stream_best` to its end (``progress`` sees every report)."""
+    last: BestReport | None = None
+    for last in stream_best(env, anchors, limit, k, **kwargs):  # type: ignore[arg-type]
+        if progress is not None:
+            progress(last)
+    assert last is not None  # the stream always ends with a report
+    return BestResult(list(last.best), last.complete, last)
+
+
+def best_workspaces(
+    level: Level, k: int = 1, *, objective: str = "area", budget: SearchBudget | None = None,
+    limit: float | None = None, progress: Callable[[BestReport], None] | None = None,
+    cancelled: Callable[[], bool] | None = None,
+) -> BestResult:
+    """The best ``k`` workspaces of a level for an objective (§III-H ``"area"``, §IV-B
+    ``"cover-tasks"``, §IV-C ``"expected-area"``), proven when ``complete``.
+
+    >>> from cablebot.core.level import load_level
+    >>> run = best_workspaces(load_level("paper-fig7"), 2)
+    >>> run.complete, [r.value for r in run.best]
+    (True, [22662.5, 22587.5])
+    """
+    lim = level.limit if limit is None else limit
+    if lim is None:
+        raise InvalidLevelError("limit", f"level {level.name!r} sets no length limit: give one (--limit L)")
+    return best_workspaces_in(level.environment, level.anchors, lim, k, objective=objective, budget=budget,
+                              tasks=level.tasks, scenarios=level.scenarios, progress=progress,
+                              cancelled=cancelled)
