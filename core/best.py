@@ -45,15 +45,15 @@ from typing import Literal
 import numpy as np
 
 from .boundary import Boundary, loop_crosses, make_boundary
-from .bounds import chord_term, dido, exclusion_length, free_area
-from .enumeration import _kept, _Pair, _pair_searches, _steps, _Stop, _TOL
+from .bounds import ClassFilter, chord_term, dido, exclusion_length, free_area, side_caps
+from .enumeration import _kept, _Pair, _steps, _Stop, _TOL
 from .environment import Environment
 from .errors import InvalidLevelError
 from .geometry import Point
 from .homotopy import homology_vector
 from .join import JoinTooLarge, matches
 from .level import Level, Scenario
-from .untangled import Trail
+from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length
 from .visibility import VisibilityGraph
 from .workspace import WorkspaceError, _anchor_ids, _graph, check_anchors
 
@@ -270,12 +270,17 @@ class _Best:
     pts: list[Point]
     pairs: list[_Pair]
     firsts: list[float]
+    caps: list[float]
     limit: float
     judge: _Judge
     guard: _Guard
     top: _Top
     interval: float
     terms: list[list[float]] = field(default_factory=list)
+    kept: list[list[int]] = field(default_factory=list)
+    """Per pair, the classes the exclusion filter keeps (indices into the pair's lists)."""
+    filter: ClassFilter | None = None
+    seen_classes: list[int] = field(default_factory=list)
     checked: int = 0
     length: float = 0.0
     fresh: list[Ranked] = field(default_factory=list)
@@ -301,6 +306,10 @@ class _Best:
         cap = self.judge.cap
         if not self.judge.by_area:
             return cap
+        if len(self.pts) == 2:
+            # the two sides are classes w and w^-1 between the same anchors, whose shortest paths
+            # are one path both ways (a class holds one taut path, :mod:`.untangled`): area 0
+            return 0.0
         n = len(self.pts)
         shortest = sum(self.firsts)
         sides = []
@@ -309,7 +318,7 @@ class _Best:
             for i, p in enumerate(self.pairs):
                 a, b = self.pts[i], self.pts[(i + 1) % n]
                 seen = [sign * t for t in self._terms(i)]
-                reach = self.limit - (shortest - self.firsts[i])  # the pair's longest class
+                reach = self.caps[i]  # the pair's longest class
                 best = max(seen, default=-math.inf)
                 if not p.search.exhausted:
                     best = max(best, sign * chord_term(a, b) + dido(reach, math.dist(a, b)))
@@ -326,32 +335,76 @@ class _Best:
             got.append(_trail_term(p.trails[k], pts))
         return got
 
+    def _kept(self, i: int) -> list[int]:
+        """The classes of pair ``i`` found so far that :class:`ClassFilter` keeps."""
+        while len(self.kept) <= i:
+            self.kept.append([])
+        if self.filter is None:
+            self.filter = ClassFilter(self.g.env, self.pts, self.firsts, self.limit)
+            self.seen_classes = [0] * len(self.pairs)
+        got, p, lo = self.kept[i], self.pairs[i], self.seen_classes[i]
+        ok = self.filter.keeps(i, p.lengths[lo:], p.codes[lo:])
+        got.extend((lo + np.flatnonzero(ok)).tolist())
+        self.seen_classes[i] = len(p.lengths)
+        return got
+
     def step(self, step: float) -> Iterator[BestReport]:
         """Pull every pair's classes up to ``step``, then consider the choices they close."""
         shortest = sum(self.firsts)
         for i, p in enumerate(self.pairs):
-            p.pull(step + _TOL - (shortest - self.firsts[i]), self.guard)
+            p.pull(min(step - (shortest - self.firsts[i]), self.caps[i]) + _TOL, self.guard)
             if time.monotonic() - self.last > self.interval:
                 yield self.report()
         counts = _kept(self.pairs, step)
         if counts is None or not all(counts):
             self.length = step
             return
-        lengths = [p.lengths[:c] for p, c in zip(self.pairs, counts, strict=True)]
-        codes = [p.codes[:c] for p, c in zip(self.pairs, counts, strict=True)]
+        keep = [[k for k in self._kept(i) if k < c] for i, c in enumerate(counts)]
+        if not all(keep):
+            self.length = step
+            return
+        lengths = [[p.lengths[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
+        codes = [[p.codes[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
         terms = [self._terms(i) for i in range(len(self.pairs))]
         buffer: list[tuple[float, float, tuple[int, ...]]] = []
-        for choice in matches(lengths, codes, step + _TOL, letters=len(self.g.env.obstacles), tick=self.guard.check):
+        for choice in self._choices(lengths, codes, keep, step + _TOL):
             self.guard.tick()
             area = abs(math.fsum(terms[i][k] for i, k in enumerate(choice)))
             if self.judge.by_area and round(area, 6) < self.top.floor():
                 continue
-            buffer.append((area, sum(lengths[i][k] for i, k in enumerate(choice)), choice))
+            buffer.append((area, sum(self.pairs[i].lengths[k] for i, k in enumerate(choice)), choice))
             if len(buffer) >= _FLUSH:
                 yield from self._flush(buffer)
                 buffer = []
         yield from self._flush(buffer)
         self.length = step
+
+    def _choices(self, lengths: list[list[float]], codes: list[list[tuple[int, ...]]], keep: list[list[int]],
+                 limit: float) -> Iterator[tuple[int, ...]]:
+        """The closing choices of Alg. 2 (as class indices of the pairs), in parts small enough.
+
+        A join that would build more than :data:`~cablebot.core.join.MAX_ROWS` half choices
+        raises before it yields anything; the longest list is then split in two and each part
+        joined on its own (their choices are disjoint and together all of them).
+        """
+        gen = matches(lengths, codes, limit, letters=len(self.g.env.obstacles), tick=self.guard.check)
+        try:
+            first = next(gen, None)
+        except JoinTooLarge:
+            j = max(range(len(lengths)), key=lambda i: len(lengths[i]))
+            if len(lengths[j]) < 2:
+                raise
+            h = len(lengths[j]) // 2
+            for part in (slice(0, h), slice(h, None)):
+                yield from self._choices([ln[part] if i == j else ln for i, ln in enumerate(lengths)],
+                                         [c[part] if i == j else c for i, c in enumerate(codes)],
+                                         [ks[part] if i == j else ks for i, ks in enumerate(keep)], limit)
+            return
+        if first is None:
+            return
+        yield tuple(keep[i][k] for i, k in enumerate(first))
+        for got in gen:
+            yield tuple(keep[i][k] for i, k in enumerate(got))
 
     def _flush(self, buffer: list[tuple[float, float, tuple[int, ...]]]) -> Iterator[BestReport]:
         """Check the gathered choices, largest area first, while they can still enter the best ``k``."""
@@ -375,9 +428,31 @@ class _Best:
             if time.monotonic() - self.last > self.interval or (self.fresh and self.interval == 0):
                 yield self.report()
 
-    def proven(self) -> bool:
-        """The ``k``-th best beats everything not considered yet."""
-        return self.top.full and self.top.entries[-1][1].value > self.unseen() + 1e-9
+    def proven(self, step: float) -> bool:
+        """The ``k``-th best beats everything not considered yet (all longer than ``step``, so
+        on an equal value they rank after it)."""
+        if not self.top.full:
+            return False
+        kth, bound = self.top.entries[-1][1], round(self.unseen(), 6)
+        value = round(kth.value, 6)
+        return value > bound or (value == bound and round(kth.boundary.length, 6) < round(step, 6))
+
+
+def _searches(g: VisibilityGraph, pts: list[Point], limit: float,
+              guard: _Guard) -> tuple[list[_Pair], list[float], list[float]]:
+    """Each pair's resumable class search, capped by :func:`~cablebot.core.bounds.side_caps`
+    (Alg. 1's early stop, tightened by what the other sides must exclude)."""
+    n = len(pts)
+    ids = _anchor_ids(g, pts)
+    rests = []
+    for i in range(n):
+        guard.check()
+        rests.append(remaining_lengths(g, ids[(i + 1) % n]))
+    firsts = [shortest_length(g, ids[i], rests[i]) for i in range(n)]
+    caps = side_caps(g.env, pts, firsts, limit) if all(math.isfinite(f) for f in firsts) else firsts
+    pairs = [_Pair(ClassSearch(g, ids[i], ids[(i + 1) % n], caps[i] + _TOL, rest=rests[i], cancelled=guard))
+             for i in range(n)]
+    return pairs, firsts, caps
 
 
 def _trail_term(trail: Trail, pts: Sequence[Point]) -> float:
@@ -423,19 +498,20 @@ def stream_best(
     guard = _Guard(budget, cancelled)
     g = _graph(env, pts, graph)
     try:
-        pairs, firsts = _pair_searches(g, _anchor_ids(g, pts), limit, guard)
+        pairs, firsts, caps = _searches(g, pts, limit, guard)
     except _Stop as stop:
         yield BestReport((), judge.cap, False, stop.why, 0, 0.0, limit, guard.seconds, (0,) * len(pts))
         return
-    run = _Best(g, pts, pairs, firsts, limit, judge, guard, _Top(k), interval)
+    run = _Best(g, pts, pairs, firsts, caps, limit, judge, guard, _Top(k), interval)
     shortest = max(sum(firsts), exclusion_length(env, pts, firsts))
-    if not shortest <= limit + _TOL * max(1.0, limit) + 1e-6:
-        yield run.report(complete=True)  # no loop short enough can be valid
+    slack = _TOL * max(1.0, limit) + 1e-6
+    if not shortest <= limit + slack or any(not c >= f - slack for c, f in zip(caps, firsts, strict=True)):
+        yield run.report(complete=True)  # no loop short enough can exclude every obstacle: none is valid
         return
     try:
         for step in sorted(set(_steps(shortest, limit, levels))):
             yield from run.step(step)
-            if step < limit and run.proven():
+            if step < limit and run.proven(step):
                 break
     except (_Stop, JoinTooLarge) as stop:
         yield run.report(stopped=stop.why if isinstance(stop, _Stop) else "the join's row limit")

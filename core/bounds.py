@@ -46,7 +46,7 @@ import shapely
 from .environment import Environment
 from .geometry import Point
 
-__all__ = ["exclusion_needs", "exclusion_length", "free_area", "dido", "chord_term", "side_term"]
+__all__ = ["exclusion_needs", "exclusion_table", "exclusion_length", "side_caps", "ClassFilter", "free_area", "dido", "chord_term", "side_term"]
 
 _ASSIGNMENTS = 2_000_000
 """Most threshold combinations :func:`exclusion_length` tries exactly (else a weaker bound)."""
@@ -72,12 +72,18 @@ def _winding(poly: Sequence[Point], q: Point) -> int:
 def exclusion_needs(env: Environment, anchors: Sequence[Point]) -> np.ndarray:
     """``E[o, i]``: how long side ``i`` must be to wind round obstacle ``o`` (rows: the obstacles
     the chord polygon winds round, which some side must exclude; see the module docstring)."""
+    return exclusion_table(env, anchors)[1]
+
+
+def exclusion_table(env: Environment, anchors: Sequence[Point]) -> tuple[list[int], np.ndarray]:
+    """The obstacles (indices) the chord polygon winds round, and :func:`exclusion_needs`."""
     n = len(anchors)
-    rows = []
-    for o in env.obstacles:
+    rows, which = [], []
+    for j, o in enumerate(env.obstacles):
         q = (float(o.rep[0]), float(o.rep[1]))
         if _winding(anchors, q) == 0:
             continue
+        which.append(j)
         poly = o.polygon
         row = []
         for i in range(n):
@@ -86,7 +92,7 @@ def exclusion_needs(env: Environment, anchors: Sequence[Point]) -> np.ndarray:
             pts = [q] if crossed else [(float(x), float(y)) for x, y in o.points]
             row.append(max(math.dist(a, p) + math.dist(p, b) for p in pts))
         rows.append(row)
-    return np.asarray(rows, dtype=float).reshape(-1, n)
+    return which, np.asarray(rows, dtype=float).reshape(-1, n)
 
 
 def exclusion_length(env: Environment, anchors: Sequence[Point], firsts: Sequence[float]) -> float:
@@ -101,19 +107,7 @@ def exclusion_length(env: Environment, anchors: Sequence[Point], firsts: Sequenc
     base = np.asarray(firsts, dtype=float)
     if len(need) == 0:
         return float(base.sum())
-    extra = np.maximum(need - base, 0.0)  # what each side must add to exclude each obstacle
-    m, n = extra.shape
-    cands = [np.unique(np.concatenate([[0.0], extra[:, i]])) for i in range(n - 1)]
-    if math.prod(len(c) for c in cands) * m > _ASSIGNMENTS:
-        return float(base.sum() + extra.min(axis=1).max())
-    best = math.inf
-    for ts in itertools.product(*cands):
-        covered = np.zeros(m, dtype=bool)
-        for i, t in enumerate(ts):
-            covered |= extra[:, i] <= t
-        last = float(extra[~covered, n - 1].max(initial=0.0))
-        best = min(best, sum(ts) + last)
-    return float(base.sum() + best)
+    return float(base.sum() + _least_extra(np.maximum(need - base, 0.0)))
 
 
 def free_area(env: Environment) -> float:
@@ -156,3 +150,108 @@ def chord_term(a: Point, b: Point) -> float:
 def side_term(points: Sequence[Point]) -> float:
     """A polyline's shoelace term: the loop's signed area is the sum of its sides' terms."""
     return float(sum(chord_term(p, q) for p, q in itertools.pairwise(points)))
+
+
+def _least_extra(extra: np.ndarray) -> float:
+    """The least total extra length over every assignment of the rows (obstacles) to the columns
+    (sides): each side pays the largest extra of the obstacles it excludes.
+
+    The first ``n - 1`` sides' payments range over their candidate values (0 or some row's
+    extra), broadcast against each other; the last side pays for what they leave.  Beyond
+    :data:`_ASSIGNMENTS` combinations: the weaker bound of the dearest obstacle on its cheapest side.
+    """
+    m, n = extra.shape
+    if m == 0:
+        return 0.0
+    cands = [np.unique(np.concatenate([[0.0], extra[:, i]])) for i in range(n - 1)]
+    if math.prod(len(c) for c in cands) * m > _ASSIGNMENTS:
+        return float(extra.min(axis=1).max())
+    shape = [len(c) for c in cands]
+    covered = np.zeros([*shape, m], dtype=bool)
+    paid = np.zeros(shape)
+    for i, c in enumerate(cands):
+        view = [1] * (n - 1)
+        view[i] = len(c)
+        covered |= extra[:, i] <= c.reshape(*view, 1)
+        paid = paid + c.reshape(view)
+    last = np.where(covered, 0.0, extra[:, n - 1]).max(axis=-1)
+    return float((paid + last).min())
+
+
+def side_caps(env: Environment, anchors: Sequence[Point], firsts: Sequence[float], limit: float) -> list[float]:
+    """How long each side of a valid loop of length at most ``limit`` can be.
+
+    Side ``i`` of length ``l`` excludes only the obstacles with ``E_i(o) <= l``; the other sides
+    must exclude the rest, which costs them at least :func:`_least_extra` beyond their shortest
+    paths.  So ``l + sum_(j != i) first_j + extra_others(l) <= limit``; between two consecutive
+    ``E_i`` values the left side grows with ``l``, which gives the largest feasible ``l``
+    (``-inf`` when none is).  Without obstacles to exclude: ``limit - sum_(j != i) first_j``.
+    """
+    need = exclusion_needs(env, anchors)
+    base = np.asarray(firsts, dtype=float)
+    n = len(base)
+    caps = []
+    for i in range(n):
+        others = float(base.sum() - base[i])
+        if len(need) == 0:
+            caps.append(limit - others)
+            continue
+        rest = np.delete(np.maximum(need - base, 0.0), i, axis=1)
+        e = need[:, i]
+        edges = sorted({float(base[i]), *(float(x) for x in e if x > base[i])})
+        best = -math.inf
+        for k, lo in enumerate(edges):
+            hi = edges[k + 1] if k + 1 < len(edges) else math.inf
+            top = limit - others - _least_extra(rest[e > lo])
+            if top >= lo:
+                best = max(best, min(hi, top))
+        caps.append(best)
+    return caps
+
+
+class ClassFilter:
+    """Which classes of a side can be in a valid loop of length at most ``limit``, by exclusion.
+
+    A class of side ``i`` winds round the obstacles where its path, closed by the chord back,
+    has a non-zero winding number: the exponent sums of its code word less the chord's.  Every
+    obstacle the chord polygon winds round and the class does not must be excluded by another
+    side ``j``, which is then at least ``E_j(o)`` long.  So a class of length ``l`` is kept only
+    when ``l + sum_(j != i) first_j + max_o min_(j != i) (E_j(o) - first_j) <= limit`` over
+    those obstacles (the dearest of them, on its cheapest other side).
+    """
+
+    def __init__(self, env: Environment, anchors: Sequence[Point], firsts: Sequence[float], limit: float) -> None:
+        from .homotopy import polyline_codes
+
+        which, need = exclusion_table(env, anchors)
+        self.which = np.asarray(which, dtype=np.intp)
+        base = np.asarray(firsts, dtype=float)
+        n = len(base)
+        extra = np.maximum(need - base, 0.0)
+        self.cheapest = [np.delete(extra, i, axis=1).min(axis=1, initial=math.inf) if n > 1
+                         else np.full(len(which), math.inf) for i in range(n)]
+        self.room = [limit - float(base.sum() - base[i]) for i in range(n)]
+        self.letters = len(env.obstacles)
+        self.chords = [self._exponents(polyline_codes([anchors[i], anchors[(i + 1) % n]], env.reps))
+                       for i in range(n)]
+
+    def _exponents(self, codes: Sequence[int]) -> np.ndarray:
+        out = np.zeros(self.letters + 1, dtype=np.int64)
+        for c in codes:
+            out[abs(c)] += 1 if c > 0 else -1
+        return out[1:]
+
+    def keeps(self, i: int, lengths: Sequence[float], codes: Sequence[Sequence[int]]) -> np.ndarray:
+        """For each class ``codes[k]`` (of ``lengths[k]``): may it be side ``i`` of a valid loop?"""
+        count = len(lengths)
+        if len(self.which) == 0 or count == 0:
+            return np.ones(count, dtype=bool)
+        sizes = np.fromiter((len(c) for c in codes), dtype=np.intp, count=count)
+        flat = np.fromiter(itertools.chain.from_iterable(codes), dtype=np.int64, count=int(sizes.sum()))
+        exps = np.zeros((count, self.letters + 1), dtype=np.int64)
+        np.add.at(exps, (np.repeat(np.arange(count), sizes), np.abs(flat)), np.sign(flat))
+        winds = (exps[:, 1:] - self.chords[i])[:, self.which] != 0
+        dearest = np.where(winds, 0.0, self.cheapest[i]).max(axis=1)
+        slack = 1e-9 * max(1.0, abs(self.room[i])) + 1e-7
+        ok: np.ndarray = np.asarray(lengths, dtype=float) + dearest <= self.room[i] + slack
+        return ok
