@@ -15,6 +15,7 @@ multi-task tours (§VI).
 [22662.5, 22587.5, 18962.5, 17325.0, 16200.0]
 """
 
+from .best import BestReport, BestResult, SearchBudget, best_workspaces
 from .boundary import Boundary
 from .environment import Environment, Obstacle
 from .errors import CablebotError, InvalidLevelError, InvalidWordError, NoPathError
@@ -47,6 +48,7 @@ from .workspace import (
 )
 
 __all__ = [
+    "BestReport", "BestResult", "SearchBudget", "best_workspaces",
     "Boundary", "CableState", "CableTracker", "CablebotError", "Environment", "Expectation",
     "HomotopyPath", "InvalidLevelError", "InvalidWordError", "Level", "NoPathError", "Obstacle",
     "OutsideWorkspaceError", "Point", "Sample", "Scenario", "SearchStats", "Statics", "TourPlan",
