@@ -53,7 +53,7 @@ from .geometry import Point
 from .homotopy import homology_vector
 from .join import JoinTooLarge, matches
 from .level import Level, Scenario
-from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length
+from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
 from .workspace import WorkspaceError, _anchor_ids, _graph, check_anchors
 
@@ -280,6 +280,7 @@ class _Best:
     kept: list[list[int]] = field(default_factory=list)
     """Per pair, the classes the exclusion filter keeps (indices into the pair's lists)."""
     filter: ClassFilter | None = None
+    tvec: list[tuple[list[np.ndarray], list[np.ndarray]]] = field(default_factory=list)
     seen_classes: list[int] = field(default_factory=list)
     checked: int = 0
     length: float = 0.0
@@ -335,6 +336,29 @@ class _Best:
             got.append(_trail_term(p.trails[k], pts))
         return got
 
+    def _tasks(self, i: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """Per class of pair ``i``: its H-signature at each task (§IV-B) and which tasks lie on it.
+
+        A loop's H-signature is the sum of its sides' (one ray per task), so a choice covers the
+        tasks when, task by task, the sum is non-zero or some side passes through the task --
+        :meth:`_Judge.rank`'s test, without building the loop.
+        """
+        while len(self.tvec) <= i:
+            self.tvec.append(([], []))
+        vecs, ons = self.tvec[i]
+        p, pts = self.pairs[i], self.g.points
+        new = [[pts[v] for v in unwind(p.trails[k])] for k in range(len(vecs), len(p.lengths))]
+        if new:
+            got, on = _task_signatures(new, np.asarray(self.judge.tasks, dtype=float).reshape(-1, 2))
+            vecs.extend(got)
+            ons.extend(on)
+        return vecs, ons
+
+    def _covers(self, choice: tuple[int, ...]) -> bool:
+        total = sum(self.tvec[i][0][k] for i, k in enumerate(choice))
+        on = np.logical_or.reduce([self.tvec[i][1][k] for i, k in enumerate(choice)])
+        return bool(np.all((total != 0) | on))
+
     def _kept(self, i: int) -> list[int]:
         """The classes of pair ``i`` found so far that :class:`ClassFilter` keeps."""
         while len(self.kept) <= i:
@@ -366,6 +390,10 @@ class _Best:
         lengths = [[p.lengths[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
         codes = [[p.codes[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
         terms = [self._terms(i) for i in range(len(self.pairs))]
+        cover = self.judge.objective == "cover-tasks"
+        if cover:
+            for i in range(len(self.pairs)):
+                self._tasks(i)
         buffer: list[tuple[float, float, tuple[int, ...]]] = []
         for choice in self._choices(lengths, codes, keep, step + _TOL):
             self.guard.tick()
@@ -415,6 +443,8 @@ class _Best:
                 break  # the rest are smaller still
             if self.top.holds(choice) or (not self.judge.by_area and choice in self.seen):
                 continue
+            if self.judge.objective == "cover-tasks" and not self._covers(choice):
+                continue
             self.guard.tick()
             if not self.judge.by_area:
                 self.seen.add(choice)
@@ -453,6 +483,28 @@ def _searches(g: VisibilityGraph, pts: list[Point], limit: float,
     pairs = [_Pair(ClassSearch(g, ids[i], ids[(i + 1) % n], caps[i] + _TOL, rest=rests[i], cancelled=guard))
              for i in range(n)]
     return pairs, firsts, caps
+
+
+def _task_signatures(paths: list[list[Point]], tasks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`~cablebot.core.homotopy.homology_vector` of each path at the tasks (one row per
+    path, the same arithmetic segment by segment), and whether each task lies on each path."""
+    owner = np.repeat(np.arange(len(paths)), [len(q) - 1 for q in paths])
+    ends = [(q[j], q[j + 1]) for q in paths for j in range(len(q) - 1)]
+    seg = np.asarray(ends, dtype=float).reshape(-1, 4)
+    px, py, qx, qy = (seg[:, c, None] for c in range(4))
+    tx, ty = tasks[None, :, 0], tasks[None, :, 1]
+    p_right, q_right = px >= tx, qx >= tx
+    hit = p_right != q_right
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y = py + (tx - px) / (qx - px) * (qy - py)
+    count = np.where(hit & (y > ty), np.where(p_right, 1, -1), 0)
+    vec = np.zeros((len(paths), tasks.shape[0]), dtype=int)
+    np.add.at(vec, owner, count)
+    touch = (((qx - px) * (ty - py) - (qy - py) * (tx - px)) == 0) & (np.minimum(px, qx) <= tx) \
+        & (tx <= np.maximum(px, qx)) & (np.minimum(py, qy) <= ty) & (ty <= np.maximum(py, qy))
+    on = np.zeros((len(paths), tasks.shape[0]), dtype=bool)
+    np.logical_or.at(on, owner, touch)
+    return vec, on
 
 
 def _trail_term(trail: Trail, pts: Sequence[Point]) -> float:
