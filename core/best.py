@@ -40,22 +40,22 @@ import os
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 
 from .boundary import Boundary, loop_crosses, make_boundary
 from .bounds import ClassFilter, chord_term, dido, exclusion_length, free_area, side_caps
-from .enumeration import _kept, _Pair, _steps, _Stop, _TOL
+from .enumeration import _TOL, _kept, _Pair, _steps, _Stop
 from .environment import Environment
 from .errors import InvalidLevelError
 from .geometry import Point
 from .homotopy import homology_vector
 from .join import JoinTooLarge, matches
 from .level import Level, Scenario
+from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
 from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
-from .workspace import WorkspaceError, _anchor_ids, _graph, check_anchors
 
 __all__ = ["Objective", "OBJECTIVES", "SearchBudget", "Ranked", "BestReport", "resident_megabytes",
            "stream_best", "best_workspaces", "best_workspaces_in"]
@@ -312,7 +312,6 @@ class _Best:
             # are one path both ways (a class holds one taut path, :mod:`.untangled`): area 0
             return 0.0
         n = len(self.pts)
-        shortest = sum(self.firsts)
         sides = []
         for sign in (1.0, -1.0):
             total = 0.0
@@ -376,7 +375,8 @@ class _Best:
         """Pull every pair's classes up to ``step``, then consider the choices they close."""
         shortest = sum(self.firsts)
         for i, p in enumerate(self.pairs):
-            p.pull(min(step - (shortest - self.firsts[i]), self.caps[i]) + _TOL, self.guard)
+            # pull reads only the guard's ``stopped`` (the search polls the guard as its cancel flag)
+            p.pull(min(step - (shortest - self.firsts[i]), self.caps[i]) + _TOL, cast(Any, self.guard))
             if time.monotonic() - self.last > self.interval:
                 yield self.report()
         counts = _kept(self.pairs, step)
@@ -473,7 +473,7 @@ def _searches(g: VisibilityGraph, pts: list[Point], limit: float,
     """Each pair's resumable class search, capped by :func:`~cablebot.core.bounds.side_caps`
     (Alg. 1's early stop, tightened by what the other sides must exclude)."""
     n = len(pts)
-    ids = _anchor_ids(g, pts)
+    ids = anchor_ids(g, pts)
     rests = []
     for i in range(n):
         guard.check()
@@ -548,7 +548,7 @@ def stream_best(
         raise WorkspaceError(f"k must be at least 1, got {k}")
     judge = _Judge(env, pts, objective, tasks, scenarios)
     guard = _Guard(budget, cancelled)
-    g = _graph(env, pts, graph)
+    g = rig_graph(env, pts, graph)
     try:
         pairs, firsts, caps = _searches(g, pts, limit, guard)
     except _Stop as stop:

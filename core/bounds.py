@@ -46,7 +46,8 @@ import shapely
 from .environment import Environment
 from .geometry import Point
 
-__all__ = ["exclusion_needs", "exclusion_table", "exclusion_length", "side_caps", "ClassFilter", "free_area", "dido", "chord_term", "side_term"]
+__all__ = ["exclusion_needs", "exclusion_table", "exclusion_length", "side_caps", "ClassFilter", "free_area",
+           "dido", "chord_term", "side_term"]
 
 _ASSIGNMENTS = 2_000_000
 """Most threshold combinations :func:`exclusion_length` tries exactly (else a weaker bound)."""

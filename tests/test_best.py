@@ -195,7 +195,8 @@ def test_cli_best_json_stream_and_budgets(capsys: pytest.CaptureFixture[str]) ->
 
     assert main(["workspaces", "paper-fig7", "--best", "2", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert doc["complete"] is True and doc["gap"] == 0.0 and [w["area"] for w in doc["workspaces"]] == [22662.5, 22587.5]
+    assert doc["complete"] is True and doc["gap"] == 0.0
+    assert [w["area"] for w in doc["workspaces"]] == [22662.5, 22587.5]
     assert main(["workspaces", "paper-fig7", "--best", "1", "--memory", "1", "--json"]) == 0
     out = capsys.readouterr()
     doc = json.loads(out.out)

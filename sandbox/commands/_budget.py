@@ -22,10 +22,19 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
-from cablebot.core.best import BestReport, BestResult, SearchBudget, best_workspaces, resident_megabytes
-from cablebot.core.boundary import Boundary
-from cablebot.core.enumeration import Budget, Enumeration, Progress, stream_workspaces
-from cablebot.core.level import Level
+from cablebot.core import (
+    BestReport,
+    BestResult,
+    Boundary,
+    Budget,
+    Enumeration,
+    Level,
+    SearchBudget,
+    best_workspaces,
+    resident_megabytes,
+    stream_workspaces,
+)
+from cablebot.core import EnumerationProgress as Progress
 
 from .. import progress as bars
 from ._common import UsageError

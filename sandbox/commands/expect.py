@@ -6,9 +6,8 @@ import argparse
 import json
 from typing import Any
 
-from cablebot.core.level import Level
-from cablebot.core.reconfigure import Configuration, Expectation, expectations, level_expectations
-from cablebot.sandbox.scenario_play import cable_length_sums
+from cablebot.core import Configuration, Expectation, Level, expectations, level_expectations
+from cablebot.sandbox.model.scenarios import cable_length_sums
 
 from ..progress import count, wrote
 from ._budget import add_budget_args, best_of_level, enumerate_level
@@ -116,8 +115,9 @@ def _ranked(level: Level, args: argparse.Namespace) -> tuple[list[Expectation], 
     if args.best is not None:
         if not level.scenarios:
             raise UsageError(f"level {level.name!r} has no scenarios: --best ranks by expected area under them")
-        line = (lambda r: [{"rank": 1 + next(i for i, y in enumerate(r.best) if y is x), "expected_area": float(x.value),
-                            "words": [str(w) for w in x.boundary.words]} for x in r.new]) if args.stream else None
+        line = (lambda r: [{"rank": 1 + next(i for i, y in enumerate(r.best) if y is x),
+                            "expected_area": float(x.value), "words": [str(w) for w in x.boundary.words]}
+                           for x in r.new]) if args.stream else None
         best = best_of_level(level, args.limit, args, "expect", "expected-area", line)
         args.report = best.report
         words = [x.boundary.words for x in best.best]
@@ -140,7 +140,7 @@ def run(args: argparse.Namespace) -> int:
     args.report = None
     ranked, source, complete = _ranked(level, args)
     if args.gif and ranked:
-        from cablebot.sandbox.render_scenarios import write_scenario_gif
+        from cablebot.sandbox.render.scenarios import write_scenario_gif
 
         wrote(write_scenario_gif(level, args.gif, words=ranked[0].current.words))
     shown = ranked[: args.top] if args.top else ranked

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
+from cablebot.core import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
 from ..progress import count, wrote
 from ._budget import add_budget_args, enumerate_level
@@ -72,7 +72,7 @@ def workspace_index(k: int | None, n: int) -> int | None:
 
 def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
     try:
-        from cablebot.sandbox.gif import write_tour_gif
+        from cablebot.sandbox.render.gif import write_tour_gif
     except ImportError as exc:
         raise UsageError(f"GIF export is unavailable ({exc})") from None
     wrote(write_tour_gif(level, plan, path))

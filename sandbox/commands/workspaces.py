@@ -6,10 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from cablebot.core.best import BestReport, Ranked
-from cablebot.core.boundary import Boundary
-from cablebot.core.level import Level
-from cablebot.core.workspace import boundary_from_cables, check_anchors, covering
+from cablebot.core import BestReport, Boundary, Level, Ranked, boundary_from_cables, check_anchors, covering
 
 from ._budget import add_budget_args, best_of_level, enumerate_level
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
