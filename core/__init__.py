@@ -50,6 +50,7 @@ from .workspace import (
 # isort: split
 # The names the sandbox uses (docs/design.md §2: the sandbox imports the planner only from here).
 from .boundary import loop_crosses, loop_region, make_boundary, self_tangles
+from .bounds import free_area
 from .design import (
     OBJECTIVES,
     WALLS,
@@ -95,7 +96,7 @@ __all__ = [
     "valid_boundaries",
 ]
 __all__ += [  # the sandbox's names
-    "loop_crosses", "loop_region", "make_boundary", "self_tangles", "OBJECTIVES", "WALLS",
+    "loop_crosses", "loop_region", "make_boundary", "self_tangles", "free_area", "OBJECTIVES", "WALLS",
     "DesignProblem", "DesignResult", "Evaluation", "design_search", "evaluate", "evaluate_many",
     "wall_parameter", "wall_point", "winch_positions", "Budget", "Enumeration",
     "enumerate_workspaces", "stream_workspaces", "EnumerationProgress", "EMPTY", "polyline_length",

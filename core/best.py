@@ -280,7 +280,7 @@ class _Best:
     kept: list[list[int]] = field(default_factory=list)
     """Per pair, the classes the exclusion filter keeps (indices into the pair's lists)."""
     filter: ClassFilter | None = None
-    tvec: list[tuple[list[np.ndarray], list[np.ndarray]]] = field(default_factory=list)
+    tvec: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     seen_classes: list[int] = field(default_factory=list)
     checked: int = 0
     length: float = 0.0
@@ -335,27 +335,26 @@ class _Best:
             got.append(_trail_term(p.trails[k], pts))
         return got
 
-    def _tasks(self, i: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
-        """Per class of pair ``i``: its H-signature at each task (§IV-B) and which tasks lie on it.
+    def _signature(self, i: int, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Class ``k`` of pair ``i``: its H-signature at each task (§IV-B) and which tasks lie on it
+        (computed when a choice first needs it).
 
         A loop's H-signature is the sum of its sides' (one ray per task), so a choice covers the
         tasks when, task by task, the sum is non-zero or some side passes through the task --
         :meth:`_Judge.rank`'s test, without building the loop.
         """
-        while len(self.tvec) <= i:
-            self.tvec.append(([], []))
-        vecs, ons = self.tvec[i]
-        p, pts = self.pairs[i], self.g.points
-        new = [[pts[v] for v in unwind(p.trails[k])] for k in range(len(vecs), len(p.lengths))]
-        if new:
-            got, on = _task_signatures(new, np.asarray(self.judge.tasks, dtype=float).reshape(-1, 2))
-            vecs.extend(got)
-            ons.extend(on)
-        return vecs, ons
+        got = self.tvec.get((i, k))
+        if got is None:
+            pts = self.g.points
+            path = [pts[v] for v in unwind(self.pairs[i].trails[k])]
+            vec, on = _task_signatures([path], np.asarray(self.judge.tasks, dtype=float).reshape(-1, 2))
+            got = self.tvec[(i, k)] = (vec[0], on[0])
+        return got
 
     def _covers(self, choice: tuple[int, ...]) -> bool:
-        total = sum(self.tvec[i][0][k] for i, k in enumerate(choice))
-        on = np.logical_or.reduce([self.tvec[i][1][k] for i, k in enumerate(choice)])
+        sigs = [self._signature(i, k) for i, k in enumerate(choice)]
+        total = sum(v for v, _ in sigs)
+        on = np.logical_or.reduce([o for _, o in sigs])
         return bool(np.all((total != 0) | on))
 
     def _kept(self, i: int) -> list[int]:
@@ -390,10 +389,6 @@ class _Best:
         lengths = [[p.lengths[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
         codes = [[p.codes[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
         terms = [self._terms(i) for i in range(len(self.pairs))]
-        cover = self.judge.objective == "cover-tasks"
-        if cover:
-            for i in range(len(self.pairs)):
-                self._tasks(i)
         buffer: list[tuple[float, float, tuple[int, ...]]] = []
         for choice in self._choices(lengths, codes, keep, step + _TOL):
             self.guard.tick()

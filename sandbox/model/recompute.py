@@ -42,6 +42,7 @@ from cablebot.core import (
     Point,
     VisibilityGraph,
     Word,
+    free_area,
     graph_distances,
     loop_crosses,
     make_boundary,
@@ -112,6 +113,14 @@ def own_stage(snap: Any) -> tuple[VisibilityGraph, Chunk]:
     return g, Chunk(snap.version, (own,) if own else (), cables, False, text, time.perf_counter() - t0)
 
 
+def best_so_far(best: float, bound: float) -> str:
+    """``best so far 6664, within 12 % of the bound 7600``: the largest area listed yet against an
+    admissible bound on every valid workspace (:func:`cablebot.core.bounds.free_area`: a valid loop
+    encloses no obstacle)."""
+    gap = 100 * (bound - best) / bound if bound > 0 else 0.0
+    return f"best so far {best:.0f}, within {gap:.0f} % of the bound {bound:.0f}"
+
+
 def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
                     interval: float = INTERVAL) -> Iterator[Chunk]:
     """Both stages of one snapshot as chunks; the last is ``complete`` unless ``cancelled``."""
@@ -124,13 +133,16 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
         if len(snap.anchors) < 2:
             yield Chunk(snap.version, (), None, True, "", time.perf_counter() - t0)
             return
+        best, bound = max((b.area for b in first.new), default=0.0), free_area(snap.env)
         for p in stream_workspaces(snap.env, snap.anchors, snap.limit, graph=g, cancelled=cancelled,
                                    interval=interval, budget=Budget(megabytes=MEMORY_MB)):
             if p.stopped == "cancelled":
                 return  # a newer snapshot is waiting
+            best = max([best, *(b.area for b in p.new)])
+            text = p.brief() if p.complete else f"{p.brief()}; {best_so_far(best, bound)}"
             # a run the memory budget stopped is over: say so where errors are shown
-            yield Chunk(snap.version, p.new, None, p.complete or p.stopped is not None, p.brief(),
-                        time.perf_counter() - t0, p.brief() if p.stopped else None)
+            yield Chunk(snap.version, p.new, None, p.complete or p.stopped is not None, text,
+                        time.perf_counter() - t0, text if p.stopped else None)
     except CablebotError as exc:
         yield Chunk(snap.version, (), (), True, "", time.perf_counter() - t0, str(exc))
 
