@@ -40,13 +40,14 @@ import os
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, cast
+from typing import Literal
 
 import numpy as np
 
 from .boundary import Boundary, loop_crosses, make_boundary
 from .bounds import ClassFilter, chord_term, dido, exclusion_length, free_area, side_caps
-from .enumeration import _TOL, _kept, _Pair, _steps, _Stop
+from .enumeration import _TOL, Budget, _kept, _Pair, _steps, _Stop
+from .enumeration import _Guard as _EnumerationGuard
 from .environment import Environment
 from .errors import InvalidLevelError
 from .geometry import Point
@@ -63,7 +64,6 @@ __all__ = ["Objective", "OBJECTIVES", "SearchBudget", "Ranked", "BestReport", "r
 Objective = Literal["area", "cover-tasks", "expected-area"]
 OBJECTIVES: tuple[str, ...] = ("area", "cover-tasks", "expected-area")
 _FLUSH = 4096  # candidate choices gathered before their crossings are checked, largest first
-_POLL = 256
 
 
 def resident_megabytes() -> float:
@@ -80,34 +80,26 @@ def resident_megabytes() -> float:
 
 
 @dataclass(frozen=True)
-class SearchBudget:
-    """Limits of one run: wall-clock ``seconds``, and ``megabytes`` of resident memory for the
-    whole process (``None``: no limit)."""
-
-    seconds: float | None = None
-    megabytes: float | None = None
-
-    def __post_init__(self) -> None:
-        for name in ("seconds", "megabytes"):
-            v = getattr(self, name)
-            if v is not None and not v > 0:
-                raise WorkspaceError(f"the budget's {name} must be positive, got {v!r}")
+class SearchBudget(Budget):
+    """Limits of one best-first run: wall-clock ``seconds``, and ``megabytes`` of resident memory
+    for the whole process (a ceiling, where :class:`~cablebot.core.enumeration.Budget` counts the
+    growth of the peak); ``None``: no limit."""
 
 
 @dataclass
-class _Guard:
-    """The budget's clock, memory and cancel flag (``stopped`` names the one that ran out)."""
+class _Guard(_EnumerationGuard):
+    """:mod:`.enumeration`'s guard on a :class:`SearchBudget`: the memory limit is the process's
+    resident size (not the growth of its peak), and ``stopped`` names the limit that ran out."""
 
-    budget: SearchBudget | None
-    cancelled: Callable[[], bool] | None
-    start: float = field(default_factory=time.monotonic)
-    stopped: str | None = None
-    ticks: int = 0
+    limits: SearchBudget | None = None
+
+    def __post_init__(self) -> None:
+        pass  # no baseline: the ceiling is on the resident size itself
 
     def __call__(self) -> bool:
         if self.stopped is not None:
             return True
-        b = self.budget
+        b = self.limits
         if self.cancelled is not None and self.cancelled():
             self.stopped = "cancelled"
         elif b is not None and b.seconds is not None and time.monotonic() - self.start > b.seconds:
@@ -115,19 +107,6 @@ class _Guard:
         elif b is not None and b.megabytes is not None and resident_megabytes() > b.megabytes:
             self.stopped = "the memory budget"
         return self.stopped is not None
-
-    def check(self) -> None:
-        if self():
-            raise _Stop(self.stopped or "cancelled")
-
-    def tick(self) -> None:
-        self.ticks += 1
-        if self.ticks % _POLL == 0:
-            self.check()
-
-    @property
-    def seconds(self) -> float:
-        return time.monotonic() - self.start
 
 
 @dataclass(frozen=True)
@@ -374,8 +353,7 @@ class _Best:
         """Pull every pair's classes up to ``step``, then consider the choices they close."""
         shortest = sum(self.firsts)
         for i, p in enumerate(self.pairs):
-            # pull reads only the guard's ``stopped`` (the search polls the guard as its cancel flag)
-            p.pull(min(step - (shortest - self.firsts[i]), self.caps[i]) + _TOL, cast(Any, self.guard))
+            p.pull(min(step - (shortest - self.firsts[i]), self.caps[i]) + _TOL, self.guard)
             if time.monotonic() - self.last > self.interval:
                 yield self.report()
         counts = _kept(self.pairs, step)
@@ -542,7 +520,7 @@ def stream_best(
     if k < 1:
         raise WorkspaceError(f"k must be at least 1, got {k}")
     judge = _Judge(env, pts, objective, tasks, scenarios)
-    guard = _Guard(budget, cancelled)
+    guard = _Guard(None, cancelled, limits=budget)
     g = rig_graph(env, pts, graph)
     try:
         pairs, firsts, caps = _searches(g, pts, limit, guard)

@@ -222,3 +222,10 @@ def test_budget_zero_means_no_limit() -> None:
     assert search_budget(p.parse_args([])) == SearchBudget(DEFAULT_SECONDS, DEFAULT_MEMORY_MB)
     assert search_budget(p.parse_args(["--budget", "0", "--memory", "0"])) is None
     assert search_budget(p.parse_args(["--budget", "0"])) == SearchBudget(None, DEFAULT_MEMORY_MB)
+
+
+def test_the_front_ends_status_says_best_so_far_and_the_gap() -> None:
+    from cablebot.sandbox.model.recompute import best_so_far
+
+    assert best_so_far(6664.5, 8000.0) == "best so far 6664, within 17 % of the bound 8000"
+    assert best_so_far(0.0, 0.0) == "best so far 0, within 0 % of the bound 0"

@@ -28,7 +28,7 @@ from cablebot.core import (
 )
 
 from ..progress import bars_shown
-from ._budget import DEFAULT_SECONDS
+from ._budget import DEFAULT_SECONDS, _count
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
 
 CHUNK = 4
@@ -47,16 +47,6 @@ def _seconds(text: str) -> float | None:
 
 
 _length = positive_number("a length")
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1, got {text!r}")
-    return value
 
 
 def _walls(text: str) -> tuple[str, ...]:
