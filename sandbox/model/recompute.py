@@ -67,6 +67,8 @@ INTERVAL = 0.15
 """Seconds between partial results of the full list (a status line needs no more)."""
 MEMORY_MB = 1500.0
 """Growth of the worker's peak memory at which a search stops with what it has found."""
+SECONDS = 120.0
+"""Wall-clock time after which a search of one snapshot stops with what it has found."""
 
 
 @dataclass(frozen=True)
@@ -135,7 +137,7 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
             return
         best, bound = max((b.area for b in first.new), default=0.0), free_area(snap.env)
         for p in stream_workspaces(snap.env, snap.anchors, snap.limit, graph=g, cancelled=cancelled,
-                                   interval=interval, budget=Budget(megabytes=MEMORY_MB)):
+                                   interval=interval, budget=Budget(SECONDS, MEMORY_MB)):
             if p.stopped == "cancelled":
                 return  # a newer snapshot is waiting
             best = max([best, *(b.area for b in p.new)])
