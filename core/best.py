@@ -224,8 +224,12 @@ class _Top:
         return len(self.entries) >= self.k
 
     def floor(self) -> float:
-        """Value below which nothing can enter (rounded as the sort keys round)."""
-        return round(self.entries[-1][1].value, 6) if self.full else -math.inf
+        """Value below which nothing can enter: the ``k``-th value (rounded as the sort keys
+        round) less a margin for the two roundings of an area (per-side terms, the ring's)."""
+        if not self.full:
+            return -math.inf
+        v = round(self.entries[-1][1].value, 6)
+        return v - 1e-6 * max(1.0, abs(v))
 
     def holds(self, choice: tuple[int, ...]) -> bool:
         return any(c == choice for c, _ in self.entries)
@@ -371,7 +375,7 @@ class _Best:
         for choice in self._choices(lengths, codes, keep, step + _TOL):
             self.guard.tick()
             area = abs(math.fsum(terms[i][k] for i, k in enumerate(choice)))
-            if self.judge.by_area and round(area, 6) < self.top.floor():
+            if self.judge.by_area and area < self.top.floor():
                 continue
             buffer.append((area, sum(self.pairs[i].lengths[k] for i, k in enumerate(choice)), choice))
             if len(buffer) >= _FLUSH:
@@ -412,7 +416,7 @@ class _Best:
         buffer.sort(key=lambda c: (-round(c[0], 6), round(c[1], 6)))
         ids = self.g.env.ids
         for area, _, choice in buffer:
-            if self.judge.by_area and round(area, 6) < self.top.floor():
+            if self.judge.by_area and area < self.top.floor():
                 break  # the rest are smaller still
             if self.top.holds(choice) or (not self.judge.by_area and choice in self.seen):
                 continue
