@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import Any
 
-from cablebot.core import Configuration, Expectation, Level, expectations, level_expectations
+from cablebot.core import Boundary, Configuration, Expectation, Level, expectations, level_expectations
 from cablebot.sandbox.model.scenarios import cable_length_sums
 
 from ..progress import count, wrote
@@ -125,9 +125,12 @@ def _ranked(level: Level, args: argparse.Namespace) -> tuple[list[Expectation], 
     if not level.scenarios or (level.cables and args.limit is None):
         ranked, source = level_expectations(level, limit=args.limit)
         return ranked, source, True
-    on_new = (lambda bs: [print(json.dumps({"words": [str(w) for w in b.words], "area": float(b.area)}),
-                                flush=True) for b in bs]) if args.stream else None
-    run = enumerate_level(level, args.limit, args, "expect", on_new)
+
+    def print_new(bs: list[Boundary]) -> None:
+        for b in bs:
+            print(json.dumps({"words": [str(w) for w in b.words], "area": float(b.area)}), flush=True)
+
+    run = enumerate_level(level, args.limit, args, "expect", print_new if args.stream else None)
     return expectations(level.environment, level.anchors, run.workspaces, level.scenarios), "limit", run.complete
 
 

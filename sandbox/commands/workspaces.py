@@ -46,9 +46,9 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
     if args.best is not None:
         objective = "cover-tasks" if args.cover_tasks else "area"
         line = (lambda r: [{"rank": _rank(r, x), **entry_json(x.boundary)} for x in r.new]) if args.stream else None
-        run = best_of_level(level, args.limit, args, "workspaces", objective, line)
-        args.complete, args.report = run.complete, run.report
-        return [x.boundary for x in run.best]
+        best = best_of_level(level, args.limit, args, "workspaces", objective, line)
+        args.complete, args.report = best.complete, best.report
+        return [x.boundary for x in best.best]
     if args.from_cables:
         if not level.cables or level.robot is None:
             raise UsageError(f"level {level.name!r} has no cables: --from-cables needs a robot and a cable per anchor")
@@ -57,9 +57,12 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
         if args.limit is None and level.limit is None:
             raise UsageError(f"level {level.name!r} sets no \"limit\": give one with --limit L")
         tasks = level.tasks if args.cover_tasks else ()
-        on_new = (lambda bs: [print(json.dumps(entry_json(b)), flush=True) for b in covering(bs, tasks)]) \
-            if args.stream else None
-        run = enumerate_level(level, args.limit, args, "workspaces", on_new)
+
+        def print_new(bs: list[Boundary]) -> None:
+            for b in covering(bs, tasks):
+                print(json.dumps(entry_json(b)), flush=True)
+
+        run = enumerate_level(level, args.limit, args, "workspaces", print_new if args.stream else None)
         found, args.complete = run.workspaces, run.complete
     if args.cover_tasks:
         found = covering(found, level.tasks)
