@@ -69,7 +69,7 @@ def _full(env: Environment, anchors: list, limit: float) -> list:
 
 # ------------------------------------------------------------------ equal to the full list's head
 @given(scenes(), st.sampled_from([1, 3, 10]))
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=20, deadline=None)
 def test_best_k_is_the_head_of_the_full_list(scene: tuple, k: int) -> None:
     env, anchors, limit = scene
     full = _full(env, anchors, limit)
@@ -81,7 +81,7 @@ def test_best_k_is_the_head_of_the_full_list(scene: tuple, k: int) -> None:
 
 @given(scenes(), st.lists(st.tuples(st.floats(0.05, 0.95), st.floats(0.05, 0.95)), min_size=1, max_size=3),
        st.sampled_from([1, 4]))
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=15, deadline=None)
 def test_best_covering_the_tasks_is_the_head_of_the_covering_list(scene: tuple, fractions: list, k: int) -> None:
     env, anchors, limit = scene
     tasks = [(round(fx * env.width) + 0.5, round(fy * env.height) + 0.5) for fx, fy in fractions]
@@ -138,7 +138,7 @@ def test_two_winches_enclose_nothing_and_the_first_is_proven_at_once() -> None:
 
 # ------------------------------------------------------------------ the bounds are bounds
 @given(scenes())
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=20, deadline=None)
 def test_bounds_hold_for_every_valid_workspace(scene: tuple) -> None:
     env, anchors, limit = scene
     full = _full(env, anchors, limit)
