@@ -15,6 +15,7 @@ multi-task tours (§VI).
 [22662.5, 22587.5, 18962.5, 17325.0, 16200.0]
 """
 
+from .best import BestReport, BestResult, Ranked, SearchBudget, best_workspaces, best_workspaces_in, resident_megabytes
 from .boundary import Boundary
 from .environment import Environment, Obstacle
 from .errors import CablebotError, InvalidLevelError, InvalidWordError, NoPathError
@@ -51,6 +52,7 @@ from .workspace import (
 # isort: split
 # The names the sandbox uses (docs/design.md §2: the sandbox imports the planner only from here).
 from .boundary import loop_crosses, loop_region, make_boundary, self_tangles
+from .bounds import free_area
 from .design import (
     OBJECTIVES,
     WALLS,
@@ -84,18 +86,20 @@ from .search import SearchBudgetError, graph_distances
 from .tour import DEFAULT_DT, DEFAULT_SPEED
 
 __all__ = [
-    "Boundary", "CableState", "CableTracker", "CablebotError", "Environment", "Expectation", "HomotopyPath",
-    "InvalidLevelError", "InvalidWordError", "Level", "NoPathError", "Obstacle", "OutsideWorkspaceError",
-    "Point", "Rerig", "Sample", "Scenario", "SearchStats", "Statics", "TasksOutsideError", "TourPlan",
-    "VisibilityGraph", "Word", "WorkspaceError", "WorkspaceMotion", "best_expectation", "boundary_from_cables",
+    "BestReport", "BestResult", "Boundary", "CableState", "CableTracker", "CablebotError", "Environment",
+    "Expectation", "HomotopyPath", "InvalidLevelError", "InvalidWordError", "Level", "NoPathError",
+    "Obstacle", "OutsideWorkspaceError", "Point", "Ranked", "Rerig", "Sample", "Scenario", "SearchBudget",
+    "SearchStats", "Statics", "TasksOutsideError", "TourPlan", "VisibilityGraph", "Word", "WorkspaceError",
+    "WorkspaceMotion", "best_expectation", "best_workspaces", "best_workspaces_in", "boundary_from_cables",
     "builtin_levels", "classify", "covering", "deform", "expectations", "homology_vector", "homotopy_word",
     "level_expectations", "level_workspaces", "load_level", "max_cable_lengths", "motion_stages",
-    "pair_classes", "parse_level", "plan_tour", "require_limit", "revise", "revise_literal", "revised_word",
-    "save_level", "shortest_in_class", "shortest_path", "shortest_valid_length", "stage_history",
-    "successive_classes", "sweep_endpoint", "tension_distribution", "tour_search", "valid_boundaries",
+    "pair_classes", "parse_level", "plan_tour", "require_limit", "resident_megabytes", "revise",
+    "revise_literal", "revised_word", "save_level", "shortest_in_class", "shortest_path",
+    "shortest_valid_length", "stage_history", "successive_classes", "sweep_endpoint", "tension_distribution",
+    "tour_search", "valid_boundaries",
 ]
 __all__ += [  # the sandbox's names
-    "loop_crosses", "loop_region", "make_boundary", "self_tangles", "OBJECTIVES", "WALLS",
+    "loop_crosses", "loop_region", "make_boundary", "self_tangles", "free_area", "OBJECTIVES", "WALLS",
     "DesignProblem", "DesignResult", "Evaluation", "design_search", "evaluate", "evaluate_many",
     "wall_parameter", "wall_point", "winch_positions", "Budget", "Enumeration",
     "enumerate_workspaces", "stream_workspaces", "EnumerationProgress", "EMPTY", "polyline_length",

@@ -29,40 +29,29 @@ from cablebot.core import (
 )
 
 from ..progress import bars_shown
+from ._budget import DEFAULT_SECONDS, MAX_BUDGET, _count
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
 
 CHUNK = 4
 """Candidates per executor task."""
 
 
-MAX_BUDGET = 1e7
-"""Seconds (about 116 days): a longer budget overflows the clock's timeouts; leave --budget out instead."""
-
-
-def _seconds(text: str) -> float:
-    """A duration: seconds, or with a unit (``30s``, ``2m``), at most :data:`MAX_BUDGET`."""
+def _seconds(text: str) -> float | None:
+    """A duration: seconds, or with a unit (``30s``, ``2m``), at most :data:`MAX_BUDGET`; ``0``: no limit (None)."""
+    if text.strip() in ("0", "0s", "0m"):
+        return None
     scale = 60 if text.endswith("m") else 1
     try:
         value = positive_number()(text[:-1] if text.endswith(("m", "s")) else text) * scale
     except argparse.ArgumentTypeError:
         raise argparse.ArgumentTypeError(f"expected a positive duration (30, 30s, 2m), got {text!r}") from None
     if value > MAX_BUDGET:
-        raise argparse.ArgumentTypeError(f"a budget of {value:g} s is more than {MAX_BUDGET:g} s: leave "
-                                         "--budget out for no time limit")
+        raise argparse.ArgumentTypeError(f"a budget of {value:g} s is more than {MAX_BUDGET:g} s: "
+                                         "--budget 0 means no time limit")
     return value
 
 
 _length = positive_number("a length")
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1, got {text!r}")
-    return value
 
 
 def _walls(text: str) -> tuple[str, ...]:
@@ -99,8 +88,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--limit", type=_length, metavar="L", help="boundary length limit (default: the level's)")
     p.add_argument("--min-area", type=float, default=0.0, metavar="A",
                    help="cable-length: ignore designs whose largest workspace is smaller than A")
-    p.add_argument("--budget", type=_seconds, metavar="SECONDS",
-                   help="stop after this long (e.g. 30, 30s, 2m) and report the best so far")
+    p.add_argument("--budget", type=_seconds, default=DEFAULT_SECONDS, metavar="SECONDS",
+                   help="stop after this long (e.g. 30, 30s, 2m) and report the best so far "
+                   f"(default {DEFAULT_SECONDS:g}; 0: no limit)")
     p.add_argument("--top", type=_count, default=3, metavar="K", help="how many designs to report [3]")
     p.add_argument("--workers", type=_count, metavar="N",
                    help="local worker processes (default: one per core; 1 evaluates in this process)")

@@ -8,6 +8,7 @@ from typing import Any
 from cablebot.core import DEFAULT_DT, DEFAULT_SPEED, TourPlan, describe_rerig, limit_hint, plan_tour, require_limit
 
 from ..progress import count, wrote
+from ._budget import add_budget_args, enumerate_level
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_with, point_arg, print_json, rounded
 
 
@@ -35,6 +36,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                    help="workspace length limit (default: the level's)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--gif", metavar="FILE", type=output_with(".gif"), help="also write the tour as an animated GIF")
+    add_budget_args(p)
     p.set_defaults(run=run)
 
 
@@ -44,10 +46,13 @@ def run(args: argparse.Namespace) -> int:
     if not args.dt > 0:
         raise UsageError(f"--dt must be positive, got {args.dt:g}")
     level = open_level(args)
-    from cablebot.core import level_workspaces
-
-    boundaries = level_workspaces(level, args.limit)
+    # the workspaces on the budget (a partial list when it stops, said on stderr); the tour
+    # search itself is bounded by cablebot.core.tour.MAX_TASKS
+    run = enumerate_level(level, args.limit, args, "tour")
+    boundaries = run.workspaces
     if not boundaries and (args.workspace is not None or not level.cables):
+        if not run.complete:
+            raise UsageError("no valid workspace found before the budget ran out (--budget / --memory to change)")
         lim = require_limit(level, args.limit)
         raise UsageError(f"no valid workspace within L = {lim:g}: {limit_hint(level.environment, level.anchors)}")
     index = workspace_index(args.workspace, len(boundaries))
