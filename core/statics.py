@@ -14,8 +14,8 @@ with ``sum F_i e_i = 0`` (§III-B).
 
 The tension distribution solves the small non-negative least-squares problem
 ``min |A F - b|, F >= 0`` with ``A = [e_1 ... e_n; 1 ... 1]``, ``b = (-load, 1)``: the last row fixes
-the scale when there is no external load.  Lawson-Hanson's active-set NNLS is implemented here
-with numpy (a handful of cables; scipy is not a dependency).
+the scale when there is no external load (scipy's NNLS).  Tension limits, loads and friction at the
+wrapped corners: :func:`hold` here, on top of ``core.wrench`` and ``core.wraps``.
 
 >>> s = classify((0, 0), [(1, 0), (-1, 1), (-1, -1)])
 >>> s.state, [round(f, 4) for f in s.tensions]
@@ -27,21 +27,26 @@ with numpy (a handful of cables; scipy is not a dependency).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+import scipy.optimize
 import shapely
 
 from .environment import Environment
 from .geometry import Point, as_point
+from .motion import CableState
+from .wraps import CableWraps, cable_wraps, cables_cross
+from .wrench import MOVE, Limits, capacity_margin, is_feasible, min_norm_tensions, robot_bounds
 
 Array = npt.NDArray[np.float64]
 
 __all__ = [
     "INTERIOR", "BOUNDARY", "TOUCHING", "Statics", "unit_directions", "max_angular_gap",
     "positively_spanning", "nnls", "tension_distribution", "classify", "classify_cables",
+    "CableHold", "Holding", "cable_directions", "hold",
 ]
 
 INTERIOR = "interior"
@@ -92,33 +97,13 @@ def positively_spanning(directions: Array, *, tol: float = 1e-9) -> bool:
     return len(directions) >= 3 and max_angular_gap(directions) < math.pi - tol
 
 
-def nnls(A: Array, b: Array, *, max_iter: int = 200) -> Array:
-    """Lawson-Hanson non-negative least squares: ``argmin |A x - b|`` over ``x >= 0``.
+def nnls(A: Array, b: Array) -> Array:
+    """Non-negative least squares ``argmin |A x - b|`` over ``x >= 0`` (scipy's Lawson-Hanson).
 
     >>> nnls(np.array([[1.0, 0.0], [0.0, 1.0]]), np.array([2.0, -1.0])).tolist()
     [2.0, 0.0]
     """
-    m, n = A.shape
-    x = np.zeros(n)
-    passive = np.zeros(n, bool)
-    tol = 10 * np.finfo(float).eps * max(1.0, float(np.abs(A).max(initial=0.0))) * max(m, n)
-    for _ in range(max_iter):
-        w = A.T @ (b - A @ x)
-        if passive.all() or (w[~passive] <= tol).all():
-            break
-        j = int(np.argmax(np.where(passive, -np.inf, w)))
-        passive[j] = True
-        while True:
-            z = np.zeros(n)
-            z[passive] = np.linalg.lstsq(A[:, passive], b, rcond=None)[0]
-            if (z[passive] > tol).all():
-                x = z
-                break
-            bad = passive & (z <= tol)
-            alpha = float(np.min(x[bad] / (x[bad] - z[bad])))
-            x = x + alpha * (z - x)
-            passive &= x > tol
-            x[~passive] = 0.0
+    x: Array = scipy.optimize.nnls(np.asarray(A, float), np.asarray(b, float))[0]
     return x
 
 
@@ -180,3 +165,104 @@ def _on_obstacle(env: Environment, p: Point, tol: float) -> bool:
 def classify_cables(robot: Sequence[float], cables: Sequence[object], env: Environment | None = None) -> Statics:
     """:func:`classify` for ``core.motion.CableState`` objects (their ``control_point``)."""
     return classify(robot, [c.control_point for c in cables], env=env)  # type: ignore[attr-defined]
+
+
+@dataclass(frozen=True)
+class CableHold:
+    """One cable holding the robot: its class, wraps, robot-side bounds and tension, winch side.
+
+    ``hold`` is the range of winch tensions that keeps ``tension`` at the robot without slipping over
+    the corners, ``[T e^(-mu theta), T e^(mu theta)]``; ``haul`` the winch tension to reel in, ``T e^(mu theta)``.
+    """
+
+    word: str
+    wraps: CableWraps
+    exponent: float
+    bounds: tuple[float, float]
+    tension: float | None
+
+    @property
+    def hold(self) -> tuple[float, float] | None:
+        if self.tension is None:
+            return None
+        return (self.tension * math.exp(-self.exponent), self.tension * math.exp(self.exponent))
+
+    @property
+    def haul(self) -> float | None:
+        return None if self.tension is None else self.tension * math.exp(self.exponent)
+
+
+@dataclass(frozen=True)
+class Holding:
+    """The robot at ``point`` held by its cables against ``limits.force`` (§III-B with limits and loads)."""
+
+    point: Point
+    feasible: bool
+    capacity_margin: float
+    cables: tuple[CableHold, ...]
+    crossings: tuple[tuple[int, int], ...]
+    mode: str
+
+    @property
+    def tensions(self) -> tuple[float, ...] | None:
+        ts = [c.tension for c in self.cables]
+        return None if any(t is None for t in ts) else tuple(float(t) for t in ts if t is not None)
+
+    def as_json(self) -> dict[str, object]:
+        """The ``cablebot statics --json`` document (issue 25's keys; indices count from 0)."""
+        return {
+            "point": [self.point[0], self.point[1]], "feasible": self.feasible, "mode": self.mode,
+            "tensions": None if self.tensions is None else list(self.tensions),
+            "capacity_margin": _finite_or_none(self.capacity_margin),
+            "crossings": [list(p) for p in self.crossings],
+            "cables": [{
+                "word": c.word, "wraps": c.wraps.as_json(), "wrap_angle": c.wraps.wrap_angle,
+                "friction_exponent": c.exponent, "bounds": [c.bounds[0], _finite_or_none(c.bounds[1])],
+                "free_segment": [list(p) for p in c.wraps.free_segment],
+                "winch_tension": None if c.tension is None else {"hold": list(c.hold or ()), "haul": c.haul},
+            } for c in self.cables],
+        }
+
+
+def _finite_or_none(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def cable_directions(robot: Sequence[float], controls: Sequence[Sequence[float]]) -> Array:
+    """``(n, 2)`` unit vectors from the robot to each control point (a zero row where they coincide)."""
+    r: Array = np.asarray(as_point(robot), dtype=np.float64)
+    d: Array = np.asarray(controls, dtype=np.float64).reshape(-1, 2) - r
+    n: Array = np.hypot(d[:, 0], d[:, 1])
+    out: Array = np.divide(d, n[:, None], out=np.zeros_like(d), where=n[:, None] > 0)
+    return out
+
+
+def hold(
+    env: Environment,
+    robot: Sequence[float],
+    cables: Sequence[CableState],
+    limits: Limits = Limits(),
+    mu: float | Mapping[str, float] = 0.0,
+    mode: str = MOVE,
+) -> Holding:
+    """Can the cables (``WorkspaceMotion.cables_at``, robot -> winch) hold the load at ``robot``?
+
+    The minimum 2-norm robot-side tensions within the bounds that ``limits`` and the friction over
+    each cable's wrapped corners give (``core.wrench``), the capacity margin, and whether cables cross.
+    """
+    r = as_point(robot)
+    wraps = [cable_wraps(env, c.points) for c in cables]
+    k = np.array([w.friction_exponent(mu) for w in wraps])
+    t_min, t_max = limits.per_cable(len(cables))
+    lo, hi = robot_bounds(t_min, t_max, k, mode)
+    e = cable_directions(r, [c.control_point for c in cables])
+    w = limits.wrench
+    margin = float(capacity_margin(e, lo, hi, w))
+    ok = bool(is_feasible(margin, lo, w)) and bool(np.all(lo <= hi))
+    t = min_norm_tensions(e, lo, hi, w) if ok else None
+    return Holding(
+        r, ok, margin,
+        tuple(CableHold(str(c.word), wr, float(ki), (float(a), float(b)), None if t is None else float(ti))
+              for c, wr, ki, a, b, ti in zip(cables, wraps, k, lo, hi, t if t is not None else [None] * len(k))),
+        tuple(cables_cross([c.points for c in cables])), mode,
+    )
