@@ -19,8 +19,8 @@ the required wrench ``w = -f`` lies in ``Z``.
   out (``W = T e^(-mu theta) >= t_min``), so the robot-side bounds are
   ``[t_min e^(mu theta), t_max e^(-mu theta)]`` (``mode="move"``, the default); merely holding still
   they widen to ``[t_min e^(-mu theta), t_max e^(mu theta)]`` (``mode="hold"``).
-* **Distribution**: the minimum 2-norm tensions in the bounds (CASPR's default), a small QP solved by
-  scipy's SLSQP from a feasible start that HiGHS's LP gives (:func:`min_norm_tensions`).
+* **Distribution**: the minimum 2-norm tensions in the bounds (CASPR's default), a small QP: HiGHS's LP
+  says whether it is feasible, its planar dual gives the exact minimum (:func:`min_norm_tensions`).
 
 >>> e = np.array([[-0.6, 0.8], [0.6, 0.8]])  # two cables, 53.13 degrees above the horizontal
 >>> t = min_norm_tensions(e, [0, 0], [np.inf, np.inf], [0.0, 9.81])
@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import linprog, minimize
+from scipy.optimize import linprog
 
 from .errors import CablebotError
 
@@ -162,6 +162,10 @@ def min_norm_tensions(directions: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.Arra
                       ) -> Array | None:
     """The minimum 2-norm tensions in the bounds with ``E T = w`` (``None`` when none exist).
 
+    HiGHS decides feasibility (:func:`feasible_tensions`); the QP is then solved exactly through its
+    dual in the plane: ``T(lam) = clip(E^T lam, lo, hi)`` minimises the Lagrangian, and ``lam`` minimises
+    the convex piecewise-quadratic ``psi(lam) = sum Psi_i(e_i . lam) - lam . w`` (``Psi_i' = clip``);
+    a semismooth Newton method with backtracking finds it, ending on the exact active set.
     With a floorless zero load the minimum is zero; the robot is then held at the scale fixed by
     ``sum T = 1`` (the paper's §III-B normalisation), the least-norm distribution of that sum.
     """
@@ -171,19 +175,41 @@ def min_norm_tensions(directions: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.Arra
     if start is None:
         return None
     lo_, hi_ = np.broadcast_to(np.asarray(lo, float), (n,)), np.broadcast_to(np.asarray(hi, float), (n,))
-    w = np.asarray(wrench, float)
-    a_eq, b_eq = e.T, w
-    if np.all(lo_ <= 0) and not w.any():
+    a_eq, b_eq = e.T, np.asarray(wrench, float)
+    if np.all(lo_ <= 0) and not b_eq.any():
         a_eq, b_eq = np.vstack([e.T, np.ones(n)]), np.array([0.0, 0.0, 1.0])
-        start = start / start.sum()
-        if np.any(start > hi_):
+        if np.any(start / start.sum() > hi_):
             return None
-    cons = {"type": "eq", "fun": lambda t: a_eq @ t - b_eq, "jac": lambda t: a_eq}
-    bounds = [(float(a), None if math.isinf(b) else float(b)) for a, b in zip(lo_, hi_)]
-    res = minimize(lambda t: 0.5 * float(t @ t), start, jac=lambda t: t, bounds=bounds, constraints=[cons],
-                   method="SLSQP", options={"ftol": 1e-14, "maxiter": 200})
-    t: Array = np.clip(np.asarray(res.x, float), lo_, hi_)
-    scale = 1.0 + float(np.abs(b_eq).max())
-    if not res.success or float(np.abs(a_eq @ t - b_eq).max()) > 1e-7 * scale:
-        raise CablebotError(f"the tension QP did not converge ({res.message}); LP point {start.tolist()}")
+    t = _dual_newton(a_eq, lo_, hi_, b_eq)
+    scale = 1.0 + float(np.abs(b_eq).max()) + float(np.max(np.where(np.isfinite(hi_), hi_, lo_)))
+    if float(np.abs(a_eq @ t - b_eq).max()) > 1e-8 * scale:
+        raise CablebotError(f"the tension QP did not converge (residual {np.abs(a_eq @ t - b_eq).max():.3g}); "
+                            f"a feasible point is {start.tolist()}")
     return t
+
+
+def _dual_newton(a: Array, lo: Array, hi: Array, b: Array, iters: int = 200) -> Array:
+    """``argmin |T|^2`` over ``a T = b, lo <= T <= hi`` (feasible) by semismooth Newton on the dual."""
+    lam: Array = np.linalg.lstsq(a @ a.T, b, rcond=None)[0]
+
+    def psi(x: Array) -> float:
+        s = a.T @ x
+        with np.errstate(invalid="ignore"):  # the unused branches of an unbounded cable
+            q = np.where(s < lo, lo * s - lo**2 / 2, np.where(s > hi, hi * s - hi**2 / 2, s**2 / 2))
+        return float(q.sum() - x @ b)
+
+    scale = 1.0 + float(np.abs(b).max())
+    for _ in range(iters):
+        s = a.T @ lam
+        g = a @ np.clip(s, lo, hi) - b
+        if float(np.abs(g).max()) <= 1e-12 * scale:
+            break
+        free = (s > lo) & (s < hi)
+        h = a[:, free] @ a[:, free].T + 1e-12 * np.eye(len(b))
+        d = -np.linalg.lstsq(h, g, rcond=None)[0]
+        step, base, slope = 1.0, psi(lam), float(g @ d)
+        while psi(lam + step * d) > base + 1e-4 * step * slope and step > 1e-20:
+            step /= 2
+        lam = lam + step * d
+    out: Array = np.clip(a.T @ lam, lo, hi)
+    return out
