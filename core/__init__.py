@@ -1,4 +1,4 @@
-"""cablebot's planner: pure, exact and fast (numpy + shapely only).
+"""cablebot's planner: pure, exact and fast (numpy, shapely and scipy only).
 
 Implements Wang & Bhattacharya, "A Topological Approach to Workspace and Motion Planning for a
 Cable-controlled Robot in Cluttered Environments": visibility graphs (§II-A), h-/H-signatures

@@ -241,7 +241,7 @@ def hold(
     env: Environment,
     robot: Sequence[float],
     cables: Sequence[CableState],
-    limits: Limits = Limits(),
+    limits: Limits | None = None,
     mu: float | Mapping[str, float] = 0.0,
     mode: str = MOVE,
 ) -> Holding:
@@ -251,6 +251,7 @@ def hold(
     each cable's wrapped corners give (``core.wrench``), the capacity margin, and whether cables cross.
     """
     r = as_point(robot)
+    limits = limits or Limits()
     wraps = [cable_wraps(env, c.points) for c in cables]
     k = np.array([w.friction_exponent(mu) for w in wraps])
     t_min, t_max = limits.per_cable(len(cables))

@@ -65,7 +65,8 @@ class Limits:
     def __post_init__(self) -> None:
         lo, hi = np.atleast_1d(self.t_min).astype(float), np.atleast_1d(self.t_max).astype(float)
         if (lo < 0).any() or np.isnan(lo).any() or np.isnan(hi).any() or (hi < lo).any() or np.isinf(lo).any():
-            raise CablebotError(f"tension limits need 0 <= t_min <= t_max, t_min finite; got {self.t_min}, {self.t_max}")
+            raise CablebotError(
+                f"tension limits need 0 <= t_min <= t_max, t_min finite; got {self.t_min}, {self.t_max}")
         if not all(math.isfinite(v) for v in self.force):
             raise CablebotError(f"the force must be finite, got {self.force}")
 
@@ -190,7 +191,7 @@ def min_norm_tensions(directions: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.Arra
 
 def _dual_newton(a: Array, lo: Array, hi: Array, b: Array, iters: int = 200) -> Array:
     """``argmin |T|^2`` over ``a T = b, lo <= T <= hi`` (feasible) by semismooth Newton on the dual."""
-    lam: Array = np.linalg.lstsq(a @ a.T, b, rcond=None)[0]
+    lam: Array = np.asarray(np.linalg.lstsq(a @ a.T, b, rcond=None)[0], float)
 
     def psi(x: Array) -> float:
         s = a.T @ x

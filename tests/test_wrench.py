@@ -108,8 +108,8 @@ def test_two_cables_hold_a_mass_with_mg_over_2_sin_alpha(alpha_deg):
     mass, alpha = 3.0, math.radians(alpha_deg)
     robot = (100.0, 100.0 - 100.0 * math.tan(alpha))
     env = Environment(200, 200)
-
-    cables = [CableState(i, (robot, a), math.dist(robot, a), 0.0, a) for i, a in enumerate([(0.0, 100.0), (200.0, 100.0)])]
+    winches = [(0.0, 100.0), (200.0, 100.0)]
+    cables = [CableState(i, (robot, a), math.dist(robot, a), 0.0, a) for i, a in enumerate(winches)]
     h = hold(env, robot, cables, Limits(force=load_force(mass, (0.0, -G))))
     expected = mass * G / (2 * math.sin(alpha))
     assert h.feasible
