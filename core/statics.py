@@ -39,7 +39,7 @@ from .environment import Environment
 from .geometry import Point, as_point
 from .motion import CableState
 from .wraps import CableWraps, cable_wraps, cables_cross
-from .wrench import MOVE, Limits, capacity_margin, is_feasible, min_norm_tensions, robot_bounds
+from .wrench import MOVE, Limits, capacity_margin, is_feasible, min_norm_tensions, robot_bounds, shortfall
 
 Array = npt.NDArray[np.float64]
 
@@ -202,6 +202,8 @@ class Holding:
     cables: tuple[CableHold, ...]
     crossings: tuple[tuple[int, int], ...]
     mode: str
+    reason: str = ""
+    """Why the load is not held (``core.wrench.shortfall``); empty when it is."""
 
     @property
     def tensions(self) -> tuple[float, ...] | None:
@@ -214,7 +216,7 @@ class Holding:
             "point": [self.point[0], self.point[1]], "feasible": self.feasible, "mode": self.mode,
             "tensions": None if self.tensions is None else list(self.tensions),
             "capacity_margin": _finite_or_none(self.capacity_margin),
-            "crossings": [list(p) for p in self.crossings],
+            "crossings": [list(p) for p in self.crossings], "reason": self.reason or None,
             "cables": [{
                 "word": c.word, "wraps": c.wraps.as_json(), "wrap_angle": c.wraps.wrap_angle,
                 "friction_exponent": c.exponent, "bounds": [c.bounds[0], _finite_or_none(c.bounds[1])],
@@ -265,5 +267,5 @@ def hold(
         r, ok, margin,
         tuple(CableHold(str(c.word), wr, float(ki), (float(a), float(b)), None if t is None else float(ti))
               for c, wr, ki, a, b, ti in zip(cables, wraps, k, lo, hi, t if t is not None else [None] * len(k))),
-        tuple(cables_cross([c.points for c in cables])), mode,
+        tuple(cables_cross([c.points for c in cables])), mode, "" if ok else shortfall(e, lo, hi, w),
     )

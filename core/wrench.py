@@ -45,7 +45,7 @@ from .errors import CablebotError
 Array = npt.NDArray[np.float64]
 
 __all__ = ["MOVE", "HOLD", "Limits", "load_force", "robot_bounds", "capacity_margin", "is_feasible",
-           "feasible_tensions", "min_norm_tensions"]
+           "feasible_tensions", "min_norm_tensions", "shortfall"]
 
 MOVE = "move"
 HOLD = "hold"
@@ -214,3 +214,25 @@ def _dual_newton(a: Array, lo: Array, hi: Array, b: Array, iters: int = 200) -> 
         lam = lam + step * d
     out: Array = np.clip(a.T @ lam, lo, hi)
     return out
+
+
+def shortfall(directions: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.ArrayLike, wrench: npt.ArrayLike) -> str:
+    """Why the load is not held, in words (cables numbered from 1): which ceiling is too low, the
+    floors, or directions that cannot pull against the load at all."""
+    e = np.asarray(directions, float).reshape(-1, 2)
+    lo_ = np.broadcast_to(np.asarray(lo, float), (len(e),))
+    hi_ = np.broadcast_to(np.asarray(hi, float), (len(e),))
+    w = np.asarray(wrench, float)
+    if (lo_ > hi_).any():
+        i = int(np.argmax(lo_ > hi_))
+        return f"b{i + 1}: friction leaves no tension (floor {lo_[i]:.4g} above ceiling {hi_[i]:.4g} at the robot)"
+    free = np.full(len(e), np.inf)
+    t = min_norm_tensions(e, lo_, free, w)
+    if t is not None:
+        over = [f"b{i + 1} would need {t[i]:.4g} > {hi_[i]:.4g}" for i in range(len(e)) if t[i] > hi_[i] * (1 + 1e-9)]
+        return "; ".join(over) or "the ceilings are too low for any distribution"
+    if min_norm_tensions(e, np.zeros(len(e)), free, w) is not None:
+        return "the tension floors cannot all be met"
+    if not w.any():
+        return "the cables do not positively span the plane (no wrench closure)"
+    return "the cables cannot pull against the load (it lies outside the cone of their directions)"

@@ -8,6 +8,7 @@ import itertools
 from cablebot.core.freegroup import Word
 from cablebot.core.search import SearchBudgetError, shortest_in_class, successive_classes
 from cablebot.core.visibility import VisibilityGraph
+from cablebot.core.wraps import cable_wraps
 
 from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
 
@@ -57,7 +58,8 @@ def run(args: argparse.Namespace) -> int:
         paths = list(itertools.islice(successive_classes(graph, args.start, args.goal), args.classes))
     if args.json:
         print_json({"paths": [
-            {"word": str(p.word), "length": float(p.length), "points": rounded(p.points)}
+            {"word": str(p.word), "length": float(p.length), "points": rounded(p.points),
+             "wraps": cable_wraps(level.environment, p.points).as_json()}
             for p in paths
         ]})
         return 0

@@ -33,6 +33,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="workspace length limit (default: the level's)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--gif", metavar="FILE", type=output_file, help="also write the tour as an animated GIF")
+    p.add_argument("--csv", metavar="FILE", type=output_file,
+                   help="write one row per sample: time, robot point, each cable's length, speed and tension")
+    from .statics import add_load_args
+
+    add_load_args(p)
     p.set_defaults(run=run)
 
 
@@ -50,10 +55,17 @@ def run(args: argparse.Namespace) -> int:
                      dt=args.dt, boundaries=boundaries)
     if args.gif:
         _write_gif(level, plan, args.gif)
+    from . import statics
+
+    holds = statics.tour_holds(level, plan.samples, args)
+    if args.csv:
+        wrote(statics.write_tour_csv(plan.samples, holds, args.csv))
     if args.json:
-        print_json(plan_json(plan))
+        print_json(plan_json(plan, holds))
     else:
         _print_table(plan)
+        stretches = statics.not_held(plan.samples, holds)
+        print("\n".join(stretches) or "statics   held along the whole tour, no cables cross")
     return 0
 
 
@@ -76,27 +88,33 @@ def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
     wrote(write_tour_gif(level, plan, path))
 
 
-def plan_json(plan: TourPlan) -> dict[str, Any]:
-    """The ``--json`` document (issue 5's schema); indices in JSON count from 0 (README)."""
+def plan_json(plan: TourPlan, holds: list[Any] | None = None) -> dict[str, Any]:
+    """The ``--json`` document (issue 5's schema; with ``holds``, each sample's statics and each cable's
+    tension and wraps, issue 25); indices in JSON count from 0 (README)."""
     return {
         "workspace": plan.workspace,
         "order": list(plan.order),
         "length": float(plan.length),
         "expanded": plan.expanded,
         "path": rounded(plan.path),
-        "samples": [
-            {
-                "t": float(s.t),
-                "robot": rounded([s.robot])[0],
-                "cables": [
-                    {"length": float(c.length), "velocity": float(c.velocity),
-                     "word": str(c.word), "points": rounded(c.points)}
-                    for c in s.cables
-                ],
-            }
-            for s in plan.samples
-        ],
+        "samples": [_sample_json(s, None if holds is None else holds[k]) for k, s in enumerate(plan.samples)],
     }
+
+
+def _sample_json(s: Any, h: Any) -> dict[str, Any]:
+    out: dict[str, Any] = {
+        "t": float(s.t),
+        "robot": rounded([s.robot])[0],
+        "cables": [{"length": float(c.length), "velocity": float(c.velocity), "word": str(c.word),
+                    "points": rounded(c.points)} for c in s.cables],
+    }
+    if h is not None:
+        doc = h.as_json()
+        out.update(held=doc["feasible"], capacity_margin=doc["capacity_margin"], crossings=doc["crossings"],
+                   reason=doc["reason"])
+        for c, hc, tension in zip(out["cables"], doc["cables"], h.tensions or [None] * len(h.cables)):
+            c.update(tension=tension, wraps=hc["wraps"], wrap_angle=hc["wrap_angle"])
+    return out
 
 
 def _print_table(plan: TourPlan) -> None:

@@ -6,8 +6,10 @@ import argparse
 from typing import Any
 
 from cablebot.core.boundary import Boundary
+from cablebot.core.environment import Environment
 from cablebot.core.level import Level
 from cablebot.core.workspace import boundary_from_cables, check_anchors, covering
+from cablebot.core.wraps import cable_wraps
 
 from ._budget import add_budget_args, enumerate_level
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
@@ -56,9 +58,10 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
     return found
 
 
-def as_json(boundaries: list[Boundary], complete: bool = True) -> dict[str, Any]:
+def as_json(boundaries: list[Boundary], complete: bool = True, env: Environment | None = None) -> dict[str, Any]:
     """The JSON schema of the issue: words, length, area, paths, boundary; ``complete`` is False
-    when a budget stopped the enumeration (the list is then a part of the valid workspaces)."""
+    when a budget stopped the enumeration (the list is then a part of the valid workspaces).  With
+    ``env``, each path's wraps (the corners it bends round, issue 25)."""
     return {"complete": complete, "workspaces": [
         {
             "words": [str(w) for w in b.words],
@@ -67,6 +70,7 @@ def as_json(boundaries: list[Boundary], complete: bool = True) -> dict[str, Any]
             "faces": list(b.faces),
             "connected": b.connected,
             "paths": [rounded(p.points) for p in b.paths],
+            **({} if env is None else {"wraps": [cable_wraps(env, p.points).as_json() for p in b.paths]}),
             "boundary": rounded(b.ring),
         }
         for b in boundaries
@@ -77,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     level = open_level(args)
     found = find(level, args)
     if args.json:
-        print_json(as_json(found, args.complete))
+        print_json(as_json(found, args.complete, level.environment))
         return 0
     if not found:
         print("no valid workspace" + (" covers every task" if args.cover_tasks else " within the limit")

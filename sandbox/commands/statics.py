@@ -1,0 +1,240 @@
+"""``cablebot statics``: can the cables hold the robot, with tension limits, a load and friction (§III-B, §V-B)?
+
+At a point (``--at``) the level's cables are moved there inside their own workspace (§V-B), each in its
+class; the command prints whether they hold the load within the winch limits, the minimum 2-norm
+tensions at the robot, the capacity margin, the corners each cable wraps and the winch-side tensions
+(capstan friction, ``core.wraps``).  With ``--map`` it samples the whole workspace instead: its area
+beside the wrench-feasible part, and a heat map of the capacity margin with ``-o``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from cablebot.core.level import Level
+from cablebot.core.motion import WorkspaceMotion
+from cablebot.core.wrench import HOLD, MOVE, Limits, load_force
+
+from ..progress import count, wrote
+from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "statics",
+        help="tensions, capacity margin and wraps of the cables holding a load; the wrench-feasible workspace",
+        description="The level's cables moved to --at inside their own workspace (section V-B): can they "
+        "hold the load (mass times gravity plus --force) with every winch tension in [--tension-min, "
+        "--tension-max], with capstan friction --mu on the corners they wrap?  Prints the minimum "
+        "2-norm tensions at the robot, the capacity margin (distance of the load to the edge of what "
+        "the cables can pull, in force units), each cable's wraps and the winch-side tensions. "
+        "--map samples the whole workspace instead (area, wrench-feasible area, heat map with -o).",
+    )
+    add_level_arg(p)
+    p.add_argument("--at", type=point_arg, metavar="X,Y", help="the robot's point (default: the level's robot)")
+    p.add_argument("--map", action="store_true", help="the wrench-feasible part of the whole workspace")
+    p.add_argument("--workspace", type=int, metavar="K",
+                   help="valid workspace #K of `cablebot workspaces LEVEL` (counts from 1; default: the "
+                   "workspace of the level's cables)")
+    p.add_argument("--step", type=bounded_number(0.01, 1e6), default=2.0, metavar="H",
+                   help="--map: cell size in level units before refinement along the edge (default 2)")
+    p.add_argument("-o", "--output", type=output_file, metavar="FILE.png", help="--map: write the heat map")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    add_load_args(p)
+    p.set_defaults(run=run)
+
+
+def add_load_args(p: argparse.ArgumentParser) -> None:
+    """The load, limit and friction options (shared with ``cablebot tour``)."""
+    p.add_argument("--mass", type=bounded_number(0, 1e12), default=0.0, metavar="M",
+                   help="mass of the robot (its weight is M times --gravity; default 0)")
+    p.add_argument("--gravity", type=point_arg, default=(0.0, -9.81), metavar="GX,GY",
+                   help="gravity vector in the level's plane (default 0,-9.81: the room stands upright)")
+    p.add_argument("--force", type=point_arg, default=(0.0, 0.0), metavar="FX,FY",
+                   help="a constant task force on the robot, added to the weight (default 0,0)")
+    p.add_argument("--tension-min", type=bounded_number(0, 1e12), default=0.0, metavar="A",
+                   help="least winch tension (default 0)")
+    p.add_argument("--tension-max", type=bounded_number(0, math.inf), default=math.inf, metavar="B",
+                   help="greatest winch tension (default: no limit)")
+    p.add_argument("--mu", type=mu_arg, default=0.0, metavar="MU",
+                   help="capstan friction on the wrapped corners: one coefficient, or per obstacle as "
+                   "a=0.3,b=0.1 (default 0)")
+    p.add_argument("--hold", action="store_true",
+                   help="the winches only hold still (friction helps); default: they must haul in and "
+                   "pay out (friction works against them)")
+
+
+def mu_arg(text: str) -> float | dict[str, float]:
+    """argparse type for ``--mu``: ``0.3`` or ``a=0.3,b=0.1``."""
+    try:
+        if "=" not in text:
+            value = float(text)
+            if not (0 <= value < math.inf):
+                raise ValueError
+            return value
+        pairs = [item.split("=") for item in text.split(",")]
+        out = {k.strip(): float(v) for k, v in pairs}
+        if any(not (0 <= v < math.inf) for v in out.values()):
+            raise ValueError
+        return out
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a coefficient >= 0 or obstacle=coefficient pairs (a=0.3,b=0.1), got {text!r}") from None
+
+
+def limits_of(args: argparse.Namespace) -> Limits:
+    if args.tension_max < args.tension_min:
+        raise UsageError(f"--tension-max {args.tension_max:g} is below --tension-min {args.tension_min:g}")
+    force = load_force(args.mass, args.gravity, args.force)
+    return Limits(args.tension_min, args.tension_max, force)
+
+
+def check_mu(level: Level, mu: float | Mapping[str, float]) -> None:
+    if isinstance(mu, Mapping):
+        unknown = sorted(set(mu) - set(level.environment.ids))
+        if unknown:
+            raise UsageError(f"--mu names no obstacle of the level: {', '.join(unknown)} "
+                             f"(obstacles: {', '.join(level.environment.ids)})")
+
+
+def workspace_of(level: Level, k: int | None) -> tuple[WorkspaceMotion, str, int | None]:
+    """The chosen workspace's motion, how to name it, and its 0-based index (None: the cables' own)."""
+    from cablebot.core.workspace import boundary_from_cables, level_workspaces
+
+    from .tour import workspace_index
+
+    if k is None and level.cables and level.robot is not None:
+        b = boundary_from_cables(level.environment, level.anchors, level.robot, level.cables)
+        return WorkspaceMotion.of(level.environment, b), "the cables' workspace", None
+    found = level_workspaces(level)
+    if not found:
+        raise UsageError(f"level {level.name!r} has no valid workspace within its limit")
+    index = workspace_index(k if k is not None else 1, len(found)) or 0
+    return WorkspaceMotion.of(level.environment, found[index]), f"workspace #{index + 1}", index
+
+
+def run(args: argparse.Namespace) -> int:
+    level = open_level(args)
+    limits = limits_of(args)
+    check_mu(level, args.mu)
+    if args.output and not args.map:
+        raise UsageError("-o writes the heat map of --map: add --map")
+    motion, name, index = workspace_of(level, args.workspace)
+    mode = HOLD if args.hold else MOVE
+    if args.map:
+        return _run_map(level, motion, name, index, limits, args, mode)
+    at = args.at if args.at is not None else level.robot
+    if at is None:
+        raise UsageError(f"level {level.name!r} has no robot: give the point with --at X,Y")
+    from cablebot.core.statics import hold
+
+    motion.require_inside("--at", at)
+    h = hold(level.environment, at, motion.cables_at(at, fast=True), limits, args.mu, mode)
+    if args.json:
+        print_json({**h.as_json(), "workspace": index, "force": list(limits.force)})
+    else:
+        _print_hold(h, name, limits, args.mu)
+    return 0
+
+
+def _limits_text(limits: Limits, mu: Any, mode: str) -> str:
+    fx, fy = limits.force
+    if isinstance(mu, Mapping):
+        mu = ",".join(f"{k}={v:g}" for k, v in mu.items())
+    hi = "inf" if math.isinf(float(limits.t_max)) else f"{limits.t_max:g}"  # type: ignore[arg-type]
+    return (f"load ({fx:g}, {fy:g}); winch tensions in [{limits.t_min:g}, {hi}]; mu {mu}; "
+            f"winches {'hold still' if mode == HOLD else 'haul and pay out'}")
+
+
+def _print_hold(h: Any, name: str, limits: Limits, mu: Any) -> None:
+    print(f"point ({h.point[0]:g}, {h.point[1]:g}) in {name}; {_limits_text(limits, mu, h.mode)}")
+    margin = "inf" if math.isinf(h.capacity_margin) else f"{h.capacity_margin:.4g}"
+    print(f"held: {'yes' if h.feasible else 'no: ' + h.reason}   capacity margin {margin}")
+    print(f"{'cable':<6} {'word':<16} {'wrap':>7}  {'tension':>10}  {'winch hold':>21}  {'haul':>10}  wraps")
+    for i, c in enumerate(h.cables, 1):
+        t = "-" if c.tension is None else f"{c.tension:.4g}"
+        rng = "-" if c.hold is None else f"[{c.hold[0]:.4g}, {c.hold[1]:.4g}]"
+        haul = "-" if c.haul is None else f"{c.haul:.4g}"
+        wraps = " ".join(f"{w.obstacle}#{w.corner + 1}({w.point[0]:g},{w.point[1]:g}) {math.degrees(w.angle):.1f}deg"
+                         for w in c.wraps.wraps) or "-"
+        print(f"b{i:<5} {c.word or '(empty)':<16} {math.degrees(c.wraps.wrap_angle):>6.1f}d  {t:>10}  {rng:>21}  "
+              f"{haul:>10}  {wraps}")
+    pairs = ", ".join(f"b{i + 1}-b{j + 1}" for i, j in h.crossings)
+    print(f"cables crossing: {pairs or 'none'}")
+
+
+def _run_map(level: Level, motion: WorkspaceMotion, name: str, index: int | None, limits: Limits,
+             args: argparse.Namespace, mode: str) -> int:
+    from cablebot.core.feasible import wrench_feasible_map
+
+    m = wrench_feasible_map(motion, limits, args.mu, step=args.step, mode=mode)
+    if args.output:
+        from ._heatmap import write_heat_map
+
+        wrote(write_heat_map(level, motion, m, index, args.output, _limits_text(limits, args.mu, mode)))
+    if args.json:
+        print_json({"workspace": index, "area": m.area, "feasible_area": m.feasible_area, "error": m.error,
+                    "fraction": m.fraction, "step": m.step, "levels": m.levels, "samples": m.samples,
+                    "force": list(limits.force), "mode": mode})
+        return 0
+    print(f"{name}: area {m.area:,.0f}; wrench-feasible {m.feasible_area:,.0f} ({100 * m.fraction:.0f} %)"
+          f" +- {m.error:,.0f}")
+    print(f"  {_limits_text(limits, args.mu, mode)}")
+    print(f"  {m.step:g}-unit cells refined {m.levels} times along the edge of the feasible part, "
+          f"{count(m.samples, 'sample')}; the error bound is the area of the finest cells on that edge")
+    return 0
+
+
+# ---------------------------------------------------------------- the tour's statics (cablebot tour)
+def tour_holds(level: Level, samples: Any, args: argparse.Namespace) -> list[Any]:
+    """``statics.hold`` at every tour sample with the load options of ``args``."""
+    from cablebot.core.statics import hold
+
+    limits = limits_of(args)
+    check_mu(level, args.mu)
+    mode = HOLD if args.hold else MOVE
+    return [hold(level.environment, s.robot, s.cables, limits, args.mu, mode) for s in samples]
+
+
+def write_tour_csv(samples: Any, holds: list[Any], path: str) -> str:
+    """One row per sample: time, robot point, each cable's length, speed (d length / dt) and tension."""
+    import csv
+
+    n = len(samples[0].cables) if samples else 0
+    head = ["t", "x", "y"] + [f"b{i + 1}_{q}" for i in range(n) for q in ("length", "speed", "tension")]
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow([*head, "held", "capacity_margin", "crossings"])
+        for s, h in zip(samples, holds):
+            cells: list[Any] = [repr(s.t), repr(s.robot[0]), repr(s.robot[1])]
+            for c, hc in zip(s.cables, h.cables):
+                cells += [repr(c.length), repr(c.length_rate), "" if hc.tension is None else repr(hc.tension)]
+            cells += [int(h.feasible), repr(h.capacity_margin),
+                      " ".join(f"b{i + 1}-b{j + 1}" for i, j in h.crossings)]
+            out.writerow(cells)
+    return path
+
+
+def not_held(samples: Any, holds: list[Any]) -> list[str]:
+    """The stretches of the tour where the load is not held (or cables cross): where and why."""
+    lines: list[str] = []
+    k = 0
+    while k < len(holds):
+        bad = not holds[k].feasible
+        cross = holds[k].crossings
+        if not bad and not cross:
+            k += 1
+            continue
+        j = k
+        while j + 1 < len(holds) and (not holds[j + 1].feasible) == bad and holds[j + 1].crossings == cross:
+            j += 1
+        a, b = samples[k], samples[j]
+        where = f"t {a.t:.2f}-{b.t:.2f} s, ({a.robot[0]:.1f},{a.robot[1]:.1f}) -> ({b.robot[0]:.1f},{b.robot[1]:.1f})"
+        why = [holds[k].reason] if bad else []
+        why += [f"cables {' '.join(f'b{i + 1}-b{j_ + 1}' for i, j_ in cross)} cross"] if cross else []
+        lines.append(f"{'not held' if bad else 'held'} {where}: {'; '.join(why)}")
+        k = j + 1
+    return lines
