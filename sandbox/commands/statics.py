@@ -233,7 +233,8 @@ def not_held(samples: Any, holds: list[Any]) -> list[str]:
             j += 1
         a, b = samples[k], samples[j]
         where = f"t {a.t:.2f}-{b.t:.2f} s, ({a.robot[0]:.1f},{a.robot[1]:.1f}) -> ({b.robot[0]:.1f},{b.robot[1]:.1f})"
-        why = [holds[k].reason] if bad else []
+        worst = min(holds[k:j + 1], key=lambda h: h.capacity_margin)
+        why = [f"{worst.reason} (worst, at ({worst.point[0]:.1f},{worst.point[1]:.1f}))"] if bad else []
         why += [f"cables {' '.join(f'b{i + 1}-b{j_ + 1}' for i, j_ in cross)} cross"] if cross else []
         lines.append(f"{'not held' if bad else 'held'} {where}: {'; '.join(why)}")
         k = j + 1

@@ -1,0 +1,119 @@
+"""``cablebot statics`` and ``cablebot tour --csv`` (issue 25): JSON keys, physics of the numbers, errors."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+from cablebot.sandbox.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def directions(doc):
+    p = np.asarray(doc["point"])
+    out = []
+    for c in doc["cables"]:
+        q = np.asarray(c["free_segment"][1]) - p
+        out.append(q / np.hypot(*q))
+    return np.array(out)
+
+
+def test_statics_json_balances_the_load_within_the_limits(capsys):
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--mass", "10", "--tension-min", "1", "--tension-max", "100",
+                       "--mu", "0.3", "--json")
+    assert code == 0
+    doc = json.loads(out)
+    assert {"point", "feasible", "tensions", "capacity_margin", "cables"} <= set(doc)
+    assert doc["point"] == [60.0, 60.0] and doc["feasible"] is True and doc["capacity_margin"] > 0
+    t = np.asarray(doc["tensions"])
+    assert directions(doc).T @ t + np.asarray(doc["force"]) == pytest.approx([0, 0], abs=1e-7)
+    for c, ti in zip(doc["cables"], t):
+        assert {"word", "wraps", "wrap_angle", "winch_tension"} <= set(c)
+        k = 0.3 * c["wrap_angle"]
+        assert c["winch_tension"]["haul"] == pytest.approx(ti * math.exp(k))
+        assert c["winch_tension"]["hold"] == pytest.approx([ti * math.exp(-k), ti * math.exp(k)])
+        assert math.exp(k) * 1 - 1e-9 <= ti <= 100 * math.exp(-k) + 1e-9  # move: haul and pay out
+    assert [w["obstacle"] for w in doc["cables"][2]["wraps"]] == ["b", "b"]
+    assert sum(w["angle"] for w in doc["cables"][2]["wraps"]) == pytest.approx(doc["cables"][2]["wrap_angle"])
+
+
+def test_statics_not_held_says_why(capsys):
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--at", "100,150", "--mass", "10", "--tension-max", "100")
+    assert code == 0
+    assert "held: no: b2 would need 109.7 > 100; b3 would need 109.7 > 100" in out
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--at", "100,150", "--mass", "10", "--tension-max", "100",
+                       "--json")
+    doc = json.loads(out)
+    assert doc["feasible"] is False and doc["tensions"] is None and doc["capacity_margin"] < 0
+
+
+def test_statics_map_json_and_text(capsys):
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--map", "--mass", "10", "--tension-min", "1",
+                       "--tension-max", "100", "--step", "4", "--json")
+    doc = json.loads(out)
+    assert code == 0 and doc["workspace"] is None and doc["area"] == 16200.0
+    assert 0.2 * doc["area"] < doc["feasible_area"] < 0.8 * doc["area"] and doc["error"] < 0.1 * doc["area"]
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--map", "--workspace", "1", "--step", "4")
+    assert out.startswith("workspace #1: area 22,662; wrench-feasible 22,662 (100 %)")
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--tension-min", "5", "--tension-max", "1"], "--tension-max 1 is below --tension-min 5"),
+    (["--mu", "z=0.2"], "--mu names no obstacle of the level: z"),
+    (["-o", "x.png"], "-o writes the heat map of --map"),
+    (["--at", "190,150"], "--at (190, 150) is outside the workspace"),
+    (["--workspace", "9", "--map"], "--workspace 9: the level has 5 valid workspaces"),
+])
+def test_statics_errors(capsys, argv, message):
+    code, _, err = run(capsys, "statics", "paper-fig7", *argv)
+    assert code == 2 and message in err
+
+
+def test_statics_bad_mu_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["statics", "paper-fig7", "--mu", "-1"])
+    assert exc.value.code == 2 and "expected a coefficient >= 0" in capsys.readouterr().err
+
+
+def test_tour_csv_rows_match_the_samples_and_lengths_differentiate_to_speeds(capsys, tmp_path):
+    out_csv = tmp_path / "tour.csv"
+    code, out, _ = run(capsys, "tour", "two-obstacles", "--mass", "8", "--tension-max", "100", "--csv", str(out_csv),
+                       "--json")
+    assert code == 0
+    doc = json.loads(out)
+    rows = list(csv.DictReader(out_csv.open()))
+    assert len(rows) == len(doc["samples"]) > 50
+    for r, s in zip(rows, doc["samples"]):
+        assert float(r["t"]) == s["t"] and [float(r["x"]), float(r["y"])] == s["robot"]
+        for i, c in enumerate(s["cables"], 1):
+            assert float(r[f"b{i}_length"]) == c["length"] and float(r[f"b{i}_speed"]) == -c["velocity"]
+            assert (r[f"b{i}_tension"] == "") == (c["tension"] is None)
+        assert int(r["held"]) == s["held"]
+    t = np.array([float(r["t"]) for r in rows])
+    for i in (1, 2, 3, 4):
+        length = np.array([float(r[f"b{i}_length"]) for r in rows])
+        speed = np.array([float(r[f"b{i}_speed"]) for r in rows])
+        mid = np.diff(length) / np.diff(t)  # the motion is piecewise straight: compare where speeds agree
+        ok = np.abs(speed[1:] - speed[:-1]) < 0.5
+        assert np.abs(mid[ok] - 0.5 * (speed[1:] + speed[:-1])[ok]).max() < 0.5
+    held = [s["held"] for s in doc["samples"]]
+    assert 0 < sum(held) < len(held)
+
+
+def test_tour_text_lists_where_and_why_the_load_is_not_held(capsys):
+    code, out, _ = run(capsys, "tour", "two-obstacles", "--mass", "8", "--tension-max", "100")
+    assert code == 0
+    line = [x for x in out.splitlines() if x.startswith("not held")]
+    assert line == ["not held t 1.50-2.00 s, (100.0,160.0) -> (100.0,160.0): b2 would need 128.8 > 100; "
+                    "b3 would need 128.8 > 100 (worst, at (100.0,168.0))"]
+    code, out, _ = run(capsys, "tour", "two-obstacles")
+    assert "statics   held along the whole tour, no cables cross" in out
