@@ -36,7 +36,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass, field, replace
 
@@ -48,6 +48,7 @@ from .level import Level, Scenario
 from .level_checks import perimeter_parameter
 from .reconfigure import expectations, max_cable_lengths
 from .workspace import covering, valid_boundaries
+from .wrench import Limits
 
 __all__ = [
     "WALLS", "OBJECTIVES", "DesignError", "DesignProblem", "Evaluation", "DesignResult",
@@ -58,7 +59,7 @@ __all__ = [
 WALLS = ("bottom", "right", "top", "left")
 """The rectangle's walls in the order of the perimeter parameter (anticlockwise from (0, 0))."""
 
-OBJECTIVES = {"area": 1, "expected-area": 1, "cover-tasks": 1, "cable-length": -1}
+OBJECTIVES = {"area": 1, "expected-area": 1, "cover-tasks": 1, "cable-length": -1, "feasible-area": 1}
 """Each objective and its sense: +1 is maximised, -1 minimised."""
 
 Progress = Callable[["Evaluation", int, int], None]
@@ -137,6 +138,14 @@ class DesignProblem:
     scenarios: tuple[Scenario, ...] = ()
     clockwise: bool = True
     min_area: float = 0.0
+    wrench: Limits | None = None
+    """``"feasible-area"``: the ``core.wrench.Limits`` (winch limits and load) the cables must hold."""
+    mu: float | Mapping[str, float] = 0.0
+    """``"feasible-area"``: capstan friction on the wrapped corners (``core.wraps``), one or per obstacle."""
+    mode: str = "move"
+    """``"feasible-area"``: ``"move"`` (winches haul and pay out) or ``"hold"`` (``core.wrench``)."""
+    map_step: float = 4.0
+    """``"feasible-area"``: the map's cell size (``core.feasible``; refined twice along the edge)."""
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
@@ -253,12 +262,31 @@ def _objective(problem: DesignProblem, anchors: tuple[Point, ...]) -> tuple[floa
     if not ws:
         what = "covers every task" if kind == "cover-tasks" else "within the limit"
         return (None if kind == "cable-length" else 0.0), None, f"no valid workspace {what}"
+    if kind == "feasible-area":
+        return _feasible_area(problem, ws)
     if kind == "cable-length":
         big = ws[0]
         if not big.area > 0 or big.area < problem.min_area:
             return None, big, f"largest workspace {big.area:g} is below the minimum area {problem.min_area:g}"
         return float(sum(max_cable_lengths(problem.env, anchors, big.words))), big, ""
     return ws[0].area, ws[0], ""
+
+
+def _feasible_area(problem: DesignProblem, ws: list[Boundary]) -> tuple[float, Boundary, str]:
+    """The largest wrench-feasible area over the valid workspaces (issue 25), largest workspaces
+    first: a workspace's feasible part is no larger than itself, so the search stops there."""
+    from .feasible import wrench_feasible_map
+    from .motion import WorkspaceMotion
+    limits = problem.wrench if problem.wrench is not None else Limits()
+    best, where = -1.0, ws[0]
+    for b in ws:
+        if b.area <= best:
+            break
+        m = wrench_feasible_map(WorkspaceMotion.of(problem.env, b), limits, problem.mu, step=problem.map_step,
+                                mode=problem.mode)
+        if m.feasible_area > best:
+            best, where = m.feasible_area, b
+    return best, where, ""
 
 
 def evaluate(problem: DesignProblem, free: Sequence[float]) -> Evaluation:

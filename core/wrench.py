@@ -182,7 +182,7 @@ def min_norm_tensions(directions: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.Arra
         if np.any(start / start.sum() > hi_):
             return None
     t = _dual_newton(a_eq, lo_, hi_, b_eq)
-    scale = 1.0 + float(np.abs(b_eq).max()) + float(np.max(np.where(np.isfinite(hi_), hi_, lo_)))
+    scale = 1.0 + float(np.abs(b_eq).max()) + float(np.abs(t).max())  # near-collinear cables: huge tensions
     if float(np.abs(a_eq @ t - b_eq).max()) > 1e-8 * scale:
         raise CablebotError(f"the tension QP did not converge (residual {np.abs(a_eq @ t - b_eq).max():.3g}); "
                             f"a feasible point is {start.tolist()}")
@@ -199,11 +199,11 @@ def _dual_newton(a: Array, lo: Array, hi: Array, b: Array, iters: int = 200) -> 
             q = np.where(s < lo, lo * s - lo**2 / 2, np.where(s > hi, hi * s - hi**2 / 2, s**2 / 2))
         return float(q.sum() - x @ b)
 
-    scale = 1.0 + float(np.abs(b).max())
     for _ in range(iters):
         s = a.T @ lam
-        g = a @ np.clip(s, lo, hi) - b
-        if float(np.abs(g).max()) <= 1e-12 * scale:
+        t = np.clip(s, lo, hi)
+        g = a @ t - b
+        if float(np.abs(g).max()) <= 1e-12 * (1.0 + float(np.abs(b).max()) + float(np.abs(t).max())):
             break
         free = (s > lo) & (s < hi)
         h = a[:, free] @ a[:, free].T + 1e-12 * np.eye(len(b))

@@ -76,3 +76,19 @@ def test_no_load_no_bounds_every_workspace_is_wholly_feasible():
     for b in level_workspaces(lv)[:3]:
         m = wrench_feasible_map(WorkspaceMotion.of(lv.environment, b), Limits(), step=5.0, levels=1)
         assert m.feasible_area == pytest.approx(b.area) and m.error == 0.0
+
+
+def test_design_objective_is_the_largest_feasible_area_over_every_workspace():
+    """The design's pruned search (largest workspaces first) equals the brute force over all of them."""
+    from cablebot.core.design import DesignProblem, evaluate
+    from cablebot.core.environment import Environment, Obstacle
+    from cablebot.core.workspace import valid_boundaries
+
+    env = Environment(100, 100, (Obstacle.make("a", [(40, 40), (60, 40), (60, 60), (40, 60)], (50, 50)),))
+    limits = Limits(0.5, 60.0, load_force(4.0, (0.0, -9.81)))
+    problem = DesignProblem(env, 4, 600.0, "feasible-area", wrench=limits, map_step=4.0)
+    e = evaluate(problem, [0, 100, 200, 300])
+    every = [wrench_feasible_map(WorkspaceMotion.of(env, b), limits, step=4.0).feasible_area
+             for b in valid_boundaries(env, e.anchors, 600.0)]
+    assert len(every) > 1 and e.value == pytest.approx(max(every))
+    assert e.value < e.boundary.area

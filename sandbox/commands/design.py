@@ -98,6 +98,9 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a Dask scheduler (e.g. tcp://host:8786); needs pip install 'dask[distributed]'")
     p.add_argument("--json", action="store_true", help="machine-readable output")
+    from .statics import add_load_args
+
+    add_load_args(p)  # feasible-area: the load, the winch limits and the friction the cables must hold
     p.set_defaults(run=run)
 
 
@@ -122,6 +125,11 @@ def problem_of(level: Level, args: argparse.Namespace) -> DesignProblem:
     """The :class:`DesignProblem` the options ask for."""
     kwargs: dict[str, Any] = {"objective": args.objective, "walls": args.walls, "fixed": _fixed(level, args.fixed),
                               "min_area": args.min_area}
+    if args.objective == "feasible-area":
+        from .statics import check_mu, limits_of
+
+        check_mu(level, args.mu)
+        kwargs.update(wrench=limits_of(args), mu=args.mu, mode="hold" if args.hold else "move")
     if args.anchors is not None:
         kwargs["n_anchors"] = args.anchors
     if args.limit is not None:
@@ -226,7 +234,8 @@ def _current(level: Level, problem: DesignProblem) -> Evaluation | None:
 def _print_table(result: DesignResult, current: Evaluation | None, where: str) -> None:
     p = result.problem
     what = {"area": "largest workspace", "cover-tasks": "largest workspace covering the tasks",
-            "expected-area": "best expected area", "cable-length": "cable length (sum of maxima)"}[p.objective]
+            "expected-area": "best expected area", "cable-length": "cable length (sum of maxima)",
+            "feasible-area": "largest wrench-feasible area"}[p.objective]
     print(f"{p.n_anchors} winches ({len(p.fixed)} fixed) on {', '.join(p.walls)}; objective: {what}, L = {p.limit:g}")
     print(f"{'; '.join(result.stages)}; {len(result.landscape)} evaluated in {result.seconds:.1f} s on {where}"
           + ("" if result.complete else "; budget reached, best so far"))
