@@ -14,18 +14,18 @@ from contextlib import ExitStack
 from pathlib import Path
 from typing import Any
 
-from cablebot.core.design import (
+from cablebot.core import (
     OBJECTIVES,
     WALLS,
     DesignProblem,
     DesignResult,
     Evaluation,
+    Level,
+    Point,
     design_search,
     evaluate,
     wall_parameter,
 )
-from cablebot.core.geometry import Point
-from cablebot.core.level import Level
 
 from ..progress import bars_shown
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
@@ -98,7 +98,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a Dask scheduler (e.g. tcp://host:8786); needs pip install 'dask[distributed]'")
     p.add_argument("--json", action="store_true", help="machine-readable output")
-    from .statics import add_load_args
+    from ._loads import add_load_args
 
     add_load_args(p)  # feasible-area: the load, the winch limits and the friction the cables must hold
     p.set_defaults(run=run)
@@ -126,7 +126,7 @@ def problem_of(level: Level, args: argparse.Namespace) -> DesignProblem:
     kwargs: dict[str, Any] = {"objective": args.objective, "walls": args.walls, "fixed": _fixed(level, args.fixed),
                               "min_area": args.min_area}
     if args.objective == "feasible-area":
-        from .statics import check_mu, limits_of
+        from ._loads import check_mu, limits_of
 
         check_mu(level, args.mu)
         kwargs.update(wrench=limits_of(args), mu=args.mu, mode="hold" if args.hold else "move")
@@ -303,9 +303,9 @@ def strip_shot(path: Path) -> Path:
     import os
 
     os.environ["SDL_VIDEODRIVER"] = "dummy"
-    from cablebot.core.level import load_level
-    from cablebot.sandbox.app import App
-    from cablebot.sandbox.app_script import run_script
+    from cablebot.core import load_level
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
 
     app = App(load_level("three-winches"), headless=True, recompute="sync")
     try:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from cablebot.core.tour import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
+from cablebot.core import DEFAULT_DT, DEFAULT_SPEED, TourPlan, plan_tour
 
 from ..progress import count, wrote
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json, rounded
@@ -35,7 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--gif", metavar="FILE", type=output_file, help="also write the tour as an animated GIF")
     p.add_argument("--csv", metavar="FILE", type=output_file,
                    help="write one row per sample: time, robot point, each cable's length, speed and tension")
-    from .statics import add_load_args
+    from ._loads import add_load_args
 
     add_load_args(p)
     p.set_defaults(run=run)
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     if not args.dt > 0:
         raise UsageError(f"--dt must be positive, got {args.dt:g}")
     level = open_level(args)
-    from cablebot.core.workspace import level_workspaces
+    from cablebot.core import level_workspaces
 
     boundaries = level_workspaces(level, args.limit)
     index = workspace_index(args.workspace, len(boundaries))
@@ -55,16 +55,16 @@ def run(args: argparse.Namespace) -> int:
                      dt=args.dt, boundaries=boundaries)
     if args.gif:
         _write_gif(level, plan, args.gif)
-    from . import statics
+    from . import _loads
 
-    holds = statics.tour_holds(level, plan.samples, args)
+    holds = _loads.tour_holds(level, plan.samples, args)
     if args.csv:
-        wrote(statics.write_tour_csv(plan.samples, holds, args.csv))
+        wrote(_loads.write_tour_csv(plan.samples, holds, args.csv))
     if args.json:
         print_json(plan_json(plan, holds))
     else:
         _print_table(plan)
-        stretches = statics.not_held(plan.samples, holds)
+        stretches = _loads.not_held(plan.samples, holds)
         print("\n".join(stretches) or "statics   held along the whole tour, no cables cross")
     return 0
 
@@ -82,7 +82,7 @@ def workspace_index(k: int | None, n: int) -> int | None:
 
 def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
     try:
-        from cablebot.sandbox.gif import write_tour_gif
+        from cablebot.sandbox.render.gif import write_tour_gif
     except ImportError as exc:
         raise UsageError(f"GIF export is unavailable ({exc})") from None
     wrote(write_tour_gif(level, plan, path))
