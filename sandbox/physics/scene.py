@@ -84,6 +84,9 @@ class PhysicsConfig:
     winch_damping: float = 20.0
     robot_mass: float = 1.0
     robot_radius: float = 0.5
+    friction: float = 0.0
+    """Coulomb friction on the cable-obstacle contacts (pymunk multiplies the two shapes'
+    coefficients: obstacles carry this one, cable links 1); capstan friction, ``core.wraps``."""
     stability: float = 0.2
     collision_slop: float = 0.02
     moving_substeps: int = 16
@@ -313,7 +316,7 @@ class Scene:
         shapes = []
         for piece in convex_pieces(o.points):
             shape = pymunk.Poly(body, piece)
-            shape.friction = 0.0
+            shape.friction = self.config.friction
             shape.filter = pymunk.ShapeFilter(categories=OBSTACLE, mask=CABLE | ROBOT)
             shapes.append(shape)
         self.space.add(*([body] if kinematic else []), *shapes)

@@ -161,7 +161,7 @@ class Winch:
         body.position = ((near[0] + far[0]) / 2, (near[1] + far[1]) / 2)
         body.angle = math.atan2(far[1] - near[1], far[0] - near[0])
         shape = pymunk.Segment(body, (-self.link / 2, 0), (self.link / 2, 0), self.radius)
-        shape.friction = 0.0
+        shape.friction = 1.0  # times the obstacle's coefficient (PhysicsConfig.friction, 0 by default)
         shape.filter = self.filter
         self.space.add(body, shape)
         return body
@@ -196,6 +196,12 @@ class Winch:
     def tension(self) -> float:
         """The winch's pull now, from the spring's geometry (its stretch), not joint impulses."""
         return self._pull(self.gap())
+
+    def end_forces(self) -> tuple[float, float]:
+        """The forces at the cable's two ends in the last step, from the constraint impulses:
+        the spring's pull at the winch and the pivot's at the robot (a measurement for the
+        statics checks; at rest they differ by the friction over the wrapped corners)."""
+        return (abs(self._spring.impulse) / self.dt, abs(self._robot_pivot.impulse) / self.dt)
 
     # -- geometry -------------------------------------------------------------------------
     def near_end(self) -> Point:
