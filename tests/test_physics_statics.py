@@ -46,7 +46,8 @@ def capstan_run(mu: float, anchor, direction: int, *, v: float = 1.0, seconds: f
     env = Environment(200, 200, (Obstacle.make("p", pulley(), (100.0, 100.0)),))
     robot = (20.0, 125.0)
     g = VisibilityGraph(env, [anchor])
-    over = next(p for p in successive_classes(g, robot, anchor, limit=500) if len(p.points) > 2 and p.points[1][1] > 100)
+    over = next(p for p in successive_classes(g, robot, anchor, limit=500)
+                if len(p.points) > 2 and p.points[1][1] > 100)  # the cable over the top of the pulley
     grown = VisibilityGraph(buffered(env, cfg.radius, quad_segs=4), [anchor])
     layout = shortest_in_class(grown, robot, anchor, over.word).points
     scene = Scene(env, [anchor], robot, [layout], cfg, pinned=False)
