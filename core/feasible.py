@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -44,7 +45,19 @@ from .wrench import MOVE, Limits, capacity_margin, is_feasible, robot_bounds
 
 Array = npt.NDArray[np.float64]
 
-__all__ = ["FeasibleMap", "MarginField", "wrench_feasible_map"]
+__all__ = ["FeasibleMap", "Leaf", "MarginField", "wrench_feasible_map"]
+
+
+class Leaf(NamedTuple):
+    """One cell of the refined map: its lower-left ``corner`` and ``size``, the ``point`` sampled in it
+    (inside the workspace), its area inside the workspace, feasibility and capacity margin."""
+
+    corner: tuple[float, float]
+    size: float
+    point: tuple[float, float]
+    area: float
+    feasible: bool
+    margin: float
 
 
 class MarginField:
@@ -146,7 +159,7 @@ class FeasibleMap:
     error: float
     samples: int
     levels: int
-    leaves: list[tuple[float, float, float, bool]] = field(repr=False, default_factory=list)
+    leaves: list[Leaf] = field(repr=False, default_factory=list)
 
     @property
     def fraction(self) -> float:
@@ -192,8 +205,9 @@ def wrench_feasible_map(
     grid_ok = np.zeros((ny, nx), bool)
     grid_m[ij[:, 1], ij[:, 0]], grid_ok[ij[:, 1], ij[:, 0]] = margin, ok
     state = {(0, int(i), int(j)): bool(o) for (i, j), o in zip(ij, ok)}
-    cells = {(0, int(i), int(j)): float(a) for (i, j), a in zip(ij, area)}
-    samples, leaves = len(pts), {k: (float(pts[n][0]), float(pts[n][1])) for n, k in enumerate(state)}
+    cells = {(0, int(i), int(j)): (float(a), (float(p[0]), float(p[1])), float(mg))
+             for (i, j), a, p, mg in zip(ij, area, pts, margin)}
+    samples = len(pts)
     for level in range(1, levels + 1):
         edge = [k for k in cells if k[0] == level - 1 and _on_edge(state, k)]
         if not edge:
@@ -202,22 +216,23 @@ def wrench_feasible_map(
         size = step / 2 ** level
         a_k, p_k = _cells(region, x0, y0, size, kids)
         use = a_k > 0
-        _, ok_k = field_.margins(p_k[use])
+        m_k, ok_k = field_.margins(p_k[use])
         samples += int(use.sum())
         for k in edge:
             del cells[k]
-            leaves.pop(k)
-        for (i, j), a, p, o in zip(kids[use], a_k[use], p_k[use], ok_k):
+        for (i, j), a, p, mg, o in zip(kids[use], a_k[use], p_k[use], m_k, ok_k):
             key = (level, int(i), int(j))
-            cells[key], state[key], leaves[key] = float(a), bool(o), (float(p[0]), float(p[1]))
+            cells[key], state[key] = (float(a), (float(p[0]), float(p[1])), float(mg)), bool(o)
     finest = max(k[0] for k in cells)
-    error = sum(a for k, a in cells.items() if k[0] == finest and finest == levels and _on_edge(state, k))
+    error = sum(c[0] for k, c in cells.items() if k[0] == finest and finest == levels and _on_edge(state, k))
     if finest < levels:
         error = 0.0  # the refinement stopped: no cell differs from a neighbour
-    feasible_area = sum(a for k, a in cells.items() if state[k])
+    feasible_area = sum(c[0] for k, c in cells.items() if state[k])
+    leaves = [Leaf((x0 + i * step / 2**lv, y0 + j * step / 2**lv), step / 2**lv, p, a, state[(lv, i, j)], mg)
+              for (lv, i, j), (a, p, mg) in cells.items()]
     return FeasibleMap(
         (x0, y0), step, grid_m, grid_ok, float(region.area), float(feasible_area), float(error), samples, levels,
-        [(leaves[k][0], leaves[k][1], step / 2 ** k[0], state[k]) for k in cells],
+        leaves,
     )
 
 

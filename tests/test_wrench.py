@@ -176,8 +176,10 @@ def test_no_load_no_bounds_the_whole_workspace_is_feasible_and_positively_spanni
     ws = WorkspaceMotion.of(lv.environment, b)
     fm = wrench_feasible_map(ws, Limits(), step=5.0, levels=1)
     assert fm.feasible_area == pytest.approx(b.area)
-    for x, y, _, ok in fm.leaves[::37]:
-        assert ok and classify((x, y), [c.control_point for c in ws.cables_at((x, y), fast=True)]).span == "plane"
+    assert sum(leaf.area for leaf in fm.leaves) == pytest.approx(b.area)
+    for leaf in fm.leaves[::37]:
+        p = leaf.point
+        assert leaf.feasible and classify(p, [c.control_point for c in ws.cables_at(p, fast=True)]).span == "plane"
 
 
 # ---------------------------------------------------------------- against independent solvers

@@ -38,7 +38,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--single", action="store_true",
                    help="a level with scenarios: draw the level alone, not its scenario set (the "
                    "current and each potential configuration side by side, paper Figs. 10-11)")
+    from ._loads import add_load_args
+
+    add_load_args(p)  # with a load or limits: the heat map of the capacity margin (the wrench layer)
     p.set_defaults(run=run)
+
+
+def _loaded(args: argparse.Namespace) -> bool:
+    """Did the command line name a load, limits or friction (then the wrench layer has a map)?"""
+    return bool(args.mass or any(args.force) or args.tension_min or args.tension_max != float("inf") or args.mu)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -66,5 +74,21 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")
         plan = plan_tour(level, workspace=scene.highlight, boundaries=scene.workspaces)
         scene.tour = plan.path
+    if _loaded(args) and "wrench" in layers and scene.highlight is not None:
+        scene.heat = _heat(level, scene, args)
     wrote(save_png(render_surface(scene, layers, args.size or (800, 800)), out))
     return 0
+
+
+def _heat(level: object, scene: object, args: argparse.Namespace) -> object:
+    """The heat map of the capacity margin over the highlighted workspace (``cablebot statics --map``)."""
+    from cablebot.core import HOLD, MOVE, WorkspaceMotion, wrench_feasible_map
+    from cablebot.sandbox.render.heat import heat_of
+
+    from ._loads import check_mu, limits_of
+
+    check_mu(level, args.mu)  # type: ignore[arg-type]
+    b = scene.workspaces[scene.highlight]  # type: ignore[attr-defined]
+    motion = WorkspaceMotion.of(scene.environment, b)  # type: ignore[attr-defined]
+    fmap = wrench_feasible_map(motion, limits_of(args), args.mu, mode=HOLD if args.hold else MOVE)
+    return heat_of(fmap, motion.polygon)

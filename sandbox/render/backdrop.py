@@ -6,7 +6,8 @@ obstacle the workspaces stay the ones last computed until the worker's next resu
 the backdrop of most frames is the backdrop of the frame before.  :class:`Backdrop` keeps a
 copy of it and blits that instead of drawing it again; it redraws when anything it shows could
 differ: the view (the room resized, sketch mode's panel), the list of workspaces (a new
-result, an undo), the highlighted one, the "pending" dashes, or the workspaces layer switched.
+result, an undo), the highlighted one, the "pending" dashes, the heat map of the wrench-feasible
+part (issue 25), or the workspaces layer switched.
 
 The backdrop is what a fresh drawing gives because nothing else is drawn under it: it is the
 first thing on a cleared surface, and the layers above it are drawn every frame.  Only the
@@ -45,6 +46,8 @@ class Backdrop:
             paint()
             return
         shown = tuple(scene.workspaces) if "workspaces" in layers else ()
+        if "wrench" in layers and getattr(scene, "heat", None) is not None:
+            shown += (scene.heat,)  # by identity, like the workspaces: a new map is a new object
         key = (canvas.view, scene.highlight, scene.pending)  # the view holds the room and the size
         if self._copy is not None and self._same(key, shown):
             surface.blit(self._copy, (0, 0))

@@ -28,6 +28,8 @@ from cablebot.core import EMPTY, CablebotError, Environment, Point, classify, ho
 
 from .canvas import Canvas, Color, PygameCanvas
 from .design import draw_heat_strip
+from .heat import draw_wrench_heat
+from .heat import legend_items as heat_legend
 from .labels import Candidate, along, around, arrow_marks, scene_placer, text_size
 from .legend import HEAD, LINE, ROW, STATUS_SIZE, LegendItem, draw_legend, info_height, legend_rows, wrap_px
 from .overlays import draw_overlays
@@ -59,8 +61,10 @@ __all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "rend
            "save_png", "png_bytes", "parse_layers", "statics_arrows"]
 
 LAYERS = ("workspaces", "graph", "rays", "obstacles", "cables", "tour", "anchors", "tasks",
-          "statics", "robot", "sketch", "info")
+          "statics", "robot", "sketch", "info", "wrench")
 DEFAULT_LAYERS = frozenset(LAYERS) - {"graph"}
+BACKDROP_LAYERS = frozenset({"workspaces", "wrench"})
+"""Drawn first, under everything, and kept between frames (:mod:`cablebot.sandbox.render.backdrop`)."""
 
 LESSON_LINES = 4
 LESSON_PANEL = 8 + 19 * LESSON_LINES
@@ -108,6 +112,9 @@ class Scene:
     scenario: Any = None  # a scenario_play.ScenarioFrame: ghosts, motion, stages (§IV-C)
     drag_panel: Sequence[str] = ()  # the drag's stages so far and the words they produced
     strip: Any = None  # a design_view.HeatStrip: the objective along the walls for a dragged winch
+    heat: Any = None
+    """A :class:`cablebot.sandbox.render.heat.HeatMap`: the capacity margin over the chosen
+    workspace (issue 25), drawn by the ``wrench`` layer above the workspaces, in the backdrop."""
 
     def words(self) -> list[str]:
         """The cables' h-signature words (§II-C), read from their polylines."""
@@ -352,6 +359,8 @@ def legend(s: Scene, layers: frozenset[str] | set[str]) -> list[LegendItem]:
             items.append(("fill", over_white(HIGHLIGHT_FILL), "chosen workspace"))
         if len(s.workspaces) > 1:
             items.append(("fill", over_white(WORKSPACE_FILL), "other workspaces"))
+    if "wrench" in layers and s.heat is not None:
+        items.extend(heat_legend(s.heat))
     if "rays" in layers and s.environment.obstacles:
         items.append(("dashed", MUTED, "ray: crossing it writes a letter"))
     if "cables" in layers and s.cables:
@@ -447,6 +456,9 @@ def _draw_backdrop(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[st
     if "workspaces" in layers:
         with canvas.layer("workspaces"):
             _draw_workspaces(canvas, scene)
+    if "wrench" in layers and scene.heat is not None:
+        with canvas.layer("wrench"):
+            draw_wrench_heat(canvas, scene.heat)
 
 
 def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
@@ -461,8 +473,8 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         backdrop.draw(canvas, scene, layers, lambda: _draw_backdrop(canvas, scene, layers))
     canvas.labels = scene_placer(canvas.view, scene, layers, CABLE_ARROWS, TOUR_ARROWS)
     try:
-        for name in LAYERS[1:]:  # LAYERS[0], the workspaces, is in the backdrop
-            if name in layers:
+        for name in LAYERS:
+            if name in layers and name not in BACKDROP_LAYERS:
                 with canvas.layer(name):
                     if name == "info":
                         _draw_info(canvas, scene, layers)

@@ -50,7 +50,7 @@ def child(case: str) -> dict[str, object]:
     lv, ws, limits = _workspace()
     if case.startswith("pointwise") or case.startswith("vectorised"):
         m = wrench_feasible_map(ws, limits, step=2.0, levels=0)
-        pts = np.array([(x, y) for x, y, _, _ in m.leaves])[:: max(1, len(m.leaves) // POSES)][:POSES]
+        pts = np.array([leaf.point for leaf in m.leaves])[:: max(1, len(m.leaves) // POSES)][:POSES]
         c0, w0 = time.process_time(), time.perf_counter()
         if case.startswith("pointwise"):
             ok = [hold(lv.environment, tuple(p), ws.cables_at(tuple(p), fast=True), limits).feasible for p in pts]

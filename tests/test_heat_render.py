@@ -1,0 +1,75 @@
+"""The heat map of the capacity margin through the renderer (issue 25: the ``wrench`` layer)."""
+
+from __future__ import annotations
+
+import pytest
+import shapely
+
+from cablebot.core import Limits, WorkspaceMotion, boundary_from_cables, load_force, load_level, wrench_feasible_map
+from cablebot.sandbox.cli import main
+from cablebot.sandbox.render.backdrop import Backdrop
+from cablebot.sandbox.render.canvas import PygameCanvas, RecordingCanvas
+from cablebot.sandbox.render.heat import NOT_HELD, heat_of
+from cablebot.sandbox.render.scene import DEFAULT_LAYERS, Scene, draw_scene, legend, make_view
+
+
+@pytest.fixture(scope="module")
+def fig7_heat():
+    lv = load_level("paper-fig7")
+    b = boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables)
+    ws = WorkspaceMotion.of(lv.environment, b)
+    fmap = wrench_feasible_map(ws, Limits(1.0, 100.0, load_force(10.0, (0.0, -9.81))), step=4.0)
+    return lv, b, ws, fmap, heat_of(fmap, ws.polygon)
+
+
+def test_heat_cells_tile_the_workspace_and_the_held_ones_its_feasible_part(fig7_heat):
+    _, b, _, fmap, heat = fig7_heat
+    area = {color: shapely.union_all([shapely.Polygon(r) for r in rings]).area for color, rings in heat.fills}
+    assert sum(area.values()) == pytest.approx(b.area, rel=1e-9)
+    assert sum(a for c, a in area.items() if c != NOT_HELD) == pytest.approx(fmap.feasible_area, rel=1e-9)
+    assert len(heat.fills) > 5 and heat.top > 0
+
+
+def test_the_wrench_layer_draws_under_the_rest_and_names_its_colours(fig7_heat):
+    lv, b, _, _, heat = fig7_heat
+    scene = Scene(lv.environment, lv.anchors, workspaces=[b], highlight=0, heat=heat)
+    c = RecordingCanvas(make_view(lv.environment))
+    draw_scene(c, scene, DEFAULT_LAYERS)
+    layers = [call.layer for call in c.calls]
+    assert c.in_layer("wrench", "polygons") and layers.index("wrench") < layers.index("obstacles")
+    words = [text for _, _, text in legend(scene, DEFAULT_LAYERS)]
+    assert "load not held" in words and any(w.startswith("capacity margin up to") for w in words)
+    c2 = RecordingCanvas(make_view(lv.environment))
+    draw_scene(c2, scene, DEFAULT_LAYERS - {"wrench"})
+    assert not c2.in_layer("wrench")
+
+
+def test_the_backdrop_keeps_the_heat_map_until_a_new_one_arrives(fig7_heat):
+    import pygame
+
+    lv, b, ws, fmap, heat = fig7_heat
+    scene = Scene(lv.environment, lv.anchors, workspaces=[b], highlight=0, heat=heat)
+    surface = pygame.Surface((400, 400))
+    canvas = PygameCanvas(surface, make_view(lv.environment, (400, 400)))
+    kept = Backdrop()
+    for _ in range(3):
+        draw_scene(canvas, scene, DEFAULT_LAYERS, backdrop=kept)
+    assert kept.redraws == 1
+    scene.heat = heat_of(fmap, ws.polygon)  # a new result, equal in value: drawn again
+    draw_scene(canvas, scene, DEFAULT_LAYERS, backdrop=kept)
+    assert kept.redraws == 2
+
+
+def test_statics_map_png_shows_held_and_unheld_parts(tmp_path, capsys):
+    import pygame
+
+    out = tmp_path / "heat.png"
+    code = main(["statics", "paper-fig7", "--map", "--mass", "10", "--tension-min", "1", "--tension-max", "100",
+                 "--step", "4", "-o", str(out)])
+    assert code == 0 and out.exists()
+    img = pygame.image.load(str(out))
+    view = make_view(load_level("paper-fig7").environment, img.get_size())
+    px = lambda p: tuple(int(v) for v in view.to_screen(p))  # noqa: E731
+    assert tuple(img.get_at(px((100.0, 185.0))))[:3] == NOT_HELD   # under the top winches: cables too flat
+    r, g, bl = tuple(img.get_at(px((75.0, 25.0))))[:3]               # low in the middle: a large margin
+    assert r > 150 and bl < 120
