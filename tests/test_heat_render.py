@@ -12,6 +12,8 @@ from cablebot.sandbox.render.canvas import PygameCanvas, RecordingCanvas
 from cablebot.sandbox.render.heat import NOT_HELD, heat_of
 from cablebot.sandbox.render.scene import DEFAULT_LAYERS, Scene, draw_scene, legend, make_view
 
+WITH_HEAT = DEFAULT_LAYERS | {"wrench"}
+
 
 @pytest.fixture(scope="module")
 def fig7_heat():
@@ -34,13 +36,13 @@ def test_the_wrench_layer_draws_under_the_rest_and_names_its_colours(fig7_heat):
     lv, b, _, _, heat = fig7_heat
     scene = Scene(lv.environment, lv.anchors, workspaces=[b], highlight=0, heat=heat)
     c = RecordingCanvas(make_view(lv.environment))
-    draw_scene(c, scene, DEFAULT_LAYERS)
+    draw_scene(c, scene, WITH_HEAT)
     layers = [call.layer for call in c.calls]
     assert c.in_layer("wrench", "polygons") and layers.index("wrench") < layers.index("obstacles")
-    words = [text for _, _, text in legend(scene, DEFAULT_LAYERS)]
+    words = [text for _, _, text in legend(scene, WITH_HEAT)]
     assert "load not held" in words and any(w.startswith("capacity margin up to") for w in words)
     c2 = RecordingCanvas(make_view(lv.environment))
-    draw_scene(c2, scene, DEFAULT_LAYERS - {"wrench"})
+    draw_scene(c2, scene, DEFAULT_LAYERS)  # the heat map is asked for, not a default
     assert not c2.in_layer("wrench")
 
 
@@ -53,10 +55,10 @@ def test_the_backdrop_keeps_the_heat_map_until_a_new_one_arrives(fig7_heat):
     canvas = PygameCanvas(surface, make_view(lv.environment, (400, 400)))
     kept = Backdrop()
     for _ in range(3):
-        draw_scene(canvas, scene, DEFAULT_LAYERS, backdrop=kept)
+        draw_scene(canvas, scene, WITH_HEAT, backdrop=kept)
     assert kept.redraws == 1
     scene.heat = heat_of(fmap, ws.polygon)  # a new result, equal in value: drawn again
-    draw_scene(canvas, scene, DEFAULT_LAYERS, backdrop=kept)
+    draw_scene(canvas, scene, WITH_HEAT, backdrop=kept)
     assert kept.redraws == 2
 
 
@@ -73,3 +75,37 @@ def test_statics_map_png_shows_held_and_unheld_parts(tmp_path, capsys):
     assert tuple(img.get_at(px((100.0, 185.0))))[:3] == NOT_HELD   # under the top winches: cables too flat
     r, g, bl = tuple(img.get_at(px((75.0, 25.0))))[:3]               # low in the middle: a large margin
     assert r > 150 and bl < 120
+
+
+def test_the_window_maps_the_chosen_workspace_off_the_frame_and_draws_it(make_app):
+    """``f`` switches the wrench layer on; the map arrives from the worker thread, is kept per workspace
+    and drawn in the backdrop; the frame that asks first does not wait for it."""
+    import time
+
+    app = make_app(load_level("paper-fig7"))
+    app.frame([])
+    app.handle(app.pg.event.Event(app.pg.KEYDOWN, key=app.pg.key.key_code("f"), mod=0))
+    assert "wrench" in app.layers and "mapping in the background" in app.message
+    t0 = time.perf_counter()
+    assert app.scene().heat is None  # asked, not waited for
+    assert time.perf_counter() - t0 < 0.2 and app.wrench.busy
+    app.wrench.wait()
+    heat = app.scene().heat
+    assert heat is not None and heat.fills and app.scene().heat is heat  # kept
+    before = app.backdrop.redraws
+    app.frame([])
+    app.frame([])
+    assert app.backdrop.redraws == before + 1  # drawn once, then copied
+
+
+def test_the_widget_draws_the_wrench_layer_when_picked():
+    from cablebot.sandbox.notebook.widget import CablebotWidget
+
+    w = CablebotWidget(load_level("paper-fig7"))
+    w.set_layers([*w.layers, "wrench"])
+    w.wrench.wait()
+    scene = w.scene()
+    assert scene.heat is not None and scene.heat.fills
+    c = RecordingCanvas(make_view(scene.environment))
+    draw_scene(c, scene, w.layers)
+    assert c.in_layer("wrench", "polygons")

@@ -30,6 +30,7 @@ from cablebot.sandbox.controller.whatif import (
     start_scenarios,
     tick_scenarios,
 )
+from cablebot.sandbox.controller.wrench import WrenchLayer
 from cablebot.sandbox.model.design import WhatIf
 from cablebot.sandbox.model.model import Model
 from cablebot.sandbox.model.playback import Playback
@@ -65,6 +66,7 @@ HELP = (
     ("n", "single step (paused)"),
     ("- / =", "slower / faster"),
     ("y", "physics on / off for the tour and the scenarios"),
+    ("f", "wrench layer: heat map of the capacity margin (unit winch limits, no load)"),
     ("escape", "stop the tour or the scenarios"),
     ("m", "scenarios (§IV-C): all, then each alone, then off; space pauses"),
     (", / .", "scenarios: previous / next stage (pauses)"),
@@ -114,6 +116,7 @@ class App:
         self.model = Model(level, mode=recompute)
         # the what-if heat strip never blocks the frame: a "sync" app still scores it on a thread
         self.whatif = WhatIf(self.model, mode="thread" if recompute == "sync" else recompute)
+        self.wrench = WrenchLayer()  # the heat map of the capacity margin, mapped off the frame
         self.view = make_view(level.environment, size, **view_options(level, size))
         self.canvas = PygameCanvas(self.screen, self.view)
         self.backdrop = Backdrop()  # the room and the workspaces, kept while they do not change
@@ -245,6 +248,9 @@ class App:
         elif name in ("-", "=") and self.playback is not None and not mod & pg.KMOD_CTRL:
             self.playback.speed = max(0.25, min(16.0, self.playback.speed * (0.5 if name == "-" else 2)))
             self.message = f"speed {self.playback.speed:g}x"
+        elif name == "f":
+            self.layers ^= {"wrench"}
+            self.message = f"layer wrench {'on (mapping in the background)' if 'wrench' in self.layers else 'off'}"
         elif name == "y":
             self.physics = not self.physics
             self.message = f"physics {'on' if self.physics else 'off'} (next tour or scenarios)"
@@ -448,6 +454,7 @@ class App:
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else (),
         )
+        scene.heat = self.wrench.heat(m, "wrench" in self.layers)
         return overlay(scene, m, self.whatif)
 
     def graph(self) -> Any:
@@ -551,5 +558,6 @@ class App:
 
     def close(self) -> None:
         self.whatif.close()
+        self.wrench.close()
         self.model.close()
         self.pg.display.quit()

@@ -20,4 +20,4 @@ def write_heat_map(level: Any, motion: Any, fmap: Any, index: int | None, out: s
     scene.heat = heat_of(fmap, motion.polygon)
     scene.status = (f"area {fmap.area:,.0f}; wrench-feasible {fmap.feasible_area:,.0f} ({100 * fmap.fraction:.0f} %)"
                     f" +- {fmap.error:,.0f}.  {limits_text}")
-    return save_png(render_surface(scene, DEFAULT_LAYERS - {"statics"}, (800, 800)), out)
+    return save_png(render_surface(scene, (DEFAULT_LAYERS | {"wrench"}) - {"statics"}, (800, 800)), out)

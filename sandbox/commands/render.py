@@ -74,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"level {level.name!r} has no robot: no tour to draw")
         plan = plan_tour(level, workspace=scene.highlight, boundaries=scene.workspaces)
         scene.tour = plan.path
-    if _loaded(args) and "wrench" in layers and scene.highlight is not None:
+    if _loaded(args) and scene.highlight is not None and (args.layers is None or "wrench" in layers):
+        layers = layers | {"wrench"}  # a load named: its heat map is drawn unless --layers leaves it out
         scene.heat = _heat(level, scene, args)
     wrote(save_png(render_surface(scene, layers, args.size or (800, 800)), out))
     return 0

@@ -32,6 +32,7 @@ from typing import Any
 
 from cablebot.core import EMPTY, CablebotError, Level, VisibilityGraph, builtin_levels, load_level
 from cablebot.sandbox.controller.whatif import begin_drag, end_drag, overlay, scenario_state
+from cablebot.sandbox.controller.wrench import WrenchLayer
 from cablebot.sandbox.model.model import Model
 from cablebot.sandbox.model.playback import Playback
 from cablebot.sandbox.model.pointer import PICK_PX, Pointer
@@ -91,6 +92,7 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
                                        layout=w.Layout(width=f"{size}px", height=f"{size}px", flex="none"))
         self.canvas.add_class("cablebot-canvas")
         self.layers = set(DEFAULT_LAYERS)
+        self.wrench = WrenchLayer()  # the heat map of the capacity margin, mapped off the frame
         self.playback: Playback | None = None
         self.message = "drag an obstacle or an anchor; click to add anchors and tasks"
         self.draws = 0
@@ -425,9 +427,9 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
             self._later("poll", POLL, self._poll)
 
     def _poll(self) -> None:
-        if self.model.poll() | self.whatif.poll():
+        if self.model.poll() | self.whatif.poll() | self.wrench.poll():
             self.redraw()
-        if self.model.pending or self.whatif.busy:
+        if self.model.pending or self.whatif.busy or self.wrench.busy:
             self._later("poll", POLL, self._poll)
 
     # -- output ---------------------------------------------------------------------
@@ -464,6 +466,9 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
             cable_words=None if pb is not None else [str(x) or EMPTY for x in m.words()],
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else ())
+        scene.heat = self.wrench.heat(m, "wrench" in self.layers)
+        if self.wrench.busy:
+            self._later("poll", POLL, self._poll)
         return overlay(scene, m, self.whatif)
 
     def status_text(self) -> str:

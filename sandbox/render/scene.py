@@ -62,7 +62,8 @@ __all__ = ["LAYERS", "DEFAULT_LAYERS", "Scene", "draw_scene", "make_view", "rend
 
 LAYERS = ("workspaces", "graph", "rays", "obstacles", "cables", "tour", "anchors", "tasks",
           "statics", "robot", "sketch", "info", "wrench")
-DEFAULT_LAYERS = frozenset(LAYERS) - {"graph"}
+DEFAULT_LAYERS = frozenset(LAYERS) - {"graph", "wrench"}
+"""The heat map (``wrench``) is asked for: it costs a map of the workspace (``cablebot statics --map``)."""
 BACKDROP_LAYERS = frozenset({"workspaces", "wrench"})
 """Drawn first, under everything, and kept between frames (:mod:`cablebot.sandbox.render.backdrop`)."""
 
