@@ -39,10 +39,47 @@ def _workspace():  # type: ignore[no-untyped-def]
     return lv, ws, limits
 
 
+def window_child() -> dict[str, object]:
+    """Milliseconds of CPU per window frame (800 x 800, paper-fig7): the wrench layer off and on with
+    the backdrop kept, and with the backdrop drawn again every frame (a new map or workspace)."""
+    import os
+    import time
+
+    os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+    from cablebot.core import load_level
+    from cablebot.sandbox.app.window import App
+    from cablebot.sandbox.render.backdrop import Backdrop
+
+    app = App(load_level("paper-fig7"), headless=True, size=(800, 800), recompute="sync", physics=False)
+    app.frame([])
+
+    def per_frame(fresh: bool, n: int = 40) -> float:
+        c0 = time.process_time()
+        for _ in range(n):
+            if fresh:
+                app.backdrop = Backdrop()
+            app.draw()
+        return (time.process_time() - c0) / n * 1000
+
+    out = {"off kept": per_frame(False), "off redrawn": per_frame(True)}
+    app.layers ^= {"wrench"}
+    app.frame([])
+    c0 = time.process_time()
+    app.wrench.wait()
+    out["map (worker thread) s"] = time.process_time() - c0
+    app.frame([])
+    out.update({"on kept": per_frame(False), "on redrawn": per_frame(True)})
+    app.close()
+    return out
+
+
 def child(case: str) -> dict[str, object]:
     import time
 
     import numpy as np
+
+    if case == "window":
+        return window_child()
 
     from cablebot.core.feasible import MarginField, wrench_feasible_map
     from cablebot.core.statics import hold
@@ -93,6 +130,13 @@ def main() -> None:
             + f"\n\nPer pose, the same {n} poses (cell samples of the 2-unit map): microseconds, median (min-max) "
             f"of 3 fresh processes; pointwise / vectorised CPU = {pw / vec:.0f}.\n\n"
             + table(["path", "poses", "CPU us/pose", "wall us/pose", "feasible"], prow))
+    win = run_fresh("tests.benchmarks.bench_statics", ["--child", "window"], 3)
+    keys = ["off kept", "on kept", "off redrawn", "on redrawn"]
+    body += ("\n\nThe window (800 x 800, paper-fig7), CPU milliseconds per frame, median (min-max) of 3 fresh "
+             "processes; `kept`: the backdrop (workspaces and heat map) copied from the last frame, `redrawn`: "
+             "drawn again, as on the frame after a new map or another workspace. The map itself is made on "
+             f"the worker thread ({_fmt(win, 'map (worker thread) s', 1.0, 2)} s CPU). Frame budget at 60 FPS: "
+             "16.7 ms.\n\n" + table(["wrench layer", *keys], [["ms per frame", *[_fmt(win, k, 1.0, 1) for k in keys]]]))
     write_section("statics", body)
 
 
