@@ -207,22 +207,7 @@ def wrench_feasible_map(
     state = {(0, int(i), int(j)): bool(o) for (i, j), o in zip(ij, ok)}
     cells = {(0, int(i), int(j)): (float(a), (float(p[0]), float(p[1])), float(mg))
              for (i, j), a, p, mg in zip(ij, area, pts, margin)}
-    samples = len(pts)
-    for level in range(1, levels + 1):
-        edge = [k for k in cells if k[0] == level - 1 and _on_edge(state, k)]
-        if not edge:
-            break
-        kids = np.array([(2 * i + a, 2 * j + b) for _, i, j in edge for a in (0, 1) for b in (0, 1)])
-        size = step / 2 ** level
-        a_k, p_k = _cells(region, x0, y0, size, kids)
-        use = a_k > 0
-        m_k, ok_k = field_.margins(p_k[use])
-        samples += int(use.sum())
-        for k in edge:
-            del cells[k]
-        for (i, j), a, p, mg, o in zip(kids[use], a_k[use], p_k[use], m_k, ok_k):
-            key = (level, int(i), int(j))
-            cells[key], state[key] = (float(a), (float(p[0]), float(p[1])), float(mg)), bool(o)
+    samples = len(pts) + _refine(field_, region, (x0, y0), step, levels, cells, state)
     finest = max(k[0] for k in cells)
     error = sum(c[0] for k, c in cells.items() if k[0] == finest and finest == levels and _on_edge(state, k))
     if finest < levels:
@@ -234,6 +219,28 @@ def wrench_feasible_map(
         (x0, y0), step, grid_m, grid_ok, float(region.area), float(feasible_area), float(error), samples, levels,
         leaves,
     )
+
+
+def _refine(field_: MarginField, region: shapely.Geometry, origin: tuple[float, float], step: float, levels: int,
+            cells: dict[tuple[int, int, int], tuple[float, tuple[float, float], float]],
+            state: dict[tuple[int, int, int], bool]) -> int:
+    """Split the cells on the feasible part's edge in four, ``levels`` times (in place); the samples taken."""
+    samples = 0
+    for level in range(1, levels + 1):
+        edge = [k for k in cells if k[0] == level - 1 and _on_edge(state, k)]
+        if not edge:
+            break
+        kids = np.array([(2 * i + a, 2 * j + b) for _, i, j in edge for a in (0, 1) for b in (0, 1)])
+        a_k, p_k = _cells(region, origin[0], origin[1], step / 2 ** level, kids)
+        use = a_k > 0
+        m_k, ok_k = field_.margins(p_k[use])
+        samples += int(use.sum())
+        for k in edge:
+            del cells[k]
+        for (i, j), a, p, mg, o in zip(kids[use], a_k[use], p_k[use], m_k, ok_k):
+            key = (level, int(i), int(j))
+            cells[key], state[key] = (float(a), (float(p[0]), float(p[1])), float(mg)), bool(o)
+    return samples
 
 
 def _on_edge(state: dict[tuple[int, int, int], bool], key: tuple[int, int, int]) -> bool:

@@ -361,8 +361,10 @@ def test_cli_json_schema(capsys: pytest.CaptureFixture[str]) -> None:
     assert len(ws) == 5 and [w["area"] for w in ws] == sorted((w["area"] for w in ws), reverse=True)
     anchors = [[0, 0], [0, 200], [200, 200], [200, 0]]
     for w in ws:
-        assert set(w) == {"words", "length", "area", "faces", "connected", "paths", "boundary"}
-        assert len(w["words"]) == len(w["paths"]) == 4
+        assert set(w) == {"words", "length", "area", "faces", "connected", "paths", "wraps", "boundary"}
+        assert len(w["words"]) == len(w["paths"]) == len(w["wraps"]) == 4
+        for p, wraps in zip(w["paths"], w["wraps"]):  # each bend of a path is a wrapped corner (issue 25)
+            assert [wr["point"] for wr in wraps] == p[1:-1] and all(0 < wr["angle"] < math.pi for wr in wraps)
         for i, p in enumerate(w["paths"]):
             assert p[0] == anchors[i] and p[-1] == anchors[(i + 1) % 4]
         assert math.isclose(Polygon(w["boundary"]).area, w["area"])
