@@ -85,13 +85,14 @@ def test_the_window_maps_the_chosen_workspace_off_the_frame_and_draws_it(make_ap
     app = make_app(load_level("paper-fig7"))
     app.frame([])
     app.handle(app.pg.event.Event(app.pg.KEYDOWN, key=app.pg.key.key_code("f"), mod=0))
-    assert "wrench" in app.layers and "mapping in the background" in app.message
+    c = app.controller
+    assert "wrench" in c.layers and "mapped in the background" in c.message
     t0 = time.perf_counter()
-    assert app.scene().heat is None  # asked, not waited for
-    assert time.perf_counter() - t0 < 0.2 and app.wrench.busy
-    app.wrench.wait()
-    heat = app.scene().heat
-    assert heat is not None and heat.fills and app.scene().heat is heat  # kept
+    assert c.scene().heat is None  # asked, not waited for
+    assert time.perf_counter() - t0 < 0.2 and c.wrench.busy and c.animating
+    c.wrench.wait()
+    heat = c.scene().heat
+    assert heat is not None and heat.fills and c.scene().heat is heat  # kept
     before = app.backdrop.redraws
     app.frame([])
     app.frame([])
@@ -102,10 +103,11 @@ def test_the_widget_draws_the_wrench_layer_when_picked():
     from cablebot.sandbox.notebook.widget import CablebotWidget
 
     w = CablebotWidget(load_level("paper-fig7"))
-    w.set_layers([*w.layers, "wrench"])
-    w.wrench.wait()
-    scene = w.scene()
+    c = w.controller
+    w.set_layers([*c.layers, "wrench"])
+    c.wrench.wait()
+    scene = c.scene()
     assert scene.heat is not None and scene.heat.fills
-    c = RecordingCanvas(make_view(scene.environment))
-    draw_scene(c, scene, w.layers)
-    assert c.in_layer("wrench", "polygons")
+    rec = RecordingCanvas(make_view(scene.environment))
+    draw_scene(rec, scene, c.layers)
+    assert rec.in_layer("wrench", "polygons")
