@@ -1,4 +1,4 @@
-"""cablebot's planner: pure, exact and fast (numpy + shapely only).
+"""cablebot's planner: pure, exact and fast (numpy, shapely and scipy only).
 
 Implements Wang & Bhattacharya, "A Topological Approach to Workspace and Motion Planning for a
 Cable-controlled Robot in Cluttered Environments": visibility graphs (§II-A), h-/H-signatures
@@ -85,6 +85,13 @@ from .rig import anchor_ids, check_anchors, rig_graph
 from .search import SearchBudgetError, graph_distances
 from .tour import DEFAULT_DT, DEFAULT_SPEED
 
+# isort: split
+# Mechanics through the wraps (issue 25): wraps, tension limits and loads, the wrench-feasible map.
+from .feasible import FeasibleMap, MarginField, wrench_feasible_map
+from .statics import CableHold, Holding, hold
+from .wraps import CableWraps, Wrap, cable_wraps, cables_cross
+from .wrench import HOLD, MOVE, Limits, capacity_margin, load_force, min_norm_tensions
+
 __all__ = [
     "BestReport", "BestResult", "Boundary", "CableState", "CableTracker", "CablebotError", "Environment",
     "Expectation", "HomotopyPath", "InvalidLevelError", "InvalidWordError", "Level", "NoPathError",
@@ -108,4 +115,8 @@ __all__ += [  # the sandbox's names
     "check_anchors", "rig_graph", "SearchBudgetError", "graph_distances", "DEFAULT_DT",
     "DEFAULT_SPEED", "nearest_perimeter_parameter", "perimeter_parameter", "perimeter_point",
     "snap_to_boundary", "describe_rerig", "limit_hint", "workspace_rerig",
+]
+__all__ += [  # mechanics (issue 25)
+    "FeasibleMap", "MarginField", "wrench_feasible_map", "CableHold", "Holding", "hold", "CableWraps", "Wrap",
+    "cable_wraps", "cables_cross", "HOLD", "MOVE", "Limits", "capacity_margin", "load_force", "min_norm_tensions",
 ]

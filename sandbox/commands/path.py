@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import itertools
 
-from cablebot.core import SearchBudgetError, VisibilityGraph, Word, shortest_in_class, successive_classes
+from cablebot.core import SearchBudgetError, VisibilityGraph, Word, cable_wraps, shortest_in_class, successive_classes
 
 from ._common import UsageError, add_level_arg, open_level, point_arg, print_json, rounded
 
@@ -55,7 +55,8 @@ def run(args: argparse.Namespace) -> int:
         paths = list(itertools.islice(successive_classes(graph, args.start, args.goal), args.classes))
     if args.json:
         print_json({"paths": [
-            {"word": str(p.word), "length": float(p.length), "points": rounded(p.points)}
+            {"word": str(p.word), "length": float(p.length), "points": rounded(p.points),
+             "wraps": cable_wraps(level.environment, p.points).as_json()}
             for p in paths
         ]})
         return 0

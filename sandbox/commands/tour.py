@@ -37,6 +37,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--gif", metavar="FILE", type=output_with(".gif"), help="also write the tour as an animated GIF")
     add_budget_args(p)
+    p.add_argument("--csv", metavar="FILE", type=output_with(".csv"),
+                   help="write one row per sample: time, robot point, each cable's length, speed and tension")
+    from ._loads import add_load_args
+
+    add_load_args(p)
     p.set_defaults(run=run)
 
 
@@ -60,10 +65,17 @@ def run(args: argparse.Namespace) -> int:
                      dt=args.dt, boundaries=boundaries)
     if args.gif:
         _write_gif(level, plan, args.gif)
+    from . import _loads
+
+    holds = _loads.tour_holds(level, plan.samples, args)
+    if args.csv:
+        wrote(_loads.write_tour_csv(plan.samples, holds, args.csv))
     if args.json:
-        print_json(plan_json(plan))
+        print_json(plan_json(plan, holds))
     else:
         _print_table(plan, bool(level.cables))
+        stretches = _loads.not_held(plan.samples, holds)
+        print("\n".join(stretches) or "statics   held along the whole tour, no cables cross")
     return 0
 
 
@@ -86,8 +98,9 @@ def _write_gif(level: Any, plan: TourPlan, path: str) -> None:
     wrote(write_tour_gif(level, plan, path))
 
 
-def plan_json(plan: TourPlan) -> dict[str, Any]:
-    """The ``--json`` document (issue 5's schema); indices in JSON count from 0 (README).
+def plan_json(plan: TourPlan, holds: list[Any] | None = None) -> dict[str, Any]:
+    """The ``--json`` document (issue 5's schema; with ``holds``, each sample's statics and each
+    cable's tension and wraps, issue 25); indices in JSON count from 0 (README).
 
     ``workspace`` is null when the cables' own workspace is not in the list within the limit;
     ``rerig`` lists ``{"cable": i, "from": word, "to": word}`` with ``i`` indexing ``cables``.
@@ -99,19 +112,24 @@ def plan_json(plan: TourPlan) -> dict[str, Any]:
         "length": float(plan.length),
         "expanded": plan.expanded,
         "path": rounded(plan.path),
-        "samples": [
-            {
-                "t": float(s.t),
-                "robot": rounded([s.robot])[0],
-                "cables": [
-                    {"length": float(c.length), "velocity": float(c.velocity),
-                     "word": str(c.word), "points": rounded(c.points)}
-                    for c in s.cables
-                ],
-            }
-            for s in plan.samples
-        ],
+        "samples": [_sample_json(s, None if holds is None else holds[k]) for k, s in enumerate(plan.samples)],
     }
+
+
+def _sample_json(s: Any, h: Any) -> dict[str, Any]:
+    out: dict[str, Any] = {
+        "t": float(s.t),
+        "robot": rounded([s.robot])[0],
+        "cables": [{"length": float(c.length), "velocity": float(c.velocity), "word": str(c.word),
+                    "points": rounded(c.points)} for c in s.cables],
+    }
+    if h is not None:
+        doc = h.as_json()
+        out.update(held=doc["feasible"], capacity_margin=doc["capacity_margin"], crossings=doc["crossings"],
+                   reason=doc["reason"])
+        for c, hc, tension in zip(out["cables"], doc["cables"], h.tensions or [None] * len(h.cables)):
+            c.update(tension=tension, wraps=hc["wraps"], wrap_angle=hc["wrap_angle"])
+    return out
 
 
 def _print_table(plan: TourPlan, cables: bool) -> None:

@@ -9,9 +9,11 @@ from typing import Any
 from cablebot.core import (
     BestReport,
     Boundary,
+    Environment,
     Level,
     Ranked,
     boundary_from_cables,
+    cable_wraps,
     check_anchors,
     covering,
     limit_hint,
@@ -55,8 +57,12 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
         raise UsageError(f"level {level.name!r} has no task points: --cover-tasks needs them")
     if args.best is not None:
         objective = "cover-tasks" if args.cover_tasks else "area"
-        line = (lambda r: [{"rank": _rank(r, x), **entry_json(x.boundary)} for x in r.new]) if args.stream else None
-        best = best_of_level(level, args.limit, args, "workspaces", objective, line)
+        env = level.environment
+
+        def line(r: BestReport) -> list[dict[str, Any]]:
+            return [{"rank": _rank(r, x), **entry_json(x.boundary, env)} for x in r.new]
+
+        best = best_of_level(level, args.limit, args, "workspaces", objective, line if args.stream else None)
         args.complete, args.report = best.complete, best.report
         return [x.boundary for x in best.best]
     if args.from_cables:
@@ -68,7 +74,7 @@ def find(level: Level, args: argparse.Namespace) -> list[Boundary]:
 
         def print_new(bs: list[Boundary]) -> None:
             for b in covering(bs, tasks):
-                print(json.dumps(entry_json(b)), flush=True)
+                print(json.dumps(entry_json(b, level.environment)), flush=True)
 
         run = enumerate_level(level, args.limit, args, "workspaces", print_new if args.stream else None)
         found, args.complete = run.workspaces, run.complete
@@ -82,8 +88,9 @@ def _rank(r: BestReport, x: Ranked) -> int:
     return 1 + next(i for i, y in enumerate(r.best) if y is x)
 
 
-def entry_json(b: Boundary) -> dict[str, Any]:
-    """One workspace in the JSON schema of the issue: words, length, area, paths, boundary."""
+def entry_json(b: Boundary, env: Environment | None = None) -> dict[str, Any]:
+    """One workspace in the JSON schema of the issue: words, length, area, paths, boundary; with
+    ``env``, each path's wraps (the corners it bends round, issue 25)."""
     return {
         "words": [str(w) for w in b.words],
         "length": float(b.length),
@@ -91,18 +98,21 @@ def entry_json(b: Boundary) -> dict[str, Any]:
         "faces": list(b.faces),
         "connected": b.connected,
         "paths": [rounded(p.points) for p in b.paths],
+        **({} if env is None else {"wraps": [cable_wraps(env, p.points).as_json() for p in b.paths]}),
         "boundary": rounded(b.ring),
     }
 
 
-def as_json(boundaries: list[Boundary], complete: bool = True, report: BestReport | None = None) -> dict[str, Any]:
+def as_json(boundaries: list[Boundary], complete: bool = True, report: BestReport | None = None,
+            env: Environment | None = None) -> dict[str, Any]:
     """The JSON schema of the issue: words, length, area, paths, boundary; ``complete`` is False
     when a budget stopped the enumeration (the list is then a part of the valid workspaces).
-    With ``--best`` also the ``bound`` no other workspace exceeds and the ``gap`` to it."""
+    With ``--best`` also the ``bound`` no other workspace exceeds and the ``gap`` to it; with ``env``
+    each path's wraps."""
     out: dict[str, Any] = {"complete": complete}
     if report is not None:
         out.update(best_json(report))
-    out["workspaces"] = [entry_json(b) for b in boundaries]
+    out["workspaces"] = [entry_json(b, env) for b in boundaries]
     return out
 
 
@@ -135,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps({"complete": args.complete, "found": len(found)}), flush=True)
         return 0
     if args.json:
-        print_json(as_json(found, args.complete, args.report))
+        print_json(as_json(found, args.complete, args.report, level.environment))
         return 0
     if not found:
         print(_none_found(level, args))

@@ -32,6 +32,7 @@ from cablebot.sandbox.physics.polyline import robot_first
 from cablebot.sandbox.render.scene import DEFAULT_LAYERS, Scene, statics_arrows
 
 from .whatif import overlay, scenario_state, tick_scenarios
+from .wrench import WrenchLayer
 
 __all__ = ["ControllerBase", "action", "WELCOME"]
 
@@ -78,6 +79,7 @@ class ControllerBase:
         # the heat strip never blocks a frame: a "sync" model still scores it on a thread
         self.whatif = WhatIf(self.model, mode=whatif or ("thread" if recompute == "sync" else recompute))
         self.pointer = Pointer(self.model)
+        self.wrench = WrenchLayer()  # the wrench layer's heat map, made on a worker thread
         self.playback: Playback | None = None
         self.layers: set[str] = set(DEFAULT_LAYERS)
         self.sketching = False
@@ -138,7 +140,7 @@ class ControllerBase:
         """Time passes by ``dt`` seconds: results arrive, the tour, the pull-taut animation and the
         scenarios advance, the lesson is checked.  True while something moves or is awaited."""
         m = self.model
-        fresh = m.poll() | self.whatif.poll()
+        fresh = m.poll() | self.whatif.poll() | self.wrench.poll()
         if self.playback is not None and self._plan_edits != m.edits:
             self.playback = None
             self.message = "scene changed: tour stopped (space plans it again)"
@@ -157,7 +159,7 @@ class ControllerBase:
         return bool((pb is not None and not pb.paused and not pb.finished)
                     or (sp is not None and not sp.paused and not sp.finished)
                     or (pad.taut is not None and pad.taut_t < 1.0)
-                    or self.model.pending or self.whatif.busy)
+                    or self.model.pending or self.whatif.busy or self.wrench.busy)
 
     # -- what the front ends draw ---------------------------------------------------------
     def shown_layers(self) -> set[str]:
@@ -188,6 +190,7 @@ class ControllerBase:
             cable_words=pb.words() if pb is not None else [str(w) for w in m.words()],
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else (),
+            heat=self.wrench.heat(m, "wrench" in self.layers),
         )
         return overlay(scene, m, self.whatif)
 
@@ -240,4 +243,5 @@ class ControllerBase:
 
     def close(self) -> None:
         self.whatif.close()
+        self.wrench.close()
         self.model.close()

@@ -133,6 +133,12 @@ class EditActions(ControllerBase):
         self.layers ^= {name}
         self.message = f"layer {name} {'on' if name in self.layers else 'off'}"
 
+    @action
+    def toggle_wrench(self) -> None:
+        """The wrench layer (the heat map of the capacity margin, issue 25) on or off: key ``f``."""
+        self.layers ^= {"wrench"}
+        self.message = f"layer wrench {'on (mapped in the background)' if 'wrench' in self.layers else 'off'}"
+
     # -- the scene --------------------------------------------------------------------------
     @action
     def move_obstacle(self, oid: str, dx: float, dy: float) -> bool:
