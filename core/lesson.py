@@ -1,36 +1,37 @@
 """Lessons: steps with a text and a check, part of the level format (DESIGN §5, §6).
 
-A level may carry ``"lesson": {"steps": [...]}``.  Each step has a ``text`` for the student and
-one ``check``, a predicate over what the student has done so far (:class:`Progress`, filled in
-by the front end from its model):
+A level may carry ``"lesson": {"steps": [...], "next": "lesson-2-cancellation"}``.  Each step has
+a ``text`` for the student, one ``check`` (a predicate over what the student has done so far,
+:class:`Progress`, filled in by the front end from its model; the kinds and their words are in
+:mod:`cablebot.core.lesson_checks`) and optionally a ``hint``, shown when an attempt misses.
+``next`` names the lesson a course takes after this one.
 
-``{"sketch_word": "a b^-1"}``
-    the last finished sketch's reduced word (§II-C) is this one (``""`` is the empty word);
-    ``"min_crossings": k`` also asks for at least ``k`` ray crossings before reduction, so that a
-    step can ask for cancellations;
-``{"workspace_area_above": 20000}``
-    the highlighted workspace (§III-H) encloses more than this area;
-``{"ray_crossed": {"obstacle": "a", "ray": "b"}}``
-    obstacle ``a``'s representative point has crossed ``b``'s ray since the step began (§IV-C).
+Texts name controls by neutral action names in braces, ``"press {sketch}"``: each front end
+renders them as its own control (:meth:`Step.render`; the window's key ``w``, the widget's button
+``sketch a path``), and :meth:`Lesson.actions` tells a front end which controls the lesson uses.
 
 A step may also ask for a prediction first: ``"predict": {"cable": 1}`` (cables count from 1,
 like everything a person reads): the student types the word cable ``b1`` will have once the
 check is met, and the feedback compares it with the word the model really gives the cable.
 Validation names the field and the reason, like the rest of the level (words must be readable
-and use the level's obstacle ids; cables must exist).
+and use the level's obstacle ids; cables must exist; actions must be known).
 
 >>> from cablebot.core.environment import Environment, Obstacle
 >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
->>> lesson = parse_lesson({"steps": [{"text": "Draw a", "check": {"sketch_word": "a"}}]}, env, 0)
+>>> lesson = parse_lesson({"steps": [{"text": "Press {sketch}, draw a", "check": {"sketch_word": "a"}}]}, env, 0)
 >>> step = lesson.steps[0]
 >>> step.met(Progress(sketch_words=(Word.parse("a"),), sketch_crossings=(1,)))
 True
 >>> step.met(Progress())
 False
+>>> step.render(step.text, {"sketch": "w"}), sorted(lesson.actions())
+('Press w, draw a', ['sketch'])
 """
 
 from __future__ import annotations
 
+import re
+import string
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -38,97 +39,66 @@ from typing import Any
 from .environment import Environment
 from .errors import InvalidLevelError, InvalidWordError
 from .freegroup import Word
+from .lesson_checks import ACTIONS, CHECKS, Check, Progress, shown_word
 from .level_checks import check_keys, read_list, read_number, read_object, read_string
 
-__all__ = ["Check", "Step", "Lesson", "Progress", "parse_lesson", "CHECKS"]
+__all__ = ["Check", "Step", "Lesson", "Progress", "parse_lesson", "lesson_progress", "CHECKS", "ACTIONS"]
 
-CHECKS = ("sketch_word", "workspace_area_above", "ray_crossed")
-"""The kinds of check a lesson step can have."""
-
-
-@dataclass(frozen=True)
-class Progress:
-    """What the student has done, as the front end saw it (all counts from 1 for people)."""
-
-    sketch_words: tuple[Word, ...] = ()
-    """Reduced words of the finished sketches, the latest last."""
-    sketch_crossings: tuple[int, ...] = ()
-    """Their numbers of ray crossings before reduction."""
-    workspace_area: float | None = None
-    """The highlighted workspace's area."""
-    ray_crossings: tuple[tuple[str, str], ...] = ()
-    """``(obstacle, ray owner)`` for every ray a representative point crossed this step."""
-    cable_words: tuple[Word, ...] = ()
-    prediction: Word | None = None
+_NAME = re.compile(r"^[a-z0-9][a-z0-9_-]*$")
 
 
-@dataclass(frozen=True)
-class Check:
-    """One predicate of :data:`CHECKS` with its parameters."""
-
-    kind: str
-    word: Word | None = None
-    min_crossings: int = 0
-    area: float = 0.0
-    obstacle: str = ""
-    ray: str = ""
-
-    def met(self, p: Progress) -> bool:
-        if self.kind == "sketch_word":
-            return bool(p.sketch_words) and p.sketch_words[-1] == self.word and \
-                (p.sketch_crossings[-1] if p.sketch_crossings else 0) >= self.min_crossings
-        if self.kind == "workspace_area_above":
-            return p.workspace_area is not None and p.workspace_area > self.area
-        return (self.obstacle, self.ray) in p.ray_crossings
-
-    def describe(self, p: Progress) -> str:
-        """What the student did that meets the check, in words."""
-        if self.kind == "sketch_word":
-            n = p.sketch_crossings[-1] if p.sketch_crossings else 0
-            return f"your path crossed {n} ray{'s' if n != 1 else ''} and its word is " \
-                   f"{self.word or '(empty)'}"
-        if self.kind == "workspace_area_above":
-            return f"this workspace's area {p.workspace_area or 0:,.0f} is more than {self.area:,.0f}"
-        return f"{self.obstacle}'s point crossed {self.ray}'s ray"
-
-    def to_dict(self) -> dict[str, Any]:
-        if self.kind == "sketch_word":
-            d: dict[str, Any] = {"sketch_word": str(self.word)}
-            if self.min_crossings:
-                d["min_crossings"] = self.min_crossings
-            return d
-        if self.kind == "workspace_area_above":
-            return {"workspace_area_above": self.area}
-        return {"ray_crossed": {"obstacle": self.obstacle, "ray": self.ray}}
+def _fields(text: str) -> list[str]:
+    """The ``{action}`` names in a text (``{{`` is a literal brace)."""
+    return [f for _lit, f, _spec, _conv in string.Formatter().parse(text) if f is not None]
 
 
 @dataclass(frozen=True)
 class Step:
-    """A text, a check and optionally a cable whose next word the student predicts."""
+    """A text, a check, optionally a hint and a cable whose next word the student predicts."""
 
     text: str
     check: Check
     predict: int | None = None
     """1-based cable number."""
+    hint: str = ""
 
     def met(self, p: Progress) -> bool:
         return self.check.met(p)
 
+    def actions(self) -> set[str]:
+        """The neutral actions the step's text and hint name (a prediction adds ``predict``)."""
+        out = set(_fields(self.text)) | set(_fields(self.hint))
+        return out | {"predict"} if self.predict is not None else out
+
+    @staticmethod
+    def render(text: str, names: Mapping[str, str]) -> str:
+        """The text with each ``{action}`` replaced by the front end's name for its control."""
+        return text.format_map(dict(names))
+
     def feedback(self, p: Progress) -> str:
         """What to tell the student once the check is met."""
         if self.predict is None:
-            return f"{self.check.describe(p)}, well done"
+            return f"{self.check.describe(p)}: well done"
         have = p.cable_words[self.predict - 1] if len(p.cable_words) >= self.predict else None
-        shown = (str(have) or "(empty)") if have is not None else "unknown"
+        shown = shown_word(have) if have is not None else "unknown"
         if p.prediction is None:
             return f"cable b{self.predict}'s word is now {shown} (next time, predict it first)"
-        said = str(p.prediction) or "(empty)"
+        said = shown_word(p.prediction)
         if p.prediction == have:
             return f"right: you predicted {said} and cable b{self.predict}'s word is {shown}"
         return f"not quite: you predicted {said}, but cable b{self.predict}'s word is {shown}"
 
+    def miss(self, p: Progress) -> str | None:
+        """What to say after an attempt that does not meet the check (with the hint), or None."""
+        why = self.check.miss(p)
+        if why is None:
+            return None
+        return f"not yet: {why}" + (f". Hint: {self.hint}" if self.hint else "")
+
     def to_dict(self) -> dict[str, Any]:
         d: dict[str, Any] = {"text": self.text, "check": self.check.to_dict()}
+        if self.hint:
+            d["hint"] = self.hint
         if self.predict is not None:
             d["predict"] = {"cable": self.predict}
         return d
@@ -137,23 +107,52 @@ class Step:
 @dataclass(frozen=True)
 class Lesson:
     steps: tuple[Step, ...] = field(default=())
+    next: str | None = None
+    """The name of the lesson a course takes next (None: the last one)."""
+
+    def actions(self) -> set[str]:
+        """Every neutral action the lesson's steps name, plus ``next_lesson`` when there is one."""
+        out: set[str] = set().union(*(s.actions() for s in self.steps))
+        return out | {"next_lesson"} if self.next else out
 
     def to_dict(self) -> dict[str, Any]:
-        return {"steps": [s.to_dict() for s in self.steps]}
+        d: dict[str, Any] = {"steps": [s.to_dict() for s in self.steps]}
+        if self.next:
+            d["next"] = self.next
+        return d
 
 
 def parse_lesson(value: Any, env: Environment, cables: int, field: str = "lesson") -> Lesson:
     """Validate a lesson block against the level's obstacles and number of cables."""
     obj = read_object(value, field)
-    check_keys(obj, field, ("steps",), ())
+    check_keys(obj, field, ("steps",), ("next",))
     items = read_list(obj["steps"], f"{field}.steps", min_len=1, what="step")
-    return Lesson(tuple(_step(s, f"{field}.steps[{i}]", env, cables) for i, s in enumerate(items)))
+    nxt = None
+    if "next" in obj:
+        nxt = read_string(obj["next"], f"{field}.next", nonempty=True)
+        if not _NAME.match(nxt):
+            raise InvalidLevelError(f"{field}.next", f"a level name (lower-case letters, digits, -), got {nxt!r}")
+    return Lesson(tuple(_step(s, f"{field}.steps[{i}]", env, cables) for i, s in enumerate(items)), nxt)
+
+
+def _text(obj: Mapping[str, Any], key: str, where: str) -> str:
+    text = read_string(obj[key], f"{where}.{key}", nonempty=True)
+    try:
+        names = _fields(text)
+    except ValueError as exc:
+        raise InvalidLevelError(f"{where}.{key}", f"unbalanced braces ({exc}); write {{{{ for a brace") from None
+    for name in names:
+        if name not in ACTIONS:
+            raise InvalidLevelError(f"{where}.{key}", f"no action {{{name}}}; the actions are "
+                                    f"{', '.join(ACTIONS)}")
+    return text
 
 
 def _step(value: Any, where: str, env: Environment, cables: int) -> Step:
     obj = read_object(value, where)
-    check_keys(obj, where, ("text", "check"), ("predict",))
-    text = read_string(obj["text"], f"{where}.text", nonempty=True)
+    check_keys(obj, where, ("text", "check"), ("predict", "hint"))
+    text = _text(obj, "text", where)
+    hint = _text(obj, "hint", where) if "hint" in obj else ""
     check = _check(obj["check"], f"{where}.check", env)
     predict = None
     if "predict" in obj:
@@ -163,7 +162,10 @@ def _step(value: Any, where: str, env: Environment, cables: int) -> Step:
         if not 1 <= predict <= cables:
             have = f"cables b1 .. b{cables}" if cables else "no cables"
             raise InvalidLevelError(f"{where}.predict.cable", f"there is no cable b{predict}: the level has {have}")
-    return Step(text, check, predict)
+    return Step(text, check, predict, hint)
+
+
+_OPTIONS = {"sketch_word": ("min_crossings", "closed")}
 
 
 def _check(value: Any, where: str, env: Environment) -> Check:
@@ -173,19 +175,46 @@ def _check(value: Any, where: str, env: Environment) -> Check:
         raise InvalidLevelError(where, f"a check has exactly one of {', '.join(CHECKS)}, got "
                                 f"{', '.join(map(str, obj)) or 'none'}")
     kind = kinds[0]
-    check_keys(obj, where, (kind,), ("min_crossings",) if kind == "sketch_word" else ())
+    check_keys(obj, where, (kind,), _OPTIONS.get(kind, ()))
+    at = f"{where}.{kind}"
     if kind == "sketch_word":
-        word = _word(obj[kind], f"{where}.sketch_word", env)
+        word = _word(obj[kind], at, env)
         least = _count(obj["min_crossings"], f"{where}.min_crossings") if "min_crossings" in obj else 0
-        return Check(kind, word=word, min_crossings=least)
+        closed = _flag(obj["closed"], f"{where}.closed") if "closed" in obj else False
+        return Check(kind, word=word, min_crossings=least, closed=closed)
+    if kind in ("pulled_taut", "workspace_side"):
+        return Check(kind, word=_word(obj[kind], at, env))
+    if kind == "compare":
+        c = read_object(obj[kind], at)
+        check_keys(c, at, ("homotopic", "homologous"), ())
+        homotopic, homologous = _flag(c["homotopic"], f"{at}.homotopic"), _flag(c["homologous"], f"{at}.homologous")
+        if homotopic and not homologous:
+            raise InvalidLevelError(at, "homotopic paths are always homologous (same word, same exponent sums)")
+        return Check(kind, homotopic=homotopic, homologous=homologous)
     if kind == "workspace_area_above":
-        return Check(kind, area=read_number(obj[kind], f"{where}.{kind}", positive=True))
-    r = read_object(obj[kind], f"{where}.ray_crossed")
-    check_keys(r, f"{where}.ray_crossed", ("obstacle", "ray"), ())
-    ids = _ids(r, f"{where}.ray_crossed", env)
+        return Check(kind, area=read_number(obj[kind], at, positive=True))
+    if kind in ("workspaces_at_least", "workspaces_at_most", "tasks_at_least"):
+        return Check(kind, count=_count(obj[kind], at))
+    if kind == "tour_complete":
+        if obj[kind] is not True:
+            raise InvalidLevelError(at, f"must be true, got {obj[kind]!r}")
+        return Check(kind)
+    return _ray_check(obj[kind], at, env)
+
+
+def _ray_check(value: Any, where: str, env: Environment) -> Check:
+    r = read_object(value, where)
+    check_keys(r, where, ("obstacle", "ray"), ())
+    ids = _ids(r, where, env)
     if ids[0] == ids[1]:
-        raise InvalidLevelError(f"{where}.ray_crossed", "an obstacle cannot cross its own ray")
-    return Check(kind, obstacle=ids[0], ray=ids[1])
+        raise InvalidLevelError(where, "an obstacle cannot cross its own ray")
+    return Check("ray_crossed", obstacle=ids[0], ray=ids[1])
+
+
+def _flag(value: Any, where: str) -> bool:
+    if not isinstance(value, bool):
+        raise InvalidLevelError(where, f"must be true or false, got {value!r}")
+    return value
 
 
 def _ids(obj: Mapping[str, Any], where: str, env: Environment) -> tuple[str, str]:
@@ -216,7 +245,8 @@ def _count(value: Any, where: str) -> int:
 
 def lesson_progress(sketches: Sequence[tuple[Word, int]], area: float | None,
                     ray_crossings: Sequence[tuple[str, str]], cable_words: Sequence[Word],
-                    prediction: Word | None) -> Progress:
-    """A :class:`Progress` from plain values (the front ends' one way to build it)."""
+                    prediction: Word | None, **more: Any) -> Progress:
+    """A :class:`Progress` from plain values (the front ends' one way to build it); ``more`` are
+    the newer fields of :class:`Progress` by name (``sketch_letters``, ``comparison``, ...)."""
     return Progress(tuple(w for w, _n in sketches), tuple(n for _w, n in sketches), area,
-                    tuple(ray_crossings), tuple(cable_words), prediction)
+                    tuple(ray_crossings), tuple(cable_words), prediction, **more)

@@ -19,13 +19,9 @@ from cablebot.core.lesson import Progress, parse_lesson
 from cablebot.core.level import LEVELS_DIR, load_level, parse_level
 from cablebot.core.revision import revise
 from cablebot.sandbox.app_script import app_state, run_script
-from tests.test_sketch import THERE_AND_BACK, _drag_steps
+from tests.lesson_course import COURSE
 
 pygame = pytest.importorskip("pygame")
-
-A_RIGHT_TO_LEFT = [(100, 160), (30, 160)]
-A_THEN_B_INVERSE = [(100, 160), (30, 160), (30, 80), (100, 80), (100, 160), (170, 160)]
-
 
 @pytest.fixture
 def make_app():
@@ -47,39 +43,6 @@ def _lesson(app):
     return app_state(app)["lesson"]
 
 
-def test_lesson_1_each_sketch_step(make_app):
-    app = make_app("lesson-1-words")
-    run_script(app, [{"do": "key", "key": "w"}])
-    # a path that misses a's ray (below a's point) does not count
-    run_script(app, _drag_steps([(100, 80), (30, 80)]))
-    assert _lesson(app)["step"] == 1
-    run_script(app, _drag_steps(A_RIGHT_TO_LEFT))
-    assert _lesson(app)["step"] == 2 and "step 1 done" in app.message
-    assert "your path crossed 1 ray and its word is a" in _lesson(app)["feedback"]
-    run_script(app, _drag_steps(A_RIGHT_TO_LEFT))  # word a again: not a b^-1
-    assert _lesson(app)["step"] == 2
-    run_script(app, _drag_steps(A_THEN_B_INVERSE))
-    assert _lesson(app)["step"] == 3
-    run_script(app, _drag_steps([(100, 80), (120, 80)]))  # empty word, but no crossing at all
-    assert _lesson(app)["step"] == 3
-    run_script(app, _drag_steps(THERE_AND_BACK))
-    state = _lesson(app)
-    assert state["finished"] and "lesson complete" in app.message
-
-
-def test_lesson_2_find_a_workspace_larger_than_20000(make_app):
-    app = make_app("lesson-2-workspaces")
-    m = app.model
-    assert m.workspaces[m.selected].area < 20000 and _lesson(app)["step"] == 1
-    for _ in range(len(m.workspaces)):
-        if _lesson(app)["finished"]:
-            break
-        run_script(app, [{"do": "key", "key": "tab"}])
-    assert _lesson(app)["finished"]
-    assert m.workspaces[m.selected].area > 20000  # the step ended on the first such one
-    assert "step 1 done" in app.message and "is more than 20,000" in _lesson(app)["feedback"]
-
-
 def _move_a_over_b(app):
     run_script(app, [{"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 4},
                      {"do": "drag", "from": [35, 150], "to": [115, 150], "steps": 12},
@@ -88,7 +51,7 @@ def _move_a_over_b(app):
 
 @pytest.mark.parametrize("right", [True, False])
 def test_lesson_3_predict_the_word_after_a_crosses_bs_ray(make_app, right):
-    app = make_app("lesson-3-moving")
+    app = make_app("lesson-6-moving")
     before = app_state(app)["cable_words"][1]
     assert before == "a"
     truth = str(revise(Word.parse(before), "a", "b^-1"))  # a crosses r_b left to right
@@ -98,10 +61,10 @@ def test_lesson_3_predict_the_word_after_a_crosses_bs_ray(make_app, right):
     run_script(app, [{"do": "key", "key": "return"}, *typed, {"do": "key", "key": "return"}])
     assert _lesson(app)["prediction"] == guess
     run_script(app, [{"do": "drag", "from": [35, 125], "to": [35, 150], "steps": 4}])
-    assert not _lesson(app)["finished"]  # rising crosses no ray
+    assert _lesson(app)["step"] == 1  # rising crosses no ray
     run_script(app, [{"do": "drag", "from": [35, 150], "to": [115, 150], "steps": 12},
                      {"do": "wait", "until": "idle"}])
-    assert _lesson(app)["finished"]
+    assert _lesson(app)["step"] == 2
     assert app_state(app)["cable_words"][1] == truth
     verdict = "right: you predicted" if right else "not quite: you predicted a,"
     feedback = _lesson(app)["feedback"]
@@ -110,20 +73,20 @@ def test_lesson_3_predict_the_word_after_a_crosses_bs_ray(make_app, right):
 
 
 def test_lesson_3_without_prediction_still_tells_the_word(make_app):
-    app = make_app("lesson-3-moving")
+    app = make_app("lesson-6-moving")
     _move_a_over_b(app)
-    assert _lesson(app)["finished"] and "next time, predict it first" in _lesson(app)["feedback"]
+    assert _lesson(app)["step"] == 2 and "next time, predict it first" in _lesson(app)["feedback"]
 
 
 def test_a_prediction_that_cannot_be_read_is_refused(make_app):
-    app = make_app("lesson-3-moving")
+    app = make_app("lesson-6-moving")
     run_script(app, [{"do": "key", "key": "return"}, {"do": "key", "key": "z"},
                      {"do": "key", "key": "return"}])
     assert "cannot read the prediction" in app.message and _lesson(app)["prediction"] is None
 
 
 def test_each_check_kind_on_progress():
-    env = load_level("lesson-3-moving").environment
+    env = load_level("lesson-6-moving").environment
     lesson = parse_lesson({"steps": [
         {"text": "t", "check": {"sketch_word": "a b^-1"}},
         {"text": "t", "check": {"sketch_word": "", "min_crossings": 2}},
@@ -137,7 +100,7 @@ def test_each_check_kind_on_progress():
 
 
 def _with_lesson(lesson):
-    data = json.loads((LEVELS_DIR / "lesson-3-moving.json").read_text())
+    data = json.loads((LEVELS_DIR / "lesson-6-moving.json").read_text())
     data["lesson"] = lesson
     return data
 
@@ -157,8 +120,27 @@ def _with_lesson(lesson):
      "lesson.steps[0].check.ray_crossed.ray", "no obstacle 'q'"),
     ({"steps": [{"text": "x", "predict": {"cable": 5}, "check": {"sketch_word": "a"}}]},
      "lesson.steps[0].predict.cable", "no cable b5"),
-    ({"steps": [{"text": "x", "check": {"sketch_word": "a"}, "hint": "no"}]}, "lesson.steps[0]",
-     "unknown key 'hint'"),
+    ({"steps": [{"text": "x", "check": {"sketch_word": "a"}, "hints": "no"}]}, "lesson.steps[0]",
+     "unknown key 'hints'"),
+    ({"steps": [{"text": "press {sketchh}", "check": {"sketch_word": "a"}}]}, "lesson.steps[0].text",
+     "no action {sketchh}"),
+    ({"steps": [{"text": "x", "hint": "press {", "check": {"sketch_word": "a"}}]}, "lesson.steps[0].hint",
+     "unbalanced braces"),
+    ({"steps": [{"text": "x", "check": {"compare": {"homotopic": True, "homologous": False}}}]},
+     "lesson.steps[0].check.compare", "always homologous"),
+    ({"steps": [{"text": "x", "check": {"compare": {"homotopic": 1, "homologous": True}}}]},
+     "lesson.steps[0].check.compare.homotopic", "true or false"),
+    ({"steps": [{"text": "x", "check": {"tour_complete": False}}]}, "lesson.steps[0].check.tour_complete",
+     "must be true"),
+    ({"steps": [{"text": "x", "check": {"sketch_word": "a", "closed": "yes"}}]}, "lesson.steps[0].check.closed",
+     "true or false"),
+    ({"steps": [{"text": "x", "check": {"workspaces_at_most": -2}}]}, "lesson.steps[0].check.workspaces_at_most",
+     "whole number"),
+    ({"steps": [{"text": "x", "check": {"pulled_taut": "q"}}]}, "lesson.steps[0].check.pulled_taut", "'q'"),
+    ({"steps": [{"text": "x", "check": {"tasks_at_least": 1, "closed": True}}]}, "lesson.steps[0].check",
+     "unknown key 'closed'"),
+    ({"steps": [{"text": "x", "check": {"sketch_word": "a"}}], "next": "Lesson 2!"}, "lesson.next",
+     "a level name"),
     ({"steps": [{"text": "x", "check": {"sketch_word": "a", "min_crossings": 1.5}}]},
      "lesson.steps[0].check.min_crossings", "whole number"),
 ])
@@ -169,7 +151,7 @@ def test_bad_lessons_name_the_field(lesson, field, reason):
 
 
 def test_lessons_round_trip_through_to_dict():
-    for name in ("lesson-1-words", "lesson-2-workspaces", "lesson-3-moving"):
+    for name in COURSE:
         level = load_level(name)
         again = parse_level(copy.deepcopy(level.to_dict()))
         assert again.lesson == level.lesson and again == level
