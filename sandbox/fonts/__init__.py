@@ -10,7 +10,13 @@ DejaVu changes in the public domain: free to redistribute) sit beside this modul
 carries them.  :func:`pygame_font` loads one size once; :data:`CSS_FONT_STACK` is what the
 widget's HTML canvas asks the page for (the page's own font stack, JupyterLab's UI fonts).
 
-Sizes are pixels of the em square (``pygame.font.Font(path, px)``).
+Sizes: :func:`pygame_font` takes pixels of the em square.  The renderer's text sizes
+(``Canvas.text(size=...)``) are the numbers it always used with pygame's default font, which
+pygame draws at ``0.6875 * size`` pixels; :func:`em_px` keeps that, so every layout measured in
+those sizes keeps its proportions with the new face.
+
+>>> em_px(16), em_px(25)
+(11, 17)
 
 >>> REGULAR.name, REGULAR.is_file(), BOLD.is_file()
 ('DejaVuSans.ttf', True, True)
@@ -22,7 +28,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["FONT_DIR", "REGULAR", "BOLD", "CSS_FONT_STACK", "KernedFont", "font_path", "pygame_font"]
+__all__ = ["FONT_DIR", "REGULAR", "BOLD", "CSS_FONT_STACK", "EM_RATIO", "KernedFont", "em_px", "font_path",
+           "pygame_font"]
 
 FONT_DIR = Path(__file__).resolve().parent
 REGULAR = FONT_DIR / "DejaVuSans.ttf"
@@ -30,6 +37,15 @@ BOLD = FONT_DIR / "DejaVuSans-Bold.ttf"
 CSS_FONT_STACK = ('system-ui, -apple-system, blinkmacsystemfont, "Segoe UI", helvetica, arial, '
                   '"DejaVu Sans", sans-serif')
 """JupyterLab's ``--jp-ui-font-family``: the widget's canvas text matches the page around it."""
+
+
+EM_RATIO = 0.6875
+"""pygame's default font is drawn at this fraction of the size asked for."""
+
+
+def em_px(size: float) -> int:
+    """The em in pixels for a renderer text size (see the module docstring)."""
+    return max(1, round(size * EM_RATIO))
 
 
 def font_path(bold: bool = False) -> Path:
