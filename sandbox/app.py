@@ -422,7 +422,8 @@ class App:
         if self.playback is not None:
             self.playback.advance(dt)
         self.model.sketch.advance(dt)
-        if self.model.lesson is not None and self.model.lesson.update():
+        done = self.playback is not None and self.playback.finished
+        if self.model.lesson is not None and self.model.lesson.update(tour_done=done):
             self.message = self.model.lesson.feedback
         self.message = tick_scenarios(self.model, dt, getattr(self, "_scenario_edits", None)) or self.message
 

@@ -45,12 +45,12 @@ SKETCH_HIDES = frozenset({"workspaces", "cables", "statics", "tour", "tasks", "r
 """Layers sketch mode leaves out, so that the sketch, the rays and the obstacles stand out."""
 
 EMPTY = "(empty)"
-MAX_SKETCHES = 2
-"""Two sketches are kept: enough to compare, few enough to read."""
+MAX_SKETCHES = 4
+"""Four sketches are kept, each with its number and colour for as long as it is shown."""
 TAUT_SECONDS = 2.0
 """How long the pull-taut animation plays."""
-PANEL = 62
-"""Pixels under the title for the sketches' words (three lines)."""
+PANEL = 8 + 19 * 5
+"""Pixels under the title for the sketches' words (four sketches and the pull-taut line)."""
 
 
 def letter(code: int, ids: Sequence[str]) -> str:
@@ -132,6 +132,11 @@ class Sketch:
     def homology(self) -> tuple[int, ...]:
         """The H-signature: exponent sums, in obstacle order (our sign, DESIGN §3)."""
         return tuple(self.word.exponent_sums(self.env.ids))
+
+    @property
+    def closed(self) -> bool:
+        """Does the sketch end where it started (a loop, Proposition 1)?"""
+        return len(self.points) > 2 and self.points[0] == self.points[-1]
 
     @property
     def length(self) -> float:
@@ -219,6 +224,12 @@ class Sketchpad:
         self.message = ""
         self.taut: TautFrames | None = None
         self.taut_t = 0.0
+        self.comparison: Comparison | None = None
+        """The last comparison, until the next sketch begins."""
+        self.comparisons = 0
+        """How many comparisons were made (a lesson counts attempts)."""
+        self.numbers: list[int] = []
+        """Each kept sketch's number (1, 2, ... since the last clear): stable while it is shown."""
         self._graph: tuple[Environment, VisibilityGraph] | None = None
 
     # -- drawing -----------------------------------------------------------------
@@ -244,9 +255,11 @@ class Sketchpad:
         why = env.why_not_free(pt)
         if why is not None:
             raise CablebotError(f"a sketch starts in free space: ({pt[0]:g}, {pt[1]:g}) is {why}")
+        number = self.numbers[-1] + 1 if self.numbers else 1
         self.sketches = [*self.sketches[-(MAX_SKETCHES - 1):], Sketch(env, [pt])]
-        self.drawing, self.taut = True, None
-        self.message = f"sketch {len(self.sketches)}: drawing (word {EMPTY})"
+        self.numbers = [*self.numbers[-(MAX_SKETCHES - 1):], number]
+        self.drawing, self.taut, self.comparison = True, None, None
+        self.message = f"sketch {number}: drawing (word {EMPTY})"
         return self.sketches[-1]
 
     def draw_to(self, p: Sequence[float]) -> list[Crossing]:
@@ -278,15 +291,20 @@ class Sketchpad:
             return None
         self.drawing = False
         sk = self.sketches[-1]
-        if len(self.sketches) > 1:
-            goal = self.sketches[-2].end
-            if 0 < math.dist(sk.end, goal) <= snap and self.graph().visible(sk.end, goal):
-                sk.extend(goal)
-        self.message = f"sketch {len(self.sketches)}: {sk.describe()}"
+        # the end snaps onto the previous sketch's end (to compare) or, nearer, its own start (a loop)
+        goals = [self.sketches[-2].end] if len(self.sketches) > 1 else []
+        if len(sk.points) > 2:
+            goals.append(sk.start)
+        near = [g for g in goals if math.dist(sk.end, g) <= snap and self.graph().visible(sk.end, g)]
+        if near and sk.end not in near:
+            sk.extend(min(near, key=lambda g: math.dist(sk.end, g)))
+        loop = " (a loop)" if sk.closed else ""
+        self.message = f"sketch {self.numbers[-1]}{loop}: {sk.describe()}"
         return sk
 
     def clear(self) -> None:
         self.sketches, self.drawing, self.taut, self.taut_t = [], False, None, 0.0
+        self.numbers, self.comparison = [], None
         self.message = "sketches cleared"
 
     # -- pull taut and compare -----------------------------------------------------
@@ -324,18 +342,21 @@ class Sketchpad:
         out = Comparison(a.start == b.start and a.end == b.end, a.word == b.word,
                          a.homology() == b.homology(), (a.word, b.word), (a.homology(), b.homology()))
         self.message = out.explain()
+        self.comparison = out
+        self.comparisons += 1
         return out
 
     def state(self) -> dict[str, Any]:
         """Plain data for scripts and tests (crossing numbers count from 1)."""
         out: dict[str, Any] = {"drawing": self.drawing, "message": self.message, "sketches": []}
-        for sk in self.sketches:
+        for i, sk in enumerate(self.sketches):
             out["sketches"].append({
                 "points": [list(p) for p in sk.points],
                 "badges": [{"number": c.number, "letter": c.letter, "point": list(c.point)}
                            for c in sk.crossings],
                 "raw": sk.raw_word, "reduced": str(sk.word) or EMPTY,
                 "homology": list(sk.homology()), "cancellations": [list(p) for p in sk.cancellations],
+                "number": self.numbers[i] if i < len(self.numbers) else i + 1, "closed": sk.closed,
             })
         if self.taut is not None:
             out["taut"] = {"index": self.taut_index, "frames": len(self.taut.frames),
@@ -346,7 +367,8 @@ class Sketchpad:
 
 
 # -- drawing through the neutral Canvas interface (window, PNG, notebook) -----------------
-SKETCH_COLORS = ((40, 50, 170), (200, 90, 0))
+SKETCH_COLORS = ((40, 50, 170), (200, 90, 0), (0, 130, 90), (170, 40, 140))
+"""Sketch n is drawn in colour (n - 1) mod 4: its colour stays while it is shown."""
 CANCELLED = (160, 160, 165)
 INK = (25, 25, 30)
 
@@ -364,7 +386,7 @@ def draw_sketch(c: Any, pad: Sketchpad) -> None:
         c.circle(sk.start, 6, fill=col)
         c.circle(sk.end, 6, fill=(255, 255, 255), outline=col, width=3)
         _badges(c, sk, col)
-    lines = [(f"sketch {i + 1}: {sk.describe()}", _color(pad, i))
+    lines = [(f"sketch {pad.numbers[i]}: {sk.describe()}", _color(pad, i))
              for i, sk in enumerate(pad.sketches)]
     if pad.taut is not None:
         k = pad.taut_index
@@ -393,4 +415,7 @@ def _badges(c: Any, sk: Sketch, col: tuple[int, int, int]) -> None:
 
 
 def _color(pad: Sketchpad, i: int) -> tuple[int, int, int]:
-    return SKETCH_COLORS[i % 2] if len(pad.sketches) > 1 else SKETCH_COLORS[0]
+    """The colour of the i-th kept sketch: by its number, so it does not change when an older
+    sketch is dropped."""
+    n = pad.numbers[i] if i < len(pad.numbers) else i + 1
+    return SKETCH_COLORS[(n - 1) % len(SKETCH_COLORS)]

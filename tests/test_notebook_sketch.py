@@ -9,7 +9,7 @@ import pytest
 from cablebot.core.homotopy import homology_vector, homotopy_word
 from cablebot.core.search import shortest_in_class
 from cablebot.core.visibility import VisibilityGraph
-from tests.test_lesson import A_RIGHT_TO_LEFT, A_THEN_B_INVERSE
+from tests.lesson_course import A_LEFT, A_RIGHT, A_THEN_B_INVERSE, B_THEN_A
 from tests.test_sketch import A_B_AINV, THERE_AND_BACK
 
 pytest.importorskip("ipywidgets")
@@ -65,8 +65,8 @@ def test_canvas_there_and_back_cancels_and_compare(make_widget):
 def test_lesson_steps_met_from_the_canvas(make_widget):
     w = make_widget("lesson-1-words", size=500)
     w.set_sketching(True)
-    _mouse_drag(w, A_RIGHT_TO_LEFT)
+    _mouse_drag(w, A_LEFT)
     assert "step 1 done" in w.message
-    _mouse_drag(w, A_THEN_B_INVERSE)
-    _mouse_drag(w, THERE_AND_BACK)
+    for path in (A_RIGHT, A_THEN_B_INVERSE, B_THEN_A):
+        _mouse_drag(w, path)
     assert w.model.lesson.finished and "lesson complete" in w.message
