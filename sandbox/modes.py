@@ -90,7 +90,8 @@ WIDGET_BUTTONS = {"sketch": "sketch a path", "pull_taut": "pull taut", "compare"
                   "raise_limit": "L +5 %", "predict": "predict", "play_tour": "plan tour",
                   "info": "about this level", "next_lesson": "next lesson ▶"}
 """A lesson action as the widget's button (its label)."""
-WIDGET_NAMES = {k: f'"{v}"' for k, v in WIDGET_BUTTONS.items()}
+WIDGET_NAMES = {**{k: f'"{v}"' for k, v in WIDGET_BUTTONS.items()},
+                "play_tour": '"plan tour", then "▶ play / pause"'}
 """The button as a lesson's text names it (in quotes)."""
 
 

@@ -523,6 +523,7 @@ class CablebotWidget(SketchControls, EditControls, TourControls, WhatIfControls)
 
     def redraw(self) -> None:
         """Draw the scene on the canvas and update the controls and text around it."""
+        self.lesson_tick()
         with self.painter.frame():
             draw_scene(self.painter, self.scene(), self.sketch_layers(self.layers))
             if self.whatif.panel_open:

@@ -11,9 +11,13 @@ With sketch mode on, the mouse on the canvas draws instead of dragging.
 
 from __future__ import annotations
 
+import html
 from collections.abc import Sequence
 from typing import Any
 
+from cablebot.core.errors import CablebotError
+
+from .modes import WIDGET_BUTTONS, WIDGET_NAMES
 from .notebook_host import WidgetHost
 from .pointer import PICK_PX
 from .render import make_view
@@ -43,11 +47,49 @@ class SketchControls(WidgetHost):
         self.compare_button.on_click(lambda _: self.compare())
         self.clear_sketch_button.on_click(lambda _: self.clear_sketches())
         self.predict_button.on_click(lambda _: self.predict(self.prediction.value))
+        b = WIDGET_BUTTONS
+        self.lower_button, self.raise_button, self.next_lesson_button, self.about_button = (
+            w.Button(description=b[k], layout=small) for k in ("lower_limit", "raise_limit", "next_lesson", "info"))
+        self.about = w.HTML()
+        self.lower_button.on_click(lambda _: self._guard(self.scale_limit, 0.95))
+        self.raise_button.on_click(lambda _: self._guard(self.scale_limit, 1.05))
+        self.next_lesson_button.on_click(lambda _: self._guard(self.next_lesson))
+        self.about_button.on_click(lambda _: self._guard(self.toggle_about))
 
     def _sketch_box(self) -> Any:
         return self.w.VBox([
             self.w.HBox([self.sketch_toggle, self.taut_button, self.compare_button, self.clear_sketch_button]),
-            self.w.HBox([self.prediction, self.predict_button])])  # a lesson step's prediction
+            self.w.HBox([self.prediction, self.predict_button]),  # a lesson step's prediction
+            self.w.HBox([self.lower_button, self.raise_button, self.about_button, self.next_lesson_button]),
+            self.about])
+
+    # -- lessons (the texts name these buttons: modes.WIDGET_NAMES) ------------------------
+    def lesson_tick(self) -> None:
+        """Check the lesson's step after any action (the window does it every frame)."""
+        lesson = self.model.lesson
+        if lesson is None:
+            return
+        lesson.names = dict(WIDGET_NAMES)
+        pb = getattr(self, "playback", None)
+        if lesson.update(tour_done=pb is not None and pb.finished):
+            self.message = lesson.feedback
+
+    def scale_limit(self, factor: float) -> None:
+        """L down or up by 5 %, as the window's ``[`` ``]``."""
+        self.set_limit(round(self.model.limit * factor, 1))  # type: ignore[attr-defined]
+
+    def next_lesson(self) -> None:
+        """Open the lesson the course takes next."""
+        lesson = self.model.lesson
+        nxt = lesson.lesson.next if lesson is not None else None
+        if nxt is None:
+            raise CablebotError("this is not a lesson with a next one")
+        self.load(nxt)  # type: ignore[attr-defined]
+
+    def toggle_about(self) -> None:
+        """Show or hide the level's description (the window's ``i``)."""
+        self.about.value = "" if self.about.value else \
+            f"<div style='max-width:420px;font-size:15px;line-height:1.4'>{html.escape(self.level.description)}</div>"
 
     def make_view(self) -> Any:
         """The standard view (the app's too), with room for the sketches' words and the lesson."""
@@ -137,8 +179,5 @@ class SketchControls(WidgetHost):
         return str(lesson.feedback)
 
     def _sketched(self) -> None:
-        lesson = self.model.lesson
         self.message = self.model.sketch.message
-        if lesson is not None and lesson.update():
-            self.message = lesson.feedback
-        self.redraw()
+        self.redraw()  # the lesson checks the new sketch there

@@ -9,8 +9,9 @@ import math
 
 import pytest
 
+from cablebot.core.lesson import Step
 from cablebot.core.level import load_level
-from cablebot.sandbox.modes import WINDOW_NAMES
+from cablebot.sandbox.modes import WIDGET_BUTTONS, WIDGET_NAMES, WINDOW_NAMES
 from tests.lesson_course import COURSE, SOLUTIONS, CoreStudent
 
 pygame = pytest.importorskip("pygame")
@@ -95,3 +96,67 @@ def test_every_lesson_completed_in_the_window(window, name):
     assert lines[0] == "lesson complete: every step done"
     nxt = load_level(name).lesson.next
     assert (f"next lesson: {nxt} (press ctrl-n)" in lines) if nxt else "last lesson" in lines[-1]
+
+
+def _canvas_path(w, points, step=10.0):
+    """Canvas pixel events along the world polyline, as the browser sends them."""
+    to = w.view.to_screen
+    w.mouse_down(*to(points[0]))
+    for p, q in zip(points, points[1:]):
+        n = max(1, math.ceil(math.dist(p, q) / step))
+        for k in range(1, n + 1):
+            w.mouse_move(*to((p[0] + (q[0] - p[0]) * k / n, p[1] + (q[1] - p[1]) * k / n)))
+    w.mouse_up()
+
+
+def widget_play(w, item):
+    """One neutral input through the widget's buttons and canvas events."""
+    kind = item[0]
+    if kind == "action":
+        name = item[1]
+        if name == "sketch":
+            w.sketch_toggle.value = not w.sketch_toggle.value
+        elif name == "play_tour":
+            w.plan_button.click()
+            w.play_button.click()
+            while not w.playback.finished:
+                w.run(1.0)
+        elif name != "predict":  # predict: the student clicks into the text field
+            button = {"pull_taut": w.taut_button, "compare": w.compare_button, "next_workspace": w.next_button,
+                      "lower_limit": w.lower_button, "raise_limit": w.raise_button}[name]
+            assert button.description == WIDGET_BUTTONS[name]
+            button.click()
+    elif kind == "sketch":
+        _canvas_path(w, item[1])
+    elif kind == "type":
+        w.prediction.value = item[1]
+        w.predict_button.click()
+    elif kind == "drag":
+        _canvas_path(w, [item[2], *item[3]])
+        w.model.settle()
+    elif kind == "click":
+        x, y = w.view.to_screen(item[1])
+        w.mouse_down(x, y)
+        w.mouse_up(x, y)
+    w.redraw()
+
+
+@pytest.mark.parametrize("name", COURSE)
+def test_every_lesson_completed_in_the_widget(make_widget, name):
+    pytest.importorskip("ipywidgets")
+    w = make_widget(name, size=500, recompute="sync", physics=False)
+    steps = w.model.lesson.lesson.steps
+    for k, inputs in enumerate(SOLUTIONS[name]):
+        for i, item in enumerate(inputs):
+            assert w.model.lesson.index == k, (name, k, i, w.message)
+            widget_play(w, item)
+        assert w.model.lesson.index == k + 1, (name, k, w.message, w.model.lesson.feedback)
+        assert f"step {k + 1} done" in w.model.lesson.feedback
+        if "{" in steps[k].text:  # the widget names its buttons, not the window's keys
+            shown = w.model.lesson.text(steps[k])
+            assert '"' in shown and shown == Step.render(steps[k].text, WIDGET_NAMES)
+    assert w.model.lesson.finished
+    nxt = load_level(name).lesson.next
+    if nxt:
+        w.next_lesson_button.click()
+        assert w.level.name == nxt and w.model.lesson.index == 0
