@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from cablebot.sandbox.fonts import BOLD, FONT_DIR, REGULAR, pygame_font
+from cablebot.sandbox.render.fonts import BOLD, FONT_DIR, REGULAR, pygame_font
 
 pygame = pytest.importorskip("pygame")
 

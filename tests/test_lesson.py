@@ -18,14 +18,14 @@ from cablebot.core.freegroup import Word
 from cablebot.core.lesson import Progress, parse_lesson
 from cablebot.core.level import LEVELS_DIR, load_level, parse_level
 from cablebot.core.revision import revise
-from cablebot.sandbox.app_script import app_state, run_script
+from cablebot.sandbox.app.script import app_state, run_script
 from tests.lesson_course import COURSE
 
 pygame = pytest.importorskip("pygame")
 
 @pytest.fixture
 def make_app():
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     apps = []
 

@@ -11,7 +11,7 @@ import pytest
 
 from cablebot.core.lesson import Step
 from cablebot.core.level import load_level
-from cablebot.sandbox.modes import WIDGET_BUTTONS, WIDGET_NAMES, WINDOW_NAMES
+from cablebot.sandbox.model.modes import WIDGET_BUTTONS, WIDGET_NAMES, WINDOW_NAMES
 from tests.lesson_course import COURSE, SOLUTIONS, CoreStudent
 
 pygame = pytest.importorskip("pygame")
@@ -56,7 +56,7 @@ def window_steps(item):
 
 @pytest.fixture
 def window():
-    from cablebot.sandbox.app import App
+    from cablebot.sandbox.app.window import App
 
     apps = []
 
@@ -72,7 +72,7 @@ def window():
 
 @pytest.mark.parametrize("name", COURSE)
 def test_every_lesson_completed_in_the_window(window, name):
-    from cablebot.sandbox.app_script import app_state, run_script
+    from cablebot.sandbox.app.script import app_state, run_script
 
     app = window(name)
     student = CoreStudent(load_level(name))

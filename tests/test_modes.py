@@ -7,7 +7,7 @@ import pytest
 
 from cablebot.core.lesson import ACTIONS, Step
 from cablebot.core.level import load_level
-from cablebot.sandbox.modes import (
+from cablebot.sandbox.model.modes import (
     MAX_ROWS,
     MODE_HELP,
     MODE_KEYS,
