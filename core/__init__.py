@@ -67,6 +67,7 @@ from .enumeration import Progress as EnumerationProgress
 from .freegroup import EMPTY
 from .geometry import polyline_length
 from .homotopy import segment_codes
+from .lesson import ACTIONS as LESSON_ACTIONS
 from .lesson import Lesson, Step, lesson_progress
 from .lesson import Progress as LessonProgress
 from .level import fitting_level
@@ -100,5 +101,5 @@ __all__ += [  # the sandbox's names
     "sample_motion", "FoldedGraph", "Configuration", "Crossing", "Stage", "anchor_ids",
     "check_anchors", "rig_graph", "SearchBudgetError", "graph_distances", "DEFAULT_DT",
     "DEFAULT_SPEED", "nearest_perimeter_parameter", "perimeter_parameter", "perimeter_point",
-    "snap_to_boundary",
+    "snap_to_boundary", "LESSON_ACTIONS",
 ]

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from cablebot.sandbox.render.fonts import em_px
+from cablebot.sandbox.render.labels import text_size
 from cablebot.sandbox.render.legend import wrap_px
 
 __all__ = ["Rect", "Split", "Section", "split", "fit_window", "projector", "draw_panel",
@@ -175,8 +176,6 @@ def _modes(c: Any, s: Section, x: int, y: int, w: int, out: Painted) -> int:
 
 
 def wrap_width(text: str, size: int) -> float:
-    from cablebot.sandbox.render.labels import text_size
-
     return float(text_size(text, size)[0])
 
 

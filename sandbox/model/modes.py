@@ -12,7 +12,7 @@ buttons.
 
 from __future__ import annotations
 
-from cablebot.core.lesson import ACTIONS
+from cablebot.core import LESSON_ACTIONS as ACTIONS
 
 __all__ = ["MODES", "MODE_KEYS", "MODE_HELP", "COMMON_HELP", "MAX_ROWS", "WINDOW_NAMES",
            "WIDGET_NAMES", "WIDGET_BUTTONS", "mode_bar", "help_rows"]

@@ -15,7 +15,7 @@ import html
 from collections.abc import Sequence
 from typing import Any
 
-from cablebot.core.errors import CablebotError
+from cablebot.core import CablebotError
 from cablebot.sandbox.model.modes import WIDGET_BUTTONS, WIDGET_NAMES
 from cablebot.sandbox.model.pointer import PICK_PX
 from cablebot.sandbox.model.sketch import SKETCH_HIDES
