@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 from cablebot.core.level import builtin_levels, load_level
 from cablebot.sandbox.controller.scene import level_scene
 from cablebot.sandbox.render.canvas import RecordingCanvas
+from cablebot.sandbox.render.fonts import em_px, pygame_font
 from cablebot.sandbox.render.labels import LabelPlacer, around, circle_rect, overlap, text_rect, text_size
 from cablebot.sandbox.render.scene import DEFAULT_LAYERS, draw_scene, info_fit, make_view
 
@@ -126,7 +127,7 @@ def test_text_size_estimate_bounds_the_real_font(drawings):
     for name, canvas in drawings:
         for call in canvas.in_layer("", "text") + [c for c in canvas.calls if c.op == "text"]:
             text, size = call.args["text"], call.args["size"]
-            font = fonts.setdefault(size, pygame.font.Font(None, size))
+            font = fonts.setdefault(size, pygame_font(em_px(size)))  # what the canvas draws with
             w, h = font.size(text)
             ew, eh = text_size(text, size)
             assert w <= ew and h <= eh + 4, (name, text, size, (w, h), (ew, eh))

@@ -99,7 +99,7 @@ def test_the_wheel_installs_only_under_cablebot(installed):
     assert {p.name for p in (ROOT / "levels").glob("*.json")} <= levels
     shipped = {f"cablebot/sandbox/examples/{p.name}" for p in (ROOT / "sandbox" / "examples").glob("*.ipynb")}
     assert len(shipped) == 7 and shipped <= set(names)
-    fonts = {f"cablebot/sandbox/render/fonts/{n}" for n in ("DejaVuSans.ttf", "DejaVuSans-Bold.ttf", "LICENSE")}
+    fonts = {f"cablebot/sandbox/render/fonts/{n}" for n in ("DejaVuSansCondensed.ttf", "DejaVuSansCondensed-Bold.ttf", "LICENSE")}
     assert fonts <= set(names)  # the typeface and its licence travel with the wheel
     assert {p.split("/")[0] for p in installed.files()} == {"cablebot", dist_info, "_cablebot_test_deps.pth"}
 

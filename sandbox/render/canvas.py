@@ -18,6 +18,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
+from .fonts import em_px, pygame_font
 from .view import View
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -220,8 +221,9 @@ class PygameCanvas(Canvas):
         self._sprites: dict[tuple[Any, ...], tuple[Any, tuple[int, int]]] = {}
 
     def font(self, size: int) -> Any:
+        """DejaVu Sans (shipped, kerned: :mod:`cablebot.sandbox.render.fonts`) for a text size."""
         if size not in self._fonts:
-            self._fonts[size] = self.pg.font.Font(None, size)
+            self._fonts[size] = pygame_font(em_px(size))
         return self._fonts[size]
 
     def _alpha_blit(self, pts: list[tuple[float, float]], color: Color, outline: bool,

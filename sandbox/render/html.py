@@ -7,9 +7,10 @@ labels as the pygame window, so what a student drags in the notebook is the pict
 A frame is one batch (:meth:`HtmlCanvas.frame` holds the canvas), so the browser receives one
 message per redraw.
 
-Text is the one approximation: pygame's default font at ``size`` is about ``0.72 * size`` CSS
-pixels of sans-serif, and a label's background box uses an estimated width (the kernel cannot
-measure text in the browser).
+Text is the one approximation: the window draws DejaVu Sans at ``em_px(size)`` pixels
+(:mod:`cablebot.sandbox.render.fonts`); the page draws the same size in its own font stack
+(:data:`~cablebot.sandbox.render.fonts.CSS_FONT_STACK`, JupyterLab's UI fonts), and a label's
+background box uses an estimated width (the kernel cannot measure text in the browser).
 """
 
 from __future__ import annotations
@@ -19,12 +20,13 @@ from contextlib import contextmanager
 from typing import Any
 
 from .canvas import Canvas, Color, arrow_head
+from .fonts import CSS_FONT_STACK, EM_RATIO
 from .view import View
 
 __all__ = ["HtmlCanvas", "css"]
 
-FONT_SCALE = 0.72
-"""CSS pixels of sans-serif per unit of pygame's default-font size."""
+FONT_SCALE = EM_RATIO
+"""CSS pixels per unit of the renderer's text size (the window's em, :func:`em_px`)."""
 CHAR_WIDTH = 0.6
 """Estimated width of a character, in font pixels (for label backgrounds)."""
 DASH = [9.0, 6.0]
@@ -144,7 +146,7 @@ class HtmlCanvas(Canvas):
             x0 = {"left": p[0] - 4, "center": p[0] - w / 2, "right": p[0] - w + 4}[align]
             y0 = {"top": p[1] - 2, "middle": p[1] - h / 2, "bottom": p[1] - h + 2}[baseline]
             self._paint_panel((round(x0), round(y0), round(w), round(h)), background)
-        self._set("font", f"{px}px sans-serif")
+        self._set("font", f"{px}px {CSS_FONT_STACK}")
         self._set("text_align", align)
         self._set("text_baseline", baseline)
         self._set("fill_style", css(color))

@@ -4,7 +4,7 @@ A picture a student can follow names things without hiding them.  The renderer r
 markers first (anchors, tasks, the robot, crossing badges, path ends), then places each label at
 the first of its candidate positions that is free: clear of every marker and every label placed
 before it, inside the drawing, and if possible off the obstacles.  Text sizes are estimated from
-the font size (an upper bound of the default pygame font's, checked in the tests), so a trace
+the font size (an upper bound of the shipped DejaVu Sans Condensed's, checked in the tests), so a trace
 recorded without a display can be checked for overlaps just as the pixels would be.
 
 >>> p = LabelPlacer((0, 0, 200, 100))
@@ -30,10 +30,10 @@ Rect = tuple[float, float, float, float]
 Candidate = tuple[tuple[float, float], str]
 """A screen position and the label's point placed there (pygame ``Rect`` names)."""
 
-_WIDTHS = {  # the default pygame font's widest advance per character over sizes 14..29
-    0.25: " [:;,.|/!']", 0.3: "ijlI-()rt", 0.35: 'fT147*"^', 0.4: "ce56?_",
-    0.45: "sFJL+=<>a#YbpEV0389kxdgq", 0.5: "hnouvBDPUZ2&", 0.55: "CyzKOSX", 0.6: "GHNQR",
-    0.65: "wAMW%", 0.7: "m@",
+_WIDTHS = {  # DejaVu Sans Condensed (render/fonts) at em_px(size): the widest advance per character, sizes 14..30
+    0.2: "'", 0.25: "ilI,-.:;| ", 0.3: "fjtJ!()/[\\]", 0.35: 'r"', 0.4: "cszFL*?`",
+    0.45: "abdeghknopquvxyBEPSZ0123456789$_{}", 0.5: "ACDGHKNRTUVXY", 0.55: "wOQ&", 0.6: "M#+<=>^~",
+    0.65: "mW%@",
 }
 _UNITS = {ch: round(20 * w) for w, chars in _WIDTHS.items() for ch in chars}
 """The advances in twentieths of the font size: integers, so widths add up exactly (a line
@@ -56,7 +56,7 @@ def units_width(units: int, size: int) -> float:
 
 def text_size(text: str, size: int) -> tuple[float, float]:
     """An upper bound of the rendered text's width and height at font ``size``."""
-    return (units_width(text_units(text), size), 0.75 * size)
+    return (units_width(text_units(text), size), 0.8 * size)
 
 
 def text_rect(pos: Sequence[float], text: str, size: int, anchor: str = "center",

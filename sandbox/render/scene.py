@@ -65,6 +65,8 @@ DEFAULT_LAYERS = frozenset(LAYERS) - {"graph"}
 LESSON_LINES = 4
 LESSON_PANEL = 8 + 19 * LESSON_LINES
 """Pixels under the title for a lesson's step and feedback."""
+LONG_LABEL = 28
+"""A cable label longer than this (characters) is drawn smaller."""
 CABLE_ARROWS, TOUR_ARROWS = 170, 110
 """Pixels between the arrowheads that show which way a cable (robot -> anchor) or tour runs."""
 MAX_OUTLINED = 6
@@ -253,9 +255,10 @@ def _draw_cables(c: Canvas, s: Scene) -> None:
     for i, cable in enumerate(s.cables):
         col = CABLE_COLORS[i % len(CABLE_COLORS)]
         text = f"b{i + 1}: {words[i]}"
-        pos, anchor = _place(c, along([c.view.to_screen(p) for p in cable], 16), text, 20,
+        size = 20 if len(text) <= LONG_LABEL else 17  # a long word (a dense scene) in smaller type
+        pos, anchor = _place(c, along([c.view.to_screen(p) for p in cable], 16), text, size,
                              padded=True)
-        c.text(pos, text, color=col, size=20, anchor=anchor, background=(255, 255, 255, 200),
+        c.text(pos, text, color=col, size=size, anchor=anchor, background=(255, 255, 255, 200),
                screen=True)
 
 

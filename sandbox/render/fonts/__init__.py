@@ -1,4 +1,4 @@
-"""The typeface every front end draws text with: DejaVu Sans, shipped as package data.
+"""The typeface every front end draws text with: DejaVu Sans Condensed, shipped as package data.
 
 pygame's built-in font spaces letters unevenly at small sizes ("recompu ted", "ca nnot"); DejaVu
 Sans has hinting and a kerning table.  ``pygame.font`` (SDL_ttf as pygame-ce bundles it) does not
@@ -7,7 +7,9 @@ apply DejaVu's kerning, ``pygame.freetype`` does, so :func:`pygame_font` returns
 ``pygame.font.Font`` (``size``, ``render``); ``AVAV...`` is then narrower than its letters' advances
 (tests/test_fonts.py).  The TTFs and their licence (Bitstream Vera licence,
 DejaVu changes in the public domain: free to redistribute) sit beside this module, so the wheel
-carries them.  :func:`pygame_font` loads one size once; :data:`CSS_FONT_STACK` is what the
+carries them.  The condensed cut of DejaVu Sans keeps the dense scenes' labels (``cluttered-20``'s
+cable words) clear of each other at the same size (tests/test_labels.py); its letters are as
+legible, 10 % narrower.  :func:`pygame_font` loads one size once; :data:`CSS_FONT_STACK` is what the
 widget's HTML canvas asks the page for (the page's own font stack, JupyterLab's UI fonts).
 
 Sizes: :func:`pygame_font` takes pixels of the em square.  The renderer's text sizes
@@ -19,7 +21,7 @@ those sizes keeps its proportions with the new face.
 (11, 17)
 
 >>> REGULAR.name, REGULAR.is_file(), BOLD.is_file()
-('DejaVuSans.ttf', True, True)
+('DejaVuSansCondensed.ttf', True, True)
 """
 
 from __future__ import annotations
@@ -32,8 +34,8 @@ __all__ = ["FONT_DIR", "REGULAR", "BOLD", "CSS_FONT_STACK", "EM_RATIO", "KernedF
            "pygame_font"]
 
 FONT_DIR = Path(__file__).resolve().parent
-REGULAR = FONT_DIR / "DejaVuSans.ttf"
-BOLD = FONT_DIR / "DejaVuSans-Bold.ttf"
+REGULAR = FONT_DIR / "DejaVuSansCondensed.ttf"
+BOLD = FONT_DIR / "DejaVuSansCondensed-Bold.ttf"
 CSS_FONT_STACK = ('system-ui, -apple-system, blinkmacsystemfont, "Segoe UI", helvetica, arial, '
                   '"DejaVu Sans", sans-serif')
 """JupyterLab's ``--jp-ui-font-family``: the widget's canvas text matches the page around it."""
@@ -54,7 +56,7 @@ def font_path(bold: bool = False) -> Path:
 
 
 class KernedFont:
-    """DejaVu Sans through ``pygame.freetype`` with kerning, with ``pygame.font.Font``'s
+    """DejaVu Sans Condensed through ``pygame.freetype`` with kerning, with ``pygame.font.Font``'s
     ``size`` / ``render`` / ``get_height`` (boxes padded to the advances, one line height)."""
 
     def __init__(self, px: int, bold: bool = False) -> None:
@@ -86,5 +88,5 @@ class KernedFont:
 
 @lru_cache(maxsize=128)
 def pygame_font(px: int, bold: bool = False) -> KernedFont:
-    """DejaVu Sans at ``px`` pixels of the em square, kerned (cached per size)."""
+    """DejaVu Sans Condensed at ``px`` pixels of the em square, kerned (cached per size)."""
     return KernedFont(px, bold)
