@@ -10,7 +10,6 @@ from __future__ import annotations
 from typing import Any
 
 from cablebot.core import Level
-from cablebot.sandbox.render.scene import make_view
 
 __all__ = ["sketch_key", "type_key", "view_options"]
 
@@ -51,10 +50,8 @@ def sketch_key(app: Any, name: str) -> None:
     if name == "w":
         app.sketching = not app.sketching
         app.pointer.release()  # a drag in progress ends here
-        # the picture makes room under the title for the sketches' words
-        app.view = make_view(app.model.env, app.view.size, sketch=app.sketching,
-                             **view_options(app.level, app.view.size))
-        app.canvas.view = app.view
+        # without the side panel the picture makes room under the title for the sketches' words
+        app.remake_view()
         app.message = ("sketch mode: drag to draw a path (t: pull taut, c: compare, w: leave)"
                        if app.sketching else "sketch mode off")
         return

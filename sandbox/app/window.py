@@ -41,7 +41,11 @@ from cablebot.sandbox.render.backdrop import Backdrop
 from cablebot.sandbox.render.canvas import PygameCanvas
 from cablebot.sandbox.render.design import draw_design_panel
 from cablebot.sandbox.render.scene import DEFAULT_LAYERS, LAYERS, Scene, draw_scene, make_view, statics_arrows
+from cablebot.sandbox.render.view import View
 
+from .layout import DEFAULT_SIZE, fit_window, split
+from .layout import projector as projector_size
+from .side import draw_side, room_status
 from .teach import sketch_key, type_key, view_options
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
@@ -91,9 +95,10 @@ def has_display() -> bool:
 class App:
     """One level in a pygame window (or an off-screen surface when headless)."""
 
-    def __init__(self, level: Level, *, size: tuple[int, int] = (800, 800), headless: bool = False,
+    def __init__(self, level: Level, *, size: tuple[int, int] | None = None, headless: bool = False,
                  recompute: str = "process", save_path: str | Path | None = None,
-                 physics: bool = True, zoom: float = 1.0) -> None:
+                 physics: bool = True, zoom: float = 1.0, panel: bool | None = None,
+                 projector: bool = False) -> None:
         import pygame
 
         if headless:
@@ -103,26 +108,38 @@ class App:
         self.pg = pygame
         if not 0.25 <= zoom <= 4:
             raise CablebotError(f"zoom {zoom:g} out of range (0.25 .. 4)")
-        self.zoom = zoom
-        self.window = pygame.display.set_mode((round(size[0] * zoom), round(size[1] * zoom)))
-        # the scene is drawn at ``size`` and scaled to the window, so a projector gets big text
-        self.screen = self.window if zoom == 1 else pygame.Surface(size)
         # SDL falls back to an off-screen driver when no display can be opened
         self.headless = headless or pygame.display.get_driver() in ("dummy", "offscreen")
+        # the window: a side panel beside the room, never larger than the display (issue 22)
+        self.panel = (not self.headless or projector) if panel is None else panel
+        desktop = None if self.headless else (pygame.display.get_desktop_sizes() or [None])[0]
+        if projector:
+            size, zoom = projector_size(desktop or size or (1280, 720))
+        size = size or (DEFAULT_SIZE if self.panel else (800, 800))
+        size, zoom = fit_window(size, zoom, desktop)
+        self.zoom = zoom
+        flags = 0 if self.headless else pygame.RESIZABLE
+        self.window = pygame.display.set_mode((round(size[0] * zoom), round(size[1] * zoom)), flags)
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.model = Model(level, mode=recompute)
         # the what-if heat strip never blocks the frame: a "sync" app still scores it on a thread
         self.whatif = WhatIf(self.model, mode="thread" if recompute == "sync" else recompute)
-        self.view = make_view(level.environment, size, **view_options(level, size))
-        self.canvas = PygameCanvas(self.screen, self.view)
+        self.sketching = False
+        self._layout(size)
         self.backdrop = Backdrop()  # the room and the workspaces, kept while they do not change
         self.layers = set(DEFAULT_LAYERS)
         self.pointer = Pointer(self.model)
         self.playback: Playback | None = None
         self.physics = physics
-        self.show_help = self.sketching = False  # the help overlay; sketch mode (key w)
-        self.running, self.message = True, "h: help"
+        self.show_help = False  # this mode's keys (h), in the side panel
+        self.show_info = False  # the level's description (i)
+        self.mode = "explore"  # chosen by its key (modes.MODE_KEYS); see side.current_mode
+        self.scenario_rate: float | None = None  # scenario clock seconds per real second
+        self._quit_asked = False
+        self._saved_edits = 0
+        self.next_level: str | None = None  # ctrl-n at the end of a lesson: the window opens it
+        self.running, self.message = True, "h: this mode's keys"
         self.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
         self._default_save = save_path is None  # only the default folder (./cablebot-out/) is created
         self.save_error: str | None = None  # why the last ctrl-s did not save (scripts exit 2 on it)
@@ -136,6 +153,40 @@ class App:
         self._statics_key: Any = None
         self._statics: tuple[list[Any], str] = ([], "")
 
+    def _layout(self, size: tuple[int, int]) -> None:
+        """Surfaces, view and canvases for a logical ``size`` (the window is ``size x zoom``): the
+        scene in its part of the window, the side panel beside it."""
+        pg = self.pg
+        self.screen = self.window if self.zoom == 1 else pg.Surface(size)
+        self.split = split(size) if self.panel else None
+        rect = self.split.scene if self.split else (0, 0, *size)
+        self.scene_surface = self.screen.subsurface(rect) if self.split else self.screen
+        self.remake_view()
+        self.panel_canvas = PygameCanvas(self.screen, View(1, 1, size))
+        self.backdrop = Backdrop()
+
+    def remake_view(self) -> None:
+        """The room's view; with the side panel it is the same in every mode (sketch mode does
+        not move the room: the sketches' words go beside it)."""
+        size = self.scene_surface.get_size()
+        opts = view_options(self.level, size)
+        if self.split:
+            opts["lesson"] = False
+        sketch = self.sketching and not self.split
+        self.view = make_view(self.model.env, size, sketch=sketch, **opts)
+        if getattr(self, "canvas", None) is None or self.canvas.surface is not self.scene_surface:
+            self.canvas = PygameCanvas(self.scene_surface, self.view)
+        self.canvas.view = self.view
+
+    def resize(self, window_size: tuple[int, int]) -> None:
+        """The window was resized: lay the scene and the panel out again at the same zoom."""
+        w, h = max(320, window_size[0]), max(240, window_size[1])
+        if not self.headless:
+            self.window = self.pg.display.set_mode((w, h), self.pg.RESIZABLE)
+        else:
+            self.window = self.pg.display.set_mode((w, h))
+        self._layout((round(w / self.zoom), round(h / self.zoom)))
+
     # -- events -------------------------------------------------------------------------
     def handle(self, ev: Any) -> None:
         """Dispatch one pygame event; user errors become a status message, never a crash."""
@@ -144,6 +195,8 @@ class App:
         try:
             if ev.type == pg.QUIT:
                 self.running = False
+            elif ev.type == pg.VIDEORESIZE:
+                self.resize(ev.size)
             elif ev.type == pg.MOUSEBUTTONDOWN:
                 self._mouse_down(self._unzoom(ev.pos), ev.button)
             elif ev.type == pg.MOUSEMOTION:
@@ -224,9 +277,16 @@ class App:
         elif name == "d":
             self._design_key(bool(mod & pg.KMOD_SHIFT))
         elif name == "q":
-            self.running = False
+            self._quit()
         elif name == "h" or key == pg.K_F1:
             self.show_help = not self.show_help
+        elif name == "i":
+            self.show_info = not self.show_info
+            self.message = "the level's description: i hides it" if self.show_info else "description hidden"
+        elif name in ("x", "r"):
+            self._enter_mode("explore" if name == "x" else "tour")
+        elif name == "n" and mod & pg.KMOD_CTRL:
+            self._next_lesson()
         elif name in ("tab", "[", "]"):
             self._workspace_key(name, bool(mod & pg.KMOD_SHIFT))
         elif name == "s" and mod & pg.KMOD_CTRL:
@@ -255,6 +315,34 @@ class App:
             if i < len(LAYERS):
                 self.layers ^= {LAYERS[i]}
                 self.message = f"layer {LAYERS[i]} {'on' if LAYERS[i] in self.layers else 'off'}"
+
+    def _quit(self) -> None:
+        """``q``: quit, but first ask when there are edits ctrl-s has not saved."""
+        unsaved = self.model.edits != self._saved_edits
+        if unsaved and not self._quit_asked:
+            self._quit_asked = True
+            self.message = "unsaved edits: ctrl-s saves them; q again quits without saving"
+            return
+        self.running = False
+
+    def _enter_mode(self, mode: str) -> None:
+        """``x`` explore, ``r`` tour: leave sketch mode and the edit tool (the other modes have
+        their own keys: e, w, m, d)."""
+        if self.sketching:
+            sketch_key(self, "w")
+        if getattr(self.pointer, "tool", "") == "edit":
+            self.pointer.key("e", ctrl=False, shift=False)
+        self.mode = mode
+        self.message = {"explore": "explore: drag obstacles and winches, tab: next workspace",
+                        "tour": "tour: click to add tasks, space plans the tour and plays it"}[mode]
+
+    def _next_lesson(self) -> None:
+        """``ctrl-n`` after a lesson's last step: open the next lesson of the course."""
+        lesson = self.model.lesson
+        if lesson is None or not lesson.finished or lesson.lesson.next is None:
+            raise CablebotError("ctrl-n opens the next lesson once this one is complete")
+        self.next_level = lesson.lesson.next
+        self.running = False
 
     def _escape(self) -> None:
         """``escape``: stop the tour (the robot stays where it is) and the scenario playback."""
@@ -396,6 +484,7 @@ class App:
         self._may_overwrite.add(path)
         self.save_error = None
         self.message = "; ".join([f"saved {path}", *notes])
+        self._saved_edits, self._quit_asked = self.model.edits, False
         return path
 
     def screenshot(self, path: str | Path | None = None) -> Path:
@@ -441,13 +530,14 @@ class App:
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
             highlight=m.selected if m.workspaces else None, graph=self.graph(), tour=tour,
-            forces=forces[0], statics=forces[1], status=self.status(),
+            forces=forces[0], statics=forces[1], status=room_status(self) if self.split else self.status(),
             selected=self.pointer.dragged_obstacle,
             own=m.own if self.playback is None else None, ghost=ghost, pending=m.pending,
             paths=self.pointer.draft_paths(),
             cable_words=None if self.playback is not None else [str(w) or EMPTY for w in m.words()],
             sketch=m.sketch if self.sketching else None,
-            lesson=m.lesson.lines() if m.lesson is not None else (),
+            lesson=m.lesson.lines() if m.lesson is not None and self.split is None else (),
+            panels_outside=self.split is not None,
         )
         return overlay(scene, m, self.whatif)
 
@@ -488,14 +578,16 @@ class App:
     def draw(self) -> None:
         env = self.model.env
         if (self.view.width, self.view.height) != (env.width, env.height):  # the room was resized
-            self.view = self.canvas.view = make_view(env, self.view.size, sketch=self.sketching,
-                                                     **view_options(self.level, self.view.size))
+            self.remake_view()
         # sketch mode shows what words are made of: rays and obstacles, not the workspaces
         layers = self.layers - SKETCH_HIDES if self.sketching else self.layers
-        draw_scene(self.canvas, self.scene(), layers, self.backdrop)
+        scene = self.scene()
+        draw_scene(self.canvas, scene, layers, self.backdrop)
         if self.whatif.panel_open:
             draw_design_panel(self.canvas, self.whatif)
-        if self.show_help:
+        if self.split is not None:
+            self.painted = draw_side(self, self.panel_canvas, scene)
+        elif self.show_help:
             self._draw_help()
 
     def _draw_help(self) -> None:

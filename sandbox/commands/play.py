@@ -28,9 +28,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--script", metavar="FILE", help="JSON list of input events to play (headless)")
     p.add_argument("-o", "--output", metavar="FILE.png", type=output_file,
                    help="headless: the picture to write [cablebot-out/LEVEL.png]")
-    p.add_argument("--size", type=size_arg, default=(800, 800), help="scene size WxH [800x800]")
+    p.add_argument("--size", type=size_arg, default=None,
+                   help="picture size WxH [800x800; the window: 1160x800, the room and its side panel]")
     p.add_argument("--zoom", type=bounded_number(0.25, 4), default=1.0,
-                   help="window = size x zoom, text included (e.g. 1.5 on a projector) [1]")
+                   help="window = size x zoom, text included; never larger than the display [1]")
+    p.add_argument("--projector", action="store_true",
+                   help="fill the display for a room: text scaled so that body text is at least 18 px "
+                   "and the message 24 px at 1280x720")
     p.add_argument("--save", metavar="FILE", type=output_file,
                    help="where ctrl-s saves the level [cablebot-out/LEVEL-edited.json]")
     p.add_argument("--no-physics", action="store_true",
@@ -69,7 +73,7 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         app = App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
-                  recompute=args.recompute, zoom=args.zoom)
+                  recompute=args.recompute, zoom=args.zoom, projector=args.projector)
     except pygame.error as exc:  # a DISPLAY that cannot be opened: fall back to the picture
         print(f"cannot open a window ({exc}); writing the picture instead", file=sys.stderr)
         os.environ["SDL_VIDEODRIVER"] = "dummy"
@@ -78,7 +82,14 @@ def run(args: argparse.Namespace) -> int:
         app.close()
         print("no usable display; writing the picture instead", file=sys.stderr)
         return _picture(args, level)
-    return app.run()
+    code = app.run()
+    while app.next_level is not None:  # ctrl-n at the end of a lesson: the course goes on
+        from cablebot.core import load_level
+
+        app = App(load_level(app.next_level), size=args.size, physics=not args.no_physics,
+                  recompute=args.recompute, zoom=args.zoom, projector=args.projector)
+        code = app.run()
+    return code
 
 
 def _picture(args: argparse.Namespace, level: Any) -> int:
@@ -88,7 +99,8 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
 
     model = Model(level)
     scene = level_scene(level, model=model)
-    out = save_png(render_surface(scene, size=args.size), args.output or default_output(f"{level.name}.png"))
+    out = save_png(render_surface(scene, size=args.size or (800, 800)),
+                   args.output or default_output(f"{level.name}.png"))
     print(f"{level.title or level.name}: {count(len(model.workspaces), 'valid workspace')} with L = {model.limit:g}"
           + (f" ({model.error})" if model.error else ""))
     if model.workspaces:
@@ -106,7 +118,8 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
 
     steps = load_script(args.script)
     app = App(level, size=args.size, headless=headless, save_path=args.save,
-              physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom)
+              physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom,
+              projector=args.projector)
     try:
         run_script(app, steps)
         if app.save_error:

@@ -29,8 +29,9 @@ def _color(env: Environment, oid: str) -> tuple[int, int, int]:
     return obstacle_color(i)
 
 
-def draw_overlays(c: Canvas, scenario: Any, drag_panel: Sequence[str]) -> None:
-    """The scenario overlay (when ``scenario`` is a :class:`ScenarioFrame`) and the drag what-if panel."""
+def draw_overlays(c: Canvas, scenario: Any, drag_panel: Sequence[str], text: bool = True) -> None:
+    """The scenario overlay (when ``scenario`` is a :class:`ScenarioFrame`) and the drag what-if
+    panel; ``text=False`` leaves out their text boxes (the window shows them beside the room)."""
     f = scenario
     if isinstance(f, ScenarioFrame):
         if f.phase != "expectation":
@@ -41,8 +42,9 @@ def draw_overlays(c: Canvas, scenario: Any, drag_panel: Sequence[str]) -> None:
                 _marker(c, e.where, str(e.number))
             if f.configuration is not None:
                 _faces(c, f.ring)
-        _text_panel(c, f.lines, big=f.phase == "expectation")
-    if drag_panel:
+        if text:
+            _text_panel(c, f.lines, big=f.phase == "expectation")
+    if drag_panel and text:
         _text_panel(c, drag_panel, big=False)
 
 

@@ -110,6 +110,9 @@ class Scene:
     scenario: Any = None  # a scenario_play.ScenarioFrame: ghosts, motion, stages (§IV-C)
     drag_panel: Sequence[str] = ()  # the drag's stages so far and the words they produced
     strip: Any = None  # a design_view.HeatStrip: the objective along the walls for a dragged winch
+    panels_outside: bool = False
+    """The window's side panel shows the texts (sketch words, scenario and drag panels): the
+    scene draws none of them over the room."""
 
     def words(self) -> list[str]:
         """The cables' h-signature words (§II-C), read from their polylines."""
@@ -429,7 +432,7 @@ def _draw_lesson(c: Canvas, s: Scene) -> None:
 
 def _draw_sketch(c: Canvas, s: Scene) -> None:
     if s.sketch is not None:
-        draw_sketch(c, s.sketch)
+        draw_sketch(c, s.sketch, panel=not s.panels_outside)
 
 
 _PAINTERS = {
@@ -475,7 +478,7 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         canvas.labels = None
     if scene.scenario is not None or scene.drag_panel:
         with canvas.layer("scenario"):
-            draw_overlays(canvas, scene.scenario, scene.drag_panel)
+            draw_overlays(canvas, scene.scenario, scene.drag_panel, text=not scene.panels_outside)
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,

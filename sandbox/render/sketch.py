@@ -13,7 +13,7 @@ from cablebot.sandbox.model.sketch import Sketch, Sketchpad
 
 from .labels import around, arrow_marks
 
-__all__ = ["PANEL", "draw_sketch"]
+__all__ = ["PANEL", "draw_sketch", "sketch_lines"]
 
 PANEL = 8 + 19 * 5
 """Pixels under the title for the sketches' words (four sketches and the pull-taut line)."""
@@ -23,8 +23,9 @@ CANCELLED = (160, 160, 165)
 INK = (25, 25, 30)
 
 
-def draw_sketch(c: Any, pad: Sketchpad) -> None:
-    """The sketches, their numbered crossing badges and words, and the pull-taut frame."""
+def draw_sketch(c: Any, pad: Sketchpad, panel: bool = True) -> None:
+    """The sketches, their numbered crossing badges and, with ``panel``, their words under the
+    title (the window shows :func:`sketch_lines` in its side panel instead)."""
     for i, sk in enumerate(pad.sketches):
         col = _color(pad, i)
         shown = pad.taut.frames[pad.taut_index] if pad.taut and sk is pad.sketches[-1] else None
@@ -36,6 +37,15 @@ def draw_sketch(c: Any, pad: Sketchpad) -> None:
         c.circle(sk.start, 6, fill=col)
         c.circle(sk.end, 6, fill=(255, 255, 255), outline=col, width=3)
         _badges(c, sk, col)
+    if not panel:
+        return
+    c.panel((0, 28, c.view.size[0], PANEL), (255, 255, 255, 235))
+    for i, (line, col) in enumerate(sketch_lines(pad)):
+        c.text((10, 40 + 19 * i), line, color=col, size=19, anchor="midleft", screen=True)
+
+
+def sketch_lines(pad: Sketchpad) -> list[tuple[str, tuple[int, int, int]]]:
+    """Each kept sketch's words (and the pull-taut frame), in its colour, for a panel."""
     lines = [(f"sketch {pad.numbers[i]}: {sk.describe()}", _color(pad, i))
              for i, sk in enumerate(pad.sketches)]
     if pad.taut is not None:
@@ -43,11 +53,7 @@ def draw_sketch(c: Any, pad: Sketchpad) -> None:
         lines.append((f"pull taut: frame {k + 1}/{len(pad.taut.frames)}, word "
                       f"{pad.taut.words[k] or EMPTY}, length {pad.taut.lengths[k]:.1f}",
                       _color(pad, len(pad.sketches) - 1)))
-    c.panel((0, 28, c.view.size[0], PANEL), (255, 255, 255, 235))
-    if not lines:
-        lines = [("sketch mode: drag to draw a path; every ray crossing writes a letter", INK)]
-    for i, (line, col) in enumerate(lines):
-        c.text((10, 40 + 19 * i), line, color=col, size=19, anchor="midleft", screen=True)
+    return lines or [("sketch mode: drag to draw a path; every ray crossing writes a letter", INK)]
 
 
 def _badges(c: Any, sk: Sketch, col: tuple[int, int, int]) -> None:

@@ -1,0 +1,88 @@
+"""The window's side panel: what a person must read, beside the room (issue 22).
+
+:func:`side_sections` gathers, for the window's current mode (:func:`current_mode`), the mode
+bar, the message (the last thing the app said: a lesson's feedback, compare's verdict, a refusal
+and its reason; kept until the next one), the lesson's step, this mode's keys (``h``), the
+level's description (``i``), the sketches' words, the scenario's and the drag's stages, and the
+diagnostics (frame rate, recompute time; small, in the corner).  :func:`draw_side` paints them
+with :func:`cablebot.sandbox.app.layout.draw_panel`.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from cablebot.sandbox.controller.whatif import scenario_state
+from cablebot.sandbox.model.modes import help_rows, mode_bar
+from cablebot.sandbox.render.sketch import sketch_lines
+
+from .layout import Painted, Section, draw_panel
+
+__all__ = ["current_mode", "side_sections", "draw_side", "diagnostics", "room_status"]
+
+
+def current_mode(app: Any) -> str:
+    """The mode the window is in: chosen by its key, or implied by what is playing or open."""
+    if app.sketching:
+        return "sketch"
+    if app.whatif.panel_open:
+        return "design"
+    if app.model.scenario is not None:
+        return "scenarios"
+    if getattr(app.pointer, "tool", "") == "edit":
+        return "edit"
+    if app.playback is not None:
+        return "tour"
+    return str(getattr(app, "mode", "explore"))
+
+
+def diagnostics(app: Any) -> list[str]:
+    """Numbers for whoever runs the software, not for the room: fps and the recompute time."""
+    m = app.model
+    out = [f"{1 / app.frame_seconds:.0f} fps" if app.frame_seconds > 0 else ""]
+    if m.seconds is not None:
+        out.append(f"recomputed in {1000 * m.seconds:.0f} ms")
+    if app.plan_seconds is not None and app.playback is not None:
+        out.append(f"planned in {1000 * app.plan_seconds:.0f} ms")
+    return [x for x in out if x]
+
+
+def room_status(app: Any) -> str:
+    """The scene's status line without the message and the diagnostics (they have their places)."""
+    m = app.model
+    parts = [p for p in m.status_parts() if not p.startswith("recomputed in")]
+    if m.scenario is not None:
+        parts.append(scenario_state(m.scenario))
+    if app.playback is not None:
+        parts += app.playback.status_parts()
+    return "  |  ".join(parts)
+
+
+def side_sections(app: Any, scene: Any) -> list[Section]:
+    mode = current_mode(app)
+    out = [Section("modes", mode_bar(), current=mode)]
+    if app.message:
+        out.append(Section("message", [app.message]))
+    lesson = app.model.lesson
+    if lesson is not None:
+        out.append(Section("lesson", lesson.lines(), title=app.level.title))
+    if app.show_help:
+        out.append(Section("info", [f"{k}: {what}" for k, what in help_rows(mode)], title=f"{mode} mode: keys"))
+    if getattr(app, "show_info", False) and app.level.description:
+        out.append(Section("info", [app.level.description], title="about this level"))
+    if app.sketching:
+        out.append(Section("detail", [line for line, _col in sketch_lines(app.model.sketch)]))
+    frame = scene.scenario
+    if frame is not None and getattr(frame, "lines", None):
+        slow = getattr(app, "scenario_rate", None)
+        clock = [f"the clock runs at {slow:.2f} x real time (physics)"] if slow is not None and slow < 0.95 else []
+        out.append(Section("detail", [*frame.lines, *clock]))
+    if scene.drag_panel:
+        out.append(Section("detail", list(scene.drag_panel)))
+    out.append(Section("diag", diagnostics(app)))
+    return out
+
+
+def draw_side(app: Any, canvas: Any, scene: Any) -> Painted:
+    """Paint the side panel into the window's panel rectangle."""
+    return draw_panel(canvas, app.split.panel, side_sections(app, scene))
