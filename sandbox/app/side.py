@@ -65,7 +65,8 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("message", [app.message]))
     lesson = app.model.lesson
     if lesson is not None:
-        out.append(Section("lesson", lesson.lines(), title=app.level.title))
+        lines = [line for line in lesson.lines() if line != app.message]  # the message says it already
+        out.append(Section("lesson", lines, title=app.level.title))
     if app.show_help:
         out.append(Section("info", [f"{k}: {what}" for k, what in help_rows(mode)], title=f"{mode} mode: keys"))
     if getattr(app, "show_info", False) and app.level.description:

@@ -113,10 +113,10 @@ class App:
         # the window: a side panel beside the room, never larger than the display (issue 22)
         self.panel = (not self.headless or projector) if panel is None else panel
         desktop = None if self.headless else (pygame.display.get_desktop_sizes() or [None])[0]
-        if projector:
+        if projector:  # the whole display (its size is the window's, so nothing to fit)
             size, zoom = projector_size(desktop or size or (1280, 720))
-        size = size or (DEFAULT_SIZE if self.panel else (800, 800))
-        size, zoom = fit_window(size, zoom, desktop)
+        else:
+            size, zoom = fit_window(size or (DEFAULT_SIZE if self.panel else (800, 800)), zoom, desktop)
         self.zoom = zoom
         flags = 0 if self.headless else pygame.RESIZABLE
         self.window = pygame.display.set_mode((round(size[0] * zoom), round(size[1] * zoom)), flags)
