@@ -42,8 +42,9 @@ def diagnostics(app: Any) -> list[str]:
     out = [f"{1 / app.frame_seconds:.0f} fps" if app.frame_seconds > 0 else ""]
     if m.seconds is not None:
         out.append(f"recomputed in {1000 * m.seconds:.0f} ms")
-    if app.plan_seconds is not None and app.playback is not None:
-        out.append(f"planned in {1000 * app.plan_seconds:.0f} ms")
+    planned = app.controller.plan_seconds
+    if planned is not None and app.playback is not None:
+        out.append(f"planned in {1000 * planned:.0f} ms")
     return [x for x in out if x]
 
 
