@@ -22,6 +22,7 @@ from cablebot.sandbox.render.canvas import RecordingCanvas
 from cablebot.sandbox.render.fonts import em_px, pygame_font
 from cablebot.sandbox.render.labels import LabelPlacer, around, circle_rect, overlap, text_rect, text_size
 from cablebot.sandbox.render.scene import DEFAULT_LAYERS, draw_scene, info_fit, make_view
+from tests.test_sketch import _drag_steps
 
 pygame = pytest.importorskip("pygame")
 
@@ -259,3 +260,54 @@ def test_obstacle_boxes_to_avoid_are_the_boxes_of_their_screen_points(seed):
     for box, o in zip(got, env.obstacles, strict=True):
         xs, ys = zip(*(view.to_screen(q) for q in o.points))
         assert box == [min(xs), min(ys), max(xs), max(ys)]
+
+
+# -- panels (issue 22): nothing a person must read covers a label, a ray letter or an anchor ----------
+PANEL_STATES = [
+    ("lesson-1-words", [{"do": "key", "key": "w"}, *_drag_steps([(100, 160), (30, 160)])]),
+    ("two-obstacles", [{"do": "key", "key": "h"}, {"do": "key", "key": "i"}]),
+    ("paper-fig10", [{"do": "key", "key": "m"}, {"do": "wait", "frames": 90}]),
+    ("paper-fig10", [{"do": "mouse_down", "world": [35, 125]}, {"do": "mouse_move", "world": [35, 150]},
+                     *({"do": "mouse_move", "world": [35 + 10 * k, 150]} for k in range(1, 9))]),  # mid-drag
+    ("lesson-6-moving", [{"do": "key", "key": "return"}]),
+    ("cluttered-20", []),
+]
+
+
+def _recorded_window(name, steps, size):
+    """The window (side panel, projector layout at ``size``) after ``steps``; its scene recorded."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
+
+    app = App(load_level(name), headless=True, recompute="sync", physics=False, panel=True, projector=True,
+              size=size)
+    try:
+        run_script(app, steps)
+        app.draw()
+        canvas = RecordingCanvas(app.view)
+        scene = app.scene()
+        draw_scene(canvas, scene, app.controller.shown_layers())
+        return app.split, app.painted, canvas
+    finally:
+        app.close()
+
+
+@pytest.mark.parametrize("name, steps, size", [(n, s, (1280, 720)) for n, s in PANEL_STATES]
+                         + [(*PANEL_STATES[1], (1920, 1080))],
+                         ids=[f"{n}-{i}" for i, (n, _s) in enumerate(PANEL_STATES)] + ["two-obstacles-1080p"])
+def test_no_panel_covers_a_label_a_ray_letter_or_an_anchor(name, steps, size):
+    split, painted, canvas = _recorded_window(name, [dict(s) for s in steps], size)
+    sx, sy, sw, sh = split.scene
+    labels, markers = _boxes(canvas)
+    anchors = [r for r, call in markers if call.layer == "anchors"]
+    assert labels and anchors
+    panels = [(kind, (x, y, x + w, y + h)) for kind, (x, y, w, h) in painted.rects]
+    assert {k for k, _ in panels} >= {"modes", "diag"}
+    # the scene draws no text box of its own over the room: lesson, sketch words, scenario, drag stages
+    in_scene = [c for c in canvas.calls if c.op == "panel" and c.layer in ("scenario", "sketch")]
+    assert not in_scene, [c.layer for c in in_scene]
+    for rect, call in labels + [(r, None) for r in anchors]:
+        what = call.args["text"] if call is not None else "an anchor"
+        assert rect[2] <= sx + sw + 1, f"{what} sticks out of the room's part of the window into the panel"
+        for kind, p in panels:
+            assert overlap(rect, p) == 0, f"the {kind} panel covers {what!r}"
