@@ -121,3 +121,39 @@ def test_the_scenario_buttons_play_and_step_in_the_page():
         first = Model(load_level("paper-fig10")).play_scenarios().stops()[0]
         page.wait(lambda d: clock()[0] == "paused", timeout=60)
         assert clock()[1] == pytest.approx(first, abs=0.05), page.status()
+
+
+CUT_LABELS = """
+const out = [];
+const sel = '.jupyter-button, .widget-label, .widget-label-basic, .widget-toggle-button, ' +
+            '.widget-checkbox label, .widget-dropdown > select, .lm-TabBar-tabLabel';
+for (const e of document.querySelectorAll(sel)) {
+  if (!e.offsetParent) continue;  // on a tab not shown
+  if (e.scrollWidth > e.clientWidth + 1) out.push([(e.textContent || e.value || '').trim(), e.scrollWidth, e.clientWidth]);
+}
+return out;"""
+
+
+def test_every_control_fits_its_label_at_1000_px_in_each_tab():
+    """Issue 22: at 1000 px no button, label, tab title or dropdown cuts its text (the text's
+    scrollWidth fits its box's clientWidth), on every tab; a lesson's tab shows only its controls."""
+    import time
+
+    with browser.LivePage("lesson-3-homology") as page:
+        d = page.driver
+        d.set_window_size(1000, 1000)
+        time.sleep(1.5)
+        tabs = d.find_elements("css selector", ".lm-TabBar-tab")
+        assert [t.text for t in tabs] == ["lesson", "explore", "edit", "sketch", "tour", "scenarios", "design"]
+        seen = {}
+        for tab in tabs:
+            tab.click()
+            page.wait(lambda _d, tab=tab: "lm-mod-current" in tab.get_attribute("class"))
+            time.sleep(0.3)
+            assert d.execute_script(CUT_LABELS) == [], tab.text
+            seen[tab.text] = sorted(d.execute_script(
+                "return [...document.querySelectorAll('.jupyter-button')].filter(e => e.offsetParent)"
+                ".map(e => e.textContent.trim())"))
+        # lesson 3 names sketch, compare and pull taut (and the course goes on): nothing else
+        assert seen["lesson"] == sorted(["sketch a path", "pull taut", "compare", "next lesson ▶", "about this level"])
+        assert len(seen["edit"]) > len(seen["lesson"])

@@ -155,7 +155,8 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
         its steps use); every row wraps, so no label is cut in a narrow page."""
         w = self.w
         if getattr(self, "_tabs", None) is None:
-            self._tabs = w.Tab()
+            # wide enough for every tab's title; a narrow page puts the tabs under the canvas
+            self._tabs = w.Tab(layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 auto"))
             self._tabs.add_class("cablebot-tabs")
             self._refresh_tabs()
         return w.VBox([w.HBox([self.canvas, self._tabs], layout=w.Layout(align_items="flex-start",
@@ -399,6 +400,10 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
             self.redraw()
         if self.controller.animating:
             self._later("tick", TICK, self._tick)
+
+
+TABS_MIN_WIDTH = 560
+"""Pixels the tab bar needs for its seven titles (lesson, explore, edit, sketch, tour, scenarios, design)."""
 
 
 def _fit(w: Any, box: Any) -> Any:
