@@ -103,6 +103,8 @@ def test_the_scenario_buttons_play_and_step_in_the_page():
     from cablebot.sandbox.model.model import Model
 
     with browser.LivePage("paper-fig10") as page:
+        next(t for t in page.driver.find_elements("css selector", ".lm-TabBar-tab") if t.text == "scenarios").click()
+
         def button(text):
             return next(b for b in page.driver.find_elements("css selector", "button") if b.text.strip() == text)
 

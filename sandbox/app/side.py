@@ -18,7 +18,7 @@ from cablebot.sandbox.render.sketch import sketch_lines
 
 from .layout import Painted, Section, draw_panel
 
-__all__ = ["current_mode", "side_sections", "draw_side", "diagnostics", "room_status"]
+__all__ = ["current_mode", "side_sections", "draw_side", "diagnostics", "room_status", "scenario_rate"]
 
 
 def current_mode(app: Any) -> str:
@@ -34,6 +34,16 @@ def current_mode(app: Any) -> str:
     if app.playback is not None:
         return "tour"
     return str(getattr(app, "mode", "explore"))
+
+
+def scenario_rate(app: Any) -> float:
+    """Scenario seconds per real second: each frame advances the clock by one tick (1/60 s), and
+    a frame takes ``frame_seconds`` of work (physics included) or the tick, whichever is longer."""
+    tick = 1 / 60
+    sp = app.model.scenario
+    if sp is None or getattr(sp, "paused", False) or getattr(sp, "finished", False):
+        return 1.0
+    return tick / max(tick, app.frame_seconds)
 
 
 def diagnostics(app: Any) -> list[str]:
@@ -76,9 +86,10 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("detail", [line for line, _col in sketch_lines(app.model.sketch)]))
     frame = scene.scenario
     if frame is not None and getattr(frame, "lines", None):
-        slow = getattr(app, "scenario_rate", None)
-        clock = [f"the clock runs at {slow:.2f} x real time (physics)"] if slow is not None and slow < 0.95 else []
-        out.append(Section("detail", [*frame.lines, *clock]))
+        rate = scenario_rate(app)
+        why = " (the physics takes longer than a frame)" if app.controller.physics else ""
+        clock = [f"the scenario clock runs at {rate:.2f} x real time{why}"] if rate < 0.95 else []
+        out.append(Section("detail", [*clock, *frame.lines]))
     if scene.drag_panel:
         out.append(Section("detail", list(scene.drag_panel)))
     out.append(Section("diag", diagnostics(app)))
