@@ -54,27 +54,11 @@ def window_steps(item):
     raise AssertionError(item)
 
 
-@pytest.fixture
-def window():
-    from cablebot.sandbox.app.window import App
-
-    apps = []
-
-    def make(name):
-        app = App(load_level(name), headless=True, size=(600, 600), recompute="sync", physics=False)
-        apps.append(app)
-        return app
-
-    yield make
-    for app in apps:
-        app.close()
-
-
 @pytest.mark.parametrize("name", COURSE)
-def test_every_lesson_completed_in_the_window(window, name):
+def test_every_lesson_completed_in_the_window(make_app, name):
     from cablebot.sandbox.app.script import app_state, run_script
 
-    app = window(name)
+    app = make_app(load_level(name))
     student = CoreStudent(load_level(name))
     steps = app.model.lesson.lesson.steps
     for k, inputs in enumerate(SOLUTIONS[name]):
