@@ -183,7 +183,8 @@ def test_levels_lists_every_builtin_level_with_its_title(capsys):
     for row in rows:
         name, title = row.split(None, 1)
         assert want[name] == title.strip()
-    assert {"lesson-1-words", "lesson-2-workspaces", "lesson-3-moving"} <= set(want)
+    course = ("words", "cancellation", "homology", "loops", "workspaces", "moving", "tour")
+    assert {f"lesson-{i}-{t}" for i, t in enumerate(course, 1)} <= set(want)
 
 
 def test_the_window_says_which_limit_it_chose_for_a_level_without_one(no_limit):

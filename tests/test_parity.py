@@ -32,7 +32,7 @@ pygame = pytest.importorskip("pygame")
 pytest.importorskip("ipycanvas")
 
 SIZE = 600
-LEVELS = ("one-square", "paper-fig7", "lesson-2-workspaces", "lesson-3-moving")
+LEVELS = ("one-square", "paper-fig7", "lesson-5-workspaces", "lesson-6-moving")
 EXAMPLES = 100 if os.environ.get("HYPOTHESIS_PROFILE") == "thorough" else 5
 
 PREDICTIONS = ("a", "b^-1 a b", "a b", "(empty)")
@@ -267,15 +267,15 @@ def test_a_tour_outside_the_cables_own_workspace_is_refused_by_both() -> None:
          keys=("tasks", "highlighted", "tour"))
 
 
-def test_lesson_2_is_checked_after_a_workspace_step() -> None:
-    """Lesson 2 is met by stepping to a workspace larger than 20,000: the widget must check the
+def test_lesson_5_is_checked_after_a_workspace_step() -> None:
+    """Lesson 5 (workspaces) is met by stepping to a workspace larger than 20,000: the widget must check the
     lesson after that action, as the window does."""
-    _run("lesson-2-workspaces", [("workspace_step", 1)] * 4, keys=("highlighted", "lesson"))
+    _run("lesson-5-workspaces", [("workspace_step", 1)] * 4, keys=("highlighted", "lesson"))
 
 
-def test_lesson_3_is_checked_after_a_drag() -> None:
-    """Lesson 3 is met by a prediction and a drag of a over b's ray: checked after the drag."""
-    _run("lesson-3-moving", [("predict", "b^-1 a b"), ("drag obstacle", 0, 0, 25), ("drag obstacle", 0, 80, 0)],
+def test_lesson_6_is_checked_after_a_drag() -> None:
+    """Lesson 6 (moving obstacles) is met by a prediction and a drag of a over b's ray: checked after the drag."""
+    _run("lesson-6-moving", [("predict", "b^-1 a b"), ("drag obstacle", 0, 0, 25), ("drag obstacle", 0, 80, 0)],
          keys=("obstacles", "cable words", "lesson"))
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +34,11 @@ from cablebot.sandbox.render.backdrop import Backdrop
 from cablebot.sandbox.render.canvas import PygameCanvas
 from cablebot.sandbox.render.design import draw_design_panel
 from cablebot.sandbox.render.scene import Scene, draw_scene, make_view
+from cablebot.sandbox.render.view import View
+
+from .layout import DEFAULT_SIZE, fit_window, split
+from .layout import projector as projector_size
+from .side import draw_side, room_status
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
 
@@ -66,9 +72,10 @@ def has_display() -> bool:
 class App(FrontEnd):
     """One level in a pygame window (or an off-screen surface when headless)."""
 
-    def __init__(self, level: Level, *, size: tuple[int, int] = (800, 800), headless: bool = False,
+    def __init__(self, level: Level, *, size: tuple[int, int] | None = None, headless: bool = False,
                  recompute: str = "process", save_path: str | Path | None = None,
-                 physics: bool = True, zoom: float = 1.0) -> None:
+                 physics: bool = True, zoom: float = 1.0, panel: bool | None = None,
+                 projector: bool = False) -> None:
         import pygame
 
         if headless:
@@ -78,26 +85,63 @@ class App(FrontEnd):
         self.pg = pygame
         if not 0.25 <= zoom <= 4:
             raise CablebotError(f"zoom {zoom:g} out of range (0.25 .. 4)")
-        self.zoom = zoom
-        self.window = pygame.display.set_mode((round(size[0] * zoom), round(size[1] * zoom)))
-        # the scene is drawn at ``size`` and scaled to the window, so a projector gets big text
-        self.screen = self.window if zoom == 1 else pygame.Surface(size)
         # SDL falls back to an off-screen driver when no display can be opened
         self.headless = headless or pygame.display.get_driver() in ("dummy", "offscreen")
+        # the window: a side panel beside the room, never larger than the display (issue 22)
+        self.panel = (not self.headless or projector) if panel is None else panel
+        displays = [] if self.headless else pygame.display.get_desktop_sizes()
+        desktop = displays[0] if displays else None
+        if projector:  # the whole display (its size is the window's, so nothing to fit)
+            size, zoom = projector_size(desktop or size or (1280, 720))
+        else:
+            size, zoom = fit_window(size or (DEFAULT_SIZE if self.panel else (800, 800)), zoom, desktop)
+        self.zoom = zoom
+        flags = 0 if self.headless else pygame.RESIZABLE
+        self.window = pygame.display.set_mode((round(size[0] * zoom), round(size[1] * zoom)), flags)
         pygame.display.set_caption(f"cablebot - {level.title or level.name}")
         self.level = level
         self.controller = c = Controller(level, recompute=recompute, physics=physics)
         c.save_path = Path(save_path) if save_path else default_output(f"{level.name}-edited.json")
         c.default_save = save_path is None  # only the default folder (./cablebot-out/) is created
-        self.view = make_view(level.environment, size, lesson=level.lesson is not None)
-        self.canvas = PygameCanvas(self.screen, self.view)
-        self._view_key = self._wanted_view()
-        c.pixel = 1 / self.view.scale
-        self.backdrop = Backdrop()  # the room and the workspaces, kept while they do not change
-        self.show_help = False
+        self._layout(size)
+        self.show_help = False  # this mode's keys (h), in the side panel
+        self.show_info = False  # the level's description (i)
+        self.mode = "explore"  # chosen by its key (modes.MODE_KEYS); see side.current_mode
+        self._quit_asked = False
+        self.next_level: str | None = None  # ctrl-n at the end of a lesson: the window opens it
+        self.painted: Any = None  # what the side panel drew where (tests)
         self.running = True
         self.shots = self.frames = 0
         self.frame_seconds = 1 / FPS
+
+    def _layout(self, size: tuple[int, int]) -> None:
+        """Surfaces, view and canvases for a logical ``size`` (the window is ``size x zoom``): the
+        scene in its part of the window, the side panel beside it."""
+        self.screen = self.window if self.zoom == 1 else self.pg.Surface(size)
+        self.split = split(size) if self.panel else None
+        rect = self.split.scene if self.split else (0, 0, *size)
+        self.scene_surface = self.screen.subsurface(rect) if self.split else self.screen
+        self.canvas = PygameCanvas(self.scene_surface, View(1, 1, self.scene_surface.get_size()))
+        self.remake_view()
+        self.panel_canvas = PygameCanvas(self.screen, View(1, 1, size))
+        self.backdrop = Backdrop()  # the room and the workspaces, kept while they do not change
+
+    def remake_view(self) -> None:
+        """The room's view.  With the side panel it is the same in every mode: sketch mode does
+        not move the room (the sketches' words and the lesson go beside it)."""
+        c = self.controller
+        size = self.scene_surface.get_size()
+        panel = self.split is not None
+        self.view = self.canvas.view = make_view(c.model.env, size, sketch=c.sketching and not panel,
+                                                 lesson=self.level.lesson is not None and not panel)
+        self._view_key = self._wanted_view()
+        c.pixel = 1 / self.view.scale
+
+    def resize(self, window_size: tuple[int, int]) -> None:
+        """The window was resized: lay the scene and the panel out again at the same zoom."""
+        w, h = max(320, window_size[0]), max(240, window_size[1])
+        self.window = self.pg.display.set_mode((w, h), 0 if self.headless else self.pg.RESIZABLE)
+        self._layout((round(w / self.zoom), round(h / self.zoom)))
 
     @property
     def drag(self) -> Drag | None:
@@ -111,6 +155,8 @@ class App(FrontEnd):
         try:
             if ev.type == pg.QUIT:
                 self.running = False
+            elif ev.type == pg.VIDEORESIZE:
+                self.resize(ev.size)
             elif ev.type == pg.MOUSEBUTTONDOWN:
                 pos = self._unzoom(ev.pos)
                 c.press(self.view.to_world(pos), ev.button, inside=self.view.contains_screen(pos))
@@ -130,6 +176,9 @@ class App(FrontEnd):
     def _key(self, ev: Any) -> None:
         pg, c = self.pg, self.controller
         name = "f1" if ev.key == pg.K_F1 else pg.key.name(ev.key)
+        if not c.typing and name == "n" and ev.mod & pg.KMOD_CTRL:
+            self.next_lesson()
+            return
         if not c.typing and name in WINDOW_KEYS:
             WINDOW_KEYS[name](self)
             return
@@ -170,6 +219,38 @@ class App(FrontEnd):
         self.show_help = not self.show_help
 
     def quit(self) -> None:
+        """``q``: quit, but first ask when there are edits ctrl-s has not saved."""
+        if self.controller.unsaved and not self._quit_asked:
+            self._quit_asked = True
+            self.message = "unsaved edits: ctrl-s saves them; q again quits without saving"
+            return
+        self.running = False
+
+    def toggle_info(self) -> None:
+        """``i``: the level's description in the side panel."""
+        self.show_info = not self.show_info
+        self.message = "the level's description is beside the room (i hides it)" if self.show_info \
+            else "description hidden"
+
+    def enter_mode(self, mode: str) -> None:
+        """``x`` explore, ``r`` tour: leave sketch mode and the edit tool (the other modes have
+        their own keys: e, w, m, d)."""
+        c = self.controller
+        if c.sketching:
+            c.set_sketching(False)
+        if getattr(c.pointer, "tool", "") == "edit":
+            c.key("e")
+        self.mode = mode
+        self.message = {"explore": "explore: drag obstacles and winches; tab: the next workspace",
+                        "tour": "tour: click to add tasks; space plans the tour and plays it"}[mode]
+
+    def next_lesson(self) -> None:
+        """``ctrl-n`` after a lesson's last step: the window closes and the next lesson opens."""
+        lesson = self.model.lesson
+        if lesson is None or not lesson.finished or lesson.lesson.next is None:
+            self.message = "ctrl-n opens the next lesson once this one is complete"
+            return
+        self.next_level = lesson.lesson.next
         self.running = False
 
     # -- frame --------------------------------------------------------------------------
@@ -177,7 +258,10 @@ class App(FrontEnd):
         self.controller.tick(dt)
 
     def scene(self) -> Scene:
-        return self.controller.scene(extra=self._fps())
+        if self.split is None:
+            return self.controller.scene(extra=self._fps())
+        # beside the room: the message, the lesson, the diagnostics; the room keeps its own state
+        return replace(self.controller.scene(), status=room_status(self), lesson=(), panels_outside=True)
 
     def status(self) -> str:
         return self.controller.status(extra=self._fps())
@@ -194,14 +278,14 @@ class App(FrontEnd):
     def draw(self) -> None:
         c = self.controller
         if self._wanted_view() != self._view_key:  # the room was resized, or sketch mode's panel
-            self.view = self.canvas.view = make_view(c.model.env, self.view.size, sketch=c.sketching,
-                                                     lesson=self.level.lesson is not None)
-            self._view_key = self._wanted_view()
-            c.pixel = 1 / self.view.scale
-        draw_scene(self.canvas, self.scene(), c.shown_layers(), self.backdrop)
+            self.remake_view()
+        scene = self.scene()
+        draw_scene(self.canvas, scene, c.shown_layers(), self.backdrop)
         if c.whatif.panel_open:
             draw_design_panel(self.canvas, c.whatif)
-        if self.show_help:
+        if self.split is not None:
+            self.painted = draw_side(self, self.panel_canvas, scene)
+        elif self.show_help:
             self._draw_help()
 
     def _draw_help(self) -> None:
@@ -263,5 +347,6 @@ class App(FrontEnd):
 
 WINDOW_KEYS: dict[str, Callable[[App], object]] = {
     "q": App.quit, "h": App.toggle_help, "f1": App.toggle_help, "p": lambda app: app.screenshot(),
+    "i": App.toggle_info, "x": lambda app: app.enter_mode("explore"), "r": lambda app: app.enter_mode("tour"),
 }
 """The window's own keys (the controller's are :data:`cablebot.sandbox.controller.keys.KEYS`)."""

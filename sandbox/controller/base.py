@@ -121,10 +121,15 @@ class ControllerBase:
         said = tick_scenarios(m, 0.0, self._scenario_edits)
         if said is not None:
             self.message = said
-        if m.lesson is not None and m.lesson.update():
+        if m.lesson is not None and m.lesson.update(tour_done=self.tour_done):
             self.message = m.lesson.feedback
         if touring and self.playback is None and "tour stopped" not in self.message:
             self.message = f"tour stopped where the robot was; {self.message}"
+
+    @property
+    def tour_done(self) -> bool:
+        """Has the tour played to its end (a lesson step can ask for that)?"""
+        return self.playback is not None and self.playback.finished
 
     def end_tour(self) -> None:
         """Stop the tour and keep its state: the robot and cables stay where the tour left them
@@ -147,7 +152,7 @@ class ControllerBase:
         if self.playback is not None:
             self.playback.advance(dt)
         m.sketch.advance(dt)
-        if m.lesson is not None and m.lesson.update():
+        if m.lesson is not None and m.lesson.update(tour_done=self.tour_done):
             self.message = m.lesson.feedback
         self.message = tick_scenarios(m, dt, self._scenario_edits) or self.message
         return fresh or self.animating

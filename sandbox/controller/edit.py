@@ -299,8 +299,14 @@ class EditActions(ControllerBase):
             raise CablebotError(self.save_error) from None
         self._may_overwrite.add(target)
         self.save_error = None
+        self.saved_edits = self.model.edits
         self.message = "; ".join([f"saved {target}", *notes])
         return target
+
+    @property
+    def unsaved(self) -> bool:
+        """Are there edits since the level was opened or last saved (``q`` asks first)?"""
+        return bool(self.model.edits != getattr(self, "saved_edits", 0))
 
     @action
     def show_path(self, points: Sequence[Sequence[float]], label: str = "",

@@ -41,6 +41,10 @@ class WidgetHost:
         """Call ``fn``, showing a :class:`~cablebot.core.errors.CablebotError` as the message."""
         raise NotImplementedError
 
+    def load(self, level: Any) -> None:
+        """Open another level (the widget defines it)."""
+        raise NotImplementedError
+
     def _do(self, fn: Callable[..., R], *args: Any, selected: str | None = None, **kwargs: Any) -> R:
         """Call a controller action, then refresh the controls and the canvas."""
         raise NotImplementedError

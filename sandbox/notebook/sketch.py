@@ -10,10 +10,12 @@ the canvas draws instead of dragging.
 
 from __future__ import annotations
 
+import html
 from collections.abc import Sequence
 from typing import Any
 
-from cablebot.core import Word
+from cablebot.core import CablebotError, Word
+from cablebot.sandbox.model.modes import WIDGET_BUTTONS
 
 from .host import WidgetHost, running_loop
 
@@ -38,11 +40,34 @@ class SketchControls(WidgetHost):
         self.compare_button.on_click(lambda _: g(self.compare))
         self.clear_sketch_button.on_click(lambda _: g(self.clear_sketches))
         self.predict_button.on_click(lambda _: g(self.predict, self.prediction.value))
+        b = WIDGET_BUTTONS
+        self.lower_button, self.raise_button, self.next_lesson_button, self.about_button = (
+            w.Button(description=b[k], layout=small) for k in ("lower_limit", "raise_limit", "next_lesson", "info"))
+        self.about = w.HTML()
+        self.lower_button.on_click(lambda _: g(self._do, self.controller.bump_limit, False))
+        self.raise_button.on_click(lambda _: g(self._do, self.controller.bump_limit, True))
+        self.next_lesson_button.on_click(lambda _: g(self.next_lesson))
+        self.about_button.on_click(lambda _: g(self.toggle_about))
 
     def _sketch_box(self) -> Any:
         return self.w.VBox([
             self.w.HBox([self.sketch_toggle, self.taut_button, self.compare_button, self.clear_sketch_button]),
             self.w.HBox([self.prediction, self.predict_button])])  # a lesson step's prediction
+
+    # -- lessons (their texts name these buttons: modes.WIDGET_NAMES) --------------------
+    def next_lesson(self) -> None:
+        """Open the lesson the course takes next."""
+        lesson = self.controller.model.lesson
+        nxt = lesson.lesson.next if lesson is not None else None
+        if nxt is None:
+            raise CablebotError("this is not a lesson with a next one")
+        self.load(nxt)
+
+    def toggle_about(self) -> None:
+        """Show or hide the level's description (the window's ``i``)."""
+        self.about.value = "" if self.about.value else (
+            "<div style='max-width:440px;font-size:15px;line-height:1.45'>"
+            f"{html.escape(self.level.description)}</div>")
 
     def _sync_sketch_controls(self) -> None:
         self.sketch_toggle.value = self.controller.sketching

@@ -66,13 +66,20 @@ class WhatIfControls(WidgetHost):
         self.close_design_button.on_click(lambda _b: g(self.close_design))
 
     def _whatif_box(self) -> Any:
+        return self.w.VBox([self._scenario_box(), self._design_box()])
+
+    def _scenario_box(self) -> Any:
         w = self.w
         return w.VBox([
             w.HBox([self.scenario_picker, self.scenario_play_button, self.stage_back_button,
-                    self.stage_next_button, self.scenario_stop_button]),
-            self.scenario_clock,
+                    self.stage_next_button, self.scenario_stop_button], layout=w.Layout(flex_flow="row wrap")),
+            self.scenario_clock])
+
+    def _design_box(self) -> Any:
+        w = self.w
+        return w.VBox([
             w.HBox([self.design_button, self.objective_button, self.design_picker, self.apply_button,
-                    self.close_design_button]),
+                    self.close_design_button], layout=w.Layout(flex_flow="row wrap")),
             self.design_html])
 
     def _new_whatif(self) -> None:

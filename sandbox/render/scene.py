@@ -70,6 +70,8 @@ BACKDROP_LAYERS = frozenset({"workspaces", "wrench"})
 LESSON_LINES = 4
 LESSON_PANEL = 8 + 19 * LESSON_LINES
 """Pixels under the title for a lesson's step and feedback."""
+LONG_LABEL = 28
+"""A cable label longer than this (characters) is drawn smaller."""
 CABLE_ARROWS, TOUR_ARROWS = 170, 110
 """Pixels between the arrowheads that show which way a cable (robot -> anchor) or tour runs."""
 MAX_OUTLINED = 6
@@ -116,6 +118,9 @@ class Scene:
     heat: Any = None
     """A :class:`cablebot.sandbox.render.heat.HeatMap`: the capacity margin over the chosen
     workspace (issue 25), drawn by the ``wrench`` layer above the workspaces, in the backdrop."""
+    panels_outside: bool = False
+    """The window's side panel shows the texts (sketch words, scenario and drag panels): the
+    scene draws none of them over the room."""
 
     def words(self) -> list[str]:
         """The cables' h-signature words (§II-C), read from their polylines."""
@@ -261,9 +266,10 @@ def _draw_cables(c: Canvas, s: Scene) -> None:
     for i, cable in enumerate(s.cables):
         col = CABLE_COLORS[i % len(CABLE_COLORS)]
         text = f"b{i + 1}: {words[i]}"
-        pos, anchor = _place(c, along([c.view.to_screen(p) for p in cable], 16), text, 20,
+        size = 20 if len(text) <= LONG_LABEL else 17  # a long word (a dense scene) in smaller type
+        pos, anchor = _place(c, along([c.view.to_screen(p) for p in cable], 16), text, size,
                              padded=True)
-        c.text(pos, text, color=col, size=20, anchor=anchor, background=(255, 255, 255, 200),
+        c.text(pos, text, color=col, size=size, anchor=anchor, background=(255, 255, 255, 200),
                screen=True)
 
 
@@ -436,7 +442,7 @@ def _draw_lesson(c: Canvas, s: Scene) -> None:
 
 def _draw_sketch(c: Canvas, s: Scene) -> None:
     if s.sketch is not None:
-        draw_sketch(c, s.sketch)
+        draw_sketch(c, s.sketch, panel=not s.panels_outside)
 
 
 _PAINTERS = {
@@ -485,7 +491,7 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         canvas.labels = None
     if scene.scenario is not None or scene.drag_panel:
         with canvas.layer("scenario"):
-            draw_overlays(canvas, scene.scenario, scene.drag_panel)
+            draw_overlays(canvas, scene.scenario, scene.drag_panel, text=not scene.panels_outside)
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
