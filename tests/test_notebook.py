@@ -314,7 +314,8 @@ CLAIMS = {
                                          "P1 stage 2: a crosses g's ray left to right: a -> g^-1 a g\n"
                                          "    boundary words b^-1 g^-1 a g b | b^-1 g^-1 a^-1 | g b g^-1 | g",
                                          "P3 stage 1: b crosses a's ray right to left: b -> a b a^-1"],
-    "05-tours": ["refused: t3 (150, 40) outside workspace #5", ": length 120.0", "units from the plan",
+    "05-tours": ["refused: t3 (150, 40) is outside the workspace the cables define (#5: ", ": length 120.0",
+                 "units from the plan",
                  "tour done: True, tasks visited [1, 2]"],
     "06-building-scenes": ["refused: cannot move corner 4 of obstacle a", "saved and loaded back: True"],
 }

@@ -104,8 +104,10 @@ def test_expect_gif_plays_the_scenarios(tmp_path, capsys) -> None:
             pictures.append(im.convert("RGB").tobytes())
     assert len(set(pictures)) == len(pictures)  # the obstacles move from frame to frame
     assert max(durations) >= 1500  # the stage frames are held to be read
-    assert main(["expect", "paper-fig10", "--gif", str(tmp_path / "x.png")]) == 2
-    assert "must be a .gif" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:  # refused while parsing the arguments, before any work
+        main(["expect", "paper-fig10", "--gif", str(tmp_path / "x.png")])
+    assert stop.value.code == 2
+    assert "must end in .gif" in capsys.readouterr().err
 
 
 def test_pinched_deformed_boundaries_label_each_face() -> None:

@@ -192,7 +192,7 @@ class Model(RigEditing):
     def to_level(self) -> Level:
         """The current scene as a :class:`cablebot.core.level.Level` (taut cables: call :meth:`settle`)."""
         cables = tuple(tuple(c) for c in self.cables) if self.robot is not None else ()
-        return dataclasses.replace(self.level, environment=self.env, anchors=tuple(self.anchors),
+        return dataclasses.replace(self.level, environment=self.env, anchors=tuple(self.anchors), robot=self.robot,
                                    tasks=tuple(self.tasks), cables=cables, limit=self.limit)
 
     def _straight_cables(self) -> list[list[Point]]:

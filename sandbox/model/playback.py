@@ -68,8 +68,11 @@ class Playback:
         return self.t >= self.duration - 1e-9
 
     def sample(self) -> Any:
-        """The planned sample at the current time (the last one at or before it)."""
-        i = max(0, bisect.bisect_right(self.times, self._plan_time()) - 1)
+        """The planned sample at the current time (the last one at or before it; the last one
+        once finished, whose clock may stop a rounding error short of the last sample's time)."""
+        if self.finished:
+            return self.samples[-1]
+        i = max(0, bisect.bisect_right(self.times, self._plan_time() + 1e-9) - 1)
         return self.samples[i]
 
     def _plan_time(self) -> float:
