@@ -1,4 +1,4 @@
-"""The window's layout for a room of people (DESIGN §5, issue 22): fit the display, a side panel.
+"""The window's layout for a room of people (docs/design.md §5, issue 22): fit the display, a side panel.
 
 The scene (the room, its labels, the title and the info band) is drawn as before, into the left
 part of the window; everything a person must read goes into a **side panel** beside it, never

@@ -1,6 +1,6 @@
 """The window's modes and their keys, and each front end's name for a lesson's actions.
 
-Six modes, one mode bar (DESIGN §5, issue 22): what a person can do is what the current mode
+Six modes, one mode bar (docs/design.md §5, issue 22): what a person can do is what the current mode
 offers, and the help lists only that (at most :data:`MAX_ROWS` rows), one key per meaning. A
 lesson's text names actions neutrally (``{sketch}``, :data:`cablebot.core.lesson.ACTIONS`);
 :data:`WINDOW_NAMES` renders them as the window's keys, :data:`WIDGET_NAMES` as the widget's
