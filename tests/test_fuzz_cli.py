@@ -66,7 +66,7 @@ CASES: list[tuple[tuple[str, ...], str]] = [
     (("design", "three-winches", "--coarse", "1e-300"), "more than 4000"),
     (("design", "three-winches", "--workers", "100000"), "4 per CPU"),
     (("design", "three-winches", "--anchors", "99999999999999999999"), "grid points"),
-    (("design", "three-winches", "--budget", "1e300"), "leave --budget out"),
+    (("design", "three-winches", "--budget", "1e300"), "--budget 0 means no time limit"),
     (("tour", L, "--gif", "/proc/x.gif"), "takes no new file"),
     (("expect", L, "--gif", "/proc/x.gif"), "takes no new file"),
     (("render", L, "-o", "/proc/x.png"), "takes no new file"),
