@@ -92,6 +92,8 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("detail", [*clock, *frame.lines]))
     if scene.drag_panel:
         out.append(Section("detail", list(scene.drag_panel)))
+    if scene.cable_panel:
+        out.append(Section("detail", list(scene.cable_panel)))
     out.append(Section("diag", diagnostics(app)))
     return out
 

@@ -31,6 +31,7 @@ from cablebot.sandbox.model.sketch import SKETCH_HIDES
 from cablebot.sandbox.physics.polyline import robot_first
 from cablebot.sandbox.render.scene import DEFAULT_LAYERS, Scene, statics_arrows
 
+from .cables import cable_lines, hovered_cable
 from .whatif import overlay, scenario_state, tick_scenarios
 from .wrench import WrenchLayer
 
@@ -185,6 +186,7 @@ class ControllerBase:
             tour = tuple(pb.plan.path)
             ghost = pb.planned_robot() if pb.scene is not None else None
         forces, label = self.forces(robot, cables)
+        words = pb.words() if pb is not None else [str(w) for w in m.words()]
         scene = Scene(
             m.env, tuple(m.anchors), title=self.level.title or self.level.name, tasks=tuple(m.tasks),
             tasks_done=done, robot=robot, cables=cables, workspaces=m.workspaces,
@@ -192,12 +194,36 @@ class ControllerBase:
             forces=forces, statics=label, status=self.status(extra),
             selected=self.pointer.dragged_obstacle, own=m.own if pb is None else None, ghost=ghost,
             pending=m.pending, paths=self.pointer.draft_paths() + self.paths,
-            cable_words=pb.words() if pb is not None else [str(w) for w in m.words()],
+            cable_words=words, cable_panel=self.cable_panel(words),
             sketch=m.sketch if self.sketching else None,
             lesson=m.lesson.lines() if m.lesson is not None else (),
             heat=self.wrench.heat(m, "wrench" in self.layers),
         )
         return overlay(scene, m, self.whatif)
+
+    def planned_cables(self) -> list[tuple[Point, ...]]:
+        """The cables as planned, robot first: the model's, or the tour's sample while one plays
+        (with the physics on, the drawn cables are chains; these are what the planner says)."""
+        pb = self.playback
+        if pb is None:
+            return [tuple(c) for c in self.model.cables] if self.model.robot is not None else []
+        s = pb.sample()
+        return [robot_first(c.points, s.robot) for c in s.cables]
+
+    @property
+    def hovered(self) -> int | None:
+        """The cable under the pointer (0-based), when no drag or sketch owns the pointer and the
+        cables are drawn."""
+        if self.pointer.drag is not None or self.sketching or "cables" not in self.layers:
+            return None
+        return hovered_cable(self.planned_cables(), self.pointer.hover, self.radius)
+
+    def cable_panel(self, words: Sequence[str]) -> tuple[str, ...]:
+        """The hovered cable's word, wraps, wrap angle, free segment and crossings (issue 25)."""
+        i = self.hovered
+        if i is None:
+            return ()
+        return cable_lines(self.model.env, self.planned_cables(), i, words[i] if i < len(words) else "")
 
     def graph(self) -> Any:
         """The visibility graph (§II-A) when its layer is on, rebuilt only when the scene changed."""

@@ -227,9 +227,12 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
     def _on_mouse_move(self, x: float, y: float) -> None:
         # the browser sends every motion; a busy kernel applies only the latest one
         if self.pointer.drag is None and not self.model.sketch.drawing:
+            before = self.controller.hovered
             self.controller.move(self.view.to_world((x, y)))  # where the editing keys act
-            if self.pointer.draft:  # the outline being drawn follows the pointer
-                self._later("hover", COALESCE, lambda: self._guard(self.redraw))
+            # the outline being drawn follows the pointer; a cable's wraps show while it is hovered
+            if (self.pointer.draft or self.controller.hovered != before) and not self._later(
+                    "hover", COALESCE, lambda: self._guard(self.redraw)):
+                self._guard(self.redraw)  # no event loop (a script, a test): now
             return
         self._move_to = (x, y)
         if not self._later("move", COALESCE, self._flush_move):

@@ -114,6 +114,9 @@ class Scene:
     """The lesson panel's lines (:mod:`cablebot.sandbox.model.lesson`), under the title."""
     scenario: Any = None  # a scenario_play.ScenarioFrame: ghosts, motion, stages (§IV-C)
     drag_panel: Sequence[str] = ()  # the drag's stages so far and the words they produced
+    cable_panel: Sequence[str] = ()
+    """The cable under the pointer: its word, wraps, wrap angle, free segment, crossings (issue 25;
+    :mod:`cablebot.sandbox.controller.cables`)."""
     strip: Any = None  # a design_view.HeatStrip: the objective along the walls for a dragged winch
     heat: Any = None
     """A :class:`cablebot.sandbox.render.heat.HeatMap`: the capacity margin over the chosen
@@ -489,9 +492,10 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
                         _PAINTERS[name](canvas, scene)
     finally:
         canvas.labels = None
-    if scene.scenario is not None or scene.drag_panel:
+    if scene.scenario is not None or scene.drag_panel or scene.cable_panel:
         with canvas.layer("scenario"):
-            draw_overlays(canvas, scene.scenario, scene.drag_panel, text=not scene.panels_outside)
+            draw_overlays(canvas, scene.scenario, scene.drag_panel or scene.cable_panel,
+                          text=not scene.panels_outside)
 
 
 def render_surface(scene: Scene, layers: frozenset[str] | set[str] = DEFAULT_LAYERS,
