@@ -32,6 +32,32 @@ def test_heat_cells_tile_the_workspace_and_the_held_ones_its_feasible_part(fig7_
     assert len(heat.fills) > 5 and heat.top > 0
 
 
+def test_merged_fills_cover_each_cell_once_in_its_own_colour(fig7_heat):
+    """Whole cells are merged into rectangles (fewer polygons per frame): every cell's sample point lies
+    in exactly one fill polygon, of the colour of its margin's band, and the polygons do not overlap."""
+    import numpy as np
+
+    from cablebot.sandbox.render.design import heat_color
+    from cablebot.sandbox.render.heat import BANDS
+
+    _, b, _, fmap, heat = fig7_heat
+    polys = [(color, shapely.Polygon(r)) for color, rings in heat.fills for r in rings]
+    assert len(polys) < len(fmap.leaves) / 2
+    assert sum(p.area for _, p in polys) == pytest.approx(shapely.union_all([p for _, p in polys]).area, rel=1e-9)
+    tree = shapely.STRtree([p for _, p in polys])
+    band_of = {heat_color((k + 0.5) / BANDS): k for k in range(BANDS)}
+    for leaf in fmap.leaves:
+        hits = [polys[i] for i in tree.query(shapely.Point(leaf.point), predicate="within")]
+        assert len(hits) == 1, leaf
+        color = hits[0][0]
+        if not leaf.feasible:
+            assert color == NOT_HELD
+        else:
+            k = band_of[color]
+            m = min(leaf.margin, heat.top) if np.isfinite(leaf.margin) else heat.top
+            assert k * heat.top / BANDS - 1e-9 <= m <= (k + 1) * heat.top / BANDS + 1e-9 or (k == BANDS - 1)
+
+
 def test_the_wrench_layer_draws_under_the_rest_and_names_its_colours(fig7_heat):
     lv, b, _, _, heat = fig7_heat
     scene = Scene(lv.environment, lv.anchors, workspaces=[b], highlight=0, heat=heat)

@@ -53,10 +53,38 @@ def heat_of(fmap: FeasibleMap, region: shapely.Geometry, label: str = "") -> Hea
                                                      * BANDS).astype(int).clip(0)))
     fills = []
     for b in sorted(set(band.tolist())):
-        rings = [tuple(map(tuple, ring)) for g in clipped[band == b] for ring in _rings(g)]
+        mine = band == b
+        rings = _runs(corner[mine & inside], size[mine & inside])
+        rings += [tuple(map(tuple, ring)) for g in clipped[mine & ~inside] for ring in _rings(g)]
         color = NOT_HELD if b < 0 else heat_color((b + 0.5) / BANDS)
         fills.append((color, tuple(rings)))
     return HeatMap(tuple(fills), top, label)
+
+
+def _runs(corner: np.ndarray, size: np.ndarray) -> list[tuple[Point, ...]]:
+    """Whole cells of one colour merged into rectangles: cells of one size side by side in a row
+    make one run, and runs of one span in consecutive rows one rectangle (a frame then fills a few
+    hundred polygons, not thousands; the same area)."""
+    runs: list[list[float]] = []  # [x0, y0, x1, y1, cell size]
+    order = np.lexsort((corner[:, 0], corner[:, 1], size))
+    for k in order:
+        x, y, h = float(corner[k, 0]), float(corner[k, 1]), float(size[k])
+        last = runs[-1] if runs else None
+        if last is not None and last[4] == h and last[1] == y and abs(last[2] - x) <= 1e-9 * h:
+            last[2] = x + h
+        else:
+            runs.append([x, y, x + h, y + h, h])
+    rects: list[list[float]] = []
+    open_: dict[tuple[float, float, float], list[float]] = {}  # (x0, x1, size) -> the rectangle growing up
+    for r in sorted(runs, key=lambda r: (r[4], r[1], r[0])):
+        key = (r[0], r[2], r[4])
+        top = open_.get(key)
+        if top is not None and abs(top[3] - r[1]) <= 1e-9 * r[4]:
+            top[3] = r[3]
+        else:
+            rects.append(r)
+            open_[key] = r
+    return [((x0, y0), (x1, y0), (x1, y1), (x0, y1)) for x0, y0, x1, y1, _ in rects]
 
 
 def _rings(g: shapely.Geometry) -> list[np.ndarray]:

@@ -62,10 +62,10 @@ def window_child() -> dict[str, object]:
         return (time.process_time() - c0) / n * 1000
 
     out = {"off kept": per_frame(False), "off redrawn": per_frame(True)}
-    app.layers ^= {"wrench"}
+    app.controller.toggle_wrench()
     app.frame([])
     c0 = time.process_time()
-    app.wrench.wait()
+    app.controller.wrench.wait()
     out["map (worker thread) s"] = time.process_time() - c0
     app.frame([])
     out.update({"on kept": per_frame(False), "on redrawn": per_frame(True)})
