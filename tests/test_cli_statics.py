@@ -66,6 +66,36 @@ def test_statics_map_json_and_text(capsys):
     assert out.startswith("workspace #1: area 22,662; wrench-feasible 22,662 (100 %)")
 
 
+def test_workspaces_with_a_load_print_each_wrench_feasible_area(capsys):
+    """``workspaces LEVEL --mass ...``: one ``workspace #k: area A; wrench-feasible F (P %) +- E`` line per
+    workspace (issue 25, Deliver 3), the same figures as ``statics --map --workspace k``, in JSON too."""
+    load = ["--mass", "10", "--tension-min", "1", "--tension-max", "100", "--step", "4"]
+    code, out, _ = run(capsys, "workspaces", "paper-fig7", *load)
+    assert code == 0
+    lines = [x for x in out.splitlines() if x.startswith("workspace #")]
+    assert len(lines) == 5 and "  load (0, -98.1); winch tensions in [1, 100]; mu 0; winches haul and pay out" in out
+    assert "4-unit cells refined 2 times along the edge of the feasible part" in out
+    code, js, _ = run(capsys, "workspaces", "paper-fig7", *load, "--json")
+    doc = json.loads(js)
+    assert doc["load"] == {"force": [0.0, pytest.approx(-98.1)], "tension_min": 1.0, "tension_max": 100.0, "mu": 0.0,
+                           "mode": "move"}
+    for k, (line, w) in enumerate(zip(lines, doc["workspaces"]), 1):
+        m = w["wrench"]
+        assert m["area"] == pytest.approx(w["area"]) and 0 < m["feasible_area"] < m["area"]
+        assert line == (f"workspace #{k}: area {m['area']:,.0f}; wrench-feasible {m['feasible_area']:,.0f} "
+                        f"({100 * m['fraction']:.0f} %) +- {m['error']:,.0f}")
+        if k in (1, 5):
+            _, single, _ = run(capsys, "statics", "paper-fig7", "--map", "--workspace", str(k), *load, "--json")
+            assert json.loads(single)["feasible_area"] == pytest.approx(m["feasible_area"], rel=1e-12)
+    _, rough, _ = run(capsys, "workspaces", "paper-fig7", *load, "--mu", "0.3", "--json")
+    assert all(r["wrench"]["feasible_area"] < w["wrench"]["feasible_area"]  # friction only takes away
+               for r, w in zip(json.loads(rough)["workspaces"], doc["workspaces"]))
+    code, plain, _ = run(capsys, "workspaces", "paper-fig7", "--json")
+    assert code == 0 and "load" not in json.loads(plain) and "wrench" not in json.loads(plain)["workspaces"][0]
+    code, _, err = run(capsys, "workspaces", "paper-fig7", "--mass", "1", "--stream")
+    assert code == 2 and "leave out --stream" in err
+
+
 @pytest.mark.parametrize(("argv", "message"), [
     (["--tension-min", "5", "--tension-max", "1"], "--tension-max 1 is below --tension-min 5"),
     (["--mu", "z=0.2"], "--mu names no obstacle of the level: z"),
@@ -113,7 +143,33 @@ def test_tour_text_lists_where_and_why_the_load_is_not_held(capsys):
     code, out, _ = run(capsys, "tour", "two-obstacles", "--mass", "8", "--tension-max", "100")
     assert code == 0
     line = [x for x in out.splitlines() if x.startswith("not held")]
-    assert line == ["not held t 1.50-2.00 s, (100.0,160.0) -> (100.0,160.0): b2 would need 128.8 > 100; "
-                    "b3 would need 128.8 > 100 (worst, at (100.0,168.0))"]
+    assert line == ["not held t 1.50-2.00 s on legs start -> t2, t2 -> t1, (100.0,160.0) -> (100.0,160.0): "
+                    "b2 would need 128.8 > 100; b3 would need 128.8 > 100 (worst, at (100.0,168.0))"]
     code, out, _ = run(capsys, "tour", "two-obstacles")
     assert "statics   held along the whole tour, no cables cross" in out
+
+
+def test_tour_json_names_the_legs_that_leave_the_feasible_part(capsys):
+    """Each stretch's legs join tasks consecutive in the tour's order, and the robot passes the leg's
+    end task after the stretch starts (the leg's start task before it ends)."""
+    from cablebot.core import load_level
+
+    tasks = load_level("paper-fig15").tasks
+    code, out, _ = run(capsys, "tour", "paper-fig15", "--mass", "5", "--tension-max", "120", "--json")
+    doc = json.loads(out)
+    names = ["start", *[f"t{k + 1}" for k in doc["order"]], "end"]
+    assert code == 0 and len(doc["not_held"]) >= 2
+    samples = doc["samples"]
+    for st in doc["not_held"]:
+        assert st["held"] is False and "would need" in st["reason"]
+        inside = [s for s in samples if st["t"][0] - 1e-9 <= s["t"] <= st["t"][1] + 1e-9]
+        assert all(not s["held"] for s in inside) and inside[0]["robot"] == pytest.approx(st["from"])
+        for leg in st["legs"]:
+            a, b = leg.split(" -> ")
+            assert names.index(b) == names.index(a) + 1
+            if b != "end":
+                tb = min(samples, key=lambda s: math.dist(s["robot"], tasks[int(b[1:]) - 1]))["t"]
+                assert tb >= st["t"][0] - 1e-9
+            if a != "start":
+                ta = min(samples, key=lambda s: math.dist(s["robot"], tasks[int(a[1:]) - 1]))["t"]
+                assert ta <= st["t"][1] + 1e-9

@@ -58,6 +58,42 @@ def limits_of(args: argparse.Namespace) -> Limits:
     return Limits(args.tension_min, args.tension_max, force)
 
 
+def loaded(args: argparse.Namespace) -> bool:
+    """Did the command line name a load, winch limits or friction (then there is a map to make)?"""
+    return bool(args.mass or any(args.force) or args.tension_min or args.tension_max != math.inf or args.mu)
+
+
+def limits_text(limits: Limits, mu: Any, mode: str) -> str:
+    """The load, the winch limits, the friction and the winches' task, in words."""
+    fx, fy = limits.force
+    mu = ",".join(f"{k}={v:g}" for k, v in mu.items()) if isinstance(mu, Mapping) else f"{float(mu):g}"
+    hi = "inf" if math.isinf(float(limits.t_max)) else f"{limits.t_max:g}"  # type: ignore[arg-type]
+    return (f"load ({fx:g}, {fy:g}); winch tensions in [{limits.t_min:g}, {hi}]; mu {mu}; "
+            f"winches {'hold still' if mode == HOLD else 'haul and pay out'}")
+
+
+def area_line(name: str, fmap: Any) -> str:
+    """``workspace #1: area 23,833; wrench-feasible 17,210 (72 %) +- 120`` (issue 25)."""
+    return (f"{name}: area {fmap.area:,.0f}; wrench-feasible {fmap.feasible_area:,.0f} ({100 * fmap.fraction:.0f} %)"
+            f" +- {fmap.error:,.0f}")
+
+
+def sampling_text(fmap: Any, *, samples: bool = True) -> str:
+    """How the map was made and what its error bound means (``core.feasible``); ``samples``: with the
+    number of poses evaluated."""
+    from ..progress import count
+
+    taken = f", {count(fmap.samples, 'sample')}" if samples else ""
+    return (f"{fmap.step:g}-unit cells refined {fmap.levels} times along the edge of the feasible part{taken}; "
+            "the error bound is the area of the finest cells on that edge")
+
+
+def map_json(fmap: Any) -> dict[str, Any]:
+    """The map's figures in JSON: areas, error bound, fraction, cell size, refinements, samples."""
+    return {"area": fmap.area, "feasible_area": fmap.feasible_area, "error": fmap.error, "fraction": fmap.fraction,
+            "step": fmap.step, "levels": fmap.levels, "samples": fmap.samples}
+
+
 def check_mu(level: Level, mu: float | Mapping[str, float]) -> None:
     if isinstance(mu, Mapping):
         unknown = sorted(set(mu) - set(level.environment.ids))
@@ -96,24 +132,59 @@ def write_tour_csv(samples: Any, holds: list[Any], path: str) -> str:
     return path
 
 
-def not_held(samples: Any, holds: list[Any]) -> list[str]:
-    """The stretches of the tour where the load is not held (or cables cross): where and why."""
-    lines: list[str] = []
+def task_visits(samples: Any, order: Any, tasks: Any) -> list[tuple[float, int]]:
+    """``(time, task index)`` of each task's first visit, in the tour's order: the sample nearest the task
+    after the previous visit (the tour passes through every task point)."""
+    out: list[tuple[float, int]] = []
+    start = 0
+    for k in order:
+        if not 0 <= k < len(tasks) or start >= len(samples):
+            continue
+        best = min(range(start, len(samples)), key=lambda j: math.dist(samples[j].robot, tasks[k]))
+        out.append((float(samples[best].t), int(k)))
+        start = best
+    return out
+
+
+def _leg(t: float, visits: list[tuple[float, int]]) -> str:
+    """The leg of the tour at time ``t``: ``start -> t1``, ``t1 -> t2``, ..., ``t3 -> end``."""
+    before = [k for tv, k in visits if tv <= t + 1e-9]
+    after = [k for tv, k in visits if tv > t + 1e-9]
+    a = f"t{before[-1] + 1}" if before else "start"
+    b = f"t{after[0] + 1}" if after else "end"
+    return f"{a} -> {b}"
+
+
+def stretches(samples: Any, holds: list[Any], visits: list[tuple[float, int]]) -> list[dict[str, Any]]:
+    """The stretches of the tour where the load is not held or cables cross: when, on which legs (between
+    which tasks), from where to where, why, and the worst point (the least capacity margin)."""
+    out: list[dict[str, Any]] = []
     k = 0
     while k < len(holds):
-        bad = not holds[k].feasible
-        cross = holds[k].crossings
+        bad, cross = not holds[k].feasible, holds[k].crossings
         if not bad and not cross:
             k += 1
             continue
         j = k
         while j + 1 < len(holds) and (not holds[j + 1].feasible) == bad and holds[j + 1].crossings == cross:
             j += 1
-        a, b = samples[k], samples[j]
-        where = f"t {a.t:.2f}-{b.t:.2f} s, ({a.robot[0]:.1f},{a.robot[1]:.1f}) -> ({b.robot[0]:.1f},{b.robot[1]:.1f})"
         worst = min(holds[k:j + 1], key=lambda h: h.capacity_margin)
-        why = [f"{worst.reason} (worst, at ({worst.point[0]:.1f},{worst.point[1]:.1f}))"] if bad else []
-        why += [f"cables {' '.join(f'b{i + 1}-b{j_ + 1}' for i, j_ in cross)} cross"] if cross else []
-        lines.append(f"{'not held' if bad else 'held'} {where}: {'; '.join(why)}")
+        legs = list(dict.fromkeys(_leg(float(s.t), visits) for s in samples[k:j + 1]))
+        out.append({"held": not bad, "t": [float(samples[k].t), float(samples[j].t)], "legs": legs,
+                    "from": list(samples[k].robot), "to": list(samples[j].robot),
+                    "reason": worst.reason if bad else None, "worst": list(worst.point) if bad else None,
+                    "crossings": [list(p) for p in cross]})
         k = j + 1
-    return lines
+    return out
+
+
+def stretch_line(d: dict[str, Any]) -> str:
+    """One stretch in words: ``not held t 2.90-4.10 s on leg t1 -> t2, (x,y) -> (x,y): why (worst, at ...)``."""
+    (a, b), (p, q) = d["t"], (d["from"], d["to"])
+    legs = d["legs"]
+    on = f"on leg {legs[0]}" if len(legs) == 1 else f"on legs {', '.join(legs)}"
+    where = f"t {a:.2f}-{b:.2f} s {on}, ({p[0]:.1f},{p[1]:.1f}) -> ({q[0]:.1f},{q[1]:.1f})"
+    why = [] if d["held"] else [f"{d['reason']} (worst, at ({d['worst'][0]:.1f},{d['worst'][1]:.1f}))"]
+    if d["crossings"]:
+        why.append(f"cables {' '.join(f'b{i + 1}-b{j + 1}' for i, j in d['crossings'])} cross")
+    return f"{'held' if d['held'] else 'not held'} {where}: {'; '.join(why)}"

@@ -8,6 +8,7 @@ from cablebot.core import describe_rerig
 
 from ..progress import wrote
 from ._common import UsageError, add_level_arg, add_limit_arg, checked_default, limited_level, note, output_with
+from ._loads import loaded
 
 LAYER_HELP = ("comma-separated layers: 'all', 'default', an explicit list, or changes to the "
               "default such as '+graph,-rays'")
@@ -47,11 +48,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(run=run)
 
 
-def _loaded(args: argparse.Namespace) -> bool:
-    """Did the command line name a load, limits or friction (then the wrench layer has a map)?"""
-    return bool(args.mass or any(args.force) or args.tension_min or args.tension_max != float("inf") or args.mu)
-
-
 def run(args: argparse.Namespace) -> int:
     from cablebot.sandbox.controller.scene import level_scene
     from cablebot.sandbox.render.scene import parse_layers, render_surface, save_png
@@ -79,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
             scene.highlight = plan.workspace
             if plan.rerig:  # only a tour in another workspace than the cables' own re-rigs them
                 note(f"the tour in workspace #{plan.workspace + 1} re-rigs the cables: {describe_rerig(plan.rerig)}")
-    if _loaded(args) and scene.highlight is not None and (args.layers is None or "wrench" in layers):
+    if loaded(args) and scene.highlight is not None and (args.layers is None or "wrench" in layers):
         layers = layers | {"wrench"}  # a load named: its heat map is drawn unless --layers leaves it out
         scene.heat = _heat(level, scene, args)
     wrote(save_png(render_surface(scene, layers, args.size or (800, 800)), out))

@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Mapping
 from typing import Any
 
 from cablebot.core import HOLD, MOVE, Level, Limits, WorkspaceMotion
 
-from ..progress import count, wrote
+from ..progress import wrote
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json
-from ._loads import add_load_args, check_mu, limits_of
+from ._loads import add_load_args, area_line, check_mu, limits_of, limits_text, map_json, sampling_text
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -86,17 +85,8 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _limits_text(limits: Limits, mu: Any, mode: str) -> str:
-    fx, fy = limits.force
-    if isinstance(mu, Mapping):
-        mu = ",".join(f"{k}={v:g}" for k, v in mu.items())
-    hi = "inf" if math.isinf(float(limits.t_max)) else f"{limits.t_max:g}"  # type: ignore[arg-type]
-    return (f"load ({fx:g}, {fy:g}); winch tensions in [{limits.t_min:g}, {hi}]; mu {mu}; "
-            f"winches {'hold still' if mode == HOLD else 'haul and pay out'}")
-
-
 def _print_hold(h: Any, name: str, limits: Limits, mu: Any) -> None:
-    print(f"point ({h.point[0]:g}, {h.point[1]:g}) in {name}; {_limits_text(limits, mu, h.mode)}")
+    print(f"point ({h.point[0]:g}, {h.point[1]:g}) in {name}; {limits_text(limits, mu, h.mode)}")
     margin = "inf" if math.isinf(h.capacity_margin) else f"{h.capacity_margin:.4g}"
     print(f"held: {'yes' if h.feasible else 'no: ' + h.reason}   capacity margin {margin}")
     print(f"{'cable':<6} {'word':<16} {'wrap':>7}  {'tension':>10}  {'winch hold':>21}  {'haul':>10}  wraps")
@@ -120,15 +110,11 @@ def _run_map(level: Level, motion: WorkspaceMotion, name: str, index: int | None
     if args.output:
         from ._heatmap import write_heat_map
 
-        wrote(write_heat_map(level, motion, m, index, args.output, _limits_text(limits, args.mu, mode)))
+        wrote(write_heat_map(level, motion, m, index, args.output, limits_text(limits, args.mu, mode)))
     if args.json:
-        print_json({"workspace": index, "area": m.area, "feasible_area": m.feasible_area, "error": m.error,
-                    "fraction": m.fraction, "step": m.step, "levels": m.levels, "samples": m.samples,
-                    "force": list(limits.force), "mode": mode})
+        print_json({"workspace": index, **map_json(m), "force": list(limits.force), "mode": mode})
         return 0
-    print(f"{name}: area {m.area:,.0f}; wrench-feasible {m.feasible_area:,.0f} ({100 * m.fraction:.0f} %)"
-          f" +- {m.error:,.0f}")
-    print(f"  {_limits_text(limits, args.mu, mode)}")
-    print(f"  {m.step:g}-unit cells refined {m.levels} times along the edge of the feasible part, "
-          f"{count(m.samples, 'sample')}; the error bound is the area of the finest cells on that edge")
+    print(area_line(name, m))
+    print(f"  {limits_text(limits, args.mu, mode)}")
+    print(f"  {sampling_text(m)}")
     return 0

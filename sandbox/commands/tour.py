@@ -70,12 +70,12 @@ def run(args: argparse.Namespace) -> int:
     holds = _loads.tour_holds(level, plan.samples, args)
     if args.csv:
         wrote(_loads.write_tour_csv(plan.samples, holds, args.csv))
+    found = _loads.stretches(plan.samples, holds, _loads.task_visits(plan.samples, plan.order, level.tasks))
     if args.json:
-        print_json(plan_json(plan, holds))
+        print_json({**plan_json(plan, holds), "not_held": found})
     else:
         _print_table(plan, bool(level.cables))
-        stretches = _loads.not_held(plan.samples, holds)
-        print("\n".join(stretches) or "statics   held along the whole tour, no cables cross")
+        print("\n".join(map(_loads.stretch_line, found)) or "statics   held along the whole tour, no cables cross")
     return 0
 
 

@@ -21,7 +21,7 @@ from cablebot.core import (
 )
 
 from ._budget import add_budget_args, best_of_level, enumerate_level
-from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
+from ._common import UsageError, add_level_arg, bounded_number, open_level, positive_number, print_json, rounded
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -41,6 +41,11 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                    help="only the workspaces enclosing every task point (section IV-B)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     add_budget_args(p, best=True)
+    from ._loads import add_load_args
+
+    add_load_args(p)  # with a load, limits or friction: each workspace's wrench-feasible part (issue 25)
+    p.add_argument("--step", type=bounded_number(0.01, 1e6), default=2.0, metavar="H",
+                   help="with a load: the wrench-feasible map's cell size before refinement (default 2)")
     p.set_defaults(run=run)
 
 
@@ -134,10 +139,72 @@ def _none_found(level: Level, args: argparse.Namespace) -> str:
     return f"no valid workspace within L = {lim:g}: {limit_hint(level.environment, level.anchors)}"
 
 
+def feasible_maps(level: Level, found: list[Boundary], args: argparse.Namespace) -> list[Any] | None:
+    """Each workspace's wrench-feasible map (``core.feasible``) under the load options, or None when the
+    command line names no load, limits or friction.  A workspace whose cables cannot be tracked gets
+    the reason (a string) instead of a map."""
+    from ._loads import check_mu, limits_of, loaded
+
+    if not loaded(args):
+        return None
+    from cablebot.core import HOLD, MOVE, CablebotError, WorkspaceMotion, wrench_feasible_map
+
+    from ..progress import progress
+
+    limits = limits_of(args)
+    check_mu(level, args.mu)
+    out: list[Any] = []
+    for b in progress(found, total=len(found), desc="wrench-feasible maps", unit="workspace"):
+        try:
+            out.append(wrench_feasible_map(WorkspaceMotion.of(level.environment, b), limits, args.mu, step=args.step,
+                                           mode=HOLD if args.hold else MOVE))
+        except CablebotError as exc:
+            out.append(f"no wrench-feasible map: {exc}")
+    return out
+
+
+def _print_maps(found: list[Boundary], maps: list[Any], args: argparse.Namespace) -> None:
+    """``workspace #1: area 23,833; wrench-feasible 17,210 (72 %) +- 120`` per workspace, then the load
+    and how the maps were sampled."""
+    from cablebot.core import HOLD, MOVE
+
+    from ._loads import area_line, limits_of, limits_text, sampling_text
+
+    for i, (b, m) in enumerate(zip(found, maps), 1):
+        print(f"workspace #{i}: area {b.area:,.0f}; {m}" if isinstance(m, str) else area_line(f"workspace #{i}", m))
+    print(f"  {limits_text(limits_of(args), args.mu, HOLD if args.hold else MOVE)}")
+    sample = next((m for m in maps if not isinstance(m, str)), None)
+    if sample is not None:
+        print(f"  {sampling_text(sample, samples=False)}")
+
+
+def _with_maps(doc: dict[str, Any], maps: list[Any] | None, args: argparse.Namespace) -> dict[str, Any]:
+    """The JSON document with each workspace's ``wrench`` map (or ``wrench_error``) and the ``load``."""
+    if maps is None:
+        return doc
+    from cablebot.core import HOLD, MOVE
+
+    from ._loads import limits_of, map_json
+
+    limits = limits_of(args)
+    hi = float(limits.t_max)  # type: ignore[arg-type]
+    doc["load"] = {"force": list(limits.force), "tension_min": limits.t_min, "tension_max": hi if hi < float("inf")
+                   else None, "mu": args.mu, "mode": HOLD if args.hold else MOVE}
+    for entry, m in zip(doc["workspaces"], maps):
+        entry.update({"wrench_error": m} if isinstance(m, str) else {"wrench": map_json(m)})
+    return doc
+
+
 def run(args: argparse.Namespace) -> int:
     level = open_level(args)
     args.report = None
+    from ._loads import loaded
+
+    if args.stream and loaded(args):
+        raise UsageError("--stream prints workspaces as they are found; the load options map each one "
+                         "afterwards: leave out --stream (or the load options)")
     found = find(level, args)
+    maps = feasible_maps(level, found, args)
     if args.stream:
         if args.report is not None:
             print(json.dumps({"complete": args.complete, **best_json(args.report)}), flush=True)
@@ -145,7 +212,7 @@ def run(args: argparse.Namespace) -> int:
             print(json.dumps({"complete": args.complete, "found": len(found)}), flush=True)
         return 0
     if args.json:
-        print_json(as_json(found, args.complete, args.report, level.environment))
+        print_json(_with_maps(as_json(found, args.complete, args.report, level.environment), maps, args))
         return 0
     if not found:
         print(_none_found(level, args))
@@ -159,4 +226,6 @@ def run(args: argparse.Namespace) -> int:
         print(f"{'proven best' if args.complete else 'not complete'}: {args.report}")
     elif not args.complete:
         print(f"not complete: the budget stopped the search after {len(found)} workspaces")
+    if maps is not None:
+        _print_maps(found, maps, args)
     return 0
