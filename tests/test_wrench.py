@@ -3,7 +3,9 @@
 Analytic cases (two cables holding a mass, one wrap, no load and no bounds) and independent oracles
 written apart from the solver: a brute-force vertex enumeration of ``{T : E T = w, lo <= T <= hi}``,
 a separate HiGHS formulation (no objective, the equality as given), a brute-force KKT enumeration of
-the minimum-norm QP, and shapely's distance to the zonotope built from its 2^n vertex sums.
+the minimum-norm QP, and shapely's distance to the zonotope built from its 2^n vertex sums; on random
+scenes, the same LP set up from the cables' own polylines (directions, wrap angles, bounds) against
+``statics.hold`` and the map's vectorised field.
 """
 
 from __future__ import annotations
@@ -273,3 +275,70 @@ def test_crossings_are_proper_only():
     assert crossings(a, [(5.0, 5.0), (10.0, 0.0)]) == []          # touches at a point of a
     assert crossings([(0.0, 0.0), (4.0, 4.0), (8.0, 0.0)], [(0.0, 3.0), (8.0, 3.0)]) == [(0, 0), (1, 0)]
     assert cables_cross([a, [(0.0, 10.0), (10.0, 0.0)], [(20.0, 0.0), (20.0, 5.0)]]) == [(0, 1)]
+
+
+# ---------------------------------------------------------------- random scenes, an LP written apart
+def scene_lp_oracle(env, robot, cables, t_min, t_max, force, mu):
+    """Is the load held by these cables (robot -> winch polylines)?  Everything from the polylines,
+    apart from ``core.wraps``/``core.wrench``: directions to the first bend, wrap angles by arccos,
+    the robot-side bounds of moving winches, then HiGHS on the plain feasibility LP and the vertex
+    enumeration (with no load and no floor: an LP for taut tensions summing to 1, each at least 1e-6)."""
+    e, k = [], []
+    for pts in cables:
+        p = np.asarray(pts, float)
+        d = p[1] - p[0]
+        e.append(d / np.linalg.norm(d))
+        theta = 0.0
+        for a, b, c in zip(p, p[1:], p[2:]):
+            u, v = b - a, c - b
+            theta += math.acos(np.clip(u @ v / np.linalg.norm(u) / np.linalg.norm(v), -1.0, 1.0))
+        k.append(mu * theta)
+    e, k = np.array(e), np.array(k)
+    lo, hi = t_min * np.exp(k), t_max * np.exp(-k)
+    w = -np.asarray(force, float)
+    if (lo > hi).any():
+        return False
+    if t_min == 0 and not w.any():  # held with no load: taut cables balancing (wrench closure)
+        res = linprog(np.zeros(len(e)), A_eq=np.vstack([e.T, np.ones(len(e))]), b_eq=[0, 0, 1],
+                      bounds=[(1e-6, None)] * len(e), method="highs")
+        return res.status == 0
+    return highs_oracle(e, lo, hi, w) and vertex_oracle(e, lo, hi, w)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_hold_and_the_map_agree_with_an_independent_lp_on_random_scenes(seed):
+    """Random rooms (tests/scenes.py), their largest valid workspace, random points, loads, limits and
+    friction: ``statics.hold`` and the map's vectorised field decide as the LP on the cables' own
+    polylines does (points within 1e-6 of the zonotope's edge are skipped: either answer is right)."""
+    from cablebot.core import valid_boundaries
+    from cablebot.core.feasible import MarginField
+    from tests.scenes import random_environment
+
+    env = random_environment(3, seed, size=120)
+    s = env.width
+    anchors = [(0.0, 0.0), (0.0, s), (s, s), (s, 0.0)]
+    ws = valid_boundaries(env, anchors, 1.25 * 4 * s)
+    assert ws
+    motion = WorkspaceMotion.of(env, ws[0])
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = motion.polygon.bounds
+    pts = [p for p in zip(rng.uniform(x0, x1, 200), rng.uniform(y0, y1, 200)) if motion.contains(p)][:25]
+    cases = [(0.0, math.inf, (0.0, 0.0), 0.0), (1.0, 60.0, (0.0, -9.81 * 3), 0.2),
+             (0.5, 40.0, (15.0, -20.0), 0.5)]
+    checked = agreed_wrapped = held = 0
+    for t_min, t_max, force, mu in cases:
+        limits = Limits(t_min, t_max, force)
+        field = MarginField(motion, limits, mu)
+        margins, ok = field.margins(np.array(pts))
+        for p, m, o in zip(pts, margins, ok):
+            cables = motion.cables_at(p, fast=True)
+            h = hold(env, p, cables, limits, mu)
+            if abs(h.capacity_margin) < 1e-6 or abs(m) < 1e-6:
+                continue
+            want = scene_lp_oracle(env, p, [c.points for c in cables], t_min, t_max, force, mu)
+            assert h.feasible == bool(o) == want, (seed, p, t_min, t_max, force, mu)
+            checked += 1
+            held += want
+            agreed_wrapped += any(len(c.points) > 2 for c in cables)
+    assert checked >= 40 and agreed_wrapped >= 10  # cables that wrap corners among them
+    assert 25 < held < checked  # the loads are held at some points and not at others
