@@ -137,3 +137,58 @@ def test_the_widget_draws_the_wrench_layer_when_picked():
     rec = RecordingCanvas(make_view(scene.environment))
     draw_scene(rec, scene, c.layers)
     assert rec.in_layer("wrench", "polygons")
+
+
+def test_render_draws_the_window_map_when_the_layer_is_asked_for_without_a_load(tmp_path, capsys):
+    """``render --layers +wrench`` with no load draws the window's map (no load, winch tensions 0..1):
+    deep in workspace #2 the margin is high (a top band's colour)."""
+    import pygame
+
+    from cablebot.sandbox.render.design import heat_color
+    from cablebot.sandbox.render.heat import BANDS
+
+    out = tmp_path / "ws2.png"
+    assert main(["render", "paper-fig7", "--workspace", "2", "--layers", "+wrench", "-o", str(out)]) == 0
+    img = pygame.image.load(str(out))
+    view = make_view(load_level("paper-fig7").environment, img.get_size())
+    x, y = (int(v) for v in view.to_screen((130.0, 100.0)))
+    top = {heat_color((b + 0.5) / BANDS) for b in range(BANDS - 3, BANDS)}
+    assert tuple(img.get_at((x, y)))[:3] in top
+    plain = tmp_path / "plain.png"
+    assert main(["render", "paper-fig7", "--workspace", "2", "-o", str(plain)]) == 0
+    assert tuple(pygame.image.load(str(plain)).get_at((x, y)))[:3] not in top
+
+
+def test_the_window_says_what_its_map_shows_beside_the_room_and_keeps_the_legend():
+    """With the side panel: the map's load, limits and areas in a side section, the room's status
+    without them (its legend keeps the heat map's rows); a script's idle wait waits for the map."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.side import room_status, side_sections
+    from cablebot.sandbox.app.window import App
+
+    app = App(load_level("paper-fig7"), headless=True, recompute="sync", physics=False, panel=True, size=(1280, 720))
+    try:
+        run_script(app, [{"do": "key", "key": "f"}, {"do": "wait", "until": "idle"}])
+        c = app.controller
+        assert not c.wrench.busy and c.scene().heat is not None  # idle: the map is in
+        scene = app.scene()
+        detail = [line for s in side_sections(app, scene) if s.kind == "detail" for line in s.lines]
+        assert "wrench layer, no load, winch tensions 0..1: wrench-feasible 16,200 of 16,200 (100 %)" in detail
+        assert "wrench layer" not in room_status(app) and "wrench layer" not in scene.status
+        words = [text for _, _, text in legend(scene, c.shown_layers())]
+        assert any(w.startswith("capacity margin up to") for w in words)
+    finally:
+        app.close()
+
+
+def test_the_widget_status_says_what_its_map_shows():
+    from cablebot.sandbox.notebook.widget import CablebotWidget
+
+    w = CablebotWidget(load_level("paper-fig7"))
+    try:
+        w.set_layers([*w.controller.layers, "wrench"])
+        w.controller.wrench.wait()
+        w.redraw()
+        assert "wrench-feasible 16,200 of 16,200 (100 %)" in w.status.value
+    finally:
+        w.controller.close()

@@ -10,8 +10,8 @@ A script is a JSON list of steps.  Points are ``"world": [x, y]`` (level units, 
 ``{"do": "key", "key": "tab", "mod": "shift"}``  a key press by pygame name (``mod`` optional:
     ``shift``, ``ctrl``)
 ``{"do": "wait", "frames": 30}`` or ``{"do": "wait", "until": "idle" | "tour_end"}``
-``{"do": "screenshot", "path": "out.png"}``  waits for pending recomputes first, so shots are
-    deterministic
+``{"do": "screenshot", "path": "out.png"}``  waits for pending recomputes (and the wrench layer's
+    map) first, so shots are deterministic; ``"until": "idle"`` waits for them too
 ``{"do": "dump", "path": "state.json"}``  the app's state as JSON (see :func:`app_state`)
 
 Each step takes one frame, except waits and drags.  Frames run back to back at a fixed
@@ -146,6 +146,7 @@ def _frames(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
         yield from _wait(app, step)
     elif do == "screenshot":
         app.model.settle()
+        app.controller.wrench.wait()  # the wrench layer's map too, so the shot shows it
         wrote(app.screenshot(_target(step, None)))
         yield []
     elif do == "dump":
@@ -171,7 +172,8 @@ def _wait(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
         raise ScriptError(f"step {dict(step)}: 'until' is 'idle' or 'tour_end'")
     for _ in range(MAX_WAIT_FRAMES):
         whatif = getattr(app, "whatif", None)  # the design what-if's heat strip and sweep count too
-        if until == "idle" and not app.model.pending and not (whatif is not None and whatif.busy):
+        busy = app.controller.wrench.busy  # and the wrench layer's map
+        if until == "idle" and not app.model.pending and not (whatif is not None and whatif.busy) and not busy:
             return
         if until == "tour_end" and (app.playback is None or app.playback.finished):
             return

@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import Any
 
 from cablebot.sandbox.controller.whatif import scenario_state
+from cablebot.sandbox.controller.wrench import MEANING
 from cablebot.sandbox.model.modes import help_rows, mode_bar
 from cablebot.sandbox.render.sketch import sketch_lines
 
@@ -94,6 +95,9 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("detail", list(scene.drag_panel)))
     if scene.cable_panel:
         out.append(Section("detail", list(scene.cable_panel)))
+    heat = app.controller.heat_label()
+    if heat:  # beside the room, so that the room's status leaves the legend its rows
+        out.append(Section("detail", [*heat, MEANING]))
     out.append(Section("diag", diagnostics(app)))
     return out
 

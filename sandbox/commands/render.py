@@ -75,22 +75,29 @@ def run(args: argparse.Namespace) -> int:
             scene.highlight = plan.workspace
             if plan.rerig:  # only a tour in another workspace than the cables' own re-rigs them
                 note(f"the tour in workspace #{plan.workspace + 1} re-rigs the cables: {describe_rerig(plan.rerig)}")
-    if loaded(args) and scene.highlight is not None and (args.layers is None or "wrench" in layers):
+    asked = args.layers is not None and "wrench" in layers
+    if (loaded(args) or asked) and scene.highlight is not None and (args.layers is None or asked):
         layers = layers | {"wrench"}  # a load named: its heat map is drawn unless --layers leaves it out
         scene.heat = _heat(level, scene, args)
+        scene.status = f"{scene.heat.label}.  {scene.status}"
     wrote(save_png(render_surface(scene, layers, args.size or (800, 800)), out))
     return 0
 
 
 def _heat(level: object, scene: object, args: argparse.Namespace) -> object:
-    """The heat map of the capacity margin over the highlighted workspace (``cablebot statics --map``)."""
+    """The heat map of the capacity margin over the highlighted workspace (``cablebot statics --map``);
+    with the layer asked for and no load named, the window's: no load, winch tensions in [0, 1]."""
     from cablebot.core import HOLD, MOVE, WorkspaceMotion, wrench_feasible_map
+    from cablebot.sandbox.controller.wrench import DEFAULT_LIMITS
     from cablebot.sandbox.render.heat import heat_of
 
-    from ._loads import check_mu, limits_of
+    from ._loads import area_line, check_mu, limits_of, limits_text
 
     check_mu(level, args.mu)  # type: ignore[arg-type]
     b = scene.workspaces[scene.highlight]  # type: ignore[attr-defined]
     motion = WorkspaceMotion.of(scene.environment, b)  # type: ignore[attr-defined]
-    fmap = wrench_feasible_map(motion, limits_of(args), args.mu, mode=HOLD if args.hold else MOVE)
-    return heat_of(fmap, motion.polygon)
+    limits = limits_of(args) if loaded(args) else DEFAULT_LIMITS
+    mode = HOLD if args.hold else MOVE
+    fmap = wrench_feasible_map(motion, limits, args.mu, mode=mode)
+    name = f"wrench layer, workspace #{scene.highlight + 1}"  # type: ignore[attr-defined]
+    return heat_of(fmap, motion.polygon, f"{area_line(name, fmap)}; {limits_text(limits, args.mu, mode)}")

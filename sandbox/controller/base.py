@@ -259,6 +259,11 @@ class ControllerBase:
         parts.append(self.message)
         return "  |  ".join(parts)
 
+    def heat_label(self) -> list[str]:
+        """What the wrench layer's map shows (the load, the limits, the areas), when it is drawn."""
+        heat = self.wrench.heat(self.model, "wrench" in self.layers)
+        return [heat.label] if heat is not None and heat.label else []
+
     def workspace_rows(self) -> list[tuple[str, str, float, float, str]]:
         """The valid workspaces (§III-H) as rows: mark (``>`` highlighted, ``*`` the cables' own,
         §IV-A), number from 1, area, length, the words of the sides c_i -> c_i+1."""

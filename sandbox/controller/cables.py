@@ -50,9 +50,9 @@ def cable_lines(env: Environment, cables: Sequence[Sequence[Point]], i: int, wor
                for x in w.wraps]
     (ax, ay), (bx, by) = w.free_segment
     crossed = sorted({b if a == i else a for a, b in cables_cross(cables) if i in (a, b)})
-    friction = (f"    wrap angle theta {math.degrees(theta):.1f} deg ({theta:.3f} rad): the winch holds a "
-                f"robot-side tension T with T e^(-{theta:.3f} mu) to T e^({theta:.3f} mu), hauls with "
-                f"T e^({theta:.3f} mu)" if corners else
+    friction = (f"    wrap angle theta {math.degrees(theta):.1f} deg ({theta:.3f} rad): its winch holds robot-side "
+                f"tension T with T e^(-{theta:.3f} mu) .. T e^({theta:.3f} mu), hauls T e^({theta:.3f} mu)"
+                if corners else
                 "    wrap angle 0: no capstan friction, the winch pulls the robot-side tension T")
     return (
         f"cable b{i + 1}: {word or '(empty)'}",

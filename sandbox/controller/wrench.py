@@ -19,10 +19,15 @@ from typing import Any
 from cablebot.core import CablebotError, Limits, WorkspaceMotion, wrench_feasible_map
 from cablebot.sandbox.render.heat import HeatMap, heat_of
 
-__all__ = ["DEFAULT_LIMITS", "WrenchLayer"]
+__all__ = ["DEFAULT_LIMITS", "LIMITS_TEXT", "MEANING", "WrenchLayer"]
 
 DEFAULT_LIMITS = Limits(0.0, 1.0)
 """No load, winch tensions in [0, 1]: the margin is the force resisted in every direction."""
+LIMITS_TEXT = "no load, winch tensions 0..1"
+"""What the status line says the window's map shows."""
+MEANING = ("the capacity margin here: the force the cables resist in every direction, per unit of winch "
+           "tension (0 where they stop spanning the plane)")
+"""What the side panel says the margin means with :data:`DEFAULT_LIMITS`."""
 KEEP = 16
 """Heat maps kept (the most recent workspaces shown)."""
 
@@ -62,7 +67,8 @@ class WrenchLayer:
             fmap = wrench_feasible_map(motion, self.limits, self.mu, step=self.step)
         except CablebotError as exc:  # the room changed under a stale workspace: nothing to show
             return HeatMap((), 0.0, f"no heat map: {exc}")
-        return heat_of(fmap, motion.polygon, f"area {fmap.area:,.0f}, wrench-feasible {fmap.feasible_area:,.0f}")
+        return heat_of(fmap, motion.polygon, f"wrench layer, {LIMITS_TEXT}: wrench-feasible "
+                       f"{fmap.feasible_area:,.0f} of {fmap.area:,.0f} ({100 * fmap.fraction:.0f} %)")
 
     @property
     def busy(self) -> bool:

@@ -54,7 +54,9 @@ class DisplayPanel(WidgetHost):
         return self.controller.scene()
 
     def status_text(self) -> str:
-        return self.controller.status()
+        """The controller's status line, and what the wrench layer's map shows (the picture's own
+        status leaves that out: its legend needs the rows)."""
+        return "  |  ".join([self.controller.status(), *self.controller.heat_label()])
 
     def png(self, wait: float | None = None) -> bytes:
         """The current picture as PNG bytes (the same renderer, on a pygame surface), once the
