@@ -275,7 +275,7 @@ def _objective(problem: DesignProblem, anchors: tuple[Point, ...]) -> tuple[floa
         what = "covers every task" if kind == "cover-tasks" else "within the limit"
         return (None if kind == "cable-length" else 0.0), None, f"no valid workspace {what}"
     if kind == "feasible-area":
-        return _feasible_area(problem, ws)
+        return _feasible_area(problem, anchors, ws[0])
     if kind == "cable-length":
         big = ws[0]
         if not big.area > 0 or big.area < problem.min_area:
@@ -284,21 +284,36 @@ def _objective(problem: DesignProblem, anchors: tuple[Point, ...]) -> tuple[floa
     return ws[0].area, ws[0], ""
 
 
-def _feasible_area(problem: DesignProblem, ws: list[Boundary]) -> tuple[float, Boundary, str]:
-    """The largest wrench-feasible area over the valid workspaces (issue 25), largest workspaces
-    first: a workspace's feasible part is no larger than itself, so the search stops there."""
+def _feasible_area(problem: DesignProblem, anchors: Sequence[Point], largest: Boundary
+                   ) -> tuple[float, Boundary, str]:
+    """The largest wrench-feasible area over the valid workspaces (issue 25).  A workspace's feasible
+    part is no larger than itself, so the workspaces are mapped largest first (the best ``k`` of
+    :mod:`.best`, ``k`` doubling) until one is no larger than the best feasible area found."""
+    from .best import best_workspaces_in
     from .feasible import wrench_feasible_map
     from .motion import WorkspaceMotion
+
     limits = problem.wrench if problem.wrench is not None else Limits()
-    best, where = -1.0, ws[0]
-    for b in ws:
-        if b.area <= best:
-            break
-        m = wrench_feasible_map(WorkspaceMotion.of(problem.env, b), limits, problem.mu, step=problem.map_step,
-                                mode=problem.mode)
-        if m.feasible_area > best:
-            best, where = m.feasible_area, b
-    return best, where, ""
+    best, where = -1.0, largest
+    done: set[tuple[str, ...]] = set()
+    k = 1
+    while True:
+        ws = [largest] if k == 1 else [r.boundary for r in best_workspaces_in(
+            problem.env, anchors, problem.limit, k, objective="area").best]
+        for b in ws:
+            key = tuple(str(w) for w in b.words)
+            if key in done:
+                continue
+            if b.area <= best:
+                return best, where, ""
+            done.add(key)
+            m = wrench_feasible_map(WorkspaceMotion.of(problem.env, b), limits, problem.mu, step=problem.map_step,
+                                    mode=problem.mode)
+            if m.feasible_area > best:
+                best, where = m.feasible_area, b
+        if len(ws) < k:
+            return best, where, ""  # every valid workspace is mapped
+        k *= 2
 
 
 def evaluate(problem: DesignProblem, free: Sequence[float]) -> Evaluation:

@@ -92,3 +92,20 @@ def test_design_objective_is_the_largest_feasible_area_over_every_workspace():
              for b in valid_boundaries(env, e.anchors, 600.0)]
     assert len(every) > 1 and e.value == pytest.approx(max(every))
     assert e.value < e.boundary.area
+
+
+def test_design_objective_maps_past_the_largest_workspace_when_a_smaller_one_holds_more():
+    """paper-fig7 with its own winches, a 10 kg robot and winches up to 100: workspace #2 holds more
+    than the largest (#1), so the objective must map beyond the best-area workspace."""
+    from cablebot.core.design import DesignProblem, evaluate
+
+    lv = load_level("paper-fig7")
+    limits = Limits(0.0, 100.0, load_force(10.0, (0.0, -9.81)))
+    problem = DesignProblem(lv.environment, 4, float(lv.limit), "feasible-area", wrench=limits, map_step=4.0)
+    e = evaluate(problem, [0, 200, 400, 600])
+    assert e.anchors == tuple(lv.anchors)
+    ws = level_workspaces(lv)
+    every = [wrench_feasible_map(WorkspaceMotion.of(lv.environment, b), limits, step=4.0).feasible_area for b in ws]
+    best = int(np.argmax(every))
+    assert best > 0 and ws[best].area < ws[0].area  # the largest workspace is not the one that holds most
+    assert e.value == pytest.approx(every[best]) and e.boundary.words == ws[best].words
