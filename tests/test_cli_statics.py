@@ -173,3 +173,64 @@ def test_tour_json_names_the_legs_that_leave_the_feasible_part(capsys):
             if a != "start":
                 ta = min(samples, key=lambda s: math.dist(s["robot"], tasks[int(a[1:]) - 1]))["t"]
                 assert ta <= st["t"][1] + 1e-9
+
+
+def own_wraps(env_obstacles, points):
+    """``[(obstacle, corner, angle)]`` at each bend of ``points``, found apart from ``core.wraps``: the
+    obstacle whose corner is the bend, the angle by arccos of the two segments' unit vectors."""
+    out = []
+    for a, b, c in zip(points, points[1:], points[2:]):
+        u, v = np.subtract(b, a), np.subtract(c, b)
+        ang = math.acos(np.clip(u @ v / np.linalg.norm(u) / np.linalg.norm(v), -1.0, 1.0))
+        hit = [(o.id, k) for o in env_obstacles for k, q in enumerate(o.points) if math.dist(q, b) < 1e-6]
+        out.append((*hit[0], ang) if len(hit) == 1 else (None, -1, ang))
+    return out
+
+
+def proper_cross(p, q):
+    """Do polylines ``p`` and ``q`` cross properly somewhere (strict orientation signs, no touching)?"""
+    def o(a, b, c):
+        return np.sign((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
+    return any(o(a, b, c) * o(a, b, d) < 0 and o(c, d, a) * o(c, d, b) < 0
+               for a, b in zip(p, p[1:]) for c, d in zip(q, q[1:]))
+
+
+def check_wraps(obstacles, points, wraps, wrap_angle=None):
+    want = own_wraps(obstacles, points)
+    assert [(w["obstacle"], w["corner"]) for w in wraps] == [(a, b) for a, b, _ in want]
+    assert [w["angle"] for w in wraps] == pytest.approx([c for _, _, c in want], abs=1e-9)
+    assert np.allclose([w["point"] for w in wraps], points[1:-1]) if wraps else len(points) == 2
+    if wrap_angle is not None:
+        assert wrap_angle == pytest.approx(sum(c for _, _, c in want), abs=1e-9)
+
+
+def test_path_json_gives_each_paths_wraps(capsys):
+    from cablebot.core import load_level
+
+    obstacles = load_level("paper-fig7").environment.obstacles
+    code, out, _ = run(capsys, "path", "paper-fig7", "--start", "60,60", "--goal", "0,200", "--classes", "4", "--json")
+    paths = json.loads(out)["paths"]
+    assert code == 0 and len(paths) == 4 and sum(len(p["wraps"]) for p in paths) >= 4
+    for p in paths:
+        check_wraps(obstacles, p["points"], p["wraps"])
+
+
+def test_tour_json_gives_each_samples_wraps_tensions_and_crossings(capsys):
+    from cablebot.core import load_level
+
+    obstacles = load_level("paper-fig15").environment.obstacles
+    code, out, _ = run(capsys, "tour", "paper-fig15", "--mass", "5", "--tension-max", "120", "--mu", "0.2", "--json")
+    samples = json.loads(out)["samples"]
+    assert code == 0 and len(samples) > 50
+    wrapped = 0
+    for s in samples[::7]:
+        assert {"held", "capacity_margin", "crossings", "reason"} <= set(s)
+        for c in s["cables"]:
+            pts = c["points"] if math.dist(c["points"][0], s["robot"]) < 1e-6 else c["points"][::-1]
+            check_wraps(obstacles, pts, c["wraps"], c["wrap_angle"])
+            wrapped += bool(c["wraps"])
+            assert (c["tension"] is None) == (not s["held"])
+        pts = [c["points"] for c in s["cables"]]
+        want = [[i, j] for i in range(len(pts)) for j in range(i + 1, len(pts)) if proper_cross(pts[i], pts[j])]
+        assert s["crossings"] == want
+    assert wrapped > 20

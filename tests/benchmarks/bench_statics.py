@@ -68,6 +68,8 @@ def window_child() -> dict[str, object]:
     app.controller.wrench.wait()
     out["map (worker thread) s"] = time.process_time() - c0
     app.frame([])
+    heat = app.controller.scene().heat
+    out["polygons"] = sum(len(rings) for _, rings in heat.fills) if heat is not None else 0
     out.update({"on kept": per_frame(False), "on redrawn": per_frame(True)})
     app.close()
     return out
@@ -135,8 +137,10 @@ def main() -> None:
     body += ("\n\nThe window (800 x 800, paper-fig7), CPU milliseconds per frame, median (min-max) of 3 fresh "
              "processes; `kept`: the backdrop (workspaces and heat map) copied from the last frame, `redrawn`: "
              "drawn again, as on the frame after a new map or another workspace. The map itself is made on "
-             f"the worker thread ({_fmt(win, 'map (worker thread) s', 1.0, 2)} s CPU). Frame budget at 60 FPS: "
-             "16.7 ms.\n\n" + table(["wrench layer", *keys], [["ms per frame", *[_fmt(win, k, 1.0, 1) for k in keys]]]))
+             f"the worker thread ({_fmt(win, 'map (worker thread) s', 1.0, 2)} s CPU) and drawn as "
+             f"{win[0]['polygons']} polygons (whole cells of one colour merged into rectangles, "
+             "`sandbox/render/heat.py`). Frame budget at 60 FPS: 16.7 ms.\n\n"
+             + table(["wrench layer", *keys], [["ms per frame", *[_fmt(win, k, 1.0, 1) for k in keys]]]))
     write_section("statics", body)
 
 
