@@ -190,5 +190,62 @@ def test_the_widget_status_says_what_its_map_shows():
         w.controller.wrench.wait()
         w.redraw()
         assert "wrench-feasible 16,200 of 16,200 (100 %)" in w.status.value
+        w.set_load(Limits(1.0, 100.0, load_force(10.0, (0.0, -9.81))))
+        w.controller.wrench.settle(w.controller.model, True)
+        w.redraw()
+        assert "load (0, -98.1); winch tensions in [1, 100]; mu 0; winches haul and pay out" in w.status.value
+        assert "wrench-feasible 16,200 of" not in w.status.value
     finally:
         w.controller.close()
+
+
+def test_a_load_set_on_the_controller_is_mapped_and_replaces_the_kept_maps(fig7_heat):
+    """``set_load``: the layer is shown and maps the load (grey where it is not held, the same feasible
+    part as ``core.feasible`` at the window's step); the unloaded map kept before is not shown again."""
+    from cablebot.sandbox.controller.controller import Controller
+
+    lv = fig7_heat[0]
+    c = Controller(lv)
+    try:
+        c.set_layers([*c.layers, "wrench"])
+        unloaded = c.wrench.settle(c.model, True)
+        assert unloaded is not None and NOT_HELD not in [color for color, _ in unloaded.fills]
+        limits = Limits(1.0, 100.0, load_force(10.0, (0.0, -9.81)))
+        c.set_load(limits, 0.3)
+        assert "wrench" in c.layers and "load (0, -98.1); winch tensions in [1, 100]; mu 0.3" in c.message
+        assert c.scene().heat is None  # the kept map was for no load: a new one is being made
+        c.wrench.wait()
+        heat = c.scene().heat
+        assert heat is not None and heat is not unloaded and NOT_HELD in [color for color, _ in heat.fills]
+        ws = WorkspaceMotion.of(lv.environment, c.model.workspaces[c.model.selected])
+        want = wrench_feasible_map(ws, limits, 0.3, step=2.0)
+        assert f"wrench-feasible {want.feasible_area:,.0f} of {want.area:,.0f}" in heat.label
+        assert "mu 0.3" in heat.label
+        with pytest.raises(Exception, match="mu names no obstacle of the scene: z"):
+            c.set_load(limits, {"z": 0.1})
+    finally:
+        c.close()
+
+
+def test_play_with_a_load_draws_its_map(tmp_path, capsys):
+    """``cablebot play LEVEL --mass M ...``: the window's wrench layer maps that load (a scripted
+    screenshot shows grey under the top winches); the headless picture too."""
+    import json
+
+    import pygame
+
+    shot = tmp_path / "shot.png"
+    script = tmp_path / "s.json"
+    script.write_text(json.dumps([{"do": "screenshot", "path": str(shot)}]))
+    load = ["--mass", "10", "--tension-min", "1", "--tension-max", "100"]
+    assert main(["play", "paper-fig7", "--headless", "--no-physics", "--recompute", "sync", "--script", str(script),
+                 *load]) == 0
+    pic = tmp_path / "pic.png"
+    assert main(["play", "paper-fig7", "--headless", "-o", str(pic), *load]) == 0
+    for path in (shot, pic):
+        img = pygame.image.load(str(path))
+        view = make_view(load_level("paper-fig7").environment, img.get_size())
+        x, y = (int(v) for v in view.to_screen((100.0, 185.0)))
+        assert tuple(img.get_at((x, y)))[:3] == NOT_HELD, path
+    code = main(["play", "paper-fig7", "--headless", "--script", str(script), "--mu", "z=1"])
+    assert code == 2 and "--mu names no obstacle of the level: z" in capsys.readouterr().err

@@ -146,7 +146,8 @@ def _frames(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
         yield from _wait(app, step)
     elif do == "screenshot":
         app.model.settle()
-        app.controller.wrench.wait()  # the wrench layer's map too, so the shot shows it
+        c = app.controller
+        c.wrench.settle(c.model, "wrench" in c.layers)  # the wrench layer's map too, so the shot shows it
         wrote(app.screenshot(_target(step, None)))
         yield []
     elif do == "dump":

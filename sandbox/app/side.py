@@ -13,7 +13,6 @@ from __future__ import annotations
 from typing import Any
 
 from cablebot.sandbox.controller.whatif import scenario_state
-from cablebot.sandbox.controller.wrench import MEANING
 from cablebot.sandbox.model.modes import help_rows, mode_bar
 from cablebot.sandbox.render.sketch import sketch_lines
 
@@ -97,7 +96,7 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("detail", list(scene.cable_panel)))
     heat = app.controller.heat_label()
     if heat:  # beside the room, so that the room's status leaves the legend its rows
-        out.append(Section("detail", [*heat, MEANING]))
+        out.append(Section("detail", [*heat, app.controller.wrench.meaning]))
     out.append(Section("diag", diagnostics(app)))
     return out
 

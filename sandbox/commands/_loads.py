@@ -64,12 +64,10 @@ def loaded(args: argparse.Namespace) -> bool:
 
 
 def limits_text(limits: Limits, mu: Any, mode: str) -> str:
-    """The load, the winch limits, the friction and the winches' task, in words."""
-    fx, fy = limits.force
-    mu = ",".join(f"{k}={v:g}" for k, v in mu.items()) if isinstance(mu, Mapping) else f"{float(mu):g}"
-    hi = "inf" if math.isinf(float(limits.t_max)) else f"{limits.t_max:g}"  # type: ignore[arg-type]
-    return (f"load ({fx:g}, {fy:g}); winch tensions in [{limits.t_min:g}, {hi}]; mu {mu}; "
-            f"winches {'hold still' if mode == HOLD else 'haul and pay out'}")
+    """The load, the winch limits, the friction and the winches' task, in words (the window's too)."""
+    from cablebot.sandbox.controller.wrench import load_text
+
+    return load_text(limits, mu, mode)
 
 
 def area_line(name: str, fmap: Any) -> str:

@@ -13,7 +13,7 @@ import argparse
 import os
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from ..progress import count, wrote
 from ._common import (
@@ -28,6 +28,11 @@ from ._common import (
     output_with,
 )
 from .render import size_arg
+
+if TYPE_CHECKING:
+    from cablebot.sandbox.app.window import App
+
+AppT = TypeVar("AppT", bound="App")
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -50,6 +55,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="where ctrl-s saves the level [cablebot-out/LEVEL-edited.json]")
     p.add_argument("--no-physics", action="store_true",
                    help="play tours from the planned samples instead of the pymunk scene")
+    from ._loads import add_load_args
+
+    add_load_args(p)  # a load, limits or friction: the wrench layer maps them (and is shown)
     p.add_argument("--recompute", choices=("process", "thread", "sync"), default="process",
                    help="where workspaces are recomputed while you edit: a worker process "
                    "(keeps the frame rate), a thread, or in the frame [process]")
@@ -83,8 +91,8 @@ def run(args: argparse.Namespace) -> int:
     from cablebot.sandbox.app.window import App
 
     try:
-        app = App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
-                  recompute=args.recompute, zoom=args.zoom, projector=args.projector)
+        app = _loaded(App(level, size=args.size, save_path=args.save, physics=not args.no_physics,
+                          recompute=args.recompute, zoom=args.zoom, projector=args.projector), args)
     except pygame.error as exc:  # a DISPLAY that cannot be opened: fall back to the picture
         print(f"cannot open a window ({exc}); writing the picture instead", file=sys.stderr)
         os.environ["SDL_VIDEODRIVER"] = "dummy"
@@ -97,21 +105,44 @@ def run(args: argparse.Namespace) -> int:
     while app.next_level is not None:  # ctrl-n at the end of a lesson: the course goes on
         from cablebot.core import load_level
 
-        app = App(load_level(app.next_level), size=args.size, physics=not args.no_physics,
-                  recompute=args.recompute, zoom=args.zoom, projector=args.projector)
+        app = _loaded(App(load_level(app.next_level), size=args.size, physics=not args.no_physics,
+                          recompute=args.recompute, zoom=args.zoom, projector=args.projector), args)
         code = app.run()
     return code
+
+
+def _loaded(app: AppT, args: argparse.Namespace) -> AppT:
+    """``app`` with the command line's load in its wrench layer (when one is named)."""
+    from cablebot.core import HOLD, MOVE
+
+    from ._loads import check_mu, limits_of, loaded
+
+    if loaded(args):
+        try:
+            check_mu(app.controller.level, args.mu)
+            app.controller.set_load(limits_of(args), args.mu, HOLD if args.hold else MOVE)
+        except BaseException:
+            app.close()
+            raise
+    return app
 
 
 def _picture(args: argparse.Namespace, level: Any) -> int:
     from cablebot.sandbox.controller.scene import level_scene
     from cablebot.sandbox.model.model import Model
-    from cablebot.sandbox.render.scene import render_surface, save_png
+    from cablebot.sandbox.render.scene import DEFAULT_LAYERS, render_surface, save_png
+
+    from ._loads import loaded
+    from .render import heat_for
 
     out = args.output or checked_default(f"{level.name}.png")
     model = Model(level)
     scene = level_scene(level, model=model)
-    out = save_png(render_surface(scene, size=args.size or (800, 800)), out)
+    layers = DEFAULT_LAYERS
+    if loaded(args) and scene.highlight is not None:  # the load's heat map over the highlighted workspace
+        scene.heat, layers = heat_for(level, scene, args), DEFAULT_LAYERS | {"wrench"}
+        scene.status = f"{scene.heat.label}.  {scene.status}"
+    out = save_png(render_surface(scene, layers, size=args.size or (800, 800)), out)
     print(f"{level.title or level.name}: {count(len(model.workspaces), 'valid workspace')} with L = {model.limit:g}"
           + (f" ({model.error})" if model.error else ""))
     if model.workspaces:
@@ -134,9 +165,9 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
     for i, step in enumerate(steps, 1):  # every file the script writes, refused before it runs
         if step.get("do") in ("screenshot", "dump") and isinstance(step.get("path"), str):
             check_output(step["path"], f"script step {i} ({step['do']})")
-    app = App(level, size=args.size, headless=headless, save_path=args.save,
-              physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom,
-              projector=args.projector)
+    app = _loaded(App(level, size=args.size, headless=headless, save_path=args.save,
+                      physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom,
+                      projector=args.projector), args)
     try:
         run_script(app, steps)
         if app.save_error:

@@ -78,13 +78,13 @@ def run(args: argparse.Namespace) -> int:
     asked = args.layers is not None and "wrench" in layers
     if (loaded(args) or asked) and scene.highlight is not None and (args.layers is None or asked):
         layers = layers | {"wrench"}  # a load named: its heat map is drawn unless --layers leaves it out
-        scene.heat = _heat(level, scene, args)
+        scene.heat = heat_for(level, scene, args)
         scene.status = f"{scene.heat.label}.  {scene.status}"
     wrote(save_png(render_surface(scene, layers, args.size or (800, 800)), out))
     return 0
 
 
-def _heat(level: object, scene: object, args: argparse.Namespace) -> object:
+def heat_for(level: object, scene: object, args: argparse.Namespace) -> object:
     """The heat map of the capacity margin over the highlighted workspace (``cablebot statics --map``);
     with the layer asked for and no load named, the window's: no load, winch tensions in [0, 1]."""
     from cablebot.core import HOLD, MOVE, WorkspaceMotion, wrench_feasible_map

@@ -8,15 +8,16 @@ Every edit starts from where a tour left the robot (the tour stops first).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from cablebot.core import CablebotError, fitting_level, save_level
+from cablebot.core import HOLD, MOVE, CablebotError, Limits, fitting_level, save_level
 from cablebot.sandbox.progress import unwritable
 from cablebot.sandbox.render.scene import LAYERS
 
 from .base import ControllerBase, action
 from .whatif import begin_drag, end_drag
+from .wrench import load_text
 
 __all__ = ["EditActions", "RELEASE_SNAP_PX"]
 
@@ -138,6 +139,19 @@ class EditActions(ControllerBase):
         """The wrench layer (the heat map of the capacity margin, issue 25) on or off: key ``f``."""
         self.layers ^= {"wrench"}
         self.message = f"layer wrench {'on (mapped in the background)' if 'wrench' in self.layers else 'off'}"
+
+    @action
+    def set_load(self, limits: Limits, mu: float | Mapping[str, float] = 0.0, mode: str = MOVE) -> None:
+        """Map this load in the wrench layer (winch limits and the force at the robot, friction on the
+        wrapped corners, the winches' task) and show the layer."""
+        unknown = sorted(set(mu) - set(self.model.env.ids)) if isinstance(mu, Mapping) else []
+        if unknown:
+            raise CablebotError(f"mu names no obstacle of the scene: {', '.join(unknown)}")
+        if mode not in (MOVE, HOLD):
+            raise CablebotError(f"mode must be {MOVE!r} or {HOLD!r}, got {mode!r}")
+        self.wrench.configure(limits, mu, mode, load_text(limits, mu, mode))
+        self.layers |= {"wrench"}
+        self.message = f"wrench layer: {load_text(limits, mu, mode)} (mapped in the background)"
 
     # -- the scene --------------------------------------------------------------------------
     @action

@@ -31,10 +31,10 @@ from __future__ import annotations
 
 import multiprocessing
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, TypeVar
 
-from cablebot.core import CablebotError, Level, builtin_levels, load_level
+from cablebot.core import MOVE, CablebotError, Level, Limits, builtin_levels, load_level
 from cablebot.sandbox.controller.controller import Controller
 from cablebot.sandbox.controller.front import FrontEnd
 from cablebot.sandbox.controller.keys import browser_key
@@ -330,6 +330,11 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
 
     def set_layers(self, layers: Sequence[str]) -> None:
         self._do(self.controller.set_layers, list(layers))
+
+    def set_load(self, limits: Limits, mu: float | Mapping[str, float] = 0.0, mode: str = MOVE) -> None:
+        """The wrench layer maps this load (``cablebot.core.Limits``: winch limits and the force at the
+        robot), with friction ``mu`` on the wrapped corners, and is shown (issue 25)."""
+        self._do(self.controller.set_load, limits, mu, mode)
 
     def move(self, oid: str, dx: float, dy: float) -> bool:
         """Move obstacle ``oid`` by ``(dx, dy)`` as a drag would (cables pushed); True if it moved."""
