@@ -32,6 +32,32 @@ def test_heat_cells_tile_the_workspace_and_the_held_ones_its_feasible_part(fig7_
     assert len(heat.fills) > 5 and heat.top > 0
 
 
+def test_merged_fills_cover_each_cell_once_in_its_own_colour(fig7_heat):
+    """Whole cells are merged into rectangles (fewer polygons per frame): every cell's sample point lies
+    in exactly one fill polygon, of the colour of its margin's band, and the polygons do not overlap."""
+    import numpy as np
+
+    from cablebot.sandbox.render.design import heat_color
+    from cablebot.sandbox.render.heat import BANDS
+
+    _, b, _, fmap, heat = fig7_heat
+    polys = [(color, shapely.Polygon(r)) for color, rings in heat.fills for r in rings]
+    assert len(polys) < len(fmap.leaves) / 2
+    assert sum(p.area for _, p in polys) == pytest.approx(shapely.union_all([p for _, p in polys]).area, rel=1e-9)
+    tree = shapely.STRtree([p for _, p in polys])
+    band_of = {heat_color((k + 0.5) / BANDS): k for k in range(BANDS)}
+    for leaf in fmap.leaves:
+        hits = [polys[i] for i in tree.query(shapely.Point(leaf.point), predicate="within")]
+        assert len(hits) == 1, leaf
+        color = hits[0][0]
+        if not leaf.feasible:
+            assert color == NOT_HELD
+        else:
+            k = band_of[color]
+            m = min(leaf.margin, heat.top) if np.isfinite(leaf.margin) else heat.top
+            assert k * heat.top / BANDS - 1e-9 <= m <= (k + 1) * heat.top / BANDS + 1e-9 or (k == BANDS - 1)
+
+
 def test_the_wrench_layer_draws_under_the_rest_and_names_its_colours(fig7_heat):
     lv, b, _, _, heat = fig7_heat
     scene = Scene(lv.environment, lv.anchors, workspaces=[b], highlight=0, heat=heat)
@@ -111,3 +137,115 @@ def test_the_widget_draws_the_wrench_layer_when_picked():
     rec = RecordingCanvas(make_view(scene.environment))
     draw_scene(rec, scene, c.layers)
     assert rec.in_layer("wrench", "polygons")
+
+
+def test_render_draws_the_window_map_when_the_layer_is_asked_for_without_a_load(tmp_path, capsys):
+    """``render --layers +wrench`` with no load draws the window's map (no load, winch tensions 0..1):
+    deep in workspace #2 the margin is high (a top band's colour)."""
+    import pygame
+
+    from cablebot.sandbox.render.design import heat_color
+    from cablebot.sandbox.render.heat import BANDS
+
+    out = tmp_path / "ws2.png"
+    assert main(["render", "paper-fig7", "--workspace", "2", "--layers", "+wrench", "-o", str(out)]) == 0
+    img = pygame.image.load(str(out))
+    view = make_view(load_level("paper-fig7").environment, img.get_size())
+    x, y = (int(v) for v in view.to_screen((130.0, 100.0)))
+    top = {heat_color((b + 0.5) / BANDS) for b in range(BANDS - 3, BANDS)}
+    assert tuple(img.get_at((x, y)))[:3] in top
+    plain = tmp_path / "plain.png"
+    assert main(["render", "paper-fig7", "--workspace", "2", "-o", str(plain)]) == 0
+    assert tuple(pygame.image.load(str(plain)).get_at((x, y)))[:3] not in top
+
+
+def test_the_window_says_what_its_map_shows_beside_the_room_and_keeps_the_legend():
+    """With the side panel: the map's load, limits and areas in a side section, the room's status
+    without them (its legend keeps the heat map's rows); a script's idle wait waits for the map."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.side import room_status, side_sections
+    from cablebot.sandbox.app.window import App
+
+    app = App(load_level("paper-fig7"), headless=True, recompute="sync", physics=False, panel=True, size=(1280, 720))
+    try:
+        run_script(app, [{"do": "key", "key": "f"}, {"do": "wait", "until": "idle"}])
+        c = app.controller
+        assert not c.wrench.busy and c.scene().heat is not None  # idle: the map is in
+        scene = app.scene()
+        detail = [line for s in side_sections(app, scene) if s.kind == "detail" for line in s.lines]
+        assert "wrench layer, no load, winch tensions 0..1: wrench-feasible 16,200 of 16,200 (100 %)" in detail
+        assert "wrench layer" not in room_status(app) and "wrench layer" not in scene.status
+        words = [text for _, _, text in legend(scene, c.shown_layers())]
+        assert any(w.startswith("capacity margin up to") for w in words)
+    finally:
+        app.close()
+
+
+def test_the_widget_status_says_what_its_map_shows():
+    from cablebot.sandbox.notebook.widget import CablebotWidget
+
+    w = CablebotWidget(load_level("paper-fig7"))
+    try:
+        w.set_layers([*w.controller.layers, "wrench"])
+        w.controller.wrench.wait()
+        w.redraw()
+        assert "wrench-feasible 16,200 of 16,200 (100 %)" in w.status.value
+        w.set_load(Limits(1.0, 100.0, load_force(10.0, (0.0, -9.81))))
+        w.controller.wrench.settle(w.controller.model, True)
+        w.redraw()
+        assert "load (0, -98.1); winch tensions in [1, 100]; mu 0; winches haul and pay out" in w.status.value
+        assert "wrench-feasible 16,200 of" not in w.status.value
+    finally:
+        w.controller.close()
+
+
+def test_a_load_set_on_the_controller_is_mapped_and_replaces_the_kept_maps(fig7_heat):
+    """``set_load``: the layer is shown and maps the load (grey where it is not held, the same feasible
+    part as ``core.feasible`` at the window's step); the unloaded map kept before is not shown again."""
+    from cablebot.sandbox.controller.controller import Controller
+
+    lv = fig7_heat[0]
+    c = Controller(lv)
+    try:
+        c.set_layers([*c.layers, "wrench"])
+        unloaded = c.wrench.settle(c.model, True)
+        assert unloaded is not None and NOT_HELD not in [color for color, _ in unloaded.fills]
+        limits = Limits(1.0, 100.0, load_force(10.0, (0.0, -9.81)))
+        c.set_load(limits, 0.3)
+        assert "wrench" in c.layers and "load (0, -98.1); winch tensions in [1, 100]; mu 0.3" in c.message
+        assert c.scene().heat is None  # the kept map was for no load: a new one is being made
+        c.wrench.wait()
+        heat = c.scene().heat
+        assert heat is not None and heat is not unloaded and NOT_HELD in [color for color, _ in heat.fills]
+        ws = WorkspaceMotion.of(lv.environment, c.model.workspaces[c.model.selected])
+        want = wrench_feasible_map(ws, limits, 0.3, step=2.0)
+        assert f"wrench-feasible {want.feasible_area:,.0f} of {want.area:,.0f}" in heat.label
+        assert "mu 0.3" in heat.label
+        with pytest.raises(Exception, match="mu names no obstacle of the scene: z"):
+            c.set_load(limits, {"z": 0.1})
+    finally:
+        c.close()
+
+
+def test_play_with_a_load_draws_its_map(tmp_path, capsys):
+    """``cablebot play LEVEL --mass M ...``: the window's wrench layer maps that load (a scripted
+    screenshot shows grey under the top winches); the headless picture too."""
+    import json
+
+    import pygame
+
+    shot = tmp_path / "shot.png"
+    script = tmp_path / "s.json"
+    script.write_text(json.dumps([{"do": "screenshot", "path": str(shot)}]))
+    load = ["--mass", "10", "--tension-min", "1", "--tension-max", "100"]
+    assert main(["play", "paper-fig7", "--headless", "--no-physics", "--recompute", "sync", "--script", str(script),
+                 *load]) == 0
+    pic = tmp_path / "pic.png"
+    assert main(["play", "paper-fig7", "--headless", "-o", str(pic), *load]) == 0
+    for path in (shot, pic):
+        img = pygame.image.load(str(path))
+        view = make_view(load_level("paper-fig7").environment, img.get_size())
+        x, y = (int(v) for v in view.to_screen((100.0, 185.0)))
+        assert tuple(img.get_at((x, y)))[:3] == NOT_HELD, path
+    code = main(["play", "paper-fig7", "--headless", "--script", str(script), "--mu", "z=1"])
+    assert code == 2 and "--mu names no obstacle of the level: z" in capsys.readouterr().err

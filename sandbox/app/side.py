@@ -92,6 +92,11 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("detail", [*clock, *frame.lines]))
     if scene.drag_panel:
         out.append(Section("detail", list(scene.drag_panel)))
+    if scene.cable_panel:
+        out.append(Section("detail", list(scene.cable_panel)))
+    heat = app.controller.heat_label()
+    if heat:  # beside the room, so that the room's status leaves the legend its rows
+        out.append(Section("detail", [*heat, app.controller.wrench.meaning]))
     out.append(Section("diag", diagnostics(app)))
     return out
 

@@ -31,10 +31,10 @@ from __future__ import annotations
 
 import multiprocessing
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, TypeVar
 
-from cablebot.core import CablebotError, Level, builtin_levels, load_level
+from cablebot.core import MOVE, CablebotError, Level, Limits, builtin_levels, load_level
 from cablebot.sandbox.controller.controller import Controller
 from cablebot.sandbox.controller.front import FrontEnd
 from cablebot.sandbox.controller.keys import browser_key
@@ -227,9 +227,12 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
     def _on_mouse_move(self, x: float, y: float) -> None:
         # the browser sends every motion; a busy kernel applies only the latest one
         if self.pointer.drag is None and not self.model.sketch.drawing:
+            before = self.controller.hovered
             self.controller.move(self.view.to_world((x, y)))  # where the editing keys act
-            if self.pointer.draft:  # the outline being drawn follows the pointer
-                self._later("hover", COALESCE, lambda: self._guard(self.redraw))
+            # the outline being drawn follows the pointer; a cable's wraps show while it is hovered
+            if (self.pointer.draft or self.controller.hovered != before) and not self._later(
+                    "hover", COALESCE, lambda: self._guard(self.redraw)):
+                self._guard(self.redraw)  # no event loop (a script, a test): now
             return
         self._move_to = (x, y)
         if not self._later("move", COALESCE, self._flush_move):
@@ -327,6 +330,11 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
 
     def set_layers(self, layers: Sequence[str]) -> None:
         self._do(self.controller.set_layers, list(layers))
+
+    def set_load(self, limits: Limits, mu: float | Mapping[str, float] = 0.0, mode: str = MOVE) -> None:
+        """The wrench layer maps this load (``cablebot.core.Limits``: winch limits and the force at the
+        robot), with friction ``mu`` on the wrapped corners, and is shown (issue 25)."""
+        self._do(self.controller.set_load, limits, mu, mode)
 
     def move(self, oid: str, dx: float, dy: float) -> bool:
         """Move obstacle ``oid`` by ``(dx, dy)`` as a drag would (cables pushed); True if it moved."""
