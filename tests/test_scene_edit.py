@@ -288,3 +288,27 @@ def test_a_drop_whose_solid_seals_a_cables_gap_is_refused() -> None:
     assert (m.env, m.cables) == before
     m.drop_shape("L", (149.78998, 60.0), 20.0)  # clear of g: the same L is welcome higher up
     _cables_clear(m)
+
+
+def test_o_drops_under_the_pointer_and_where_there_is_no_room_says_why(model):
+    """Issue 22: ``o`` drops a square centred under the pointer; over an obstacle there is no room
+    for it, and the message says so, why, and where the square went instead (never silently
+    somewhere else)."""
+    from shapely.geometry import Point
+
+    from cablebot.sandbox.model.pointer import Pointer
+
+    p = Pointer(model)
+    p.hover = (100.0, 60.0)
+    assert p.key("o") == "added obstacle c"
+    assert Polygon(model.env.obstacle("c").points).contains(Point(100, 60))
+    a = model.env.obstacle("a").rep
+    p.hover = a
+    msg = p.key("o")
+    d = model.env.obstacle("d")
+    assert not Polygon(d.points).contains(Point(*a)), "the square went elsewhere"
+    assert msg.startswith("no room for a square under the pointer (the pointer is"), msg
+    assert "obstacle a" in msg and f"added obstacle d at ({d.rep[0]:g}, {d.rep[1]:g}) instead" in msg
+    p.hover = None  # the pointer off the room
+    assert "the pointer is not over the room" in p.key("t")
+    _loadable(model)

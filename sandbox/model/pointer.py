@@ -24,6 +24,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from .editing import EditError
 from .model import Model
 
 __all__ = ["Drag", "Pointer", "PICK_PX", "TOOLS", "EDIT_KEYS", "coalesce_motions"]
@@ -195,7 +196,7 @@ class Pointer:
         if name == "return":
             return self.finish() if self.draft else None
         if name in _SHAPE_KEYS:
-            return f"added obstacle {m.drop_shape(_SHAPE_KEYS[name], self._free(here))}"
+            return self._drop(_SHAPE_KEYS[name], here)
         oid = m.obstacle_at(here) if here is not None else None
         if oid is None:
             return "point at an obstacle first"
@@ -214,11 +215,29 @@ class Pointer:
             pts = pts * 2
         return [(pts, f"new obstacle ({len(self.draft)} corners)", (90, 90, 90))]
 
-    def _free(self, p: WorldPoint | None) -> WorldPoint | None:
-        """``p`` if a shape may be centred there, else None (the model finds a free spot)."""
-        if p is None or not self.model.env.contains_free(p) or self.model.obstacle_at(p) is not None:
-            return None
-        return p
+    def _drop(self, kind: str, p: WorldPoint | None) -> str:
+        """``o`` / ``t`` / ``l``: the shape centred under the pointer; where there is no room for
+        it, at the model's first free spot, and the message says why it is not under the pointer."""
+        m = self.model
+        why = self._not_here(p)
+        if why is None and p is not None:
+            try:
+                return f"added obstacle {m.drop_shape(kind, p)}"
+            except EditError as exc:  # it would overlap an obstacle, a cable's point, the wall ...
+                why = str(exc)
+        oid = m.drop_shape(kind)  # refused in turn (EditError, with its reason) if no spot is free
+        x, y = m.env.obstacle(oid).rep
+        return f"no room for a {kind} under the pointer ({why}): added obstacle {oid} at ({x:g}, {y:g}) instead"
+
+    def _not_here(self, p: WorldPoint | None) -> str | None:
+        """Why a shape cannot be centred at ``p`` (None: it may be tried there)."""
+        if p is None:
+            return "the pointer is not over the room"
+        why = self.model.env.why_not_free(p)
+        if why is not None:
+            return f"the pointer is {why}"
+        oid = self.model.obstacle_at(p)
+        return None if oid is None else f"the pointer is on obstacle {oid}"
 
     def release(self) -> None:
         if self.drag is not None:
