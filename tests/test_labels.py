@@ -311,3 +311,46 @@ def test_no_panel_covers_a_label_a_ray_letter_or_an_anchor(name, steps, size):
         assert rect[2] <= sx + sw + 1, f"{what} sticks out of the room's part of the window into the panel"
         for kind, p in panels:
             assert overlap(rect, p) == 0, f"the {kind} panel covers {what!r}"
+
+
+def _title_calls(canvas):
+    return [c for c in canvas.calls if c.op == "text" and c.layer == "info" and tuple(c.args["pos"]) == (10, 14)]
+
+
+@pytest.mark.parametrize("path", builtin_levels(), ids=lambda p: p.stem)
+def test_every_title_is_read_whole_in_the_widgets_picture_and_on_a_projector(path):
+    """Issue 22: no title is cut.  In the widget's 560-px picture the band above the room draws it
+    whole at a size that fits; in the window on a 1280 x 720 projector (a 480-px-wide room at zoom
+    1.5) too, or, when even the smallest title size is too wide, the side panel shows it whole."""
+    from cablebot.sandbox.app.side import side_sections
+    from cablebot.sandbox.app.window import App
+
+    level = load_level(path)
+    title = level.title or level.name
+    scene = level_scene(level)
+    canvas = RecordingCanvas(_view(scene, DEFAULT_LAYERS, (560, 560)))
+    draw_scene(canvas, scene, DEFAULT_LAYERS)
+    [call] = _title_calls(canvas)
+    a = call.args
+    assert a["text"] == title and a["size"] >= 18
+    assert text_rect(a["pos"], a["text"], a["size"], a["anchor"])[2] <= 560 - 10, "the title runs off the picture"
+
+    app = App(level, headless=True, recompute="sync", physics=False, panel=True, projector=True, size=(1280, 720))
+    try:
+        app.draw()
+        scene = app.scene()
+        canvas = RecordingCanvas(app.view)
+        draw_scene(canvas, scene, app.controller.shown_layers())
+        drawn = [c.args for c in _title_calls(canvas) if c.args["text"]]
+        sections = [s for s in side_sections(app, scene) if s.kind in ("info", "lesson")]
+        beside = [s for s in sections if title in s.lines or s.title == title]
+        if drawn:
+            [a] = drawn
+            assert a["text"] == title and a["size"] >= 18
+            right = text_rect(a["pos"], a["text"], a["size"], a["anchor"])[2]
+            assert right <= app.split.scene[2], f"the title runs {right - app.split.scene[2]:.0f} px under the panel"
+        else:
+            assert beside, "the title is neither above the room nor beside it"
+        assert not {"info", "lesson"} & set(app.painted.cut)
+    finally:
+        app.close()

@@ -14,11 +14,13 @@ from typing import Any
 
 from cablebot.sandbox.controller.whatif import scenario_state
 from cablebot.sandbox.model.modes import help_rows, mode_bar
+from cablebot.sandbox.render.scene import title_size
 from cablebot.sandbox.render.sketch import sketch_lines
 
 from .layout import Painted, Section, draw_panel
 
-__all__ = ["current_mode", "side_sections", "draw_side", "diagnostics", "room_status", "scenario_rate"]
+__all__ = ["current_mode", "side_sections", "draw_side", "diagnostics", "room_status", "scenario_rate",
+           "title_beside"]
 
 
 def current_mode(app: Any) -> str:
@@ -69,9 +71,18 @@ def room_status(app: Any) -> str:
     return "  |  ".join(parts)
 
 
+def title_beside(app: Any, title: str) -> bool:
+    """True when ``title`` does not fit the band above the room even at the smallest title size
+    (a long title on a projector): the side panel shows it whole instead, never cut."""
+    return bool(title) and title_size(title, app.split.scene[2] - 20) is None
+
+
 def side_sections(app: Any, scene: Any) -> list[Section]:
     mode = current_mode(app)
     out = [Section("modes", mode_bar(), current=mode)]
+    title = app.level.title or app.level.name
+    if app.model.lesson is None and title_beside(app, title):  # a lesson's block has the title
+        out.append(Section("info", [title]))
     if app.message:
         out.append(Section("message", [app.message]))
     lesson = app.model.lesson

@@ -38,7 +38,7 @@ from cablebot.sandbox.render.view import View
 
 from .layout import DEFAULT_SIZE, fit_window, split
 from .layout import projector as projector_size
-from .side import draw_side, room_status
+from .side import draw_side, room_status, title_beside
 
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")  # keep stdout for results
 
@@ -261,7 +261,9 @@ class App(FrontEnd):
         if self.split is None:
             return self.controller.scene(extra=self._fps())
         # beside the room: the message, the lesson, the diagnostics; the room keeps its own state
-        return replace(self.controller.scene(), status=room_status(self), lesson=(), panels_outside=True)
+        scene = self.controller.scene()
+        title = "" if title_beside(self, scene.title) else scene.title  # too long: in the panel
+        return replace(scene, title=title, status=room_status(self), lesson=(), panels_outside=True)
 
     def status(self) -> str:
         return self.controller.status(extra=self._fps())

@@ -408,11 +408,36 @@ def info_fit(s: Scene, layers: frozenset[str] | set[str], size: tuple[int, int],
     return n_lines, n_rows
 
 
+TITLE_SIZES = (24, 22, 20, 18)
+"""The title's text sizes, largest first: a long title is drawn smaller so that it fits its band."""
+
+
+def title_size(title: str, width: float) -> int | None:
+    """The largest of :data:`TITLE_SIZES` at which ``title`` fits ``width`` pixels; None if even
+    the smallest does not (the window then shows the title in its side panel, issue 22)."""
+    for size in TITLE_SIZES:
+        if text_size(title, size)[0] <= width:
+            return size
+    return None
+
+
+def _shortened(title: str, size: int, width: float) -> str:
+    """A picture too narrow for its title (no side panel to show it in): the words that fit, then
+    ``...``."""
+    words = title.split()
+    while len(words) > 1 and text_size(" ".join(words) + " ...", size)[0] > width:
+        words.pop()
+    return " ".join(words) + " ..."
+
+
 def _draw_info(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> None:
     w, h = c.view.size
     bottom = c.view.bottom
     c.panel((0, 0, w, 28), INFO_BG)
-    c.text((10, 14), s.title, color=INK, size=24, anchor="midleft", screen=True)
+    if s.title:
+        size = title_size(s.title, w - 20)
+        title = s.title if size is not None else _shortened(s.title, TITLE_SIZES[-1], w - 20)
+        c.text((10, 14), title, color=INK, size=size or TITLE_SIZES[-1], anchor="midleft", screen=True)
     c.panel((0, h - bottom, w, bottom), INFO_BG)
     head, lines, rows = info_layout(s, layers, w)
     c.text((10, h - bottom + 12), head,
