@@ -354,3 +354,49 @@ def test_every_title_is_read_whole_in_the_widgets_picture_and_on_a_projector(pat
         assert not {"info", "lesson"} & set(app.painted.cut)
     finally:
         app.close()
+
+
+def _crosses(rect, a, b):
+    """Does the segment a-b (screen pixels) pass through the inside of ``rect``? Sampled every pixel."""
+    import math
+
+    n = max(1, math.ceil(math.dist(a, b)))
+    return any(rect[0] < a[0] + (b[0] - a[0]) * k / n < rect[2] and rect[1] < a[1] + (b[1] - a[1]) * k / n < rect[3]
+               for k in range(n + 1))
+
+
+@pytest.mark.parametrize("frames", [90, 600])
+@pytest.mark.parametrize("window", [True, False], ids=["projector-window", "picture"])
+def test_no_scenario_arrow_runs_through_a_label(frames, window):
+    """Issue 22: paper-fig10 playing its scenarios, the motion arrows (drawn over the scene) cross no
+    cable label, ray letter or obstacle name: the placer takes them as lines to keep clear of."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
+    from cablebot.sandbox.render.canvas import arrow_head
+
+    app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=False, panel=window,
+              projector=window, size=(1280, 720) if window else (800, 800))
+    try:
+        run_script(app, [{"do": "key", "key": "m"}, {"do": "wait", "frames": frames}])
+        canvas = RecordingCanvas(app.view)
+        draw_scene(canvas, app.scene(), app.controller.shown_layers())
+    finally:
+        app.close()
+    v = canvas.view
+    lines = []
+    for call in canvas.calls:
+        if call.layer == "scenario" and call.op == "arrow":
+            s, e = v.to_screen(call.args["start"]), v.to_screen(call.args["end"])
+            base, left, right = arrow_head(s, e)
+            lines += [(s, e), (left, right), (left, e), (right, e)]
+        elif call.layer == "scenario" and call.op == "polyline" and not call.args["closed"]:
+            pts = [v.to_screen(p) for p in call.args["points"]]
+            lines += list(zip(pts, pts[1:]))
+    assert lines, "the scenario draws its motion arrows"
+    labels, _markers = _boxes(canvas)
+    assert any("b3:" in call.args["text"] for _r, call in labels)
+    for rect, call in labels:
+        if call.layer == "scenario":
+            continue  # the overlay's own stage markers sit on the paths by design
+        for a, b in lines:
+            assert not _crosses(rect, a, b), f"a motion arrow runs through {call.args['text']!r}"

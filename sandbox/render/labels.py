@@ -258,11 +258,19 @@ def arrow_marks(points: Sequence[Sequence[float]],
     return out
 
 
+CLEAR_STEP = 6.0
+"""Pixels between the blocked points along a line labels must stay off (each blocks a circle of
+half that radius, so the line, 2 px wide, is covered end to end)."""
+ARROW_HEAD_PX = 14.0
+"""An arrowhead's length (:func:`cablebot.sandbox.render.canvas.arrow_head`): blocked around the tip."""
+
+
 def scene_placer(view: Any, s: Any, layers: Collection[str], cable_arrows: float,
-                 tour_arrows: float) -> LabelPlacer:
+                 tour_arrows: float, clear_of: Sequence[Sequence[Sequence[float]]] = ()) -> LabelPlacer:
     """A placer for a :class:`cablebot.sandbox.render.scene.Scene`, its markers already blocked:
-    anchors, tasks, the robot, representative points, tour and path ends, crossing badges and
-    the arrowheads along cables and tours (``*_arrows`` pixels apart); obstacles to avoid."""
+    anchors, tasks, the robot, representative points, tour and path ends, crossing badges, the
+    arrowheads along cables and tours (``*_arrows`` pixels apart) and the polylines ``clear_of``
+    (world points: the scenario's motion arrows, drawn over the labels); obstacles to avoid."""
     w, h = view.size
     p = LabelPlacer((0, view.top, w, h - view.bottom))
 
@@ -289,6 +297,14 @@ def scene_placer(view: Any, s: Any, layers: Collection[str], cable_arrows: float
         for pts in polylines:
             dots([q for t, e in arrow_marks(pts, spacing / view.scale)
                   for q in (t, ((t[0] + e[0]) / 2, (t[1] + e[1]) / 2), e)], 8)
+    for pts in clear_of:  # a line drawn on top: its pixels, every few along it, are taken
+        screen = [view.to_screen(q) for q in pts]
+        for a, b in zip(screen, screen[1:]):
+            n = max(1, math.ceil(math.dist(a, b) / CLEAR_STEP))
+            for k in range(n + 1):
+                p.block_circle((a[0] + (b[0] - a[0]) * k / n, a[1] + (b[1] - a[1]) * k / n), CLEAR_STEP / 2)
+        if len(screen) >= 2:
+            p.block_circle(screen[-1], ARROW_HEAD_PX)
     for o in s.environment.obstacles:
         # the view scales and flips, and rounding keeps order: the screen box of the points is
         # the screen image of their world box (the polygon's bounds, computed once)

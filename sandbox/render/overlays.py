@@ -56,13 +56,28 @@ def _ghosts(c: Canvas, start: Environment, now: Environment) -> None:
             c.circle(o.rep, 3, fill=GHOST)
 
 
+def motion_paths(env: Environment, sc: Scenario) -> list[tuple[str, list[Point]]]:
+    """Each moving obstacle's path: its representative point through the waypoints (§IV-C)."""
+    out = []
+    for oid, waypoints in sc.moves.items():
+        if waypoints:
+            x, y = env.obstacle(oid).rep
+            out.append((oid, [(x, y)] + [(x + dx, y + dy) for dx, dy in waypoints]))
+    return out
+
+
+def scenario_arrows(scenario: Any) -> list[list[Point]]:
+    """The motion arrows :func:`draw_overlays` draws for ``scenario`` (world polylines; none for
+    the closing panel or a drag): the label placer keeps the labels off them."""
+    f = scenario
+    if not isinstance(f, ScenarioFrame) or f.phase == "expectation" or f.scenario is None:
+        return []
+    return [pts for _oid, pts in motion_paths(f.start, f.scenario)]
+
+
 def draw_motion(c: Canvas, env: Environment, sc: Scenario, *, label: bool) -> None:
     """Each moving obstacle's path (its representative point through the waypoints), arrowed."""
-    for oid, waypoints in sc.moves.items():
-        if not waypoints:
-            continue
-        x, y = env.obstacle(oid).rep
-        pts = [(x, y)] + [(x + dx, y + dy) for dx, dy in waypoints]
+    for oid, pts in motion_paths(env, sc):
         col = _color(env, oid)
         if len(pts) > 2:
             c.polyline(pts[:-1], col, width=2, dashed=True)

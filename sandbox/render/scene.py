@@ -32,7 +32,7 @@ from .heat import draw_wrench_heat
 from .heat import legend_items as heat_legend
 from .labels import Candidate, along, around, arrow_marks, scene_placer, text_size
 from .legend import HEAD, LINE, ROW, STATUS_SIZE, LegendItem, draw_legend, info_height, legend_rows, wrap_px
-from .overlays import draw_overlays
+from .overlays import draw_overlays, scenario_arrows
 from .palette import (
     BACKGROUND,
     BOUNDS,
@@ -503,7 +503,8 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         _draw_backdrop(canvas, scene, layers)
     else:
         backdrop.draw(canvas, scene, layers, lambda: _draw_backdrop(canvas, scene, layers))
-    canvas.labels = scene_placer(canvas.view, scene, layers, CABLE_ARROWS, TOUR_ARROWS)
+    canvas.labels = scene_placer(canvas.view, scene, layers, CABLE_ARROWS, TOUR_ARROWS,
+                                 clear_of=scenario_arrows(scene.scenario))
     try:
         for name in LAYERS:
             if name in layers and name not in BACKDROP_LAYERS:
