@@ -93,6 +93,7 @@ class ControllerBase:
         self.save_path: Path | None = None
         self.default_save = False  # only the default folder (./cablebot-out/) is created on save
         self.save_error: str | None = None  # why the last save did not happen (scripts exit 2 on it)
+        self.saved_edits = self.model.edits  # the level as opened: nothing to save yet (q quits at once)
         self._may_overwrite: set[Path] = set()
         self._plan_edits = -1
         self._scenario_edits: int | None = None

@@ -306,7 +306,7 @@ class EditActions(ControllerBase):
     @property
     def unsaved(self) -> bool:
         """Are there edits since the level was opened or last saved (``q`` asks first)?"""
-        return bool(self.model.edits != getattr(self, "saved_edits", 0))
+        return bool(self.model.edits != self.saved_edits)
 
     @action
     def show_path(self, points: Sequence[Sequence[float]], label: str = "",
