@@ -70,3 +70,26 @@ def test_lesson_steps_met_from_the_canvas(make_widget):
     for path in (A_RIGHT, A_THEN_B_INVERSE, B_THEN_A):
         _mouse_drag(w, path)
     assert w.model.lesson.finished and "lesson complete" in w.message
+
+
+def test_sketch_mode_keeps_the_widgets_room_and_writes_the_words_under_the_canvas(make_widget):
+    """Issue 22: pressing "sketch a path" does not shrink or move the room on the canvas; the
+    sketches' words go under the canvas (each in its sketch's colour), not over the room."""
+    import contextlib
+
+    from cablebot.sandbox.render.canvas import RecordingCanvas
+
+    w = make_widget("lesson-1-words", size=560)
+    corners = [(0, 0), (200, 200)]
+    before = [w.view.to_screen(p) for p in corners]
+    w.sketch_toggle.value = True
+    assert w.sketching
+    _mouse_drag(w, A_LEFT)
+    assert [w.view.to_screen(p) for p in corners] == before, "sketch mode moved the room"
+    assert "sketch 1: raw a" in w.detail.value and "rgb(40, 50, 170)" in w.detail.value
+    rec = RecordingCanvas(w.view)
+    rec.frame = contextlib.nullcontext  # the HTML canvas's batch, not needed to record
+    w.painter = rec
+    w.redraw()
+    texts = [c.args["text"] for c in rec.calls if c.op == "text"]
+    assert texts and not [t for t in texts if t.startswith("sketch 1")], "the words are drawn on the canvas"

@@ -10,11 +10,14 @@ pygame surface for a stored notebook.  The methods that read results (``words``,
 from __future__ import annotations
 
 import html
+from dataclasses import replace
 from typing import Any
 
 from cablebot.sandbox.render.canvas import PygameCanvas
 from cablebot.sandbox.render.design import draw_design_panel
+from cablebot.sandbox.render.palette import MUTED
 from cablebot.sandbox.render.scene import LAYERS, Scene, draw_scene, png_bytes, render_surface
+from cablebot.sandbox.render.sketch import sketch_lines
 
 from .host import WidgetHost
 
@@ -44,6 +47,7 @@ class DisplayPanel(WidgetHost):
     words_html: Any
     status: Any
     table: Any
+    detail: Any
 
     def words(self) -> list[str]:
         """The cables' h-signatures b1..bn (§II-C), robot -> anchor, once the scene is settled."""
@@ -92,14 +96,29 @@ class DisplayPanel(WidgetHost):
 
     def redraw(self) -> None:
         """Draw the scene on the canvas and update the controls and text around it."""
-        with self.painter.frame():
-            draw_scene(self.painter, self.scene(), self.controller.shown_layers())
+        scene = self.scene()
+        with self.painter.frame():  # the texts go under the canvas (detail), not over the room
+            draw_scene(self.painter, replace(scene, panels_outside=True), self.controller.shown_layers())
             if self.controller.whatif.panel_open:
                 draw_design_panel(self.painter, self.controller.whatif)
         self.draws += 1
         self._quiet(self._sync_workspaces)
         self._quiet(self._show_whatif)
         self._show_status()
+        self._show_detail(scene)
+
+    def _show_detail(self, scene: Scene) -> None:
+        """Under the canvas: each sketch's words in its colour, the scenario's lines, the drag's
+        stages (the window shows them in its side panel)."""
+        rows: list[tuple[str, tuple[int, ...]]] = []
+        if self.controller.sketching:
+            rows += sketch_lines(self.controller.model.sketch)
+        frame = scene.scenario
+        rows += [(line, MUTED) for line in getattr(frame, "lines", None) or ()]
+        rows += [(line, MUTED) for line in scene.drag_panel]
+        self.detail.value = "".join(
+            f"<div style='color:rgb{tuple(colour[:3])};font-size:15px;line-height:1.3'>"
+            f"{html.escape(line, quote=False)}</div>" for line, colour in rows)
 
     def _sync_controls(self, selected: str | None) -> None:
         """The controls show the controller's state (set quietly: no observer acts on it)."""

@@ -111,6 +111,8 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
         self.words_html = w.HTML()
         self.words_html.add_class("cablebot-words")
         self.table = w.HTML()
+        self.detail = w.HTML()  # the sketches' words, the scenario's and the drag's stages: under the canvas
+        self.detail.add_class("cablebot-detail")
 
     def _wire(self) -> None:
         g = self._guard
@@ -159,8 +161,9 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
             self._tabs = w.Tab(layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 auto"))
             self._tabs.add_class("cablebot-tabs")
             self._refresh_tabs()
-        return w.VBox([w.HBox([self.canvas, self._tabs], layout=w.Layout(align_items="flex-start",
-                                                                         flex_flow="row wrap")),
+        room = w.VBox([self.canvas, self.detail], layout=w.Layout(width=f"{self.size + 10}px"))
+        return w.VBox([w.HBox([room, self._tabs], layout=w.Layout(align_items="flex-start",
+                                                                  flex_flow="row wrap")),
                        self.words_html, self.status])
 
     def _refresh_tabs(self) -> None:
@@ -290,14 +293,14 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
         self._refresh_tabs()
         self._refresh(None)
 
-    def _wanted_view(self) -> tuple[float, float, bool]:
+    def _wanted_view(self) -> tuple[float, float]:
         env = self.controller.model.env
-        return (env.width, env.height, self.controller.sketching)
+        return (env.width, env.height)
 
     def make_view(self) -> Any:
-        """The standard view (the app's too), with room for the sketches' words and the lesson."""
-        return make_view(self.model.env, (self.size, self.size), sketch=self.sketching,
-                         lesson=self.model.lesson is not None)
+        """The standard view (the app's too), with room for the lesson; the same in every mode:
+        sketch mode does not move the room (the sketches' words go under the canvas, issue 22)."""
+        return make_view(self.model.env, (self.size, self.size), lesson=self.model.lesson is not None)
 
     def _quiet(self, fn: Callable[[], None]) -> None:
         """Set controls without their observers acting on it."""
@@ -374,7 +377,7 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
         return True
 
     def _refresh(self, selected: str | None = None) -> None:
-        """After an action: the view (the room resized, sketch mode's panel), the controls, the
+        """After an action: the view (the room resized), the controls, the
         canvas, and the timer while something plays or is awaited."""
         c = self.controller
         if self._wanted_view() != self._view_key:
