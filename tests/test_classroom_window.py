@@ -168,3 +168,21 @@ def test_the_scenario_clock_says_how_much_slower_than_real_time(make_app):
     # a frame of 1/15 s advances the clock one 1/60 s tick: a quarter of real time
     [line] = clock(1 / 15)
     assert "0.25 x real time" in line
+
+
+def test_sketch_modes_help_beside_a_lesson_is_read_whole_on_a_projector():
+    """lesson-1-words, w then h on a 1280 x 720 projector: the mode bar, the message, the lesson's
+    step and sketch mode's keys all fit the side panel; none is cut short ("every ray ...")."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
+
+    app = App(load_level("lesson-1-words"), headless=True, recompute="sync", physics=False, projector=True,
+              size=(1280, 720))
+    try:
+        run_script(app, [{"do": "key", "key": "w"}, {"do": "key", "key": "h"}])
+        app.frame(events=[])
+        kinds = [k for k, _r in app.painted.rects]
+    finally:
+        app.close()
+    assert {"modes", "message", "lesson", "info"} <= set(kinds)
+    assert app.painted.cut == []

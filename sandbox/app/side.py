@@ -93,8 +93,9 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("info", [f"{k}: {what}" for k, what in help_rows(mode)], title=f"{mode} mode: keys"))
     if getattr(app, "show_info", False) and app.level.description:
         out.append(Section("info", [app.level.description], title="about this level"))
-    if app.sketching:
-        out.append(Section("detail", [line for line, _col in sketch_lines(app.model.sketch)]))
+    pad = app.model.sketch
+    if app.sketching and (pad.sketches or pad.taut is not None):  # none yet: the message says what to do
+        out.append(Section("detail", [line for line, _col in sketch_lines(pad)]))
     frame = scene.scenario
     if frame is not None and getattr(frame, "lines", None):
         rate = scenario_rate(app)
