@@ -93,3 +93,14 @@ def test_sketch_mode_keeps_the_widgets_room_and_writes_the_words_under_the_canva
     w.redraw()
     texts = [c.args["text"] for c in rec.calls if c.op == "text"]
     assert texts and not [t for t in texts if t.startswith("sketch 1")], "the words are drawn on the canvas"
+    # the lesson's band (under the title) covers no ray letter, anchor or label of the room
+    from cablebot.sandbox.render.labels import overlap
+    from tests.test_labels import _boxes
+
+    labels, markers = _boxes(rec)
+    bands = [c.args["rect"] for c in rec.calls if c.op == "panel" and c.layer == "info"]
+    assert any(y > 28 for _x, y, _w, _h in bands), "the lesson's band is drawn"
+    for x, y, bw, bh in bands:
+        for rect, call in labels + markers:
+            what = call.args.get("text", call.op)
+            assert overlap(rect, (x, y, x + bw, y + bh)) == 0, f"the band at y={y} covers {what!r}"

@@ -457,7 +457,7 @@ def _draw_info(c: Canvas, s: Scene, layers: frozenset[str] | set[str]) -> None:
 def _draw_lesson(c: Canvas, s: Scene) -> None:
     """The lesson's step, prediction and feedback, wrapped into the panel under the title."""
     w = c.view.size[0]
-    top = 28 + (PANEL if s.sketch is not None else 0)
+    top = 28 + (PANEL if s.sketch is not None and not s.panels_outside else 0)  # under the sketch words drawn here
     lines = [part for line in s.lesson for part in wrap_px(line, 19, w - 20)][:LESSON_LINES]
     c.panel((0, top, w, LESSON_PANEL), (255, 250, 225, 240))
     for i, line in enumerate(lines):
