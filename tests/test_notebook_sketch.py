@@ -74,7 +74,7 @@ def test_lesson_steps_met_from_the_canvas(make_widget):
 
 def test_sketch_mode_keeps_the_widgets_room_and_writes_the_words_under_the_canvas(make_widget):
     """Issue 22: pressing "sketch a path" does not shrink or move the room on the canvas; the
-    sketches' words go under the canvas (each in its sketch's colour), not over the room."""
+    sketches' words go beside it (under the tabs) (each in its sketch's colour), not over the room."""
     import contextlib
 
     from cablebot.sandbox.render.canvas import RecordingCanvas

@@ -97,7 +97,7 @@ class DisplayPanel(WidgetHost):
     def redraw(self) -> None:
         """Draw the scene on the canvas and update the controls and text around it."""
         scene = self.scene()
-        with self.painter.frame():  # the texts go under the canvas (detail), not over the room
+        with self.painter.frame():  # the texts go beside the room (detail, under the tabs), not over the room
             draw_scene(self.painter, replace(scene, panels_outside=True), self.controller.shown_layers())
             if self.controller.whatif.panel_open:
                 draw_design_panel(self.painter, self.controller.whatif)

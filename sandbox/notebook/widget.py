@@ -111,7 +111,7 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
         self.words_html = w.HTML()
         self.words_html.add_class("cablebot-words")
         self.table = w.HTML()
-        self.detail = w.HTML()  # the sketches' words, the scenario's and the drag's stages: under the canvas
+        self.detail = w.HTML()  # the sketches' words, the scenario's and the drag's stages: beside the room
         self.detail.add_class("cablebot-detail")
 
     def _wire(self) -> None:
@@ -161,9 +161,9 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
             self._tabs = w.Tab(layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 auto"))
             self._tabs.add_class("cablebot-tabs")
             self._refresh_tabs()
-        room = w.VBox([self.canvas, self.detail], layout=w.Layout(width=f"{self.size + 10}px"))
-        return w.VBox([w.HBox([room, self._tabs], layout=w.Layout(align_items="flex-start",
-                                                                  flex_flow="row wrap")),
+        side = w.VBox([self._tabs, self.detail], layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 auto"))
+        return w.VBox([w.HBox([self.canvas, side], layout=w.Layout(align_items="flex-start",
+                                                                   flex_flow="row wrap")),
                        self.words_html, self.status])
 
     def _refresh_tabs(self) -> None:
@@ -299,7 +299,7 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
 
     def make_view(self) -> Any:
         """The standard view (the app's too), with room for the lesson; the same in every mode:
-        sketch mode does not move the room (the sketches' words go under the canvas, issue 22)."""
+        sketch mode does not move the room (the sketches' words go beside it, under the tabs, issue 22)."""
         return make_view(self.model.env, (self.size, self.size), lesson=self.model.lesson is not None)
 
     def _quiet(self, fn: Callable[[], None]) -> None:
