@@ -196,3 +196,30 @@ def test_an_unknown_worker_start_is_refused_by_name() -> None:
 
     with pytest.raises(CablebotError, match="worker start 'fork-bomb'"):
         StreamingRecomputer(lambda acc, chunk: chunk, "fork-bomb")
+
+
+def test_a_cluttered_search_says_best_so_far_and_the_gap_from_the_first_chunks() -> None:
+    """Issue 24, deliver 3: the worker both front ends share shows the cables' own workspace at
+    once, then, while the list grows, the best area so far against the free-area bound."""
+    import re
+
+    from cablebot.core.bounds import free_area
+
+    snap = _heavy()
+    stream = stream_snapshot(snap, interval=0.0)
+    try:
+        first = next(stream)
+        assert first.new and not first.complete  # the cables' own workspace, before any search
+        own = first.new[0].area
+        later = [next(stream) for _ in range(3)]
+    finally:
+        stream.close()
+    bound = free_area(snap.env)
+    for chunk in later:
+        assert not chunk.complete
+        own = max([own, *(b.area for b in chunk.new)])
+        got = re.search(r"best so far (\d+), within (\d+) % of the bound (\d+)", chunk.progress)
+        assert got is not None, chunk.progress
+        best, gap, shown = (int(x) for x in got.groups())
+        assert best == int(f"{own:.0f}") and shown == int(f"{bound:.0f}")
+        assert gap == int(f"{100 * (bound - own) / bound:.0f}")
