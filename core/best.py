@@ -35,6 +35,7 @@ and the gap.
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 import time
@@ -52,7 +53,7 @@ from .environment import Environment
 from .errors import InvalidLevelError
 from .geometry import Point
 from .homotopy import homology_vector
-from .join import JoinTooLarge, matches
+from .join import JoinTooLarge, candidate_blocks, closes
 from .level import Level, Scenario
 from .limits import require_limit
 from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
@@ -267,6 +268,8 @@ class _Best:
     top: _Top
     interval: float
     terms: list[list[float]] = field(default_factory=list)
+    termed: list[int] = field(default_factory=list)
+    """Per pair, how many of its kept classes have their term in ``terms``."""
     kept: list[list[int]] = field(default_factory=list)
     """Per pair, the classes the exclusion filter keeps (indices into the pair's lists)."""
     filter: ClassFilter | None = None
@@ -307,9 +310,10 @@ class _Best:
             total = 0.0
             for i, p in enumerate(self.pairs):
                 a, b = self.pts[i], self.pts[(i + 1) % n]
-                seen = [sign * t for t in self._terms(i)]
+                terms = self._terms(i)
                 reach = self.caps[i]  # the pair's longest class
-                best = max(seen, default=-math.inf)
+                # the classes the exclusion filter drops are in no valid loop (NaN here)
+                best = max((sign * terms[k] for k in self._kept(i)), default=-math.inf)
                 if not p.search.exhausted:
                     best = max(best, sign * chord_term(a, b) + dido(reach, math.dist(a, b)))
                 total += best
@@ -317,12 +321,17 @@ class _Best:
         return min(cap, max(sides))
 
     def _terms(self, i: int) -> list[float]:
-        """The shoelace term of every class of pair ``i`` found so far (computed once each)."""
+        """The shoelace term of every class of pair ``i`` found so far that :meth:`_kept` keeps
+        (computed once each; NaN for the classes it drops, which no valid loop uses)."""
         while len(self.terms) <= i:
             self.terms.append([])
+            self.termed.append(0)
         got, p, pts = self.terms[i], self.pairs[i], self.g.points
-        for k in range(len(got), len(p.lengths)):
-            got.append(_trail_term(p.trails[k], pts))
+        kept = self._kept(i)
+        got.extend([math.nan] * (len(p.lengths) - len(got)))
+        for k in kept[self.termed[i]:]:
+            got[k] = _trail_term(p.trails[k], pts)
+        self.termed[i] = len(kept)
         return got
 
     def _signature(self, i: int, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -377,29 +386,34 @@ class _Best:
             return
         lengths = [[p.lengths[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
         codes = [[p.codes[k] for k in ks] for p, ks in zip(self.pairs, keep, strict=True)]
-        terms = [self._terms(i) for i in range(len(self.pairs))]
-        buffer: list[tuple[float, float, tuple[int, ...]]] = []
-        for choice in self._choices(lengths, codes, keep, step + _TOL):
+        terms = [np.asarray(self._terms(i), dtype=float) for i in range(len(self.pairs))]
+        lens = [np.asarray(p.lengths, dtype=float) for p in self.pairs]
+        parts: list[np.ndarray] = []
+        gathered = 0
+        for block in self._blocks(lengths, codes, [np.asarray(ks, dtype=np.intp) for ks in keep], step + _TOL):
             self.guard.tick()
-            area = abs(math.fsum(terms[i][k] for i, k in enumerate(choice)))
-            if self.judge.by_area and area < self.top.floor():
-                continue
-            buffer.append((area, sum(self.pairs[i].lengths[k] for i, k in enumerate(choice)), choice))
-            if len(buffer) >= _FLUSH:
-                yield from self._flush(buffer)
-                buffer = []
-        yield from self._flush(buffer)
+            area = np.abs(_column_sum(terms, block))
+            if self.judge.by_area:
+                block, area = block[area >= self.top.floor()], area[area >= self.top.floor()]
+            parts.append(np.column_stack([area, _column_sum(lens, block), block]))
+            gathered += len(block)
+            if gathered >= _FLUSH:
+                yield from self._flush(np.concatenate(parts))
+                parts, gathered = [], 0
+        if parts:
+            yield from self._flush(np.concatenate(parts))
         self.length = step
 
-    def _choices(self, lengths: list[list[float]], codes: list[list[tuple[int, ...]]], keep: list[list[int]],
-                 limit: float) -> Iterator[tuple[int, ...]]:
-        """The closing choices of Alg. 2 (as class indices of the pairs), in parts small enough.
+    def _blocks(self, lengths: list[list[float]], codes: list[list[tuple[int, ...]]], keep: list[np.ndarray],
+                limit: float) -> Iterator[np.ndarray]:
+        """The closing candidates of Alg. 2 (:func:`~cablebot.core.join.candidate_blocks`), as
+        arrays of class indices of the pairs (one row per choice), in parts small enough.
 
         A join that would build more than :data:`~cablebot.core.join.MAX_ROWS` half choices
         raises before it yields anything; the longest list is then split in two and each part
         joined on its own (their choices are disjoint and together all of them).
         """
-        gen = matches(lengths, codes, limit, letters=len(self.g.env.obstacles), tick=self.guard.check)
+        gen = candidate_blocks(lengths, codes, limit, letters=len(self.g.env.obstacles), tick=self.guard.check)
         try:
             first = next(gen, None)
         except JoinTooLarge:
@@ -408,23 +422,25 @@ class _Best:
                 raise
             h = len(lengths[j]) // 2
             for part in (slice(0, h), slice(h, None)):
-                yield from self._choices([ln[part] if i == j else ln for i, ln in enumerate(lengths)],
-                                         [c[part] if i == j else c for i, c in enumerate(codes)],
-                                         [ks[part] if i == j else ks for i, ks in enumerate(keep)], limit)
+                yield from self._blocks([ln[part] if i == j else ln for i, ln in enumerate(lengths)],
+                                        [c[part] if i == j else c for i, c in enumerate(codes)],
+                                        [ks[part] if i == j else ks for i, ks in enumerate(keep)], limit)
             return
-        if first is None:
-            return
-        yield tuple(keep[i][k] for i, k in enumerate(first))
-        for got in gen:
-            yield tuple(keep[i][k] for i, k in enumerate(got))
+        for block in itertools.chain([] if first is None else [first], gen):
+            yield np.column_stack([ks[block[:, i]] for i, ks in enumerate(keep)])
 
-    def _flush(self, buffer: list[tuple[float, float, tuple[int, ...]]]) -> Iterator[BestReport]:
-        """Check the gathered choices, largest area first, while they can still enter the best ``k``."""
-        buffer.sort(key=lambda c: (-round(c[0], 6), round(c[1], 6)))
+    def _flush(self, rows: np.ndarray) -> Iterator[BestReport]:
+        """Check the gathered choices (rows: area, length, class indices), largest area first,
+        while they can still enter the best ``k``."""
+        order = np.lexsort((np.round(rows[:, 1], 6), -np.round(rows[:, 0], 6)))
         ids = self.g.env.ids
-        for area, _, choice in buffer:
+        codes = [p.codes for p in self.pairs]
+        for row in rows[order].tolist():
+            area, choice = row[0], tuple(int(k) for k in row[2:])
             if self.judge.by_area and area < self.top.floor():
                 break  # the rest are smaller still
+            if not closes(codes, choice):
+                continue  # a collision of the join's keys: the words do not cancel
             if self.top.holds(choice) or (not self.judge.by_area and choice in self.seen):
                 continue
             if self.judge.objective == "cover-tasks" and not self._covers(choice):
@@ -489,6 +505,14 @@ def _task_signatures(paths: list[list[Point]], tasks: np.ndarray) -> tuple[np.nd
     on = np.zeros((len(paths), tasks.shape[0]), dtype=bool)
     np.logical_or.at(on, owner, touch)
     return vec, on
+
+
+def _column_sum(values: list[np.ndarray], block: np.ndarray) -> np.ndarray:
+    """Per row of ``block`` (class indices, one column per pair), the sum of ``values[i][k]``."""
+    total = np.zeros(len(block))
+    for i, v in enumerate(values):
+        total += v[block[:, i]]
+    return total
 
 
 def _trail_term(trail: Trail, pts: Sequence[Point]) -> float:

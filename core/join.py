@@ -33,7 +33,7 @@ from .errors import CablebotError
 from .freegroup import multiply_codes
 from .geometry import FloatArray
 
-__all__ = ["word_matrices", "matches", "JoinTooLarge", "MAX_ROWS"]
+__all__ = ["word_matrices", "matches", "candidate_blocks", "closes", "JoinTooLarge", "MAX_ROWS"]
 
 _MOD = 1 << 64
 _SEED = 20240613
@@ -173,6 +173,28 @@ def matches(
     yielded once, in increasing right-half length (ties by the right half's, then the left
     half's enumeration order).
     """
+    for block in candidate_blocks(lengths, codes, limit, letters=letters, tick=tick):
+        for row in block.tolist():
+            choice = tuple(row)
+            if closes(codes, choice):
+                yield choice
+
+
+def candidate_blocks(
+    lengths: Sequence[Sequence[float]],
+    codes: Sequence[Sequence[Sequence[int]]],
+    limit: float,
+    *,
+    letters: int | None = None,
+    tick: Callable[[], None] | None = None,
+) -> Iterator[np.ndarray]:
+    """:func:`matches` before its exact check: blocks of choices (one row each, one column per
+    pair) within ``limit`` whose words' matrices match, in :func:`matches`' order.
+
+    Every closing choice is in some block, once; a row whose words do not multiply to the empty
+    word (a key or matrix collision, rare) fails :func:`closes`.  Raises :class:`JoinTooLarge`
+    before the first block when a half would be too large.
+    """
     n = len(lengths)
     if n < 2:
         raise CablebotError(f"the join needs at least two anchor pairs, got {n}")
@@ -199,10 +221,8 @@ def matches(
             ok = left_l[lidx] + right_l[ridx] <= limit
             lidx, rpos = lidx[ok], rpos[ok]
             first = np.lexsort((lidx, rpos))
-            for li, ri in zip(lidx[first].tolist(), part[rpos[first]].tolist(), strict=True):
-                choice = (*left_c[li].tolist(), *right_c[ri].tolist())
-                if _empty(codes, choice):
-                    yield choice
+            if len(first):
+                yield np.concatenate([left_c[lidx[first]], right_c[part[rpos[first]]]], axis=1)
 
 
 def _candidates(
@@ -230,7 +250,8 @@ def _candidates(
         yield order[lpos], rpos
 
 
-def _empty(codes: Sequence[Sequence[Sequence[int]]], choice: tuple[int, ...]) -> bool:
+def closes(codes: Sequence[Sequence[Sequence[int]]], choice: tuple[int, ...]) -> bool:
+    """Whether the choice's code words multiply to the empty word (exactly, Proposition 1)."""
     q: tuple[int, ...] = ()
     for i, k in enumerate(choice):
         q = multiply_codes(q, codes[i][k])
