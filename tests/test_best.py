@@ -156,6 +156,21 @@ def test_bounds_hold_for_every_valid_workspace(scene: tuple) -> None:
             assert keep.keeps(i, [p.length], [p.word.codes(env.index)])[0]
 
 
+@given(scenes(), st.sampled_from([1, 3]))
+@settings(max_examples=15, deadline=None)
+def test_every_reported_bound_holds_for_the_best_of_the_full_list(scene: tuple, k: int) -> None:
+    """The bound of every report, the first ones included (classes not yet found, the Dido and
+    exclusion terms taken over the classes the filter keeps), is at least the true best's area
+    by brute force (the full list), and the k-th best so far never exceeds the true k-th."""
+    env, anchors, limit = scene
+    full = _full(env, anchors, limit)
+    for r in stream_best(env, anchors, limit, k, interval=0.0):
+        if full:
+            assert r.bound >= full[0].area - 1e-6 * max(1.0, full[0].area)
+        for got, want in zip(r.best, full, strict=False):
+            assert got.value <= want.area + 1e-6 * max(1.0, want.area)
+
+
 def test_dido_is_the_circular_segment() -> None:
     assert dido(10.0, 10.0) == 0.0 and dido(5.0, 10.0) == 0.0
     assert math.isclose(dido(math.pi * 5, 10.0), math.pi * 25 / 2, rel_tol=1e-9)  # the half disc
