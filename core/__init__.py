@@ -57,15 +57,14 @@ from .design import (
     OBJECTIVES,
     WALLS,
     DesignProblem,
-    DesignResult,
     Evaluation,
-    design_search,
     evaluate,
     evaluate_many,
     wall_parameter,
     wall_point,
     winch_positions,
 )
+from .design_search import DesignResult, design_search
 from .enumeration import Budget, Enumeration, enumerate_workspaces, stream_workspaces
 from .enumeration import Progress as EnumerationProgress
 from .freegroup import EMPTY

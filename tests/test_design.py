@@ -16,7 +16,6 @@ from cablebot.core.design import (
     DesignError,
     DesignProblem,
     Evaluation,
-    design_search,
     evaluate,
     evaluate_all,
     is_clockwise,
@@ -24,6 +23,7 @@ from cablebot.core.design import (
     wall_point,
     winch_positions,
 )
+from cablebot.core.design_search import design_search
 from cablebot.core.environment import Environment, Obstacle
 from cablebot.core.level import load_level
 from cablebot.core.reconfigure import best_expectation, max_cable_lengths

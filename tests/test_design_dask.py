@@ -8,7 +8,8 @@ from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
-from cablebot.core.design import DesignProblem, DesignResult, design_search
+from cablebot.core.design import DesignProblem
+from cablebot.core.design_search import DesignResult, design_search
 from cablebot.core.level import load_level
 
 distributed = pytest.importorskip("distributed")

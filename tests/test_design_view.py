@@ -180,7 +180,8 @@ def test_a_refused_sweep_is_reported_in_the_panel() -> None:
 def test_applying_a_design_keeps_the_winch_numbering() -> None:
     model = Model(load_level("paper-fig7"))  # c1 (0, 0), c2 (0, 200), c3 (200, 200), c4 (200, 0)
     w = WhatIf(model, mode="sync")
-    from cablebot.core.design import DesignResult, Evaluation
+    from cablebot.core.design import Evaluation
+    from cablebot.core.design_search import DesignResult
 
     moved = ((200.0, 0.0), (0.0, 20.0), (0.0, 200.0), (200.0, 200.0))  # as design_search lists it
     w.result = DesignResult(w.problem(), (Evaluation((), moved, 1.0),), (), (), True, 0.0)

@@ -5,7 +5,7 @@ could take between its neighbours (the other winches held where they are, each c
 evaluated exactly by :func:`cablebot.core.design.evaluate`) in the background and streams the
 values into a :class:`HeatStrip`; :func:`cablebot.sandbox.render.design.draw_heat_strip` paints it
 along the walls, the best position marked.  :meth:`WhatIf.start_design`
-runs the full sweep (:func:`cablebot.core.design.design_search`) on a worker thread feeding a
+runs the full sweep (:func:`cablebot.core.design_search.design_search`) on a worker thread feeding a
 process pool; :func:`cablebot.sandbox.render.design.draw_design_panel` lists its best designs
 and :meth:`WhatIf.apply` puts the chosen one into the :class:`~cablebot.sandbox.model.model.Model`.
 

@@ -30,7 +30,8 @@ from concurrent.futures import Executor, ProcessPoolExecutor
 from contextlib import ExitStack
 from typing import Any
 
-from cablebot.core.design import DesignProblem, design_search, evaluate, evaluate_all
+from cablebot.core.design import DesignProblem, evaluate, evaluate_all
+from cablebot.core.design_search import design_search
 from cablebot.core.level import load_level
 
 from ._fresh_process import run_fresh
