@@ -103,6 +103,8 @@ def test_the_scenario_buttons_play_and_step_in_the_page():
     from cablebot.sandbox.model.model import Model
 
     with browser.LivePage("paper-fig10") as page:
+        page.driver.set_window_size(1280, 720)  # a projector's page
+        time.sleep(1.0)
         next(t for t in page.driver.find_elements("css selector", ".lm-TabBar-tab") if t.text == "scenarios").click()
 
         def button(text):
@@ -117,6 +119,14 @@ def test_the_scenario_buttons_play_and_step_in_the_page():
         time.sleep(1.0)
         state, t = clock()
         assert state == "playing" and t > 0.5, page.status()
+        # the scenario's lines are beside the room (under the tabs), not over it nor under the fold,
+        # also once P1's longest line (its deformed boundary and faces) is shown
+        page.wait(lambda d: "faces:" in page._text(".cablebot-detail"), timeout=60)
+        canvas, detail = (page.driver.execute_script(
+            "const r = document.querySelector(arguments[0]).getBoundingClientRect(); return [r.left, r.top, r.right];",
+            sel) for sel in ("canvas.cablebot-canvas", ".cablebot-detail"))
+        assert "P1 (p = 0.5)" in page._text(".cablebot-detail"), page._text(".cablebot-detail")
+        assert detail[0] >= canvas[2] and detail[1] < canvas[1] + browser.SIZE, (canvas, detail)
         button("stop scenarios").click()
         page.wait(lambda d: clock()[0] is None, timeout=60)
         button("stage ▶").click()  # starts the picked choice (all scenarios) paused on its first stage

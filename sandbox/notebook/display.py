@@ -117,7 +117,7 @@ class DisplayPanel(WidgetHost):
         rows += [(line, MUTED) for line in getattr(frame, "lines", None) or ()]
         rows += [(line, MUTED) for line in scene.drag_panel]
         self.detail.value = "".join(
-            f"<div style='color:rgb{tuple(colour[:3])};font-size:15px;line-height:1.3'>"
+            f"<div style='color:rgb{tuple(colour[:3])};font-size:15px;line-height:1.3;white-space:normal'>"
             f"{html.escape(line, quote=False)}</div>" for line, colour in rows)
 
     def _sync_controls(self, selected: str | None) -> None:

@@ -161,7 +161,8 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
             self._tabs = w.Tab(layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 auto"))
             self._tabs.add_class("cablebot-tabs")
             self._refresh_tabs()
-        side = w.VBox([self._tabs, self.detail], layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 auto"))
+        # flex basis 0: the detail's long lines wrap in the space left, never push the column under the canvas
+        side = w.VBox([self._tabs, self.detail], layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 0%"))
         return w.VBox([w.HBox([self.canvas, side], layout=w.Layout(align_items="flex-start",
                                                                    flex_flow="row wrap")),
                        self.words_html, self.status])
