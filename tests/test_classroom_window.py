@@ -186,3 +186,24 @@ def test_sketch_modes_help_beside_a_lesson_is_read_whole_on_a_projector():
         app.close()
     assert {"modes", "message", "lesson", "info"} <= set(kinds)
     assert app.painted.cut == []
+
+
+def test_compares_verdict_stays_in_the_message_panel_until_the_next_action(make_app):
+    """Issue 22: the verdict is the lesson's key sentence; frames, recomputes and the clock do not
+    overwrite it (the diagnostics have their own corner), the next action does."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.side import side_sections
+    from tests.lesson_course import COMMUTATOR, LOW
+
+    app = make_app(load_level("lesson-3-homology"), panel=True)
+    run_script(app, [{"do": "key", "key": "w"}, *_drag_steps(LOW), *_drag_steps(COMMUTATOR),
+                     {"do": "key", "key": "c"}])
+    verdict = app.message
+    assert "homologous, not homotopic" in verdict
+    run_script(app, [{"do": "wait", "frames": 120}, {"do": "wait", "until": "idle"}])
+    [message] = [s for s in side_sections(app, app.scene()) if s.kind == "message"]
+    assert message.lines == [verdict]
+    [diag] = [s for s in side_sections(app, app.scene()) if s.kind == "diag"]
+    assert not any("recomputed" in x or "fps" in x for x in message.lines) and diag.lines
+    run_script(app, [{"do": "key", "key": "t"}])  # the next action: pull taut
+    assert app.message != verdict
