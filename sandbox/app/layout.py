@@ -99,8 +99,9 @@ def fit_window(logical: tuple[int, int], zoom: float,
 def projector(desktop: tuple[int, int]) -> tuple[tuple[int, int], float]:
     """The whole display, drawn at ``PROJECTOR_HEIGHT`` logical pixels high and zoomed to fill
     it (1280 x 720: 853 x 480 at 1.5, so body text 19.5 px and the message 25.5 px)."""
-    zoom = max(1.0, desktop[1] / PROJECTOR_HEIGHT)
-    return (int(desktop[0] / zoom), int(desktop[1] / zoom)), round(zoom, 3)
+    # floored, not rounded: the logical size times the zoom then never passes the display's
+    zoom = max(1.0, math.floor(desktop[1] / PROJECTOR_HEIGHT * 1000) / 1000)
+    return (int(desktop[0] / zoom), int(desktop[1] / zoom)), zoom
 
 
 @dataclass(frozen=True)
