@@ -38,7 +38,7 @@ from cablebot.core import MOVE, CablebotError, Level, Limits, builtin_levels, lo
 from cablebot.sandbox.controller.controller import Controller
 from cablebot.sandbox.controller.front import FrontEnd
 from cablebot.sandbox.controller.keys import browser_key
-from cablebot.sandbox.model.modes import MODES, WIDGET_NAMES
+from cablebot.sandbox.model.modes import WIDGET_NAMES
 from cablebot.sandbox.render.html import HtmlCanvas
 from cablebot.sandbox.render.scene import LAYERS, make_view
 
@@ -46,6 +46,7 @@ from .display import TOOLS, DisplayPanel
 from .edit import EditControls
 from .host import TICK, running_loop
 from .sketch import SketchControls
+from .tabs import refresh_tabs, widget_box
 from .tour import TourControls
 from .whatif import WhatIfControls
 
@@ -153,57 +154,8 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
 
     @property
     def box(self) -> Any:
-        """The canvas and, beside it, one tab per mode (a lesson first, with only the controls
-        its steps use); every row wraps, so no label is cut in a narrow page."""
-        w = self.w
-        if getattr(self, "_tabs", None) is None:
-            # wide enough for every tab's title; a narrow page puts the tabs under the canvas
-            self._tabs = w.Tab(layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 auto"))
-            self._tabs.add_class("cablebot-tabs")
-            self._refresh_tabs()
-        # flex basis 0: the detail's long lines wrap in the space left, never push the column under the canvas
-        side = w.VBox([self._tabs, self.detail], layout=w.Layout(min_width=f"{TABS_MIN_WIDTH}px", flex="1 1 0%"))
-        return w.VBox([w.HBox([self.canvas, side], layout=w.Layout(align_items="flex-start",
-                                                                   flex_flow="row wrap")),
-                       self.words_html, self.status])
-
-    def _refresh_tabs(self) -> None:
-        """The tabs for the level now open (a lesson's tab follows the lesson)."""
-        tabs = getattr(self, "_tabs", None)
-        if tabs is None:
-            return
-        rows = self._tab_rows()
-        tabs.children = [_fit(self.w, self._rows(*r)) for r in rows.values()]
-        for i, name in enumerate(rows):
-            tabs.set_title(i, name)
-        tabs.selected_index = 0
-
-    def _rows(self, *rows: Any) -> Any:
-        w = self.w
-        return w.VBox([w.HBox(list(r), layout=w.Layout(flex_flow="row wrap")) if isinstance(r, (list, tuple))
-                       else r for r in rows])
-
-    def _tab_rows(self) -> dict[str, list[Any]]:
-        """Each tab's rows of controls: the modes of the window (modes.MODES), a lesson's first."""
-        explore = [[self.level_picker], [self.limit], [self.workspace], [self.prev_button, self.next_button],
-                   [self.tool], [self.layer_picker], self.table]
-        tabs = {"explore": explore, "edit": [self._edit_box()], "sketch": [self._sketch_box()],
-                "tour": [self._tour_box()], "scenarios": [self._scenario_box()], "design": [self._design_box()]}
-        assert list(tabs) == list(MODES)
-        lesson = self.model.lesson if hasattr(self, "controller") else None
-        if lesson is not None:
-            tabs = {"lesson": self._lesson_rows(lesson.lesson.actions()), **tabs}
-        return tabs
-
-    def _lesson_rows(self, actions: set[str]) -> list[Any]:
-        """Only the controls a lesson's steps name (and the description and the next lesson)."""
-        controls = {"sketch": [self.sketch_toggle], "pull_taut": [self.taut_button],
-                    "compare": [self.compare_button], "clear_sketches": [self.clear_sketch_button],
-                    "next_workspace": [self.next_button], "lower_limit": [self.lower_button],
-                    "raise_limit": [self.raise_button], "predict": [self.prediction, self.predict_button],
-                    "play_tour": [self.plan_button, self.play_button], "next_lesson": [self.next_lesson_button]}
-        used = [c for a, cs in controls.items() if a in actions for c in cs]
-        return [used, [self.about_button], self.about]
+        """The canvas and, beside it, one tab per mode (:mod:`cablebot.sandbox.notebook.tabs`)."""
+        return widget_box(self)
 
     def _repr_mimebundle_(self, **kwargs: Any) -> dict[str, Any]:
         """The live widget, plus the picture as PNG for readers without a kernel (a stored notebook)."""
@@ -294,7 +246,7 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
         self.controller.pixel = 1 / self.view.scale
         self.painter = HtmlCanvas(self.canvas, self.view)
         self._quiet(self._sync_level)
-        self._refresh_tabs()
+        refresh_tabs(self)
         self._refresh(None)
 
     def _wanted_view(self) -> tuple[float, float]:
@@ -412,25 +364,3 @@ class CablebotWidget(FrontEnd, DisplayPanel, SketchControls, EditControls, TourC
             self.redraw()
         if self.controller.animating:
             self._later("tick", TICK, self._tick)
-
-
-TABS_MIN_WIDTH = 560
-"""Pixels the tab bar needs for its seven titles (lesson, explore, edit, sketch, tour, scenarios, design)."""
-
-
-def _fit(w: Any, box: Any) -> Any:
-    """Let every row wrap and every control keep the width of its text (nothing cut)."""
-    stack = [box]
-    while stack:
-        x = stack.pop()
-        if isinstance(x, w.HBox):
-            x.layout.flex_flow = "row wrap"
-        if isinstance(x, (w.Button, w.ToggleButton)):
-            x.layout.width, x.layout.flex = "auto", "0 0 auto"
-        elif isinstance(x, (w.Checkbox, w.Dropdown, w.FloatSlider, w.Text, w.FloatText, w.SelectMultiple,
-                            w.ToggleButtons)) and x.description:
-            x.style.description_width = "initial"
-        if isinstance(x, w.ToggleButtons):
-            x.style.button_width = "auto"
-        stack.extend(getattr(x, "children", ()))
-    return box
