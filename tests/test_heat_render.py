@@ -249,3 +249,13 @@ def test_play_with_a_load_draws_its_map(tmp_path, capsys):
         assert tuple(img.get_at((x, y)))[:3] == NOT_HELD, path
     code = main(["play", "paper-fig7", "--headless", "--script", str(script), "--mu", "z=1"])
     assert code == 2 and "--mu names no obstacle of the level: z" in capsys.readouterr().err
+
+
+def test_the_legend_leaves_out_the_chosen_workspace_under_a_heat_map(fig7_heat):
+    """The heat map covers the chosen workspace's fill, so its legend row makes room for the map's."""
+    lv, b, _, _, heat = fig7_heat
+    scene = Scene(lv.environment, lv.anchors, workspaces=[b, b], highlight=0, heat=heat)
+    with_heat = [text for _, _, text in legend(scene, WITH_HEAT)]
+    without = [text for _, _, text in legend(scene, DEFAULT_LAYERS)]
+    assert "chosen workspace" in without and "chosen workspace" not in with_heat
+    assert "other workspaces" in with_heat and "load not held" in with_heat
