@@ -113,9 +113,10 @@ class Canvas:
 
     def polygons(self, polys: Sequence[Sequence[WorldPoint]], *, fill: Color) -> None:
         """Several polygons filled with one (translucent) colour, overlaps not darkened."""
-        shapes = [[(float(x), float(y)) for x, y in pts] for pts in polys]
-        self._log("polygons", polys=shapes, fill=fill)
-        screen = [[self.view.to_screen(p) for p in pts] for pts in shapes if len(pts) >= 3]
+        if self.record:
+            self._log("polygons", polys=[[(float(x), float(y)) for x, y in pts] for pts in polys], fill=fill)
+        (ox, oy), k = self.view.origin, self.view.scale  # View.to_screen, inlined: a heat map has thousands
+        screen = [[(ox + k * float(x), oy - k * float(y)) for x, y in pts] for pts in polys if len(pts) >= 3]
         if screen:
             self._paint_polygons(screen, fill)
 

@@ -71,6 +71,13 @@ def window_child() -> dict[str, object]:
     heat = app.controller.scene().heat
     out["polygons"] = sum(len(rings) for _, rings in heat.fills) if heat is not None else 0
     out.update({"on kept": per_frame(False), "on redrawn": per_frame(True)})
+    from cablebot.core.wrench import Limits, load_force
+
+    app.controller.set_load(Limits(LOAD["t_min"], LOAD["t_max"], load_force(LOAD["mass"], (0.0, -9.81))), 0.3)
+    heat = app.controller.wrench.settle(app.controller.model, True)
+    out["load polygons"] = sum(len(rings) for _, rings in heat.fills) if heat is not None else 0
+    app.frame([])
+    out.update({"load kept": per_frame(False), "load redrawn": per_frame(True)})
     app.close()
     return out
 
@@ -133,13 +140,14 @@ def main() -> None:
             f"of 3 fresh processes; pointwise / vectorised CPU = {pw / vec:.0f}.\n\n"
             + table(["path", "poses", "CPU us/pose", "wall us/pose", "feasible"], prow))
     win = run_fresh("tests.benchmarks.bench_statics", ["--child", "window"], 3)
-    keys = ["off kept", "on kept", "off redrawn", "on redrawn"]
+    keys = ["off kept", "on kept", "off redrawn", "on redrawn", "load kept", "load redrawn"]
     body += ("\n\nThe window (800 x 800, paper-fig7), CPU milliseconds per frame, median (min-max) of 3 fresh "
              "processes; `kept`: the backdrop (workspaces and heat map) copied from the last frame, `redrawn`: "
              "drawn again, as on the frame after a new map or another workspace. The map itself is made on "
              f"the worker thread ({_fmt(win, 'map (worker thread) s', 1.0, 2)} s CPU) and drawn as "
              f"{win[0]['polygons']} polygons (whole cells of one colour merged into rectangles, "
-             "`sandbox/render/heat.py`). Frame budget at 60 FPS: 16.7 ms.\n\n"
+             "`sandbox/render/heat.py`); `load`: the map of the table's load with mu 0.3 "
+             f"(`Controller.set_load`, {win[0]['load polygons']} polygons). Frame budget at 60 FPS: 16.7 ms.\n\n"
              + table(["wrench layer", *keys], [["ms per frame", *[_fmt(win, k, 1.0, 1) for k in keys]]]))
     write_section("statics", body)
 
