@@ -9,15 +9,17 @@ the best ``k`` and skips the geometry of every choice that cannot enter them:
   of :mod:`cablebot.core.untangled`, pulled in length bands (Alg. 1, deepened as in
   :mod:`cablebot.core.enumeration`): after the band ending at ``L_k`` every valid workspace no
   longer than ``L_k`` has been considered, so a run stopped early holds the best of those.
-* **Areas without geometry.**  The shoelace area is a sum of per-side terms (one per class,
-  computed once, :func:`cablebot.core.bounds.side_term`), so each choice the meet-in-the-middle
-  join returns (Alg. 2, Proposition 1) gets its exact area from ``n`` additions.  Choices are
-  then checked for crossings (§III-E), the costly part, in decreasing area, and only while they
-  can still enter the best ``k``.
+* **Areas without geometry.**  The shoelace area is a sum of per-side terms (one per class the
+  exclusion filter keeps, computed once, :func:`cablebot.core.bounds.side_term`), so the
+  candidates the meet-in-the-middle join returns (Alg. 2, Proposition 1), a block of choices at
+  a time, get their areas from ``n`` array additions.  Only those that can still enter the best
+  ``k`` are checked, in decreasing area: their words exactly (Proposition 1), then their
+  crossings (§III-E), the costly part.
 * **Admissible bounds.**  Whatever has not been considered is bounded by the relaxations of
-  :mod:`cablebot.core.bounds`: the free area, the per-side maxima (exact over the classes found,
-  Dido's bound for a pair's classes not yet found), and the exclusion bound on the loop's length
-  (no valid workspace at all when it exceeds ``L``).  A run is ``complete`` -- proven -- when
+  :mod:`cablebot.core.bounds`: the free area, the per-side maxima (exact over the classes found
+  that the exclusion filter keeps, since the others are in no valid loop; Dido's bound for a
+  pair's classes not yet found), and the exclusion bound on the loop's length (no valid
+  workspace at all when it exceeds ``L``).  A run is ``complete`` -- proven -- when
   every band is done or when the ``k``-th best beats the bound.
 
 Ties are broken as :meth:`Boundary.sort_key` does (area, then length, then words), so the result
