@@ -39,22 +39,29 @@ from __future__ import annotations
 
 import itertools
 import math
-import os
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 
-from .boundary import Boundary, loop_crosses, make_boundary
-from .bounds import ClassFilter, chord_term, dido, exclusion_length, free_area, side_caps
-from .enumeration import _TOL, Budget, _kept, _Pair, _steps, _Stop
-from .enumeration import _Guard as _EnumerationGuard
+from .best_report import (
+    OBJECTIVES,
+    BestReport,
+    BestResult,
+    Judge,
+    Objective,
+    Ranked,
+    SearchBudget,
+    SearchGuard,
+    resident_megabytes,
+)
+from .boundary import loop_crosses, make_boundary
+from .bounds import ClassFilter, chord_term, dido, exclusion_length, side_caps
+from .enumeration import _TOL, _kept, _Pair, _steps, _Stop
 from .environment import Environment
 from .errors import InvalidLevelError
 from .geometry import Point
-from .homotopy import homology_vector
 from .join import JoinTooLarge, candidate_blocks, closes
 from .level import Level, Scenario
 from .limits import require_limit
@@ -62,163 +69,10 @@ from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
 from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
 
-__all__ = ["Objective", "OBJECTIVES", "SearchBudget", "Ranked", "BestReport", "resident_megabytes",
+__all__ = ["Objective", "OBJECTIVES", "SearchBudget", "Ranked", "BestReport", "BestResult", "resident_megabytes",
            "stream_best", "best_workspaces", "best_workspaces_in"]
 
-Objective = Literal["area", "cover-tasks", "expected-area"]
-OBJECTIVES: tuple[str, ...] = ("area", "cover-tasks", "expected-area")
 _FLUSH = 4096  # candidate choices gathered before their crossings are checked, largest first
-
-
-def resident_megabytes() -> float:
-    """The process's resident set size now (``/proc/self/statm``; the peak where that is missing).
-
-    Returns
-    -------
-    float
-        Megabytes (2**20 bytes) resident, what the ``--memory`` budget compares against.
-    """
-    try:
-        with open("/proc/self/statm") as f:
-            pages = int(f.read().split()[1])
-        return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
-    except (OSError, ValueError, IndexError, AttributeError):  # pragma: no cover - not Linux
-        import resource
-
-        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-        return float(peak) / (2**20 if os.uname().sysname == "Darwin" else 1024)
-
-
-@dataclass(frozen=True)
-class SearchBudget(Budget):
-    """Limits of one best-first run: wall-clock ``seconds``, and ``megabytes`` of resident memory
-    for the whole process (a ceiling, where :class:`~cablebot.core.enumeration.Budget` counts the
-    growth of the peak); ``None``: no limit."""
-
-
-@dataclass
-class _Guard(_EnumerationGuard):
-    """:mod:`.enumeration`'s guard on a :class:`SearchBudget`: the memory limit is the process's
-    resident size (not the growth of its peak), and ``stopped`` names the limit that ran out."""
-
-    limits: SearchBudget | None = None
-
-    def __post_init__(self) -> None:
-        pass  # no baseline: the ceiling is on the resident size itself
-
-    def __call__(self) -> bool:
-        if self.stopped is not None:
-            return True
-        b = self.limits
-        if self.cancelled is not None and self.cancelled():
-            self.stopped = "cancelled"
-        elif b is not None and b.seconds is not None and time.monotonic() - self.start > b.seconds:
-            self.stopped = "the time budget"
-        elif b is not None and b.megabytes is not None and resident_megabytes() > b.megabytes:
-            self.stopped = "the memory budget"
-        return self.stopped is not None
-
-
-@dataclass(frozen=True)
-class Ranked:
-    """One of the best workspaces: its boundary and its objective ``value`` (area or expected area)."""
-
-    boundary: Boundary
-    value: float
-    expectation: object | None = None
-    """The :class:`~cablebot.core.reconfigure.Expectation` for ``"expected-area"``."""
-
-    def sort_key(self) -> tuple[float, float, tuple[str, ...]]:
-        return (-round(self.value, 6), *self.boundary.sort_key()[1:])
-
-
-@dataclass(frozen=True)
-class BestReport:
-    """What a run knows: the best ``k`` so far, and a bound no other workspace can exceed."""
-
-    best: tuple[Ranked, ...]
-    bound: float
-    """No valid workspace outside ``best`` has a larger objective value (admissible)."""
-    complete: bool
-    """Proven: ``best`` is the head of the full list (every workspace considered, or bounded)."""
-    stopped: str | None
-    checked: int
-    """Choices whose geometry was checked (crossings, tasks)."""
-    length: float
-    """Every valid workspace no longer than this has been considered."""
-    limit: float
-    seconds: float
-    classes: tuple[int, ...]
-    new: tuple[Ranked, ...] = ()
-    """Workspaces that entered the best ``k`` since the previous report."""
-
-    @property
-    def incumbent(self) -> Ranked | None:
-        return self.best[0] if self.best else None
-
-    @property
-    def gap(self) -> float:
-        """``(bound - best) / bound``: how far the best so far may be from the best (0 when proven)."""
-        if self.complete:
-            return 0.0
-        top = self.best[0].value if self.best else 0.0
-        return (self.bound - top) / self.bound if self.bound > 0 else 0.0
-
-    def __str__(self) -> str:
-        n = len(self.best)
-        if self.complete:
-            return f"done: the best {n}, proven" if n else "done: no valid workspace (proven)"
-        top = f"best so far {self.best[0].value:.1f}, within {100 * self.gap:.1f} % of the bound {self.bound:.1f}" \
-            if self.best else f"none found yet (bound {self.bound:.1f})"
-        upto = f", all up to length {self.length:.6g} of {self.limit:.6g}" if self.length > 0 else ""
-        if self.stopped is not None:
-            return f"stopped at {self.stopped}: {n} found, not complete; {top}{upto}"
-        return f"searching: {top}{upto} (classes per pair {'/'.join(map(str, self.classes))})"
-
-
-# ------------------------------------------------------------------------------- objectives
-class _Judge:
-    """The objective: which valid workspaces count and what each is worth (§III-H, §IV-B, §IV-C)."""
-
-    def __init__(self, env: Environment, anchors: list[Point], objective: str,
-                 tasks: Sequence[Sequence[float]], scenarios: Sequence[Scenario]) -> None:
-        if objective not in OBJECTIVES:
-            raise WorkspaceError(f"unknown objective {objective!r}: use {', '.join(OBJECTIVES)}")
-        self.objective = objective
-        self.tasks = [(float(t[0]), float(t[1])) for t in tasks]
-        if objective == "cover-tasks" and not self.tasks:
-            raise InvalidLevelError("tasks", "the cover-tasks objective needs task points")
-        self.by_area = objective != "expected-area"
-        self.cap = free_area(env)
-        if not self.by_area:
-            from .reconfigure import _check_scenario, _Searcher
-
-            if not scenarios:
-                raise InvalidLevelError("scenarios", "the expected-area objective needs scenarios")
-            for s in scenarios:
-                _check_scenario(env, s)
-            self.env, self.anchors, self.scenarios = env, anchors, tuple(scenarios)
-            self.moved = [_Searcher(env.moved(s.final_offsets()), anchors) for s in scenarios]
-            self.here = _Searcher(env, anchors)
-            # a deformed loop stays null-homotopic in its moved room: at most that room's free area
-            self.cap = sum(s.probability * free_area(env.moved(s.final_offsets())) for s in scenarios)
-
-    def rank(self, b: Boundary) -> Ranked | None:
-        """The workspace's entry, or None when it does not count (a task outside)."""
-        if self.objective == "cover-tasks":
-            inner = [p for p in self.tasks if not b.on_ring(p)]
-            if inner and not bool(np.all(homology_vector(b.closed(), inner) != 0)):
-                return None
-        if self.by_area:
-            return Ranked(b, b.area)
-        from .reconfigure import Expectation, _configuration, deform
-
-        words = list(b.words)
-        cur = _configuration("current", None, self.here, (), (), words, False)
-        dep = tuple(deform(self.env, self.anchors, words, s, cables=False, search=m)
-                    for s, m in zip(self.scenarios, self.moved, strict=True))
-        e = Expectation(cur, dep)
-        return Ranked(b, e.expected_area, e)
 
 
 # ------------------------------------------------------------------------------- the search
@@ -265,8 +119,8 @@ class _Best:
     firsts: list[float]
     caps: list[float]
     limit: float
-    judge: _Judge
-    guard: _Guard
+    judge: Judge
+    guard: SearchGuard
     top: _Top
     interval: float
     terms: list[list[float]] = field(default_factory=list)
@@ -342,7 +196,7 @@ class _Best:
 
         A loop's H-signature is the sum of its sides' (one ray per task), so a choice covers the
         tasks when, task by task, the sum is non-zero or some side passes through the task --
-        :meth:`_Judge.rank`'s test, without building the loop.
+        :meth:`Judge.rank`'s test, without building the loop.
         """
         got = self.tvec.get((i, k))
         if got is None:
@@ -471,7 +325,7 @@ class _Best:
 
 
 def _searches(g: VisibilityGraph, pts: list[Point], limit: float,
-              guard: _Guard) -> tuple[list[_Pair], list[float], list[float]]:
+              guard: SearchGuard) -> tuple[list[_Pair], list[float], list[float]]:
     """Each pair's resumable class search, capped by :func:`~cablebot.core.bounds.side_caps`
     (Alg. 1's early stop, tightened by what the other sides must exclude)."""
     n = len(pts)
@@ -556,8 +410,8 @@ def stream_best(
         raise InvalidLevelError("limit", f"the length limit must be positive, got {limit!r}")
     if k < 1:
         raise WorkspaceError(f"k must be at least 1, got {k}")
-    judge = _Judge(env, pts, objective, tasks, scenarios)
-    guard = _Guard(None, cancelled, limits=budget)
+    judge = Judge(env, pts, objective, tasks, scenarios)
+    guard = SearchGuard(None, cancelled, limits=budget)
     g = rig_graph(env, pts, graph)
     try:
         pairs, firsts, caps = _searches(g, pts, limit, guard)
@@ -579,27 +433,6 @@ def stream_best(
         yield run.report(stopped=stop.why if isinstance(stop, _Stop) else "the join's row limit")
         return
     yield run.report(complete=True)
-
-
-@dataclass(frozen=True)
-class BestResult:
-    """The outcome of a run: the best workspaces, whether that is proven, and the last report."""
-
-    best: list[Ranked]
-    complete: bool
-    report: BestReport
-
-    @property
-    def incumbent(self) -> Ranked | None:
-        return self.best[0] if self.best else None
-
-    @property
-    def bound(self) -> float:
-        return self.report.bound
-
-    @property
-    def gap(self) -> float:
-        return self.report.gap
 
 
 def best_workspaces_in(

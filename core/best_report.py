@@ -1,0 +1,206 @@
+"""What a best-first run reports, and what bounds it (docs/design.md §4; §III-H, §IV-B, §IV-C).
+
+The objectives (:class:`Judge`: which valid workspaces count and what each is worth), the ranked
+entries and the reports :func:`cablebot.core.best.stream_best` yields (the best so far, an
+admissible bound, the gap), and the budgets of a run: wall-clock seconds and a ceiling on the
+process's resident memory (:class:`SearchBudget`, checked by :class:`SearchGuard`).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from .boundary import Boundary
+from .bounds import free_area
+from .enumeration import Budget
+from .enumeration import _Guard as _EnumerationGuard
+from .environment import Environment
+from .errors import InvalidLevelError
+from .geometry import Point
+from .homotopy import homology_vector
+from .level import Scenario
+from .rig import WorkspaceError
+
+__all__ = ["Objective", "OBJECTIVES", "SearchBudget", "SearchGuard", "Ranked", "BestReport", "BestResult",
+           "Judge", "resident_megabytes"]
+
+Objective = Literal["area", "cover-tasks", "expected-area"]
+OBJECTIVES: tuple[str, ...] = ("area", "cover-tasks", "expected-area")
+
+
+def resident_megabytes() -> float:
+    """The process's resident set size now (``/proc/self/statm``; the peak where that is missing).
+
+    Returns
+    -------
+    float
+        Megabytes (2**20 bytes) resident, what the ``--memory`` budget compares against.
+    """
+    try:
+        with open("/proc/self/statm") as f:
+            pages = int(f.read().split()[1])
+        return pages * os.sysconf("SC_PAGE_SIZE") / 2**20
+    except (OSError, ValueError, IndexError, AttributeError):  # pragma: no cover - not Linux
+        import resource
+
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        return float(peak) / (2**20 if os.uname().sysname == "Darwin" else 1024)
+
+
+@dataclass(frozen=True)
+class SearchBudget(Budget):
+    """Limits of one best-first run: wall-clock ``seconds``, and ``megabytes`` of resident memory
+    for the whole process (a ceiling, where :class:`~cablebot.core.enumeration.Budget` counts the
+    growth of the peak); ``None``: no limit."""
+
+
+@dataclass
+class SearchGuard(_EnumerationGuard):
+    """:mod:`.enumeration`'s guard on a :class:`SearchBudget`: the memory limit is the process's
+    resident size (not the growth of its peak), and ``stopped`` names the limit that ran out."""
+
+    limits: SearchBudget | None = None
+
+    def __post_init__(self) -> None:
+        pass  # no baseline: the ceiling is on the resident size itself
+
+    def __call__(self) -> bool:
+        if self.stopped is not None:
+            return True
+        b = self.limits
+        if self.cancelled is not None and self.cancelled():
+            self.stopped = "cancelled"
+        elif b is not None and b.seconds is not None and time.monotonic() - self.start > b.seconds:
+            self.stopped = "the time budget"
+        elif b is not None and b.megabytes is not None and resident_megabytes() > b.megabytes:
+            self.stopped = "the memory budget"
+        return self.stopped is not None
+
+
+@dataclass(frozen=True)
+class Ranked:
+    """One of the best workspaces: its boundary and its objective ``value`` (area or expected area)."""
+
+    boundary: Boundary
+    value: float
+    expectation: object | None = None
+    """The :class:`~cablebot.core.reconfigure.Expectation` for ``"expected-area"``."""
+
+    def sort_key(self) -> tuple[float, float, tuple[str, ...]]:
+        return (-round(self.value, 6), *self.boundary.sort_key()[1:])
+
+
+@dataclass(frozen=True)
+class BestReport:
+    """What a run knows: the best ``k`` so far, and a bound no other workspace can exceed."""
+
+    best: tuple[Ranked, ...]
+    bound: float
+    """No valid workspace outside ``best`` has a larger objective value (admissible)."""
+    complete: bool
+    """Proven: ``best`` is the head of the full list (every workspace considered, or bounded)."""
+    stopped: str | None
+    checked: int
+    """Choices whose geometry was checked (crossings, tasks)."""
+    length: float
+    """Every valid workspace no longer than this has been considered."""
+    limit: float
+    seconds: float
+    classes: tuple[int, ...]
+    new: tuple[Ranked, ...] = ()
+    """Workspaces that entered the best ``k`` since the previous report."""
+
+    @property
+    def incumbent(self) -> Ranked | None:
+        return self.best[0] if self.best else None
+
+    @property
+    def gap(self) -> float:
+        """``(bound - best) / bound``: how far the best so far may be from the best (0 when proven)."""
+        if self.complete:
+            return 0.0
+        top = self.best[0].value if self.best else 0.0
+        return (self.bound - top) / self.bound if self.bound > 0 else 0.0
+
+    def __str__(self) -> str:
+        n = len(self.best)
+        if self.complete:
+            return f"done: the best {n}, proven" if n else "done: no valid workspace (proven)"
+        top = f"best so far {self.best[0].value:.1f}, within {100 * self.gap:.1f} % of the bound {self.bound:.1f}" \
+            if self.best else f"none found yet (bound {self.bound:.1f})"
+        upto = f", all up to length {self.length:.6g} of {self.limit:.6g}" if self.length > 0 else ""
+        if self.stopped is not None:
+            return f"stopped at {self.stopped}: {n} found, not complete; {top}{upto}"
+        return f"searching: {top}{upto} (classes per pair {'/'.join(map(str, self.classes))})"
+
+
+# ------------------------------------------------------------------------------- objectives
+class Judge:
+    """The objective: which valid workspaces count and what each is worth (§III-H, §IV-B, §IV-C)."""
+
+    def __init__(self, env: Environment, anchors: list[Point], objective: str,
+                 tasks: Sequence[Sequence[float]], scenarios: Sequence[Scenario]) -> None:
+        if objective not in OBJECTIVES:
+            raise WorkspaceError(f"unknown objective {objective!r}: use {', '.join(OBJECTIVES)}")
+        self.objective = objective
+        self.tasks = [(float(t[0]), float(t[1])) for t in tasks]
+        if objective == "cover-tasks" and not self.tasks:
+            raise InvalidLevelError("tasks", "the cover-tasks objective needs task points")
+        self.by_area = objective != "expected-area"
+        self.cap = free_area(env)
+        if not self.by_area:
+            from .reconfigure import _check_scenario, _Searcher
+
+            if not scenarios:
+                raise InvalidLevelError("scenarios", "the expected-area objective needs scenarios")
+            for s in scenarios:
+                _check_scenario(env, s)
+            self.env, self.anchors, self.scenarios = env, anchors, tuple(scenarios)
+            self.moved = [_Searcher(env.moved(s.final_offsets()), anchors) for s in scenarios]
+            self.here = _Searcher(env, anchors)
+            # a deformed loop stays null-homotopic in its moved room: at most that room's free area
+            self.cap = sum(s.probability * free_area(env.moved(s.final_offsets())) for s in scenarios)
+
+    def rank(self, b: Boundary) -> Ranked | None:
+        """The workspace's entry, or None when it does not count (a task outside)."""
+        if self.objective == "cover-tasks":
+            inner = [p for p in self.tasks if not b.on_ring(p)]
+            if inner and not bool(np.all(homology_vector(b.closed(), inner) != 0)):
+                return None
+        if self.by_area:
+            return Ranked(b, b.area)
+        from .reconfigure import Expectation, _configuration, deform
+
+        words = list(b.words)
+        cur = _configuration("current", None, self.here, (), (), words, False)
+        dep = tuple(deform(self.env, self.anchors, words, s, cables=False, search=m)
+                    for s, m in zip(self.scenarios, self.moved, strict=True))
+        e = Expectation(cur, dep)
+        return Ranked(b, e.expected_area, e)
+
+
+@dataclass(frozen=True)
+class BestResult:
+    """The outcome of a run: the best workspaces, whether that is proven, and the last report."""
+
+    best: list[Ranked]
+    complete: bool
+    report: BestReport
+
+    @property
+    def incumbent(self) -> Ranked | None:
+        return self.best[0] if self.best else None
+
+    @property
+    def bound(self) -> float:
+        return self.report.bound
+
+    @property
+    def gap(self) -> float:
+        return self.report.gap
