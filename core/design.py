@@ -24,6 +24,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass, replace
 
+from .best_report import SearchBudget, resident_megabytes
 from .boundary import Boundary
 from .environment import Environment
 from .errors import CablebotError, InvalidLevelError
@@ -53,6 +54,10 @@ Progress = Callable[["Evaluation", int, int], None]
 
 class DesignError(CablebotError):
     """A design request that cannot be served (bad walls, anchors, objective or step)."""
+
+
+class PlacementStopped(CablebotError):
+    """One placement's search ran out of its budget before it was proven."""
 
 
 def wall_parameter(p: Sequence[float], width: float, height: float) -> float:
@@ -134,6 +139,9 @@ class DesignProblem:
     """``"feasible-area"``: ``"move"`` (winches haul and pay out) or ``"hold"`` (``core.wrench``)."""
     map_step: float = 4.0
     """``"feasible-area"``: the map's cell size (``core.feasible``; refined twice along the edge)."""
+    placement_budget: SearchBudget | None = None
+    """Wall-clock seconds and resident-memory megabytes one placement's search may take (None: no
+    limit).  A placement it stops is not scored (``Evaluation.stopped``): its best so far is unproven."""
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
@@ -229,6 +237,8 @@ class Evaluation:
     value: float | None
     boundary: Boundary | None = None
     note: str = ""
+    stopped: bool = False
+    """The placement's search ran out of ``DesignProblem.placement_budget`` (``note`` says which)."""
 
     def rank_key(self, sense: int) -> tuple[bool, float, tuple[float, ...]]:
         """Best first: feasible, then by the objective, then by position (a total order)."""
@@ -238,13 +248,29 @@ class Evaluation:
 def _largest(problem: DesignProblem, anchors: Sequence[Point]) -> list[Boundary]:
     """Every valid workspace for the expected area; otherwise only the best (:mod:`.best`, proven)."""
     if problem.objective == "expected-area":
-        return valid_boundaries(problem.env, anchors, problem.limit)
+        return _every_workspace(problem, anchors)
     from .best import best_workspaces_in
 
     cover = problem.objective == "cover-tasks" and bool(problem.tasks)
     run = best_workspaces_in(problem.env, anchors, problem.limit, 1, objective="cover-tasks" if cover else "area",
-                             tasks=problem.tasks if cover else ())
+                             tasks=problem.tasks if cover else (), budget=problem.placement_budget)
+    if not run.complete:
+        raise PlacementStopped(f"stopped at {run.report.stopped}: not proven")
     return [r.boundary for r in run.best]
+
+
+def _every_workspace(problem: DesignProblem, anchors: Sequence[Point]) -> list[Boundary]:
+    """Every valid workspace of a placement, on the placement's budget."""
+    b = problem.placement_budget
+    if b is None:
+        return valid_boundaries(problem.env, anchors, problem.limit)
+    from .enumeration import Budget, enumerate_workspaces
+
+    grow = None if b.megabytes is None else max(1.0, b.megabytes - resident_megabytes())  # a ceiling as growth
+    run = enumerate_workspaces(problem.env, anchors, problem.limit, budget=Budget(b.seconds, grow))
+    if not run.complete:
+        raise PlacementStopped(f"stopped at the budget: {run.progress}")
+    return sorted(run.workspaces, key=Boundary.sort_key)
 
 
 def _objective(problem: DesignProblem, anchors: tuple[Point, ...]) -> tuple[float | None, Boundary | None, str]:
@@ -282,8 +308,11 @@ def _feasible_area(problem: DesignProblem, anchors: Sequence[Point], largest: Bo
     done: set[tuple[str, ...]] = set()
     k = 1
     while True:
-        ws = [largest] if k == 1 else [r.boundary for r in best_workspaces_in(
-            problem.env, anchors, problem.limit, k, objective="area").best]
+        run = None if k == 1 else best_workspaces_in(problem.env, anchors, problem.limit, k, objective="area",
+                                                     budget=problem.placement_budget)
+        if run is not None and not run.complete:
+            raise PlacementStopped(f"stopped at {run.report.stopped}: not proven")
+        ws = [largest] if run is None else [r.boundary for r in run.best]
         for b in ws:
             key = tuple(str(w) for w in b.words)
             if key in done:
@@ -329,6 +358,8 @@ def evaluate(problem: DesignProblem, free: Sequence[float]) -> Evaluation:
     anchors = problem.anchors(key)
     try:
         value, boundary, note = _objective(problem, anchors)
+    except PlacementStopped as exc:
+        return Evaluation(key, anchors, None, None, str(exc), stopped=True)
     except CablebotError as exc:
         return Evaluation(key, anchors, None, None, str(exc))
     return Evaluation(key, anchors, value, boundary, note)

@@ -40,7 +40,9 @@ class DesignResult:
 
     ``best`` holds the ``top`` best designs, best first; ``landscape`` every candidate evaluated
     (the grid first, then the refinement steps) -- the objective's landscape; ``stages`` says
-    what each stage did; ``complete`` is False when the budget cut the search short.
+    what each stage did; ``complete`` is False when the budget cut the search short, or when
+    a placement's own search ran out of ``DesignProblem.placement_budget`` (that placement is
+    unscored, ``Evaluation.stopped``).
     """
 
     problem: DesignProblem
@@ -198,4 +200,5 @@ def design_search(
         moves = _refine(sweep, h, top)
         stages.append(f"refine step {h:g}: {len(sweep.order) - before} placements, {moves} moves")
     best = tuple(sweep.ranked()[:top])
-    return DesignResult(problem, best, tuple(sweep.order), tuple(stages), sweep.complete, time.monotonic() - t0)
+    complete = sweep.complete and not any(e.stopped for e in sweep.order)
+    return DesignResult(problem, best, tuple(sweep.order), tuple(stages), complete, time.monotonic() - t0)

@@ -4,6 +4,7 @@ brute force over the grid, shapely, and the hull bound (a workspace lies in its 
 from __future__ import annotations
 
 import itertools
+import json
 import math
 from concurrent.futures import ThreadPoolExecutor
 
@@ -248,3 +249,29 @@ def test_symmetric_placements_tie_in_a_symmetric_room() -> None:
     best = max(v for v in value.values() if v is not None)
     ties = [d for d, v in value.items() if v == best]
     assert len(ties) % 4 == 0  # whole orbits of the rotations
+
+
+def test_a_placement_out_of_its_budget_is_unscored_and_the_search_incomplete() -> None:
+    # #24: each placement's search runs under the design's time and resident-memory budget
+    from cablebot.core.best_report import SearchBudget
+
+    level = load_level("three-winches")
+    free = DesignProblem.from_level(level, limit=level.limit)
+    tight = DesignProblem.from_level(level, limit=level.limit, placement_budget=SearchBudget(None, 1.0))
+    e = evaluate(tight, [0.0, 350.0, 650.0])
+    assert e.stopped and e.value is None and "memory budget" in e.note
+    assert evaluate(free, [0.0, 350.0, 650.0]).value is not None  # the same placement without it is scored
+    r = design_search(tight, step=100)
+    assert not r.complete and all(x.stopped for x in r.landscape)
+    assert design_search(free, step=100).complete
+
+
+def test_cli_design_memory_budget_says_what_it_stopped(capsys) -> None:
+    from cablebot.sandbox.cli import main
+
+    assert main(["design", "three-winches", "--step", "100", "--workers", "1", "--memory", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["complete"] is False and out["stopped_placements"] == out["evaluated"] > 0
+    assert main(["design", "three-winches", "--step", "100", "--workers", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["complete"] is True and out["stopped_placements"] == 0

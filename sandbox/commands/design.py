@@ -22,6 +22,7 @@ from cablebot.core import (
     Evaluation,
     Level,
     Point,
+    SearchBudget,
     design_search,
     evaluate,
     require_limit,
@@ -29,7 +30,7 @@ from cablebot.core import (
 )
 
 from ..progress import bars_shown
-from ._budget import DEFAULT_SECONDS, MAX_BUDGET, _count
+from ._budget import DEFAULT_SECONDS, MAX_BUDGET, _count, add_budget_args
 from ._common import UsageError, add_level_arg, open_level, positive_number, print_json, rounded
 
 CHUNK = 4
@@ -91,6 +92,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p.add_argument("--budget", type=_seconds, default=DEFAULT_SECONDS, metavar="SECONDS",
                    help="stop after this long (e.g. 30, 30s, 2m) and report the best so far "
                    f"(default {DEFAULT_SECONDS:g}; 0: no limit)")
+    add_budget_args(p, seconds=False)  # --memory: each placement's search stops at that resident size
     p.add_argument("--top", type=_count, default=3, metavar="K", help="how many designs to report [3]")
     p.add_argument("--workers", type=_count, metavar="N",
                    help="local worker processes (default: one per core; 1 evaluates in this process)")
@@ -129,6 +131,8 @@ def problem_of(level: Level, args: argparse.Namespace) -> DesignProblem:
 
         check_mu(level, args.mu)
         kwargs.update(wrench=limits_of(args), mu=args.mu, mode="hold" if args.hold else "move")
+    if args.budget is not None or args.memory:  # one placement never runs past the whole search's budget
+        kwargs["placement_budget"] = SearchBudget(args.budget, args.memory or None)
     if args.anchors is not None:
         kwargs["n_anchors"] = args.anchors
     if args.limit is not None:
@@ -211,6 +215,7 @@ def as_json(result: DesignResult, current: Evaluation | None, where: str) -> dic
         "walls": list(p.walls),
         "limit": p.limit,
         "complete": result.complete,
+        "stopped_placements": sum(e.stopped for e in result.landscape),
         "seconds": round(result.seconds, 3),
         "evaluated": len(result.landscape),
         "executor": where,
@@ -238,6 +243,9 @@ def _print_table(result: DesignResult, current: Evaluation | None, where: str) -
     print(f"{p.n_anchors} winches ({len(p.fixed)} fixed) on {', '.join(p.walls)}; objective: {what}, L = {p.limit:g}")
     print(f"{'; '.join(result.stages)}; {len(result.landscape)} evaluated in {result.seconds:.1f} s on {where}"
           + ("" if result.complete else "; budget reached, best so far"))
+    stopped = [e for e in result.landscape if e.stopped]
+    if stopped:
+        print(f"{len(stopped)} placement(s) not scored: their search {stopped[0].note} (--budget / --memory)")
     print(f"{'#':>3}  {'value':>10}  anchors (c1 .. cn)  |  words (path i: anchor i -> i+1)")
     for i, e in enumerate(result.best, 1):
         print(f"{i:>3}  {_value(e):>10}  {_anchors(e)}  |  {_words(e)}")
