@@ -47,3 +47,16 @@ def test_every_lesson_text_renders_in_both_front_ends():
             window, widget = Step.render(step.text, WINDOW_NAMES), Step.render(step.text, WIDGET_NAMES)
             if "{" in step.text:
                 assert window != widget  # "press w" in the window, "press \"sketch a path\"" in the widget
+
+
+def test_every_key_is_in_the_help_of_some_mode() -> None:
+    # #22: a key nobody can find is a control nobody uses (f, the wrench layer, and p were in none)
+    from cablebot.sandbox.app.window import WINDOW_KEYS
+    from cablebot.sandbox.controller.keys import KEYS
+
+    shown = " ".join(k for m in MODES for k, _ in help_rows(m)).replace("/", " ").split()
+    shown += [str(i % 10) for i in range(1, 11)]  # "1 .. 0"
+    names = {"return": "enter", "space": "space", "-": "-", "=": "="}
+    missing = [k for k in [*KEYS, *WINDOW_KEYS] if names.get(k, k) not in shown and k not in MODE_KEYS.values()]
+    assert not missing, missing
+    assert "f1" not in WINDOW_KEYS  # one key per meaning: h is the help

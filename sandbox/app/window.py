@@ -175,7 +175,7 @@ class App(FrontEnd):
 
     def _key(self, ev: Any) -> None:
         pg, c = self.pg, self.controller
-        name = "f1" if ev.key == pg.K_F1 else pg.key.name(ev.key)
+        name = pg.key.name(ev.key)
         if not c.typing and name == "n" and ev.mod & pg.KMOD_CTRL:
             self.next_lesson()
             return
@@ -348,7 +348,7 @@ class App(FrontEnd):
 
 
 WINDOW_KEYS: dict[str, Callable[[App], object]] = {
-    "q": App.quit, "h": App.toggle_help, "f1": App.toggle_help, "p": lambda app: app.screenshot(),
+    "q": App.quit, "h": App.toggle_help, "p": lambda app: app.screenshot(),
     "i": App.toggle_info, "x": lambda app: app.enter_mode("explore"), "r": lambda app: app.enter_mode("tour"),
 }
 """The window's own keys (the controller's are :data:`cablebot.sandbox.controller.keys.KEYS`)."""
