@@ -89,7 +89,7 @@ from .tour import DEFAULT_DT, DEFAULT_SPEED
 # Mechanics through the wraps (issue 25): wraps, tension limits and loads, the wrench-feasible map.
 from .feasible import FeasibleMap, MarginField, wrench_feasible_map
 from .statics import CableHold, Holding, hold
-from .wraps import CableWraps, Wrap, cable_wraps, cables_cross
+from .wraps import MAX_MU, CableWraps, Wrap, cable_wraps, cables_cross
 from .wrench import HOLD, MOVE, Limits, capacity_margin, load_force, min_norm_tensions
 
 __all__ = [
@@ -118,5 +118,6 @@ __all__ += [  # the sandbox's names
 ]
 __all__ += [  # mechanics (issue 25)
     "FeasibleMap", "MarginField", "wrench_feasible_map", "CableHold", "Holding", "hold", "CableWraps", "Wrap",
-    "cable_wraps", "cables_cross", "HOLD", "MOVE", "Limits", "capacity_margin", "load_force", "min_norm_tensions",
+    "cable_wraps", "cables_cross", "MAX_MU", "HOLD", "MOVE", "Limits", "capacity_margin", "load_force",
+    "min_norm_tensions",
 ]

@@ -34,7 +34,7 @@ from .level_checks import (
     read_object,
     read_string,
 )
-from .level_scene import read_anchors, read_bounds, read_cables, read_free_point, read_obstacles
+from .level_scene import read_anchors, read_bounds, read_cables, read_free_point, read_friction, read_obstacles
 from .scenario import Scenario, read_scenarios
 
 __all__ = [
@@ -56,7 +56,7 @@ MAX_LEVEL_TASKS = 1000
 
 _REQUIRED = ("format", "name", "bounds", "obstacles", "anchors")
 _OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scenarios", "expect",
-             "lesson", "$schema")
+             "lesson", "mu", "$schema")
 
 
 @dataclass(frozen=True)
@@ -77,6 +77,9 @@ class Level:
     format: int = FORMAT
     lesson: Lesson | None = None
     """Teaching steps (:mod:`cablebot.core.lesson`), when the level is a lesson."""
+    mu: float | Mapping[str, float] = 0.0
+    """Capstan friction where the cables wrap corners (:mod:`cablebot.core.wraps`): one coefficient
+    for every obstacle, or one per obstacle id (the others 0); the statics' default (§III-B)."""
 
     def to_dict(self) -> dict[str, Any]:
         """The level as JSON-ready data; :func:`parse_level` reads it back to an equal level."""
@@ -111,6 +114,8 @@ class Level:
             d["expect"] = dict(self.expect)
         if self.lesson is not None:
             d["lesson"] = self.lesson.to_dict()
+        if self.mu:
+            d["mu"] = dict(self.mu) if isinstance(self.mu, Mapping) else self.mu
         return d
 
 
@@ -194,8 +199,9 @@ def _parse(data: Any) -> Level:
     expect = dict(read_object(obj.get("expect", {}), "expect"))
     n_cables = len(cables) or (len(anchors) if robot is not None else 0)
     lesson = parse_lesson(obj["lesson"], env, n_cables) if "lesson" in obj else None
+    mu = read_friction(obj["mu"], env) if "mu" in obj else 0.0
     return Level(name, title, description, env, anchors, robot, cables, tasks, limit,
-                 scenarios, expect, FORMAT, lesson)
+                 scenarios, expect, FORMAT, lesson, mu)
 
 
 def level_path(name_or_path: str | Path) -> Path:

@@ -35,8 +35,9 @@ from .level_checks import (
     read_points,
     segment_enters,
 )
+from .wraps import MAX_MU
 
-__all__ = ["read_bounds", "read_obstacles", "read_anchors", "read_free_point", "read_cables",
+__all__ = ["read_bounds", "read_obstacles", "read_anchors", "read_free_point", "read_cables", "read_friction",
            "MAX_CORNERS", "MIN_EXTENT", "MAX_EXTENT"]
 
 MAX_CORNERS = 2_500
@@ -246,3 +247,22 @@ def read_cables(
                     "passes through an obstacle (cables may touch obstacles, not cross them)")
         cables.append(pts)
     return tuple(cables)
+
+
+def read_friction(value: Any, env: Environment) -> float | dict[str, float]:
+    """``"mu"``: a friction coefficient >= 0 for every obstacle, or ``{"a": 0.3, ...}`` per obstacle id."""
+    if isinstance(value, Mapping):
+        out: dict[str, float] = {}
+        for oid, v in value.items():
+            if oid not in env.index:
+                raise InvalidLevelError(f"mu.{oid}", f"no obstacle {oid!r}; the level has {', '.join(env.ids)}")
+            out[oid] = _coefficient(v, f"mu.{oid}")
+        return out
+    return _coefficient(value, "mu")
+
+
+def _coefficient(value: Any, field: str) -> float:
+    mu = read_number(value, field)
+    if not 0 <= mu <= MAX_MU:
+        raise InvalidLevelError(field, f"a friction coefficient is between 0 and {MAX_MU:g}, got {fmt_num(mu)}")
+    return mu

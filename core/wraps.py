@@ -30,6 +30,10 @@ from dataclasses import dataclass
 from .environment import Environment
 from .geometry import Point, as_point, orient, segments_meet
 
+MAX_MU = 10.0
+"""The largest capstan friction coefficient accepted (real ropes on steel or wood: below 1;
+beyond this e^(mu theta) leaves floating point for a few turns)."""
+
 __all__ = ["Wrap", "CableWraps", "cable_wraps", "turning_angle", "friction_of", "crossings", "cables_cross"]
 
 

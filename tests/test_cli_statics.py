@@ -111,7 +111,7 @@ def test_statics_errors(capsys, argv, message):
 def test_statics_bad_mu_is_a_usage_error(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["statics", "paper-fig7", "--mu", "-1"])
-    assert exc.value.code == 2 and "expected a coefficient >= 0" in capsys.readouterr().err
+    assert exc.value.code == 2 and "expected a coefficient in [0, 10]" in capsys.readouterr().err
 
 
 def test_tour_csv_rows_match_the_samples_and_lengths_differentiate_to_speeds(capsys, tmp_path):
@@ -234,3 +234,49 @@ def test_tour_json_gives_each_samples_wraps_tensions_and_crossings(capsys):
         want = [[i, j] for i in range(len(pts)) for j in range(i + 1, len(pts)) if proper_cross(pts[i], pts[j])]
         assert s["crossings"] == want
     assert wrapped > 20
+
+
+def _fig7_with_mu(tmp_path, mu):
+    from cablebot.core import load_level
+
+    path = tmp_path / "fig7-mu.json"
+    path.write_text(json.dumps(load_level("paper-fig7").to_dict() | {"mu": mu}))
+    return path
+
+
+def test_a_levels_mu_is_the_default_friction(capsys, tmp_path):
+    # #25 Deliver 2: friction per obstacle or per level; --mu overrides the level's
+    args = ("--at", "60,60", "--mass", "10", "--tension-min", "1", "--tension-max", "100", "--json")
+    _, out, _ = run(capsys, "statics", "paper-fig7", "--mu", "0.3", *args)
+    explicit = json.loads(out)
+    _, out, _ = run(capsys, "statics", str(_fig7_with_mu(tmp_path, 0.3)), *args)
+    assert json.loads(out)["tensions"] == explicit["tensions"]
+    assert json.loads(out)["cables"][2]["winch_tension"] == explicit["cables"][2]["winch_tension"]
+    _, out, _ = run(capsys, "statics", str(_fig7_with_mu(tmp_path, {"b": 0.3})), *args)
+    per = json.loads(out)  # friction on b's corners only: each cable's capstan factor from them
+    for c, t in zip(per["cables"], per["tensions"]):
+        on_b = sum(w["angle"] for w in c["wraps"] if w["obstacle"] == "b")
+        assert c["winch_tension"]["haul"] == pytest.approx(t * math.exp(0.3 * on_b))
+    assert any(w["obstacle"] != "b" for c in per["cables"] for w in c["wraps"])  # not vacuous
+    _, out, _ = run(capsys, "statics", str(_fig7_with_mu(tmp_path, 0.3)), "--mu", "0", *args)
+    assert json.loads(out)["cables"][2]["winch_tension"]["haul"] == pytest.approx(json.loads(out)["tensions"][2])
+
+
+@pytest.mark.parametrize("mu, message", [(-0.1, "between 0 and 10"), (11, "between 0 and 10"),
+                                         ({"z": 0.3}, "mu.z: no obstacle 'z'"), ("0.3", "must be a number")])
+def test_a_bad_level_mu_is_refused_by_name(tmp_path, mu, message):
+    from cablebot.core import InvalidLevelError, load_level
+
+    with pytest.raises(InvalidLevelError, match=message):
+        load_level(_fig7_with_mu(tmp_path, mu))
+
+
+def test_a_levels_mu_round_trips(tmp_path):
+    from cablebot.core import load_level
+
+    level = load_level(_fig7_with_mu(tmp_path, {"a": 0.2, "b": 0.5}))
+    assert level.mu == {"a": 0.2, "b": 0.5}
+    assert load_level(_fig7_with_mu(tmp_path, 0.4)).mu == 0.4
+    again = tmp_path / "again.json"
+    again.write_text(json.dumps(level.to_dict()))
+    assert load_level(again).mu == level.mu

@@ -151,7 +151,11 @@ def add_level_arg(parser: argparse.ArgumentParser, *, optional: bool = False) ->
 
 
 def open_level(args: argparse.Namespace) -> Level:
-    return load_level(args.level)
+    """The level the command names; a command with ``--mu`` left out takes the level's friction."""
+    level = load_level(args.level)
+    if "mu" in args and args.mu is None:
+        args.mu = level.mu
+    return level
 
 
 def add_limit_arg(parser: argparse.ArgumentParser) -> None:

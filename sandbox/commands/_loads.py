@@ -8,7 +8,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from cablebot.core import HOLD, MOVE, Level, Limits, load_force
+from cablebot.core import HOLD, MAX_MU, MOVE, Level, Limits, load_force
 
 from ._common import UsageError, bounded_number, point_arg
 
@@ -25,9 +25,9 @@ def add_load_args(p: argparse.ArgumentParser) -> None:
                    help="least winch tension (default 0)")
     p.add_argument("--tension-max", type=bounded_number(0, math.inf), default=math.inf, metavar="B",
                    help="greatest winch tension (default: no limit)")
-    p.add_argument("--mu", type=mu_arg, default=0.0, metavar="MU",
+    p.add_argument("--mu", type=mu_arg, default=None, metavar="MU",
                    help="capstan friction on the wrapped corners: one coefficient, or per obstacle as "
-                   "a=0.3,b=0.1 (default 0)")
+                   "a=0.3,b=0.1 (default: the level's \"mu\", else 0)")
     p.add_argument("--hold", action="store_true",
                    help="the winches only hold still (friction helps); default: they must haul in and "
                    "pay out (friction works against them)")
@@ -38,17 +38,18 @@ def mu_arg(text: str) -> float | dict[str, float]:
     try:
         if "=" not in text:
             value = float(text)
-            if not (0 <= value < math.inf):
+            if not (0 <= value <= MAX_MU):
                 raise ValueError
             return value
         pairs = [item.split("=") for item in text.split(",")]
         out = {k.strip(): float(v) for k, v in pairs}
-        if any(not (0 <= v < math.inf) for v in out.values()):
+        if any(not (0 <= v <= MAX_MU) for v in out.values()):
             raise ValueError
         return out
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"expected a coefficient >= 0 or obstacle=coefficient pairs (a=0.3,b=0.1), got {text!r}") from None
+            f"expected a coefficient in [0, {MAX_MU:g}] or obstacle=coefficient pairs (a=0.3,b=0.1), "
+            f"got {text!r}") from None
 
 
 def limits_of(args: argparse.Namespace) -> Limits:

@@ -119,8 +119,9 @@ def _loaded(app: AppT, args: argparse.Namespace) -> AppT:
 
     if loaded(args):
         try:
-            check_mu(app.controller.level, args.mu)
-            app.controller.set_load(limits_of(args), args.mu, HOLD if args.hold else MOVE)
+            mu = app.controller.level.mu if args.mu is None else args.mu  # --mu, else the level's
+            check_mu(app.controller.level, mu)
+            app.controller.set_load(limits_of(args), mu, HOLD if args.hold else MOVE)
         except BaseException:
             app.close()
             raise

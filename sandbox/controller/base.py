@@ -80,7 +80,7 @@ class ControllerBase:
         # the heat strip never blocks a frame: a "sync" model still scores it on a thread
         self.whatif = WhatIf(self.model, mode=whatif or ("thread" if recompute == "sync" else recompute))
         self.pointer = Pointer(self.model)
-        self.wrench = WrenchLayer()  # the wrench layer's heat map, made on a worker thread
+        self.wrench = WrenchLayer(mu=level.mu)  # the wrench layer's heat map, made on a worker thread
         self.playback: Playback | None = None
         self.layers: set[str] = set(DEFAULT_LAYERS)
         self.sketching = False
