@@ -59,6 +59,12 @@ class SearchBudget(Budget):
     for the whole process (a ceiling, where :class:`~cablebot.core.enumeration.Budget` counts the
     growth of the peak); ``None``: no limit."""
 
+    def as_growth(self) -> Budget:
+        """The same limits for :func:`~cablebot.core.enumeration.enumerate_workspaces`, which counts
+        memory as the growth of the peak: the ceiling less what the process holds now (at least 1 MB)."""
+        grow = None if self.megabytes is None else max(1.0, self.megabytes - resident_megabytes())
+        return Budget(self.seconds, grow)
+
 
 @dataclass
 class SearchGuard(_EnumerationGuard):

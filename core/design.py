@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass, replace
 
-from .best_report import SearchBudget, resident_megabytes
+from .best_report import SearchBudget
 from .boundary import Boundary
 from .environment import Environment
 from .errors import CablebotError, InvalidLevelError
@@ -264,10 +264,9 @@ def _every_workspace(problem: DesignProblem, anchors: Sequence[Point]) -> list[B
     b = problem.placement_budget
     if b is None:
         return valid_boundaries(problem.env, anchors, problem.limit)
-    from .enumeration import Budget, enumerate_workspaces
+    from .enumeration import enumerate_workspaces
 
-    grow = None if b.megabytes is None else max(1.0, b.megabytes - resident_megabytes())  # a ceiling as growth
-    run = enumerate_workspaces(problem.env, anchors, problem.limit, budget=Budget(b.seconds, grow))
+    run = enumerate_workspaces(problem.env, anchors, problem.limit, budget=b.as_growth())
     if not run.complete:
         raise PlacementStopped(f"stopped at the budget: {run.progress}")
     return sorted(run.workspaces, key=Boundary.sort_key)

@@ -275,3 +275,17 @@ def test_cli_design_memory_budget_says_what_it_stopped(capsys) -> None:
     assert main(["design", "three-winches", "--step", "100", "--workers", "1", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["complete"] is True and out["stopped_placements"] == 0
+
+
+def test_the_expected_area_objective_is_budgeted_too() -> None:
+    from cablebot.core.best_report import SearchBudget
+
+    level = load_level("paper-fig10")
+    w, h = level.environment.width, level.environment.height
+    free = [wall_parameter(a, w, h) for a in level.anchors]
+    # a time budget here: the enumeration counts memory as growth of the process's peak, which
+    # earlier tests in the same process may already have set higher
+    tight = DesignProblem.from_level(level, objective="expected-area", placement_budget=SearchBudget(1e-6, None))
+    e = evaluate(tight, free)
+    assert e.stopped and e.value is None and "stopped at the budget" in e.note
+    assert evaluate(DesignProblem.from_level(level, objective="expected-area"), free).value is not None

@@ -32,7 +32,6 @@ from cablebot.core import (
     SearchBudget,
     best_workspaces,
     require_limit,
-    resident_megabytes,
     stream_workspaces,
 )
 from cablebot.core import EnumerationProgress as Progress
@@ -101,10 +100,7 @@ def search_budget(args: argparse.Namespace) -> SearchBudget | None:
 def _growth_budget(args: argparse.Namespace) -> Budget | None:
     """The same limits for :func:`enumerate_workspaces`, which counts memory as growth of the peak."""
     b = search_budget(args)
-    if b is None:
-        return None
-    grow = None if b.megabytes is None else max(1.0, b.megabytes - resident_megabytes())
-    return Budget(b.seconds, grow)
+    return None if b is None else b.as_growth()
 
 
 def which_budget(args: argparse.Namespace, elapsed: float) -> str:
