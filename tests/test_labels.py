@@ -233,16 +233,27 @@ def test_a_moved_marker_re_places_only_the_labels_it_can_reach(monkeypatch):
 @given(st.lists(st.text(alphabet="abmwW il.,|:()0123456789^-", min_size=1, max_size=12), max_size=40),
        st.sampled_from([14, 17, 18, 20]), st.integers(40, 800))
 def test_wrap_px_is_the_greedy_wrap_measured_line_by_line(words, size, width):
-    """Widths kept word by word equal the whole line's measure: every line fits (or is one
-    word), and the next line's first word would not have fitted on it."""
+    """Widths kept word by word equal the whole line's measure: every line fits (a word wider
+    than the line is cut between characters, so only a single character can be wider), nothing
+    is lost, and the next line's first word would not have fitted on it."""
     from cablebot.sandbox.render.legend import wrap_px
 
     lines = wrap_px(" ".join(words), size, width)
-    assert " ".join(lines).split() == " ".join(words).split()
+    assert "".join("".join(lines).split()) == "".join(" ".join(words).split())
     for i, line in enumerate(lines):
-        assert text_size(line, size)[0] <= width or " " not in line
+        assert text_size(line, size)[0] <= width or len(line) == 1
         if i + 1 < len(lines):
             assert text_size(line + " " + lines[i + 1].split()[0], size)[0] > width
+
+
+def test_a_word_wider_than_the_panel_is_cut_not_run_off() -> None:
+    # #25 left this: the message panel ran a long path (coordinates without spaces) off its edge
+    from cablebot.sandbox.render.legend import wrap_px
+
+    word = "(12.5,40.0)->(80.0,110.0)->(150.0,40.0)->(190.0,180.0)" * 3
+    lines = wrap_px(f"tour path {word} done", 18, 300)
+    assert len(lines) > 3 and all(text_size(line, 18)[0] <= 300 for line in lines)
+    assert "".join(lines).replace(" ", "") == f"tourpath{word}done"
 
 
 @pytest.mark.parametrize("seed", range(3))

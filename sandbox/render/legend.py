@@ -35,7 +35,7 @@ def wrap_px(text: str, size: int, width: float) -> list[str]:
     costs one pass, not one measurement of every prefix."""
     lines: list[str] = []
     used, space = 0, text_units(" ")
-    for word in text.split():
+    for word in (piece for w in text.split() for piece in _pieces(w, size, width)):
         units = text_units(word)
         if lines and units_width(used + space + units, size) <= width:
             lines[-1] += " " + word
@@ -44,6 +44,21 @@ def wrap_px(text: str, size: int, width: float) -> list[str]:
             lines.append(word)
             used = units
     return lines
+
+
+def _pieces(word: str, size: int, width: float) -> list[str]:
+    """``word``, or, when it alone is wider than ``width`` (a long path's coordinates, a word of
+    many letters), the pieces that fit, cut between characters: nothing runs off the panel."""
+    if units_width(text_units(word), size) <= width:
+        return [word]
+    out, cur, used = [], "", 0
+    for ch in word:
+        u = text_units(ch)
+        if cur and units_width(used + u, size) > width:
+            out.append(cur)
+            cur, used = "", 0
+        cur, used = cur + ch, used + u
+    return [*out, cur] if cur else out
 
 
 def _item_width(item: LegendItem) -> float:
