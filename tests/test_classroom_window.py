@@ -207,3 +207,33 @@ def test_compares_verdict_stays_in_the_message_panel_until_the_next_action(make_
     assert not any("recomputed" in x or "fps" in x for x in message.lines) and diag.lines
     run_script(app, [{"do": "key", "key": "t"}])  # the next action: pull taut
     assert app.message != verdict
+
+
+class _Recorder:
+    """A canvas that keeps the texts drawn (the panel's layout needs no pixels)."""
+
+    def __init__(self) -> None:
+        self.texts: list[str] = []
+
+    def panel(self, rect, color) -> None:
+        pass
+
+    def text(self, at, text, **kw) -> None:
+        self.texts.append(text)
+
+
+def test_a_cut_sketch_list_keeps_the_newest_sketches():
+    """#22 left this: with a lesson, the help and four sketches the panel cut the last block,
+    which dropped the newest sketch; now the oldest lines give way."""
+    from cablebot.sandbox.app.layout import Section, draw_panel
+
+    sketches = [f"sketch {i}: raw a b a^-1 -> reduced a b a^-1 H(a, b) = (0, 1)" for i in range(1, 5)]
+    sections = [Section("lesson", ["a step " * 30]), Section("detail", sketches, newest_last=True)]
+    c = _Recorder()
+    painted = draw_panel(c, (0, 0, 300, 260), sections)
+    assert painted.cut == ["detail"]
+    assert any(t.startswith("sketch 4") for t in c.texts)  # the newest is shown
+    assert any(t.startswith("... ") and t.endswith("earlier lines") for t in c.texts)
+    c = _Recorder()
+    draw_panel(c, (0, 0, 300, 260), [sections[0], Section("detail", sketches)])
+    assert not any(t.startswith("sketch 4") for t in c.texts)  # a plain block keeps its head

@@ -114,6 +114,8 @@ class Section:
     current: str = ""
     """For ``modes``: the mode shown as selected."""
     title: str = ""
+    newest_last: bool = False
+    """Cut for height, keep the last lines (the newest sketches) under an "... N earlier" line."""
 
 
 @dataclass
@@ -191,7 +193,10 @@ def _block(c: Any, s: Section, box: Rect, out: Painted) -> int:
         out.cut.append(s.kind)
         return y
     if len(lines) > fit:
-        lines = [*lines[: fit - 1], lines[fit - 1] + " ..."]
+        if s.newest_last and fit >= 2:
+            lines = [f"... {len(lines) - fit + 1} earlier lines", *lines[len(lines) - fit + 1:]]
+        else:
+            lines = [*lines[: fit - 1], lines[fit - 1] + " ..."]
         out.cut.append(s.kind)
     hpx = 2 * pad + lh * len(lines)
     c.panel((x, y, w, hpx), bg)

@@ -95,7 +95,7 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("info", [app.level.description], title="about this level"))
     pad = app.model.sketch
     if app.sketching and (pad.sketches or pad.taut is not None):  # none yet: the message says what to do
-        out.append(Section("detail", [line for line, _col in sketch_lines(pad)]))
+        out.append(Section("detail", [line for line, _col in sketch_lines(pad)], newest_last=True))
     frame = scene.scenario
     if frame is not None and getattr(frame, "lines", None):
         rate = scenario_rate(app)
