@@ -146,6 +146,29 @@ def test_app_drag_shows_the_strip_and_d_applies_a_design(tmp_path) -> None:  # t
         app.close()
 
 
+def test_a_wait_for_idle_leaves_the_worker_threads_time(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """Frames spun back to back starved the strip's worker thread (minutes for a 0.2 s strip, in a
+    fresh clone): while background work runs, each waited frame sleeps, releasing the lock."""
+    from cablebot.sandbox.app import script
+    from cablebot.sandbox.app.window import App
+
+    app = App(load_level("three-winches"), headless=True, size=(300, 300), recompute="sync")
+    slept: list[float] = []
+    real_sleep = script.time.sleep
+    monkeypatch.setattr(script.time, "sleep", lambda s: (slept.append(s), real_sleep(s)))
+    try:
+        app.whatif.step = 20
+        script.run_script(app, [{"do": "mouse_down", "world": [0, 150]}, {"do": "mouse_move", "world": [0, 170]}])
+        assert app.whatif.busy  # a strip is being scored on the worker thread
+        script.run_script(app, [{"do": "wait", "until": "idle"}])
+        assert slept and set(slept) == {script.IDLE_POLL_SECONDS} and not app.whatif.busy
+        slept.clear()
+        script.run_script(app, [{"do": "wait", "until": "idle"}])  # nothing running: no sleep
+        assert slept == []
+    finally:
+        app.close()
+
+
 def test_docstring_examples_run() -> None:
     import doctest
 

@@ -15,13 +15,17 @@ A script is a JSON list of steps.  Points are ``"world": [x, y]`` (level units, 
 ``{"do": "dump", "path": "state.json"}``  the app's state as JSON (see :func:`app_state`)
 
 Each step takes one frame, except waits and drags.  Frames run back to back at a fixed
-simulated ``1/60`` s, so a headless run reproduces the same frames every time.
+simulated ``1/60`` s, so a headless run reproduces the same frames every time.  While a wait for
+``idle`` finds background work running, it sleeps :data:`IDLE_POLL_SECONDS` between frames: frames
+spun back to back hold the interpreter lock so tightly that a worker thread (the heat strip, the
+design sweep) gets almost none of it, and a strip of 0.2 s took minutes.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import time
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -32,6 +36,7 @@ from cablebot.sandbox.progress import wrote
 __all__ = ["load_script", "run_script", "app_state", "ScriptError"]
 
 MAX_WAIT_FRAMES = 100_000
+IDLE_POLL_SECONDS = 0.002  # a wait for idle leaves the worker threads this much time a frame
 MAX_DRAG_STEPS = 10_000
 
 
@@ -178,6 +183,8 @@ def _wait(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
             return
         if until == "tour_end" and (app.playback is None or app.playback.finished):
             return
+        if until == "idle":
+            time.sleep(IDLE_POLL_SECONDS)
         yield []
     raise ScriptError(f"step {dict(step)}: still waiting after {MAX_WAIT_FRAMES} frames")
 
