@@ -5,6 +5,7 @@ line, a newer scene cancels the stale search, and cells that read results get co
 from __future__ import annotations
 
 import asyncio
+import dataclasses
 import re
 import time
 from collections.abc import Callable
@@ -38,12 +39,16 @@ def _statuses(w: Any) -> list[str]:
 
 
 def test_in_a_kernel_the_cables_workspace_comes_first_then_the_list_streams_in(make_widget: Any) -> None:
-    level = load_level("cluttered-20")
+    # L 1060, not the level's 1030: 389 workspaces in about 1.2 s, so the kernel's timer polls the
+    # stream several times (at 1030 the 35 came in 0.4 s, and on a loaded CI machine no poll fell
+    # between the first chunk and the last)
+    level = dataclasses.replace(load_level("cluttered-20"), limit=1060)
     own = boundary_from_cables(level.environment, level.anchors, level.robot, level.cables)
     ref = valid_boundaries(level.environment, level.anchors, level.limit)
+    assert len(ref) > 300
 
     async def main() -> None:
-        w = make_widget("cluttered-20")
+        w = make_widget(level)
         seen = _statuses(w)
         m = w.model
         assert m.mode == "forkserver" and m.pending
@@ -56,7 +61,7 @@ def test_in_a_kernel_the_cables_workspace_comes_first_then_the_list_streams_in(m
         partial = [s for s in seen if PROGRESS.search(s)]
         assert partial, seen  # the progress showed while the search ran
         assert all("list complete" not in s for s in partial)
-        assert "35 workspaces" in w.status.value and "list complete" in w.status.value
+        assert f"{len(ref)} workspaces" in w.status.value and "list complete" in w.status.value
         assert w.draws > draws + len(partial) // 2  # the canvas followed the stream
         assert [b.words for b in m.workspaces] == [b.words for b in ref]
         assert m.workspaces[m.own].words == own.words and m.selected == m.own
