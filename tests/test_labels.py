@@ -388,7 +388,9 @@ def test_no_scenario_arrow_runs_through_a_label(frames, window):
     app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=False, panel=window,
               projector=window, size=(1280, 720) if window else (800, 800))
     try:
-        run_script(app, [{"do": "key", "key": "m"}, {"do": "wait", "frames": frames}])
+        run_script(app, [{"do": "key", "key": "m"}])
+        app.controller.run_scenarios(frames / 60, 1 / 60)  # the clock of `frames` frames, undrawn (13 s -> 1 s)
+        assert app.model.scenario.t == pytest.approx((frames + 1) / 60)  # as after the frames
         canvas = RecordingCanvas(app.view)
         draw_scene(canvas, app.scene(), app.controller.shown_layers())
     finally:
