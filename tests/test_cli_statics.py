@@ -280,3 +280,33 @@ def test_a_levels_mu_round_trips(tmp_path):
     again = tmp_path / "again.json"
     again.write_text(json.dumps(level.to_dict()))
     assert load_level(again).mu == level.mu
+
+
+def test_the_statics_arrows_show_the_tensions_that_hold_the_load(capsys, make_app):
+    """The pink arrows at the robot are the tensions ``cablebot statics`` finds for the load (they
+    showed the unloaded balance, b1 longest, while b2 and b3 carry the load), in the picture and
+    in the window alike."""
+    from cablebot.core import MOVE, Limits, load_force, load_level
+    from cablebot.sandbox.controller.scene import level_scene
+
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--mass", "10", "--tension-min", "1",
+                       "--tension-max", "100", "--json")
+    want = np.array(json.loads(out)["tensions"])
+    load = (Limits(1.0, 100.0, load_force(10.0)), 0.0, MOVE)
+    picture = level_scene(load_level("paper-fig7"), load=load)
+    app = make_app(load_level("paper-fig7"))
+    app.controller.set_load(*load)
+    window = app.controller.scene()
+    for scene in (picture, window):
+        lengths = np.array([math.hypot(*vec) for _start, vec in scene.forces])
+        assert code == 0 and len(lengths) == len(want) == 4
+        assert lengths / lengths.max() == pytest.approx(want / want.max(), rel=1e-6)
+        assert scene.statics == "holding the load"
+    assert np.argmax(want) in (1, 2)  # the cables above the robot carry the weight
+
+
+def test_statics_map_without_a_load_is_the_windows_map(capsys):
+    """No load named: the map of unit winch limits, as the window and ``render`` draw it (it used
+    tensions in [0, inf]: every margin infinite, one flat colour, a legend of 'up to 1')."""
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--map", "--step", "4")
+    assert code == 0 and "winch tensions in [0, 1]" in out

@@ -112,12 +112,14 @@ def test_the_window_maps_the_chosen_workspace_off_the_frame_and_draws_it(make_ap
     app.frame([])
     app.handle(app.pg.event.Event(app.pg.KEYDOWN, key=app.pg.key.key_code("f"), mod=0))
     c = app.controller
-    assert "wrench" in c.layers and "mapped in the background" in c.message
+    assert "wrench" in c.layers and c.message == "layer wrench on"
     t0 = time.perf_counter()
     assert c.scene().heat is None  # asked, not waited for
     assert time.perf_counter() - t0 < 0.2 and c.wrench.busy and c.animating
+    assert "making the wrench layer's map" in c.status()  # said while it is made ...
     c.wrench.wait()
     heat = c.scene().heat
+    assert "making the wrench layer's map" not in c.status()  # ... and no longer once it is there
     assert heat is not None and heat.fills and c.scene().heat is heat  # kept
     before = app.backdrop.redraws
     app.frame([])

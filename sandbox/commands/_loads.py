@@ -64,6 +64,22 @@ def loaded(args: argparse.Namespace) -> bool:
     return bool(args.mass or any(args.force) or args.tension_min or args.tension_max != math.inf or args.mu)
 
 
+def load_of(args: argparse.Namespace) -> tuple[Limits, Any, str] | None:
+    """The command line's load as ``(Limits, mu, mode)`` for the statics arrows of a picture (the
+    tensions that hold it, as ``cablebot statics`` finds them), or None when it names none."""
+    return (limits_of(args), args.mu, HOLD if args.hold else MOVE) if loaded(args) else None
+
+
+def map_limits(args: argparse.Namespace) -> Limits:
+    """The limits a heat map of the capacity margin uses: the command line's when it names a load,
+    limits or friction, else the window's (:data:`~cablebot.sandbox.controller.wrench.DEFAULT_LIMITS`:
+    no load, winch tensions in [0, 1]).  With no upper limit every margin is infinite and the map
+    one flat colour, so ``statics --map``, ``render`` and the window all map the same thing."""
+    from cablebot.sandbox.controller.wrench import DEFAULT_LIMITS
+
+    return limits_of(args) if loaded(args) else DEFAULT_LIMITS
+
+
 def limits_text(limits: Limits, mu: Any, mode: str) -> str:
     """The load, the winch limits, the friction and the winches' task, in words (the window's too)."""
     from cablebot.sandbox.controller.wrench import load_text

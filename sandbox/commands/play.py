@@ -133,12 +133,12 @@ def _picture(args: argparse.Namespace, level: Any) -> int:
     from cablebot.sandbox.model.model import Model
     from cablebot.sandbox.render.scene import DEFAULT_LAYERS, render_surface, save_png
 
-    from ._loads import loaded
+    from ._loads import load_of, loaded
     from .render import heat_for
 
     out = args.output or checked_default(f"{level.name}.png")
     model = Model(level)
-    scene = level_scene(level, model=model)
+    scene = level_scene(level, model=model, load=load_of(args))
     layers = DEFAULT_LAYERS
     if loaded(args) and scene.highlight is not None:  # the load's heat map over the highlighted workspace
         scene.heat, layers = heat_for(level, scene, args), DEFAULT_LAYERS | {"wrench"}

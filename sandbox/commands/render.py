@@ -8,7 +8,7 @@ from cablebot.core import describe_rerig
 
 from ..progress import wrote
 from ._common import UsageError, add_level_arg, add_limit_arg, checked_default, limited_level, note, output_with
-from ._loads import loaded
+from ._loads import load_of, loaded
 
 LAYER_HELP = ("comma-separated layers: 'all', 'default', an explicit list, or changes to the "
               "default such as '+graph,-rays'")
@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     if args.workspace is not None and args.workspace < 1:
         raise UsageError(f"--workspace {args.workspace}: workspaces are numbered from #1")
     index = None if args.workspace is None else args.workspace - 1
-    scene = level_scene(level, workspace=index, layers=layers)
+    scene = level_scene(level, workspace=index, layers=layers, load=load_of(args))
     if args.tour:
         from cablebot.core import plan_tour
 
@@ -88,15 +88,14 @@ def heat_for(level: object, scene: object, args: argparse.Namespace) -> object:
     """The heat map of the capacity margin over the highlighted workspace (``cablebot statics --map``);
     with the layer asked for and no load named, the window's: no load, winch tensions in [0, 1]."""
     from cablebot.core import HOLD, MOVE, WorkspaceMotion, wrench_feasible_map
-    from cablebot.sandbox.controller.wrench import DEFAULT_LIMITS
     from cablebot.sandbox.render.heat import heat_of
 
-    from ._loads import area_line, check_mu, limits_of, limits_text
+    from ._loads import area_line, check_mu, limits_text, map_limits
 
     check_mu(level, args.mu)  # type: ignore[arg-type]
     b = scene.workspaces[scene.highlight]  # type: ignore[attr-defined]
     motion = WorkspaceMotion.of(scene.environment, b)  # type: ignore[attr-defined]
-    limits = limits_of(args) if loaded(args) else DEFAULT_LIMITS
+    limits = map_limits(args)
     mode = HOLD if args.hold else MOVE
     fmap = wrench_feasible_map(motion, limits, args.mu, mode=mode)
     name = f"wrench layer, workspace #{scene.highlight + 1}"  # type: ignore[attr-defined]

@@ -17,7 +17,7 @@ from cablebot.core import HOLD, MOVE, Level, Limits, WorkspaceMotion
 
 from ..progress import wrote
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json
-from ._loads import add_load_args, area_line, check_mu, limits_of, limits_text, map_json, sampling_text
+from ._loads import add_load_args, area_line, check_mu, limits_of, limits_text, map_json, map_limits, sampling_text
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -69,8 +69,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("-o writes the heat map of --map: add --map")
     motion, name, index = workspace_of(level, args.workspace)
     mode = HOLD if args.hold else MOVE
-    if args.map:
-        return _run_map(level, motion, name, index, limits, args, mode)
+    if args.map:  # without a load, the window's map (unit winch limits), not a flat infinite one
+        return _run_map(level, motion, name, index, map_limits(args), args, mode)
     at = args.at if args.at is not None else level.robot
     if at is None:
         raise UsageError(f"level {level.name!r} has no robot: give the point with --at X,Y")

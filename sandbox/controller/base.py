@@ -70,6 +70,10 @@ def action(fn: Callable[Concatenate[C, P], R]) -> Callable[Concatenate[C, P], R]
     return run
 
 
+MAPPING = "making the wrench layer's map..."
+"""The status while the wrench layer's heat map is made on its worker thread."""
+
+
 class ControllerBase:
     """One level in front of a person, whatever draws it."""
 
@@ -236,19 +240,23 @@ class ControllerBase:
         return self._graph
 
     def forces(self, robot: Point | None, cables: Sequence[Sequence[Point]]) -> tuple[list[Any], str]:
-        """The statics arrows (§III-A..C); while a drag changes the cables every frame, the last
-        ones are kept until the release."""
+        """The statics arrows (§III-A..C): the tensions holding the wrench layer's load when one is
+        set (``set_load``), else the unloaded balance; while a drag changes the cables every frame,
+        the last ones are kept until the release."""
         if "statics" not in self.layers or robot is None or not cables:
             return [], ""
-        key = (robot, tuple(c[1] for c in cables if len(c) >= 2), self.model.env)
+        load = self.wrench.load
+        key = (robot, tuple(tuple(c) for c in cables), self.model.env, load)
         if key != self._statics_key and (self.pointer.drag is None or not self._statics[0]):
-            self._statics, self._statics_key = statics_arrows(robot, cables, self.model.env), key
+            self._statics, self._statics_key = statics_arrows(robot, cables, self.model.env, load=load), key
         return self._statics
 
     def status(self, extra: Sequence[str] = ()) -> str:
         """The status line: the model's state, ``extra`` (the window's frame rate), the scenarios'
         clock, the tour's, and the message."""
         parts = [*self.model.status_parts(), *extra]
+        if self.wrench.busy and "wrench" in self.layers:
+            parts.append(MAPPING)  # live, not in the message: the message outlasts the map's making
         sp = self.model.scenario
         if sp is not None:
             parts.append(scenario_state(sp))

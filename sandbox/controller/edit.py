@@ -138,7 +138,7 @@ class EditActions(ControllerBase):
     def toggle_wrench(self) -> None:
         """The wrench layer (the heat map of the capacity margin, issue 25) on or off: key ``f``."""
         self.layers ^= {"wrench"}
-        self.message = f"layer wrench {'on (mapped in the background)' if 'wrench' in self.layers else 'off'}"
+        self.message = f"layer wrench {'on' if 'wrench' in self.layers else 'off'}"  # the status says while it maps
 
     @action
     def set_load(self, limits: Limits, mu: float | Mapping[str, float] = 0.0, mode: str = MOVE) -> None:
@@ -151,7 +151,7 @@ class EditActions(ControllerBase):
             raise CablebotError(f"mode must be {MOVE!r} or {HOLD!r}, got {mode!r}")
         self.wrench.configure(limits, mu, mode, load_text(limits, mu, mode))
         self.layers |= {"wrench"}
-        self.message = f"wrench layer: {load_text(limits, mu, mode)} (mapped in the background)"
+        self.message = f"wrench layer: {load_text(limits, mu, mode)}"
 
     # -- the scene --------------------------------------------------------------------------
     @action

@@ -26,9 +26,11 @@ def best_expected(level: Any, workspaces: Sequence[Any]) -> int:
 
 
 def level_scene(level: Any, *, workspace: int | None = None,
-                layers: frozenset[str] | set[str] = DEFAULT_LAYERS, model: Any = None) -> Scene:
+                layers: frozenset[str] | set[str] = DEFAULT_LAYERS, model: Any = None,
+                load: tuple[Any, Any, str] | None = None) -> Scene:
     """The scene of a level as loaded: its valid workspaces (the cables' own one highlighted
-    unless ``workspace`` is given), taut cables with their words, statics at the robot."""
+    unless ``workspace`` is given), taut cables with their words, statics at the robot (holding
+    ``load``, ``(Limits, mu, mode)``, when one is given)."""
     m = model if model is not None else Model(level)
     m.settle()
     if workspace is not None:
@@ -46,7 +48,7 @@ def level_scene(level: Any, *, workspace: int | None = None,
     forces: list[tuple[Point, Point]] = []
     label = ""
     if "statics" in layers and m.robot is not None and cables:
-        forces, label = statics_arrows(m.robot, cables, m.env)
+        forces, label = statics_arrows(m.robot, cables, m.env, load=load)
     status = m.error or f"L = {m.limit:g}.  {level.description}"
     return Scene(m.env, tuple(m.anchors), title=level.title or level.name, tasks=tuple(m.tasks),
                  robot=m.robot, cables=cables, workspaces=m.workspaces,

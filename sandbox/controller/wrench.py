@@ -51,6 +51,8 @@ class WrenchLayer:
                  ) -> None:
         self.limits, self.mu, self.step, self.mode = limits, mu, step, MOVE
         self.text, self.meaning = LIMITS_TEXT, MEANING
+        self.load: tuple[Limits, float | Mapping[str, float], str] | None = None
+        """The load :meth:`configure` set (limits, friction, mode); None: the unloaded map."""
         self._pool: ThreadPoolExecutor | None = None
         self._kept: dict[int, tuple[Any, HeatMap]] = {}
         self._running: tuple[Any, Future[HeatMap]] | None = None
@@ -59,6 +61,7 @@ class WrenchLayer:
         """Map another load (limits, friction, the winches' task; ``text`` says it in words): the kept
         maps are dropped, and so is a map being made (its worker finishes it, nobody collects it)."""
         self.limits, self.mu, self.mode, self.text = limits, mu, mode, text
+        self.load = (limits, mu, mode)
         self.meaning = ("the capacity margin: how far the load lies inside what the cables can pull within "
                         "their limits, in force units (grey: not held)")
         self._kept.clear()

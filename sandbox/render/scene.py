@@ -24,7 +24,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from cablebot.core import EMPTY, CablebotError, Environment, Point, classify, homotopy_word
+from cablebot.core import (
+    EMPTY,
+    CablebotError,
+    CableState,
+    Environment,
+    Point,
+    classify,
+    hold,
+    homotopy_word,
+    polyline_length,
+)
 
 from .canvas import Canvas, Color, PygameCanvas
 from .design import draw_heat_strip
@@ -320,17 +330,22 @@ def _draw_statics(c: Canvas, s: Scene) -> None:
 
 
 def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environment,
-                   scale: float | None = None) -> tuple[list[tuple[Point, Point]], str]:
+                   scale: float | None = None, load: tuple[Any, Any, str] | None = None
+                   ) -> tuple[list[tuple[Point, Point]], str]:
     """Tension arrows at the robot and its static state (§III-A..C, :mod:`cablebot.core.statics`).
 
     Each taut cable pulls towards its bend nearest the robot; arrows are the non-negative
     tensions scaled so the largest is ``scale`` world units (default: 12% of the width).
-    Without a balancing distribution (a boundary state) no arrows are drawn.
+    Without a balancing distribution (a boundary state) no arrows are drawn.  With a ``load``
+    (``(Limits, mu, mode)``, the wrench layer's) the tensions are the ones that hold it within the
+    winch limits (:func:`cablebot.core.hold`), the same the heat map and ``cablebot statics`` use.
     """
 
     targets = [c[1] for c in cables if len(c) >= 2]
     if len(targets) < 2:
         return [], ""
+    if load is not None:
+        return _load_arrows(robot, [c for c in cables if len(c) >= 2], env, scale, load)
     st = classify(robot, targets, env=env)
     label = st.state if not st.touching else "touching an obstacle"
     if st.tensions is None:
@@ -339,6 +354,25 @@ def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environ
     k = (scale or 0.12 * env.width) / top
     arrows = [(robot, (e[0] * f * k, e[1] * f * k)) for e, f in zip(st.directions, st.tensions)]
     return [a for a in arrows if a[1] != (0.0, 0.0)], label
+
+
+def _load_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environment, scale: float | None,
+                 load: tuple[Any, Any, str]) -> tuple[list[tuple[Point, Point]], str]:
+    """The arrows of :func:`statics_arrows` under a load: the tensions :func:`cablebot.core.hold` finds."""
+    limits, mu, mode = load
+    states = [CableState(i, tuple(c), polyline_length(c), 0.0, c[1]) for i, c in enumerate(cables)]
+    h = hold(env, robot, states, limits, mu, mode)
+    if h.tensions is None:
+        return [], "load not held here"
+    top = max(h.tensions) or 1.0
+    k = (scale or 0.12 * env.width) / top
+    arrows = [(robot, (c[1][0] - robot[0], c[1][1] - robot[1])) for c in cables]
+    out = []
+    for (start, (dx, dy)), t in zip(arrows, h.tensions):
+        n = (dx * dx + dy * dy) ** 0.5
+        if n > 0 and t > 0:
+            out.append((start, (dx / n * t * k, dy / n * t * k)))
+    return out, "holding the load"
 
 
 def _workspace_line(s: Scene) -> str:
