@@ -45,6 +45,16 @@ class Boundary:
 
     ``ring`` lists the loop's vertices in order without repeating the first; ``area`` is the
     shoelace area (§III-H), always non-negative.
+
+    Examples
+    --------
+    >>> from cablebot.core import boundary_from_cables, load_level
+    >>> lv = load_level("one-square")
+    >>> b = boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables)
+    >>> [str(w) for w in b.words], round(b.length, 3), b.area
+    (['(empty)', '(empty)', '(empty)', '(empty)'], 928.444, 25600.0)
+    >>> b.contains(lv.robot), b.contains((100, 150)), b.connected  # the square is outside
+    (True, False, True)
     """
 
     paths: tuple[HomotopyPath, ...]
@@ -122,6 +132,14 @@ def loop_region(ring: Sequence[Point]) -> shapely.Geometry:
     -------
     shapely.Geometry
         The enclosed region (a polygon or a union of faces).
+
+    Examples
+    --------
+    >>> loop_region([(0, 0), (4, 0), (4, 4), (0, 4)]).area
+    16.0
+    >>> r = loop_region([(0, 0), (2, 0), (2, 2), (4, 2), (4, 4), (2, 4), (2, 2), (0, 2)])  # touches at (2, 2)
+    >>> r.geom_type, r.area
+    ('MultiPolygon', 8.0)
     """
     poly = Polygon(ring) if len(ring) >= 3 else Polygon()
     if poly.is_valid:
@@ -156,6 +174,15 @@ def make_boundary(paths: Sequence[HomotopyPath]) -> Boundary:
     -------
     Boundary
         The boundary (words, length, area, ring).
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, VisibilityGraph, shortest_path
+    >>> g = VisibilityGraph(Environment(10, 10))
+    >>> corners = [(0, 0), (0, 10), (10, 10), (10, 0)]
+    >>> b = make_boundary([shortest_path(g, corners[i], corners[(i + 1) % 4]) for i in range(4)])
+    >>> b.area, b.length, b.ring
+    (100.0, 40.0, ((0.0, 0.0), (0.0, 10.0), (10.0, 10.0), (10.0, 0.0)))
     """
     ring = boundary_ring(paths)
     return Boundary(tuple(paths), float(sum(p.length for p in paths)), ring, abs(signed_area(ring)))
@@ -175,6 +202,11 @@ def self_tangles(points: Sequence[Point]) -> bool:
     -------
     bool
         True when the polyline is not simple.
+
+    Examples
+    --------
+    >>> self_tangles([(0, 0), (4, 0), (4, 4)]), self_tangles([(0, 0), (4, 0), (4, 4), (2, -1)])
+    (False, True)
     """
     if len(set(points)) != len(points):
         return True
@@ -206,6 +238,13 @@ def loop_crosses(ring: Sequence[Point]) -> bool:
     -------
     bool
         True when the loop passes through itself.
+
+    Examples
+    --------
+    >>> loop_crosses([(0, 0), (0, 10), (10, 10), (10, 0)]), loop_crosses([(0, 0), (10, 10), (10, 0), (0, 10)])
+    (False, True)
+    >>> loop_crosses([(0, 0), (2, 0), (2, 2), (4, 2), (4, 4), (2, 4), (2, 2), (0, 2)])  # a touch is allowed
+    False
     """
     if len(ring) < 4:
         return False

@@ -50,7 +50,20 @@ _POLL = 256  # loop iterations between checks of the clock, the memory and the c
 
 @dataclass(frozen=True)
 class Budget:
-    """Limits of one run: wall-clock ``seconds`` and growth of the peak memory in ``megabytes``."""
+    """Limits of one run: wall-clock ``seconds`` and growth of the peak memory in ``megabytes``.
+
+    Examples
+    --------
+    >>> from cablebot.core import Budget, enumerate_workspaces, load_level
+    >>> lv = load_level("one-square")
+    >>> run = enumerate_workspaces(lv.environment, lv.anchors, 1000, budget=Budget(seconds=5))
+    >>> run.complete, len(run.workspaces)
+    (True, 4)
+    >>> Budget(seconds=0)
+    Traceback (most recent call last):
+        ...
+    cablebot.core.rig.WorkspaceError: the budget's seconds must be positive, got 0
+    """
 
     seconds: float | None = None
     megabytes: float | None = None
@@ -64,7 +77,20 @@ class Budget:
 
 @dataclass(frozen=True)
 class Progress:
-    """One report of a run: what is known so far, and the workspaces ``new`` since the last one."""
+    """One report of a run: what is known so far, and the workspaces ``new`` since the last one.
+
+    Examples
+    --------
+    >>> from cablebot.core import enumerate_workspaces, load_level
+    >>> lv = load_level("paper-fig7")
+    >>> last = enumerate_workspaces(lv.environment, lv.anchors, 1000).progress
+    >>> last.found, last.classes, last.complete
+    (5, (4, 4, 4, 4), True)
+    >>> str(last), last.brief()
+    ('done: 5 workspaces, complete (classes per pair 4/4/4/4)', 'all 5 workspaces')
+    >>> str(enumerate_workspaces(lv.environment, lv.anchors, 1000, cancelled=lambda: True).progress)
+    'stopped at cancelled: 0 found, not complete'
+    """
 
     classes: tuple[int, ...]
     """Untangled classes found so far per anchor pair (path ``i`` runs from anchor ``i`` to ``i+1``)."""
@@ -106,7 +132,16 @@ class Progress:
 
 @dataclass(frozen=True)
 class Enumeration:
-    """The outcome of a run: the workspaces found, largest first, and whether that is all of them."""
+    """The outcome of a run: the workspaces found, largest first, and whether that is all of them.
+
+    Examples
+    --------
+    >>> from cablebot.core import enumerate_workspaces, load_level
+    >>> lv = load_level("three-winches")
+    >>> run = enumerate_workspaces(lv.environment, lv.anchors, 1000)
+    >>> run.complete, [b.area for b in run.workspaces], run.progress.found
+    (True, [15000.0, 10500.0, 9900.0], 3)
+    """
 
     workspaces: list[Boundary]
     complete: bool
@@ -293,6 +328,18 @@ def stream_workspaces(
         ``levels`` below 1.
     MemoryError
         Memory ran out without a budget to stop the run.
+
+    Examples
+    --------
+    Two deepening steps; a long ``interval`` leaves one report per step and the last one:
+
+    >>> from cablebot.core import load_level
+    >>> lv = load_level("three-winches")
+    >>> for p in stream_workspaces(lv.environment, lv.anchors, 1000, levels=2, interval=60):
+    ...     print(round(p.length, 1), [b.area for b in p.new], p.complete)
+    789.9 [15000.0] False
+    1000 [9900.0, 10500.0] False
+    1000 [] True
     """
     pts = check_anchors(anchors)
     if not limit > 0:
@@ -420,6 +467,16 @@ def enumerate_workspaces(
     -------
     Enumeration
         The workspaces found, largest first, and whether the list is complete.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> lv = load_level("paper-fig7")
+    >>> run = enumerate_workspaces(lv.environment, lv.anchors, 1000)
+    >>> run.complete, [b.area for b in run.workspaces]
+    (True, [22662.5, 22587.5, 18962.5, 17325.0, 16200.0])
+    >>> [str(w) for w in run.workspaces[-1].words]  # the one the level's cables make
+    ['a', 'a^-1 b^-1 g^-1', 'g b g^-1', 'g']
     """
     if levels is None:
         levels = 1 if budget is None and cancelled is None else 4

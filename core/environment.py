@@ -22,7 +22,20 @@ __all__ = ["Obstacle", "Environment"]
 
 @dataclass(frozen=True)
 class Obstacle:
-    """A simple polygon obstacle; ``points`` are stored counter-clockwise."""
+    """A simple polygon obstacle; ``points`` are stored counter-clockwise.
+
+    ``id`` is its letter in the h-signature words, ``rep`` its representative point (strictly
+    inside), from which its ray goes up.
+
+    Examples
+    --------
+    >>> from cablebot.core import Obstacle
+    >>> o = Obstacle.make("a", [(4, 4), (4, 6), (6, 6), (6, 4)], (5, 5))  # given clockwise
+    >>> o.points, o.polygon.area
+    (((6.0, 4.0), (6.0, 6.0), (4.0, 6.0), (4.0, 4.0)), 4.0)
+    >>> o.translated(1, 0).rep
+    (6.0, 5.0)
+    """
 
     id: str
     points: tuple[Point, ...]
@@ -49,7 +62,17 @@ class Obstacle:
 
 @dataclass(frozen=True)
 class Environment:
-    """Bounds and obstacles.  Obstacle order fixes the 1-based letter codes used internally."""
+    """Bounds and obstacles.  Obstacle order fixes the 1-based letter codes used internally.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> env.ids, env.contains_free((2, 2)), env.why_not_free((5, 5)), env.why_not_free((11, 5))
+    (('a',), True, 'inside obstacle a', 'outside the rectangle [0, 10] x [0, 10]')
+    >>> env.moved({"a": (2, 0)}).obstacle("a").rep
+    (7.0, 5.0)
+    """
 
     width: float
     height: float

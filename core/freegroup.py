@@ -70,7 +70,21 @@ def _short(token: str) -> str:
 
 
 class Word:
-    """A freely reduced word; letters are ``(id, ±1)`` pairs.  Immutable and hashable."""
+    """A freely reduced word; letters are ``(id, ±1)`` pairs.  Immutable and hashable.
+
+    Examples
+    --------
+    >>> from cablebot.core import Word
+    >>> w = Word.parse("a b^-1")
+    >>> str(w * w), str(w.inverse()), str(w * w.inverse()), w ** 2 == w * w
+    ('a b^-1 a b^-1', 'b a^-1', '(empty)', True)
+    >>> w.exponent_sums(["a", "b", "g"]), w.codes({"a": 0, "b": 1})
+    ([1, -1, 0], (1, -2))
+    >>> Word.parse("a^x")
+    Traceback (most recent call last):
+        ...
+    cablebot.core.errors.InvalidWordError: cannot read 'a^x' in a word: use forms like 'a b^-1' or '(empty)'
+    """
 
     __slots__ = ("_letters", "_hash")
 

@@ -77,5 +77,10 @@ def polyline_length(points: Sequence[Point]) -> float:
     -------
     float
         The sum of its segments' lengths.
+
+    Examples
+    --------
+    >>> polyline_length([(0, 0), (3, 4), (3, 10)])
+    11.0
     """
     return sum(math.dist(points[i], points[i + 1]) for i in range(len(points) - 1))

@@ -44,6 +44,16 @@ def segment_codes(p: Point, q: Point, reps: FloatArray) -> tuple[int, ...]:
     -------
     tuple of int
         ``+k`` for a right-to-left crossing of ray ``k`` (from 1), ``-k`` left to right.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle
+    >>> square = lambda id, x: Obstacle.make(id, [(x - 1, 4), (x + 1, 4), (x + 1, 6), (x - 1, 6)], (x, 5))
+    >>> env = Environment(20, 10, (square("a", 5), square("b", 15)))
+    >>> segment_codes((18, 8), (2, 8), env.reps), segment_codes((2, 8), (18, 8), env.reps)
+    ((2, 1), (-1, -2))
+    >>> segment_codes((18, 2), (2, 2), env.reps)  # below the obstacles: no ray crossed
+    ()
     """
     if len(reps) == 0:
         return ()
@@ -206,6 +216,16 @@ def homology_vector(
     -------
     numpy.ndarray
         One signed crossing count per representative point.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> loop = [(8, 8), (2, 8), (2, 2), (8, 2), (8, 8)]  # counter-clockwise round the obstacle
+    >>> homology_vector(loop, env).tolist(), homology_vector(loop[::-1], env).tolist()
+    ([1], [-1])
+    >>> homology_vector(loop, [(5, 5), (9, 9)]).tolist()  # task points: (9, 9) is outside
+    [1, 0]
     """
     reps = where.reps if isinstance(where, Environment) else np.asarray(where, float).reshape(-1, 2)
     pts = [(float(x), float(y)) for x, y in points]

@@ -71,7 +71,18 @@ TOLERANCE = 1e-7
 
 
 class OutsideWorkspaceError(CablebotError):
-    """A start, goal, robot or task point lies outside the chosen workspace."""
+    """A start, goal, robot or task point lies outside the chosen workspace.
+
+    Examples
+    --------
+    >>> from cablebot.core import WorkspaceMotion, boundary_from_cables, load_level
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> ws.path((40, 40), (100, 150))  # the workspace lies below the square
+    Traceback (most recent call last):
+        ...
+    cablebot.core.motion.OutsideWorkspaceError: goal (100, 150) is outside the workspace
+    """
 
 
 class BoundaryLike(Protocol):
@@ -90,6 +101,15 @@ class CableState:
     nearest the robot (the anchor itself when the cable is straight).  ``velocity`` is the
     paper's ``v_c``: the projection of the robot's velocity on the direction from the robot to
     the control point, positive when the cable is reeled in, so ``d length / dt = -velocity``.
+
+    Examples
+    --------
+    >>> from cablebot.core import WorkspaceMotion, boundary_from_cables, load_level
+    >>> lv = load_level("paper-fig7")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> c = ws.cables_at(lv.robot, velocity=(1, 0))[3]  # the robot moves right, towards g's corner
+    >>> str(c.word), round(c.length, 3), c.control_point, round(c.velocity, 3), round(c.length_rate, 3)
+    ('g^-1', 152.425, (160.0, 20.0), 0.928, -0.928)
     """
 
     anchor: int
@@ -107,7 +127,19 @@ class CableState:
 
 @dataclass(frozen=True)
 class Sample:
-    """The robot and all cables at time ``t``."""
+    """The robot and all cables at time ``t``.
+
+    Examples
+    --------
+    >>> from cablebot.core import WorkspaceMotion, boundary_from_cables, load_level
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> for s in ws.samples([(40, 40), (160, 40)], speed=60.0, dt=1.0):
+    ...     print(s.t, s.robot, [round(c.length, 1) for c in s.cables])
+    0.0 (40.0, 40.0) [56.6, 164.9, 233.7, 164.9]
+    1.0 (100.0, 40.0) [107.7, 188.7, 188.7, 107.7]
+    2.0 (160.0, 40.0) [164.9, 233.7, 164.9, 56.6]
+    """
 
     t: float
     robot: Point
@@ -251,6 +283,19 @@ class WorkspaceMotion:
     (built with the anchors when omitted); query points are added to it only temporarily.
     ``self.polygon`` is the closed workspace, :func:`workspace_region`: the enclosed faces (the
     ``polygon`` argument, computed when omitted) and the spikes out to anchors.
+
+    Examples
+    --------
+    >>> from cablebot.core import WorkspaceMotion, boundary_from_cables, load_level
+    >>> lv = load_level("paper-fig7")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> ws.contains(lv.robot), ws.contains((150, 180)), ws.contains((150, 80))
+    (True, True, False)
+    >>> [str(w) for w in ws.cable_words(lv.robot)]  # anchor -> robot
+    ['(empty)', 'a^-1', 'g b', 'g']
+    >>> p = ws.path((30, 60), (150, 180))  # up between a and b, round b's corners
+    >>> str(p.word), round(p.length, 3), p.points
+    ('b^-1 g^-1', 172.105, ((30.0, 60.0), (65.0, 110.0), (85.0, 135.0), (150.0, 180.0)))
     """
 
     def __init__(
@@ -451,6 +496,17 @@ class CableTracker:
     vertices ``v`` that the robot sees inside the workspace.  One vectorised ``covers`` test per
     robot position replaces a graph insertion and one h-augmented search per cable; the tests
     check that both give the same cables.
+
+    Examples
+    --------
+    >>> from cablebot.core import CableTracker, WorkspaceMotion, boundary_from_cables, load_level
+    >>> lv = load_level("paper-fig7")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> cables = CableTracker(ws).cables(lv.robot)  # anchor -> robot, as WorkspaceMotion.cables
+    >>> [(str(c.word), round(c.length, 3)) for c in cables]
+    [('(empty)', 84.853), ('a^-1', 161.55), ('g b', 214.363), ('g', 152.425)]
+    >>> cables[2].points
+    ((200.0, 200.0), (85.0, 135.0), (65.0, 110.0), (60.0, 60.0))
     """
 
     def __init__(self, motion: WorkspaceMotion) -> None:

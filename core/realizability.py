@@ -36,6 +36,17 @@ class FoldedGraph:
     """The visibility graph's walks, folded: one labelled edge per letter and vertex at most.
 
     Built from the graph as it is (its query points included); vertex ids are the graph's.
+
+    Examples
+    --------
+    An obstacle standing on the floor: a path between the bottom corners must pass over it.
+
+    >>> from cablebot.core import Environment, FoldedGraph, Obstacle, VisibilityGraph
+    >>> floor = Obstacle.make("a", [(40, 0), (60, 0), (60, 20), (40, 20)], (50, 10))
+    >>> g = VisibilityGraph(Environment(100, 100, (floor,)), [(0, 0), (100, 0)])
+    >>> folded, start, goal = FoldedGraph(g), g.n_corners, g.n_corners + 1
+    >>> [folded.realizable(start, goal, w) for w in ("(empty)", "a^-1", "a^-1 a^-1")]
+    [False, True, False]
     """
 
     def __init__(self, g: VisibilityGraph) -> None:

@@ -50,6 +50,15 @@ class Crossing:
 
     ``along`` is the h-signature of the mover's trajectory relative to ``zeta_ray`` (§IV-C-2):
     ``ray^-1`` when the mover passes from the left of the ray to its right.
+
+    Examples
+    --------
+    >>> from cablebot.core import Crossing, revised_word
+    >>> c = Crossing(0.3, "a", "b", "b^-1")  # zeta_a passes r_b left to right
+    >>> str(c), c.time
+    ('a along b^-1', 0.3)
+    >>> str(revised_word("a g", [c]))
+    'b^-1 a b g'
     """
 
     time: float

@@ -39,7 +39,19 @@ State = tuple[int, int, tuple[int, ...]]
 
 @dataclass(frozen=True)
 class HomotopyPath:
-    """A shortest path in one homotopy class."""
+    """A shortest path in one homotopy class.
+
+    ``word`` is its h-signature (start -> goal), ``length`` its Euclidean length, ``points`` the
+    polyline and ``vertices`` the visibility graph's vertex ids along it.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, VisibilityGraph, shortest_in_class
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> p = shortest_in_class(VisibilityGraph(env), (0, 5), (10, 5), "a^-1")  # over the top
+    >>> str(p.word), round(p.length, 3), p.points
+    ('a^-1', 10.246, ((0.0, 5.0), (4.0, 6.0), (6.0, 6.0), (10.0, 5.0)))
+    """
 
     word: Word
     length: float
@@ -49,7 +61,18 @@ class HomotopyPath:
 
 @dataclass
 class SearchStats:
-    """Counters filled in by a search (for benchmarks and the pruning comparison)."""
+    """Counters filled in by a search (for benchmarks and the pruning comparison).
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, SearchStats, VisibilityGraph, successive_classes
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> g, taut, plain = VisibilityGraph(env), SearchStats(), SearchStats()
+    >>> _ = list(successive_classes(g, (0, 5), (10, 5), limit=25, stats=taut))
+    >>> _ = list(successive_classes(g, (0, 5), (10, 5), limit=25, stats=plain, taut=False))
+    >>> taut.expanded, taut.scanned, plain.scanned  # the pruning skips non-taut transitions
+    (31, 34, 84)
+    """
 
     expanded: int = 0
     """States popped and expanded."""
@@ -190,7 +213,17 @@ CLASS_STATES = 400_000
 
 
 class SearchBudgetError(NoPathError):
-    """The search kept more states than it was allowed (``max_states``)."""
+    """The search kept more states than it was allowed (``max_states``).
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, VisibilityGraph, shortest_in_class
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> shortest_in_class(VisibilityGraph(env), (0, 5), (10, 5), "a^6", max_states=50)
+    Traceback (most recent call last):
+        ...
+    cablebot.core.search.SearchBudgetError: gave up after 50 search states: the class needs a long, winding path
+    """
 
     def __init__(self, max_states: int) -> None:
         super().__init__(f"gave up after {max_states} search states: the class needs a long, winding path")
@@ -291,6 +324,16 @@ def successive_classes(
     ------
     HomotopyPath
         The shortest path of each class, in increasing length.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, VisibilityGraph
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> g = VisibilityGraph(env)
+    >>> [(str(p.word), round(p.length, 3)) for p in successive_classes(g, (0, 5), (10, 5), limit=25)]
+    [('(empty)', 10.246), ('a^-1', 10.246), ('a', 18.246), ('a^-1 a^-1', 18.246)]
+    >>> [str(p.word) for p in successive_classes(g, (0, 5), (10, 5), limit=25, simple=True)]  # no winding
+    ['(empty)', 'a^-1']
     """
     with _endpoints(g, start, goal) as (s, t):
         for cost, codes, vs in _search(g, s, t, target=None, limit=limit, taut=taut, stats=stats, simple=simple):
@@ -355,6 +398,18 @@ def shortest_in_class(
         No path within ``limit``, or an end point inside an obstacle.
     InvalidWordError
         ``word`` cannot be read or names an unknown obstacle.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, VisibilityGraph
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> p = shortest_in_class(VisibilityGraph(env), (0, 5), (10, 5), "a")  # once round, then on
+    >>> str(p.word), round(p.length, 3), len(p.points)
+    ('a', 18.246, 8)
+    >>> shortest_in_class(VisibilityGraph(env), (0, 5), (10, 5), "b")
+    Traceback (most recent call last):
+        ...
+    cablebot.core.errors.InvalidWordError: word b names unknown obstacle 'b'
     """
     w = Word.parse(word) if isinstance(word, str) else word
     target = w.codes(g.env.index)
@@ -385,6 +440,14 @@ def shortest_path(g: VisibilityGraph, start: Sequence[float] | int, goal: Sequen
     -------
     HomotopyPath
         The path with its word (start -> goal) and length.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, VisibilityGraph
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> p = shortest_path(VisibilityGraph(env), (0, 3), (10, 8))
+    >>> str(p.word), round(p.length, 3), p.points  # over the obstacle is shorter
+    ('a^-1', 11.325, ((0.0, 3.0), (4.0, 6.0), (10.0, 8.0)))
     """
     with _endpoints(g, start, goal) as (s, t):
         vs, cost = _astar(g, s, t)

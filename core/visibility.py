@@ -219,6 +219,18 @@ class VisibilityGraph:
     ``points`` are fixed extra vertices (the anchors).  Vertex ids: corners first, then the
     fixed points in the given order, then query points.  ``adjacency[v]`` lists
     :data:`Edge` tuples; ``codes`` are the edge's ray crossings (see :mod:`cablebot.core.homotopy`).
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, VisibilityGraph
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> g = VisibilityGraph(env, [(0, 5), (10, 5)])  # four corners, then the two fixed points
+    >>> g.n_corners, len(g), g.n_edges, g.find((10, 5))
+    (4, 6, 8, 5)
+    >>> v = g.add_point((5, 9)); [w for w, _, _ in g.adjacency[v]]  # sees the top corners and both anchors
+    [2, 3, 4, 5]
+    >>> g.truncate(g.n_fixed); len(g)
+    6
     """
 
     def __init__(

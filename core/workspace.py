@@ -187,6 +187,18 @@ def valid_boundaries(
         Fewer than two anchors, an anchor off the walls, or a limit that is not positive.
     WorkspaceError
         An unknown ``method``, or ``parallel`` with ``method="fast"``.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> lv = load_level("three-winches")
+    >>> for b in valid_boundaries(lv.environment, lv.anchors, 1000):
+    ...     print(b.area, round(b.length, 3), [str(w) for w in b.words])
+    15000.0 579.762 ['(empty)', '(empty)', '(empty)']
+    10500.0 864.272 ['(empty)', 'a^-1', 'a']
+    9900.0 972.076 ['a', 'a^-1', '(empty)']
+    >>> [b.area for b in valid_boundaries(lv.environment, lv.anchors, 1000, method="nested")]
+    [15000.0, 10500.0, 9900.0]
     """
     pts = check_anchors(anchors)
     if not limit > 0:
@@ -386,6 +398,16 @@ def covering(boundaries: Iterable[Boundary], tasks: Sequence[Sequence[float]]) -
     -------
     list of Boundary
         Those holding every task, largest first.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> lv = load_level("one-square")
+    >>> ws = valid_boundaries(lv.environment, lv.anchors, 1000)
+    >>> [[str(w) for w in b.words] for b in covering(ws, lv.tasks)]  # tasks on both sides below the square
+    [['(empty)', '(empty)', '(empty)', '(empty)']]
+    >>> len(ws), len(covering(ws, [(100, 150)])), len(covering(ws, []))
+    (4, 3, 4)
     """
     t = [as_point(p) for p in tasks]
 
