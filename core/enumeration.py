@@ -109,14 +109,15 @@ class Progress:
 
     def __str__(self) -> str:
         counts = "/".join(map(str, self.classes))
+        found = f"{self.found} workspace{'' if self.found == 1 else 's'}"
         if self.complete:
-            return f"done: {self.found} workspaces, complete (classes per pair {counts})"
+            return f"done: {found}, complete (classes per pair {counts})"
         if self.stopped is not None:
             upto = f"; complete up to length {self.length:.6g} of {self.limit:.6g}" if self.length > 0 else ""
             return f"stopped at {self.stopped}: {self.found} found, not complete{upto}"
         n = len(self.classes)
         return (f"searching: pairs {self.pairs_done}/{n} done, classes per pair {counts}, "
-                f"{self.found} workspaces found, complete up to length {self.length:.6g}")
+                f"{found} found, complete up to length {self.length:.6g}")
 
 
     def brief(self) -> str:

@@ -379,3 +379,12 @@ def test_cli_from_cables_and_cover_tasks(capsys: pytest.CaptureFixture[str]) -> 
     assert "29050.0" in out and "26437.5" not in out
     assert main(["workspaces", "paper-fig7", "--limit", "900"]) == 0
     assert "no valid workspace" in capsys.readouterr().out
+
+
+def test_progress_counts_one_workspace_in_the_singular() -> None:
+    level = load_level("three-winches")
+    from cablebot.core import stream_workspaces
+
+    msgs = [str(p) for p in stream_workspaces(level.environment, level.anchors, 1000, levels=2, interval=60)]
+    assert msgs[0].endswith("1 workspace found, complete up to length 789.881"), msgs[0]
+    assert all("1 workspaces" not in m for m in msgs)
