@@ -179,6 +179,14 @@ def _type_cell(prop: dict[str, Any]) -> list[nodes.Node]:
         parts.append(ref)
     elif "const" in prop:
         parts.append(nodes.Text(f"always {json.dumps(prop['const'])}"))
+    elif "oneOf" in prop or "anyOf" in prop:  # alternatives, each with its own type (a level's mu)
+        for i, alt in enumerate(prop.get("oneOf") or prop["anyOf"]):
+            if i:
+                parts.append(nodes.Text(", or "))
+            parts.extend(_type_cell(alt))
+    elif prop.get("type") == "object" and isinstance(prop.get("additionalProperties"), dict):
+        parts.append(nodes.Text("object from obstacle id to "))
+        parts.extend(_type_cell(prop["additionalProperties"]))
     elif prop.get("type") == "array":
         items = prop.get("items", {})
         parts.append(nodes.Text("list of "))
@@ -197,15 +205,30 @@ _LIMITS = [
 ]
 
 
+def _number(value: Any) -> str:
+    """A limit as a reader writes it: 1e-06 as 1e-6, 1e+09 as 1e9, 10.0 as 10."""
+    if isinstance(value, float):
+        text = f"{value:g}"
+        return text.replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
+    return str(value)
+
+
 def _limits_of(prop: dict[str, Any]) -> list[str]:
     said = []
+    for alt in prop.get("oneOf") or prop.get("anyOf") or ():
+        alt_said = _limits_of(alt) + [f"each value {t}" for t in _limits_of(alt.get("additionalProperties") or {})
+                                      if isinstance(alt.get("additionalProperties"), dict)]
+        if alt_said:
+            said.append(f"{alt.get('type', 'value')}: {', '.join(alt_said)}")
     if prop.get("minItems") is not None and prop.get("minItems") == prop.get("maxItems"):
         prop = {k: v for k, v in prop.items() if k not in ("minItems", "maxItems")} | {"exactly": prop["minItems"]}
         said.append(f"exactly {prop['exactly']} items")
     for key, text in _LIMITS:
         if key in prop and prop[key] is not False:
             value = prop[key]
-            said.append(text.format(f"{value:g}" if isinstance(value, float) else value))
+            if key in ("minItems", "maxItems") and value == 1:
+                text = text.replace("items", "item")
+            said.append(text.format(_number(value)))
     return said
 
 
