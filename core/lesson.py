@@ -54,7 +54,20 @@ def _fields(text: str) -> list[str]:
 
 @dataclass(frozen=True)
 class Step:
-    """A text, a check, optionally a hint and a cable whose next word the student predicts."""
+    """A text, a check, optionally a hint and a cable whose next word the student predicts.
+
+    Examples
+    --------
+    >>> from cablebot.core import Word, lesson_progress, load_level
+    >>> step = load_level("lesson-1-words").lesson.steps[2]
+    >>> step.check.to_dict(), step.predict, step.render("Press {sketch}", {"sketch": "w"})
+    ({'sketch_word': 'a b^-1'}, None, 'Press w')
+    >>> drawn = lesson_progress([(Word.parse("a"), 1)], None, [], [], None, sketch_letters=[("a",)])
+    >>> step.met(drawn), step.miss(drawn)
+    (False, "not yet: your path crossed a's ray once (a) and its word is a: ... Hint: once you have crossed ...")
+    >>> step.feedback(lesson_progress([(Word.parse("a b^-1"), 2)], None, [], [], None, sketch_letters=[("a", "b^-1")]))
+    "your path crossed a's ray once and b's ray once (a b^-1) and its word is a b^-1: well done"
+    """
 
     text: str
     check: Check
@@ -106,6 +119,18 @@ class Step:
 
 @dataclass(frozen=True)
 class Lesson:
+    """A level's teaching steps, taken in order, and the lesson a course takes next.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> lesson = load_level("lesson-1-words").lesson
+    >>> len(lesson.steps), lesson.next, sorted(lesson.actions())
+    (4, 'lesson-2-cancellation', ['next_lesson', 'sketch'])
+    >>> [step.check.to_dict() for step in lesson.steps[:2]]
+    [{'sketch_word': 'a'}, {'sketch_word': 'a^-1'}]
+    """
+
     steps: tuple[Step, ...] = field(default=())
     next: str | None = None
     """The name of the lesson a course takes next (None: the last one)."""
@@ -284,6 +309,15 @@ def lesson_progress(sketches: Sequence[tuple[Word, int]], area: float | None,
     -------
     Progress
         What the lesson's checks read.
+
+    Examples
+    --------
+    >>> from cablebot.core import Word, lesson_progress, load_level
+    >>> progress = lesson_progress([(Word.parse("a"), 1), (Word.parse("a b^-1"), 2)], None, [], [], None)
+    >>> str(progress.sketch_words[-1]), progress.sketch_crossings, progress.workspace_area
+    ('a b^-1', (1, 2), None)
+    >>> load_level("lesson-1-words").lesson.steps[2].met(progress)  # "draw a path whose word is a b^-1"
+    True
     """
     return Progress(tuple(w for w, _n in sketches), tuple(n for _w, n in sketches), area,
                     tuple(ray_crossings), tuple(cable_words), prediction, tuple(sketch_letters),

@@ -83,7 +83,20 @@ def crossing_phrase(letters: tuple[str, ...]) -> str:
 
 @dataclass(frozen=True)
 class Progress:
-    """What the student has done, as the front end saw it (all counts from 1 for people)."""
+    """What the student has done, as the front end saw it (all counts from 1 for people).
+
+    ``cablebot.core`` exports it as ``LessonProgress``; front ends build it with
+    :func:`cablebot.core.lesson.lesson_progress`.
+
+    Examples
+    --------
+    >>> from cablebot.core import LessonProgress, load_level
+    >>> step = load_level("lesson-5-workspaces").lesson.steps[0]
+    >>> step.check.to_dict(), LessonProgress().workspace_area
+    ({'workspace_area_above': 20000.0}, None)
+    >>> step.met(LessonProgress()), step.met(LessonProgress(workspace_area=25600.0))
+    (False, True)
+    """
 
     sketch_words: tuple[Word, ...] = ()
     """Reduced words of the finished sketches, the latest last."""

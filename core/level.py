@@ -61,7 +61,17 @@ _OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scena
 
 @dataclass(frozen=True)
 class Level:
-    """A validated scene (docs/design.md §6).  Build it with :func:`parse_level` or :func:`load_level`."""
+    """A validated scene (docs/design.md §6).  Build it with :func:`parse_level` or :func:`load_level`.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> level = load_level("one-square")
+    >>> level.title, level.environment.ids, level.anchors[:2]
+    ('One obstacle', ('a',), ((0.0, 0.0), (0.0, 200.0)))
+    >>> level.robot, len(level.cables), level.tasks, level.limit
+    ((100.0, 40.0), 4, ((40.0, 40.0), (160.0, 40.0)), 1000.0)
+    """
 
     name: str
     title: str
@@ -229,6 +239,15 @@ def builtin_levels() -> list[Path]:
     -------
     list of pathlib.Path
         One file per built-in level.
+
+    Examples
+    --------
+    >>> from cablebot.core import builtin_levels, load_level
+    >>> names = [p.stem for p in builtin_levels()]
+    >>> [n for n in names if n.startswith("lesson-")][:2], "paper-fig7" in names
+    (['lesson-1-words', 'lesson-2-cancellation'], True)
+    >>> load_level(builtin_levels()[0]).name == names[0]
+    True
     """
     return sorted(p for p in LEVELS_DIR.glob("*.json") if p != SCHEMA_PATH)
 
@@ -262,6 +281,17 @@ def load_level(name_or_path: str | Path) -> Level:
     ------
     InvalidLevelError
         The file is missing, unreadable, not JSON, or not a valid level.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level
+    >>> level = load_level("paper-fig7")
+    >>> level.name, level.environment.ids, level.robot, len(level.cables)
+    ('paper-fig7', ('a', 'b', 'g'), (60.0, 60.0), 4)
+    >>> load_level("paper-fig99")
+    Traceback (most recent call last):
+        ...
+    cablebot.core.errors.InvalidLevelError: no level file or built-in level named 'paper-fig99' (built-in levels: ...)
     """
     path = level_path(name_or_path)
     try:
@@ -370,6 +400,24 @@ def fitting_level(level: Level) -> tuple[Level, list[str]]:
     -------
     tuple of (Level, list of str)
         The level to save and the notes on scenarios left out.
+
+    Raises
+    ------
+    InvalidLevelError
+        The level does not load even without the scenarios (obstacles overlap, say).
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from cablebot.core import fitting_level, load_level
+    >>> level = load_level("paper-fig10")
+    >>> moved = dataclasses.replace(level, environment=level.environment.moved({"a": (0, -20)}))
+    >>> fitted, notes = fitting_level(moved)
+    >>> notes
+    ['scenario P1 no longer fits (obstacles a and b collide during the motion, ...): left out',
+     "the other scenarios' probabilities were rescaled to sum to 1"]
+    >>> [(s.name, round(s.probability, 3)) for s in fitted.scenarios], fitting_level(level) == (level, [])
+    ([('P2', 0.6), ('P3', 0.4)], True)
     """
     data = level.to_dict()
     try:

@@ -67,6 +67,15 @@ def shortest_valid_length(
     ------
     InvalidLevelError
         Fewer than two anchors, or an anchor off the walls.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_level, shortest_valid_length
+    >>> level = load_level("one-square")
+    >>> round(shortest_valid_length(level.environment, level.anchors), 3)
+    928.444
+    >>> shortest_valid_length(level.environment, level.anchors, tries=1) is None  # L0 = 800 admits none
+    True
     """
     pts = check_anchors(anchors)
     g = VisibilityGraph(env, pts)
@@ -100,6 +109,13 @@ def limit_hint(env: Environment, anchors: Sequence[Sequence[float]]) -> str:
     -------
     str
         The hint, with ``--limit`` rounded up.
+
+    Examples
+    --------
+    >>> from cablebot.core import limit_hint, load_level
+    >>> level = load_level("one-square")
+    >>> limit_hint(level.environment, level.anchors)
+    'the shortest valid workspace is 928.44 long (--limit 929)'
     """
     best = shortest_valid_length(env, anchors)
     if best is None:
@@ -126,6 +142,19 @@ def require_limit(level: Any, limit: float | None = None) -> float:
     ------
     InvalidLevelError
         Neither is given; the message says how long the shortest valid workspace is.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from cablebot.core import load_level, require_limit
+    >>> level = load_level("one-square")
+    >>> require_limit(level), require_limit(level, 950)
+    (1000.0, 950.0)
+    >>> require_limit(dataclasses.replace(level, limit=None))
+    Traceback (most recent call last):
+        ...
+    cablebot.core.errors.InvalidLevelError: limit: level 'one-square' sets no length limit: give one with
+    --limit L; the shortest valid workspace is 928.44 long (--limit 929)
     """
     if limit is not None:
         return float(limit)

@@ -38,7 +38,18 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Rerig:
-    """Cable ``cable`` (a 0-based index; people read ``b{cable + 1}``) goes from class ``before`` to ``after``."""
+    """Cable ``cable`` (a 0-based index; people read ``b{cable + 1}``) goes from class ``before`` to ``after``.
+
+    Examples
+    --------
+    >>> from cablebot.core import level_workspaces, load_level, workspace_rerig
+    >>> level = load_level("one-square")
+    >>> (change,) = workspace_rerig(level, level_workspaces(level)[3])
+    >>> change.cable, str(change.before), str(change.after)
+    (1, '(empty)', 'a')
+    >>> change.describe(), change.to_json()
+    ('b2: (empty) -> a', {'cable': 1, 'from': '(empty)', 'to': 'a'})
+    """
 
     cable: int
     before: Word
@@ -59,6 +70,23 @@ class TasksOutsideError(OutsideWorkspaceError):
     ``tasks`` are the 0-based indices of the tasks outside it (the message names them from 1,
     ``t3 (40, 150)``); ``workspace`` is the cables' workspace's index in the list the tour was
     given (``None`` when it is not in that list, e.g. longer than the limit).
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from cablebot.core import TasksOutsideError, level_workspaces, load_level, plan_tour
+    >>> level = load_level("one-square")  # the cables' workspace dips under the square
+    >>> above = dataclasses.replace(level, tasks=((100, 160),))
+    >>> plan_tour(above, boundaries=level_workspaces(level))
+    Traceback (most recent call last):
+        ...
+    cablebot.core.rerig.TasksOutsideError: t1 (100, 160) is outside the workspace the cables define (#1: ...),
+    and a cable cannot change class without moving; workspace #3 holds them all; ...
+    >>> try:
+    ...     plan_tour(above, boundaries=level_workspaces(level))
+    ... except TasksOutsideError as exc:
+    ...     print(exc.tasks, exc.workspace)
+    (0,) 0
     """
 
     def __init__(self, message: str, tasks: Sequence[int], workspace: int | None) -> None:
@@ -129,6 +157,18 @@ def workspace_rerig(level: Any, boundary: Any) -> tuple[Rerig, ...]:
     ------
     OutsideWorkspaceError
         The robot is outside ``boundary``.
+
+    Examples
+    --------
+    >>> from cablebot.core import level_workspaces, load_level, workspace_rerig
+    >>> level = load_level("one-square")
+    >>> spaces = level_workspaces(level)
+    >>> workspace_rerig(level, spaces[0]), [c.describe() for c in workspace_rerig(level, spaces[2])]
+    ((), ['b3: (empty) -> a^-1'])
+    >>> workspace_rerig(level, spaces[1])
+    Traceback (most recent call last):
+        ...
+    cablebot.core.motion.OutsideWorkspaceError: robot (100, 40) is outside the workspace
     """
     if not level.cables or level.robot is None:
         return ()
@@ -150,6 +190,15 @@ def describe_rerig(changes: Sequence[Rerig]) -> str:
     -------
     str
         The line a table or status shows.
+
+    Examples
+    --------
+    >>> from cablebot.core import describe_rerig, level_workspaces, load_level, workspace_rerig
+    >>> level = load_level("paper-fig7")
+    >>> describe_rerig(workspace_rerig(level, level_workspaces(level)[1]))
+    'b2: a -> (empty); b3: b^-1 g^-1 -> g^-1'
+    >>> describe_rerig(())
+    'none (every cable keeps its class)'
     """
     return "; ".join(c.describe() for c in changes) if changes else "none (every cable keeps its class)"
 

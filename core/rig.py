@@ -25,7 +25,17 @@ __all__ = ["WorkspaceError", "anchor_ids", "check_anchors", "rig_graph"]
 
 
 class WorkspaceError(CablebotError):
-    """A workspace request that cannot be served (bad anchors, cables or limit)."""
+    """A workspace request that cannot be served (bad anchors, cables or limit).
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, anchor_ids, rig_graph
+    >>> g = rig_graph(Environment(10, 10), [(0, 0), (10, 10)])
+    >>> anchor_ids(g, [(0, 0), (10, 0)])
+    Traceback (most recent call last):
+        ...
+    cablebot.core.rig.WorkspaceError: anchor (10, 0) is not a free vertex of the graph; build it with the anchors
+    """
 
 
 def check_anchors(anchors: Sequence[Sequence[float]]) -> list[Point]:
@@ -45,6 +55,16 @@ def check_anchors(anchors: Sequence[Sequence[float]]) -> list[Point]:
     ------
     InvalidLevelError
         Fewer than two anchors, or two neighbours at the same point.
+
+    Examples
+    --------
+    >>> from cablebot.core import check_anchors
+    >>> check_anchors([(0, 0), (0, 10), (10, 10)])
+    [(0.0, 0.0), (0.0, 10.0), (10.0, 10.0)]
+    >>> check_anchors([(0, 0), (0, 0), (10, 10)])
+    Traceback (most recent call last):
+        ...
+    cablebot.core.errors.InvalidLevelError: anchors: anchors 0 and 1 coincide at (0.0, 0.0)
     """
     pts = [as_point(a) for a in anchors]
     if not pts:
@@ -76,6 +96,14 @@ def anchor_ids(g: VisibilityGraph, anchors: Sequence[Point]) -> list[int]:
     ------
     WorkspaceError
         An anchor is not a free vertex of ``g``.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, anchor_ids, rig_graph
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> g = rig_graph(env, [(0, 0), (10, 10)])
+    >>> g.n_corners, anchor_ids(g, [(0, 0), (10, 10)]), anchor_ids(g, [(10, 10)])
+    (4, [4, 5], [5])
     """
     ids = []
     for a in anchors:
@@ -107,6 +135,19 @@ def rig_graph(env: Environment, anchors: Sequence[Point], graph: VisibilityGraph
     ------
     InvalidLevelError
         An anchor lies outside the free space.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, rig_graph
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> g = rig_graph(env, [(0, 0), (10, 10)])
+    >>> len(g), g.points[g.n_corners:], rig_graph(env, [(0, 0), (10, 10)], g) is g
+    (6, [(0.0, 0.0), (10.0, 10.0)], True)
+    >>> rig_graph(env, [(0, 0), (5, 5)])
+    Traceback (most recent call last):
+        ...
+    cablebot.core.errors.InvalidLevelError: anchors: an anchor is outside the free space:
+    point (5, 5) is inside obstacle a
     """
     if graph is not None:
         return graph

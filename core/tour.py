@@ -90,6 +90,16 @@ class TourPlan:
     order, 0-based; ``None`` when the cables' own workspace is not in that list).  ``rerig`` lists
     the cables whose class at the tour's start differs from the level's cables (empty in the
     cables' own workspace, and for a level without cables).
+
+    Examples
+    --------
+    >>> from cablebot.core import level_workspaces, load_level, plan_tour
+    >>> level = load_level("one-square")
+    >>> plan = plan_tour(level, boundaries=level_workspaces(level), dt=1.0)
+    >>> plan.workspace, plan.order, round(plan.length, 3), plan.rerig
+    (0, (1, 0), 240.0, ())
+    >>> plan.path[:2], len(plan.samples), plan.samples[-1].t
+    (((100.0, 40.0), (160.0, 40.0)), 7, 6.0)
     """
 
     workspace: int | None
@@ -231,6 +241,20 @@ def tour_search(
         Some task or the goal cannot be reached inside the workspace.
     CablebotError
         Too many tasks, or an unknown ``method``.
+
+    Examples
+    --------
+    >>> from shapely.geometry import box
+    >>> from cablebot.core import Environment, Obstacle, tour_search
+    >>> from cablebot.core.tour import workspace_graph
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> g = workspace_graph(env, box(0, 0, 10, 10).difference(box(4, 4, 6, 6)), [(5, 1), (5, 9), (1, 5), (9, 5)])
+    >>> start, *tasks = g.query
+    >>> tour = tour_search(g, start, start, tasks)
+    >>> tour.order, round(tour.length, 3), tour.points[:3]
+    ((2, 0, 1), 22.627, ((5.0, 1.0), (9.0, 5.0), (5.0, 9.0)))
+    >>> round(tour_search(g, start, start, tasks, method="reference").length, 3)
+    22.627
     """
     if method == "held-karp":
         return _held_karp_search(graph, start, goal, tasks)
