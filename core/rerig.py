@@ -313,11 +313,17 @@ def tour_workspace(
     without cables has no class to keep and takes :func:`choose_workspace`'s.  ``points`` are
     the robot, the goal, then the tasks.
     """
-    if workspace is None and level.cables:
-        return own_workspace(level, boundaries, points)
-    if boundaries is None:
-        from .workspace import level_workspaces
+    from .workspace import level_workspaces
 
+    if workspace is None and level.cables:
+        try:
+            return own_workspace(level, boundaries, points)
+        except TasksOutsideError:
+            if boundaries is not None:
+                raise
+        # a refusal names the cables' workspace by number and the one that would do: list them
+        return own_workspace(level, level_workspaces(level), points)
+    if boundaries is None:
         boundaries = level_workspaces(level)
     k = choose_workspace(level, boundaries, workspace, points)
     return k, boundaries[k]

@@ -60,6 +60,20 @@ def test_tasks_outside_the_cables_workspace_are_refused_by_name(fig7):
     assert isinstance(e.value, OutsideWorkspaceError)
 
 
+def test_without_a_list_the_refusal_still_numbers_the_workspaces(fig7):
+    """plan_tour(level) with no boundaries said '(not listed within the limit: ...)' and 'no listed
+    workspace holds them all' (with workspace None) where the list says #5 and #2: the refusal
+    lists the workspaces itself, so it gives the same answer with or without them."""
+    level, ws = fig7
+    outside = replace(level, tasks=((30.0, 30.0), (150.0, 110.0)))
+    with pytest.raises(TasksOutsideError) as listed:
+        plan_tour(outside, boundaries=ws, dt=1.0)
+    with pytest.raises(TasksOutsideError) as unlisted:
+        plan_tour(outside, dt=1.0)
+    assert str(unlisted.value) == str(listed.value) and "not listed" not in str(unlisted.value)
+    assert unlisted.value.workspace == listed.value.workspace == 4 and "--workspace" in str(unlisted.value)
+
+
 def test_another_workspace_only_when_asked_and_it_says_which_cables_rerig(fig7):
     level, ws = fig7
     outside = replace(level, tasks=((30.0, 30.0), (150.0, 110.0)))
