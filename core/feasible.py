@@ -61,7 +61,17 @@ class Leaf(NamedTuple):
 
 
 class MarginField:
-    """Capacity margins at many poses of one workspace at once (module docstring)."""
+    """Capacity margins at many poses of one workspace at once (module docstring).
+
+    Examples
+    --------
+    >>> from cablebot.core import Limits, MarginField, WorkspaceMotion, boundary_from_cables, load_force, load_level
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> margins, held = MarginField(ws, Limits(0.0, 100.0, load_force(mass=5.0))).margins([(100, 40), (60, 100)])
+    >>> margins.round(3).tolist(), held.tolist()  # the same margins as hold() at each pose
+    ([111.928, -10.43], [True, False])
+    """
 
     def __init__(self, motion: WorkspaceMotion, limits: Limits, mu: float | Mapping[str, float] = 0.0,
                  mode: str = MOVE) -> None:
@@ -148,7 +158,18 @@ def _turn_many(a: Array, b: Array, c: Array) -> Array:
 class FeasibleMap:
     """The sampled map: coarse cells (``origin``, ``step``, ``margin`` and ``feasible`` per cell, ``nan``
     and ``False`` outside the workspace), the workspace's exact ``area``, the ``feasible_area`` estimate
-    and its ``error`` bound (module docstring); ``samples`` poses were evaluated."""
+    and its ``error`` bound (module docstring); ``samples`` poses were evaluated.
+
+    Examples
+    --------
+    >>> from cablebot.core import Limits, WorkspaceMotion, boundary_from_cables, load_force, load_level
+    >>> from cablebot.core import wrench_feasible_map
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> m = wrench_feasible_map(ws, Limits(0.0, 100.0, load_force(mass=5.0)), step=20.0)
+    >>> m.area, round(m.feasible_area, 1), round(m.fraction, 3), round(m.error, 1), m.samples, m.margin.shape
+    (25600.0, 23366.7, 0.913, 2029.2, 320, (10, 10))
+    """
 
     origin: tuple[float, float]
     step: float
@@ -212,6 +233,16 @@ def wrench_feasible_map(
     -------
     FeasibleMap
         The feasible cells, their margins, the feasible area and its error bound.
+
+    Examples
+    --------
+    >>> from cablebot.core import Limits, WorkspaceMotion, boundary_from_cables, load_force, load_level
+    >>> from cablebot.core import wrench_feasible_map
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> lim = Limits(0.0, 100.0, load_force(mass=5.0))
+    >>> [wrench_feasible_map(ws, lim, mu, step=10.0).feasible_area for mu in (0.0, 0.3)]  # friction costs area
+    [23175.0, 23012.5]
     """
     field_ = MarginField(motion, limits, mu, mode)
     region = motion.polygon

@@ -60,6 +60,15 @@ class Statics:
 
     ``span`` is ``"plane"`` (positively spanning), ``"line"`` (the directions span one line through
     the robot, balanced by opposite cables) or ``"half-plane"`` (all on one side, unbalanced).
+
+    Examples
+    --------
+    >>> from cablebot.core import classify
+    >>> s = classify((0, 0), [(1, 0), (-1, 0)])  # two opposite cables
+    >>> s.state, s.span, [round(t, 3) for t in s.tensions]
+    ('boundary', 'line', [0.5, 0.5])
+    >>> classify((0, 0), [(1, 1), (1, -1)]).span  # both pull to the right: unbalanced
+    'half-plane'
     """
 
     state: str
@@ -127,6 +136,16 @@ def tension_distribution(
     -------
     numpy.ndarray or None
         The tensions, one per cable, or ``None`` when no non-negative tensions balance the load.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cablebot.core import tension_distribution
+    >>> up = np.array([[-0.6, 0.8], [0.6, 0.8]])  # two cables pulling up-left and up-right
+    >>> tension_distribution(up, (0.0, -9.81)).round(3).tolist()  # holding 1 kg
+    [6.131, 6.131]
+    >>> print(tension_distribution(up))  # no load: nothing balances them
+    None
     """
     e = np.asarray(directions, float).reshape(-1, 2)
     if len(e) == 0:
@@ -169,6 +188,16 @@ def classify(
     -------
     Statics
         The state (interior, boundary or touching) and the tensions.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, classify
+    >>> classify((5, 5), [(0, 0), (10, 5), (0, 10)]).state
+    'interior'
+    >>> env = Environment(10, 10, (Obstacle.make("a", [(4, 4), (6, 4), (6, 6), (4, 6)], (5, 5)),))
+    >>> s = classify((4, 5), [(0, 0), (0, 10)], env=env)  # on the square's left edge
+    >>> s.state, s.span, s.tensions
+    ('touching', 'half-plane', None)
     """
     r = as_point(robot)
     e = unit_directions(r, targets)
@@ -203,6 +232,16 @@ class CableHold:
 
     ``hold`` is the range of winch tensions that keeps ``tension`` at the robot without slipping over
     the corners, ``[T e^(-mu theta), T e^(mu theta)]``; ``haul`` the winch tension to reel in, ``T e^(mu theta)``.
+
+    Examples
+    --------
+    >>> from cablebot.core import Limits, WorkspaceMotion, boundary_from_cables, hold, load_force, load_level
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> h = hold(lv.environment, (60, 100), ws.cables_at((60, 100)), Limits(0.0, 100.0, load_force(2.0)), mu=0.3)
+    >>> c = h.cables[2]  # under two corners of the square to the winch at (200, 200); haul = hold[1]
+    >>> round(c.exponent, 3), round(c.bounds[1], 3), round(c.tension, 3), [round(w, 3) for w in c.hold]
+    (0.53, 58.834, 20.81, [12.243, 35.371])
     """
 
     word: str
@@ -224,7 +263,17 @@ class CableHold:
 
 @dataclass(frozen=True)
 class Holding:
-    """The robot at ``point`` held by its cables against ``limits.force`` (§III-B with limits and loads)."""
+    """The robot at ``point`` held by its cables against ``limits.force`` (§III-B with limits and loads).
+
+    Examples
+    --------
+    >>> from cablebot.core import Limits, WorkspaceMotion, boundary_from_cables, hold, load_force, load_level
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> h = hold(lv.environment, lv.robot, ws.cables_at(lv.robot), Limits(0.0, 100.0, load_force(mass=5.0)))
+    >>> h.feasible, round(h.capacity_margin, 3), [round(t, 3) for t in h.tensions], h.crossings, h.reason
+    (True, 111.928, [0.0, 28.921, 28.921, 0.0], (), '')
+    """
 
     point: Point
     feasible: bool
@@ -301,6 +350,16 @@ def hold(
     -------
     Holding
         Whether it is held, the tensions, the capacity margin, crossing cables and the reason when not.
+
+    Examples
+    --------
+    >>> from cablebot.core import Limits, WorkspaceMotion, boundary_from_cables, hold, load_force, load_level
+    >>> lv = load_level("one-square")
+    >>> ws = WorkspaceMotion.of(lv.environment, boundary_from_cables(lv.environment, lv.anchors, lv.robot, lv.cables))
+    >>> cables = ws.cables_at(lv.robot)  # the robot at (100, 40), cables straight to the corners
+    >>> strong, weak = (hold(lv.environment, lv.robot, cables, Limits(0.0, t, load_force(5.0))) for t in (100.0, 10.0))
+    >>> strong.feasible, weak.feasible, weak.reason  # 5 kg on winches of at most 100, then 10
+    (True, False, 'b2 would need 28.92 > 10; b3 would need 28.92 > 10')
     """
     r = as_point(robot)
     limits = limits or Limits()

@@ -40,7 +40,16 @@ __all__ = ["Wrap", "CableWraps", "cable_wraps", "turning_angle", "friction_of", 
 @dataclass(frozen=True)
 class Wrap:
     """One corner a cable wraps: obstacle id, the corner's index in ``Obstacle.points``, the point and the
-    turning angle there (radians).  ``obstacle`` is ``None`` for a bend at no obstacle's corner."""
+    turning angle there (radians).  ``obstacle`` is ``None`` for a bend at no obstacle's corner.
+
+    Examples
+    --------
+    >>> from cablebot.core import cable_wraps, load_level
+    >>> env = load_level("one-square").environment  # the square (80, 80)-(120, 120)
+    >>> first = cable_wraps(env, [(60, 100), (80, 80), (120, 80), (200, 200)]).wraps[0]
+    >>> first.obstacle, first.corner, first.point, round(first.angle, 4)
+    ('a', 0, (80.0, 80.0), 0.7854)
+    """
 
     obstacle: str | None
     corner: int
@@ -50,7 +59,18 @@ class Wrap:
 
 @dataclass(frozen=True)
 class CableWraps:
-    """A cable's wraps from the robot to the winch, in order along the cable."""
+    """A cable's wraps from the robot to the winch, in order along the cable.
+
+    Examples
+    --------
+    >>> from cablebot.core import cable_wraps, load_level
+    >>> env = load_level("one-square").environment
+    >>> w = cable_wraps(env, [(60, 100), (80, 80), (120, 80), (200, 200)])  # under the square
+    >>> round(w.wrap_angle, 3), w.free_segment
+    (1.768, ((60.0, 100.0), (80.0, 80.0)))
+    >>> round(w.friction_exponent({"a": 0.2}), 3), round(w.capstan(0.2), 3)
+    (0.354, 1.424)
+    """
 
     points: tuple[Point, ...]
     wraps: tuple[Wrap, ...]
@@ -130,6 +150,16 @@ def cable_wraps(env: Environment, points: Sequence[Sequence[float]]) -> CableWra
     -------
     CableWraps
         The corners it wraps, the angle turned at each, the free segment at the robot.
+
+    Examples
+    --------
+    >>> from cablebot.core import cable_wraps, load_level
+    >>> env = load_level("one-square").environment
+    >>> w = cable_wraps(env, [(60, 100), (80, 80), (120, 80), (200, 200)])
+    >>> [(c.obstacle, c.corner, round(c.angle, 3)) for c in w.wraps]
+    [('a', 0, 0.785), ('a', 1, 0.983)]
+    >>> cable_wraps(env, [(100, 40), (0, 0)]).wraps  # a straight cable wraps nothing
+    ()
     """
     pts = tuple(as_point(p) for p in points)
     wraps = []
@@ -170,6 +200,14 @@ def cables_cross(cables: Sequence[Sequence[Point]]) -> list[tuple[int, int]]:
     -------
     list of (int, int)
         The crossing pairs; empty when no two cables cross (touching is not crossing).
+
+    Examples
+    --------
+    >>> from cablebot.core import cables_cross
+    >>> cables_cross([[(0, 0), (10, 10)], [(0, 10), (10, 0)], [(0, 5), (3, 5)]])
+    [(0, 1)]
+    >>> cables_cross([[(0, 0), (5, 5)], [(5, 5), (10, 0)]])  # sharing an end is not crossing
+    []
     """
     return [(i, j) for i in range(len(cables)) for j in range(i + 1, len(cables))
             if crossings(cables[i], cables[j])]

@@ -56,6 +56,17 @@ class Limits:
     """Winch tension limits (the same for every winch, or one per winch) and the load at the robot.
 
     ``force`` is the external force on the robot: ``mass * gravity`` plus any task force.
+
+    Examples
+    --------
+    >>> from cablebot.core import Limits, load_force
+    >>> lim = Limits(0.0, 100.0, load_force(mass=2.0, force=(5.0, 0.0)))
+    >>> lim.force, lim.wrench.tolist()  # the cables must supply minus the load
+    ((5.0, -19.62), [-5.0, 19.62])
+    >>> Limits(5.0, 1.0)
+    Traceback (most recent call last):
+    ...
+    cablebot.core.errors.CablebotError: tension limits need 0 <= t_min <= t_max, t_min finite; got 5.0, 1.0
     """
 
     t_min: float | tuple[float, ...] = 0.0
@@ -99,6 +110,14 @@ def load_force(mass: float = 0.0, gravity: Sequence[float] = (0.0, -9.81), force
     -------
     (float, float)
         The total external force.
+
+    Examples
+    --------
+    >>> from cablebot.core import load_force
+    >>> load_force(mass=2.0)
+    (0.0, -19.62)
+    >>> load_force(2.0, force=(5.0, 0.0))  # plus a task force pushing right
+    (5.0, -19.62)
     """
     return (float(mass * gravity[0] + force[0]), float(mass * gravity[1] + force[1]))
 
@@ -132,6 +151,16 @@ def capacity_margin(directions: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.ArrayL
     -------
     numpy.ndarray
         The margin per pose, in force units (positive: held with room to spare).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cablebot.core import capacity_margin
+    >>> e = np.array([[-0.6, 0.8], [0.6, 0.8]])  # two cables pulling up-left and up-right, at most 10 each
+    >>> round(float(capacity_margin(e, [0, 0], [10, 10], [0.0, 9.81])), 3)  # 1 kg: held with 3.7 to spare
+    3.714
+    >>> round(float(capacity_margin(e, [0, 0], [10, 10], [0.0, 20.0])), 3)  # about 2 kg: 2.4 short
+    -2.4
     """
     e = np.asarray(directions, float)
     if e.shape[-2] == 0:
@@ -217,6 +246,16 @@ def min_norm_tensions(directions: npt.ArrayLike, lo: npt.ArrayLike, hi: npt.Arra
     ------
     CablebotError
         The Newton iteration did not converge (a numerical failure, reported rather than hidden).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from cablebot.core import min_norm_tensions
+    >>> e = np.array([[1.0, 0.0], [-0.6, 0.8], [-0.6, -0.8]])  # three cables spanning the plane
+    >>> min_norm_tensions(e, [1, 1, 1], [np.inf] * 3, [0.0, 0.0]).round(3).tolist()  # a floor of 1 each
+    [1.2, 1.0, 1.0]
+    >>> print(min_norm_tensions(e, [0, 0, 0], [5, 5, 5], [0.0, 30.0]))  # lifting 30 with at most 5 each
+    None
     """
     e = np.asarray(directions, float).reshape(-1, 2)
     n = len(e)
