@@ -490,6 +490,14 @@ def best_workspaces_in(
         ``limit`` is not positive.
     WorkspaceError
         ``k`` is less than 1 or the objective is unknown.
+
+    Examples
+    --------
+    >>> from cablebot.core import best_workspaces_in, load_level
+    >>> lv = load_level("one-square")
+    >>> run = best_workspaces_in(lv.environment, lv.anchors, 1000, objective="cover-tasks", tasks=[(100, 150)])
+    >>> run.complete, run.incumbent.value, [str(w) for w in run.incumbent.boundary.words]  # bottom side over the square
+    (True, 25600.0, ['(empty)', 'a^-1', '(empty)', 'a'])
     """
     last: BestReport | None = None
     for last in stream_best(env, anchors, limit, k, objective=objective, tasks=tasks, scenarios=scenarios,

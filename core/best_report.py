@@ -41,6 +41,15 @@ def resident_megabytes() -> float:
     -------
     float
         Megabytes (2**20 bytes) resident, what the ``--memory`` budget compares against.
+
+    Examples
+    --------
+    >>> from cablebot.core import SearchBudget, resident_megabytes
+    >>> now = resident_megabytes()
+    >>> 1.0 < now < 1e6  # this interpreter, numpy and shapely: tens of megabytes
+    True
+    >>> round(SearchBudget(megabytes=now + 500).as_growth().megabytes, -2)  # the room left under a ceiling
+    500.0
     """
     try:
         with open("/proc/self/statm") as f:
@@ -57,7 +66,20 @@ def resident_megabytes() -> float:
 class SearchBudget(Budget):
     """Limits of one best-first run: wall-clock ``seconds``, and ``megabytes`` of resident memory
     for the whole process (a ceiling, where :class:`~cablebot.core.enumeration.Budget` counts the
-    growth of the peak); ``None``: no limit."""
+    growth of the peak); ``None``: no limit.
+
+    Examples
+    --------
+    >>> from cablebot.core import SearchBudget, best_workspaces_in, load_level
+    >>> lv = load_level("paper-fig7")
+    >>> run = best_workspaces_in(lv.environment, lv.anchors, 1000, budget=SearchBudget(seconds=1e-6))
+    >>> run.complete, run.report.stopped
+    (False, 'the time budget')
+    >>> SearchBudget(seconds=0)
+    Traceback (most recent call last):
+    ...
+    cablebot.core.rig.WorkspaceError: the budget's seconds must be positive, got 0
+    """
 
     def as_growth(self) -> Budget:
         """The same limits for :func:`~cablebot.core.enumeration.enumerate_workspaces`, which counts
@@ -91,7 +113,19 @@ class SearchGuard(_EnumerationGuard):
 
 @dataclass(frozen=True)
 class Ranked:
-    """One of the best workspaces: its boundary and its objective ``value`` (area or expected area)."""
+    """One of the best workspaces: its boundary and its objective ``value`` (area or expected area).
+
+    Examples
+    --------
+    >>> from cablebot.core import best_workspaces_in, load_level
+    >>> lv = load_level("paper-fig10")
+    >>> top = best_workspaces_in(lv.environment, lv.anchors, 1000, objective="expected-area",
+    ...                          scenarios=lv.scenarios).best[0]
+    >>> top.value, top.boundary.area, [str(w) for w in top.boundary.words]
+    (22807.5, 22587.5, ['(empty)', 'g^-1', '(empty)', 'g'])
+    >>> top.expectation.expected_area == top.value
+    True
+    """
 
     boundary: Boundary
     value: float
@@ -104,7 +138,18 @@ class Ranked:
 
 @dataclass(frozen=True)
 class BestReport:
-    """What a run knows: the best ``k`` so far, and a bound no other workspace can exceed."""
+    """What a run knows: the best ``k`` so far, and a bound no other workspace can exceed.
+
+    Examples
+    --------
+    >>> from cablebot.core import best_workspaces_in, load_level
+    >>> lv = load_level("one-square")
+    >>> report = best_workspaces_in(lv.environment, lv.anchors, 1000, 2).report
+    >>> str(report), report.complete, report.bound, report.gap
+    ('done: the best 2, proven', True, 25600.0, 0.0)
+    >>> report.incumbent.value, report.length
+    (25600.0, 1000)
+    """
 
     best: tuple[Ranked, ...]
     bound: float
@@ -193,7 +238,16 @@ class Judge:
 
 @dataclass(frozen=True)
 class BestResult:
-    """The outcome of a run: the best workspaces, whether that is proven, and the last report."""
+    """The outcome of a run: the best workspaces, whether that is proven, and the last report.
+
+    Examples
+    --------
+    >>> from cablebot.core import best_workspaces_in, load_level
+    >>> lv = load_level("paper-fig7")
+    >>> run = best_workspaces_in(lv.environment, lv.anchors, 1000, 3)
+    >>> run.complete, [r.value for r in run.best], run.gap
+    (True, [22662.5, 22587.5, 18962.5], 0.0)
+    """
 
     best: list[Ranked]
     complete: bool

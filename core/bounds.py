@@ -125,6 +125,16 @@ def free_area(env: Environment) -> float:
     -------
     float
         The free area.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, free_area, load_level
+    >>> free_area(load_level("one-square").environment)  # 200 x 200 less a 40 x 40 square
+    38400.0
+    >>> left = Obstacle.make("a", [(2, 2), (4, 2), (4, 4), (2, 4)], (3, 3))
+    >>> right = Obstacle.make("b", [(4, 2), (6, 2), (6, 4), (4, 4)], (5, 3))
+    >>> free_area(Environment(10, 10, (left, right)))  # two squares sharing an edge
+    92.0
     """
     return float(env.width * env.height - env.solid.area)
 

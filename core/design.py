@@ -119,6 +119,19 @@ class DesignProblem:
     are free.  ``clockwise`` is the listing direction of the designs' anchors.  ``tasks``
     serve ``"cover-tasks"``, ``scenarios`` ``"expected-area"``; ``min_area`` bounds
     ``"cable-length"`` designs from below (a workspace of no area needs no cable).
+
+    Examples
+    --------
+    >>> from cablebot.core import DesignProblem, Environment
+    >>> p = DesignProblem(Environment(10.0, 10.0), 4, 100.0, fixed=((0.0, 0.0),))
+    >>> p.n_free, p.positions(5.0)  # perimeter parameters, anticlockwise from (0, 0)
+    (3, [5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0])
+    >>> p.anchors([10.0, 20.0, 30.0])  # listed clockwise, the paper's way
+    ((0.0, 0.0), (0.0, 10.0), (10.0, 10.0), (10.0, 0.0))
+    >>> DesignProblem(Environment(10.0, 10.0), 4, 100.0, objective="speed")
+    Traceback (most recent call last):
+    ...
+    cablebot.core.design.DesignError: unknown objective 'speed': use one of area, expected-area, ...
     """
 
     env: Environment
@@ -230,6 +243,16 @@ class Evaluation:
 
     ``value`` is ``None`` when the candidate is infeasible (``note`` says why); ``boundary`` is
     the workspace attaining the value (``None`` when there is none).
+
+    Examples
+    --------
+    >>> from cablebot.core import DesignProblem, Environment, evaluate
+    >>> e = evaluate(DesignProblem(Environment(10.0, 10.0), 4, 100.0), [0.0, 10.0, 20.0, 30.0])
+    >>> e.value, e.boundary.area, e.stopped
+    (100.0, 100.0, False)
+    >>> short = evaluate(DesignProblem(Environment(10.0, 10.0), 3, 10.0), [0.0, 10.0, 20.0])
+    >>> short.value, short.boundary, short.note  # no loop of length 10 joins three corners
+    (0.0, None, 'no valid workspace within the limit')
     """
 
     free: tuple[float, ...]
@@ -378,6 +401,14 @@ def evaluate_many(problem: DesignProblem, candidates: Sequence[Sequence[float]])
     -------
     list of Evaluation
         One per candidate, in order.
+
+    Examples
+    --------
+    >>> from cablebot.core import DesignProblem, Environment, evaluate_many
+    >>> p = DesignProblem(Environment(10.0, 10.0), 4, 100.0)
+    >>> evs = evaluate_many(p, [[0.0, 10.0, 20.0, 30.0], [0.0, 5.0, 20.0, 30.0]])
+    >>> [(e.anchors[-1], e.value) for e in evs]  # the last winch in the corner, then mid-wall
+    [((10.0, 0.0), 100.0), ((5.0, 0.0), 75.0)]
     """
     return [evaluate(problem, c) for c in candidates]
 
@@ -475,6 +506,16 @@ def winch_positions(
     ------
     DesignError
         There is no anchor ``i``.
+
+    Examples
+    --------
+    >>> from cablebot.core import DesignProblem, Environment, evaluate_many, winch_positions
+    >>> p = DesignProblem(Environment(10.0, 10.0), 4, 100.0)
+    >>> sub, ts = winch_positions(p, [(0, 0), (0, 10), (10, 10), (10, 0)], 1, 2.5)  # drag the top-left winch
+    >>> sub.fixed, ts  # along the top and left walls, between its neighbours
+    (((0.0, 0.0), (10.0, 10.0), (10.0, 0.0)), [22.5, 25.0, 27.5, 30.0, 32.5, 35.0, 37.5])
+    >>> [e.value for e in evaluate_many(sub, [[t] for t in ts])]  # the heat strip: best in the corner
+    [62.5, 75.0, 87.5, 100.0, 87.5, 75.0, 62.5]
     """
     w, h = problem.env.width, problem.env.height
     pts = [as_point(a) for a in anchors]

@@ -43,6 +43,16 @@ class DesignResult:
     what each stage did; ``complete`` is False when the budget cut the search short, or when
     a placement's own search ran out of ``DesignProblem.placement_budget`` (that placement is
     unscored, ``Evaluation.stopped``).
+
+    Examples
+    --------
+    >>> from cablebot.core import DesignProblem, Environment, design_search
+    >>> p = DesignProblem(Environment(10.0, 10.0), 3, 100.0, fixed=((0.0, 0.0), (10.0, 0.0)))
+    >>> r = design_search(p, step=2.5, top=2)
+    >>> r.complete, r.stages, len(r.landscape)
+    (True, ('grid step 2.5: 14 placements',), 14)
+    >>> [(e.anchors[1], e.value) for e in r.best]  # the third winch on the top wall: half the room
+    [((10.0, 10.0), 50.0), ((7.5, 10.0), 50.0)]
     """
 
     problem: DesignProblem
@@ -179,6 +189,16 @@ def design_search(
     ------
     DesignError
         A step that is not positive, ``top`` below 1, or too few grid points for the free anchors.
+
+    Examples
+    --------
+    >>> from cablebot.core import DesignProblem, Environment, design_search
+    >>> p = DesignProblem(Environment(10.0, 10.0), 3, 100.0, fixed=((0.0, 0.0), (10.0, 0.0)))
+    >>> r = design_search(p, step=1.25, coarse=5.0, top=1)
+    >>> r.stages
+    ('grid step 5: 6 placements', 'refine step 2.5: 2 placements, 0 moves', 'refine step 1.25: 2 placements, 0 moves')
+    >>> r.best[0].anchors, r.best[0].value
+    (((0.0, 0.0), (10.0, 10.0), (10.0, 0.0)), 50.0)
     """
     if not step > 0:
         raise DesignError(f"the grid step must be positive, got {step!r}")

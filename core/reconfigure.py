@@ -187,6 +187,16 @@ def motion_stages(
     -------
     list of Crossing or Sweep
         The stages in time order.
+
+    Examples
+    --------
+    >>> from cablebot.core import Environment, Obstacle, Scenario, motion_stages
+    >>> a = Obstacle.make("a", [(10, 60), (20, 60), (20, 70), (10, 70)], (15, 65))
+    >>> b = Obstacle.make("b", [(40, 10), (50, 10), (50, 20), (40, 20)], (45, 15))
+    >>> right = Scenario("p", 1.0, {"a": ((60, 0),)})  # a slides 60 to the right
+    >>> stages = motion_stages(Environment(100, 100, (a, b)), right, [(0, 0), (50, 100)])
+    >>> [str(s) for s in stages]  # a passes over b's ray, then its own ray sweeps over the point (50, 100)
+    ['a along b^-1', 'r_a sweeps point 1 to the right']
     """
     _check_scenario(env, scenario)
     fixed = [(Frac(float(p[0])), Frac(float(p[1]))) for p in points]
@@ -210,6 +220,16 @@ class Configuration:
 
     ``history[k]`` lists the words of all paths after stage ``k`` (Table I's rows); the current
     configuration has no stages and probability ``None``.
+
+    Examples
+    --------
+    >>> from cablebot.core import level_expectations, load_level
+    >>> [e], _ = level_expectations(load_level("paper-fig10"))
+    >>> p1 = e.scenarios[0]
+    >>> p1.name, p1.probability, p1.area, [str(s) for s in p1.stages]
+    ('P1', 0.5, 11612.5, ['a along b^-1', 'a along g^-1'])
+    >>> [str(w) for w in p1.history[-1]], e.current.probability  # Table I's last row for P1
+    (['b^-1 g^-1 a g b', 'b^-1 g^-1 a^-1', 'g b g^-1', 'g'], None)
     """
 
     name: str
@@ -394,7 +414,17 @@ def current_configuration(
 
 @dataclass(frozen=True)
 class Expectation:
-    """A boundary, its deformations in every scenario, and its expected area (§IV-C-3)."""
+    """A boundary, its deformations in every scenario, and its expected area (§IV-C-3).
+
+    Examples
+    --------
+    >>> from cablebot.core import level_expectations, load_level
+    >>> [e], _ = level_expectations(load_level("paper-fig10"))
+    >>> e.current.area, [c.area for c in e.scenarios], e.expected_area  # 0.5, 0.3 and 0.2 likely
+    (16200.0, [11612.5, 14150.0, 13700.0], 12791.25)
+    >>> [round(x, 1) for x in e.max_cable_lengths]
+    [433.6, 483.8, 421.4, 483.8]
+    """
 
     current: Configuration
     scenarios: tuple[Configuration, ...]
@@ -502,6 +532,14 @@ def best_expectation(
     ------
     NoPathError
         No boundary to choose from.
+
+    Examples
+    --------
+    >>> from cablebot.core import best_expectation, level_workspaces, load_level
+    >>> lv = load_level("paper-fig10")
+    >>> best = best_expectation(lv.environment, lv.anchors, level_workspaces(lv), lv.scenarios)
+    >>> [str(w) for w in best.current.words], best.current.area, best.expected_area
+    (['(empty)', 'g^-1', '(empty)', 'g'], 22587.5, 22807.5)
     """
     ranked = expectations(env, anchors, boundaries, scenarios, cables=False)
     if not ranked:
@@ -536,6 +574,17 @@ def level_expectations(
     ------
     InvalidLevelError
         The level has no scenarios, has cables but no robot, or needs a limit it does not set.
+
+    Examples
+    --------
+    >>> from cablebot.core import level_expectations, load_level
+    >>> ranked, source = level_expectations(load_level("paper-fig10"))
+    >>> source, len(ranked), ranked[0].expected_area  # the cables' boundary, under P1, P2, P3
+    ('cables', 1, 12791.25)
+    >>> level_expectations(load_level("one-square"))
+    Traceback (most recent call last):
+    ...
+    cablebot.core.errors.InvalidLevelError: scenarios: level 'one-square' has no scenarios to expect over
     """
     from .workspace import boundary_from_cables, level_workspaces
 
