@@ -46,6 +46,8 @@ class Scenario:
     waypoints starts at offset ``(0, 0)``, reaches waypoint ``j`` at ``t = j / k`` and moves at
     constant velocity on each leg.  Obstacles not in ``moves`` stay put.
 
+    Examples
+    --------
     >>> s = Scenario("p", 1.0, {"a": ((10.0, 0.0), (10.0, 10.0))})
     >>> s.offsets_at(0.25), s.offsets_at(0.75), s.breakpoints()
     ({'a': (5.0, 0.0)}, {'a': (10.0, 5.0)}, [0.0, 0.5, 1.0])
