@@ -64,7 +64,7 @@ class Step:
     ({'sketch_word': 'a b^-1'}, None, 'Press w')
     >>> drawn = lesson_progress([(Word.parse("a"), 1)], None, [], [], None, sketch_letters=[("a",)])
     >>> step.met(drawn), step.miss(drawn)
-    (False, "not yet: your path crossed a's ray once (a) and its word is a: ... Hint: once you have crossed ...")
+    (False, "not yet: your path crossed a's ray once (a) and its word is a, but the step asks for a b^-1. Hint: ...")
     >>> step.feedback(lesson_progress([(Word.parse("a b^-1"), 2)], None, [], [], None, sketch_letters=[("a", "b^-1")]))
     "your path crossed a's ray once and b's ray once (a b^-1) and its word is a b^-1: well done"
     """

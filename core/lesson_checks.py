@@ -168,9 +168,9 @@ class Check:
         if self.closed and not (p.sketch_closed and p.sketch_closed[-1]):
             return "the path does not end where it started: close the loop"
         if word != self.word:
-            return f"its word is {shown_word(word)}, the step asks for {shown_word(self.word)}"
+            return f"the step asks for {shown_word(self.word)}"  # the phrase before it says the word
         if n < self.min_crossings:
-            return f"its word is right but it crossed only {n} of the {self.min_crossings} rays asked for"
+            return f"it crossed only {n} of the {self.min_crossings} rays asked for"
         return None
 
     def _sketch_phrase(self, p: Progress) -> str:
@@ -216,7 +216,7 @@ class Check:
         """Why the student's latest attempt does not meet the check yet (None: nothing to say)."""
         if self.kind == "sketch_word":
             why = self._sketch_problem(p)
-            return None if why is None or not p.sketch_words else f"{self._sketch_phrase(p)}: {why}"
+            return None if why is None or not p.sketch_words else f"{self._sketch_phrase(p)}, but {why}"
         if self.kind == "compare" and p.comparison is not None and not self.met(p):
             homotopic, homologous = p.comparison
             said = "homotopic" if homotopic else "homologous but not homotopic" if homologous else \

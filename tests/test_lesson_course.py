@@ -59,6 +59,8 @@ def test_near_misses_do_not_meet_the_step_and_say_why(name, index):
     miss = steps[index].miss(p)
     if steps[index].check.kind in ("sketch_word", "compare"):
         assert miss is not None and miss.startswith("not yet: ")
+        said = miss.split(". Hint:")[0]
+        assert said.count("its word is") <= 1, miss  # 'its word is a: its word is a, the step asks ...'
         if steps[index].hint:
             assert steps[index].hint in miss
 
