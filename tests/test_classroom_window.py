@@ -188,6 +188,36 @@ def test_sketch_modes_help_beside_a_lesson_is_read_whole_on_a_projector():
     assert app.painted.cut == []
 
 
+def test_explore_modes_help_in_a_lesson_is_never_cut_on_a_projector():
+    """lesson-1-words on a 1280 x 720 projector, h in explore mode, before and after a step's long
+    feedback: every row of the help is drawn (the help came after the lesson and lost its last
+    rows, 'i' and 'q', then 'p' 'h' 'i' 'q'); the lesson below it gives way instead."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
+    from cablebot.sandbox.model.modes import help_rows
+    from tests.lesson_course import SOLUTIONS
+
+    app = App(load_level("lesson-1-words"), headless=True, recompute="sync", physics=False, projector=True,
+              size=(1280, 720))
+    try:
+        first = [step for kind, arg in SOLUTIONS["lesson-1-words"][0] if kind != "action" for step in
+                 (_drag_steps(arg) if not isinstance(arg, str) else [])]
+        for script in ([{"do": "key", "key": "h"}],
+                       [{"do": "key", "key": "h"}, {"do": "key", "key": "w"}, *first, {"do": "key", "key": "x"},
+                        {"do": "key", "key": "h"}]):
+            run_script(app, script)
+            app.frame(events=[])
+            c = _Recorder()
+            from cablebot.sandbox.app.side import draw_side
+
+            painted = draw_side(app, c, app.scene())
+            assert app.show_help and "info" not in painted.cut, painted.cut
+            drawn = " ".join(c.texts)
+            assert all(f"{k}: " in drawn for k, _what in help_rows("explore")), drawn
+    finally:
+        app.close()
+
+
 def test_compares_verdict_stays_in_the_message_panel_until_the_next_action(make_app):
     """Issue 22: the verdict is the lesson's key sentence; frames, recomputes and the clock do not
     overwrite it (the diagnostics have their own corner), the next action does."""

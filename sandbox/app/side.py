@@ -85,12 +85,12 @@ def side_sections(app: Any, scene: Any) -> list[Section]:
         out.append(Section("info", [title]))
     if app.message:
         out.append(Section("message", [app.message]))
+    if app.show_help:  # asked for now, so never cut: ahead of the lesson, which gives way below it
+        out.append(Section("info", [f"{k}: {what}" for k, what in help_rows(mode)], title=f"{mode} mode: keys"))
     lesson = app.model.lesson
     if lesson is not None:
         lines = [line for line in lesson.lines() if line != app.message]  # the message says it already
         out.append(Section("lesson", lines, title=app.level.title))
-    if app.show_help:
-        out.append(Section("info", [f"{k}: {what}" for k, what in help_rows(mode)], title=f"{mode} mode: keys"))
     if getattr(app, "show_info", False) and app.level.description:
         out.append(Section("info", [app.level.description], title="about this level"))
     pad = app.model.sketch
