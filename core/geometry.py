@@ -83,4 +83,4 @@ def polyline_length(points: Sequence[Point]) -> float:
     >>> polyline_length([(0, 0), (3, 4), (3, 10)])
     11.0
     """
-    return sum(math.dist(points[i], points[i + 1]) for i in range(len(points) - 1))
+    return float(sum(math.dist(points[i], points[i + 1]) for i in range(len(points) - 1)))

@@ -130,3 +130,19 @@ def test_the_widget_redraws_with_the_hovered_cable_in_a_box_over_the_room():
         assert w.draws == before + 1  # the same cable: no redraw
     finally:
         w.controller.close()
+
+
+def test_with_a_friction_the_hover_gives_the_capstan_range_in_numbers(fig7):
+    """With the wrench layer's mu set, the panel says e^(+-mu theta) as numbers (it printed
+    'T e^(-0.680 mu)' whatever mu the load named)."""
+    from cablebot.core import MOVE, Limits
+
+    c = fig7
+    c.set_load(Limits(0.0, 100.0), 0.3, MOVE)
+    a, b = c.planned_cables()[1][:2]
+    c.move(((a[0] + 3 * b[0]) / 4, (a[1] + 3 * b[1]) / 4))
+    line = c.scene().cable_panel[2]
+    theta = float(re.search(r"\(([\d.]+) rad\)", line)[1])
+    lo, hi = (float(x) for x in re.search(r"holds T with ([\d.]+) T \.\. ([\d.]+) T", line).groups())
+    assert "mu 0.3" in line and "e^(" not in line
+    assert (lo, hi) == pytest.approx((math.exp(-0.3 * theta), math.exp(0.3 * theta)), abs=2e-3)

@@ -310,3 +310,20 @@ def test_statics_map_without_a_load_is_the_windows_map(capsys):
     tensions in [0, inf]: every margin infinite, one flat colour, a legend of 'up to 1')."""
     code, out, _ = run(capsys, "statics", "paper-fig7", "--map", "--step", "4")
     assert code == 0 and "winch tensions in [0, 1]" in out
+
+
+def test_statics_map_json_says_the_limits_and_friction_it_used(capsys):
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--map", "--step", "4", "--json")
+    doc = json.loads(out)
+    assert code == 0 and (doc["tension_min"], doc["tension_max"], doc["mu"]) == (0.0, 1.0, 0.0)
+    code, out, _ = run(capsys, "statics", "paper-fig7", "--map", "--step", "4", "--json", "--mass", "5", "--mu", "0.2")
+    doc = json.loads(out)
+    assert (doc["tension_min"], doc["tension_max"], doc["mu"]) == (0.0, None, 0.2)  # no upper limit: null
+
+
+def test_tour_csv_times_carry_no_rounding_noise(capsys, tmp_path):
+    out = tmp_path / "t.csv"
+    code, _, _ = run(capsys, "tour", "paper-fig15", "--dt", "0.1", "--csv", str(out))
+    times = [row["t"] for row in csv.DictReader(out.open())]
+    ticks = times[:-1]  # the last sample is the arrival, not a multiple of dt
+    assert code == 0 and "0.3" in ticks and all(len(t) < 12 for t in ticks), [t for t in ticks if len(t) >= 12]

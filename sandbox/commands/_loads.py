@@ -109,6 +109,15 @@ def map_json(fmap: Any) -> dict[str, Any]:
             "step": fmap.step, "levels": fmap.levels, "samples": fmap.samples}
 
 
+def limits_json(limits: Limits, mu: float | Mapping[str, float]) -> dict[str, Any]:
+    """The winch limits and the friction a map was made with (``null`` for no upper limit)."""
+    def finite(v: Any) -> Any:
+        return [finite(x) for x in v] if isinstance(v, tuple) else (None if math.isinf(v) else float(v))
+
+    return {"tension_min": finite(limits.t_min), "tension_max": finite(limits.t_max),
+            "mu": dict(mu) if isinstance(mu, Mapping) else float(mu)}
+
+
 def check_mu(level: Level, mu: float | Mapping[str, float]) -> None:
     if isinstance(mu, Mapping):
         unknown = sorted(set(mu) - set(level.environment.ids))
@@ -138,7 +147,8 @@ def write_tour_csv(samples: Any, holds: list[Any], path: str) -> str:
         out = csv.writer(f)
         out.writerow([*head, "held", "capacity_margin", "crossings"])
         for s, h in zip(samples, holds):
-            cells: list[Any] = [repr(s.t), repr(s.robot[0]), repr(s.robot[1])]
+            # times are k * dt: 3 * 0.1 prints 0.30000000000000004, so the clock is written to 1e-9 s
+            cells: list[Any] = [repr(round(s.t, 9)), repr(s.robot[0]), repr(s.robot[1])]
             for c, hc in zip(s.cables, h.cables):
                 cells += [repr(c.length), repr(c.length_rate), "" if hc.tension is None else repr(hc.tension)]
             cells += [int(h.feasible), repr(h.capacity_margin),

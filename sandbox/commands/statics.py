@@ -17,7 +17,17 @@ from cablebot.core import HOLD, MOVE, Level, Limits, WorkspaceMotion
 
 from ..progress import wrote
 from ._common import UsageError, add_level_arg, bounded_number, open_level, output_file, point_arg, print_json
-from ._loads import add_load_args, area_line, check_mu, limits_of, limits_text, map_json, map_limits, sampling_text
+from ._loads import (
+    add_load_args,
+    area_line,
+    check_mu,
+    limits_json,
+    limits_of,
+    limits_text,
+    map_json,
+    map_limits,
+    sampling_text,
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -112,7 +122,8 @@ def _run_map(level: Level, motion: WorkspaceMotion, name: str, index: int | None
 
         wrote(write_heat_map(level, motion, m, index, args.output, limits_text(limits, args.mu, mode)))
     if args.json:
-        print_json({"workspace": index, **map_json(m), "force": list(limits.force), "mode": mode})
+        print_json({"workspace": index, **map_json(m), "force": list(limits.force), "mode": mode,
+                    **limits_json(limits, args.mu)})
         return 0
     print(area_line(name, m))
     print(f"  {limits_text(limits, args.mu, mode)}")

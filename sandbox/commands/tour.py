@@ -118,7 +118,7 @@ def plan_json(plan: TourPlan, holds: list[Any] | None = None) -> dict[str, Any]:
 
 def _sample_json(s: Any, h: Any) -> dict[str, Any]:
     out: dict[str, Any] = {
-        "t": float(s.t),
+        "t": round(float(s.t), 9),  # k * dt, written without its rounding noise (0.30000000000000004)
         "robot": rounded([s.robot])[0],
         "cables": [{"length": float(c.length), "velocity": float(c.velocity), "word": str(c.word),
                     "points": rounded(c.points)} for c in s.cables],

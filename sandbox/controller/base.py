@@ -228,7 +228,8 @@ class ControllerBase:
         i = self.hovered
         if i is None:
             return ()
-        return cable_lines(self.model.env, self.planned_cables(), i, words[i] if i < len(words) else "")
+        return cable_lines(self.model.env, self.planned_cables(), i, words[i] if i < len(words) else "",
+                           self.wrench.mu)
 
     def graph(self) -> Any:
         """The visibility graph (§II-A) when its layer is on, rebuilt only when the scene changed."""

@@ -13,7 +13,7 @@ many links, so the lines describe the tour's planned cables at that moment.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from cablebot.core import Environment, Point, cable_wraps, cables_cross
 
@@ -40,8 +40,14 @@ def hovered_cable(cables: Sequence[Sequence[Point]], at: Point | None, radius: f
     return where
 
 
-def cable_lines(env: Environment, cables: Sequence[Sequence[Point]], i: int, word: str) -> tuple[str, ...]:
-    """What the panel says about cable ``i`` (robot first) whose h-signature word is ``word``."""
+def _mu_text(mu: float | Mapping[str, float]) -> str:
+    return ",".join(f"{k}={v:g}" for k, v in mu.items()) if isinstance(mu, Mapping) else f"{float(mu):g}"
+
+
+def cable_lines(env: Environment, cables: Sequence[Sequence[Point]], i: int, word: str,
+                mu: float | Mapping[str, float] = 0.0) -> tuple[str, ...]:
+    """What the panel says about cable ``i`` (robot first) whose h-signature word is ``word``; with a
+    friction ``mu`` (the wrench layer's) the capstan range in numbers, else in terms of mu."""
     w = cable_wraps(env, cables[i])
     theta = w.wrap_angle
     corners = [f"{x.obstacle}#{x.corner + 1} at ({x.point[0]:.1f}, {x.point[1]:.1f}): {math.degrees(x.angle):.1f} deg"
@@ -50,9 +56,12 @@ def cable_lines(env: Environment, cables: Sequence[Sequence[Point]], i: int, wor
                for x in w.wraps]
     (ax, ay), (bx, by) = w.free_segment
     crossed = sorted({b if a == i else a for a, b in cables_cross(cables) if i in (a, b)})
-    friction = (f"    wrap angle theta {math.degrees(theta):.1f} deg ({theta:.3f} rad): its winch holds robot-side "
-                f"tension T with T e^(-{theta:.3f} mu) .. T e^({theta:.3f} mu), hauls T e^({theta:.3f} mu)"
-                if corners else
+    k = w.friction_exponent(mu)
+    capstan = (f"with mu {_mu_text(mu)} it holds T with {math.exp(-k):.3f} T .. {math.exp(k):.3f} T, "
+               f"hauls {math.exp(k):.3f} T" if k > 0 else
+               f"it holds T with T e^(-{theta:.3f} mu) .. T e^({theta:.3f} mu), hauls T e^({theta:.3f} mu)")
+    friction = (f"    wrap angle theta {math.degrees(theta):.1f} deg ({theta:.3f} rad): for robot-side tension T "
+                f"its winch {capstan}" if corners else
                 "    wrap angle 0: no capstan friction, the winch pulls the robot-side tension T")
     return (
         f"cable b{i + 1}: {word or '(empty)'}",
