@@ -261,3 +261,31 @@ def test_the_legend_leaves_out_the_chosen_workspace_under_a_heat_map(fig7_heat):
     without = [text for _, _, text in legend(scene, DEFAULT_LAYERS)]
     assert "chosen workspace" in without and "chosen workspace" not in with_heat
     assert "other workspaces" in with_heat and "load not held" in with_heat
+
+
+def test_a_short_info_panel_keeps_the_heat_maps_key(capsys):
+    """On a 1280 x 720 projector with a load the room's info panel has room for two legend rows:
+    they are the heat map's key (margin high, near 0, not held), not the workspaces' fills
+    (grey and dark blue went unexplained)."""
+    from cablebot.core import MOVE, Limits, load_force
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
+    from cablebot.sandbox.render.canvas import RecordingCanvas
+    from cablebot.sandbox.render.scene import draw_scene
+
+    app = App(load_level("paper-fig7"), headless=True, recompute="sync", physics=False, projector=True,
+              size=(1280, 720))
+    try:
+        app.controller.set_load(Limits(1.0, 100.0, load_force(10.0)), 0.0, MOVE)
+        run_script(app, [{"do": "wait", "until": "idle"}])
+        canvas = RecordingCanvas(app.view)
+        draw_scene(canvas, app.scene(), app.controller.shown_layers())
+        texts = [c.args["text"] for c in canvas.calls if c.op == "text"]
+        first = [w for _k, _c, w in legend(app.scene(), app.controller.shown_layers())][:3]
+    finally:
+        app.close()
+    # the key first: a panel cut short (a long status, a smaller window) drops the rest, not it
+    assert first[0].startswith("capacity margin up to") and first[1:] == ["margin near 0: at the limits",
+                                                                           "load not held"]
+    assert any(t.startswith("capacity margin up to") for t in texts)
+    assert "margin near 0: at the limits" in texts and "load not held" in texts, texts

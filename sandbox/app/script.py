@@ -178,7 +178,9 @@ def _wait(app: Any, step: Mapping[str, Any]) -> Iterator[list[Any]]:
         raise ScriptError(f"step {dict(step)}: 'until' is 'idle' or 'tour_end'")
     for _ in range(MAX_WAIT_FRAMES):
         whatif = getattr(app, "whatif", None)  # the design what-if's heat strip and sweep count too
-        busy = app.controller.wrench.busy  # and the wrench layer's map
+        c = app.controller
+        c.wrench.heat(c.model, "wrench" in c.layers)  # the map is asked for by a frame: ask, so its making counts
+        busy = c.wrench.busy  # and the wrench layer's map
         if until == "idle" and not app.model.pending and not (whatif is not None and whatif.busy) and not busy:
             return
         if until == "tour_end" and (app.playback is None or app.playback.finished):

@@ -399,13 +399,13 @@ def legend(s: Scene, layers: frozenset[str] | set[str]) -> list[LegendItem]:
     """What each kind of mark in the picture means (only the kinds that are drawn)."""
     items: list[LegendItem] = []
     heat = "wrench" in layers and s.heat is not None
+    if heat:  # first: a short panel keeps its first rows, and a heat map means nothing without its key
+        items.extend(heat_legend(s.heat))
     if "workspaces" in layers and s.workspaces:
         if s.highlight is not None and not (heat and s.heat.fills):  # the heat map covers the chosen one
             items.append(("fill", over_white(HIGHLIGHT_FILL), "chosen workspace"))
         if len(s.workspaces) > 1:
             items.append(("fill", over_white(WORKSPACE_FILL), "other workspaces"))
-    if heat:
-        items.extend(heat_legend(s.heat))
     if "rays" in layers and s.environment.obstacles:
         items.append(("dashed", MUTED, "ray: crossing it writes a letter"))
     if "cables" in layers and s.cables:
