@@ -68,6 +68,18 @@ class SearchBudget(Budget):
     for the whole process (a ceiling, where :class:`~cablebot.core.enumeration.Budget` counts the
     growth of the peak); ``None``: no limit.
 
+    Parameters
+    ----------
+    seconds : float or None
+        Wall-clock seconds the run may take (None: no limit).
+    megabytes : float or None
+        Ceiling on the whole process's resident memory, in megabytes of 2**20 bytes (None: no limit).
+
+    Raises
+    ------
+    WorkspaceError
+        A limit that is given but not positive.
+
     Examples
     --------
     >>> from cablebot.core import SearchBudget, best_workspaces_in, load_level
@@ -115,6 +127,15 @@ class SearchGuard(_EnumerationGuard):
 class Ranked:
     """One of the best workspaces: its boundary and its objective ``value`` (area or expected area).
 
+    Parameters
+    ----------
+    boundary : Boundary
+        The workspace.
+    value : float
+        Its objective value: the area (``"area"``, ``"cover-tasks"``) or the expected area (``"expected-area"``).
+    expectation : Expectation or None
+        The :class:`~cablebot.core.reconfigure.Expectation` behind ``value`` for ``"expected-area"``; None otherwise.
+
     Examples
     --------
     >>> from cablebot.core import best_workspaces_in, load_level
@@ -139,6 +160,30 @@ class Ranked:
 @dataclass(frozen=True)
 class BestReport:
     """What a run knows: the best ``k`` so far, and a bound no other workspace can exceed.
+
+    Parameters
+    ----------
+    best : tuple of Ranked
+        The best ``k`` workspaces so far, best first.
+    bound : float
+        No valid workspace outside ``best`` has a larger objective value (admissible).
+    complete : bool
+        Proven: ``best`` is the head of the full list.
+    stopped : str or None
+        The limit that ended the run early (``"the time budget"``, ``"the memory budget"``, ``"cancelled"``,
+        ``"the join's row limit"``); None otherwise.
+    checked : int
+        Choices (one class per anchor pair) whose geometry was checked (crossings, tasks).
+    length : float
+        Every valid workspace no longer than this has been considered.
+    limit : float
+        The run's length limit L.
+    seconds : float
+        Wall-clock seconds since the run started.
+    classes : tuple of int
+        Classes found so far per anchor pair (pair ``i`` runs from anchor ``i`` to ``i + 1``, from 0).
+    new : tuple of Ranked
+        Workspaces that entered the best ``k`` since the previous report.
 
     Examples
     --------
@@ -239,6 +284,15 @@ class Judge:
 @dataclass(frozen=True)
 class BestResult:
     """The outcome of a run: the best workspaces, whether that is proven, and the last report.
+
+    Parameters
+    ----------
+    best : list of Ranked
+        The best workspaces found, best first (at most ``k``).
+    complete : bool
+        Proven: ``best`` is the head of the full list (the last report's ``complete``).
+    report : BestReport
+        The run's last report (bound, gap, why it stopped).
 
     Examples
     --------

@@ -46,6 +46,17 @@ class Boundary:
     ``ring`` lists the loop's vertices in order without repeating the first; ``area`` is the
     shoelace area (§III-H), always non-negative.
 
+    Parameters
+    ----------
+    paths : tuple of HomotopyPath
+        ``paths[i]`` runs from anchor ``i`` to anchor ``i + 1`` (mod n, numbering from 0).
+    length : float
+        The loop's length, the sum of the paths' lengths.
+    ring : tuple of (float, float)
+        The loop's vertices in order, the first not repeated.
+    area : float
+        The shoelace area enclosed (§III-H), non-negative.
+
     Examples
     --------
     >>> from cablebot.core import boundary_from_cables, load_level

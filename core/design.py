@@ -120,6 +120,46 @@ class DesignProblem:
     serve ``"cover-tasks"``, ``scenarios`` ``"expected-area"``; ``min_area`` bounds
     ``"cable-length"`` designs from below (a workspace of no area needs no cable).
 
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    n_anchors : int
+        Winches in each design, the fixed ones included (at least 2).
+    limit : float
+        The length limit L on a workspace's boundary (positive).
+    objective : str
+        ``"area"``, ``"expected-area"``, ``"cover-tasks"``, ``"cable-length"`` or ``"feasible-area"``.
+    fixed : tuple of (float, float)
+        Wall points every design keeps as anchors.
+    walls : tuple of str
+        The walls the free anchors may sit on, of ``"bottom"``, ``"right"``, ``"top"``, ``"left"``.
+    tasks : tuple of (float, float)
+        Task points for ``"cover-tasks"`` (§IV-B).
+    scenarios : tuple of Scenario
+        Potential obstacle motions for ``"expected-area"`` (§IV-C).
+    clockwise : bool
+        List each design's anchors clockwise along the walls (the paper's way); False: anticlockwise.
+    min_area : float
+        ``"cable-length"``: the least area the largest workspace must have.
+    wrench : Limits or None
+        ``"feasible-area"``: winch tension limits and the load (None: ``Limits()``).
+    mu : float or mapping of str to float
+        ``"feasible-area"``: capstan friction on wrapped corners, one coefficient or one per obstacle id.
+    mode : str
+        ``"feasible-area"``: ``"move"`` or ``"hold"`` tension bounds (:mod:`cablebot.core.wrench`).
+    map_step : float
+        ``"feasible-area"``: the map's coarse cell size (level units).
+    placement_budget : SearchBudget or None
+        Seconds and resident memory one placement's search may take (None: no limit).
+
+    Raises
+    ------
+    DesignError
+        An unknown objective or wall, a limit that is not positive, fewer than two anchors, too many
+        or repeated fixed anchors, a fixed anchor off the walls, ``"cover-tasks"`` without tasks or
+        ``"expected-area"`` without scenarios.
+
     Examples
     --------
     >>> from cablebot.core import DesignProblem, Environment
@@ -243,6 +283,21 @@ class Evaluation:
 
     ``value`` is ``None`` when the candidate is infeasible (``note`` says why); ``boundary`` is
     the workspace attaining the value (``None`` when there is none).
+
+    Parameters
+    ----------
+    free : tuple of float
+        Perimeter parameters of the free anchors (anticlockwise from ``(0, 0)``).
+    anchors : tuple of (float, float)
+        All the design's anchors, fixed and free, in the problem's direction.
+    value : float or None
+        The objective's value; None when the candidate is infeasible or unscored.
+    boundary : Boundary or None
+        The workspace behind ``value`` (None when there is none).
+    note : str
+        Why the candidate is infeasible or has no workspace (``""`` otherwise).
+    stopped : bool
+        The placement's search ran out of ``DesignProblem.placement_budget``.
 
     Examples
     --------

@@ -44,6 +44,21 @@ class DesignResult:
     a placement's own search ran out of ``DesignProblem.placement_budget`` (that placement is
     unscored, ``Evaluation.stopped``).
 
+    Parameters
+    ----------
+    problem : DesignProblem
+        The problem searched.
+    best : tuple of Evaluation
+        The ``top`` best designs, best first.
+    landscape : tuple of Evaluation
+        Every candidate evaluated, in order: the grid, then the refinement steps.
+    stages : tuple of str
+        What each stage did (``"grid step 2.5: 14 placements"``).
+    complete : bool
+        False when the budget cut the search short or a placement's search ran out of its own.
+    seconds : float
+        Wall-clock seconds the search took.
+
     Examples
     --------
     >>> from cablebot.core import DesignProblem, Environment, design_search

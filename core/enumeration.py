@@ -52,6 +52,18 @@ _POLL = 256  # loop iterations between checks of the clock, the memory and the c
 class Budget:
     """Limits of one run: wall-clock ``seconds`` and growth of the peak memory in ``megabytes``.
 
+    Parameters
+    ----------
+    seconds : float or None
+        Wall-clock seconds the run may take (None: no limit).
+    megabytes : float or None
+        Growth of the process's peak resident memory the run may take, in megabytes (None: no limit).
+
+    Raises
+    ------
+    WorkspaceError
+        A limit that is given but not positive.
+
     Examples
     --------
     >>> from cablebot.core import Budget, enumerate_workspaces, load_level
@@ -78,6 +90,27 @@ class Budget:
 @dataclass(frozen=True)
 class Progress:
     """One report of a run: what is known so far, and the workspaces ``new`` since the last one.
+
+    Parameters
+    ----------
+    classes : tuple of int
+        Untangled classes found so far per anchor pair (pair ``i`` runs from anchor ``i`` to ``i + 1``, from 0).
+    pairs_done : int
+        Pairs whose classes are all known up to the current step's length.
+    found : int
+        Valid workspaces streamed so far.
+    length : float
+        Every valid workspace no longer than this has been streamed.
+    limit : float
+        The run's length limit L.
+    seconds : float
+        Wall-clock seconds since the run started.
+    new : tuple of Boundary
+        Workspaces found since the previous report.
+    complete : bool
+        Every valid workspace within ``limit`` has been streamed.
+    stopped : str or None
+        ``"budget"`` or ``"cancelled"`` when the run ended early; None otherwise.
 
     Examples
     --------
@@ -134,6 +167,15 @@ class Progress:
 @dataclass(frozen=True)
 class Enumeration:
     """The outcome of a run: the workspaces found, largest first, and whether that is all of them.
+
+    Parameters
+    ----------
+    workspaces : list of Boundary
+        The valid workspaces found, largest first (:meth:`Boundary.sort_key`).
+    complete : bool
+        Whether that is every valid workspace within the limit.
+    progress : EnumerationProgress
+        The run's last report (its ``new`` emptied).
 
     Examples
     --------

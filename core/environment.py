@@ -27,6 +27,15 @@ class Obstacle:
     ``id`` is its letter in the h-signature words, ``rep`` its representative point (strictly
     inside), from which its ray goes up.
 
+    Parameters
+    ----------
+    id : str
+        Its letter in the h-signature words (an identifier).
+    points : tuple of (float, float)
+        The polygon's corners, counter-clockwise (:meth:`make` orders them; the constructor keeps them as given).
+    rep : (float, float)
+        The representative point, strictly inside, from which the obstacle's ray goes vertically up.
+
     Examples
     --------
     >>> from cablebot.core import Obstacle
@@ -63,6 +72,15 @@ class Obstacle:
 @dataclass(frozen=True)
 class Environment:
     """Bounds and obstacles.  Obstacle order fixes the 1-based letter codes used internally.
+
+    Parameters
+    ----------
+    width : float
+        The room's width (level units): the rectangle is ``[0, width] x [0, height]``.
+    height : float
+        The room's height (level units).
+    obstacles : tuple of Obstacle
+        The obstacles (§II); their order fixes the letter codes.
 
     Examples
     --------

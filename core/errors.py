@@ -8,6 +8,11 @@ __all__ = ["CablebotError", "InvalidLevelError", "NoPathError", "InvalidWordErro
 class CablebotError(Exception):
     """Base class of every error raised on purpose by cablebot.
 
+    Parameters
+    ----------
+    message : str
+        What went wrong, the exception's text.
+
     Examples
     --------
     >>> from cablebot.core import CablebotError, load_level
@@ -21,6 +26,13 @@ class CablebotError(Exception):
 
 class InvalidLevelError(CablebotError, ValueError):
     """A level (or environment) is malformed; ``field`` names where, ``reason`` says why.
+
+    Parameters
+    ----------
+    field : str
+        Where: the level field (``"anchors"``, ``"cables[0][2]"``; ``""`` for the file as a whole).
+    reason : str
+        Why it is malformed; the message is ``"field: reason"`` (``reason`` alone when ``field`` is empty).
 
     Examples
     --------
@@ -45,6 +57,11 @@ class InvalidLevelError(CablebotError, ValueError):
 class InvalidWordError(CablebotError, ValueError):
     """A word could not be parsed or names an unknown obstacle.
 
+    Parameters
+    ----------
+    message : str
+        What cannot be read, or the unknown obstacle.
+
     Examples
     --------
     >>> from cablebot.core import Environment, Obstacle, Word
@@ -62,6 +79,11 @@ class InvalidWordError(CablebotError, ValueError):
 
 class NoPathError(CablebotError):
     """No path exists for the request (disconnected free space, point inside an obstacle, ...).
+
+    Parameters
+    ----------
+    message : str
+        Why there is no path.
 
     Examples
     --------

@@ -63,6 +63,17 @@ class Leaf(NamedTuple):
 class MarginField:
     """Capacity margins at many poses of one workspace at once (module docstring).
 
+    Parameters
+    ----------
+    motion : WorkspaceMotion
+        The workspace and its cable tracker (§V-B).
+    limits : Limits
+        Winch tension limits and the load on the robot.
+    mu : float or mapping of str to float
+        Capstan friction over wrapped corners: one coefficient, or one per obstacle id (the others 0).
+    mode : str
+        ``"move"`` (winches haul and pay out) or ``"hold"`` (holding still) tension bounds (``core.wrench``).
+
     Examples
     --------
     >>> from cablebot.core import Limits, MarginField, WorkspaceMotion, boundary_from_cables, load_force, load_level
@@ -159,6 +170,30 @@ class FeasibleMap:
     """The sampled map: coarse cells (``origin``, ``step``, ``margin`` and ``feasible`` per cell, ``nan``
     and ``False`` outside the workspace), the workspace's exact ``area``, the ``feasible_area`` estimate
     and its ``error`` bound (module docstring); ``samples`` poses were evaluated.
+
+    Parameters
+    ----------
+    origin : (float, float)
+        Lower-left corner of the coarse grid (that of the workspace's bounding box).
+    step : float
+        The coarse cells' side (level units).
+    margin : numpy.ndarray
+        ``(ny, nx)`` capacity margins at the coarse cells' samples, ``margin[j, i]`` for the cell with
+        lower-left corner ``origin + (i, j) * step``; ``nan`` outside the workspace.
+    feasible : numpy.ndarray of bool
+        ``(ny, nx)`` wrench feasibility of the coarse cells, indexed like ``margin``; False outside.
+    area : float
+        The workspace's exact area.
+    feasible_area : float
+        The estimate: the areas inside the workspace of the feasible cells after refinement.
+    error : float
+        The error bound: the area of the finest cells still on the feasible part's edge.
+    samples : int
+        Poses evaluated, the refinement's included.
+    levels : int
+        How many times cells on the edge were to be split in four.
+    leaves : list of Leaf
+        The refined map's cells, each with its sample point, area, feasibility and margin.
 
     Examples
     --------

@@ -72,6 +72,16 @@ def _short(token: str) -> str:
 class Word:
     """A freely reduced word; letters are ``(id, ±1)`` pairs.  Immutable and hashable.
 
+    Parameters
+    ----------
+    letters : iterable of (str, int)
+        ``(obstacle id, +1 or -1)`` pairs, in order; the word is reduced on construction.
+
+    Raises
+    ------
+    InvalidWordError
+        An exponent other than +1 or -1.
+
     Examples
     --------
     >>> from cablebot.core import Word

@@ -56,6 +56,17 @@ def _fields(text: str) -> list[str]:
 class Step:
     """A text, a check, optionally a hint and a cable whose next word the student predicts.
 
+    Parameters
+    ----------
+    text : str
+        What the student reads; ``{action}`` names a control (:meth:`render`).
+    check : Check
+        The predicate over what the student has done (``LessonProgress``) that the step asks for.
+    predict : int or None
+        The cable (counted from 1: ``b1``) whose next word the student predicts first; None: no prediction.
+    hint : str
+        Shown after an attempt that misses (``""``: none).
+
     Examples
     --------
     >>> from cablebot.core import Word, lesson_progress, load_level
@@ -120,6 +131,13 @@ class Step:
 @dataclass(frozen=True)
 class Lesson:
     """A level's teaching steps, taken in order, and the lesson a course takes next.
+
+    Parameters
+    ----------
+    steps : tuple of Step
+        The teaching steps, in order.
+    next : str or None
+        The name of the level a course takes next (None: the last one).
 
     Examples
     --------

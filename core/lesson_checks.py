@@ -88,6 +88,37 @@ class Progress:
     ``cablebot.core`` exports it as ``LessonProgress``; front ends build it with
     :func:`cablebot.core.lesson.lesson_progress`.
 
+    Parameters
+    ----------
+    sketch_words : tuple of Word
+        Reduced words of the finished sketches, the latest last.
+    sketch_crossings : tuple of int
+        Each finished sketch's number of ray crossings before reduction.
+    workspace_area : float or None
+        The highlighted workspace's area (None: none highlighted).
+    ray_crossings : tuple of (str, str)
+        ``(obstacle, ray owner)`` for every ray a representative point crossed this step (§IV-C).
+    cable_words : tuple of Word
+        The cables' words now, cable ``b1`` first (index 0).
+    prediction : Word or None
+        The word the student predicted for the step's cable (None: none typed).
+    sketch_letters : tuple of tuple of str
+        Each finished sketch's raw letters in crossing order (``("a", "a^-1")``).
+    sketch_closed : tuple of bool
+        Whether each finished sketch ends where it started (a loop).
+    comparison : (bool, bool) or None
+        The last comparison's ``(homotopic, homologous)``; None before any, or after a new sketch.
+    taut_word : Word or None
+        The word of the sketch last pulled taut (None: none pulled since the last sketch).
+    workspace_count : int or None
+        How many valid workspaces the limit L allows (None while they are being computed).
+    tasks : int
+        How many task points the scene has (placed so far).
+    tour_done : bool
+        Whether a tour has been played to its end.
+    workspace_words : tuple of Word or None
+        The highlighted workspace's side words, ``c1 -> c2`` first (None: none highlighted).
+
     Examples
     --------
     >>> from cablebot.core import LessonProgress, load_level

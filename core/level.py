@@ -63,6 +63,37 @@ _OPTIONAL = ("title", "description", "robot", "cables", "tasks", "limit", "scena
 class Level:
     """A validated scene (docs/design.md §6).  Build it with :func:`parse_level` or :func:`load_level`.
 
+    Parameters
+    ----------
+    name : str
+        The level's name.
+    title : str
+        Its title for people (``""``: none).
+    description : str
+        What the level shows (``""``: none).
+    environment : Environment
+        The room and its obstacles (§II).
+    anchors : tuple of (float, float)
+        The control points on the walls (§III), in order along them (either direction).
+    robot : (float, float) or None
+        The robot's position (§IV-A); None: no robot.
+    cables : tuple of tuple of (float, float)
+        Cable ``i`` as a polyline from the robot to ``anchors[i]`` (numbering from 0); one per anchor, or none.
+    tasks : tuple of (float, float)
+        Task points (§IV-B).
+    limit : float or None
+        The cable-length limit L (Alg. 1); None: not set.
+    scenarios : tuple of Scenario
+        The potential obstacle configurations (§IV-C).
+    expect : mapping of str to object
+        Expected results, checked by the tests.
+    format : int
+        The level format (1, the only one).
+    lesson : Lesson or None
+        Teaching steps, when the level is a lesson.
+    mu : float or mapping of str to float
+        Capstan friction where the cables wrap corners: one coefficient, or one per obstacle id (the others 0).
+
     Examples
     --------
     >>> from cablebot.core import load_level
