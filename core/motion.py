@@ -73,6 +73,11 @@ TOLERANCE = 1e-7
 class OutsideWorkspaceError(CablebotError):
     """A start, goal, robot or task point lies outside the chosen workspace.
 
+    Parameters
+    ----------
+    message : str
+        Which point lies outside, and where.
+
     Examples
     --------
     >>> from cablebot.core import WorkspaceMotion, boundary_from_cables, load_level
@@ -102,6 +107,21 @@ class CableState:
     paper's ``v_c``: the projection of the robot's velocity on the direction from the robot to
     the control point, positive when the cable is reeled in, so ``d length / dt = -velocity``.
 
+    Parameters
+    ----------
+    anchor : int
+        The cable's index, which is its anchor's (0-based: people read ``b{anchor + 1}``).
+    points : tuple of (float, float)
+        The cable's polyline, robot -> anchor.
+    length : float
+        The cable's length (level units).
+    velocity : float
+        The paper's reel-in velocity ``v_c`` (level units per second), positive when the cable shortens.
+    control_point : (float, float)
+        The temporary control point: ``points[1]``, the bend nearest the robot (or the anchor).
+    word : Word
+        The cable's h-signature, robot -> anchor (default the empty word).
+
     Examples
     --------
     >>> from cablebot.core import WorkspaceMotion, boundary_from_cables, load_level
@@ -128,6 +148,15 @@ class CableState:
 @dataclass(frozen=True)
 class Sample:
     """The robot and all cables at time ``t``.
+
+    Parameters
+    ----------
+    t : float
+        Seconds since the motion started.
+    robot : (float, float)
+        The robot's position at ``t``.
+    cables : tuple of CableState
+        Every cable at ``t``, in anchor order.
 
     Examples
     --------
@@ -283,6 +312,22 @@ class WorkspaceMotion:
     (built with the anchors when omitted); query points are added to it only temporarily.
     ``self.polygon`` is the closed workspace, :func:`workspace_region`: the enclosed faces (the
     ``polygon`` argument, computed when omitted) and the spikes out to anchors.
+
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    paths : sequence of HomotopyPath
+        The boundary: ``paths[i]`` runs from anchor ``i`` to anchor ``i + 1`` (mod n, from 0).
+    graph : VisibilityGraph or None
+        The environment's visibility graph, with the anchors among its vertices (built when None).
+    polygon : shapely.Geometry or None
+        The region the boundary encloses, without the spikes (computed from ``paths`` when None).
+
+    Raises
+    ------
+    NoPathError
+        ``graph`` is omitted and an anchor is not a free point of ``env``.
 
     Examples
     --------
@@ -496,6 +541,16 @@ class CableTracker:
     vertices ``v`` that the robot sees inside the workspace.  One vectorised ``covers`` test per
     robot position replaces a graph insertion and one h-augmented search per cable; the tests
     check that both give the same cables.
+
+    Parameters
+    ----------
+    motion : WorkspaceMotion
+        The workspace: its polygon, anchors and tolerance give the in-workspace graph.
+
+    Raises
+    ------
+    OutsideWorkspaceError
+        An anchor lies outside the workspace's closed region.
 
     Examples
     --------

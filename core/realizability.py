@@ -37,6 +37,11 @@ class FoldedGraph:
 
     Built from the graph as it is (its query points included); vertex ids are the graph's.
 
+    Parameters
+    ----------
+    g : VisibilityGraph
+        The graph to fold, as it is (query points included); its vertex ids are kept.
+
     Examples
     --------
     An obstacle standing on the floor: a path between the bottom corners must pass over it.

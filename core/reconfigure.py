@@ -221,6 +221,23 @@ class Configuration:
     ``history[k]`` lists the words of all paths after stage ``k`` (Table I's rows); the current
     configuration has no stages and probability ``None``.
 
+    Parameters
+    ----------
+    name : str
+        The scenario's name (``"current"`` for the unmoved configuration).
+    probability : float or None
+        The scenario's probability; ``None`` for the current configuration.
+    environment : Environment
+        The obstacles at the end of the motion (unmoved for the current configuration).
+    stages : tuple of Stage
+        The motion's stages (:class:`Crossing` or :class:`Sweep`), in time order (§IV-C-2).
+    history : tuple of tuple of Word
+        ``history[k]``: every path's word after stage ``k`` (Table I's rows).
+    boundary : Boundary
+        The shortest paths in the revised classes, in the moved environment (Eq. (2)).
+    cable_lengths : tuple of float
+        Each cable's maximum length over the workspace (§IV-C-4); empty when not computed.
+
     Examples
     --------
     >>> from cablebot.core import level_expectations, load_level
@@ -415,6 +432,13 @@ def current_configuration(
 @dataclass(frozen=True)
 class Expectation:
     """A boundary, its deformations in every scenario, and its expected area (§IV-C-3).
+
+    Parameters
+    ----------
+    current : Configuration
+        The boundary in the unmoved environment.
+    scenarios : tuple of Configuration
+        Its deformation in each scenario, with the scenario's probability.
 
     Examples
     --------

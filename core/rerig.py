@@ -40,6 +40,15 @@ __all__ = [
 class Rerig:
     """Cable ``cable`` (a 0-based index; people read ``b{cable + 1}``) goes from class ``before`` to ``after``.
 
+    Parameters
+    ----------
+    cable : int
+        The cable's index (0-based: people read ``b{cable + 1}``).
+    before : Word
+        The cable's class in the rig, robot -> anchor.
+    after : Word
+        Its class at the tour's start, robot -> anchor.
+
     Examples
     --------
     >>> from cablebot.core import level_workspaces, load_level, workspace_rerig
@@ -70,6 +79,15 @@ class TasksOutsideError(OutsideWorkspaceError):
     ``tasks`` are the 0-based indices of the tasks outside it (the message names them from 1,
     ``t3 (40, 150)``); ``workspace`` is the cables' workspace's index in the list the tour was
     given (``None`` when it is not in that list, e.g. longer than the limit).
+
+    Parameters
+    ----------
+    message : str
+        The points outside (tasks numbered from 1) and the workspace that would hold them.
+    tasks : sequence of int
+        The 0-based indices of the tasks outside the cables' workspace (kept as a tuple).
+    workspace : int or None
+        The cables' workspace's 0-based index in the list the tour was given, ``None`` when not in it.
 
     Examples
     --------

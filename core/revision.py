@@ -51,6 +51,17 @@ class Crossing:
     ``along`` is the h-signature of the mover's trajectory relative to ``zeta_ray`` (§IV-C-2):
     ``ray^-1`` when the mover passes from the left of the ray to its right.
 
+    Parameters
+    ----------
+    time : float
+        When it happens, in the scenario's time ``[0, 1]``.
+    mover : str
+        Id of the obstacle whose representative point crosses.
+    ray : str
+        Id of the obstacle whose ray is crossed.
+    along : str
+        ``"ray^-1"`` (left to right) or ``"ray"`` (right to left), with the ray's id for ``ray``.
+
     Examples
     --------
     >>> from cablebot.core import Crossing, revised_word

@@ -27,6 +27,11 @@ __all__ = ["WorkspaceError", "anchor_ids", "check_anchors", "rig_graph"]
 class WorkspaceError(CablebotError):
     """A workspace request that cannot be served (bad anchors, cables or limit).
 
+    Parameters
+    ----------
+    message : str
+        What cannot be served, and why.
+
     Examples
     --------
     >>> from cablebot.core import Environment, anchor_ids, rig_graph

@@ -46,6 +46,15 @@ class Scenario:
     waypoints starts at offset ``(0, 0)``, reaches waypoint ``j`` at ``t = j / k`` and moves at
     constant velocity on each leg.  Obstacles not in ``moves`` stay put.
 
+    Parameters
+    ----------
+    name : str
+        The configuration's name (unique in a level).
+    probability : float
+        Its probability, in ``[0, 1]``.
+    moves : mapping of str to tuple of (float, float)
+        For each moving obstacle's id, its waypoint offsets ``(dx, dy)`` from its initial position.
+
     Examples
     --------
     >>> s = Scenario("p", 1.0, {"a": ((10.0, 0.0), (10.0, 10.0))})

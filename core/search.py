@@ -44,6 +44,17 @@ class HomotopyPath:
     ``word`` is its h-signature (start -> goal), ``length`` its Euclidean length, ``points`` the
     polyline and ``vertices`` the visibility graph's vertex ids along it.
 
+    Parameters
+    ----------
+    word : Word
+        The h-signature, start -> goal.
+    length : float
+        The Euclidean length (level units).
+    points : tuple of (float, float)
+        The polyline, start -> goal.
+    vertices : tuple of int
+        The visibility graph's vertex ids along it (empty when no graph search made it).
+
     Examples
     --------
     >>> from cablebot.core import Environment, Obstacle, VisibilityGraph, shortest_in_class
@@ -62,6 +73,15 @@ class HomotopyPath:
 @dataclass
 class SearchStats:
     """Counters filled in by a search (for benchmarks and the pruning comparison).
+
+    Parameters
+    ----------
+    expanded : int
+        States popped and expanded (default 0).
+    scanned : int
+        Transitions examined that survive the pruning (default 0).
+    pushed : int
+        States pushed on the heap, new or improved (default 0).
 
     Examples
     --------
@@ -214,6 +234,11 @@ CLASS_STATES = 400_000
 
 class SearchBudgetError(NoPathError):
     """The search kept more states than it was allowed (``max_states``).
+
+    Parameters
+    ----------
+    max_states : int
+        The state budget the search exceeded.
 
     Examples
     --------

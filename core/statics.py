@@ -61,6 +61,19 @@ class Statics:
     ``span`` is ``"plane"`` (positively spanning), ``"line"`` (the directions span one line through
     the robot, balanced by opposite cables) or ``"half-plane"`` (all on one side, unbalanced).
 
+    Parameters
+    ----------
+    state : str
+        ``"interior"``, ``"boundary"`` or ``"touching"`` (§III-B, §III-C).
+    span : str
+        ``"plane"``, ``"line"`` or ``"half-plane"``.
+    directions : tuple of (float, float)
+        Unit vectors from the robot towards each control point (zero-length ones dropped).
+    tensions : tuple of float or None
+        Non-negative tensions summing to 1 that balance the directions; ``None`` when none exist.
+    touching : bool
+        Whether the robot is on an obstacle's edge or corner.
+
     Examples
     --------
     >>> from cablebot.core import classify
@@ -233,6 +246,19 @@ class CableHold:
     ``hold`` is the range of winch tensions that keeps ``tension`` at the robot without slipping over
     the corners, ``[T e^(-mu theta), T e^(mu theta)]``; ``haul`` the winch tension to reel in, ``T e^(mu theta)``.
 
+    Parameters
+    ----------
+    word : str
+        The cable's h-signature as text, robot -> winch.
+    wraps : CableWraps
+        The corners it wraps.
+    exponent : float
+        The friction exponent ``sum_k mu_k theta_k`` over those corners.
+    bounds : (float, float)
+        The robot-side tension bounds ``(lo, hi)`` from the limits and friction (``hi`` may be inf).
+    tension : float or None
+        The robot-side tension; ``None`` when the load is not held.
+
     Examples
     --------
     >>> from cablebot.core import Limits, WorkspaceMotion, boundary_from_cables, hold, load_force, load_level
@@ -264,6 +290,23 @@ class CableHold:
 @dataclass(frozen=True)
 class Holding:
     """The robot at ``point`` held by its cables against ``limits.force`` (§III-B with limits and loads).
+
+    Parameters
+    ----------
+    point : (float, float)
+        The robot's position.
+    feasible : bool
+        Whether the cables hold the load within their bounds.
+    capacity_margin : float
+        Distance from the required wrench to the edge of the tension zonotope (positive inside; may be infinite).
+    cables : tuple of CableHold
+        One per cable, in cable order.
+    crossings : tuple of (int, int)
+        Pairs ``(i, j)``, ``i < j``, of cables that cross properly (0-based).
+    mode : str
+        ``"move"`` or ``"hold"``: which robot-side bounds apply.
+    reason : str
+        Why the load is not held; empty when it is.
 
     Examples
     --------

@@ -91,6 +91,25 @@ class TourPlan:
     the cables whose class at the tour's start differs from the level's cables (empty in the
     cables' own workspace, and for a level without cables).
 
+    Parameters
+    ----------
+    workspace : int or None
+        0-based index of ``boundary`` in the list the tour chose from; ``None`` when not in it.
+    boundary : Boundary
+        The workspace toured in.
+    order : tuple of int
+        The tasks in visiting order, as 0-based indices into the level's tasks.
+    length : float
+        The tour's length (level units).
+    path : tuple of (float, float)
+        The tour's polyline, robot -> tasks -> goal (repeated points dropped).
+    samples : tuple of Sample
+        The robot and every cable, every ``dt`` seconds along ``path``.
+    expanded : int
+        States the tour search counted (finite Held-Karp states, or states popped by the reference).
+    rerig : tuple of Rerig
+        The cables whose class at the tour's start differs from the level's cables.
+
     Examples
     --------
     >>> from cablebot.core import level_workspaces, load_level, plan_tour

@@ -220,6 +220,22 @@ class VisibilityGraph:
     fixed points in the given order, then query points.  ``adjacency[v]`` lists
     :data:`Edge` tuples; ``codes`` are the edge's ray crossings (see :mod:`cablebot.core.homotopy`).
 
+    Parameters
+    ----------
+    env : Environment
+        The room and its obstacles.
+    points : iterable of (float, float)
+        Fixed extra vertices (the anchors), numbered after the corners in the given order.
+    method : {"grid", "reference"}
+        How the edges are built (:data:`METHODS`).
+
+    Raises
+    ------
+    ValueError
+        ``method`` is unknown.
+    NoPathError
+        A fixed point is not free (outside the room, inside an obstacle or on a contact).
+
     Examples
     --------
     >>> from cablebot.core import Environment, Obstacle, VisibilityGraph

@@ -42,6 +42,17 @@ class Wrap:
     """One corner a cable wraps: obstacle id, the corner's index in ``Obstacle.points``, the point and the
     turning angle there (radians).  ``obstacle`` is ``None`` for a bend at no obstacle's corner.
 
+    Parameters
+    ----------
+    obstacle : str or None
+        The obstacle's id; ``None`` for a bend at no obstacle's corner.
+    corner : int
+        The corner's 0-based index in ``Obstacle.points`` (``-1`` when ``obstacle`` is None).
+    point : (float, float)
+        The bend's position.
+    angle : float
+        The angle the cable turns by there (radians, 0 straight on).
+
     Examples
     --------
     >>> from cablebot.core import cable_wraps, load_level
@@ -60,6 +71,13 @@ class Wrap:
 @dataclass(frozen=True)
 class CableWraps:
     """A cable's wraps from the robot to the winch, in order along the cable.
+
+    Parameters
+    ----------
+    points : tuple of (float, float)
+        The cable's polyline, robot -> winch.
+    wraps : tuple of Wrap
+        One per bend, in order from the robot.
 
     Examples
     --------

@@ -57,6 +57,20 @@ class Limits:
 
     ``force`` is the external force on the robot: ``mass * gravity`` plus any task force.
 
+    Parameters
+    ----------
+    t_min : float or tuple of float
+        The lowest winch tension, for every winch or one per winch (finite, at least 0).
+    t_max : float or tuple of float
+        The highest winch tension, likewise (may be inf).
+    force : (float, float)
+        The external force on the robot (:func:`load_force`).
+
+    Raises
+    ------
+    CablebotError
+        The limits break ``0 <= t_min <= t_max`` with ``t_min`` finite, or the force is not finite.
+
     Examples
     --------
     >>> from cablebot.core import Limits, load_force
