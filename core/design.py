@@ -7,6 +7,8 @@ exactly with the planner:
 * ``"area"``: the largest valid workspace with boundary length at most ``L`` (§III-F..H);
 * ``"cover-tasks"``: the largest one enclosing every task point (§IV-B);
 * ``"expected-area"``: the best expected area under the level's scenarios (§IV-C-3);
+* ``"feasible-area"``: the largest wrench-feasible area (issue 25: the part of a workspace where
+  the cables hold the load within the winch limits, :func:`cablebot.core.feasible.wrench_feasible_map`);
 * ``"cable-length"``: the shortest cables (sum of the §IV-C-4 maximum cable lengths) the
   largest workspace needs, among placements whose largest workspace has at least ``min_area``.
 

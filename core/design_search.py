@@ -7,9 +7,10 @@ designs, their workspaces and the whole landscape.  Candidates are independent, 
 through any :class:`concurrent.futures.Executor` (a process pool, a Dask client's executor) and
 the answer does not depend on which.
 
-A workspace lies inside the convex hull of its anchors (its convex vertices are anchors: at an
-obstacle corner a taut side turns towards the obstacle), so three anchors enclose at most half
-the room.  With no obstacle that bound is reached by every triangle on a whole wall:
+With no obstacle a workspace is the convex polygon of its anchors, so three anchors enclose at
+most half the room, and every triangle on a whole wall reaches that.  (Among obstacles a side may
+wrap round one and fold back, so the anchors' hull bounds nothing: three anchors on one wall of
+three-winches enclose 3,900 with the words a, (empty), a^-1.)
 
 >>> from cablebot.core.environment import Environment
 >>> p = DesignProblem(Environment(200, 100), 3, 1000.0)
@@ -189,7 +190,8 @@ def design_search(
     budget : float, optional
         Seconds before the search stops with the best so far.
     progress : callable, optional
-        Receives status messages.
+        Called after each scored placement with that :class:`Evaluation`, the number scored and the
+        number submitted so far.
     max_grid : int
         Placements the coarse grid may hold.
     in_flight, chunk : int

@@ -60,3 +60,22 @@ def test_docstrings_are_valid_restructuredtext_after_napoleon(name):
     stream = io.StringIO()
     publish_doctree(text, settings_overrides={"warning_stream": stream, "report_level": Reporter.WARNING_LEVEL})
     assert stream.getvalue() == "", (name, stream.getvalue())
+
+
+CLASSES = sorted(n for n in core.__all__ if inspect.isclass(getattr(core, n)))
+
+
+@pytest.mark.parametrize("name", CLASSES)
+def test_public_classes_document_their_constructor_parameters(name):
+    """Issue 26: Parameters on every public name, classes too (their constructor; a dataclass's fields)."""
+    cls = getattr(core, name)
+    doc = inspect.getdoc(cls) or ""
+    try:
+        params = [p for p in inspect.signature(cls).parameters]
+    except ValueError:  # an exception with BaseException's signature: its message
+        params = ["message"]
+    assert "Parameters\n----------" in doc, name
+    body = doc.split("Parameters\n----------", 1)[1].split("\nExamples\n--------")[0]
+    named = {x.strip().lstrip("*") for line in body.splitlines() if line and not line.startswith(" ")
+             for x in line.split(" : ")[0].split(",")}
+    assert [p for p in params if p.lstrip("*") not in named] == [], name
