@@ -413,3 +413,33 @@ def test_no_scenario_arrow_runs_through_a_label(frames, window):
             continue  # the overlay's own stage markers sit on the paths by design
         for a, b in lines:
             assert not _crosses(rect, a, b), f"a motion arrow runs through {call.args['text']!r}"
+
+
+@pytest.mark.parametrize("t", [5.0, 11.0, 18.0])
+@pytest.mark.parametrize("window", [True, False], ids=["projector-window", "picture"])
+def test_no_label_sits_under_a_face_area(t, window):
+    """#22 (helper's look at paper-fig10 playing): at the end of each scenario the pinched loop's
+    'face k: area' texts, drawn over the scene, covered b2's and b4's labels; the placer now keeps
+    every label off them."""
+    from cablebot.sandbox.app.script import run_script
+    from cablebot.sandbox.app.window import App
+    from cablebot.sandbox.render.overlays import face_labels
+
+    app = App(load_level("paper-fig10"), headless=True, recompute="sync", physics=False, panel=window,
+              projector=window, size=(1280, 720) if window else (800, 800))
+    try:
+        run_script(app, [{"do": "key", "key": "m"}])
+        app.controller.scrub(t)
+        canvas = RecordingCanvas(app.view)
+        draw_scene(canvas, app.scene(), app.controller.shown_layers())
+        faces = face_labels(app.scene().scenario)
+    finally:
+        app.close()
+    assert len(faces) == 2
+    labels, _markers = _boxes(canvas)
+    face_boxes = [r for r, call in labels if call.args["text"].startswith("face ")]
+    others = [(r, call.args["text"]) for r, call in labels if not call.args["text"].startswith("face ")]
+    assert len(face_boxes) == 2 and any(text.startswith("b2") for _r, text in others)
+    for f in face_boxes:
+        for r, text in others:
+            assert overlap(f, r) == 0, (text, r, f)

@@ -40,8 +40,8 @@ def draw_overlays(c: Canvas, scenario: Any, drag_panel: Sequence[str], text: boo
                 draw_motion(c, f.start, f.scenario, label=False)
             for e in f.events:
                 _marker(c, e.where, str(e.number))
-            if f.configuration is not None:
-                _faces(c, f.ring)
+            for p, label in face_labels(f):
+                c.text(p, label, color=HEAD, size=FACE_SIZE, background=(255, 255, 255, 200))
         if text:
             _text_panel(c, f.lines, big=f.phase == "expectation")
     if drag_panel and text:
@@ -87,14 +87,18 @@ def draw_motion(c: Canvas, env: Environment, sc: Scenario, *, label: bool) -> No
                    background=(255, 255, 255, 200))
 
 
-def _faces(c: Canvas, ring: Sequence[Point]) -> None:
-    """Each face's area at a point inside it, when the deformed loop pinches into several."""
-    region = loop_region(ring)
-    faces = list(getattr(region, "geoms", []))
-    for k, face in enumerate(faces if len(faces) > 1 else []):
-        p = face.representative_point()
-        c.text((p.x, p.y), f"face {k + 1}: {face.area:.2f}", color=HEAD, size=18,
-               background=(255, 255, 255, 200))
+FACE_SIZE = 18
+
+
+def face_labels(scenario: Any) -> list[tuple[Point, str]]:
+    """Each face's area at a point inside it, when the scenario's deformed loop pinches into
+    several (world point, text); the label placer keeps the cable labels off them."""
+    f = scenario
+    if not isinstance(f, ScenarioFrame) or f.phase == "expectation" or f.configuration is None:
+        return []
+    faces = list(getattr(loop_region(f.ring), "geoms", []))
+    return [((face.representative_point().x, face.representative_point().y), f"face {k + 1}: {face.area:.2f}")
+            for k, face in enumerate(faces if len(faces) > 1 else [])]
 
 
 def _marker(c: Canvas, p: Point, text: str) -> None:

@@ -40,9 +40,9 @@ from .canvas import Canvas, Color, PygameCanvas
 from .design import draw_heat_strip
 from .heat import draw_wrench_heat
 from .heat import legend_items as heat_legend
-from .labels import Candidate, along, around, arrow_marks, scene_placer, text_size
+from .labels import Candidate, along, around, arrow_marks, scene_placer, text_rect, text_size
 from .legend import HEAD, LINE, ROW, STATUS_SIZE, LegendItem, draw_legend, info_height, legend_rows, wrap_px
-from .overlays import draw_overlays, scenario_arrows
+from .overlays import FACE_SIZE, draw_overlays, face_labels, scenario_arrows
 from .palette import (
     BACKGROUND,
     BOUNDS,
@@ -543,6 +543,8 @@ def draw_scene(canvas: Canvas, scene: Scene, layers: frozenset[str] | set[str] =
         backdrop.draw(canvas, scene, layers, lambda: _draw_backdrop(canvas, scene, layers))
     canvas.labels = scene_placer(canvas.view, scene, layers, CABLE_ARROWS, TOUR_ARROWS,
                                  clear_of=scenario_arrows(scene.scenario))
+    for p, text in face_labels(scene.scenario):  # drawn over the scene afterwards: keep the labels off them
+        canvas.labels.block(text_rect(canvas.view.to_screen(p), text, FACE_SIZE, padded=True))
     try:
         for name in LAYERS:
             if name in layers and name not in BACKDROP_LAYERS:
