@@ -225,6 +225,22 @@ def test_play_script_cli_writes_screenshots(tmp_path):
     assert json.loads((tmp_path / "state.json").read_text())["obstacles"]["a"][1] > 140
 
 
+def test_play_script_cli_panel_draws_the_windows_side_panel(tmp_path):
+    """--panel: a headless script's screenshot is the window as a person sees it, side panel and
+    all (1160 x 800), not the 800 x 800 picture (the wrench layer's load was shown nowhere else)."""
+    import pygame
+
+    script = tmp_path / "s.json"
+    script.write_text(json.dumps([{"do": "wait", "until": "idle"}, {"do": "screenshot", "path": "w.png"},
+                                  {"do": "dump", "path": "state.json"}]))
+    r = _cli(["play", "paper-fig7", "--panel", "--mass", "10", "--tension-max", "100", "--script", str(script)],
+             tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert pygame.image.load(str(tmp_path / "w.png")).get_size() == (1160, 800)
+    r = _cli(["play", "paper-fig7", "--script", str(script)], tmp_path)
+    assert r.returncode == 0 and pygame.image.load(str(tmp_path / "w.png")).get_size() == (800, 800)
+
+
 def test_play_script_cli_bad_file(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{not json")

@@ -48,6 +48,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
                    help="picture size WxH [800x800; the window: 1160x800, the room and its side panel]")
     p.add_argument("--zoom", type=bounded_number(0.25, 4), default=1.0,
                    help="window = size x zoom, text included; never larger than the display [1]")
+    p.add_argument("--panel", action="store_true",
+                   help="headless scripts: draw the window's side panel beside the room (mode bar, message, "
+                   "lesson, the wrench layer's load), as a person sees the window; a window always has it")
     p.add_argument("--projector", action="store_true",
                    help="fill the display for a room: text scaled so that body text is at least 18 px "
                    "and the message 24 px at 1280x720")
@@ -168,7 +171,7 @@ def _scripted(args: argparse.Namespace, level: Any, headless: bool) -> int:
             check_output(step["path"], f"script step {i} ({step['do']})")
     app = _loaded(App(level, size=args.size, headless=headless, save_path=args.save,
                       physics=not args.no_physics, recompute=args.recompute, zoom=args.zoom,
-                      projector=args.projector), args)
+                      projector=args.projector, panel=True if args.panel else None), args)
     try:
         run_script(app, steps)
         if app.save_error:
