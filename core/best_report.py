@@ -251,12 +251,13 @@ class Judge:
         self.by_area = objective != "expected-area"
         self.cap = free_area(env)
         if not self.by_area:
-            from .reconfigure import _check_scenario, _Searcher
+            from .reconfigure import _Searcher
+            from .stages import check_scenario
 
             if not scenarios:
                 raise InvalidLevelError("scenarios", "the expected-area objective needs scenarios")
             for s in scenarios:
-                _check_scenario(env, s)
+                check_scenario(env, s)
             self.env, self.anchors, self.scenarios = env, anchors, tuple(scenarios)
             self.moved = [_Searcher(env.moved(s.final_offsets()), anchors) for s in scenarios]
             self.here = _Searcher(env, anchors)

@@ -186,7 +186,7 @@ def workspace_rerig(level: Any, boundary: Any) -> tuple[Rerig, ...]:
     >>> workspace_rerig(level, spaces[1])
     Traceback (most recent call last):
         ...
-    cablebot.core.motion.OutsideWorkspaceError: robot (100, 40) is outside the workspace
+    cablebot.core.workspace_graph.OutsideWorkspaceError: robot (100, 40) is outside the workspace
     """
     if not level.cables or level.robot is None:
         return ()

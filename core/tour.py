@@ -38,18 +38,10 @@ import numpy.typing as npt
 from .environment import Environment
 from .errors import CablebotError, NoPathError
 from .geometry import Point, as_point
-from .motion import (
-    CableState,
-    OutsideWorkspaceError,
-    Sample,
-    WorkspaceGraph,
-    WorkspaceMotion,
-    _dijkstra,
-    _dijkstra_tree,
-    workspace_graph,
-)
+from .motion import CableState, Sample, WorkspaceMotion
 from .rerig import Rerig, cable_words, choose_workspace, rerig, tour_workspace
 from .visibility import VisibilityGraph
+from .workspace_graph import OutsideWorkspaceError, WorkspaceGraph, dijkstra, dijkstra_tree, workspace_graph
 
 Array = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.int64]
@@ -209,8 +201,8 @@ def _prepare(
     bits = [0] * len(adj)
     for t, v in enumerate(tasks):
         bits[v] |= 1 << t
-    dist_task = [_dijkstra(adj, v) for v in tasks]
-    to_goal = _dijkstra(adj, goal)
+    dist_task = [dijkstra(adj, v) for v in tasks]
+    to_goal = dijkstra(adj, goal)
     unreachable = [t for t in range(m) if math.isinf(dist_task[t][start])]
     if unreachable or math.isinf(to_goal[start]):
         what = ("tasks " + ", ".join(f"t{t + 1}" for t in unreachable)) if unreachable else "the goal"
@@ -325,7 +317,7 @@ def _key_trees(
     if len(tasks) > MAX_TASKS:
         raise CablebotError(f"{len(tasks)} tasks: at most {MAX_TASKS} are supported")
     keys = list(dict.fromkeys(tasks))
-    trees = {v: _dijkstra_tree(graph.adjacency, v) for v in (*keys, goal)}
+    trees = {v: dijkstra_tree(graph.adjacency, v) for v in (*keys, goal)}
     unreachable = [t for t, v in enumerate(tasks) if math.isinf(trees[v][0][start])]
     if unreachable or math.isinf(trees[goal][0][start]):
         what = ("tasks " + ", ".join(f"t{t + 1}" for t in unreachable)) if unreachable else "the goal"

@@ -267,7 +267,7 @@ def test_cli_gif_option_calls_the_gif_writer(monkeypatch, tmp_path, capsys):
 
 def test_in_workspace_edges_give_the_paper_class_paths(fig7):  # noqa: F811
     """Distances over the restricted graph equal P(v, v', h(v' v'')) of §V-A, pair by pair."""
-    from cablebot.core.tour import _dijkstra
+    from cablebot.core.workspace_graph import dijkstra as _dijkstra
 
     env, b, mo = fig7
     pts = inside_points(mo, env, 6, seed=31)
