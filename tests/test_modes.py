@@ -31,6 +31,12 @@ def test_each_mode_help_is_short_and_one_key_per_meaning(mode):
     assert not any(" in sketch mode" in m or "lesson:" in m for m in meanings)  # no mode qualifiers
 
 
+@pytest.mark.parametrize("mode", [m for m in MODES if m != "explore"])
+def test_each_modes_help_says_how_to_leave_it(mode):
+    """A student in sketch mode read no way out in its help (the message said it, then went)."""
+    assert any("leave" in what or "stop" in what or "close" in what for _k, what in MODE_HELP[mode]), mode
+
+
 def test_mode_keys_are_distinct_and_not_reused_inside_a_mode_for_something_else():
     assert len(set(MODE_KEYS.values())) == len(MODES)
     for mode in MODES:

@@ -46,6 +46,7 @@ MODE_HELP: dict[str, tuple[tuple[str, str], ...]] = {
         ("delete", "remove the obstacle under the pointer"),
         ("ctrl-z", "undo"),
         ("ctrl-shift-z", "redo"),
+        ("e / x", "leave edit mode (back to explore)"),
     ),
     "sketch": (
         ("drag", "draw a path: each ray crossing writes a letter"),
@@ -53,6 +54,7 @@ MODE_HELP: dict[str, tuple[tuple[str, str], ...]] = {
         ("c", "compare the last two paths"),
         ("right-click", "clear the paths"),
         ("enter", "type a prediction (lesson)"),
+        ("w / x", "leave sketch mode (back to explore)"),
     ),
     "tour": (
         ("click", "add a task"),
