@@ -17,6 +17,8 @@ from collections.abc import Mapping, Sequence
 
 from cablebot.core import Environment, Point, cable_wraps, cables_cross
 
+from .wrench import mu_text
+
 __all__ = ["hovered_cable", "cable_lines"]
 
 
@@ -40,10 +42,6 @@ def hovered_cable(cables: Sequence[Sequence[Point]], at: Point | None, radius: f
     return where
 
 
-def _mu_text(mu: float | Mapping[str, float]) -> str:
-    return ",".join(f"{k}={v:g}" for k, v in mu.items()) if isinstance(mu, Mapping) else f"{float(mu):g}"
-
-
 def cable_lines(env: Environment, cables: Sequence[Sequence[Point]], i: int, word: str,
                 mu: float | Mapping[str, float] = 0.0) -> tuple[str, ...]:
     """What the panel says about cable ``i`` (robot first) whose h-signature word is ``word``; with a
@@ -57,7 +55,7 @@ def cable_lines(env: Environment, cables: Sequence[Sequence[Point]], i: int, wor
     (ax, ay), (bx, by) = w.free_segment
     crossed = sorted({b if a == i else a for a, b in cables_cross(cables) if i in (a, b)})
     k = w.friction_exponent(mu)
-    capstan = (f"with mu {_mu_text(mu)} it holds T with {math.exp(-k):.3f} T .. {math.exp(k):.3f} T, "
+    capstan = (f"with mu {mu_text(mu)} it holds T with {math.exp(-k):.3f} T .. {math.exp(k):.3f} T, "
                f"hauls {math.exp(k):.3f} T" if k > 0 else
                f"it holds T with T e^(-{theta:.3f} mu) .. T e^({theta:.3f} mu), hauls T e^({theta:.3f} mu)")
     friction = (f"    wrap angle theta {math.degrees(theta):.1f} deg ({theta:.3f} rad): for robot-side tension T "

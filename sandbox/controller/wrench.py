@@ -22,7 +22,7 @@ from typing import Any
 from cablebot.core import HOLD, MOVE, CablebotError, Limits, WorkspaceMotion, wrench_feasible_map
 from cablebot.sandbox.render.heat import HeatMap, heat_of
 
-__all__ = ["DEFAULT_LIMITS", "LIMITS_TEXT", "MEANING", "WrenchLayer", "load_text"]
+__all__ = ["DEFAULT_LIMITS", "LIMITS_TEXT", "MEANING", "WrenchLayer", "load_text", "mu_text"]
 
 DEFAULT_LIMITS = Limits(0.0, 1.0)
 """No load, winch tensions in [0, 1]: the margin is the force resisted in every direction."""
@@ -35,10 +35,15 @@ KEEP = 16
 """Heat maps kept (the most recent workspaces shown)."""
 
 
+def mu_text(mu: float | Mapping[str, float]) -> str:
+    """A friction in words: ``0.3``, or ``a=0.3,b=0.1`` per obstacle."""
+    return ",".join(f"{k}={v:g}" for k, v in mu.items()) if isinstance(mu, Mapping) else f"{float(mu):g}"
+
+
 def load_text(limits: Limits, mu: float | Mapping[str, float], mode: str) -> str:
     """The load, the winch limits, the friction and the winches' task, in words."""
     fx, fy = limits.force
-    mu_ = ",".join(f"{k}={v:g}" for k, v in mu.items()) if isinstance(mu, Mapping) else f"{float(mu):g}"
+    mu_ = mu_text(mu)
     hi = "inf" if math.isinf(float(limits.t_max)) else f"{limits.t_max:g}"  # type: ignore[arg-type]
     return (f"load ({fx:g}, {fy:g}); winch tensions in [{limits.t_min:g}, {hi}]; mu {mu_}; "
             f"winches {'hold still' if mode == HOLD else 'haul and pay out'}")

@@ -97,8 +97,8 @@ def face_labels(scenario: Any) -> list[tuple[Point, str]]:
     if not isinstance(f, ScenarioFrame) or f.phase == "expectation" or f.configuration is None:
         return []
     faces = list(getattr(loop_region(f.ring), "geoms", []))
-    return [((face.representative_point().x, face.representative_point().y), f"face {k + 1}: {face.area:.2f}")
-            for k, face in enumerate(faces if len(faces) > 1 else [])]
+    points = [face.representative_point() for face in faces] if len(faces) > 1 else []
+    return [((p.x, p.y), f"face {k + 1}: {face.area:.2f}") for k, (p, face) in enumerate(zip(points, faces))]
 
 
 def _marker(c: Canvas, p: Point, text: str) -> None:

@@ -19,6 +19,7 @@ to top, in world coordinates:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -350,10 +351,14 @@ def statics_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environ
     label = st.state if not st.touching else "touching an obstacle"
     if st.tensions is None:
         return [], label + " (no balancing tensions)"
-    top = max(st.tensions) or 1.0
-    k = (scale or 0.12 * env.width) / top
-    arrows = [(robot, (e[0] * f * k, e[1] * f * k)) for e, f in zip(st.directions, st.tensions)]
-    return [a for a in arrows if a[1] != (0.0, 0.0)], label
+    return _scaled(robot, st.directions, st.tensions, scale or 0.12 * env.width), label
+
+
+def _scaled(robot: Point, directions: Any, tensions: Sequence[float], longest: float) -> list[tuple[Point, Point]]:
+    """One arrow per cable along its unit direction, the largest tension ``longest`` world units long."""
+    k = longest / (max(tensions) or 1.0)
+    arrows = [(robot, (float(e[0]) * f * k, float(e[1]) * f * k)) for e, f in zip(directions, tensions)]
+    return [a for a in arrows if a[1] != (0.0, 0.0)]
 
 
 def _load_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environment, scale: float | None,
@@ -364,15 +369,9 @@ def _load_arrows(robot: Point, cables: Sequence[Sequence[Point]], env: Environme
     h = hold(env, robot, states, limits, mu, mode)
     if h.tensions is None:
         return [], "load not held here"
-    top = max(h.tensions) or 1.0
-    k = (scale or 0.12 * env.width) / top
-    arrows = [(robot, (c[1][0] - robot[0], c[1][1] - robot[1])) for c in cables]
-    out = []
-    for (start, (dx, dy)), t in zip(arrows, h.tensions):
-        n = (dx * dx + dy * dy) ** 0.5
-        if n > 0 and t > 0:
-            out.append((start, (dx / n * t * k, dy / n * t * k)))
-    return out, "holding the load"
+    gaps = [(c[1][0] - robot[0], c[1][1] - robot[1]) for c in cables]
+    directions = [(dx / n, dy / n) if (n := math.hypot(dx, dy)) > 0 else (0.0, 0.0) for dx, dy in gaps]
+    return _scaled(robot, directions, h.tensions, scale or 0.12 * env.width), "holding the load"
 
 
 def _workspace_line(s: Scene) -> str:
