@@ -15,6 +15,7 @@ multi-task tours (§VI).
 [22662.5, 22587.5, 18962.5, 17325.0, 16200.0]
 """
 
+from .bays import Bays, bay_sides, corner_rig, simple_workspaces
 from .best import BestReport, BestResult, Ranked, SearchBudget, best_workspaces, best_workspaces_in, resident_megabytes
 from .boundary import Boundary
 from .environment import Environment, Obstacle
@@ -93,16 +94,18 @@ from .wraps import MAX_MU, CableWraps, Wrap, cable_wraps, cables_cross
 from .wrench import HOLD, MOVE, Limits, capacity_margin, load_force, min_norm_tensions
 
 __all__ = [
-    "BestReport", "BestResult", "Boundary", "CableState", "CableTracker", "CablebotError", "Environment",
+    "Bays", "BestReport", "BestResult", "Boundary", "CableState", "CableTracker", "CablebotError", "Environment",
     "Expectation", "HomotopyPath", "InvalidLevelError", "InvalidWordError", "Level", "NoPathError",
     "Obstacle", "OutsideWorkspaceError", "Point", "Ranked", "Rerig", "Sample", "Scenario", "SearchBudget",
     "SearchStats", "Statics", "TasksOutsideError", "TourPlan", "VisibilityGraph", "Word", "WorkspaceError",
-    "WorkspaceMotion", "best_expectation", "best_workspaces", "best_workspaces_in", "boundary_from_cables",
-    "builtin_levels", "classify", "covering", "deform", "expectations", "homology_vector", "homotopy_word",
+    "WorkspaceMotion", "bay_sides", "best_expectation", "best_workspaces", "best_workspaces_in",
+    "boundary_from_cables", "builtin_levels", "classify", "corner_rig", "covering", "deform", "expectations",
+    "homology_vector", "homotopy_word",
     "level_expectations", "level_workspaces", "load_level", "max_cable_lengths", "motion_stages",
     "pair_classes", "parse_level", "plan_tour", "require_limit", "resident_megabytes", "revise",
     "revise_literal", "revised_word", "save_level", "shortest_in_class", "shortest_path",
-    "shortest_valid_length", "stage_history", "successive_classes", "sweep_endpoint", "tension_distribution",
+    "shortest_valid_length", "simple_workspaces", "stage_history", "successive_classes", "sweep_endpoint",
+    "tension_distribution",
     "tour_search", "valid_boundaries",
 ]
 __all__ += [  # the sandbox's names

@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .bays import Bays, bay_sides, corner_rig, simple_workspaces
 from .best_report import (
     OBJECTIVES,
     BestReport,
@@ -61,11 +62,14 @@ from .bounds import ClassFilter, chord_term, dido, exclusion_length, side_caps
 from .enumeration import _TOL, _kept, _Pair, _steps, _Stop
 from .environment import Environment
 from .errors import InvalidLevelError
+from .freegroup import Word, reduce_codes
 from .geometry import Point
+from .homotopy import polyline_codes
 from .join import JoinTooLarge, candidate_blocks, closes
 from .level import Level, Scenario
 from .limits import require_limit
 from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
+from .search import HomotopyPath
 from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
 
@@ -81,7 +85,8 @@ class _Top:
     """The best ``k`` entries so far, best first, with the choices they came from."""
 
     k: int
-    entries: list[tuple[tuple[int, ...], Ranked]] = field(default_factory=list)
+    entries: list[tuple[tuple[tuple[int, ...], ...], Ranked]] = field(default_factory=list)
+    """Each entry's key (its sides' class words, as codes: one workspace, whoever found it) and rank."""
 
     @property
     def full(self) -> bool:
@@ -95,15 +100,15 @@ class _Top:
         v = round(self.entries[-1][1].value, 6)
         return v - 1e-6 * max(1.0, abs(v))
 
-    def holds(self, choice: tuple[int, ...]) -> bool:
-        return any(c == choice for c, _ in self.entries)
+    def holds(self, key: tuple[tuple[int, ...], ...]) -> bool:
+        return any(c == key for c, _ in self.entries)
 
-    def add(self, choice: tuple[int, ...], r: Ranked) -> bool:
+    def add(self, key: tuple[tuple[int, ...], ...], r: Ranked) -> bool:
         """Insert; True when the entry is among the best ``k``."""
-        self.entries.append((choice, r))
+        self.entries.append((key, r))
         self.entries.sort(key=lambda e: e[1].sort_key())
         del self.entries[self.k:]
-        return any(c == choice for c, _ in self.entries)
+        return any(c == key for c, _ in self.entries)
 
     def ranked(self) -> tuple[Ranked, ...]:
         return tuple(r for _, r in self.entries)
@@ -297,7 +302,8 @@ class _Best:
                 break  # the rest are smaller still
             if not closes(codes, choice):
                 continue  # a collision of the join's keys: the words do not cancel
-            if self.top.holds(choice) or (not self.judge.by_area and choice in self.seen):
+            key = tuple(codes[i][k] for i, k in enumerate(choice))
+            if self.top.holds(key) or (not self.judge.by_area and choice in self.seen):
                 continue
             if self.judge.objective == "cover-tasks" and not self._covers(choice):
                 continue
@@ -309,10 +315,31 @@ class _Best:
             if loop_crosses(b.ring):
                 continue
             r = self.judge.rank(b)
-            if r is not None and self.top.add(choice, r):
+            if r is not None and self.top.add(key, r):
                 self.fresh.append(r)
             if time.monotonic() - self.last > self.interval or (self.fresh and self.interval == 0):
                 yield self.report()
+
+    def seed(self, found: Iterator[Bays]) -> Iterator[BestReport]:
+        """The best simple workspaces of a corner rig (:mod:`.bays`) as the first incumbents: each
+        checked as any choice is (length, crossings, tasks) and ranked, then reported at once.
+
+        They are valid workspaces, so they may enter the best ``k``; they prove nothing (the
+        pinched workspaces are not among them), so the length bands still run."""
+        ids = self.g.env.ids
+        for bays in found:
+            sides = bay_sides(self.g.env, self.pts, bays)
+            paths = [_side_path(self.g, s, ids) for s in sides]
+            b = make_boundary(paths)
+            self.checked += 1
+            if b.length > self.limit + _TOL or loop_crosses(b.ring):  # the join's own test of the length
+                continue
+            r = self.judge.rank(b)
+            key = tuple(p.word.codes(self.g.env.index) for p in paths)
+            if r is not None and not self.top.holds(key) and self.top.add(key, r):
+                self.fresh.append(r)
+        if self.fresh:
+            yield self.report()
 
     def proven(self, step: float) -> bool:
         """The ``k``-th best beats everything not considered yet (all longer than ``step``, so
@@ -322,6 +349,17 @@ class _Best:
         kth, bound = self.top.entries[-1][1], round(self.unseen(), 6)
         value = round(kth.value, 6)
         return value > bound or (value == bound and round(kth.boundary.length, 6) < round(step, 6))
+
+
+def _side_path(g: VisibilityGraph, points: list[Point], ids: tuple[str, ...]) -> HomotopyPath:
+    """A side given by its polyline (a bay's hull chain, whose vertices are the graph's): its word
+    from the rays it crosses (§III-B), its length and vertex ids, as a class search gives them."""
+    codes = reduce_codes(polyline_codes(points, g.env.reps))
+    length = float(sum(math.dist(p, q) for p, q in itertools.pairwise(points)))
+    vertices = [g.find(p) for p in points]
+    if any(v is None for v in vertices):
+        raise ValueError(f"a side's polyline leaves the visibility graph's vertices: {points}")
+    return HomotopyPath(Word.from_codes(codes, ids), length, tuple(points), tuple(v for v in vertices if v is not None))
 
 
 def _searches(g: VisibilityGraph, pts: list[Point], limit: float,
@@ -425,6 +463,9 @@ def stream_best(
         yield run.report(complete=True)  # no loop short enough can exclude every obstacle: none is valid
         return
     try:
+        if judge.by_area and corner_rig(env, pts):
+            tasks = judge.tasks if judge.objective == "cover-tasks" else []
+            yield from run.seed(simple_workspaces(env, pts, limit + slack, k, tasks=tasks, tick=guard.tick))
         for step in sorted(set(_steps(shortest, limit, levels))):
             yield from run.step(step)
             if step < limit and run.proven(step):
