@@ -77,6 +77,7 @@ __all__ = ["Objective", "OBJECTIVES", "SearchBudget", "Ranked", "BestReport", "B
            "stream_best", "best_workspaces", "best_workspaces_in"]
 
 _FLUSH = 4096  # candidate choices gathered before their crossings are checked, largest first
+_CHUNK = 50_000  # classes filtered or termed between two looks at the budget
 
 
 # ------------------------------------------------------------------------------- the search
@@ -130,6 +131,8 @@ class _Best:
     interval: float
     terms: list[list[float]] = field(default_factory=list)
     termed: list[int] = field(default_factory=list)
+    extremes: list[list[float]] = field(default_factory=list)
+    """Per pair, the largest and the smallest term of the kept classes termed so far."""
     """Per pair, how many of its kept classes have their term in ``terms``."""
     kept: list[list[int]] = field(default_factory=list)
     """Per pair, the classes the exclusion filter keeps (indices into the pair's lists)."""
@@ -145,19 +148,23 @@ class _Best:
     def report(self, *, complete: bool = False, stopped: str | None = None) -> BestReport:
         self.last = time.monotonic()
         best = self.top.ranked()
-        bound = best[0].value if complete and best else (0.0 if complete else self.bound())
+        # a stopped run reports at once: its bound takes Dido's for the classes not yet filtered
+        bound = best[0].value if complete and best else (0.0 if complete else self.bound(cheap=stopped is not None))
         new = tuple(x for x in self.fresh if any(x is y for y in best))  # not those pushed out since
         self.fresh = []
         return BestReport(best, bound, complete, stopped, self.checked, self.limit if complete else self.length,
                           self.limit, self.guard.seconds, tuple(len(p.lengths) for p in self.pairs), new)
 
-    def bound(self) -> float:
+    def bound(self, *, cheap: bool = False) -> float:
         """An upper bound on every valid workspace's value (the best so far, or one not considered)."""
         top = self.top.entries[0][1].value if self.top.entries else 0.0
-        return max(top, self.unseen())
+        return max(top, self.unseen(cheap=cheap))
 
-    def unseen(self) -> float:
-        """An upper bound on the workspaces not considered yet (see the module docstring)."""
+    def unseen(self, *, cheap: bool = False) -> float:
+        """An upper bound on the workspaces not considered yet (see the module docstring).
+
+        ``cheap``: a pair with classes not yet filtered and termed (a million of them take seconds)
+        gets Dido's bound over its cap, which holds for every class it has."""
         cap = self.judge.cap
         if not self.judge.by_area:
             return cap
@@ -171,12 +178,16 @@ class _Best:
             total = 0.0
             for i, p in enumerate(self.pairs):
                 a, b = self.pts[i], self.pts[(i + 1) % n]
-                terms = self._terms(i)
-                reach = self.caps[i]  # the pair's longest class
-                # the classes the exclusion filter drops are in no valid loop (NaN here)
-                best = max((sign * terms[k] for k in self._kept(i)), default=-math.inf)
+                # Dido's bound for a side no longer than the pair's longest class, any class
+                anyone = sign * chord_term(a, b) + dido(self.caps[i], math.dist(a, b))
+                if cheap and self._pending(i):
+                    total += anyone
+                    continue
+                self._terms(i)
+                # over the classes the exclusion filter keeps (the others are in no valid loop)
+                best = self.extremes[i][0 if sign > 0 else 1] * sign
                 if not p.search.exhausted:
-                    best = max(best, sign * chord_term(a, b) + dido(reach, math.dist(a, b)))
+                    best = max(best, anyone)
                 total += best
             sides.append(total)
         return min(cap, max(sides))
@@ -187,13 +198,26 @@ class _Best:
         while len(self.terms) <= i:
             self.terms.append([])
             self.termed.append(0)
+            self.extremes.append([-math.inf, math.inf])
         got, p, pts = self.terms[i], self.pairs[i], self.g.points
         kept = self._kept(i)
         got.extend([math.nan] * (len(p.lengths) - len(got)))
-        for k in kept[self.termed[i]:]:
-            got[k] = _trail_term(p.trails[k], pts)
-        self.termed[i] = len(kept)
+        while self.termed[i] < len(kept):  # in chunks, the budget checked between them
+            hi, lo = self.extremes[i]
+            end = min(len(kept), self.termed[i] + _CHUNK)
+            for k in kept[self.termed[i]:end]:
+                term = got[k] = _trail_term(p.trails[k], pts)
+                hi, lo = max(hi, term), min(lo, term)
+            self.extremes[i] = [hi, lo]
+            self.termed[i] = end
+            if end < len(kept):
+                self.guard.check()
         return got
+
+    def _pending(self, i: int) -> bool:
+        """Has pair ``i`` classes that :meth:`_kept` and :meth:`_terms` have not seen yet?"""
+        seen = self.seen_classes[i] if i < len(self.seen_classes) else 0
+        return len(self.pairs[i].lengths) > seen or i >= len(self.termed)
 
     def _signature(self, i: int, k: int) -> tuple[np.ndarray, np.ndarray]:
         """Class ``k`` of pair ``i``: its H-signature at each task (§IV-B) and which tasks lie on it
@@ -224,17 +248,25 @@ class _Best:
         if self.filter is None:
             self.filter = ClassFilter(self.g.env, self.pts, self.firsts, self.limit)
             self.seen_classes = [0] * len(self.pairs)
-        got, p, lo = self.kept[i], self.pairs[i], self.seen_classes[i]
-        ok = self.filter.keeps(i, p.lengths[lo:], p.codes[lo:])
-        got.extend((lo + np.flatnonzero(ok)).tolist())
-        self.seen_classes[i] = len(p.lengths)
+        got, p = self.kept[i], self.pairs[i]
+        while self.seen_classes[i] < len(p.lengths):  # in chunks, the budget checked between them
+            lo = self.seen_classes[i]
+            hi = min(len(p.lengths), lo + _CHUNK)
+            ok = self.filter.keeps(i, p.lengths[lo:hi], p.codes[lo:hi])
+            got.extend((lo + np.flatnonzero(ok)).tolist())
+            self.seen_classes[i] = hi
+            if hi < len(p.lengths):
+                self.guard.check()
         return got
 
     def step(self, step: float) -> Iterator[BestReport]:
         """Pull every pair's classes up to ``step``, then consider the choices they close."""
         shortest = sum(self.firsts)
         for i, p in enumerate(self.pairs):
-            p.pull(min(step - (shortest - self.firsts[i]), self.caps[i]) + _TOL, self.guard)
+            for _ in p.pulling(min(step - (shortest - self.firsts[i]), self.caps[i]) + _TOL, self.guard):
+                if time.monotonic() - self.last > self.interval:
+                    yield self.report()  # a long band: the bound and the best so far, unchanged, on time
+            self.guard.check()  # before a report files the band's classes (a million take seconds)
             if time.monotonic() - self.last > self.interval:
                 yield self.report()
         counts = _kept(self.pairs, step)

@@ -265,10 +265,15 @@ class _Pair:
 
     def pull(self, cap: float, guard: _Guard) -> None:
         """Take every class no longer than ``cap`` (the longer ones stay in the search)."""
-        found = self.search.upto(cap)
+        for _ in self.pulling(cap, guard):
+            pass
+
+    def pulling(self, cap: float, guard: _Guard) -> Iterator[None]:
+        """:meth:`pull` in slices of the search, yielding between them (a caller may report)."""
+        yield from self.search.sliced(cap)
         if self.search.stopped:
             raise _Stop(guard.stopped or "cancelled")
-        for cost, codes, trail in found:
+        for cost, codes, trail in self.search.taken:
             self.lengths.append(cost)
             self.codes.append(codes)
             self.trails.append(trail)

@@ -275,6 +275,8 @@ class ClassSearch:
         if self.first <= self.bound:
             self.later.append((self.first, 0.0, -1, (), 1 << self.t.canon[s], 0, (s, None)))
         self.found: set[tuple[int, ...]] = set()
+        self.taken: list[Found] = []
+        """The classes the last band returned (:meth:`sliced`)."""
         self.expanded = self.pushed = 0
         self.stopped = False
         """The ``cancelled`` callable returned True: the search is unusable from then on."""
@@ -289,26 +291,42 @@ class ClassSearch:
 
         Nothing once the search was cancelled (``stopped``): a cut band would miss classes.
         """
+        for _ in self.sliced(band):
+            pass
+        return self.taken
+
+    def sliced(self, band: float, expansions: int = 1 << 16) -> Iterator[None]:
+        """:meth:`upto` in slices: yields after each ``expansions`` states (so a caller can report
+        while a long band runs); when it ends, the band's classes are in ``taken``."""
+        self.taken = []
         if self.stopped:
-            return []
+            return
         # f is summed as (cost + length) + r; along a path it may fall by rounding, so a band
         # expands states a little past its edge and keeps only the goals within it
         reach = band + 1e-9 * max(1.0, abs(band))
-        ready = [st for st in self.later if st[0] <= reach]
+        stack = [st for st in self.later if st[0] <= reach]
         self.later = [st for st in self.later if st[0] > reach]
-        goals = self._explore(ready, band, reach)
-        if self.stopped:
-            return []  # the band is incomplete: its classes would not all be there
+        goals: list[Found] = []
+        try:
+            while stack:
+                goals += self._explore(stack, band, reach, expansions)
+                if self.stopped:
+                    return  # the band is incomplete: its classes would not all be there
+                if stack:
+                    yield
+        finally:
+            if stack:
+                self.stopped = True  # abandoned between slices: its states are gone with it
         goals.sort(key=lambda c: c[0])
-        out = []
         for c in goals:
             if c[1] not in self.found:  # a coinciding vertex traces the same polyline: keep one
                 self.found.add(c[1])
-                out.append(c)
-        return out
+                self.taken.append(c)
 
-    def _explore(self, stack: list[State], band: float, reach: float) -> list[Found]:
-        """Depth first from ``stack``: goals within ``band``; states past ``reach`` wait in ``later``."""
+    def _explore(self, stack: list[State], band: float, reach: float, most: int | None = None) -> list[Found]:
+        """Depth first from ``stack``: goals within ``band``; states past ``reach`` wait in ``later``.
+
+        At most ``most`` states are expanded (None: all); the rest stay on ``stack``, to resume."""
         t, r, goal, bound, later, ranked = self.t, self.r, self.goal, self.bound, self.later, self.ranked
         canon, head, undirected, meets_cache, taut = t.canon, t.head, t.undirected, t._meets, t.all_taut()
         stop = bound + 1e-9 * max(1.0, abs(bound))  # past it, sorted continuations are all over the cap
@@ -316,6 +334,8 @@ class ClassSearch:
         pop, push, defer = stack.pop, stack.append, later.append
         expanded = pushed = 0
         while stack:
+            if most is not None and expanded >= most:
+                break  # the rest of the stack is the next slice's
             st = pop()
             f, cost, de, codes, vbits, sbits, trail = st
             if trail[0] == goal:

@@ -189,6 +189,7 @@ def test_a_tiny_memory_budget_stops_cleanly_with_what_was_found() -> None:
     anchors = [(0.0, 0.0), (0.0, s), (s, s), (s, 0.0)]
     run = best_workspaces_in(env, anchors, 6 * s, 1, budget=SearchBudget(megabytes=1.0))
     assert not run.complete and run.report.stopped == "the memory budget"
+    assert run.report.bound >= 31326.0  # the best (test_best_at_10_obstacles...): the stop's quick bound holds
     assert run.gap > 0 and "stopped at the memory budget" in str(run.report) and "not complete" in str(run.report)
     assert 0 < resident_megabytes() < 10_000
 

@@ -106,6 +106,27 @@ def test_a_cancelled_class_search_returns_no_cut_band() -> None:
     assert search.upto(cap) == [] and search.stopped and search.upto(cap) == []
 
 
+@given(cluttered(), st.integers(1, 64))
+@settings(max_examples=15)
+def test_a_band_in_slices_gives_the_classes_of_the_band_in_one_go(scene: tuple, slice_: int) -> None:
+    """:meth:`ClassSearch.sliced` yields between slices of a few expansions and ends with exactly
+    the classes :meth:`upto` returns; a band abandoned between slices leaves the search stopped."""
+    env, anchors, limit = scene
+    g = VisibilityGraph(env, anchors)
+    s, t, cap = g.n_corners, g.n_corners + 1, limit / 3
+    whole = ClassSearch(g, s, t, cap).upto(cap)
+    search = ClassSearch(g, s, t, cap)
+    pauses = sum(1 for _ in search.sliced(cap, slice_))
+    assert search.taken == whole and search.exhausted
+    assert pauses >= (search.expanded - 1) // slice_  # it paused after every slice but the last
+    if pauses:
+        cut = ClassSearch(g, s, t, cap)
+        band = cut.sliced(cap, slice_)
+        next(band)
+        band.close()
+        assert cut.stopped and cut.upto(cap) == []
+
+
 def test_classes_come_in_increasing_length() -> None:
     env = random_environment(8, 5)
     g = VisibilityGraph(env, _corners(env))

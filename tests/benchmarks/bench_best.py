@@ -9,7 +9,12 @@ wall beside it, peak RSS of the whole process):
 * the growth grid (obstacles x slack): ``--best 1``, ``--best 10`` and the full list side by side,
   with the bound's gap where a run stops at its budget.
 
-``--cell N SLACK SEED MODE`` is one child run (MODE: ``best1``, ``best10``, ``cover1`` or ``full``).
+``--cell N SLACK SEED MODE`` is one child run (MODE: ``best1``, ``best10``, ``cover1``, ``full``, or
+``first``: when the stream's first workspace came, and what the run had at its end).
+
+``--first-vs ROOT`` measures the first incumbent on the goal cells, by area, in this checkout and in
+ROOT, a checkout of earlier code (its ``.ci/mypy-root`` and tree first on ``PYTHONPATH``), each run in a
+fresh process, the two alternating.
 """
 
 from __future__ import annotations
@@ -57,7 +62,18 @@ def cell(n: int, slack: float, seed: int, mode: str) -> None:
     limit = slack * 4 * s
     before = peak_rss_mb()
     c, w = time.process_time(), time.perf_counter()
-    if mode == "full":
+    if mode == "first":
+        from cablebot.core.best import stream_best
+
+        first, last = None, None
+        for last in stream_best(env, anchors, limit, 1, budget=SearchBudget(BUDGET, 3000), interval=0.05):
+            if first is None and last.best:
+                first = {"first_cpu": time.process_time() - c, "first_wall": time.perf_counter() - w,
+                         "first_value": last.best[0].value}
+        assert last is not None
+        out = {"complete": last.complete, "value": last.best[0].value if last.best else None, "gap": last.gap,
+               "stopped": last.stopped, **(first or {"first_cpu": None, "first_wall": None, "first_value": None})}
+    elif mode == "full":
         run = enumerate_workspaces(env, anchors, limit, budget=Budget(seconds=BUDGET))
         out = {"complete": run.complete, "value": run.workspaces[0].area if run.workspaces else None,
                "found": len(run.workspaces), "gap": None}
@@ -132,12 +148,51 @@ def grid(cells: list[tuple[int, float]] | None = None) -> str:
                   "proven", "gap where stopped", "full list CPU s", "complete"], rows)
 
 
+def _child(root: str | None, n: int, slack: float, seed: int) -> dict[str, object]:
+    """One ``first`` child, in this checkout (``root`` None) or in the checkout ``root``."""
+    import subprocess
+
+    env = {**os.environ, "PYTHONHASHSEED": "0"}
+    cwd = None
+    if root is not None:
+        env["PYTHONPATH"] = os.pathsep.join([os.path.join(root, ".ci", "mypy-root"), root])
+        cwd = root
+    proc = subprocess.run([sys.executable, "-m", "tests.benchmarks.bench_best", "--cell", str(n), str(slack), str(seed),
+                           "first"], capture_output=True, text=True, env=env, cwd=cwd, timeout=600, check=True)
+    got: dict[str, object] = json.loads(proc.stdout.strip().splitlines()[-1])
+    return got
+
+
+def first_vs(root: str) -> str:
+    """The first incumbent and the end of a 30 s run, earlier code (``root``) beside this checkout."""
+    rows = []
+    for n, slack, _ in GOALS:
+        for seed in SEEDS:
+            prev, cur = _child(root, n, slack, seed), _child(None, n, slack, seed)
+            note({"n": n, "slack": slack, "seed": seed, "previous": prev, "current": cur})
+
+            def first(r: dict[str, object]) -> str:
+                return "none" if r["first_cpu"] is None else \
+                    f"{float(r['first_cpu']):.2f} s CPU ({float(r['first_wall']):.2f} wall): {r['first_value']}"  # type: ignore[arg-type]
+
+            def end(r: dict[str, object]) -> str:
+                return "proven" if r["complete"] else f"{r['value']}, gap {100 * float(r['gap']):.0f} %"  # type: ignore[arg-type]
+
+            rows.append([n, slack, seed, first(prev), first(cur), end(prev), end(cur)])
+    return table(["obstacles", "L / P", "seed", "first workspace, previous", "first workspace, now",
+                  "at the end (30 s), previous", "at the end (30 s), now"], rows)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cell", nargs=4, metavar=("N", "SLACK", "SEED", "MODE"))
     parser.add_argument("--cells", nargs="*", metavar="N:SLACK", help="only these grid cells")
     parser.add_argument("--no-goals", action="store_true")
+    parser.add_argument("--first-vs", metavar="ROOT", help="a checkout of earlier code to compare with")
     args = parser.parse_args()
+    if args.first_vs:
+        print(first_vs(args.first_vs))
+        return
     if args.cell:
         n, slack, seed, mode = args.cell
         cell(int(n), float(slack), int(seed), mode)
