@@ -15,7 +15,7 @@ multi-task tours (§VI).
 [22662.5, 22587.5, 18962.5, 17325.0, 16200.0]
 """
 
-from .bays import Bays, bay_sides, corner_rig, simple_workspaces
+from .bays import Bays, bay_sides, corner_rig, simple_boundaries, simple_workspaces
 from .best import BestReport, BestResult, Ranked, SearchBudget, best_workspaces, best_workspaces_in, resident_megabytes
 from .boundary import Boundary
 from .environment import Environment, Obstacle
@@ -104,8 +104,8 @@ __all__ = [
     "level_expectations", "level_workspaces", "load_level", "max_cable_lengths", "motion_stages",
     "pair_classes", "parse_level", "plan_tour", "require_limit", "resident_megabytes", "revise",
     "revise_literal", "revised_word", "save_level", "shortest_in_class", "shortest_path",
-    "shortest_valid_length", "simple_workspaces", "stage_history", "successive_classes", "sweep_endpoint",
-    "tension_distribution",
+    "shortest_valid_length", "simple_boundaries", "simple_workspaces", "stage_history", "successive_classes",
+    "sweep_endpoint", "tension_distribution",
     "tour_search", "valid_boundaries",
 ]
 __all__ += [  # the sandbox's names

@@ -45,6 +45,7 @@ cluttered room) has bays that are not convex at the pinch, so it is not among th
 from __future__ import annotations
 
 import heapq
+import itertools
 import math
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -52,10 +53,16 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from .boundary import Boundary, loop_crosses, make_boundary
+from .enumeration import _TOL
 from .environment import Environment
+from .freegroup import Word, reduce_codes
 from .geometry import Point
+from .homotopy import polyline_codes
+from .search import HomotopyPath
+from .visibility import VisibilityGraph
 
-__all__ = ["Bays", "corner_rig", "simple_workspaces", "bay_sides"]
+__all__ = ["Bays", "corner_rig", "simple_workspaces", "bay_sides", "simple_boundaries"]
 
 
 @dataclass(frozen=True)
@@ -339,3 +346,82 @@ def _chain(ring: list[Point], b: Point) -> list[Point]:
     if ring[1] == b:  # the wall is the first edge: go the other way round
         return [ring[0], *ring[:0:-1]]
     return ring[: ring.index(b) + 1]
+
+
+def simple_boundaries(g: VisibilityGraph, anchors: Sequence[Sequence[float]], limit: float, k: int = 1, *,
+                      tasks: Sequence[Sequence[float]] = (),
+                      tick: Callable[[], None] | None = None) -> Iterator[Boundary]:
+    """The best ``k`` simple workspaces of a corner rig as boundaries, best first, each checked as
+    the enumeration checks a choice (Alg. 2): no longer than ``limit``, its loop not crossing.
+
+    Parameters
+    ----------
+    g : VisibilityGraph
+        The visibility graph of the rig (its environment and anchors).
+    anchors : sequence of (x, y)
+        The four corners, in order.
+    limit : float
+        Length limit L on the loop.
+    k : int
+        How many to yield at most.
+    tasks : sequence of (x, y)
+        Points every workspace must hold (§IV-B).
+    tick : callable, optional
+        Called once a share of the branch and bound; may raise to stop.
+
+    Yields
+    ------
+    Boundary
+        Each side a :class:`~cablebot.core.search.HomotopyPath` on ``g``: its word from the rays
+        it crosses (§III-B), as the class search would give it.
+
+    Examples
+    --------
+    >>> from cablebot.core import VisibilityGraph, load_level
+    >>> lv = load_level("one-square")
+    >>> g = VisibilityGraph(lv.environment, lv.anchors)
+    >>> [[str(w) for w in b.words] for b in simple_boundaries(g, lv.anchors, 1000, 2)]  # the rays go up
+    [['a', 'a^-1', '(empty)', '(empty)'], ['(empty)', '(empty)', '(empty)', '(empty)']]
+    """
+    for bays in simple_workspaces(g.env, anchors, limit * (1 + 1e-9) + 1e-9, k, tasks=tasks, tick=tick):
+        b = make_boundary([side_path(g, side) for side in bay_sides(g.env, anchors, bays)])
+        if b.length <= limit + _TOL and not loop_crosses(b.ring):  # the join's own tests
+            yield b
+
+
+def side_path(g: VisibilityGraph, points: list[Point]) -> HomotopyPath:
+    """A side given by its polyline, whose vertices are the graph's: its word from the rays it
+    crosses (§III-B), its length and vertex ids, as a class search gives them.
+
+    Parameters
+    ----------
+    g : VisibilityGraph
+        The graph whose vertices the polyline runs through.
+    points : list of (x, y)
+        The polyline, anchor to anchor.
+
+    Returns
+    -------
+    HomotopyPath
+        The side.
+
+    Raises
+    ------
+    ValueError
+        A vertex of the polyline is not one of the graph's.
+
+    Examples
+    --------
+    >>> from cablebot.core import VisibilityGraph, load_level
+    >>> lv = load_level("one-square")
+    >>> p = side_path(VisibilityGraph(lv.environment, lv.anchors), [(0.0, 0.0), (200.0, 0.0)])
+    >>> str(p.word), p.length
+    ('(empty)', 200.0)
+    """
+    codes = reduce_codes(polyline_codes(points, g.env.reps))
+    length = float(sum(math.dist(p, q) for p, q in itertools.pairwise(points)))
+    vertices = [g.find(p) for p in points]
+    found = [v for v in vertices if v is not None]
+    if len(found) < len(vertices):
+        raise ValueError(f"a side's polyline leaves the visibility graph's vertices: {points}")
+    return HomotopyPath(Word.from_codes(codes, g.env.ids), length, tuple(points), tuple(found))

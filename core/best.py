@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .bays import Bays, bay_sides, corner_rig, simple_workspaces
+from .bays import corner_rig, simple_boundaries
 from .best_report import (
     OBJECTIVES,
     BestReport,
@@ -57,19 +57,16 @@ from .best_report import (
     SearchGuard,
     resident_megabytes,
 )
-from .boundary import loop_crosses, make_boundary
+from .boundary import Boundary, loop_crosses, make_boundary
 from .bounds import ClassFilter, chord_term, dido, exclusion_length, side_caps
 from .enumeration import _TOL, _kept, _Pair, _steps, _Stop
 from .environment import Environment
 from .errors import InvalidLevelError
-from .freegroup import Word, reduce_codes
 from .geometry import Point
-from .homotopy import polyline_codes
 from .join import JoinTooLarge, candidate_blocks, closes
 from .level import Level, Scenario
 from .limits import require_limit
 from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
-from .search import HomotopyPath
 from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
 
@@ -352,22 +349,17 @@ class _Best:
             if time.monotonic() - self.last > self.interval or (self.fresh and self.interval == 0):
                 yield self.report()
 
-    def seed(self, found: Iterator[Bays]) -> Iterator[BestReport]:
-        """The best simple workspaces of a corner rig (:mod:`.bays`) as the first incumbents: each
-        checked as any choice is (length, crossings, tasks) and ranked, then reported at once.
+    def seed(self, found: Iterator[Boundary]) -> Iterator[BestReport]:
+        """The best simple workspaces of a corner rig (:func:`~cablebot.core.bays.simple_boundaries`,
+        checked as the join checks a choice) as the first incumbents, ranked, then reported at once.
 
         They are valid workspaces, so they may enter the best ``k``; they prove nothing (the
         pinched workspaces are not among them), so the length bands still run."""
-        ids = self.g.env.ids
-        for bays in found:
-            sides = bay_sides(self.g.env, self.pts, bays)
-            paths = [_side_path(self.g, s, ids) for s in sides]
-            b = make_boundary(paths)
+        index = self.g.env.index
+        for b in found:
             self.checked += 1
-            if b.length > self.limit + _TOL or loop_crosses(b.ring):  # the join's own test of the length
-                continue
             r = self.judge.rank(b)
-            key = tuple(p.word.codes(self.g.env.index) for p in paths)
+            key = tuple(p.word.codes(index) for p in b.paths)
             if r is not None and not self.top.holds(key) and self.top.add(key, r):
                 self.fresh.append(r)
         if self.fresh:
@@ -381,17 +373,6 @@ class _Best:
         kth, bound = self.top.entries[-1][1], round(self.unseen(), 6)
         value = round(kth.value, 6)
         return value > bound or (value == bound and round(kth.boundary.length, 6) < round(step, 6))
-
-
-def _side_path(g: VisibilityGraph, points: list[Point], ids: tuple[str, ...]) -> HomotopyPath:
-    """A side given by its polyline (a bay's hull chain, whose vertices are the graph's): its word
-    from the rays it crosses (§III-B), its length and vertex ids, as a class search gives them."""
-    codes = reduce_codes(polyline_codes(points, g.env.reps))
-    length = float(sum(math.dist(p, q) for p, q in itertools.pairwise(points)))
-    vertices = [g.find(p) for p in points]
-    if any(v is None for v in vertices):
-        raise ValueError(f"a side's polyline leaves the visibility graph's vertices: {points}")
-    return HomotopyPath(Word.from_codes(codes, ids), length, tuple(points), tuple(v for v in vertices if v is not None))
 
 
 def _searches(g: VisibilityGraph, pts: list[Point], limit: float,
@@ -497,7 +478,7 @@ def stream_best(
     try:
         if judge.by_area and corner_rig(env, pts):
             tasks = judge.tasks if judge.objective == "cover-tasks" else []
-            yield from run.seed(simple_workspaces(env, pts, limit + slack, k, tasks=tasks, tick=guard.tick))
+            yield from run.seed(simple_boundaries(g, pts, limit, k, tasks=tasks, tick=guard.tick))
         for step in sorted(set(_steps(shortest, limit, levels))):
             yield from run.step(step)
             if step < limit and run.proven(step):

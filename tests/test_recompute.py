@@ -223,3 +223,25 @@ def test_a_cluttered_search_says_best_so_far_and_the_gap_from_the_first_chunks()
         best, gap, shown = (int(x) for x in got.groups())
         assert best == int(f"{own:.0f}") and shown == int(f"{bound:.0f}")
         assert gap == int(f"{100 * (bound - own) / bound:.0f}")
+
+
+def test_a_corner_rig_shows_its_best_simple_workspace_before_the_full_list() -> None:
+    """cluttered-20 has its winches at the corners: the chunk after the cables' own workspace holds
+    the best simple workspace (by shapely, the largest of the full list whose loop is simple), and
+    the list the front ends grow from the chunks holds it once, as the full list does."""
+    import shapely
+
+    from cablebot.sandbox.model.recompute import _Accumulated
+
+    level = load_level("cluttered-20")
+    words = tuple(homotopy_word(c, level.environment) for c in level.cables)
+    snap = Snapshot(1, level.environment, level.anchors, level.limit, level.robot, words)
+    chunks = list(stream_snapshot(snap, interval=0.0))
+    full = valid_boundaries(level.environment, level.anchors, level.limit)
+    simple = [b for b in full if shapely.LinearRing(b.ring).is_simple]
+    assert [b.words for b in chunks[1].new] == [simple[0].words]
+    assert chunks[1].progress.startswith("the best simple workspace") and not chunks[1].complete
+    acc = _Accumulated(1)
+    for chunk in chunks:
+        acc.add(chunk)
+    assert [b.words for b in acc.workspaces] == [b.words for b in full] and chunks[-1].complete

@@ -1,11 +1,14 @@
 """The app's background recompute: the cables' own workspace first, then every valid one streamed in.
 
 docs/design.md §5 asks that nothing a person does blocks the window.  A recompute of one snapshot of the
-scene has two stages:
+scene has two stages, and a corner rig one more between them:
 
 1. **The cables' own workspace** (§IV-A): the taut cables and, for each neighbouring anchor
    pair, one shortest path in the class ``h(b_i)^-1 h(b_i+1)``.  One search per pair: cheap, so
    it is shown at once and keeps up with a drag.
+   With the four winches at the room's corners, the best *simple* workspace comes next
+   (:mod:`cablebot.core.bays`: its bays are convex hulls), so "best so far" has a strong value
+   from the start on a cluttered scene.
 2. **Every valid workspace** (Alg. 1 + 2), streamed by
    :func:`cablebot.core.enumeration.stream_workspaces`: the list grows while the search works,
    shortest workspaces first, with its progress for the status line.
@@ -42,12 +45,14 @@ from cablebot.core import (
     Point,
     VisibilityGraph,
     Word,
+    corner_rig,
     free_area,
     graph_distances,
     loop_crosses,
     make_boundary,
     self_tangles,
     shortest_in_class,
+    simple_boundaries,
     stream_workspaces,
     valid_boundaries,
 )
@@ -115,6 +120,28 @@ def own_stage(snap: Any) -> tuple[VisibilityGraph, Chunk]:
     return g, Chunk(snap.version, (own,) if own else (), cables, False, text, time.perf_counter() - t0)
 
 
+class _Cancelled(Exception):
+    """A newer snapshot is waiting, or the stage's seconds ran out."""
+
+
+def simple_stage(snap: Any, g: VisibilityGraph, cancelled: Callable[[], bool] | None = None) -> tuple[Boundary, ...]:
+    """Between the stages, for a corner rig: its best simple workspace (:mod:`cablebot.core.bays`, a tenth of a
+    second where the full list takes minutes), before the full list; () for another rig, or when
+    ``cancelled`` or :data:`SECONDS` stop it."""
+    if len(snap.anchors) != 4 or not corner_rig(snap.env, snap.anchors):
+        return ()
+    start = time.monotonic()
+
+    def tick() -> None:
+        if (cancelled is not None and cancelled()) or time.monotonic() - start > SECONDS:
+            raise _Cancelled
+
+    try:
+        return tuple(simple_boundaries(g, snap.anchors, snap.limit, 1, tick=tick))
+    except _Cancelled:
+        return ()
+
+
 def best_so_far(best: float, bound: float) -> str:
     """``best so far 6664, within 12 % of the bound 7600``: the largest area listed yet against an
     admissible bound on every valid workspace (:func:`cablebot.core.bounds.free_area`: a valid loop
@@ -136,6 +163,13 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
             yield Chunk(snap.version, (), None, True, "", time.perf_counter() - t0)
             return
         best, bound = max((b.area for b in first.new), default=0.0), free_area(snap.env)
+        simple = simple_stage(snap, g, cancelled)
+        if simple:
+            best = max(best, simple[0].area)
+            yield Chunk(snap.version, simple, None, False, "the best simple workspace (its bays convex); "
+                        f"listing every workspace...; {best_so_far(best, bound)}", time.perf_counter() - t0)
+        if cancelled is not None and cancelled():
+            return
         for p in stream_workspaces(snap.env, snap.anchors, snap.limit, graph=g, cancelled=cancelled,
                                    interval=interval, budget=Budget(SECONDS, MEMORY_MB)):
             if p.stopped == "cancelled":
