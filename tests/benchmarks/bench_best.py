@@ -191,7 +191,11 @@ def main() -> None:
     parser.add_argument("--first-vs", metavar="ROOT", help="a checkout of earlier code to compare with")
     args = parser.parse_args()
     if args.first_vs:
-        print(first_vs(args.first_vs))
+        head = (f"`python -m tests.benchmarks.bench_best --first-vs ROOT` ({machine()}; load average "
+                f"{os.getloadavg()[0]:.1f} at the start): the goal cells by area, seeds {list(SEEDS)}, each run a "
+                f"fresh process with a {BUDGET:g} s budget, ROOT's code and this checkout's alternating.\n\n")
+        write_section("best-first", "## The first workspace of a best-first run (issue 24)\n\n" + head
+                      + first_vs(args.first_vs))
         return
     if args.cell:
         n, slack, seed, mode = args.cell
