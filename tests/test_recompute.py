@@ -240,7 +240,8 @@ def test_a_corner_rig_shows_its_best_simple_workspace_before_the_full_list() -> 
     full = valid_boundaries(level.environment, level.anchors, level.limit)
     simple = [b for b in full if shapely.LinearRing(b.ring).is_simple]
     assert [b.words for b in chunks[1].new] == [simple[0].words]
-    assert chunks[1].progress.startswith("the best simple workspace") and not chunks[1].complete
+    assert "the best simple workspace" in chunks[1].progress and not chunks[1].complete
+    assert chunks[1].progress.startswith(f"best so far {simple[0].area:.0f}, within")
     acc = _Accumulated(1)
     for chunk in chunks:
         acc.add(chunk)

@@ -166,8 +166,8 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
         simple = simple_stage(snap, g, cancelled)
         if simple:
             best = max(best, simple[0].area)
-            yield Chunk(snap.version, simple, None, False, "the best simple workspace (its bays convex); "
-                        f"listing every workspace...; {best_so_far(best, bound)}", time.perf_counter() - t0)
+            yield Chunk(snap.version, simple, None, False, f"{best_so_far(best, bound)}: the best simple "
+                        "workspace (its bays convex); listing every workspace...", time.perf_counter() - t0)
         if cancelled is not None and cancelled():
             return
         for p in stream_workspaces(snap.env, snap.anchors, snap.limit, graph=g, cancelled=cancelled,
@@ -175,7 +175,8 @@ def stream_snapshot(snap: Any, cancelled: Callable[[], bool] | None = None,
             if p.stopped == "cancelled":
                 return  # a newer snapshot is waiting
             best = max([best, *(b.area for b in p.new)])
-            text = p.brief() if p.complete else f"{p.brief()}; {best_so_far(best, bound)}"
+            # best so far first: a status line cut at the window's width keeps it, not the class counts
+            text = p.brief() if p.complete else f"{best_so_far(best, bound)}; {p.brief()}"
             # a run the memory budget stopped is over: say so where errors are shown
             yield Chunk(snap.version, p.new, None, p.complete or p.stopped is not None, text,
                         time.perf_counter() - t0, text if p.stopped else None)
