@@ -375,6 +375,11 @@ def simple_boundaries(g: VisibilityGraph, anchors: Sequence[Sequence[float]], li
         Each side a :class:`~cablebot.core.search.HomotopyPath` on ``g``: its word from the rays
         it crosses (§III-B), as the class search would give it.
 
+    Raises
+    ------
+    ValueError
+        The rig is not a corner rig (from :func:`simple_workspaces`).
+
     Examples
     --------
     >>> from cablebot.core import VisibilityGraph, load_level

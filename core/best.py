@@ -58,16 +58,17 @@ from .best_report import (
     resident_megabytes,
 )
 from .boundary import Boundary, loop_crosses, make_boundary
-from .bounds import ClassFilter, chord_term, dido, exclusion_length, side_caps
+from .bounds import ClassFilter, chord_term, dido, exclusion_length, side_caps, trail_term
 from .enumeration import _TOL, _kept, _Pair, _steps, _Stop
 from .environment import Environment
 from .errors import InvalidLevelError
 from .geometry import Point
+from .homotopy import path_signatures
 from .join import JoinTooLarge, candidate_blocks, closes
 from .level import Level, Scenario
 from .limits import require_limit
 from .rig import WorkspaceError, anchor_ids, check_anchors, rig_graph
-from .untangled import ClassSearch, Trail, remaining_lengths, shortest_length, unwind
+from .untangled import ClassSearch, remaining_lengths, shortest_length, unwind
 from .visibility import VisibilityGraph
 
 __all__ = ["Objective", "OBJECTIVES", "SearchBudget", "Ranked", "BestReport", "BestResult", "resident_megabytes",
@@ -203,7 +204,7 @@ class _Best:
             hi, lo = self.extremes[i]
             end = min(len(kept), self.termed[i] + _CHUNK)
             for k in kept[self.termed[i]:end]:
-                term = got[k] = _trail_term(p.trails[k], pts)
+                term = got[k] = trail_term(p.trails[k], pts)
                 hi, lo = max(hi, term), min(lo, term)
             self.extremes[i] = [hi, lo]
             self.termed[i] = end
@@ -228,7 +229,7 @@ class _Best:
         if got is None:
             pts = self.g.points
             path = [pts[v] for v in unwind(self.pairs[i].trails[k])]
-            vec, on = _task_signatures([path], np.asarray(self.judge.tasks, dtype=float).reshape(-1, 2))
+            vec, on = path_signatures([path], np.asarray(self.judge.tasks, dtype=float).reshape(-1, 2))
             got = self.tvec[(i, k)] = (vec[0], on[0])
         return got
 
@@ -392,47 +393,12 @@ def _searches(g: VisibilityGraph, pts: list[Point], limit: float,
     return pairs, firsts, caps
 
 
-def _task_signatures(paths: list[list[Point]], tasks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`~cablebot.core.homotopy.homology_vector` of each path at the tasks (one row per
-    path, the same arithmetic segment by segment), and whether each task lies on each path."""
-    owner = np.repeat(np.arange(len(paths)), [len(q) - 1 for q in paths])
-    ends = [(q[j], q[j + 1]) for q in paths for j in range(len(q) - 1)]
-    seg = np.asarray(ends, dtype=float).reshape(-1, 4)
-    px, py, qx, qy = (seg[:, c, None] for c in range(4))
-    tx, ty = tasks[None, :, 0], tasks[None, :, 1]
-    p_right, q_right = px >= tx, qx >= tx
-    hit = p_right != q_right
-    with np.errstate(divide="ignore", invalid="ignore"):
-        y = py + (tx - px) / (qx - px) * (qy - py)
-    count = np.where(hit & (y > ty), np.where(p_right, 1, -1), 0)
-    vec = np.zeros((len(paths), tasks.shape[0]), dtype=int)
-    np.add.at(vec, owner, count)
-    touch = (((qx - px) * (ty - py) - (qy - py) * (tx - px)) == 0) & (np.minimum(px, qx) <= tx) \
-        & (tx <= np.maximum(px, qx)) & (np.minimum(py, qy) <= ty) & (ty <= np.maximum(py, qy))
-    on = np.zeros((len(paths), tasks.shape[0]), dtype=bool)
-    np.logical_or.at(on, owner, touch)
-    return vec, on
-
-
 def _column_sum(values: list[np.ndarray], block: np.ndarray) -> np.ndarray:
     """Per row of ``block`` (class indices, one column per pair), the sum of ``values[i][k]``."""
     total = np.zeros(len(block))
     for i, v in enumerate(values):
         total += v[block[:, i]]
     return total
-
-
-def _trail_term(trail: Trail, pts: Sequence[Point]) -> float:
-    """:func:`~cablebot.core.bounds.side_term` of a class's path, read backwards from its trail."""
-    x1, y1 = pts[trail[0]]
-    total = 0.0
-    t = trail[1]
-    while t is not None:
-        x0, y0 = pts[t[0]]
-        total += x0 * y1 - x1 * y0
-        x1, y1 = x0, y0
-        t = t[1]
-    return 0.5 * total
 
 
 def stream_best(

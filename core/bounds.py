@@ -39,6 +39,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import shapely
@@ -46,8 +47,11 @@ import shapely
 from .environment import Environment
 from .geometry import Point
 
+if TYPE_CHECKING:
+    from .untangled import Trail
+
 __all__ = ["exclusion_needs", "exclusion_table", "exclusion_length", "side_caps", "ClassFilter", "free_area",
-           "dido", "chord_term", "side_term"]
+           "dido", "chord_term", "side_term", "trail_term"]
 
 _ASSIGNMENTS = 2_000_000
 """Most threshold combinations :func:`exclusion_length` tries exactly (else a weaker bound)."""
@@ -279,3 +283,17 @@ class ClassFilter:
         slack = 1e-9 * max(1.0, abs(self.room[i])) + 1e-7
         ok: np.ndarray = np.asarray(lengths, dtype=float) + dearest <= self.room[i] + slack
         return ok
+
+
+def trail_term(trail: Trail, pts: Sequence[Point]) -> float:
+    """:func:`side_term` of a class's path, read backwards from its trail (the linked list of
+    vertex ids a class search keeps, goal first: :data:`cablebot.core.untangled.Trail`)."""
+    x1, y1 = pts[trail[0]]
+    total = 0.0
+    t = trail[1]
+    while t is not None:
+        x0, y0 = pts[t[0]]
+        total += x0 * y1 - x1 * y0
+        x1, y1 = x0, y0
+        t = t[1]
+    return 0.5 * total

@@ -27,6 +27,7 @@ from .geometry import FloatArray, IntArray, Point
 
 __all__ = [
     "segment_codes", "polyline_codes", "homotopy_word", "homology_vector", "segments_codes", "segments_codes_both",
+    "path_signatures",
 ]
 
 
@@ -234,3 +235,30 @@ def homology_vector(
         for c in segment_codes(pts[i], pts[i + 1], reps):
             vec[abs(c) - 1] += 1 if c > 0 else -1
     return vec
+
+
+def path_signatures(paths: list[list[Point]], tasks: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`homology_vector` of each path at the points ``tasks`` (one row per path, the same
+    arithmetic segment by segment, vectorised), and whether each task lies on each path.
+
+    >>> vec, on = path_signatures([[(0.0, 2.0), (4.0, 2.0)], [(0.0, 0.0), (4.0, 0.0)]], np.array([[2.0, 1.0]]))
+    >>> vec.tolist(), on.tolist()  # the first passes above the point, left to right
+    ([[-1], [0]], [[False], [False]])
+    """
+    owner = np.repeat(np.arange(len(paths)), [len(q) - 1 for q in paths])
+    ends = [(q[j], q[j + 1]) for q in paths for j in range(len(q) - 1)]
+    seg = np.asarray(ends, dtype=float).reshape(-1, 4)
+    px, py, qx, qy = (seg[:, c, None] for c in range(4))
+    tx, ty = tasks[None, :, 0], tasks[None, :, 1]
+    p_right, q_right = px >= tx, qx >= tx
+    hit = p_right != q_right
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y = py + (tx - px) / (qx - px) * (qy - py)
+    count = np.where(hit & (y > ty), np.where(p_right, 1, -1), 0)
+    vec = np.zeros((len(paths), tasks.shape[0]), dtype=int)
+    np.add.at(vec, owner, count)
+    touch = (((qx - px) * (ty - py) - (qy - py) * (tx - px)) == 0) & (np.minimum(px, qx) <= tx) \
+        & (tx <= np.maximum(px, qx)) & (np.minimum(py, qy) <= ty) & (ty <= np.maximum(py, qy))
+    on = np.zeros((len(paths), tasks.shape[0]), dtype=bool)
+    np.logical_or.at(on, owner, touch)
+    return vec, on
