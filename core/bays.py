@@ -17,9 +17,11 @@ angle there is convex.  The bay is then a polygon whose only vertices are the wa
 and vertices of its own obstacles, all convex: a convex polygon holding its wall and its obstacles
 whose vertices are among theirs -- their convex hull.  []
 
-So the simple workspaces are the ways to share the obstacles among the walls whose hulls meet at
-most on their boundaries and whose sides fit in ``L``; :func:`simple_workspaces` finds the best of
-them by a best-first branch and bound over the shares.  Its bound is exact and admissible: a hull
+So every simple workspace is a way to share the obstacles among the walls whose hulls meet at most
+on their boundaries and whose sides fit in ``L``; :func:`simple_workspaces` lists these shares, best
+first, by a best-first branch and bound.  (Each share is a valid workspace; a few are not simple in
+shapely's sense: where an obstacle's vertex lies exactly on another bay's hull edge, the loop grazes
+itself there, its bays still convex.)  Its bound is exact and admissible: a hull
 only grows as obstacles join it, so the room less the hulls so far bounds every completion; two
 hulls that overlap, an obstacle a hull cuts into that belongs to another wall, a task inside a bay
 (§IV-B) or sides already longer than ``L`` rule a share out with all its completions, and an
@@ -210,7 +212,8 @@ class _Rig:
 def simple_workspaces(env: Environment, anchors: Sequence[Sequence[float]], limit: float, k: int = 1, *,
                       tasks: Sequence[Sequence[float]] = (),
                       tick: Callable[[], None] | None = None) -> Iterator[Bays]:
-    """The best ``k`` simple workspaces of a corner rig (see :func:`corner_rig`), best first.
+    """The best ``k`` workspaces of a corner rig (see :func:`corner_rig`) whose bays are convex
+    hulls -- every simple one among them -- best first.
 
     A best-first branch and bound over the obstacles' shares among the walls (see the module
     docstring), deepest obstacle first: each share popped complete is the best left, so the

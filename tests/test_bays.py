@@ -4,18 +4,14 @@ simple; shapely (LinearRing.is_simple) tells which of the full list those are.""
 
 from __future__ import annotations
 
-import itertools
-
 import pytest
 import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from cablebot.core import Environment, Obstacle, bay_sides, corner_rig, simple_workspaces
+from cablebot.core import Environment, Obstacle, VisibilityGraph, corner_rig, simple_boundaries, simple_workspaces
 from cablebot.core.best import SearchBudget, best_workspaces_in, stream_best
 from cablebot.core.enumeration import enumerate_workspaces
-from cablebot.core.freegroup import Word, reduce_codes
-from cablebot.core.homotopy import polyline_codes
 from cablebot.core.workspace import covering
 from tests.scenes import random_environment
 
@@ -41,57 +37,64 @@ def _key(area: float, length: float) -> tuple[float, float]:
     return (-round(area, 6), round(length, 6))
 
 
-@given(corner_scenes())
-@settings(max_examples=25, deadline=None)
-def test_the_bays_are_exactly_the_simple_workspaces_of_the_full_list(scene: tuple) -> None:
-    env, anchors, limit = scene
-    assume(corner_rig(env, anchors))
+def _check(env: Environment, anchors: list, limit: float, tasks: list | None = None) -> list:
+    """The bays against the full list: every workspace they give is one of the full list (its words,
+    area and length), best first and each once; every *simple* one of the full list is among them
+    (the theorem). A loop that only grazes itself (an obstacle's vertex exactly on another side's
+    hull edge, so shapely calls it not simple) may be among them too: its bays are convex as well."""
     full = enumerate_workspaces(env, anchors, limit)
     assert full.complete
-    want = sorted(_key(w.area, w.length) for w in _simple(full.workspaces))
-    got = [_key(b.area, b.length) for b in simple_workspaces(env, anchors, limit + 1e-9, 100_000)]
-    assert got == sorted(got)  # best first
-    assert sorted(got) == want
+    listed = covering(full.workspaces, tasks) if tasks else full.workspaces
+    every = {(tuple(str(x) for x in w.words), *_key(w.area, w.length)) for w in listed}
+    simple = {(tuple(str(x) for x in w.words), *_key(w.area, w.length)) for w in _simple(listed)}
+    g = VisibilityGraph(env, anchors)
+    got = [(tuple(str(x) for x in b.words), *_key(b.area, b.length))
+           for b in simple_boundaries(g, anchors, limit, 100_000, tasks=tasks or ())]
+    assert [k[1:] for k in got] == sorted(k[1:] for k in got)  # best first
+    assert len(set(got)) == len(got) and set(got) <= every and simple <= set(got)
+    return got
+
+
+@given(corner_scenes())
+@settings(max_examples=25, deadline=None)
+def test_the_bays_give_every_simple_workspace_of_the_full_list_and_only_workspaces_of_it(scene: tuple) -> None:
+    env, anchors, limit = scene
+    assume(corner_rig(env, anchors))
+    _check(env, anchors, limit)
+
+
+def test_a_loop_that_grazes_itself_is_a_workspace_of_the_full_list_too() -> None:
+    """Found by hypothesis: the top side's hull edge (60, 120)-(140, 140) passes exactly through
+    o3's vertex (120, 135), where the right side turns: the loop touches itself there."""
+    obstacles = (Obstacle.make("o0", [(113, 70), (107, 75), (107, 69)], (108.5, 72.5)),
+                 Obstacle.make("o1", [(47, 87), (42, 88), (36, 82), (39, 74)], (39.48, 78.0)),
+                 Obstacle.make("o2", [(60, 120), (63, 127), (59, 128), (56, 123), (59, 120)], (59.67, 125.0)),
+                 Obstacle.make("o3", [(123, 134), (121, 135), (120, 135), (115, 123), (121, 121)], (119.72, 128.5)))
+    env = Environment(140, 140, obstacles)
+    got = _check(env, [(0.0, 0.0), (0.0, 140.0), (140.0, 140.0), (140.0, 0.0)], 700.0)
+    assert (("o1", "o1^-1 o0^-1 o3^-1", "o3 o0", "(empty)"), -11851.5, 620.244319) in got
 
 
 @pytest.mark.parametrize(("n", "seed"), [(2, 22), (6, 3), (10, 0)])
-def test_the_bays_are_the_simple_workspaces_on_fixed_scenes(n: int, seed: int) -> None:
+def test_the_bays_on_fixed_scenes(n: int, seed: int) -> None:
     """Fixed scenes at a generous L = 1.5 P; in the first, two hulls overlap without either
     cutting into the other's obstacle, so only the overlap test rules that share out."""
     env = random_environment(n, seed)
     s = env.width
     anchors = [(0.0, 0.0), (0.0, s), (s, s), (s, 0.0)]
-    full = enumerate_workspaces(env, anchors, 6 * s)
-    assert full.complete and corner_rig(env, anchors)
-    want = sorted(_key(w.area, w.length) for w in _simple(full.workspaces))
-    assert [_key(b.area, b.length) for b in simple_workspaces(env, anchors, 6 * s + 1e-9, 100_000)] == want
-
-
-@given(corner_scenes())
-@settings(max_examples=15, deadline=None)
-def test_the_bays_sides_have_the_words_of_the_full_lists_workspace(scene: tuple) -> None:
-    """Each side round a hull is the taut path the class search finds: the same words, length, area."""
-    env, anchors, limit = scene
-    assume(corner_rig(env, anchors))
-    listed = _simple(enumerate_workspaces(env, anchors, limit).workspaces)
-    full = {(tuple(str(x) for x in w.words), *_key(w.area, w.length)) for w in listed}
-    for b in itertools.islice(simple_workspaces(env, anchors, limit + 1e-9, 100_000), 20):
-        words = tuple(str(Word.from_codes(reduce_codes(polyline_codes(side, env.reps)), env.ids))
-                      for side in bay_sides(env, anchors, b))
-        assert (words, *_key(b.area, b.length)) in full
+    assert corner_rig(env, anchors)
+    got = _check(env, anchors, 6 * s)
+    assert [_key(b.area, b.length) for b in simple_workspaces(env, anchors, 6 * s + 1e-9, 100_000)] == \
+        [k[1:] for k in got]
 
 
 @given(corner_scenes(), st.lists(st.tuples(st.floats(0.05, 0.95), st.floats(0.05, 0.95)), min_size=1, max_size=3))
 @settings(max_examples=15, deadline=None)
-def test_the_bays_holding_the_tasks_are_the_simple_covering_workspaces(scene: tuple, fractions: list) -> None:
+def test_the_bays_holding_the_tasks_are_covering_workspaces_of_the_full_list(scene: tuple, fractions: list) -> None:
     env, anchors, limit = scene
     assume(corner_rig(env, anchors))
     tasks = [(round(fx * env.width) + 0.5, round(fy * env.height) + 0.5) for fx, fy in fractions]
-    tasks = [t for t in tasks if env.contains_free(t)] or [(0.5, 0.5)]
-    listed = covering(enumerate_workspaces(env, anchors, limit).workspaces, tasks)
-    want = sorted(_key(w.area, w.length) for w in _simple(listed))
-    got = [_key(b.area, b.length) for b in simple_workspaces(env, anchors, limit + 1e-9, 100_000, tasks=tasks)]
-    assert sorted(got) == want
+    _check(env, anchors, limit, [t for t in tasks if env.contains_free(t)] or [(0.5, 0.5)])
 
 
 def test_corner_rig_only_with_the_four_corners_and_obstacles_strictly_inside_apart() -> None:
