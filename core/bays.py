@@ -239,7 +239,7 @@ def simple_workspaces(env: Environment, anchors: Sequence[Sequence[float]], limi
     Yields
     ------
     Bays
-        The simple workspaces, best first.
+        The workspaces whose bays are convex hulls (every simple one among them), best first.
 
     Raises
     ------
@@ -354,8 +354,9 @@ def _chain(ring: list[Point], b: Point) -> list[Point]:
 def simple_boundaries(g: VisibilityGraph, anchors: Sequence[Sequence[float]], limit: float, k: int = 1, *,
                       tasks: Sequence[Sequence[float]] = (),
                       tick: Callable[[], None] | None = None) -> Iterator[Boundary]:
-    """The best ``k`` simple workspaces of a corner rig as boundaries, best first, each checked as
-    the enumeration checks a choice (Alg. 2): no longer than ``limit``, its loop not crossing.
+    """The best ``k`` workspaces of a corner rig with convex bays (:func:`simple_workspaces`) as
+    boundaries, best first, each checked as the enumeration checks a choice (Alg. 2): no longer than
+    ``limit``, its loop not crossing.
 
     Parameters
     ----------
