@@ -142,6 +142,8 @@ class _Best:
     fresh: list[Ranked] = field(default_factory=list)
     seen: set[tuple[int, ...]] = field(default_factory=set)
     last: float = field(default_factory=time.monotonic)
+    convex: float | None = None
+    """The best value among the workspaces with convex bays (:meth:`seed`), once known."""
 
     def report(self, *, complete: bool = False, stopped: str | None = None) -> BestReport:
         self.last = time.monotonic()
@@ -151,7 +153,8 @@ class _Best:
         new = tuple(x for x in self.fresh if any(x is y for y in best))  # not those pushed out since
         self.fresh = []
         return BestReport(best, bound, complete, stopped, self.checked, self.limit if complete else self.length,
-                          self.limit, self.guard.seconds, tuple(len(p.lengths) for p in self.pairs), new)
+                          self.limit, self.guard.seconds, tuple(len(p.lengths) for p in self.pairs), new,
+                          None if complete else self.convex)
 
     def bound(self, *, cheap: bool = False) -> float:
         """An upper bound on every valid workspace's value (the best so far, or one not considered)."""
@@ -360,6 +363,8 @@ class _Best:
         for b in found:
             self.checked += 1
             r = self.judge.rank(b)
+            if r is not None and self.convex is None:
+                self.convex = r.value  # they come best first
             key = tuple(p.word.codes(index) for p in b.paths)
             if r is not None and not self.top.holds(key) and self.top.add(key, r):
                 self.fresh.append(r)

@@ -184,6 +184,9 @@ class BestReport:
         Classes found so far per anchor pair (pair ``i`` runs from anchor ``i`` to ``i + 1``, from 0).
     new : tuple of Ranked
         Workspaces that entered the best ``k`` since the previous report.
+    convex : float or None
+        A corner rig's best value among the workspaces whose bays are convex hulls (every simple
+        one: :mod:`cablebot.core.bays`), proven among those; None when not known.
 
     Examples
     --------
@@ -211,6 +214,9 @@ class BestReport:
     classes: tuple[int, ...]
     new: tuple[Ranked, ...] = ()
     """Workspaces that entered the best ``k`` since the previous report."""
+    convex: float | None = None
+    """A corner rig's best value among the workspaces whose bays are convex hulls -- every simple
+    one (:mod:`cablebot.core.bays`) -- proven among those; None when not known."""
 
     @property
     def incumbent(self) -> Ranked | None:
@@ -231,6 +237,8 @@ class BestReport:
         top = f"best so far {self.best[0].value:.1f}, within {100 * self.gap:.1f} % of the bound {self.bound:.1f}" \
             if self.best else f"none found yet (bound {self.bound:.1f})"
         upto = f", all up to length {self.length:.6g} of {self.limit:.6g}" if self.length > 0 else ""
+        if self.convex is not None:
+            upto += f"; the best whose loop does not touch itself (convex bays) is {self.convex:.1f}, proven"
         if self.stopped is not None:
             return f"stopped at {self.stopped}: {n} found, not complete; {top}{upto}"
         return f"searching: {top}{upto} (classes per pair {'/'.join(map(str, self.classes))})"

@@ -140,3 +140,23 @@ def test_a_cluttered_corner_rig_has_its_best_simple_workspace_before_any_class_i
     assert first.best[0].value == 47924.0 and first.classes == (0, 0, 0, 0) and not first.complete
     run = best_workspaces_in(env, anchors, 6 * s, 1, budget=SearchBudget(seconds=3.0))
     assert not run.complete and run.best[0].value == 47924.0 and run.gap > 0
+    # what it found, said: the best among the loops that do not touch themselves is proven
+    assert run.report.convex == 47924.0 and "(convex bays) is 47924.0, proven" in str(run.report)
+    off = [(0.0, 0.0), (0.0, s), (s, s), (s / 2, 0.0)]  # not at the corners: the bays say nothing
+    assert best_workspaces_in(env, off, 6 * s, 1, budget=SearchBudget(seconds=1.0)).report.convex is None
+
+
+def test_the_command_says_the_best_with_convex_bays_when_a_budget_stops_it(capsys: pytest.CaptureFixture[str]) -> None:
+    import json
+
+    from cablebot.core import load_level
+    from cablebot.sandbox.cli import main
+
+    level = load_level("cluttered-20")
+    g = VisibilityGraph(level.environment, level.anchors)
+    want = next(simple_boundaries(g, level.anchors, 1300.0)).area
+    assert main(["workspaces", "cluttered-20", "--best", "1", "--limit", "1300", "--budget", "2", "--json"]) == 0
+    out = capsys.readouterr()
+    doc = json.loads(out.out)
+    assert doc["complete"] is False and doc["convex_best"] == want and doc["incumbent"] >= want
+    assert f"convex bays: {want:.6g}, proven" in out.err

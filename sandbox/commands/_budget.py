@@ -167,6 +167,8 @@ def best_of_level(level: Level, limit: float | None, args: argparse.Namespace, c
     if not run.complete:
         r = run.report
         gap = f"; best so far within {100 * r.gap:.1f} % of the bound {r.bound:.6g}" if r.best else ""
+        if r.convex is not None:
+            gap += f" (the best whose loop does not touch itself, convex bays: {r.convex:.6g}, proven)"
         say_stopped(command, r.stopped or "the budget", len(r.best), gap)
     return run
 

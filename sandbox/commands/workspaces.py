@@ -124,7 +124,7 @@ def as_json(boundaries: list[Boundary], complete: bool = True, report: BestRepor
 def best_json(r: BestReport) -> dict[str, Any]:
     """The search's standing: incumbent value, admissible bound, relative gap, why it stopped."""
     return {"incumbent": r.best[0].value if r.best else None, "bound": float(r.bound), "gap": float(r.gap),
-            "stopped": r.stopped, "considered_up_to_length": float(r.length)}
+            "stopped": r.stopped, "considered_up_to_length": float(r.length), "convex_best": r.convex}
 
 
 def _none_found(level: Level, args: argparse.Namespace) -> str:
