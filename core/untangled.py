@@ -283,8 +283,9 @@ class ClassSearch:
 
     @property
     def exhausted(self) -> bool:
-        """No state is left: every class up to ``cap`` has been returned."""
-        return not self.later
+        """No state is left: every class up to ``cap`` has been returned (never once ``stopped``:
+        a stopped band's states are gone, and so are classes nobody has seen)."""
+        return not self.later and not self.stopped
 
     def upto(self, band: float) -> list[Found]:
         """The classes no longer than ``band`` not returned before, by length (ties in any order).
@@ -317,6 +318,9 @@ class ClassSearch:
         finally:
             if stack:
                 self.stopped = True  # abandoned between slices: its states are gone with it
+        if len(goals) > expansions and self.cancelled is not None and self.cancelled():
+            self.stopped = True  # sorting a million classes takes seconds: not past a budget
+            return
         goals.sort(key=lambda c: c[0])
         for c in goals:
             if c[1] not in self.found:  # a coinciding vertex traces the same polyline: keep one

@@ -104,6 +104,21 @@ def test_a_cancelled_class_search_returns_no_cut_band() -> None:
     assert len(ClassSearch(g, g.n_corners, g.n_corners + 1, cap).upto(cap)) > 100
     search = ClassSearch(g, g.n_corners, g.n_corners + 1, cap, cancelled=lambda: True)
     assert search.upto(cap) == [] and search.stopped and search.upto(cap) == []
+    assert not search.exhausted  # its band's states are gone: classes nobody saw may remain
+
+
+def test_a_budget_at_the_end_of_a_long_band_stops_before_filing_it() -> None:
+    """The band's last slice ends with the budget gone: the search stops rather than sort and file
+    the band (a million classes take seconds); it is then neither exhausted nor usable."""
+    env = random_environment(8, 5)
+    g = VisibilityGraph(env, _corners(env))
+    cap = 1.2 * 2 * env.width
+    pauses = sum(1 for _ in ClassSearch(g, g.n_corners, g.n_corners + 1, cap).sliced(cap, 64))
+    late = [False]
+    search = ClassSearch(g, g.n_corners, g.n_corners + 1, cap, cancelled=lambda: late[0])
+    for i, _ in enumerate(search.sliced(cap, 64)):
+        late[0] = i == pauses - 1  # from the last pause on, the budget is gone
+    assert pauses > 1 and search.stopped and search.taken == [] and not search.exhausted
 
 
 @given(cluttered(), st.integers(1, 64))
