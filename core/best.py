@@ -81,7 +81,7 @@ _CHUNK = 50_000  # classes filtered or termed between two looks at the budget
 # ------------------------------------------------------------------------------- the search
 @dataclass
 class _Top:
-    """The best ``k`` entries so far, best first, with the choices they came from."""
+    """The best ``k`` entries so far, best first, each keyed by its sides' words."""
 
     k: int
     entries: list[tuple[tuple[tuple[int, ...], ...], Ranked]] = field(default_factory=list)
@@ -129,9 +129,9 @@ class _Best:
     interval: float
     terms: list[list[float]] = field(default_factory=list)
     termed: list[int] = field(default_factory=list)
+    """Per pair, how many of its kept classes have their term in ``terms``."""
     extremes: list[list[float]] = field(default_factory=list)
     """Per pair, the largest and the smallest term of the kept classes termed so far."""
-    """Per pair, how many of its kept classes have their term in ``terms``."""
     kept: list[list[int]] = field(default_factory=list)
     """Per pair, the classes the exclusion filter keeps (indices into the pair's lists)."""
     filter: ClassFilter | None = None
@@ -203,17 +203,22 @@ class _Best:
         got, p, pts = self.terms[i], self.pairs[i], self.g.points
         kept = self._kept(i)
         got.extend([math.nan] * (len(p.lengths) - len(got)))
-        while self.termed[i] < len(kept):  # in chunks, the budget checked between them
+        for start, end in self._chunks(self.termed[i], len(kept)):
             hi, lo = self.extremes[i]
-            end = min(len(kept), self.termed[i] + _CHUNK)
-            for k in kept[self.termed[i]:end]:
+            for k in kept[start:end]:
                 term = got[k] = trail_term(p.trails[k], pts)
                 hi, lo = max(hi, term), min(lo, term)
             self.extremes[i] = [hi, lo]
             self.termed[i] = end
-            if end < len(kept):
-                self.guard.check()
         return got
+
+    def _chunks(self, start: int, end: int) -> Iterator[tuple[int, int]]:
+        """``[start, end)`` in pieces of :data:`_CHUNK`, the budget looked at between them (a
+        million classes take seconds to filter or term)."""
+        for lo in range(start, end, _CHUNK):
+            if lo > start:
+                self.guard.check()
+            yield lo, min(end, lo + _CHUNK)
 
     def _pending(self, i: int) -> bool:
         """Has pair ``i`` classes that :meth:`_kept` and :meth:`_terms` have not seen yet?"""
@@ -250,14 +255,10 @@ class _Best:
             self.filter = ClassFilter(self.g.env, self.pts, self.firsts, self.limit)
             self.seen_classes = [0] * len(self.pairs)
         got, p = self.kept[i], self.pairs[i]
-        while self.seen_classes[i] < len(p.lengths):  # in chunks, the budget checked between them
-            lo = self.seen_classes[i]
-            hi = min(len(p.lengths), lo + _CHUNK)
+        for lo, hi in self._chunks(self.seen_classes[i], len(p.lengths)):
             ok = self.filter.keeps(i, p.lengths[lo:hi], p.codes[lo:hi])
             got.extend((lo + np.flatnonzero(ok)).tolist())
             self.seen_classes[i] = hi
-            if hi < len(p.lengths):
-                self.guard.check()
         return got
 
     def step(self, step: float) -> Iterator[BestReport]:

@@ -128,7 +128,7 @@ def simple_stage(snap: Any, g: VisibilityGraph, cancelled: Callable[[], bool] | 
     """Between the stages, for a corner rig: its best simple workspace (:mod:`cablebot.core.bays`, a tenth of a
     second where the full list takes minutes), before the full list; () for another rig, or when
     ``cancelled`` or :data:`SECONDS` stop it."""
-    if len(snap.anchors) != 4 or not corner_rig(snap.env, snap.anchors):
+    if not corner_rig(snap.env, snap.anchors):
         return ()
     start = time.monotonic()
 
